@@ -1,0 +1,42 @@
+cmake_minimum_required(VERSION 3.18)
+project(socialagent VERSION 0.1.0 LANGUAGES C CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(SA_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(SA_BUILD_BENCH "Build the benchmarks" ON)
+
+# LibTorch: Debian's libtorch-dev is found as is; an official (CUDA) LibTorch through -DTorch_DIR=...
+find_package(Torch REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(Threads REQUIRED)
+
+# One precompiled torch header shared by every target that includes torch (saves ~15 s a file).
+add_library(sa_torch_pch OBJECT cmake/pch_anchor.cpp)
+target_link_libraries(sa_torch_pch PUBLIC ${TORCH_LIBRARIES})
+target_compile_features(sa_torch_pch PUBLIC cxx_std_17)
+target_precompile_headers(sa_torch_pch PUBLIC cmake/torch_pch.h)
+
+# sa_use_torch_pch(target): give a target the shared torch precompiled header.
+function(sa_use_torch_pch target)
+  target_precompile_headers(${target} REUSE_FROM sa_torch_pch)
+endfunction()
+
+# The pipeline, each folder one library; a folder links only to those before it.
+add_subdirectory(core)
+add_subdirectory(data)
+add_subdirectory(app)
+
+if(SA_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(SA_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

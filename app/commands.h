@@ -1,0 +1,26 @@
+// The subcommands of `socialagent`: each a function from its argument words to an exit code.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace sa::app {
+
+using Words = std::vector<std::string>;
+
+struct Command {
+  const char* name;
+  const char* summary;
+  int (*run)(const Words& args);
+};
+
+// Every subcommand, in the order `--help` lists them.
+const std::vector<Command>& commands();
+
+int cmd_config(const Words& args);
+int cmd_train(const Words& args);
+int cmd_bvh(const Words& args);
+int cmd_dataset(const Words& args);
+int cmd_preprocess(const Words& args);
+
+}  // namespace sa::app

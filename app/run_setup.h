@@ -1,0 +1,30 @@
+// What every config-driven command does first: load the config named by --config with its
+// --set overrides, apply the runtime section, and prepare the run directory.
+#pragma once
+
+#include <string>
+
+#include "app/cli_args.h"
+#include "app/commands.h"
+#include "core/config.h"
+#include "core/runtime.h"
+
+namespace sa::app {
+
+struct RunSetup {
+  Config config;
+  RuntimeInfo runtime;
+  std::string run_dir;
+};
+
+// Loads --config (required) with every --set override.
+Config config_from_args(const Args& args);
+
+// config_from_args, apply_runtime, then prepare_run_dir (config.yaml + provenance.json) and
+// a log file in the run directory.
+RunSetup start_run(const Args& args, const std::string& command_line);
+
+// The command line as one string, for provenance.
+std::string join_command(const std::string& command, const Words& words);
+
+}  // namespace sa::app

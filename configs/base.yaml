@@ -1,0 +1,14 @@
+# Defaults shared by every config; paths are relative to the working directory.
+run:
+  name: default
+runtime:
+  threads: 0        # 0 = all cores
+  device: auto      # auto | cpu | cuda
+  seed: 0
+data:
+  fps: 30           # paper appendix "Data Process": 5 s clips at 30 fps
+  clip_frames: 150
+  stride_frames: 30
+  mirror: true
+train:
+  lr: 1.0e-4        # paper "Settings"

@@ -1,0 +1,59 @@
+// The schema of the config files: every key, its type and its allowed values.
+#include "core/config.h"
+
+namespace sa {
+namespace {
+
+void visit(FieldVisitor& v, RunConfig& c) {
+  v.field("name", c.name);
+  v.field("dir", c.dir);
+}
+
+void visit(FieldVisitor& v, RuntimeConfig& c) {
+  v.field("threads", c.threads, at_least(0));
+  v.field("device", c.device, {"auto", "cpu", "cuda"});
+  v.field("seed", c.seed, at_least(0));
+  v.field("log_level", c.log_level, {"debug", "info", "warn", "error"});
+}
+
+void visit(FieldVisitor& v, DataConfig& c) {
+  v.field("manifest", c.manifest);
+  v.field("store", c.store);
+  v.field("fps", c.fps, between(1, 1000));
+  v.field("clip_frames", c.clip_frames, between(2, 100000));
+  v.field("stride_frames", c.stride_frames, between(1, 100000));
+  v.field("mirror", c.mirror);
+  v.field("val_fraction", c.val_fraction, between(0, 0.5));
+  v.field("test_fraction", c.test_fraction, between(0, 0.5));
+  v.field("mirror_pairs", c.mirror_pairs);
+  v.field("walk_speed", c.walk_speed, positive());
+  v.field("sit_height", c.sit_height, {0.0, 1.0, true, true});
+}
+
+void visit(FieldVisitor& v, TrainConfig& c) {
+  v.field("batch_size", c.batch_size, between(1, 1 << 20));
+  v.field("steps", c.steps, at_least(0));
+  v.field("epochs", c.epochs, at_least(0));
+  v.field("lr", c.lr, positive());
+  v.field("checkpoint_every", c.checkpoint_every, at_least(1));
+}
+
+template <typename Section>
+void section(FieldVisitor& v, const char* key, Section& s) {
+  v.section(key, [&s](FieldVisitor& inner) { visit(inner, s); });
+}
+
+}  // namespace
+
+void visit_config(FieldVisitor& v, Config& config) {
+  section(v, "run", config.run);
+  section(v, "runtime", config.runtime);
+  section(v, "data", config.data);
+  section(v, "train", config.train);
+}
+
+std::string run_dir(const Config& config) {
+  return config.run.dir.empty() ? "runs/" + config.run.name : config.run.dir;
+}
+
+}  // namespace sa

@@ -1,0 +1,79 @@
+#include "core/runtime.h"
+
+#include <ATen/Context.h>
+#include <ATen/Parallel.h>
+#include <fmt/format.h>
+#include <torch/cuda.h>
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <thread>
+
+#include "core/errors.h"
+#include "core/fs_util.h"
+#include "core/log.h"
+
+namespace sa {
+
+std::mt19937_64& project_rng() {
+  static std::mt19937_64 rng(0);
+  return rng;
+}
+
+RuntimeInfo apply_runtime(const RuntimeConfig& config) {
+  RuntimeInfo info;
+  log::set_level(config.log_level);
+  unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  info.threads = config.threads > 0 ? config.threads : static_cast<int>(cores);
+  at::set_num_threads(info.threads);
+  info.seed = config.seed;
+  at::manual_seed(static_cast<uint64_t>(config.seed));
+  project_rng().seed(static_cast<uint64_t>(config.seed));
+  bool have_cuda = torch::cuda::is_available();
+  if (config.device == "cuda" && !have_cuda) {
+    throw InputError("runtime.device: 'cuda' asked for, but no CUDA device is available");
+  }
+  info.cuda = config.device == "cuda" || (config.device == "auto" && have_cuda);
+  if (info.cuda) torch::cuda::manual_seed_all(static_cast<uint64_t>(config.seed));
+  log::debug("runtime: {} threads, device {}, seed {}", info.threads, info.cuda ? "cuda" : "cpu",
+             info.seed);
+  return info;
+}
+
+namespace {
+
+std::string run_command(const std::string& cmd) {
+  std::string out;
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (!pipe) return out;
+  char buf[256];
+  while (fgets(buf, sizeof(buf), pipe)) out += buf;
+  if (pclose(pipe) != 0) return "";
+  while (!out.empty() && (out.back() == '\n' || out.back() == '\r')) out.pop_back();
+  return out;
+}
+
+}  // namespace
+
+std::string git_commit() {
+  std::string git = "git -C '" SA_SOURCE_DIR "' ";
+  std::string commit = run_command(git + "rev-parse HEAD 2>/dev/null");
+  if (commit.empty()) return "";
+  std::string dirty = run_command(git + "status --porcelain --untracked-files=no 2>/dev/null");
+  return dirty.empty() ? commit : commit + "-dirty";
+}
+
+std::string prepare_run_dir(const Config& config, const std::string& command_line) {
+  std::string dir = run_dir(config);
+  std::string yaml = dump_config(config);
+  write_file_atomic(dir + "/config.yaml", yaml);
+  nlohmann::json prov = {{"git_commit", git_commit()},
+                         {"config_sha256", sha256_hex(yaml)},
+                         {"config_source", config.source_file},
+                         {"command", command_line}};
+  write_file_atomic(dir + "/provenance.json", prov.dump(2) + "\n");
+  return dir;
+}
+
+}  // namespace sa

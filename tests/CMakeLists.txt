@@ -1,0 +1,23 @@
+include(GoogleTest)
+find_package(GTest REQUIRED)
+
+# sa_add_test_suite(name SOURCES... LIBS...): one test executable per source folder.
+function(sa_add_test_suite name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE
+    SA_CLI_PATH="$<TARGET_FILE:socialagent>"
+    SA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    SA_SHARED_FIXTURES="${PROJECT_SOURCE_DIR}/../shared/fixtures")
+  add_dependencies(${name} socialagent)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endfunction()
+
+sa_add_test_suite(test_core
+  SOURCES core/config_loader_test.cpp core/fs_util_test.cpp core/progress_test.cpp
+  LIBS sa_core)
+sa_add_test_suite(test_app
+  SOURCES app/cli_test.cpp app/cli_args_test.cpp
+  LIBS sa_app)

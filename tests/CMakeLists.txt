@@ -21,3 +21,8 @@ sa_add_test_suite(test_core
 sa_add_test_suite(test_app
   SOURCES app/cli_test.cpp app/cli_args_test.cpp
   LIBS sa_app)
+sa_add_test_suite(test_data
+  SOURCES data/rotations_test.cpp data/bvh_parser_test.cpp data/bvh_writer_test.cpp
+          data/motion_test.cpp data/fk_torch_test.cpp
+  LIBS sa_data)
+sa_use_torch_pch(test_data)

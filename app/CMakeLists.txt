@@ -1,10 +1,12 @@
 add_library(sa_app
   cli.cpp
   cli_args.cpp
+  cmd_bvh.cpp
   cmd_config.cpp
+  cmd_data.cpp
   commands.cpp
   run_setup.cpp)
-target_link_libraries(sa_app PUBLIC sa_data)
+target_link_libraries(sa_app PUBLIC sa_data PRIVATE nlohmann_json::nlohmann_json)
 
 add_executable(socialagent main.cpp)
 target_link_libraries(socialagent PRIVATE sa_app)

@@ -5,6 +5,9 @@ namespace sa::app {
 const std::vector<Command>& commands() {
   static const std::vector<Command> list = {
       {"config", "print the resolved config (bases merged, --set applied)", cmd_config},
+      {"bvh", "inspect (info) or resample/mirror (convert) a BVH file", cmd_bvh},
+      {"dataset", "write a manifest for a dataset release (photoreal | interact)", cmd_dataset},
+      {"preprocess", "build the HDF5 clip store from a manifest", cmd_preprocess},
       {"train", "train the dual-person diffusion model", cmd_train},
   };
   return list;

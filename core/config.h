@@ -41,6 +41,13 @@ struct DataConfig {
   double sit_height = 0.65;  // fraction of the standing hip height below which it is `sit`
 };
 
+// Audio features (paper appendix "Data Process"); `mel` is the fallback without WavLM weights.
+struct AudioConfig {
+  std::string features = "mel";
+  std::string cache_dir;  // default: <store dir>/audio_cache
+  int sample_rate = 16000;
+};
+
 // Training (paper "Settings": lr 1e-4).
 struct TrainConfig {
   int batch_size = 32;
@@ -54,6 +61,7 @@ struct Config {
   RunConfig run;
   RuntimeConfig runtime;
   DataConfig data;
+  AudioConfig audio;
   TrainConfig train;
 
   std::string source_file;  // the top config file it was loaded from

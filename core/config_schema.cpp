@@ -30,6 +30,12 @@ void visit(FieldVisitor& v, DataConfig& c) {
   v.field("sit_height", c.sit_height, {0.0, 1.0, true, true});
 }
 
+void visit(FieldVisitor& v, AudioConfig& c) {
+  v.field("features", c.features, {"mel"});
+  v.field("cache_dir", c.cache_dir);
+  v.field("sample_rate", c.sample_rate, between(8000, 48000));
+}
+
 void visit(FieldVisitor& v, TrainConfig& c) {
   v.field("batch_size", c.batch_size, between(1, 1 << 20));
   v.field("steps", c.steps, at_least(0));
@@ -49,6 +55,7 @@ void visit_config(FieldVisitor& v, Config& config) {
   section(v, "run", config.run);
   section(v, "runtime", config.runtime);
   section(v, "data", config.data);
+  section(v, "audio", config.audio);
   section(v, "train", config.train);
 }
 

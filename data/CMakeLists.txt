@@ -1,12 +1,28 @@
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile)
+pkg_check_modules(SOXR REQUIRED IMPORTED_TARGET soxr)
+
 add_library(sa_data
+  adapters.cpp
+  audio_features.cpp
+  audio_io.cpp
   bvh_parser.cpp
   bvh_writer.cpp
+  clip_store.cpp
   features.cpp
   fk_torch.cpp
+  hdf5_file.cpp
+  manifest.cpp
+  mel_features.cpp
   mirror.cpp
   motion.cpp
   motion_ops.cpp
   motion_state.cpp
+  preprocess.cpp
   rotations.cpp)
-target_link_libraries(sa_data PUBLIC sa_core Eigen3::Eigen)
+target_link_libraries(sa_data
+  PUBLIC sa_core Eigen3::Eigen
+  PRIVATE yaml-cpp PkgConfig::SNDFILE PkgConfig::SOXR)
+target_include_directories(sa_data PUBLIC ${HDF5_INCLUDE_DIRS})
+target_link_libraries(sa_data PUBLIC ${HDF5_C_LIBRARIES})
 sa_use_torch_pch(sa_data)

@@ -1,0 +1,106 @@
+// `socialagent dataset manifest ...` and `socialagent preprocess --config FILE`.
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <sstream>
+
+#include "app/cli_args.h"
+#include "app/commands.h"
+#include "app/run_setup.h"
+#include "core/errors.h"
+#include "core/log.h"
+#include "data/adapters.h"
+#include "data/preprocess.h"
+
+namespace sa::app {
+namespace {
+
+std::vector<std::string> split_list(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  for (std::string item; std::getline(ss, item, ',');) {
+    if (!item.empty()) out.push_back(item);
+  }
+  return out;
+}
+
+int dataset_manifest(const Words& words) {
+  AdapterOptions o;
+  Args args(
+      words,
+      {{"layout", true, false, "photoreal | interact"},
+       {"out", true, false, "the manifest to write"},
+       {"length-unit", true, false, "cm | m | inch (default cm)"},
+       {"audio-pattern", true, false,
+        "audio path pattern (photoreal: " + o.photoreal_audio + ", interact: " + o.interact_audio +
+            ")"},
+       {"bvh-pattern", true, false,
+        "BVH path pattern (photoreal: " + o.photoreal_bvh + ", interact: " + o.interact_bvh + ")"},
+       {"states-pattern", true, false,
+        "interact: motion-state CSV pattern (" + o.interact_states + ")"},
+       {"people", true, false, "interact: the person names of a sequence (A,B)"},
+       {"speakers", true, false, "photoreal: only these speakers, e.g. PXB"}},
+      {"ROOT"}, "dataset manifest");
+  if (args.help()) {
+    std::fputs(("Scans a dataset folder and writes a manifest.\n" + args.usage()).c_str(), stdout);
+    return 0;
+  }
+  o.layout = args.require("layout");
+  o.root = args.positionals()[0];
+  o.length_unit = args.get("length-unit", "cm");
+  if (o.length_unit != "cm" && o.length_unit != "m" && o.length_unit != "inch") {
+    throw UsageError("dataset manifest: --length-unit: expected cm|m|inch, got '" + o.length_unit +
+                     "'");
+  }
+  if (o.layout == "photoreal") {
+    o.photoreal_audio = args.get("audio-pattern", o.photoreal_audio);
+    o.photoreal_bvh = args.get("bvh-pattern", o.photoreal_bvh);
+  } else {
+    o.interact_audio = args.get("audio-pattern", o.interact_audio);
+    o.interact_bvh = args.get("bvh-pattern", o.interact_bvh);
+  }
+  o.interact_states = args.get("states-pattern", o.interact_states);
+  if (args.has("people")) o.interact_people = split_list(args.get("people"));
+  if (args.has("speakers")) o.speakers = split_list(args.get("speakers"));
+  Manifest m = build_manifest(o);
+  std::string out = args.require("out");
+  write_manifest(out, m);
+  log::info("wrote {}: {} sessions ({} layout)", out, m.sessions.size(), o.layout);
+  return 0;
+}
+
+}  // namespace
+
+int cmd_dataset(const Words& words) {
+  if (words.empty() || words[0] == "--help" || words[0] == "-h") {
+    std::fputs(
+        "usage: socialagent dataset manifest --layout photoreal|interact ROOT --out M.yaml\n",
+        stdout);
+    return words.empty() ? 2 : 0;
+  }
+  if (words[0] == "manifest") return dataset_manifest(Words(words.begin() + 1, words.end()));
+  throw UsageError("dataset: unknown action '" + words[0] + "' (manifest)");
+}
+
+int cmd_preprocess(const Words& words) {
+  Args args(words, config_options(), {}, "preprocess");
+  if (args.help()) {
+    std::fputs(("Builds the HDF5 clip store (data.store) from a manifest (data.manifest).\n" +
+                args.usage())
+                   .c_str(),
+               stdout);
+    return 0;
+  }
+  RunSetup run = start_run(args, join_command("preprocess", words));
+  if (run.config.data.manifest.empty()) {
+    throw ConfigError(run.config.source_file + ": data.manifest: is required");
+  }
+  PreprocessSummary s = preprocess(run.config);
+  std::string splits;
+  for (const auto& [k, v] : s.clips_per_split) splits += fmt::format(" {} {}", k, v);
+  log::info("wrote {}: {} clips ({}), D={} A={}, {} sessions", run.config.data.store, s.clips,
+            splits.substr(splits.empty() ? 0 : 1), s.motion_dim, s.audio_dim, s.sessions);
+  return 0;
+}
+
+}  // namespace sa::app

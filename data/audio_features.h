@@ -1,0 +1,24 @@
+// Audio features for one track, aligned to the motion frame rate, with an on-disk cache
+// keyed by the file's hash and the settings.
+#pragma once
+
+#include <string>
+
+#include "data/features.h"
+
+namespace sa {
+
+struct AudioFeatureOptions {
+  std::string kind = "mel";  // the store records it; the trainer refuses a mismatch
+  int sample_rate = 16000;
+  double fps = 30.0;
+  std::string cache_dir;  // "" = no cache
+};
+
+// [round(duration * fps), A] features of `path` (channel -1 = mixdown).
+FeatureMatrix audio_features(const std::string& path, int channel, const AudioFeatureOptions& o);
+
+// The feature width A for these options.
+int audio_feature_dim(const AudioFeatureOptions& o);
+
+}  // namespace sa

@@ -1,0 +1,225 @@
+#include "data/preprocess.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <random>
+
+#include "core/errors.h"
+#include "core/fs_util.h"
+#include "core/log.h"
+#include "core/progress.h"
+#include "data/audio_features.h"
+#include "data/clip_store.h"
+#include "data/mirror.h"
+#include "data/motion_ops.h"
+#include "data/motion_state.h"
+
+namespace fs = std::filesystem;
+
+namespace sa {
+
+std::map<std::string, std::string> assign_splits(const Manifest& m, double val_fraction,
+                                                 double test_fraction, int64_t seed) {
+  std::vector<std::string> ids;
+  for (const auto& s : m.sessions) ids.push_back(s.id);
+  std::sort(ids.begin(), ids.end());
+  std::mt19937_64 rng(static_cast<uint64_t>(seed));
+  std::shuffle(ids.begin(), ids.end(), rng);
+  const int n = static_cast<int>(ids.size());
+  auto count = [n](double fraction) {
+    int c = static_cast<int>(std::lround(n * fraction));
+    if (fraction > 0 && n >= 3) c = std::max(c, 1);
+    return c;
+  };
+  int n_test = count(test_fraction), n_val = count(val_fraction);
+  if (n_test + n_val >= n) n_test = n_val = 0;  // too few sessions to hold any out
+  std::map<std::string, std::string> split;
+  for (int i = 0; i < n; ++i)
+    split[ids[i]] = i < n_test ? "test" : i < n_test + n_val ? "val" : "train";
+  return split;
+}
+
+namespace {
+
+// One person's motion at the store's rate, with states and both audio streams.
+struct PersonTrack {
+  Motion motion;
+  std::vector<MotionState> states;
+  FeatureMatrix audio_self, audio_partner;
+  int frames = 0;  // usable frames (motion and audio both present)
+};
+
+class Preprocessor {
+ public:
+  explicit Preprocessor(const Config& c) : cfg_(c), manifest_(read_manifest(c.data.manifest)) {
+    audio_opts_.kind = c.audio.features;
+    audio_opts_.sample_rate = c.audio.sample_rate;
+    audio_opts_.fps = c.data.fps;
+    audio_opts_.cache_dir = c.audio.cache_dir.empty()
+                                ? (fs::path(c.data.store).parent_path() / "audio_cache").string()
+                                : c.audio.cache_dir;
+    if (fs::path(c.data.store).parent_path().empty() && c.audio.cache_dir.empty()) {
+      audio_opts_.cache_dir = "audio_cache";
+    }
+  }
+
+  PreprocessSummary run() {
+    if (cfg_.data.store.empty()) throw ConfigError(cfg_.source_file + ": data.store: is required");
+    auto splits = assign_splits(manifest_, cfg_.data.val_fraction, cfg_.data.test_fraction,
+                                cfg_.runtime.seed);
+    PreprocessSummary summary;
+    summary.sessions = static_cast<int>(manifest_.sessions.size());
+    int people = 0;
+    for (const auto& s : manifest_.sessions) {
+      for (const auto& p : s.people) people += !p.bvh.empty();
+    }
+    write_atomic_with(cfg_.data.store, [&](const std::string& tmp) {
+      std::unique_ptr<ClipStoreWriter> writer;
+      Progress progress("preprocess", people, "people");
+      for (const auto& session : manifest_.sessions) {
+        std::vector<FeatureMatrix> audio;
+        for (const auto& p : session.people) {
+          audio.push_back(audio_features(p.audio, p.audio_channel, audio_opts_));
+        }
+        for (size_t i = 0; i < session.people.size(); ++i) {
+          const PersonEntry& person = session.people[i];
+          if (person.bvh.empty()) continue;
+          PersonTrack track = load_track(session, i, audio);
+          if (!writer) writer = std::make_unique<ClipStoreWriter>(tmp, make_meta(track));
+          check_skeleton(track.motion.skeleton, person.bvh);
+          const std::string& split = splits.at(session.id);
+          bool mirror = cfg_.data.mirror && split == "train";
+          for (int variant = 0; variant < (mirror ? 2 : 1); ++variant) {
+            if (variant == 1) track.motion = mirror_motion(track.motion, *mirror_plan_);
+            ClipBatch batch =
+                make_clips(track, session.id, static_cast<int>(i), variant == 1, split);
+            summary.clips_per_split[split] += batch.count;
+            writer->append(batch);
+          }
+          progress.advance(1, session.id);
+        }
+      }
+      if (!writer) throw InputError(manifest_.path + ": no person with motion");
+      summary.clips = writer->finish();
+      summary.motion_dim = meta_.motion_dim;
+      summary.audio_dim = meta_.audio_dim;
+      writer.reset();
+      if (summary.clips == 0) {
+        throw InputError(fmt::format("{}: no clip of {} frames fits any sequence", manifest_.path,
+                                     cfg_.data.clip_frames));
+      }
+    });
+    return summary;
+  }
+
+ private:
+  PersonTrack load_track(const SessionEntry& session, size_t i,
+                         const std::vector<FeatureMatrix>& audio) {
+    const PersonEntry& person = session.people[i];
+    PersonTrack t;
+    Bvh bvh = read_bvh(person.bvh);
+    Motion raw = bvh_to_motion(bvh);
+    scale_motion(raw, manifest_.metres_per_unit());
+    double source_fps = raw.fps;
+    t.motion =
+        std::abs(raw.fps - cfg_.data.fps) < 1e-9 ? std::move(raw) : resample(raw, cfg_.data.fps);
+    const std::string& states = !person.states.empty() ? person.states : session.states;
+    if (!states.empty()) {
+      t.states = read_states_csv(states, source_fps, t.motion.frames, cfg_.data.fps);
+    } else {
+      t.states = derive_states(t.motion, {cfg_.data.walk_speed, cfg_.data.sit_height});
+    }
+    t.audio_self = audio[i];
+    const int A = static_cast<int>(audio[i].cols());
+    if (session.people.size() == 2) {
+      t.audio_partner = audio[1 - i];
+    } else {
+      log::warn("session {}: one person only; the partner audio is silence", session.id);
+      t.audio_partner = FeatureMatrix::Zero(audio[i].rows(), A);
+    }
+    t.frames = std::min<int>({t.motion.frames, static_cast<int>(t.audio_self.rows()),
+                              static_cast<int>(t.audio_partner.rows())});
+    if (t.motion.frames - t.frames > cfg_.data.fps) {
+      log::warn("{}: the motion is {:.1f} s longer than its audio; the rest is dropped", person.bvh,
+                double(t.motion.frames - t.frames) / cfg_.data.fps);
+    }
+    return t;
+  }
+
+  StoreMeta make_meta(const PersonTrack& t) {
+    const Skeleton& s = t.motion.skeleton;
+    meta_.fps = cfg_.data.fps;
+    meta_.clip_frames = cfg_.data.clip_frames;
+    meta_.motion_dim = feature_dim(s.size());
+    meta_.audio_dim = static_cast<int>(t.audio_self.cols());
+    meta_.audio_features = cfg_.audio.features;
+    meta_.joint_names = s.names;
+    meta_.parents.assign(s.parents.begin(), s.parents.end());
+    for (const auto& o : s.offsets)
+      meta_.offsets.insert(meta_.offsets.end(), {o.x(), o.y(), o.z()});
+    skeleton_ = s;
+    auto pairs = find_mirror_pairs(s, cfg_.data.mirror_pairs);
+    forward_ = skeleton_forward(s, pairs);
+    if (cfg_.data.mirror) mirror_plan_ = plan_mirror(s, cfg_.data.mirror_pairs);
+    return meta_;
+  }
+
+  void check_skeleton(const Skeleton& s, const std::string& file) const {
+    if (s.names.size() != skeleton_.names.size()) {
+      throw InputError(fmt::format("{}: {} joints, but the store's skeleton has {}", file,
+                                   s.names.size(), skeleton_.names.size()));
+    }
+    for (int j = 0; j < s.size(); ++j) {
+      if (s.names[j] != skeleton_.names[j] || s.parents[j] != skeleton_.parents[j]) {
+        throw InputError(
+            fmt::format("{}: joint {} is '{}', but the store's skeleton has '{}' there", file, j,
+                        s.names[j], skeleton_.names[j]));
+      }
+    }
+  }
+
+  ClipBatch make_clips(const PersonTrack& t, const std::string& session, int person, bool mirrored,
+                       const std::string& split) const {
+    const int K = cfg_.data.clip_frames, D = meta_.motion_dim, A = meta_.audio_dim;
+    ClipBatch b;
+    for (int start = 0; start + K <= t.frames; start += cfg_.data.stride_frames) {
+      Motion clip = slice_motion(t.motion, start, K);
+      double yaw = -heading(clip, 0, forward_);
+      Eigen::Vector3d p = quat_from_yaw(yaw) * clip.root_positions[0];
+      Eigen::Vector3d shift(-p.x(), 0.0, -p.z());
+      transform_motion(clip, yaw, shift);
+      std::optional<Eigen::Vector3d> prev;
+      if (start > 0) prev = quat_from_yaw(yaw) * t.motion.root_positions[start - 1] + shift;
+      FeatureMatrix f = motion_to_features(clip, prev);
+      b.motion.insert(b.motion.end(), f.data(), f.data() + static_cast<size_t>(K) * D);
+      b.audio_self.insert(b.audio_self.end(), t.audio_self.row(start).data(),
+                          t.audio_self.row(start).data() + static_cast<size_t>(K) * A);
+      b.audio_partner.insert(b.audio_partner.end(), t.audio_partner.row(start).data(),
+                             t.audio_partner.row(start).data() + static_cast<size_t>(K) * A);
+      for (int k = 0; k < K; ++k) b.state.push_back(static_cast<uint8_t>(t.states[start + k]));
+      b.session.push_back(session);
+      b.person.push_back(person);
+      b.mirrored.push_back(mirrored ? 1 : 0);
+      b.start_frame.push_back(start);
+      b.split.push_back(split);
+      ++b.count;
+    }
+    return b;
+  }
+
+  const Config& cfg_;
+  Manifest manifest_;
+  AudioFeatureOptions audio_opts_;
+  StoreMeta meta_;
+  Skeleton skeleton_;
+  Eigen::Vector3d forward_ = Eigen::Vector3d::UnitZ();
+  std::optional<MirrorPlan> mirror_plan_;
+};
+
+}  // namespace
+
+PreprocessSummary preprocess(const Config& config) { return Preprocessor(config).run(); }
+
+}  // namespace sa

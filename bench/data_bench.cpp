@@ -17,21 +17,27 @@ namespace {
 
 // A 23-joint BVH text of `frames` frames (about 720 bytes a frame: 50 MB at 70,000).
 std::string big_bvh(int frames) {
-  std::string t = "HIERARCHY\nROOT Hips\n{\n\tOFFSET 0 90 0\n\tCHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n";
-  const char* names[] = {"Spine", "Spine1", "Neck", "Head", "LeftShoulder", "LeftArm", "LeftForeArm",
-                         "LeftHand", "RightShoulder", "RightArm", "RightForeArm", "RightHand",
-                         "LeftUpLeg", "LeftLeg", "LeftFoot", "LeftToe", "RightUpLeg", "RightLeg",
-                         "RightFoot", "RightToe", "LeftEye", "RightEye"};
+  std::string t =
+      "HIERARCHY\nROOT Hips\n{\n\tOFFSET 0 90 0\n\tCHANNELS 6 Xposition Yposition Zposition "
+      "Zrotation Xrotation Yrotation\n";
+  const char* names[] = {
+      "Spine",       "Spine1",   "Neck",          "Head",     "LeftShoulder", "LeftArm",
+      "LeftForeArm", "LeftHand", "RightShoulder", "RightArm", "RightForeArm", "RightHand",
+      "LeftUpLeg",   "LeftLeg",  "LeftFoot",      "LeftToe",  "RightUpLeg",   "RightLeg",
+      "RightFoot",   "RightToe", "LeftEye",       "RightEye"};
   for (const char* n : names) {
     double x = n[0] == 'L' ? 8 : n[0] == 'R' ? -8 : 0;
-    t += fmt::format("\tJOINT {}\n\t{{\n\t\tOFFSET {} 10 0\n\t\tCHANNELS 3 Zrotation Xrotation Yrotation\n"
-                     "\t\tEnd Site\n\t\t{{\n\t\t\tOFFSET 0 5 0\n\t\t}}\n\t}}\n", n, x);
+    t += fmt::format(
+        "\tJOINT {}\n\t{{\n\t\tOFFSET {} 10 0\n\t\tCHANNELS 3 Zrotation Xrotation Yrotation\n"
+        "\t\tEnd Site\n\t\t{{\n\t\t\tOFFSET 0 5 0\n\t\t}}\n\t}}\n",
+        n, x);
   }
   t += fmt::format("}}\nMOTION\nFrames: {}\nFrame Time: 0.008333\n", frames);
   std::string line;
   for (int f = 0; f < frames; ++f) {
     line.clear();
-    for (int c = 0; c < 72; ++c) line += fmt::format("{}{:.6f}", c ? " " : "", 40 * std::sin(0.01 * f + c));
+    for (int c = 0; c < 72; ++c)
+      line += fmt::format("{}{:.6f}", c ? " " : "", 40 * std::sin(0.01 * f + c));
     t += line + "\n";
   }
   return t;
@@ -91,11 +97,12 @@ BENCHMARK(BM_Resample120To30)->Unit(benchmark::kMillisecond);
 void BM_MelFeatures(benchmark::State& state) {
   Audio a;
   a.samples.resize(16000 * 60);
-  for (size_t i = 0; i < a.samples.size(); ++i) a.samples[i] = 0.3f * std::sin(0.07 * i) * std::sin(1e-4 * i);
+  for (size_t i = 0; i < a.samples.size(); ++i)
+    a.samples[i] = 0.3f * std::sin(0.07 * i) * std::sin(1e-4 * i);
   for (auto _ : state) benchmark::DoNotOptimize(mel_features(a, 30));
   // Real-time factor: seconds of compute per second of audio.
-  state.counters["rtf"] = benchmark::Counter(state.iterations() * 60.0, benchmark::Counter::kIsRate |
-                                                                            benchmark::Counter::kInvert);
+  state.counters["rtf"] = benchmark::Counter(
+      state.iterations() * 60.0, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_MelFeatures)->Unit(benchmark::kMillisecond);
 

@@ -104,3 +104,43 @@ TEST(BvhParser, ErrorPositionIsLineAndColumn) {
 
 }  // namespace
 }  // namespace sa
+
+namespace sa {
+namespace {
+
+// `text` with the first value of its first frame replaced by "nan".
+std::string with_nan_value(std::string text) {
+  size_t frame = text.find('\n', text.find("Frame Time")) + 1;
+  return text.replace(frame, text.find(' ', frame) - frame, "nan");
+}
+
+TEST(BvhCli, MalformedFilesExit2WithOneLineForEveryCase) {
+  test::TempDir dir;
+  std::string good = test::make_bvh_text("ZXY", 3, 30);
+  std::string body = good.substr(0, good.size() - 1);
+  std::vector<std::pair<std::string, std::string>> cases = {
+      {"truncated.bvh", good.substr(0, good.size() / 2)},
+      {"brace.bvh",
+       good.substr(0, good.find("JOINT Spine")) + good.substr(good.find("JOINT Spine") + 13)},
+      {"word.bvh", std::string(good).replace(good.find("OFFSET 0 10 0"), 13, "OFFSET 0 ten 0")},
+      {"few.bvh", body.substr(0, body.rfind(' ')) + "\n"},
+      {"zero.bvh", std::string(good).replace(good.find("Frames: 3"), 9, "Frames: 0")},
+      {"nan.bvh", with_nan_value(good)},
+  };
+  for (const auto& [name, text] : cases) {
+    test::write_text(dir / name, text);
+    auto r = test::run_shell(test::cli() + " bvh info " + (dir / name));
+    EXPECT_EQ(r.exit_code, 2) << name << ": " << r.output;
+    EXPECT_EQ(test::count_lines(r.output), 1) << name << ": " << r.output;
+    EXPECT_NE(r.output.find(name + ":"), std::string::npos) << r.output;
+  }
+  auto ok = test::run_shell(test::cli() + " bvh info " + (dir / "ok.bvh"));
+  EXPECT_EQ(ok.exit_code, 2);  // missing file
+  test::write_text(dir / "ok.bvh", good);
+  ok = test::run_shell(test::cli() + " bvh info " + (dir / "ok.bvh"));
+  EXPECT_EQ(ok.exit_code, 0) << ok.output;
+  EXPECT_NE(ok.output.find("\"frames\": 3"), std::string::npos) << ok.output;
+}
+
+}  // namespace
+}  // namespace sa

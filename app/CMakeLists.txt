@@ -1,5 +1,6 @@
 add_library(sa_app
   cli.cpp
+  cmd_audio.cpp
   cli_args.cpp
   cmd_bvh.cpp
   cmd_config.cpp

@@ -2,3 +2,4 @@ find_package(benchmark REQUIRED)
 
 add_executable(data_bench data_bench.cpp)
 target_link_libraries(data_bench PRIVATE sa_data benchmark::benchmark)
+sa_use_torch_pch(data_bench)

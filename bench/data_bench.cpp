@@ -2,6 +2,7 @@
 // (frames/s), mel audio features (real-time factor). Run: build/bench/data_bench
 #include <benchmark/benchmark.h>
 #include <fmt/format.h>
+#include <torch/torch.h>
 
 #include <cmath>
 #include <string>
@@ -11,6 +12,7 @@
 #include "data/mel_features.h"
 #include "data/mirror.h"
 #include "data/motion_ops.h"
+#include "data/wavlm/wavlm_model.h"
 
 namespace sa {
 namespace {
@@ -105,6 +107,18 @@ void BM_MelFeatures(benchmark::State& state) {
       state.iterations() * 60.0, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_MelFeatures)->Unit(benchmark::kMillisecond);
+
+// WavLM Base (random weights: the cost does not depend on their values), 4 s of audio.
+void BM_WavLMBase(benchmark::State& state) {
+  WavLMModel model{WavLMConfig{}};
+  model->eval();
+  torch::NoGradGuard no_grad;
+  auto wave = torch::randn({1, 16000 * 4});
+  for (auto _ : state) benchmark::DoNotOptimize(model->hidden_states(wave));
+  state.counters["rtf"] = benchmark::Counter(
+      state.iterations() * 4.0, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_WavLMBase)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 
 }  // namespace
 }  // namespace sa

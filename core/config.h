@@ -43,8 +43,10 @@ struct DataConfig {
 
 // Audio features (paper appendix "Data Process"); `mel` is the fallback without WavLM weights.
 struct AudioConfig {
-  std::string features = "mel";
-  std::string cache_dir;  // default: <store dir>/audio_cache
+  std::string features = "mel";  // mel | wavlm
+  std::string wavlm_dir;         // Hugging Face folder: config.json + model.safetensors
+  int wavlm_layer = -1;          // -1 = the last layer
+  std::string cache_dir;         // default: <store dir>/audio_cache
   int sample_rate = 16000;
 };
 

@@ -31,7 +31,9 @@ void visit(FieldVisitor& v, DataConfig& c) {
 }
 
 void visit(FieldVisitor& v, AudioConfig& c) {
-  v.field("features", c.features, {"mel"});
+  v.field("features", c.features, {"mel", "wavlm"});
+  v.field("wavlm_dir", c.wavlm_dir);
+  v.field("wavlm_layer", c.wavlm_layer, between(-1, 100));
   v.field("cache_dir", c.cache_dir);
   v.field("sample_rate", c.sample_rate, between(8000, 48000));
 }

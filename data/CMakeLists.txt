@@ -19,10 +19,20 @@ add_library(sa_data
   motion_ops.cpp
   motion_state.cpp
   preprocess.cpp
-  rotations.cpp)
+  rotations.cpp
+  safetensors.cpp
+  wavlm/attention.cpp
+  wavlm/encoder_layer.cpp
+  wavlm/feature_encoder.cpp
+  wavlm/feature_projection.cpp
+  wavlm/positional_embedding.cpp
+  wavlm/relative_position_bias.cpp
+  wavlm/wavlm_config.cpp
+  wavlm/wavlm_features.cpp
+  wavlm/wavlm_model.cpp)
 target_link_libraries(sa_data
   PUBLIC sa_core Eigen3::Eigen
-  PRIVATE yaml-cpp PkgConfig::SNDFILE PkgConfig::SOXR)
+  PRIVATE yaml-cpp nlohmann_json::nlohmann_json PkgConfig::SNDFILE PkgConfig::SOXR)
 target_include_directories(sa_data PUBLIC ${HDF5_INCLUDE_DIRS})
 target_link_libraries(sa_data PUBLIC ${HDF5_C_LIBRARIES})
 sa_use_torch_pch(sa_data)

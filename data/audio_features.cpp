@@ -4,12 +4,15 @@
 
 #include <cstring>
 #include <filesystem>
+#include <map>
 
 #include "core/errors.h"
 #include "core/fs_util.h"
 #include "core/log.h"
 #include "data/audio_io.h"
 #include "data/mel_features.h"
+#include "data/wavlm/wavlm_config.h"
+#include "data/wavlm/wavlm_features.h"
 
 namespace sa {
 namespace {
@@ -17,8 +20,9 @@ namespace {
 constexpr int kCacheVersion = 1;
 
 std::string cache_path(const std::string& path, int channel, const AudioFeatureOptions& o) {
-  std::string key = fmt::format("{}|v{}|{}|sr{}|fps{}|ch{}", sha256_hex(read_file(path)),
-                                kCacheVersion, o.kind, o.sample_rate, o.fps, channel);
+  std::string key =
+      fmt::format("{}|v{}|{}|sr{}|fps{}|ch{}", sha256_hex(read_file(path)), kCacheVersion,
+                  audio_feature_settings(o), o.sample_rate, o.fps, channel);
   return o.cache_dir + "/" + sha256_hex(key).substr(0, 32) + ".f32";
 }
 
@@ -45,11 +49,29 @@ void store_cached(const std::string& file, const FeatureMatrix& m) {
   write_file_atomic(file, bytes);
 }
 
+// One loaded model per weights folder for the life of the process.
+WavLMModel& cached_wavlm(const std::string& dir) {
+  static std::map<std::string, WavLMModel> models;
+  auto it = models.find(dir);
+  if (it == models.end()) it = models.emplace(dir, load_wavlm(dir)).first;
+  return it->second;
+}
+
 }  // namespace
 
 int audio_feature_dim(const AudioFeatureOptions& o) {
   if (o.kind == "mel") return mel_feature_dim();
+  if (o.kind == "wavlm") return read_wavlm_config(o.wavlm_dir).hidden_size;
   throw InputError(fmt::format("audio.features: unknown kind '{}'", o.kind));
+}
+
+std::string audio_feature_settings(const AudioFeatureOptions& o) {
+  if (o.kind != "wavlm") return o.kind;
+  std::string weights = o.wavlm_dir + "/model.safetensors";
+  std::error_code ec;
+  auto size = std::filesystem::file_size(weights, ec);
+  return fmt::format("wavlm:layer={}:weights={}:{}", o.wavlm_layer,
+                     std::filesystem::weakly_canonical(weights, ec).string(), ec ? 0 : size);
 }
 
 FeatureMatrix audio_features(const std::string& path, int channel, const AudioFeatureOptions& o) {
@@ -59,12 +81,19 @@ FeatureMatrix audio_features(const std::string& path, int channel, const AudioFe
     log::debug("audio features of {} from the cache", path);
     return out;
   }
-  Audio audio = resample_audio(read_audio(path, channel), o.sample_rate);
-  if (o.kind != "mel") audio_feature_dim(o);  // throws for an unknown kind
-  MelOptions mel;
-  mel.sample_rate = o.sample_rate;
-  mel.f_max = o.sample_rate / 2.0;
-  out = mel_features(audio, o.fps, mel);
+  Audio audio = read_audio(path, channel);
+  if (o.kind == "wavlm") {
+    WavLMFeatureOptions w;
+    w.layer = o.wavlm_layer;
+    out = wavlm_features(cached_wavlm(o.wavlm_dir), resample_audio(audio, 16000), o.fps, w);
+  } else if (o.kind == "mel") {
+    MelOptions mel;
+    mel.sample_rate = o.sample_rate;
+    mel.f_max = o.sample_rate / 2.0;
+    out = mel_features(resample_audio(audio, o.sample_rate), o.fps, mel);
+  } else {
+    audio_feature_dim(o);  // throws for an unknown kind
+  }
   if (!cached.empty()) store_cached(cached, out);
   return out;
 }

@@ -9,7 +9,9 @@
 namespace sa {
 
 struct AudioFeatureOptions {
-  std::string kind = "mel";  // the store records it; the trainer refuses a mismatch
+  std::string kind = "mel";  // mel | wavlm; the store records it, the trainer refuses a mismatch
+  std::string wavlm_dir;     // config.json + model.safetensors (kind wavlm)
+  int wavlm_layer = -1;      // -1 = the last layer
   int sample_rate = 16000;
   double fps = 30.0;
   std::string cache_dir;  // "" = no cache
@@ -20,5 +22,8 @@ FeatureMatrix audio_features(const std::string& path, int channel, const AudioFe
 
 // The feature width A for these options.
 int audio_feature_dim(const AudioFeatureOptions& o);
+
+// A one-line description of the options that change the features ("mel", "wavlm:...").
+std::string audio_feature_settings(const AudioFeatureOptions& o);
 
 }  // namespace sa

@@ -55,6 +55,12 @@ class Preprocessor {
  public:
   explicit Preprocessor(const Config& c) : cfg_(c), manifest_(read_manifest(c.data.manifest)) {
     audio_opts_.kind = c.audio.features;
+    audio_opts_.wavlm_dir = c.audio.wavlm_dir;
+    audio_opts_.wavlm_layer = c.audio.wavlm_layer;
+    if (c.audio.features == "wavlm" && c.audio.wavlm_dir.empty()) {
+      throw ConfigError(c.source_file +
+                        ": audio.wavlm_dir: is required when audio.features is wavlm");
+    }
     audio_opts_.sample_rate = c.audio.sample_rate;
     audio_opts_.fps = c.data.fps;
     audio_opts_.cache_dir = c.audio.cache_dir.empty()
@@ -154,7 +160,7 @@ class Preprocessor {
     meta_.clip_frames = cfg_.data.clip_frames;
     meta_.motion_dim = feature_dim(s.size());
     meta_.audio_dim = static_cast<int>(t.audio_self.cols());
-    meta_.audio_features = cfg_.audio.features;
+    meta_.audio_features = audio_feature_settings(audio_opts_);
     meta_.joint_names = s.names;
     meta_.parents.assign(s.parents.begin(), s.parents.end());
     for (const auto& o : s.offsets)

@@ -25,5 +25,7 @@ sa_add_test_suite(test_data
   SOURCES data/rotations_test.cpp data/bvh_parser_test.cpp data/bvh_writer_test.cpp
           data/motion_test.cpp data/fk_torch_test.cpp data/audio_test.cpp
           data/manifest_test.cpp data/preprocess_test.cpp
+          data/wavlm/wavlm_reference_test.cpp data/wavlm/relative_position_bias_test.cpp
+          data/wavlm/wavlm_model_test.cpp
   LIBS sa_data nlohmann_json::nlohmann_json)
 sa_use_torch_pch(test_data)

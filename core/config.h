@@ -50,13 +50,42 @@ struct AudioConfig {
   int sample_rate = 16000;
 };
 
-// Training (paper "Settings": lr 1e-4).
+// The denoiser (paper "Settings" and appendix "Model Architecture": 6 blocks, 8 heads,
+// hidden 1280, window K = 150).
+struct ModelConfig {
+  int hidden = 1280;
+  int blocks = 6;
+  int heads = 8;
+  int ff_mult = 4;       // feed-forward width = ff_mult * hidden
+  int cnn_kernel = 3;    // the temporal CNN front end: two 1-D convolutions of this kernel
+  double dropout = 0.0;  // attention and feed-forward dropout
+  int max_frames = 150;  // the longest window (learned positional embedding)
+};
+
+// The diffusion process (paper "Full-body Motion Diffusion Model": T = 1000).
+struct DiffusionConfig {
+  int steps = 1000;
+  std::string schedule = "linear";  // linear | cosine
+  double beta_start = 1e-4;
+  double beta_end = 0.02;
+};
+
+// Training (paper "Settings": lr 1e-4, condition dropout p = 0.2).
 struct TrainConfig {
   int batch_size = 32;
   int64_t steps = 1000;
   int epochs = 0;  // when > 0, overrides steps
   double lr = 1e-4;
+  double weight_decay = 0.0;
+  double grad_clip = 1.0;     // max gradient norm; 0 = off
+  double cond_dropout = 0.2;  // each audio stream dropped independently (CFG)
+  double ema = 0.0;           // EMA decay of the weights; 0 = off (e.g. 0.999)
   int64_t checkpoint_every = 500;
+  int64_t log_every = 10;
+  int64_t val_every = 100;  // 0 = only at the end
+  int val_batches = 8;
+  bool amp = false;     // bf16 autocast on CUDA
+  int cache_mb = 4096;  // load the store into memory when it is smaller than this
 };
 
 struct Config {
@@ -64,6 +93,8 @@ struct Config {
   RuntimeConfig runtime;
   DataConfig data;
   AudioConfig audio;
+  ModelConfig model;
+  DiffusionConfig diffusion;
   TrainConfig train;
 
   std::string source_file;  // the top config file it was loaded from

@@ -38,12 +38,38 @@ void visit(FieldVisitor& v, AudioConfig& c) {
   v.field("sample_rate", c.sample_rate, between(8000, 48000));
 }
 
+void visit(FieldVisitor& v, ModelConfig& c) {
+  v.field("hidden", c.hidden, between(8, 65536));
+  v.field("blocks", c.blocks, between(1, 256));
+  v.field("heads", c.heads, between(1, 256));
+  v.field("ff_mult", c.ff_mult, between(1, 64));
+  v.field("cnn_kernel", c.cnn_kernel, between(1, 31));
+  v.field("dropout", c.dropout, {0.0, 1.0, false, true});
+  v.field("max_frames", c.max_frames, between(1, 100000));
+}
+
+void visit(FieldVisitor& v, DiffusionConfig& c) {
+  v.field("steps", c.steps, between(2, 100000));
+  v.field("schedule", c.schedule, {"linear", "cosine"});
+  v.field("beta_start", c.beta_start, {0.0, 1.0, true, true});
+  v.field("beta_end", c.beta_end, {0.0, 1.0, true, true});
+}
+
 void visit(FieldVisitor& v, TrainConfig& c) {
   v.field("batch_size", c.batch_size, between(1, 1 << 20));
   v.field("steps", c.steps, at_least(0));
   v.field("epochs", c.epochs, at_least(0));
   v.field("lr", c.lr, positive());
+  v.field("weight_decay", c.weight_decay, at_least(0));
+  v.field("grad_clip", c.grad_clip, at_least(0));
+  v.field("cond_dropout", c.cond_dropout, between(0, 1));
+  v.field("ema", c.ema, {0.0, 1.0, false, true});
   v.field("checkpoint_every", c.checkpoint_every, at_least(1));
+  v.field("log_every", c.log_every, at_least(1));
+  v.field("val_every", c.val_every, at_least(0));
+  v.field("val_batches", c.val_batches, at_least(1));
+  v.field("amp", c.amp);
+  v.field("cache_mb", c.cache_mb, at_least(0));
 }
 
 template <typename Section>
@@ -58,6 +84,8 @@ void visit_config(FieldVisitor& v, Config& config) {
   section(v, "runtime", config.runtime);
   section(v, "data", config.data);
   section(v, "audio", config.audio);
+  section(v, "model", config.model);
+  section(v, "diffusion", config.diffusion);
   section(v, "train", config.train);
 }
 

@@ -29,3 +29,8 @@ sa_add_test_suite(test_data
           data/wavlm/wavlm_model_test.cpp
   LIBS sa_data nlohmann_json::nlohmann_json)
 sa_use_torch_pch(test_data)
+
+sa_add_test_suite(test_model
+  SOURCES model/noise_schedule_test.cpp model/denoiser_test.cpp
+  LIBS sa_model)
+sa_use_torch_pch(test_model)

@@ -140,7 +140,8 @@ TEST(AudioCli, CorruptEmptyAndMissingFilesExit2WithOneLine) {
   test::write_text(dir / "junk.wav", "RIFF....WAVEjunkjunkjunk");
   test::write_text(dir / "empty.wav", "");
   for (const char* f : {"junk.wav", "empty.wav", "missing.wav"}) {
-    auto r = test::run_shell(test::cli() + " audio features --audio " + (dir / f) + " --out " + (dir / "o.h5"));
+    auto r = test::run_shell(test::cli() + " audio features --audio " + (dir / f) + " --out " +
+                             (dir / "o.h5"));
     EXPECT_EQ(r.exit_code, 2) << f << ": " << r.output;
     EXPECT_EQ(test::count_lines(r.output), 1) << r.output;
     EXPECT_NE(r.output.find(f), std::string::npos) << r.output;

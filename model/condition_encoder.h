@@ -1,0 +1,35 @@
+// The per-frame condition of the denoiser (paper appendix "Model Architecture"): the self
+// and partner audio features concatenated along the feature axis (self first) through an
+// MLP, plus the diffusion step's embedding and the motion state's learnable embedding.
+// A dropped audio stream is replaced by its learned null embedding (classifier-free guidance).
+#pragma once
+
+#include <torch/nn/module.h>
+#include <torch/nn/modules/embedding.h>
+#include <torch/nn/modules/linear.h>
+#include <torch/nn/pimpl.h>
+
+namespace sa {
+
+class ConditionEncoderImpl : public torch::nn::Module {
+ public:
+  ConditionEncoderImpl(int audio_dim, int hidden, int num_states = 3);
+  // audio_self, audio_partner: [B, K, A]; t: [B] int64 steps; state: [B, K] int64 (0 stand,
+  // 1 walk, 2 sit); drop_self, drop_partner: [B] bool (undefined: keep) -> [B, K, H]
+  torch::Tensor forward(const torch::Tensor& audio_self, const torch::Tensor& audio_partner,
+                        const torch::Tensor& t, const torch::Tensor& state,
+                        const torch::Tensor& drop_self = {},
+                        const torch::Tensor& drop_partner = {});
+
+ private:
+  int hidden_;
+  torch::Tensor null_self_, null_partner_;
+  torch::nn::Linear audio_in_{nullptr}, audio_out_{nullptr}, time_in_{nullptr}, time_out_{nullptr};
+  torch::nn::Embedding state_{nullptr};
+};
+TORCH_MODULE(ConditionEncoder);
+
+// Sinusoidal embedding of diffusion steps (Vaswani et al. 2017): t [B] -> [B, dim].
+torch::Tensor timestep_embedding(const torch::Tensor& t, int dim, double max_period = 10000.0);
+
+}  // namespace sa

@@ -1,0 +1,71 @@
+#include "model/denoiser.h"
+
+#include <torch/torch.h>
+
+#include "model/adaln_block.h"
+
+namespace sa {
+
+DenoiserImpl::DenoiserImpl(const DenoiserOptions& o) : o_(o) {
+  const ModelConfig& m = o.model;
+  TORCH_CHECK(o.motion_dim > 0 && o.audio_dim > 0,
+              "Denoiser: motion_dim and audio_dim must be > 0");
+  auto conv = [&](int in) { return torch::nn::Linear(in * m.cnn_kernel, m.hidden); };
+  conv1_ = register_module("cnn1", conv(o.motion_dim));
+  conv2_ = register_module("cnn2", conv(m.hidden));
+  position_ = register_parameter("position", torch::randn({m.max_frames, m.hidden}) * 0.02);
+  condition_ = register_module("condition", ConditionEncoder(o.audio_dim, m.hidden));
+  blocks_ = register_module("blocks", torch::nn::ModuleList());
+  for (int i = 0; i < m.blocks; ++i)
+    blocks_->push_back(AdaLNZeroBlock(AdaLNBlockOptions{m.hidden, m.heads, m.ff_mult, m.dropout}));
+  final_norm_ = register_module(
+      "final_norm",
+      torch::nn::LayerNorm(
+          torch::nn::LayerNormOptions({m.hidden}).elementwise_affine(false).eps(1e-6)));
+  final_modulation_ =
+      register_module("final_modulation", torch::nn::Linear(m.hidden, 2 * m.hidden));
+  final_out_ = register_module("final_out", torch::nn::Linear(m.hidden, o.motion_dim));
+  torch::NoGradGuard no_grad;
+  for (auto* l : {&final_modulation_, &final_out_}) {
+    (*l)->weight.zero_();
+    (*l)->bias.zero_();
+  }
+}
+
+torch::Tensor DenoiserImpl::forward(const torch::Tensor& x_t, const torch::Tensor& t,
+                                    const torch::Tensor& audio_self,
+                                    const torch::Tensor& audio_partner, const torch::Tensor& state,
+                                    const torch::Tensor& drop_self,
+                                    const torch::Tensor& drop_partner) {
+  const int64_t K = x_t.size(1);
+  TORCH_CHECK(x_t.dim() == 3 && x_t.size(2) == o_.motion_dim, "Denoiser: x_t must be [B, K, ",
+              o_.motion_dim, "], got ", x_t.sizes());
+  TORCH_CHECK(K <= o_.model.max_frames, "Denoiser: ", K, " frames exceed model.max_frames ",
+              o_.model.max_frames);
+  TORCH_CHECK(audio_self.size(-1) == o_.audio_dim, "Denoiser: audio must have ", o_.audio_dim,
+              " features, got ", audio_self.sizes());
+  const int k = o_.model.cnn_kernel;
+  auto h = torch::gelu(
+      conv2_(temporal_windows(torch::gelu(conv1_(temporal_windows(x_t, k))), k)));  // [B, K, H]
+  h = h + position_.narrow(0, 0, K).unsqueeze(0);
+  auto c = torch::silu(condition_(audio_self, audio_partner, t, state, drop_self, drop_partner));
+  for (const auto& block : *blocks_) h = block->as<AdaLNZeroBlock>()->forward(h, c);
+  auto mod = final_modulation_(c).chunk(2, -1);
+  return final_out_(modulate(final_norm_(h), mod[0], mod[1]));
+}
+
+torch::Tensor temporal_windows(const torch::Tensor& x, int kernel) {
+  const int left = kernel / 2, right = kernel - 1 - left;
+  auto padded = torch::constant_pad_nd(x, {0, 0, left, right});  // [B, K + k - 1, C]
+  auto windows = padded.unfold(1, kernel, 1);                    // [B, K, C, k]
+  return windows.transpose(2, 3).reshape(
+      {x.size(0), x.size(1), x.size(2) * kernel});  // [B, K, k * C]
+}
+
+int64_t parameter_count(torch::nn::Module& module) {
+  int64_t n = 0;
+  for (const auto& p : module.parameters()) n += p.numel();
+  return n;
+}
+
+}  // namespace sa

@@ -1,0 +1,55 @@
+// The dual-person denoiser (paper section "Dual-person Gesture Generative Model" and appendix
+// "Model Architecture"): a temporal CNN on the noisy motion, N AdaLN-Zero transformer blocks
+// conditioned per frame on both speakers' audio, the diffusion step and the motion state,
+// and a zero-initialised output layer predicting the noise.
+#pragma once
+
+#include <torch/nn/module.h>
+#include <torch/nn/modules/container/modulelist.h>
+#include <torch/nn/modules/conv.h>
+#include <torch/nn/modules/linear.h>
+#include <torch/nn/modules/normalization.h>
+#include <torch/nn/pimpl.h>
+
+#include "core/config.h"
+#include "model/condition_encoder.h"
+
+namespace sa {
+
+struct DenoiserOptions {
+  int motion_dim = 0;  // D = 3J + 6 (data/features.h)
+  int audio_dim = 0;   // A per speaker
+  ModelConfig model;   // sizes; defaults are the paper's
+};
+
+class DenoiserImpl : public torch::nn::Module {
+ public:
+  explicit DenoiserImpl(const DenoiserOptions& o);
+  // x_t: [B, K, D] normalised noisy motion; t: [B] int64; audio_*: [B, K, A]; state: [B, K]
+  // int64; drop_*: [B] bool (undefined: keep the audio) -> predicted noise [B, K, D]
+  torch::Tensor forward(const torch::Tensor& x_t, const torch::Tensor& t,
+                        const torch::Tensor& audio_self, const torch::Tensor& audio_partner,
+                        const torch::Tensor& state, const torch::Tensor& drop_self = {},
+                        const torch::Tensor& drop_partner = {});
+  const DenoiserOptions& options() const { return o_; }
+
+ private:
+  DenoiserOptions o_;
+  torch::nn::Linear conv1_{nullptr}, conv2_{nullptr};
+  torch::Tensor position_;
+  ConditionEncoder condition_{nullptr};
+  torch::nn::ModuleList blocks_{nullptr};
+  torch::nn::LayerNorm final_norm_{nullptr};
+  torch::nn::Linear final_modulation_{nullptr}, final_out_{nullptr};
+};
+TORCH_MODULE(Denoiser);
+
+// A 1-D convolution over time as unfold + matmul: x [B, K, C] -> windows [B, K, C * kernel]
+// (zero-padded, centred), fed to a Linear(C * kernel, out). The same operator as Conv1d, through
+// the BLAS matmul (LibTorch 1.13's CPU conv1d backward returned inf gradients here).
+torch::Tensor temporal_windows(const torch::Tensor& x, int kernel);
+
+// The number of trainable parameters.
+int64_t parameter_count(torch::nn::Module& module);
+
+}  // namespace sa

@@ -1,0 +1,24 @@
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+
+add_library(sa_train
+  checkpoint.cpp
+  clip_dataset.cpp
+  distributed.cpp
+  trainer.cpp
+  training_curve.cpp)
+target_link_libraries(sa_train
+  PUBLIC sa_model
+  PRIVATE opencv_core opencv_imgproc opencv_imgcodecs nlohmann_json::nlohmann_json)
+target_include_directories(sa_train PRIVATE ${OpenCV_INCLUDE_DIRS})
+sa_use_torch_pch(sa_train)
+
+# c10d's Gloo backend needs the gloo headers (Debian: libgloo-dev; official LibTorch: bundled).
+include(CheckIncludeFileCXX)
+set(CMAKE_REQUIRED_INCLUDES ${TORCH_INCLUDE_DIRS})
+check_include_file_cxx(gloo/algorithm.h SA_FOUND_GLOO_HEADERS)
+if(SA_FOUND_GLOO_HEADERS)
+  set_source_files_properties(distributed.cpp PROPERTIES COMPILE_DEFINITIONS "SA_HAVE_GLOO;USE_C10D_GLOO")
+  message(STATUS "socialagent: data-parallel training with c10d Gloo")
+else()
+  message(STATUS "socialagent: no gloo headers; training runs in one process only")
+endif()

@@ -1,0 +1,32 @@
+// Training checkpoints: weights, optimiser state, EMA weights, step, RNG states and the
+// resolved config, written atomically (temporary file + rename).
+#pragma once
+
+#include <torch/optim/adamw.h>
+
+#include <optional>
+#include <string>
+
+#include "model/denoiser.h"
+
+namespace sa {
+
+struct CheckpointMeta {
+  int64_t step = 0;
+  int motion_dim = 0;
+  int audio_dim = 0;
+  std::string config_yaml;     // the resolved config of the run
+  std::string audio_features;  // the store's audio feature settings
+};
+
+void save_checkpoint(const std::string& path, const CheckpointMeta& meta, Denoiser& model,
+                     torch::optim::AdamW& optimizer, Denoiser* ema);
+
+// Restores into existing objects; returns the saved meta. Throws InputError naming the file.
+CheckpointMeta load_checkpoint(const std::string& path, Denoiser& model,
+                               torch::optim::AdamW* optimizer, Denoiser* ema);
+
+// Only the meta (to build a model of the right shape before loading).
+CheckpointMeta read_checkpoint_meta(const std::string& path);
+
+}  // namespace sa

@@ -1,0 +1,44 @@
+// The clip store as training batches: motion normalised with the store's statistics, audio
+// streams and motion states, held in memory when the store is small enough.
+#pragma once
+
+#include <ATen/core/Tensor.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "data/clip_store.h"
+
+namespace sa {
+
+struct ClipBatch;
+
+struct TrainBatch {
+  at::Tensor motion;         // [B, K, D] normalised
+  at::Tensor audio_self;     // [B, K, A]
+  at::Tensor audio_partner;  // [B, K, A]
+  at::Tensor state;          // [B, K] int64
+};
+
+class ClipDataset {
+ public:
+  // Loads `store`; keeps every clip in memory when the store is under cache_mb megabytes.
+  ClipDataset(const std::string& store, int cache_mb);
+  ~ClipDataset();
+
+  const StoreMeta& meta() const;
+  int64_t size() const;
+  // The clip indices of a split ("train", "val", "test").
+  std::vector<int64_t> indices(const std::string& split) const;
+  // The clips `idx` as a batch.
+  TrainBatch batch(const std::vector<int64_t>& idx) const;
+  const at::Tensor& mean() const;  // [D]
+  const at::Tensor& std() const;   // [D]
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace sa

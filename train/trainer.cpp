@@ -1,0 +1,284 @@
+#include "train/trainer.h"
+
+#include <fmt/format.h>
+#include <torch/torch.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <sstream>
+
+#include "core/errors.h"
+#include "core/fs_util.h"
+#include "core/log.h"
+#include "core/progress.h"
+#include "data/audio_features.h"
+#include "train/checkpoint.h"
+#include "train/training_curve.h"
+
+namespace fs = std::filesystem;
+
+namespace sa {
+
+uint64_t step_seed(int64_t seed, int64_t step) {
+  // splitmix64 of the pair.
+  uint64_t z =
+      static_cast<uint64_t>(seed) * 0x9E3779B97F4A7C15ull + static_cast<uint64_t>(step) + 1;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
+std::vector<int64_t> sample_batch(const std::vector<int64_t>& pool, int count, uint64_t seed) {
+  std::vector<int64_t> perm = pool, out;
+  std::mt19937_64 rng(seed);
+  const size_t n = perm.size();
+  for (int i = 0; i < count; ++i) {
+    size_t k = static_cast<size_t>(i) % n;
+    if (k == 0) std::shuffle(perm.begin(), perm.end(), rng);
+    out.push_back(perm[k]);
+  }
+  return out;
+}
+
+std::string expected_audio_features(const Config& c) {
+  AudioFeatureOptions o;
+  o.kind = c.audio.features;
+  o.wavlm_dir = c.audio.wavlm_dir;
+  o.wavlm_layer = c.audio.wavlm_layer;
+  return audio_feature_settings(o);
+}
+
+namespace {
+
+struct StepDraws {
+  at::Tensor t, noise, drop_self, drop_partner;  // for the whole global batch
+};
+
+StepDraws draw(uint64_t seed, int64_t global, int64_t K, int64_t D, int T, double p) {
+  at::Generator gen = at::detail::createCPUGenerator(seed);
+  StepDraws d;
+  d.t = torch::randint(T, {global}, gen, torch::kLong);
+  d.noise = torch::randn({global, K, D}, gen, torch::kFloat32);
+  d.drop_self = torch::rand({global}, gen) < p;
+  d.drop_partner = torch::rand({global}, gen) < p;
+  return d;
+}
+
+double eps_loss(Denoiser& model, const NoiseSchedule& schedule, const TrainBatch& b,
+                const StepDraws& d, const at::Device& device, bool drop, at::Tensor* loss_out) {
+  auto x0 = b.motion.to(device), noise = d.noise.to(device), t = d.t.to(device);
+  auto x_t = schedule.q_sample(x0, t, noise);
+  auto eps = model(x_t, t, b.audio_self.to(device), b.audio_partner.to(device), b.state.to(device),
+                   drop ? d.drop_self.to(device) : at::Tensor(),
+                   drop ? d.drop_partner.to(device) : at::Tensor());
+  auto loss = torch::mse_loss(eps, noise);
+  if (loss_out) *loss_out = loss;
+  return loss.item<double>();
+}
+
+// Reads metrics.jsonl, keeping only lines up to `step` (a resumed run redoes what came later).
+std::vector<nlohmann::json> read_metrics(const std::string& path, int64_t up_to) {
+  std::vector<nlohmann::json> out;
+  std::ifstream in(path);
+  for (std::string line; std::getline(in, line);) {
+    try {
+      auto j = nlohmann::json::parse(line);
+      if (j.value("step", int64_t{0}) <= up_to) out.push_back(j);
+    } catch (const nlohmann::json::exception&) {
+      // a line cut by a kill: dropped
+    }
+  }
+  return out;
+}
+
+void write_metrics_and_curve(const std::string& run_dir,
+                             const std::vector<nlohmann::json>& metrics) {
+  std::string text;
+  std::vector<CurvePoint> loss, val;
+  for (const auto& m : metrics) {
+    text += m.dump() + "\n";
+    if (m.contains("loss")) loss.push_back({m["step"].get<double>(), m["loss"].get<double>()});
+    if (m.contains("val_loss"))
+      val.push_back({m["step"].get<double>(), m["val_loss"].get<double>()});
+  }
+  write_file_atomic(run_dir + "/metrics.jsonl", text);
+  draw_training_curve(run_dir + "/training_curve.png", loss, val);
+}
+
+}  // namespace
+
+double denoising_loss(Denoiser& model, const NoiseSchedule& schedule, const ClipDataset& data,
+                      const std::vector<int64_t>& indices, int batch_size, int batches,
+                      int64_t seed, const at::Device& device) {
+  if (indices.empty()) return -1;
+  torch::NoGradGuard no_grad;
+  bool was_training = model->is_training();
+  model->eval();
+  const StoreMeta& m = data.meta();
+  double total = 0;
+  int count = 0;
+  for (int b = 0; b < batches; ++b) {
+    std::vector<int64_t> idx;
+    for (int i = 0; i < batch_size; ++i)
+      idx.push_back(indices[(static_cast<size_t>(b) * batch_size + i) % indices.size()]);
+    StepDraws d = draw(step_seed(seed, 1'000'000'000 + b), batch_size, m.clip_frames, m.motion_dim,
+                       schedule.steps(), 0);
+    total += eps_loss(model, schedule, data.batch(idx), d, device, false, nullptr);
+    ++count;
+    if (static_cast<size_t>((b + 1) * batch_size) >= indices.size()) break;
+  }
+  if (was_training) model->train();
+  return total / count;
+}
+
+TrainResult train_model(const Config& cfg, const std::string& run_dir, const TrainOptions& options,
+                        Distributed& dist) {
+  if (cfg.data.store.empty()) throw ConfigError(cfg.source_file + ": data.store: is required");
+  ClipDataset data(cfg.data.store, cfg.train.cache_mb);
+  const StoreMeta& meta = data.meta();
+  std::string expected = expected_audio_features(cfg);
+  if (meta.audio_features != expected) {
+    throw InputError(
+        fmt::format("{}: holds audio features '{}', but the config asks for '{}' (audio.*)",
+                    cfg.data.store, meta.audio_features, expected));
+  }
+  if (meta.clip_frames > cfg.model.max_frames) {
+    throw ConfigError(fmt::format("{}: model.max_frames: {} is below the store's clip length {}",
+                                  cfg.source_file, cfg.model.max_frames, meta.clip_frames));
+  }
+  const bool cuda = torch::cuda::is_available() && cfg.runtime.device != "cpu";
+  const at::Device device =
+      cuda ? at::Device(at::kCUDA, dist.rank() % std::max<int64_t>(1, torch::cuda::device_count()))
+           : at::Device(at::kCPU);
+  std::vector<int64_t> train_idx = data.indices("train"), val_idx = data.indices("val");
+  if (train_idx.empty()) throw InputError(cfg.data.store + ": no clips in the train split");
+  const int B = cfg.train.batch_size, global = B * dist.world();
+  const int64_t total_steps =
+      cfg.train.epochs > 0
+          ? (int64_t(cfg.train.epochs) * int64_t(train_idx.size()) + global - 1) / global
+          : cfg.train.steps;
+
+  DenoiserOptions dopts{meta.motion_dim, meta.audio_dim, cfg.model};
+  Denoiser model(dopts);
+  model->to(device);
+  torch::optim::AdamW optimizer(
+      model->parameters(),
+      torch::optim::AdamWOptions(cfg.train.lr).weight_decay(cfg.train.weight_decay));
+  std::optional<Denoiser> ema;
+  if (cfg.train.ema > 0) {
+    ema.emplace(dopts);
+    (*ema)->to(device);
+    torch::NoGradGuard g;
+    auto src = model->parameters();
+    auto dst = (*ema)->parameters();
+    for (size_t i = 0; i < src.size(); ++i) dst[i].copy_(src[i]);
+  }
+  NoiseSchedule schedule(cfg.diffusion);
+  const std::string ckpt_dir = run_dir + "/checkpoints", last = ckpt_dir + "/last.pt";
+  int64_t step = 0;
+  if (options.resume && fs::exists(last)) {
+    CheckpointMeta m = load_checkpoint(last, model, &optimizer, ema ? &*ema : nullptr);
+    step = m.step;
+    log::info("resumed from {} at step {}", last, step);
+  } else if (options.resume) {
+    log::info("--resume: no checkpoint in {}; starting at step 0", ckpt_dir);
+  }
+  std::vector<nlohmann::json> metrics = read_metrics(run_dir + "/metrics.jsonl", step);
+  if (!options.resume) metrics.clear();
+  log::info("training {} parameters for {} steps (batch {} x {} ranks) on {}",
+            parameter_count(*model), total_steps, B, dist.world(), cuda ? "cuda" : "cpu");
+
+  CheckpointMeta cmeta{0, meta.motion_dim, meta.audio_dim, dump_config(cfg), meta.audio_features};
+  auto checkpoint = [&](int64_t at_step) {
+    if (!dist.main()) return;
+    cmeta.step = at_step;
+    std::string named = fmt::format("{}/step_{:06}.pt", ckpt_dir, at_step);
+    save_checkpoint(named, cmeta, model, optimizer, ema ? &*ema : nullptr);
+    save_checkpoint(last, cmeta, model, optimizer, ema ? &*ema : nullptr);
+    write_metrics_and_curve(run_dir, metrics);
+  };
+
+  TrainResult result;
+  model->train();
+  Progress progress("train", total_steps, "steps");
+  progress.advance(step);
+  auto window_start = std::chrono::steady_clock::now();
+  int64_t window_steps = 0;
+  double window_loss = 0;
+  for (; step < total_steps; ++step) {
+    const uint64_t seed = step_seed(cfg.runtime.seed, step);
+    std::vector<int64_t> all = sample_batch(train_idx, global, seed);
+    std::vector<int64_t> mine(all.begin() + dist.rank() * B, all.begin() + (dist.rank() + 1) * B);
+    StepDraws d = draw(seed, global, meta.clip_frames, meta.motion_dim, schedule.steps(),
+                       cfg.train.cond_dropout);
+    auto slice = [&](const at::Tensor& x) { return x.narrow(0, dist.rank() * B, B); };
+    StepDraws local{slice(d.t), slice(d.noise), slice(d.drop_self), slice(d.drop_partner)};
+    torch::manual_seed(seed);  // dropout inside the model
+    at::Tensor loss;
+    double value = eps_loss(model, schedule, data.batch(mine), local, device, true, &loss);
+    optimizer.zero_grad();
+    loss.backward();
+    std::vector<at::Tensor> grads;
+    for (auto& p : model->parameters()) {
+      if (!p.grad().defined()) p.mutable_grad() = torch::zeros_like(p);
+      grads.push_back(p.grad());
+    }
+    dist.average(grads);
+    auto mean_loss = torch::tensor(value);
+    dist.average({mean_loss});
+    value = mean_loss.item<double>();
+    if (!std::isfinite(value)) {
+      throw std::runtime_error(fmt::format(
+          "train: the loss is {} at step {}; lower train.lr or check the store", value, step + 1));
+    }
+    if (cfg.train.grad_clip > 0)
+      torch::nn::utils::clip_grad_norm_(model->parameters(), cfg.train.grad_clip);
+    optimizer.step();
+    if (ema) {
+      torch::NoGradGuard g;
+      auto src = model->parameters();
+      auto dst = (*ema)->parameters();
+      for (size_t i = 0; i < src.size(); ++i)
+        dst[i].mul_(cfg.train.ema).add_(src[i], 1 - cfg.train.ema);
+    }
+    window_loss += value;
+    ++window_steps;
+    const int64_t done = step + 1;
+    const bool last_step = done == total_steps;
+    if (done % cfg.train.log_every == 0 || last_step) {
+      double secs =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - window_start).count();
+      nlohmann::json line = {{"step", done},
+                             {"loss", window_loss / window_steps},
+                             {"lr", cfg.train.lr},
+                             {"samples_per_s", secs > 0 ? window_steps * global / secs : 0.0}};
+      if ((cfg.train.val_every > 0 && done % cfg.train.val_every == 0) || last_step) {
+        double v = denoising_loss(model, schedule, data, val_idx, B, cfg.train.val_batches,
+                                  cfg.runtime.seed, device);
+        if (v >= 0) line["val_loss"] = v, result.val_loss = v;
+      }
+      metrics.push_back(line);
+      if (dist.main()) {
+        std::ofstream(run_dir + "/metrics.jsonl", std::ios::app) << line.dump() << "\n";
+      }
+      window_loss = 0, window_steps = 0;
+      window_start = std::chrono::steady_clock::now();
+    }
+    result.final_loss = value;
+    progress.advance(1, fmt::format("loss {:.4f}", value));
+    if (done % cfg.train.checkpoint_every == 0 || last_step) checkpoint(done);
+  }
+  if (total_steps == step && result.last_checkpoint.empty()) {
+    if (!fs::exists(last)) checkpoint(step);
+  }
+  progress.finish();
+  dist.barrier();
+  result.steps = step;
+  result.last_checkpoint = last;
+  return result;
+}
+
+}  // namespace sa

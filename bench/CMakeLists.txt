@@ -3,3 +3,7 @@ find_package(benchmark REQUIRED)
 add_executable(data_bench data_bench.cpp)
 target_link_libraries(data_bench PRIVATE sa_data benchmark::benchmark)
 sa_use_torch_pch(data_bench)
+
+add_executable(model_bench model_bench.cpp)
+target_link_libraries(model_bench PRIVATE sa_model benchmark::benchmark)
+sa_use_torch_pch(model_bench)

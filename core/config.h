@@ -103,6 +103,10 @@ struct Config {
 // Describes every field of `config` to `v` (the schema, in one place).
 void visit_config(FieldVisitor& v, Config& config);
 
+// Checks the rules that join several keys (model.heads divides model.hidden, ...); throws
+// ConfigError naming the key.
+void validate_config(const Config& config);
+
 // Loads `path` with its bases and applies `overrides` ("a.b.c=value"); throws ConfigError or
 // InputError naming the file, key path and value.
 Config load_config(const std::string& path, const std::vector<std::string>& overrides = {});

@@ -374,6 +374,7 @@ Config load_config(const std::string& path, const std::vector<std::string>& over
   YamlReader reader(root, "", path);
   visit_config(reader, config);
   reader.reject_unknown();
+  validate_config(config);
   return config;
 }
 

@@ -1,6 +1,10 @@
 // The schema of the config files: every key, its type and its allowed values.
 #include "core/config.h"
 
+#include <string>
+
+#include "core/errors.h"
+
 namespace sa {
 namespace {
 
@@ -87,6 +91,18 @@ void visit_config(FieldVisitor& v, Config& config) {
   section(v, "model", config.model);
   section(v, "diffusion", config.diffusion);
   section(v, "train", config.train);
+}
+
+void validate_config(const Config& c) {
+  auto fail = [&](const std::string& what) { throw ConfigError(c.source_file + ": " + what); };
+  if (c.model.hidden % c.model.heads != 0) {
+    fail("model.heads: " + std::to_string(c.model.heads) + " does not divide model.hidden " +
+         std::to_string(c.model.hidden));
+  }
+  if (c.data.clip_frames > c.model.max_frames) {
+    fail("model.max_frames: " + std::to_string(c.model.max_frames) + " is below data.clip_frames " +
+         std::to_string(c.data.clip_frames));
+  }
 }
 
 std::string run_dir(const Config& config) {

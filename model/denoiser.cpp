@@ -62,6 +62,17 @@ torch::Tensor temporal_windows(const torch::Tensor& x, int kernel) {
       {x.size(0), x.size(1), x.size(2) * kernel});  // [B, K, k * C]
 }
 
+double denoiser_forward_flops(const DenoiserOptions& o, int64_t batch, int64_t frames) {
+  const double H = o.model.hidden, K = frames, k = o.model.cnn_kernel, D = o.motion_dim,
+               A = o.audio_dim;
+  double per_frame = D * k * H + H * k * H  // temporal CNN
+                     + 2 * A * H + H * H    // audio MLP
+                     + H * 2 * H + H * D;   // final modulation and output
+  double block = 6 * H * H + 3 * H * H + H * H + 2 * o.model.ff_mult * H * H;  // per frame
+  double attention = 2 * K * H;  // QK^T and AV, per frame
+  return 2.0 * batch * K * (per_frame + o.model.blocks * (block + attention));
+}
+
 int64_t parameter_count(torch::nn::Module& module) {
   int64_t n = 0;
   for (const auto& p : module.parameters()) n += p.numel();

@@ -49,6 +49,10 @@ TORCH_MODULE(Denoiser);
 // the BLAS matmul (LibTorch 1.13's CPU conv1d backward returned inf gradients here).
 torch::Tensor temporal_windows(const torch::Tensor& x, int kernel);
 
+// Floating-point operations of one forward pass over a [batch, frames] window (multiply-adds
+// counted as 2; the matmuls only), for throughput reports.
+double denoiser_forward_flops(const DenoiserOptions& o, int64_t batch, int64_t frames);
+
 // The number of trainable parameters.
 int64_t parameter_count(torch::nn::Module& module);
 

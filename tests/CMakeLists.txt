@@ -34,3 +34,8 @@ sa_add_test_suite(test_model
   SOURCES model/noise_schedule_test.cpp model/denoiser_test.cpp
   LIBS sa_model)
 sa_use_torch_pch(test_model)
+
+sa_add_test_suite(test_train
+  SOURCES train/trainer_test.cpp
+  LIBS sa_train nlohmann_json::nlohmann_json)
+sa_use_torch_pch(test_train)

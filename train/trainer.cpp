@@ -1,5 +1,6 @@
 #include "train/trainer.h"
 
+#include <ATen/autocast_mode.h>
 #include <fmt/format.h>
 #include <torch/torch.h>
 
@@ -177,6 +178,10 @@ TrainResult train_model(const Config& cfg, const std::string& run_dir, const Tra
     for (size_t i = 0; i < src.size(); ++i) dst[i].copy_(src[i]);
   }
   NoiseSchedule schedule(cfg.diffusion);
+  const bool amp = cfg.train.amp && cuda;
+  if (amp) at::autocast::set_autocast_gpu_dtype(at::kBFloat16);
+  if (cfg.train.amp && !cuda)
+    log::warn("train.amp: mixed precision needs a CUDA device; training in float32");
   const std::string ckpt_dir = run_dir + "/checkpoints", last = ckpt_dir + "/last.pt";
   int64_t step = 0;
   if (options.resume && fs::exists(last)) {
@@ -218,7 +223,12 @@ TrainResult train_model(const Config& cfg, const std::string& run_dir, const Tra
     StepDraws local{slice(d.t), slice(d.noise), slice(d.drop_self), slice(d.drop_partner)};
     torch::manual_seed(seed);  // dropout inside the model
     at::Tensor loss;
+    if (amp) at::autocast::set_enabled(true);
     double value = eps_loss(model, schedule, data.batch(mine), local, device, true, &loss);
+    if (amp) {
+      at::autocast::set_enabled(false);
+      at::autocast::clear_cache();
+    }
     optimizer.zero_grad();
     loss.backward();
     std::vector<at::Tensor> grads;

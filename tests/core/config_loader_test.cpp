@@ -141,6 +141,20 @@ TEST(ConfigLoader, OutOfRangeAndChoices) {
             std::string::npos);
 }
 
+TEST(ConfigLoader, RulesAcrossKeys) {
+  TempDir dir;
+  write_text(dir / "c.yaml", "model: {hidden: 100, heads: 8}\n");
+  EXPECT_NE(error_of([&] {
+              load_config(dir / "c.yaml");
+            }).find("model.heads: 8 does not divide model.hidden 100"),
+            std::string::npos);
+  write_text(dir / "d.yaml", "model: {max_frames: 100}\n");
+  EXPECT_NE(error_of([&] {
+              load_config(dir / "d.yaml");
+            }).find("model.max_frames: 100 is below data.clip_frames 150"),
+            std::string::npos);
+}
+
 TEST(ConfigLoader, MissingFileSyntaxErrorAndCycle) {
   TempDir dir;
   EXPECT_NE(error_of([&] { load_config(dir / "nope.yaml"); }).find("nope.yaml: no such config"),

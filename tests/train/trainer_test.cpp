@@ -1,0 +1,204 @@
+#include "train/trainer.h"
+
+#include <gtest/gtest.h>
+#include <torch/torch.h>
+
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "core/errors.h"
+#include "data/preprocess.h"
+#include "tests/data/dataset_fixtures.h"
+#include "train/checkpoint.h"
+
+namespace sa {
+namespace {
+
+// A preprocessed fixture store (4 sessions: 32 train clips with mirroring, 8 val, 8 test)
+// and a small-model config writing into `dir`/run.
+Config fixture_config(const test::TempDir& dir) {
+  Config c;
+  c.data.manifest = test::make_generic_dataset(dir / "data", 4);
+  c.data.store = dir / "store.h5";
+  c.data.val_fraction = c.data.test_fraction = 0.25;
+  c.runtime.seed = 11;
+  c.run.dir = dir / "run";
+  c.model.hidden = 64;
+  c.model.blocks = 2;
+  c.model.heads = 4;
+  c.model.ff_mult = 2;
+  c.train.batch_size = 8;
+  c.train.lr = 5e-4;
+  c.train.log_every = 10;
+  c.train.val_every = 0;
+  c.train.val_batches = 4;
+  preprocess(c);
+  return c;
+}
+
+std::string write_config(const test::TempDir& dir, const Config& c, const std::string& name) {
+  std::string path = dir / name;
+  test::write_text(path, dump_config(c));
+  return path;
+}
+
+std::vector<at::Tensor> checkpoint_weights(const std::string& path) {
+  CheckpointMeta meta = read_checkpoint_meta(path);
+  Config dummy;
+  ModelConfig m;
+  m.hidden = 64, m.blocks = 2, m.heads = 4, m.ff_mult = 2;
+  Denoiser model(DenoiserOptions{meta.motion_dim, meta.audio_dim, m});
+  load_checkpoint(path, model, nullptr, nullptr);
+  std::vector<at::Tensor> out;
+  for (auto& p : model->parameters()) out.push_back(p.detach().clone());
+  return out;
+}
+
+double max_difference(const std::vector<at::Tensor>& a, const std::vector<at::Tensor>& b) {
+  double worst = a.size() == b.size() ? 0 : 1e30;
+  for (size_t i = 0; i < a.size() && i < b.size(); ++i) {
+    worst = std::max(worst, (a[i] - b[i]).abs().max().item<double>());
+  }
+  return worst;
+}
+
+TEST(Trainer, StepSeedsAndBatchesAreDeterministic) {
+  EXPECT_EQ(step_seed(3, 7), step_seed(3, 7));
+  EXPECT_NE(step_seed(3, 7), step_seed(3, 8));
+  EXPECT_NE(step_seed(3, 7), step_seed(4, 7));
+  std::vector<int64_t> pool{0, 1, 2, 3, 4, 5, 6, 7, 8, 9};
+  auto b = sample_batch(pool, 6, 42);
+  EXPECT_EQ(b, sample_batch(pool, 6, 42));
+  std::sort(b.begin(), b.end());
+  EXPECT_EQ(std::unique(b.begin(), b.end()), b.end());  // no repeats within a batch
+  EXPECT_EQ(sample_batch(pool, 25, 1).size(), 25u);
+}
+
+TEST(Trainer, LossFallsAndHeldOutErrorBeatsTheUntrainedModel) {
+  test::TempDir dir;
+  Config c = fixture_config(dir);
+  c.train.steps = 240;
+  ClipDataset data(c.data.store, 1000);
+  NoiseSchedule schedule(c.diffusion);
+  Denoiser untrained(DenoiserOptions{data.meta().motion_dim, data.meta().audio_dim, c.model});
+  double before =
+      denoising_loss(untrained, schedule, data, data.indices("test"), 8, 4, 99, at::kCPU);
+  Distributed dist;
+  TrainResult r = train_model(c, c.run.dir, {}, dist);
+  EXPECT_EQ(r.steps, 240);
+  // The metrics log: one JSON line per logged step with the documented keys.
+  std::ifstream in(c.run.dir + "/metrics.jsonl");
+  std::vector<nlohmann::json> lines;
+  for (std::string l; std::getline(in, l);) lines.push_back(nlohmann::json::parse(l));
+  ASSERT_EQ(lines.size(), 24u);
+  for (const char* key : {"step", "loss", "lr", "samples_per_s"})
+    EXPECT_TRUE(lines[0].contains(key)) << key;
+  EXPECT_TRUE(lines.back().contains("val_loss"));
+  double first = lines.front()["loss"], last = lines.back()["loss"];
+  EXPECT_LT(last, 0.5 * first) << "loss " << first << " -> " << last;
+  EXPECT_EQ(test::read_text(c.run.dir + "/training_curve.png").substr(1, 3), "PNG");
+  // The trained weights denoise held-out clips better than the untrained ones.
+  Denoiser trained(DenoiserOptions{data.meta().motion_dim, data.meta().audio_dim, c.model});
+  load_checkpoint(r.last_checkpoint, trained, nullptr, nullptr);
+  double after = denoising_loss(trained, schedule, data, data.indices("test"), 8, 4, 99, at::kCPU);
+  EXPECT_LT(after, 0.7 * before) << "held-out eps MSE " << before << " -> " << after;
+  std::printf("train loss %.4f -> %.4f; held-out eps MSE untrained %.4f, trained %.4f\n", first,
+              last, before, after);
+}
+
+TEST(Trainer, RefusesAStoreWithOtherAudioFeatures) {
+  test::TempDir dir;
+  Config c = fixture_config(dir);
+  c.audio.features = "wavlm";
+  c.audio.wavlm_dir = dir / "wavlm";
+  Distributed dist;
+  try {
+    train_model(c, c.run.dir, {}, dist);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("holds audio features 'mel'"), std::string::npos)
+        << e.what();
+  }
+}
+
+// Kills a training process with SIGKILL after its first checkpoint, resumes it, and compares
+// the final weights with an uninterrupted run.
+TEST(Trainer, ResumeAfterSigkillMatchesAnUninterruptedRun) {
+  test::TempDir dir;
+  Config c = fixture_config(dir);
+  c.train.steps = 60;
+  c.train.checkpoint_every = 20;
+  c.runtime.threads = 1;
+  Config straight = c;
+  straight.run.dir = dir / "straight";
+  std::string killed_cfg = write_config(dir, c, "killed.yaml");
+  std::string straight_cfg = write_config(dir, straight, "straight.yaml");
+  auto r = test::run_shell(test::cli() + " train --config " + straight_cfg);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+
+  std::string pid_file = dir / "pid";
+  test::run_shell("(" + test::cli() + " train --config " + killed_cfg + " > " +
+                  (dir / "killed.log") + " 2>&1 & echo $! > " + pid_file + ")");
+  std::string pid = test::read_text(pid_file);
+  pid.erase(pid.find_last_not_of(" \n") + 1);
+  const std::string first = c.run.dir + "/checkpoints/step_000020.pt";
+  for (int i = 0; i < 600 && !std::filesystem::exists(first); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  ASSERT_TRUE(std::filesystem::exists(first)) << test::read_text(dir / "killed.log");
+  test::run_shell("kill -9 " + pid);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ASSERT_FALSE(std::filesystem::exists(c.run.dir + "/checkpoints/step_000060.pt"))
+      << "the run finished before it was killed";
+  // Whatever the kill interrupted, last.pt is a whole checkpoint.
+  EXPECT_GE(read_checkpoint_meta(c.run.dir + "/checkpoints/last.pt").step, 20);
+  r = test::run_shell(test::cli() + " train --config " + killed_cfg + " --resume");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("resumed from"), std::string::npos) << r.output;
+  double diff = max_difference(checkpoint_weights(c.run.dir + "/checkpoints/last.pt"),
+                               checkpoint_weights(straight.run.dir + "/checkpoints/last.pt"));
+  EXPECT_LT(diff, 1e-5);
+  std::printf("resumed vs uninterrupted: max weight difference %.3g\n", diff);
+  // The metrics of the resumed run hold each step once.
+  std::ifstream in(c.run.dir + "/metrics.jsonl");
+  std::vector<int64_t> steps;
+  for (std::string l; std::getline(in, l);) steps.push_back(nlohmann::json::parse(l)["step"]);
+  EXPECT_EQ(steps.size(), 6u);
+  EXPECT_TRUE(std::is_sorted(steps.begin(), steps.end()));
+}
+
+// Two ranks on 127.0.0.1 with batch B each end where one process with batch 2B does.
+TEST(Trainer, TwoGlooRanksMatchOneProcessWithTheDoubleBatch) {
+  if (!distributed_available()) GTEST_SKIP() << "this build has no c10d Gloo backend";
+  test::TempDir dir;
+  Config c = fixture_config(dir);
+  c.train.steps = 3;
+  c.train.checkpoint_every = 3;
+  c.runtime.threads = 1;
+  Config single = c;
+  single.train.batch_size = 8;
+  single.run.dir = dir / "single";
+  Config ranks = c;
+  ranks.train.batch_size = 4;
+  ranks.run.dir = dir / "ranks";
+  std::string single_cfg = write_config(dir, single, "single.yaml");
+  std::string ranks_cfg = write_config(dir, ranks, "ranks.yaml");
+  auto r = test::run_shell(test::cli() + " train --config " + single_cfg);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  int port = 29000 + static_cast<int>(getpid() % 2000);
+  std::string env = "MASTER_ADDR=127.0.0.1 MASTER_PORT=" + std::to_string(port) + " WORLD_SIZE=2 ";
+  r = test::run_shell("(RANK=1 " + env + test::cli() + " train --config " + ranks_cfg + " > " +
+                      (dir / "rank1.log") + " 2>&1 &); RANK=0 " + env + "timeout 300 " +
+                      test::cli() + " train --config " + ranks_cfg);
+  ASSERT_EQ(r.exit_code, 0) << r.output << test::read_text(dir / "rank1.log");
+  double diff = max_difference(checkpoint_weights(ranks.run.dir + "/checkpoints/last.pt"),
+                               checkpoint_weights(single.run.dir + "/checkpoints/last.pt"));
+  EXPECT_LT(diff, 1e-5);
+  std::printf("2 ranks x batch 4 vs 1 process x batch 8: max weight difference %.3g\n", diff);
+}
+
+}  // namespace
+}  // namespace sa

@@ -33,6 +33,7 @@ add_subdirectory(core)
 add_subdirectory(data)
 add_subdirectory(model)
 add_subdirectory(train)
+add_subdirectory(infer)
 add_subdirectory(app)
 
 if(SA_BUILD_TESTS)

@@ -5,9 +5,10 @@ add_library(sa_app
   cmd_bvh.cpp
   cmd_config.cpp
   cmd_data.cpp
+  cmd_generate.cpp
   commands.cpp
   run_setup.cpp)
-target_link_libraries(sa_app PUBLIC sa_train PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(sa_app PUBLIC sa_infer PRIVATE nlohmann_json::nlohmann_json)
 
 add_executable(socialagent main.cpp)
 target_link_libraries(socialagent PRIVATE sa_app)

@@ -88,6 +88,28 @@ struct TrainConfig {
   int cache_mb = 4096;  // load the store into memory when it is smaller than this
 };
 
+// Generation (paper "Settings" and "Interaction Guided Motion Generation": 200 DDIM steps,
+// CFG scale 2, control scope 0.8, guidance strengths 0.1 / 20 / 100, imitation cutoff 200).
+struct InferConfig {
+  std::string checkpoint;  // default: <run.dir>/checkpoints/last.pt
+  int ddim_steps = 200;
+  double eta = 0.0;
+  double clamp_x0 = 6.0;     // clamp the predicted clean motion to +-this (normalised); 0 = off
+  double cfg_scale = 2.0;    // lambda * cond + (1 - lambda) * uncond
+  int hop = 75;              // frames a round advances (2.5 s at 30 fps)
+  double tau = 0.8;          // control scope: guided fraction of the denoising steps
+  int guidance_updates = 2;  // gradient updates per guided step
+  double alpha_root_position = 0.1;
+  double alpha_root_rotation = 20.0;
+  double alpha_head = 100.0;
+  int imitation_cutoff = 200;   // similarity replacement while t > this (of diffusion.steps)
+  std::string state = "stand";  // the motion state of rounds without a move (stand | walk | sit)
+  double distance = 1.0;        // initial distance (m) and layout when no director places them
+  double theta_deg = 0.0;       // B's direction seen from A, relative to A's facing
+  double phi_deg = 0.0;         // B's facing relative to facing A
+  bool video = true;
+};
+
 struct Config {
   RunConfig run;
   RuntimeConfig runtime;
@@ -96,6 +118,7 @@ struct Config {
   ModelConfig model;
   DiffusionConfig diffusion;
   TrainConfig train;
+  InferConfig infer;
 
   std::string source_file;  // the top config file it was loaded from
 };
@@ -106,6 +129,9 @@ void visit_config(FieldVisitor& v, Config& config);
 // Checks the rules that join several keys (model.heads divides model.hidden, ...); throws
 // ConfigError naming the key.
 void validate_config(const Config& config);
+
+// Parses YAML text (e.g. a checkpoint's resolved config); `name` stands for the file in errors.
+Config parse_config_text(const std::string& yaml, const std::string& name);
 
 // Loads `path` with its bases and applies `overrides` ("a.b.c=value"); throws ConfigError or
 // InputError naming the file, key path and value.

@@ -378,6 +378,22 @@ Config load_config(const std::string& path, const std::vector<std::string>& over
   return config;
 }
 
+Config parse_config_text(const std::string& yaml, const std::string& name) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(fmt::format("{}:{}:{}: {}", name, e.mark.line + 1, e.mark.column + 1, e.msg));
+  }
+  Config config;
+  config.source_file = name;
+  YamlReader reader(root, "", name);
+  visit_config(reader, config);
+  reader.reject_unknown();
+  validate_config(config);
+  return config;
+}
+
 std::string dump_config(const Config& config) {
   Config copy = config;
   YAML::Node root(YAML::NodeType::Map);

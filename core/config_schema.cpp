@@ -76,6 +76,26 @@ void visit(FieldVisitor& v, TrainConfig& c) {
   v.field("cache_mb", c.cache_mb, at_least(0));
 }
 
+void visit(FieldVisitor& v, InferConfig& c) {
+  v.field("checkpoint", c.checkpoint);
+  v.field("ddim_steps", c.ddim_steps, between(1, 100000));
+  v.field("eta", c.eta, between(0, 1));
+  v.field("clamp_x0", c.clamp_x0, at_least(0));
+  v.field("cfg_scale", c.cfg_scale, between(0, 100));
+  v.field("hop", c.hop, between(1, 100000));
+  v.field("tau", c.tau, between(0, 1));
+  v.field("guidance_updates", c.guidance_updates, between(0, 100));
+  v.field("alpha_root_position", c.alpha_root_position, at_least(0));
+  v.field("alpha_root_rotation", c.alpha_root_rotation, at_least(0));
+  v.field("alpha_head", c.alpha_head, at_least(0));
+  v.field("imitation_cutoff", c.imitation_cutoff, at_least(0));
+  v.field("state", c.state, {"stand", "walk", "sit"});
+  v.field("distance", c.distance, positive());
+  v.field("theta_deg", c.theta_deg, between(-360, 360));
+  v.field("phi_deg", c.phi_deg, between(-360, 360));
+  v.field("video", c.video);
+}
+
 template <typename Section>
 void section(FieldVisitor& v, const char* key, Section& s) {
   v.section(key, [&s](FieldVisitor& inner) { visit(inner, s); });
@@ -91,6 +111,7 @@ void visit_config(FieldVisitor& v, Config& config) {
   section(v, "model", config.model);
   section(v, "diffusion", config.diffusion);
   section(v, "train", config.train);
+  section(v, "infer", config.infer);
 }
 
 void validate_config(const Config& c) {
@@ -98,6 +119,10 @@ void validate_config(const Config& c) {
   if (c.model.hidden % c.model.heads != 0) {
     fail("model.heads: " + std::to_string(c.model.heads) + " does not divide model.hidden " +
          std::to_string(c.model.hidden));
+  }
+  if (c.infer.hop > c.data.clip_frames) {
+    fail("infer.hop: " + std::to_string(c.infer.hop) + " exceeds data.clip_frames " +
+         std::to_string(c.data.clip_frames));
   }
   if (c.data.clip_frames > c.model.max_frames) {
     fail("model.max_frames: " + std::to_string(c.model.max_frames) + " is below data.clip_frames " +

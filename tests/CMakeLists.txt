@@ -39,3 +39,8 @@ sa_add_test_suite(test_train
   SOURCES train/trainer_test.cpp
   LIBS sa_train nlohmann_json::nlohmann_json)
 sa_use_torch_pch(test_train)
+
+sa_add_test_suite(test_infer
+  SOURCES infer/generation_test.cpp infer/guidance_test.cpp
+  LIBS sa_infer)
+sa_use_torch_pch(test_infer)

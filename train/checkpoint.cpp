@@ -30,6 +30,16 @@ void save_checkpoint(const std::string& path, const CheckpointMeta& meta, Denois
   archive.write("audio_dim", torch::tensor(int64_t{meta.audio_dim}));
   archive.write("config_yaml", c10::IValue(meta.config_yaml));
   archive.write("audio_features", c10::IValue(meta.audio_features));
+  std::string names;
+  for (const auto& n : meta.store.joint_names) names += n + "\n";
+  archive.write("joint_names", c10::IValue(names));
+  archive.write("parents", torch::tensor(std::vector<int64_t>(meta.store.parents.begin(),
+                                                              meta.store.parents.end())));
+  archive.write("offsets", torch::tensor(meta.store.offsets, torch::kFloat64));
+  archive.write("fps", torch::tensor(int64_t{meta.store.fps}));
+  archive.write("clip_frames", torch::tensor(int64_t{meta.store.clip_frames}));
+  archive.write("motion_mean", torch::tensor(meta.motion_mean));
+  archive.write("motion_std", torch::tensor(meta.motion_std));
   std::ostringstream rng;
   rng << project_rng();
   archive.write("project_rng", c10::IValue(rng.str()));
@@ -38,6 +48,8 @@ void save_checkpoint(const std::string& path, const CheckpointMeta& meta, Denois
 }
 
 namespace {
+
+std::string first_line(const std::string& s) { return s.substr(0, s.find('\n')); }
 
 torch::serialize::InputArchive open(const std::string& path) {
   if (!std::filesystem::is_regular_file(path))
@@ -54,20 +66,45 @@ torch::serialize::InputArchive open(const std::string& path) {
 CheckpointMeta read_meta(torch::serialize::InputArchive& archive, const std::string& path) {
   CheckpointMeta meta;
   try {
-    at::Tensor t;
-    archive.read("step", t);
+    // A fresh tensor per key: reading into a defined tensor keeps its dtype.
+    auto tensor = [&](const char* key) {
+      at::Tensor t;
+      archive.read(key, t);
+      return t;
+    };
+    at::Tensor t = tensor("step");
     meta.step = t.item<int64_t>();
-    archive.read("motion_dim", t);
+    t = tensor("motion_dim");
     meta.motion_dim = static_cast<int>(t.item<int64_t>());
-    archive.read("audio_dim", t);
+    t = tensor("audio_dim");
     meta.audio_dim = static_cast<int>(t.item<int64_t>());
     c10::IValue v;
     archive.read("config_yaml", v);
     meta.config_yaml = v.toStringRef();
     archive.read("audio_features", v);
     meta.audio_features = v.toStringRef();
-  } catch (const c10::Error&) {
-    throw InputError(fmt::format("{}: not a socialagent training checkpoint", path));
+    archive.read("joint_names", v);
+    std::istringstream names(v.toStringRef());
+    for (std::string n; std::getline(names, n);) meta.store.joint_names.push_back(n);
+    t = tensor("parents");
+    for (int64_t i = 0; i < t.numel(); ++i)
+      meta.store.parents.push_back(static_cast<int32_t>(t[i].item<int64_t>()));
+    t = tensor("offsets");
+    meta.store.offsets.assign(t.data_ptr<double>(), t.data_ptr<double>() + t.numel());
+    t = tensor("fps");
+    meta.store.fps = static_cast<int>(t.item<int64_t>());
+    t = tensor("clip_frames");
+    meta.store.clip_frames = static_cast<int>(t.item<int64_t>());
+    meta.store.motion_dim = meta.motion_dim;
+    meta.store.audio_dim = meta.audio_dim;
+    meta.store.audio_features = meta.audio_features;
+    t = tensor("motion_mean");
+    meta.motion_mean.assign(t.data_ptr<float>(), t.data_ptr<float>() + t.numel());
+    t = tensor("motion_std");
+    meta.motion_std.assign(t.data_ptr<float>(), t.data_ptr<float>() + t.numel());
+  } catch (const c10::Error& e) {
+    throw InputError(fmt::format("{}: not a socialagent training checkpoint ({})", path,
+                                 first_line(e.what_without_backtrace())));
   }
   return meta;
 }

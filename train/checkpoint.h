@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 
+#include "data/clip_store.h"
 #include "model/denoiser.h"
 
 namespace sa {
@@ -15,8 +16,10 @@ struct CheckpointMeta {
   int64_t step = 0;
   int motion_dim = 0;
   int audio_dim = 0;
-  std::string config_yaml;     // the resolved config of the run
-  std::string audio_features;  // the store's audio feature settings
+  std::string config_yaml;                     // the resolved config of the run
+  std::string audio_features;                  // the store's audio feature settings
+  StoreMeta store;                             // skeleton, fps and clip length of the training data
+  std::vector<float> motion_mean, motion_std;  // [D] the feature normalisation
 };
 
 void save_checkpoint(const std::string& path, const CheckpointMeta& meta, Denoiser& model,

@@ -196,7 +196,12 @@ TrainResult train_model(const Config& cfg, const std::string& run_dir, const Tra
   log::info("training {} parameters for {} steps (batch {} x {} ranks) on {}",
             parameter_count(*model), total_steps, B, dist.world(), cuda ? "cuda" : "cpu");
 
-  CheckpointMeta cmeta{0, meta.motion_dim, meta.audio_dim, dump_config(cfg), meta.audio_features};
+  CheckpointMeta cmeta{
+      0, meta.motion_dim, meta.audio_dim, dump_config(cfg), meta.audio_features, meta, {}, {}};
+  cmeta.motion_mean.assign(data.mean().data_ptr<float>(),
+                           data.mean().data_ptr<float>() + data.mean().numel());
+  cmeta.motion_std.assign(data.std().data_ptr<float>(),
+                          data.std().data_ptr<float>() + data.std().numel());
   auto checkpoint = [&](int64_t at_step) {
     if (!dist.main()) return;
     cmeta.step = at_step;

@@ -1,0 +1,127 @@
+// `socialagent generate --config FILE --audio-a A.wav --audio-b B.wav --out DIR ...`
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "app/cli_args.h"
+#include "app/commands.h"
+#include "app/run_setup.h"
+#include "core/errors.h"
+#include "core/fs_util.h"
+#include "core/log.h"
+#include "data/audio_features.h"
+#include "infer/dyad_generator.h"
+#include "infer/video.h"
+
+namespace sa::app {
+namespace {
+
+nlohmann::json signals_json(const SignalSet& set, const Layout& layout) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const Signal& s : set.signals) {
+    nlohmann::json o = {{"type", signal_type_name(s.type)},
+                        {"person", s.person ? "b" : "a"},
+                        {"start_s", s.start_s}};
+    if (s.type == SignalType::kMove) {
+      o["forward_m"] = s.forward_m, o["left_m"] = s.left_m, o["turn_deg"] = s.turn_deg;
+    } else {
+      o["duration_s"] = s.duration_s;
+    }
+    list.push_back(o);
+  }
+  return {{"layout",
+           {{"theta_deg", layout.theta_deg},
+            {"phi_deg", layout.phi_deg},
+            {"distance_m", layout.distance_m}}},
+          {"signals", list}};
+}
+
+}  // namespace
+
+int cmd_generate(const Words& words) {
+  std::vector<OptionSpec> specs = config_options();
+  specs.insert(specs.end(),
+               {{"audio-a", true, false, "person A's speech"},
+                {"audio-b", true, false, "person B's speech"},
+                {"transcript", true, false, "word-level transcript JSON (for the director)"},
+                {"signals", true, false, "replay a signals file instead of calling the director"},
+                {"no-agent", false, false, "generate without the director's signals"},
+                {"seed", true, false, "the sampling seed (default runtime.seed)"},
+                {"checkpoint", true, false, "default <run.dir>/checkpoints/last.pt"},
+                {"out", true, false, "the output folder"}});
+  Args args(words, specs, {}, "generate");
+  if (args.help()) {
+    std::fputs(
+        ("Generates both people's motion for a two-track conversation.\n" + args.usage()).c_str(),
+        stdout);
+    return 0;
+  }
+  Config config = config_from_args(args);
+  apply_runtime(config.runtime);
+  const std::string audio_a = args.require("audio-a"), audio_b = args.require("audio-b"),
+                    out = args.require("out");
+  std::string checkpoint = args.get("checkpoint", config.infer.checkpoint);
+  if (checkpoint.empty()) checkpoint = run_dir(config) + "/checkpoints/last.pt";
+  if (!std::filesystem::is_regular_file(checkpoint)) {
+    throw InputError(
+        fmt::format("{}: no trained checkpoint; run 'socialagent train --config {}' first",
+                    checkpoint, config.source_file));
+  }
+  uint64_t seed = static_cast<uint64_t>(config.runtime.seed);
+  if (args.has("seed")) {
+    char* end = nullptr;
+    seed = std::strtoull(args.get("seed").c_str(), &end, 10);
+    if (*end != '\0')
+      throw UsageError("generate: --seed: expected a non-negative integer, got '" +
+                       args.get("seed") + "'");
+  }
+  SignalSet signals;
+  if (args.has("signals")) {
+    signals = read_signals(args.get("signals"));
+  } else if (!args.has("no-agent")) {
+    log::warn(
+        "the Social Agent director is not in this build yet; generating without interaction "
+        "signals "
+        "(use --signals FILE to replay a direction)");
+  }
+  DyadGenerator generator = load_generator(checkpoint, config);
+  CheckpointMeta meta = read_checkpoint_meta(checkpoint);
+  Config trained = parse_config_text(meta.config_yaml, checkpoint + " (config)");
+  AudioFeatureOptions ao;
+  ao.kind = trained.audio.features;
+  ao.wavlm_dir = trained.audio.wavlm_dir;
+  ao.wavlm_layer = trained.audio.wavlm_layer;
+  ao.sample_rate = trained.audio.sample_rate;
+  ao.fps = meta.store.fps;
+  FeatureMatrix fa = audio_features(audio_a, -1, ao), fb = audio_features(audio_b, -1, ao);
+  log::info("generating {:.1f} s for two people from {}", std::max(fa.rows(), fb.rows()) / ao.fps,
+            checkpoint);
+  GeneratedDyad dyad = generator.generate(fa, fb, signals, seed);
+  std::filesystem::create_directories(out);
+  for (int p = 0; p < 2; ++p) {
+    write_bvh(fmt::format("{}/person_{}.bvh", out, p ? "b" : "a"),
+              motion_to_bvh(dyad.motion[p], parse_euler_order("ZXY")));
+  }
+  Layout layout{config.infer.theta_deg, config.infer.phi_deg, config.infer.distance};
+  if (signals.has_layout) layout = signals.layout;
+  nlohmann::json sj = signals_json(signals, layout);
+  sj["rounds"] = dyad.rounds;
+  sj["checkpoint"] = checkpoint;
+  sj["seed"] = seed;
+  write_file_atomic(out + "/signals.json", sj.dump(2) + "\n");
+  std::string round_log;
+  for (const auto& r : dyad.rounds) round_log += r.dump() + "\n";
+  write_file_atomic(out + "/rounds.jsonl", round_log);
+  if (config.infer.video) {
+    render_dyad_video(out + "/video.mp4", dyad.motion[0], dyad.motion[1],
+                      VideoOptions{1280, 540, audio_a, audio_b});
+  }
+  double seconds = dyad.motion[0].frames / dyad.motion[0].fps;
+  log::info("wrote {}: {} frames ({:.1f} s) per person; network {:.1f} s, other {:.1f} s", out,
+            dyad.motion[0].frames, seconds, dyad.network_s, dyad.other_s);
+  return 0;
+}
+
+}  // namespace sa::app

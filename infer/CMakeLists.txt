@@ -1,0 +1,12 @@
+add_library(sa_infer
+  dyad_generator.cpp
+  guidance.cpp
+  sampler.cpp
+  signals.cpp
+  video.cpp
+  world.cpp)
+target_link_libraries(sa_infer PUBLIC sa_train nlohmann_json::nlohmann_json)
+sa_use_torch_pch(sa_infer)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc)
+target_link_libraries(sa_infer PRIVATE opencv_core opencv_imgproc)
+target_include_directories(sa_infer PRIVATE ${OpenCV_INCLUDE_DIRS})

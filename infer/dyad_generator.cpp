@@ -1,0 +1,250 @@
+#include "infer/dyad_generator.h"
+
+#include <fmt/format.h>
+#include <torch/torch.h>
+
+#include <cmath>
+
+#include "core/errors.h"
+#include "core/log.h"
+#include "data/mirror.h"
+#include "data/motion_ops.h"
+#include "data/motion_state.h"
+#include "infer/sampler.h"
+#include "infer/world.h"
+
+namespace sa {
+namespace {
+
+constexpr double kNodDegrees = 12.0;  // nod amplitude on the head's pitch
+constexpr double kNodHz = 2.0;
+constexpr double kImitationLeadS = 0.5;  // imitation starts this long before the trigger
+
+Skeleton skeleton_of(const StoreMeta& m) {
+  Skeleton s;
+  s.names = m.joint_names;
+  s.parents.assign(m.parents.begin(), m.parents.end());
+  for (size_t j = 0; j < m.joint_names.size(); ++j) {
+    s.offsets.emplace_back(m.offsets[3 * j], m.offsets[3 * j + 1], m.offsets[3 * j + 2]);
+    s.end_sites.emplace_back();
+  }
+  return s;
+}
+
+// Rows [start, start + K) of `f`, with rows past the end copied from `pad`.
+at::Tensor window(const FeatureMatrix& f, int64_t start, int64_t K, const Eigen::RowVectorXf& pad) {
+  auto out = torch::empty({K, f.cols()});
+  for (int64_t k = 0; k < K; ++k) {
+    const float* src = start + k < f.rows() ? f.row(start + k).data() : pad.data();
+    std::memcpy(out[k].data_ptr<float>(), src, sizeof(float) * f.cols());
+  }
+  return out;
+}
+
+Eigen::Vector3d rotate_about(const Eigen::Vector3d& v, const Eigen::Vector3d& axis, double angle) {
+  return Eigen::AngleAxisd(angle, axis.normalized()) * v;
+}
+
+}  // namespace
+
+DyadGenerator::DyadGenerator(Denoiser model, const CheckpointMeta& meta, const Config& config)
+    : model_(std::move(model)), meta_(meta), config_(config), skeleton_(skeleton_of(meta.store)) {
+  forward_ = skeleton_forward(skeleton_, find_mirror_pairs(skeleton_, config.data.mirror_pairs));
+  mean_ = torch::tensor(meta.motion_mean);
+  std_ = torch::tensor(meta.motion_std);
+  auto rest = rest_positions(skeleton_);
+  double low = rest[0].y(), high = rest[0].y();
+  for (const auto& p : rest) low = std::min(low, p.y()), high = std::max(high, p.y());
+  head_height_ = high - low;
+  model_->eval();
+}
+
+GeneratedDyad DyadGenerator::generate(const FeatureMatrix& audio_a, const FeatureMatrix& audio_b,
+                                      const SignalSet& signals, uint64_t seed) {
+  const InferConfig& ic = config_.infer;
+  const int K = meta_.store.clip_frames, hop = ic.hop, L = K - hop;
+  const double fps = meta_.store.fps;
+  const int64_t N = std::max(audio_a.rows(), audio_b.rows());
+  const int rounds = N <= K ? 1 : 1 + static_cast<int>((N - K + hop - 1) / hop);
+  const FeatureMatrix* audio[2] = {&audio_a, &audio_b};
+  // Silence: the quietest frame of the conversation pads past the end.
+  Eigen::RowVectorXf silence = Eigen::RowVectorXf::Zero(audio_a.cols());
+  if (audio_a.rows() > 0) silence = audio_a.row(0);
+  for (int64_t r = 0; r < audio_a.rows(); ++r) {
+    if (audio_a.row(r).sum() < silence.sum()) silence = audio_a.row(r);
+  }
+  NoiseSchedule schedule(config_.diffusion);
+  Guidance guidance(skeleton_, mean_, std_, forward_, ic);
+  at::Generator gen = at::detail::createCPUGenerator(seed);
+
+  Layout layout{ic.theta_deg, ic.phi_deg, ic.distance};
+  if (signals.has_layout) layout = signals.layout;
+  TopView a{0, 0, 0};
+  TopView b = place_partner(a, layout.theta_deg * M_PI / 180, layout.phi_deg * M_PI / 180,
+                            layout.distance_m);
+  Placement initial[2] = {placement_of(a), placement_of(b)};
+
+  GeneratedDyad out;
+  out.rounds = nlohmann::json::array();
+  for (int p = 0; p < 2; ++p) {
+    out.motion[p].skeleton = skeleton_;
+    out.motion[p].fps = fps;
+  }
+  const int J = skeleton_.size(), D = meta_.motion_dim;
+  for (int r = 0; r < rounds; ++r) {
+    const int w = r * hop;
+    const int first_new = r == 0 ? 0 : L;
+    Placement place[2];
+    RoundInput in;
+    std::vector<at::Tensor> as, ap, st, prefix;
+    in.constraints.resize(2);
+    Eigen::Vector3d head_world[2];
+    for (int p = 0; p < 2; ++p) {
+      Motion& world = out.motion[p];
+      if (r == 0) {
+        place[p] = initial[p];
+        head_world[p] = initial[p].to_world(Eigen::Vector3d(0, head_height_, 0));
+      } else {
+        place[p].yaw = heading(world, w, forward_);
+        place[p].shift =
+            Eigen::Vector3d(world.root_positions[w].x(), 0, world.root_positions[w].z());
+        auto pos = world_positions(slice_motion(world, w + L - 1, 1));
+        head_world[p] = pos[guidance.head_joint()];
+        Motion known = slice_motion(world, w, L);
+        transform_motion(known, 0, -place[p].shift);
+        transform_motion(known, -place[p].yaw, Eigen::Vector3d::Zero());
+        Eigen::Vector3d prev = place[p].to_canonical(world.root_positions[w - 1]);
+        prev.y() = world.root_positions[w - 1].y();
+        FeatureMatrix f = motion_to_features(known, prev);
+        auto t = torch::from_blob(f.data(), {L, D}, torch::kFloat32).clone();
+        prefix.push_back((t - mean_) / std_);
+      }
+      as.push_back(window(*audio[p], w, K, silence));
+      ap.push_back(window(*audio[1 - p], w, K, silence));
+    }
+    // Signals -> constraints in each person's canonical frame.
+    nlohmann::json round_signals = nlohmann::json::array(), constraints = nlohmann::json::array();
+    const int base_state = ic.state == "walk" ? 1 : ic.state == "sit" ? 2 : 0;
+    std::vector<int> state(2, base_state);
+    for (const Signal& s : signals.signals) {
+      const int p = s.person;
+      RoundConstraints& c = in.constraints[p];
+      const int f0 = static_cast<int>(std::lround(s.start_s * fps)) - w;
+      const int f1 = f0 + static_cast<int>(std::lround(s.duration_s * fps));
+      const bool starts_here =
+          f0 >= first_new && f0 < K;  // the new frames of rounds do not overlap
+      const bool overlaps = f1 > first_new && f0 < K;
+      if (s.type == SignalType::kMove && starts_here) {
+        // Displacement in the person's frame at the round's first new frame, reached at its end.
+        Eigen::Vector3d base = r == 0
+                                   ? Eigen::Vector3d::Zero()
+                                   : place[p].to_canonical(out.motion[p].root_positions[w + L - 1]);
+        double h = r == 0 ? 0.0 : heading(out.motion[p], w + L - 1, forward_) - place[p].yaw;
+        Eigen::Vector2d fwd(std::cos(h), -std::sin(h)), left(-std::sin(h), -std::cos(h));
+        c.root = true;
+        c.root_frame = K - 1;
+        c.root_xz = Eigen::Vector2d(base.x(), base.z()) + s.forward_m * fwd + s.left_m * left;
+        c.root_yaw = h + s.turn_deg * M_PI / 180;
+        state[p] = 1;  // walk for the round (paper "Interaction Guided Motion Generation")
+        round_signals.push_back(
+            {{"type", "move"}, {"person", p ? "b" : "a"}, {"start_s", s.start_s}});
+        constraints.push_back({{"person", p ? "b" : "a"},
+                               {"root_frame", c.root_frame},
+                               {"root_xz", {c.root_xz.x(), c.root_xz.y()}},
+                               {"root_yaw_deg", c.root_yaw * 180 / M_PI}});
+      } else if ((s.type == SignalType::kGaze || s.type == SignalType::kNod) && overlaps) {
+        Eigen::Vector3d own = place[p].to_canonical(head_world[p]);
+        Eigen::Vector3d to_partner = (place[p].to_canonical(head_world[1 - p]) - own).normalized();
+        Eigen::Vector3d base = s.type == SignalType::kGaze ? to_partner : Eigen::Vector3d(1, 0, 0);
+        if (s.type == SignalType::kNod) {
+          for (const Signal& g : signals.signals) {  // nod around the gaze direction when both hold
+            if (g.type == SignalType::kGaze && g.person == p && g.start_s <= s.start_s &&
+                g.start_s + g.duration_s >= s.start_s)
+              base = to_partner;
+          }
+        }
+        Eigen::Vector3d lateral = base.cross(Eigen::Vector3d::UnitY());
+        int from = std::max(f0, first_new), to = std::min(f1, K);
+        for (int f = from; f < to; ++f) {
+          Eigen::Vector3d target = base;
+          if (s.type == SignalType::kNod) {
+            double angle = kNodDegrees * M_PI / 180 * std::sin(2 * M_PI * kNodHz * (f - f0) / fps);
+            target = rotate_about(base, lateral, angle);
+          }
+          c.head_frames.push_back(f);
+          c.head_targets.push_back(target);
+        }
+        round_signals.push_back({{"type", signal_type_name(s.type)},
+                                 {"person", p ? "b" : "a"},
+                                 {"start_s", s.start_s},
+                                 {"duration_s", s.duration_s}});
+        constraints.push_back({{"person", p ? "b" : "a"},
+                               {"head_frames", {from, to}},
+                               {"kind", signal_type_name(s.type)},
+                               {"target_first", {base.x(), base.y(), base.z()}}});
+      } else if (s.type == SignalType::kImitate && overlaps) {
+        c.imitate_from = std::max(first_new, f0 - static_cast<int>(kImitationLeadS * fps));
+        c.imitate_to = std::min(K, std::max(f1, f0 + 1));
+        round_signals.push_back({{"type", "imitate"},
+                                 {"person", p ? "b" : "a"},
+                                 {"start_s", s.start_s},
+                                 {"duration_s", s.duration_s}});
+        constraints.push_back({{"person", p ? "b" : "a"},
+                               {"imitate_frames", {c.imitate_from, c.imitate_to}},
+                               {"cutoff_t", ic.imitation_cutoff}});
+      }
+    }
+    for (int p = 0; p < 2; ++p) st.push_back(torch::full({K}, state[p], torch::kLong));
+    in.audio_self = torch::stack(as);
+    in.audio_partner = torch::stack(ap);
+    in.state = torch::stack(st);
+    if (!prefix.empty()) in.prefix = torch::stack(prefix);
+    bool guided = in.constraints[0].any() || in.constraints[1].any();
+    SamplerTiming timing;
+    auto x0 = sample_round(model_, schedule, guided ? &guidance : nullptr, ic, in, gen, &timing);
+    auto feats = (x0 * std_ + mean_).contiguous();
+    for (int p = 0; p < 2; ++p) {
+      FeatureMatrix f(K, D);
+      std::memcpy(f.data(), feats[p].data_ptr<float>(), sizeof(float) * K * D);
+      Motion m = features_to_motion(f, skeleton_, fps);
+      transform_motion(m, place[p].yaw, place[p].shift);
+      Motion& world = out.motion[p];
+      const int keep_until = std::min<int64_t>(K, N - w);
+      for (int k = first_new; k < keep_until; ++k) {
+        for (int j = 0; j < J; ++j) world.rotations.push_back(m.rot(k, j));
+        world.root_positions.push_back(m.root_positions[k]);
+        ++world.frames;
+      }
+    }
+    out.network_s += timing.network_s;
+    out.other_s += timing.other_s;
+    out.rounds.push_back({{"round", r},
+                          {"start_s", w / fps},
+                          {"window", {w, w + K}},
+                          {"new_frames", {w + first_new, std::min<int64_t>(w + K, N)}},
+                          {"state",
+                           {motion_state_name(static_cast<MotionState>(state[0])),
+                            motion_state_name(static_cast<MotionState>(state[1]))}},
+                          {"signals", round_signals},
+                          {"constraints", constraints},
+                          {"network_s", timing.network_s},
+                          {"other_s", timing.other_s}});
+    log::info("round {}/{}: frames {}-{}{}", r + 1, rounds, w + first_new,
+              std::min<int64_t>(w + K, N),
+              guided ? fmt::format(", {} constraint(s)", constraints.size()) : "");
+  }
+  return out;
+}
+
+DyadGenerator load_generator(const std::string& checkpoint, const Config& overrides) {
+  CheckpointMeta meta = read_checkpoint_meta(checkpoint);
+  Config trained = parse_config_text(meta.config_yaml, checkpoint + " (config)");
+  Denoiser model(DenoiserOptions{meta.motion_dim, meta.audio_dim, trained.model});
+  load_checkpoint(checkpoint, model, nullptr, nullptr);
+  Config c = overrides;
+  c.model = trained.model;
+  c.diffusion = trained.diffusion;
+  return DyadGenerator(model, meta, c);
+}
+
+}  // namespace sa

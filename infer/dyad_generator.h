@@ -1,0 +1,48 @@
+// Round-by-round generation of both people (paper "Dual-person Gesture Generative Model"):
+// each round is a K-frame window for both, advancing by infer.hop frames; the overlap is
+// inpainted from the previous round, re-expressed in the new window's canonical frame; the
+// signals become per-round constraints; the windows' new frames join into world motions.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <string>
+
+#include "core/config.h"
+#include "data/features.h"
+#include "infer/signals.h"
+#include "train/checkpoint.h"
+
+namespace sa {
+
+struct GeneratedDyad {
+  Motion motion[2];       // world placement, the training skeleton, at the store's fps
+  nlohmann::json rounds;  // per round: window, signals, constraints, state, timing
+  double network_s = 0, other_s = 0;
+};
+
+class DyadGenerator {
+ public:
+  // `config`: the infer and diffusion settings; meta: the checkpoint's skeleton and statistics.
+  DyadGenerator(Denoiser model, const CheckpointMeta& meta, const Config& config);
+
+  // audio_a, audio_b: [frames, A] features at the store's fps (person a's and b's own track).
+  GeneratedDyad generate(const FeatureMatrix& audio_a, const FeatureMatrix& audio_b,
+                         const SignalSet& signals, uint64_t seed);
+
+  const Skeleton& skeleton() const { return skeleton_; }
+
+ private:
+  Denoiser model_;
+  CheckpointMeta meta_;
+  Config config_;
+  Skeleton skeleton_;
+  Eigen::Vector3d forward_;
+  at::Tensor mean_, std_;
+  double head_height_ = 1.6;  // rest-pose head height above the root's ground projection
+};
+
+// Loads a checkpoint for generation; throws InputError naming it when it is missing.
+DyadGenerator load_generator(const std::string& checkpoint, const Config& overrides);
+
+}  // namespace sa

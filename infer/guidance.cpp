@@ -1,0 +1,108 @@
+#include "infer/guidance.h"
+
+#include <torch/torch.h>
+
+#include "data/fk_torch.h"
+
+namespace sa {
+
+Guidance::Guidance(const Skeleton& skeleton, const at::Tensor& mean, const at::Tensor& std,
+                   const Eigen::Vector3d& forward_local, const InferConfig& config)
+    : skeleton_(skeleton), mean_(mean), std_(std), config_(config) {
+  forward_ =
+      torch::tensor({forward_local.x(), forward_local.y(), forward_local.z()}, torch::kFloat32);
+  // The head: a joint named like it, else the highest joint of the rest pose.
+  std::vector<Eigen::Vector3d> rest = rest_positions(skeleton);
+  head_ = -1;
+  for (int j = 0; j < skeleton.size() && head_ < 0; ++j) {
+    std::string n = skeleton.names[j];
+    for (auto& ch : n) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+    if (n == "head" || n.find("head") != std::string::npos) head_ = j;
+  }
+  if (head_ < 0) {
+    head_ = 0;
+    for (int j = 1; j < skeleton.size(); ++j) {
+      if (rest[j].y() > rest[head_].y()) head_ = j;
+    }
+  }
+  // The upper body: every non-root joint above the root in the rest pose.
+  for (int j = 1; j < skeleton.size(); ++j) {
+    if (rest[j].y() > rest[0].y()) {
+      for (int k = 0; k < 3; ++k) upper_body_dims_.push_back(3 * j + k);
+    }
+  }
+}
+
+at::Tensor Guidance::head_directions(const at::Tensor& x0) const {
+  auto feats = x0 * std_.to(x0.device()) + mean_.to(x0.device());
+  FkResult fk = forward_kinematics(feats, skeleton_);
+  auto head_rot = fk.rotations.select(2, head_);             // [P, K, 3, 3]
+  return torch::matmul(head_rot, forward_.to(x0.device()));  // [P, K, 3]
+}
+
+at::Tensor Guidance::loss(const at::Tensor& x0, const std::vector<RoundConstraints>& cs) const {
+  const int64_t J = skeleton_.size();
+  auto feats = x0 * std_.to(x0.device()) + mean_.to(x0.device());
+  FkResult fk = forward_kinematics(feats, skeleton_);
+  auto fwd = forward_.to(x0.device());
+  auto total = torch::zeros({}, x0.options());
+  for (size_t p = 0; p < cs.size(); ++p) {
+    const RoundConstraints& c = cs[p];
+    if (c.root) {
+      auto root = feats[p][c.root_frame].narrow(0, 3 * J, 3);
+      auto target = torch::tensor({c.root_xz.x(), c.root_xz.y()}, x0.options());
+      auto xz = torch::stack({root[0], root[2]});
+      total = total + config_.alpha_root_position * (xz - target).pow(2).sum();
+      auto facing = torch::matmul(fk.rotations[p][c.root_frame][0], fwd);  // root joint
+      auto want = torch::tensor({std::cos(c.root_yaw), -std::sin(c.root_yaw)}, x0.options());
+      total = total + config_.alpha_root_rotation *
+                          (torch::stack({facing[0], facing[2]}) - want).pow(2).sum();
+    }
+    if (!c.head_frames.empty()) {
+      std::vector<float> t;
+      for (const auto& v : c.head_targets)
+        t.insert(t.end(), {float(v.x()), float(v.y()), float(v.z())});
+      auto target = torch::tensor(t, x0.options()).view({-1, 3});
+      auto frames = torch::tensor(std::vector<int64_t>(c.head_frames.begin(), c.head_frames.end()),
+                                  torch::kLong)
+                        .to(x0.device());
+      auto dirs =
+          torch::matmul(fk.rotations[p].select(1, head_).index_select(0, frames), fwd);  // [F, 3]
+      total = total + config_.alpha_head * (dirs - target).pow(2).sum(1).mean();
+    }
+  }
+  return total;
+}
+
+at::Tensor Guidance::apply_trajectory(const at::Tensor& x0_in,
+                                      const std::vector<RoundConstraints>& cs) const {
+  bool any = false;
+  for (const auto& c : cs) any = any || c.root || !c.head_frames.empty();
+  if (!any) return x0_in;
+  at::Tensor x0 = x0_in.detach();
+  for (int u = 0; u < config_.guidance_updates; ++u) {
+    torch::AutoGradMode grad(true);
+    auto x = x0.clone().set_requires_grad(true);
+    auto l = loss(x, cs);
+    auto g = torch::autograd::grad({l}, {x})[0];
+    x0 = (x0 - g).detach();
+  }
+  return x0;
+}
+
+at::Tensor Guidance::apply_imitation(const at::Tensor& x0,
+                                     const std::vector<RoundConstraints>& cs) const {
+  at::Tensor out = x0.clone();
+  auto dims = torch::tensor(upper_body_dims_, torch::kLong).to(x0.device());
+  for (size_t p = 0; p < cs.size(); ++p) {
+    const RoundConstraints& c = cs[p];
+    if (c.imitate_from < 0 || cs.size() < 2) continue;
+    const int64_t from = c.imitate_from, len = c.imitate_to - c.imitate_from;
+    if (len <= 0) continue;
+    auto source = x0[1 - p].narrow(0, from, len).index_select(1, dims);
+    out[p].narrow(0, from, len).index_copy_(1, dims, source);
+  }
+  return out;
+}
+
+}  // namespace sa

@@ -1,0 +1,59 @@
+// Interaction guidance (paper "Interaction Guided Motion Generation", after OmniControl):
+// trajectory constraints on the predicted clean motion as a loss
+// L(x0) = sum_c alpha_c * mean_frames ||W (J(x0) - J~)||^2 through differentiable forward
+// kinematics, followed by x0 <- x0 - grad L; and the similarity constraint that replaces the
+// imitator's upper body by the imitated partner's motion.
+#pragma once
+
+#include <ATen/core/Tensor.h>
+#include <Eigen/Core>
+
+#include <vector>
+
+#include "core/config.h"
+#include "data/motion.h"
+
+namespace sa {
+
+// The constraints on one person in one round, in the window's canonical frame, frames
+// counted from the window's first.
+struct RoundConstraints {
+  bool root = false;  // a position and facing target (a move signal)
+  int root_frame = 0;
+  Eigen::Vector2d root_xz = Eigen::Vector2d::Zero();
+  double root_yaw = 0;
+  std::vector<int> head_frames;               // gaze and nod: target head directions
+  std::vector<Eigen::Vector3d> head_targets;  // unit vectors, canonical frame
+  int imitate_from = -1, imitate_to = -1;     // frames copying the partner's upper body
+
+  bool any() const { return root || !head_frames.empty() || imitate_from >= 0; }
+};
+
+class Guidance {
+ public:
+  // mean, std: [D] the feature normalisation; forward_local: the body's facing in its rest frame.
+  Guidance(const Skeleton& skeleton, const at::Tensor& mean, const at::Tensor& std,
+           const Eigen::Vector3d& forward_local, const InferConfig& config);
+
+  // x0: [P, K, D] normalised predicted clean motions of the P people -> x0 after
+  // config.guidance_updates gradient steps on the trajectory losses.
+  at::Tensor apply_trajectory(const at::Tensor& x0, const std::vector<RoundConstraints>& c) const;
+  // Replaces each imitator's upper-body rotations on its imitation frames by its partner's.
+  at::Tensor apply_imitation(const at::Tensor& x0, const std::vector<RoundConstraints>& c) const;
+
+  // Head forward directions [P, K, 3] of (de-normalised) x0, canonical frame.
+  at::Tensor head_directions(const at::Tensor& x0) const;
+  // The joint whose direction gaze and nodding steer.
+  int head_joint() const { return head_; }
+
+ private:
+  at::Tensor loss(const at::Tensor& x0, const std::vector<RoundConstraints>& c) const;
+
+  Skeleton skeleton_;
+  at::Tensor mean_, std_, forward_;
+  InferConfig config_;
+  int head_ = 0;
+  std::vector<int64_t> upper_body_dims_;  // feature columns of the upper body's rotations
+};
+
+}  // namespace sa

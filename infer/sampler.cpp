@@ -1,0 +1,70 @@
+#include "infer/sampler.h"
+
+#include <torch/torch.h>
+
+#include <chrono>
+
+namespace sa {
+
+std::vector<int64_t> ddim_timesteps(int T, int steps) {
+  std::vector<int64_t> ts;
+  const double stride = double(T) / steps;
+  for (int i = steps - 1; i >= 0; --i)
+    ts.push_back(std::min<int64_t>(T - 1, static_cast<int64_t>(i * stride)));
+  ts.erase(std::unique(ts.begin(), ts.end()), ts.end());
+  return ts;
+}
+
+at::Tensor sample_round(Denoiser& model, const NoiseSchedule& schedule, const Guidance* guidance,
+                        const InferConfig& config, const RoundInput& in, at::Generator& gen,
+                        SamplerTiming* timing) {
+  using Clock = std::chrono::steady_clock;
+  torch::NoGradGuard no_grad;
+  const auto device = in.audio_self.device();
+  const int64_t P = in.audio_self.size(0), K = in.audio_self.size(1),
+                D = model->options().motion_dim;
+  const int64_t L = in.prefix.defined() ? in.prefix.size(1) : 0;
+  auto randn = [&](std::vector<int64_t> shape) {
+    return torch::randn(shape, gen, torch::kFloat32).to(device);
+  };
+  auto x = randn({P, K, D});
+  const auto ts = ddim_timesteps(schedule.steps(), config.ddim_steps);
+  const int guided_steps = static_cast<int>(config.tau * ts.size() + 1e-9);
+  // Conditional first, unconditional second (both audio streams replaced by the null embedding).
+  auto keep = torch::zeros({P}, torch::kBool), drop = torch::ones({P}, torch::kBool);
+  auto drop_mask = torch::cat({keep, drop}).to(device);
+  auto audio_self = torch::cat({in.audio_self, in.audio_self}),
+       audio_partner = torch::cat({in.audio_partner, in.audio_partner});
+  auto state = torch::cat({in.state, in.state});
+  at::Tensor x0;
+  for (size_t i = 0; i < ts.size(); ++i) {
+    auto start = Clock::now();
+    const int64_t t = ts[i], t_prev = i + 1 < ts.size() ? ts[i + 1] : -1;
+    auto tv = torch::full({P}, t, torch::kLong).to(device);
+    if (L > 0) x.narrow(1, 0, L).copy_(schedule.q_sample(in.prefix, tv, randn({P, L, D})));
+    auto net_start = Clock::now();
+    auto eps_both = model(torch::cat({x, x}), torch::cat({tv, tv}), audio_self, audio_partner,
+                          state, drop_mask, drop_mask);
+    auto net_end = Clock::now();
+    auto eps = config.cfg_scale * eps_both.narrow(0, 0, P) +
+               (1 - config.cfg_scale) * eps_both.narrow(0, P, P);
+    x0 = schedule.predict_x0(x, tv, eps);
+    if (config.clamp_x0 > 0) x0 = x0.clamp(-config.clamp_x0, config.clamp_x0);
+    if (guidance) {
+      if (static_cast<int>(i) < guided_steps) x0 = guidance->apply_trajectory(x0, in.constraints);
+      if (t > config.imitation_cutoff) x0 = guidance->apply_imitation(x0, in.constraints);
+    }
+    if (L > 0) x0.narrow(1, 0, L).copy_(in.prefix);
+    eps = schedule.predict_eps(x, tv, x0);
+    x = schedule.ddim_step(x0, eps, t, t_prev, config.eta,
+                           config.eta > 0 ? randn({P, K, D}) : at::Tensor());
+    if (timing) {
+      double net = std::chrono::duration<double>(net_end - net_start).count();
+      timing->network_s += net;
+      timing->other_s += std::chrono::duration<double>(Clock::now() - start).count() - net;
+    }
+  }
+  return x0;
+}
+
+}  // namespace sa

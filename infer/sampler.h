@@ -1,0 +1,38 @@
+// One round of sampling (paper "Settings": 200-step DDIM, CFG scale 2): both people of the
+// round and the conditional and unconditional pass go through the network as one batch;
+// the first frames are inpainted with the previous round's end, noised to each step's level
+// (appendix "Model Architecture", after EDGE), and interaction guidance edits x0.
+#pragma once
+
+#include <ATen/core/Generator.h>
+#include <ATen/core/Tensor.h>
+
+#include <vector>
+
+#include "infer/guidance.h"
+#include "model/denoiser.h"
+#include "model/noise_schedule.h"
+
+namespace sa {
+
+struct RoundInput {
+  at::Tensor audio_self, audio_partner;  // [P, K, A]
+  at::Tensor state;                      // [P, K] int64
+  at::Tensor prefix;                     // [P, L, D] normalised known first frames, or undefined
+  std::vector<RoundConstraints> constraints;  // per person (may be empty)
+};
+
+struct SamplerTiming {
+  double network_s = 0;  // the denoiser's forward passes
+  double other_s = 0;    // everything else (guidance, DDIM arithmetic, inpainting)
+};
+
+// The DDIM timesteps from T-1 down: steps values spaced T/steps apart.
+std::vector<int64_t> ddim_timesteps(int T, int steps);
+
+// x0 [P, K, D] normalised. `guidance` may be null (no trajectory or similarity constraints).
+at::Tensor sample_round(Denoiser& model, const NoiseSchedule& schedule, const Guidance* guidance,
+                        const InferConfig& config, const RoundInput& in, at::Generator& gen,
+                        SamplerTiming* timing = nullptr);
+
+}  // namespace sa

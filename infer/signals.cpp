@@ -1,0 +1,87 @@
+#include "infer/signals.h"
+
+#include <fmt/format.h>
+
+#include <nlohmann/json.hpp>
+
+#include "core/errors.h"
+#include "core/fs_util.h"
+
+namespace sa {
+
+std::string signal_type_name(SignalType t) {
+  switch (t) {
+    case SignalType::kGaze:
+      return "gaze";
+    case SignalType::kNod:
+      return "nod";
+    case SignalType::kMove:
+      return "move";
+    case SignalType::kImitate:
+      return "imitate";
+  }
+  return "?";
+}
+
+SignalSet read_signals(const std::string& path) {
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(read_file(path));
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(fmt::format("{}: not valid JSON: {}", path, e.what()));
+  }
+  SignalSet set;
+  auto number = [&](const nlohmann::json& o, const char* key, const std::string& where,
+                    double fallback) {
+    if (!o.contains(key)) return fallback;
+    if (!o[key].is_number())
+      throw InputError(
+          fmt::format("{}: {}.{}: expected a number, got {}", path, where, key, o[key].dump()));
+    return o[key].get<double>();
+  };
+  if (j.contains("layout")) {
+    const auto& l = j["layout"];
+    set.has_layout = true;
+    set.layout.theta_deg = number(l, "theta_deg", "layout", 0);
+    set.layout.phi_deg = number(l, "phi_deg", "layout", 0);
+    set.layout.distance_m = number(l, "distance_m", "layout", 1.0);
+    if (!(set.layout.distance_m > 0))
+      throw InputError(fmt::format("{}: layout.distance_m: must be > 0", path));
+  }
+  if (!j.contains("signals")) return set;
+  if (!j["signals"].is_array()) throw InputError(fmt::format("{}: signals: expected a list", path));
+  for (size_t i = 0; i < j["signals"].size(); ++i) {
+    const auto& o = j["signals"][i];
+    std::string where = fmt::format("signals[{}]", i);
+    Signal s;
+    std::string type = o.value("type", "");
+    if (type == "gaze")
+      s.type = SignalType::kGaze;
+    else if (type == "nod")
+      s.type = SignalType::kNod;
+    else if (type == "move")
+      s.type = SignalType::kMove;
+    else if (type == "imitate")
+      s.type = SignalType::kImitate;
+    else
+      throw InputError(
+          fmt::format("{}: {}.type: expected gaze|nod|move|imitate, got '{}'", path, where, type));
+    std::string person = o.value("person", "");
+    if (person != "a" && person != "b") {
+      throw InputError(fmt::format("{}: {}.person: expected a|b, got '{}'", path, where, person));
+    }
+    s.person = person == "a" ? 0 : 1;
+    s.start_s = number(o, "start_s", where, 0);
+    s.duration_s = number(o, "duration_s", where, 0);
+    s.forward_m = number(o, "forward_m", where, 0);
+    s.left_m = number(o, "left_m", where, 0);
+    s.turn_deg = number(o, "turn_deg", where, 0);
+    if (s.start_s < 0 || s.duration_s < 0) {
+      throw InputError(fmt::format("{}: {}: start_s and duration_s must be >= 0", path, where));
+    }
+    set.signals.push_back(s);
+  }
+  return set;
+}
+
+}  // namespace sa

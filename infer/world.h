@@ -1,0 +1,32 @@
+// World placement of the two people (paper appendix "Global Spatial Information
+// Calculation"): each person is generated in a canonical frame (the window starts at the
+// origin facing +X, Y up) carried by a yaw about +Y and a horizontal shift. 2-D top-view
+// coordinates (u, v) are world (x = u, z = -v), so a yaw alpha faces (cos alpha, sin alpha).
+#pragma once
+
+#include <Eigen/Geometry>
+
+namespace sa {
+
+struct Placement {
+  double yaw = 0;  // radians about +Y
+  Eigen::Vector3d shift =
+      Eigen::Vector3d::Zero();  // world position of the canonical origin (y = 0)
+
+  Eigen::Vector3d to_world(const Eigen::Vector3d& canonical) const;
+  Eigen::Vector3d to_canonical(const Eigen::Vector3d& world) const;
+  // A world direction in the canonical frame (rotation only).
+  Eigen::Vector3d direction_to_canonical(const Eigen::Vector3d& world) const;
+};
+
+struct TopView {
+  double u = 0, v = 0, alpha = 0;  // position and facing on the floor plane
+};
+
+// p_II = p_I + d [cos(alpha_I + theta), sin(alpha_I + theta)], alpha_II = alpha_I + theta + pi -
+// phi.
+TopView place_partner(const TopView& first, double theta, double phi, double distance);
+
+Placement placement_of(const TopView& t);
+
+}  // namespace sa

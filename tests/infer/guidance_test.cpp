@@ -1,0 +1,89 @@
+// The guidance operators on real clips of a store (no trained model needed): the gradient
+// steps reduce each constraint's error, imitation copies the partner's upper body.
+#include "infer/guidance.h"
+
+#include <gtest/gtest.h>
+#include <torch/torch.h>
+
+#include "data/mirror.h"
+#include "data/motion_ops.h"
+#include "data/preprocess.h"
+#include "tests/data/dataset_fixtures.h"
+#include "train/clip_dataset.h"
+
+namespace sa {
+namespace {
+
+struct Fixture {
+  test::TempDir dir;
+  std::unique_ptr<ClipDataset> data;
+  Skeleton skeleton;
+  Eigen::Vector3d forward;
+  Fixture() {
+    Config c;
+    c.data.manifest = test::make_generic_dataset(dir / "data", 1);
+    c.data.store = dir / "store.h5";
+    c.data.val_fraction = c.data.test_fraction = 0;
+    preprocess(c);
+    data = std::make_unique<ClipDataset>(c.data.store, 100);
+    const StoreMeta& m = data->meta();
+    skeleton.names = m.joint_names;
+    skeleton.parents.assign(m.parents.begin(), m.parents.end());
+    for (size_t j = 0; j < m.joint_names.size(); ++j) {
+      skeleton.offsets.emplace_back(m.offsets[3 * j], m.offsets[3 * j + 1], m.offsets[3 * j + 2]);
+      skeleton.end_sites.emplace_back();
+    }
+    forward = skeleton_forward(skeleton, find_mirror_pairs(skeleton));
+  }
+};
+
+TEST(Guidance, GradientStepsReduceHeadAndRootErrors) {
+  Fixture fx;
+  InferConfig ic;
+  Guidance g(fx.skeleton, fx.data->mean(), fx.data->std(), fx.forward, ic);
+  EXPECT_EQ(fx.skeleton.names[g.head_joint()], "Head");
+  auto x = fx.data->batch({0, 1}).motion;
+  std::vector<RoundConstraints> cs(2);
+  // A: look 30 degrees to the left of straight ahead (+X in the canonical frame).
+  Eigen::Vector3d target(std::cos(M_PI / 6), 0, -std::sin(M_PI / 6));
+  for (int f = 30; f < 90; ++f)
+    cs[0].head_frames.push_back(f), cs[0].head_targets.push_back(target);
+  cs[1].root = true, cs[1].root_frame = 149, cs[1].root_xz = Eigen::Vector2d(0.8, -0.3),
+  cs[1].root_yaw = 0.4;
+  auto head_error = [&](const at::Tensor& x0) {
+    auto d = g.head_directions(x0)[0].slice(0, 30, 90);
+    auto t = torch::tensor({float(target.x()), float(target.y()), float(target.z())});
+    return (d - t).pow(2).sum(1).mean().item<double>();
+  };
+  const int J = fx.skeleton.size();
+  auto root_error = [&](const at::Tensor& x0) {
+    auto f = (x0 * fx.data->std() + fx.data->mean())[1][149];
+    return std::hypot(f[3 * J].item<double>() - 0.8, f[3 * J + 2].item<double>() + 0.3);
+  };
+  double head0 = head_error(x), root0 = root_error(x);
+  auto y = x;
+  for (int i = 0; i < 10; ++i) y = g.apply_trajectory(y, cs);
+  EXPECT_LT(head_error(y), 0.5 * head0) << head0;
+  EXPECT_LT(root_error(y), 0.5 * root0) << root0;
+  // Frames without constraints keep their values for the head's own rotation.
+  EXPECT_TRUE(torch::allclose(y[0].slice(0, 0, 30), x[0].slice(0, 0, 30)));
+}
+
+TEST(Guidance, ImitationCopiesThePartnersUpperBodyOnItsFrames) {
+  Fixture fx;
+  Guidance g(fx.skeleton, fx.data->mean(), fx.data->std(), fx.forward, InferConfig{});
+  auto x = fx.data->batch({0, 3}).motion;
+  std::vector<RoundConstraints> cs(2);
+  cs[1].imitate_from = 40, cs[1].imitate_to = 80;
+  auto y = g.apply_imitation(x, cs);
+  const int head = fx.skeleton.find("Head"), foot = fx.skeleton.find("LeftFoot");
+  EXPECT_TRUE(torch::equal(y[1].slice(0, 40, 80).narrow(1, 3 * head, 3),
+                           x[0].slice(0, 40, 80).narrow(1, 3 * head, 3)));
+  EXPECT_TRUE(torch::equal(y[1].slice(0, 40, 80).narrow(1, 3 * foot, 3),
+                           x[1].slice(0, 40, 80).narrow(1, 3 * foot, 3)));
+  EXPECT_TRUE(torch::equal(y[1].slice(0, 0, 40), x[1].slice(0, 0, 40)));
+  EXPECT_TRUE(torch::equal(y[0], x[0]));
+}
+
+}  // namespace
+}  // namespace sa

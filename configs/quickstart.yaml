@@ -1,4 +1,4 @@
-# The quickstart's data job: a two-person demo session -> HDF5 clip store.
+# The quickstart: a two-person demo session -> clip store -> small model -> generation.
 base: small.yaml
 run:
   name: quickstart
@@ -8,3 +8,9 @@ data:
   stride_frames: 15
   val_fraction: 0
   test_fraction: 0
+train:
+  steps: 600
+  checkpoint_every: 200
+infer:
+  ddim_steps: 50
+  state: walk        # the demo capture walks

@@ -7,3 +7,7 @@ sa_use_torch_pch(data_bench)
 add_executable(model_bench model_bench.cpp)
 target_link_libraries(model_bench PRIVATE sa_model benchmark::benchmark)
 sa_use_torch_pch(model_bench)
+
+add_executable(infer_bench infer_bench.cpp)
+target_link_libraries(infer_bench PRIVATE sa_infer)
+sa_use_torch_pch(infer_bench)

@@ -143,6 +143,9 @@ GeneratedDyad DyadGenerator::generate(const FeatureMatrix& audio_a, const Featur
         Eigen::Vector2d fwd(std::cos(h), -std::sin(h)), left(-std::sin(h), -std::cos(h));
         c.root = true;
         c.root_frame = K - 1;
+        c.root_from = first_new;
+        c.root_start = Eigen::Vector2d(base.x(), base.z());
+        c.root_start_yaw = h;
         c.root_xz = Eigen::Vector2d(base.x(), base.z()) + s.forward_m * fwd + s.left_m * left;
         c.root_yaw = h + s.turn_deg * M_PI / 180;
         state[p] = 1;  // walk for the round (paper "Interaction Guided Motion Generation")
@@ -165,7 +168,13 @@ GeneratedDyad DyadGenerator::generate(const FeatureMatrix& audio_a, const Featur
         }
         Eigen::Vector3d lateral = base.cross(Eigen::Vector3d::UnitY());
         int from = std::max(f0, first_new), to = std::min(f1, K);
-        for (int f = from; f < to; ++f) {
+        if (s.type == SignalType::kGaze) {
+          // Partner canonical -> own canonical: R(yaw_q - yaw_p), R(-yaw_p) (s_q - s_p).
+          c.partner_yaw = place[1 - p].yaw - place[p].yaw;
+          c.partner_shift = place[p].direction_to_canonical(place[1 - p].shift - place[p].shift);
+          for (int f = from; f < to; ++f) c.gaze_frames.push_back(f);
+        }
+        for (int f = from; f < to && s.type == SignalType::kNod; ++f) {
           Eigen::Vector3d target = base;
           if (s.type == SignalType::kNod) {
             double angle = kNodDegrees * M_PI / 180 * std::sin(2 * M_PI * kNodHz * (f - f0) / fps);

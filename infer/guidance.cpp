@@ -49,14 +49,25 @@ at::Tensor Guidance::loss(const at::Tensor& x0, const std::vector<RoundConstrain
   for (size_t p = 0; p < cs.size(); ++p) {
     const RoundConstraints& c = cs[p];
     if (c.root) {
-      auto root = feats[p][c.root_frame].narrow(0, 3 * J, 3);
-      auto target = torch::tensor({c.root_xz.x(), c.root_xz.y()}, x0.options());
-      auto xz = torch::stack({root[0], root[2]});
-      total = total + config_.alpha_root_position * (xz - target).pow(2).sum();
-      auto facing = torch::matmul(fk.rotations[p][c.root_frame][0], fwd);  // root joint
-      auto want = torch::tensor({std::cos(c.root_yaw), -std::sin(c.root_yaw)}, x0.options());
-      total = total + config_.alpha_root_rotation *
-                          (torch::stack({facing[0], facing[2]}) - want).pow(2).sum();
+      // A root trajectory: from the start to the target with a smoothstep easing.
+      const int n = c.root_frame - c.root_from + 1;
+      std::vector<float> xz, yaw_vec;
+      for (int k = 0; k < n; ++k) {
+        double u = n > 1 ? double(k) / (n - 1) : 1.0, e = u * u * (3 - 2 * u);
+        Eigen::Vector2d q = (1 - e) * c.root_start + e * c.root_xz;
+        double yaw = (1 - e) * c.root_start_yaw + e * c.root_yaw;
+        xz.insert(xz.end(), {float(q.x()), float(q.y())});
+        yaw_vec.insert(yaw_vec.end(), {float(std::cos(yaw)), float(-std::sin(yaw))});
+      }
+      auto target = torch::tensor(xz, x0.options()).view({n, 2});
+      auto want = torch::tensor(yaw_vec, x0.options()).view({n, 2});
+      auto root = feats[p].narrow(0, c.root_from, n).narrow(1, 3 * J, 3);  // [n, 3]
+      auto got = torch::stack({root.select(1, 0), root.select(1, 2)}, 1);
+      total = total + config_.alpha_root_position * (got - target).pow(2).sum();
+      auto facing =
+          torch::matmul(fk.rotations[p].narrow(0, c.root_from, n).select(1, 0), fwd);  // [n, 3]
+      auto face = torch::stack({facing.select(1, 0), facing.select(1, 2)}, 1);
+      total = total + config_.alpha_root_rotation * (face - want).pow(2).sum(1).mean();
     }
     if (!c.head_frames.empty()) {
       std::vector<float> t;
@@ -70,6 +81,24 @@ at::Tensor Guidance::loss(const at::Tensor& x0, const std::vector<RoundConstrain
           torch::matmul(fk.rotations[p].select(1, head_).index_select(0, frames), fwd);  // [F, 3]
       total = total + config_.alpha_head * (dirs - target).pow(2).sum(1).mean();
     }
+    if (!c.gaze_frames.empty() && cs.size() == 2) {
+      auto frames = torch::tensor(std::vector<int64_t>(c.gaze_frames.begin(), c.gaze_frames.end()),
+                                  torch::kLong)
+                        .to(x0.device());
+      // Where both heads are now, the partner's brought into this person's frame (no gradient).
+      auto own = fk.positions[p].select(1, head_).index_select(0, frames).detach();        // [F, 3]
+      auto other = fk.positions[1 - p].select(1, head_).index_select(0, frames).detach();  // [F, 3]
+      const double cy = std::cos(c.partner_yaw), sy = std::sin(c.partner_yaw);
+      auto rot =
+          torch::tensor({cy, 0.0, sy, 0.0, 1.0, 0.0, -sy, 0.0, cy}, x0.options()).view({3, 3});
+      auto shift = torch::tensor({c.partner_shift.x(), c.partner_shift.y(), c.partner_shift.z()},
+                                 x0.options());
+      auto target =
+          torch::nn::functional::normalize(torch::matmul(other, rot.t()) + shift - own,
+                                           torch::nn::functional::NormalizeFuncOptions().dim(1));
+      auto dirs = torch::matmul(fk.rotations[p].select(1, head_).index_select(0, frames), fwd);
+      total = total + config_.alpha_head * (dirs - target).pow(2).sum(1).mean();
+    }
   }
   return total;
 }
@@ -77,7 +106,7 @@ at::Tensor Guidance::loss(const at::Tensor& x0, const std::vector<RoundConstrain
 at::Tensor Guidance::apply_trajectory(const at::Tensor& x0_in,
                                       const std::vector<RoundConstraints>& cs) const {
   bool any = false;
-  for (const auto& c : cs) any = any || c.root || !c.head_frames.empty();
+  for (const auto& c : cs) any = any || c.root || !c.head_frames.empty() || !c.gaze_frames.empty();
   if (!any) return x0_in;
   at::Tensor x0 = x0_in.detach();
   for (int u = 0; u < config_.guidance_updates; ++u) {

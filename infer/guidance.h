@@ -18,15 +18,25 @@ namespace sa {
 // The constraints on one person in one round, in the window's canonical frame, frames
 // counted from the window's first.
 struct RoundConstraints {
-  bool root = false;  // a position and facing target (a move signal)
-  int root_frame = 0;
+  bool root = false;   // a position and facing target (a move signal)
+  int root_frame = 0;  // the target holds here; frames from root_from ease toward it
+  int root_from = 0;
+  Eigen::Vector2d root_start = Eigen::Vector2d::Zero();  // where the trajectory starts
+  double root_start_yaw = 0;
   Eigen::Vector2d root_xz = Eigen::Vector2d::Zero();
   double root_yaw = 0;
   std::vector<int> head_frames;               // gaze and nod: target head directions
   std::vector<Eigen::Vector3d> head_targets;  // unit vectors, canonical frame
-  int imitate_from = -1, imitate_to = -1;     // frames copying the partner's upper body
+  // Gaze: on these frames the head turns toward the partner's head as currently predicted;
+  // the partner's canonical frame maps into this one by partner_yaw and partner_shift.
+  std::vector<int> gaze_frames;
+  double partner_yaw = 0;
+  Eigen::Vector3d partner_shift = Eigen::Vector3d::Zero();
+  int imitate_from = -1, imitate_to = -1;  // frames copying the partner's upper body
 
-  bool any() const { return root || !head_frames.empty() || imitate_from >= 0; }
+  bool any() const {
+    return root || !head_frames.empty() || !gaze_frames.empty() || imitate_from >= 0;
+  }
 };
 
 class Guidance {

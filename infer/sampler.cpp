@@ -55,7 +55,8 @@ at::Tensor sample_round(Denoiser& model, const NoiseSchedule& schedule, const Gu
       if (t > config.imitation_cutoff) x0 = guidance->apply_imitation(x0, in.constraints);
     }
     if (L > 0) x0.narrow(1, 0, L).copy_(in.prefix);
-    eps = schedule.predict_eps(x, tv, x0);
+    // The network's eps is kept: the edited x0 then moves x_{t-1} by sqrt(abar_{t-1}) dx0
+    // (recomputing eps from the edited x0 would cancel most of the edit at high noise).
     x = schedule.ddim_step(x0, eps, t, t_prev, config.eta,
                            config.eta > 0 ? randn({P, K, D}) : at::Tensor());
     if (timing) {

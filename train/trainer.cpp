@@ -163,6 +163,7 @@ TrainResult train_model(const Config& cfg, const std::string& run_dir, const Tra
           : cfg.train.steps;
 
   DenoiserOptions dopts{meta.motion_dim, meta.audio_dim, cfg.model};
+  torch::manual_seed(static_cast<uint64_t>(cfg.runtime.seed));  // the initial weights
   Denoiser model(dopts);
   model->to(device);
   torch::optim::AdamW optimizer(

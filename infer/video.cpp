@@ -53,27 +53,11 @@ void render_dyad_video(const std::string& path, const Motion& a, const Motion& b
                        const VideoOptions& o) {
   auto pa = world_positions(a), pb = world_positions(b);
   const int J = a.joints(), frames = std::min(a.frames, b.frames);
-  Eigen::Vector3d lo = pa[0], hi = pa[0];
-  for (const auto* v : {&pa, &pb}) {
-    for (const auto& p : *v) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
-  }
+  // The camera follows the pair's midpoint at a fixed scale: 3 m across the panel height.
   const int half = o.width / 2;
-  double span_front = std::max({hi.x() - lo.x(), hi.y() - lo.y(), 1.0}) * 1.2;
-  double span_top = std::max({hi.x() - lo.x(), hi.z() - lo.z(), 1.0}) * 1.2;
-  View front{0,
-             half,
-             o.height,
-             (lo.x() + hi.x()) / 2,
-             (lo.y() + hi.y()) / 2,
-             std::min(half, o.height) / span_front,
-             false};
-  View top{half,
-           half,
-           o.height,
-           (lo.x() + hi.x()) / 2,
-           -(lo.z() + hi.z()) / 2,
-           std::min(half, o.height) / span_top,
-           true};
+  const double scale = std::min(half, o.height) / 3.0;
+  View front{0, half, o.height, 0, 0.9, scale, false};
+  View top{half, half, o.height, 0, 0, scale, true};
   std::string tmp_dir = path + ".parts";
   std::filesystem::create_directories(tmp_dir);
   std::string audio = mix_audio(o, tmp_dir);
@@ -93,6 +77,9 @@ void render_dyad_video(const std::string& path, const Motion& a, const Motion& b
       cv::line(img, {half, 0}, {half, o.height}, cv::Scalar(180, 180, 180), 1);
       std::vector<Eigen::Vector3d> fa(pa.begin() + f * J, pa.begin() + (f + 1) * J),
           fb(pb.begin() + f * J, pb.begin() + (f + 1) * J);
+      Eigen::Vector3d mid = 0.5 * (fa[0] + fb[0]);
+      front.cx = mid.x();
+      top.cx = mid.x(), top.cy = -mid.z();
       for (const View* v : {&front, &top}) {
         draw_person(img, *v, fa, a.skeleton, cv::Scalar(200, 110, 30));
         draw_person(img, *v, fb, b.skeleton, cv::Scalar(60, 160, 60));

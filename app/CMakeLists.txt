@@ -6,6 +6,7 @@ add_library(sa_app
   cmd_config.cpp
   cmd_data.cpp
   cmd_generate.cpp
+  cmd_train.cpp
   commands.cpp
   run_setup.cpp)
 target_link_libraries(sa_app PUBLIC sa_infer PRIVATE nlohmann_json::nlohmann_json)

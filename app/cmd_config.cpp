@@ -1,13 +1,8 @@
-// `socialagent config` (print the resolved config) and `socialagent train --config FILE`.
+// `socialagent config --config FILE`: print the resolved config.
 #include <cstdio>
-#include <stdexcept>
-
-#include <fmt/format.h>
 
 #include "app/commands.h"
 #include "app/run_setup.h"
-#include "core/log.h"
-#include "train/trainer.h"
 
 namespace sa::app {
 
@@ -21,39 +16,6 @@ int cmd_config(const Words& words) {
     return 0;
   }
   std::fputs(dump_config(config_from_args(args)).c_str(), stdout);
-  return 0;
-}
-
-int cmd_train(const Words& words) {
-  std::vector<OptionSpec> specs = config_options();
-  specs.push_back({"resume", false, false, "continue from <run.dir>/checkpoints/last.pt"});
-  Args args(words, specs, {}, "train");
-  if (args.help()) {
-    std::fputs(("Trains the dual-person diffusion model from a config. Data parallel when started\n"
-                "with RANK, WORLD_SIZE, MASTER_ADDR and MASTER_PORT set (see the README).\n" +
-                args.usage())
-                   .c_str(),
-               stdout);
-    return 0;
-  }
-  Config config = config_from_args(args);
-  RuntimeInfo runtime = apply_runtime(config.runtime);
-  Distributed dist = Distributed::from_environment(runtime.cuda);
-  std::string dir = run_dir(config);
-  if (dist.main()) {
-    prepare_run_dir(config, join_command("train", words));
-    log::set_file(dir + "/log.txt");
-  } else {
-    log::set_level(log::Level::kWarn);
-  }
-  TrainOptions options;
-  options.resume = args.has("resume");
-  TrainResult r = train_model(config, dir, options, dist);
-  if (dist.main()) {
-    log::info("trained {} steps: loss {:.5f}{}; checkpoint {}", r.steps, r.final_loss,
-              r.val_loss >= 0 ? fmt::format(", val_loss {:.5f}", r.val_loss) : "",
-              r.last_checkpoint);
-  }
   return 0;
 }
 

@@ -287,9 +287,7 @@ TrainResult train_model(const Config& cfg, const std::string& run_dir, const Tra
     progress.advance(1, fmt::format("loss {:.4f}", value));
     if (done % cfg.train.checkpoint_every == 0 || last_step) checkpoint(done);
   }
-  if (total_steps == step && result.last_checkpoint.empty()) {
-    if (!fs::exists(last)) checkpoint(step);
-  }
+  if (!fs::exists(last)) checkpoint(step);  // e.g. train.steps = 0: the untrained weights
   progress.finish();
   dist.barrier();
   result.steps = step;

@@ -363,19 +363,24 @@ void apply_override(YAML::Node& root, const std::string& text, const std::string
   chain.back()[keys.back()] = parsed;
 }
 
+// The typed, validated Config of a merged YAML tree; `name` stands for the file in errors.
+Config bind_config(const YAML::Node& root, const std::string& name) {
+  Config config;
+  config.source_file = name;
+  YamlReader reader(root, "", name);
+  visit_config(reader, config);
+  reader.reject_unknown();
+  validate_config(config);
+  return config;
+}
+
 }  // namespace
 
 Config load_config(const std::string& path, const std::vector<std::string>& overrides) {
   std::vector<std::string> stack;
   YAML::Node root = load_with_bases(path, stack);
   for (const auto& o : overrides) apply_override(root, o, path);
-  Config config;
-  config.source_file = path;
-  YamlReader reader(root, "", path);
-  visit_config(reader, config);
-  reader.reject_unknown();
-  validate_config(config);
-  return config;
+  return bind_config(root, path);
 }
 
 Config parse_config_text(const std::string& yaml, const std::string& name) {
@@ -385,13 +390,7 @@ Config parse_config_text(const std::string& yaml, const std::string& name) {
   } catch (const YAML::Exception& e) {
     throw ConfigError(fmt::format("{}:{}:{}: {}", name, e.mark.line + 1, e.mark.column + 1, e.msg));
   }
-  Config config;
-  config.source_file = name;
-  YamlReader reader(root, "", name);
-  visit_config(reader, config);
-  reader.reject_unknown();
-  validate_config(config);
-  return config;
+  return bind_config(root, name);
 }
 
 std::string dump_config(const Config& config) {

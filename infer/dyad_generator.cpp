@@ -7,6 +7,7 @@
 
 #include "core/errors.h"
 #include "core/log.h"
+#include "core/progress.h"
 #include "data/mirror.h"
 #include "data/motion_ops.h"
 #include "data/motion_state.h"
@@ -91,6 +92,7 @@ GeneratedDyad DyadGenerator::generate(const FeatureMatrix& audio_a, const Featur
     out.motion[p].fps = fps;
   }
   const int J = skeleton_.size(), D = meta_.motion_dim;
+  Progress progress("generate", rounds, "rounds");
   for (int r = 0; r < rounds; ++r) {
     const int w = r * hop;
     const int first_new = r == 0 ? 0 : L;
@@ -238,9 +240,9 @@ GeneratedDyad DyadGenerator::generate(const FeatureMatrix& audio_a, const Featur
                           {"constraints", constraints},
                           {"network_s", timing.network_s},
                           {"other_s", timing.other_s}});
-    log::info("round {}/{}: frames {}-{}{}", r + 1, rounds, w + first_new,
-              std::min<int64_t>(w + K, N),
-              guided ? fmt::format(", {} constraint(s)", constraints.size()) : "");
+    progress.advance(
+        1, fmt::format("frames {}-{}{}", w + first_new, std::min<int64_t>(w + K, N),
+                       guided ? fmt::format(", {} constraint(s)", constraints.size()) : ""));
   }
   return out;
 }

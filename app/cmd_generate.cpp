@@ -89,12 +89,7 @@ int cmd_generate(const Words& words) {
   DyadGenerator generator = load_generator(checkpoint, config);
   CheckpointMeta meta = read_checkpoint_meta(checkpoint);
   Config trained = parse_config_text(meta.config_yaml, checkpoint + " (config)");
-  AudioFeatureOptions ao;
-  ao.kind = trained.audio.features;
-  ao.wavlm_dir = trained.audio.wavlm_dir;
-  ao.wavlm_layer = trained.audio.wavlm_layer;
-  ao.sample_rate = trained.audio.sample_rate;
-  ao.fps = meta.store.fps;
+  AudioFeatureOptions ao = audio_feature_options(trained.audio, meta.store.fps);
   FeatureMatrix fa = audio_features(audio_a, -1, ao), fb = audio_features(audio_b, -1, ao);
   log::info("generating {:.1f} s for two people from {}", std::max(fa.rows(), fb.rows()) / ao.fps,
             checkpoint);

@@ -59,6 +59,16 @@ WavLMModel& cached_wavlm(const std::string& dir) {
 
 }  // namespace
 
+AudioFeatureOptions audio_feature_options(const AudioConfig& audio, double fps) {
+  AudioFeatureOptions o;
+  o.kind = audio.features;
+  o.wavlm_dir = audio.wavlm_dir;
+  o.wavlm_layer = audio.wavlm_layer;
+  o.sample_rate = audio.sample_rate;
+  o.fps = fps;
+  return o;
+}
+
 int audio_feature_dim(const AudioFeatureOptions& o) {
   if (o.kind == "mel") return mel_feature_dim();
   if (o.kind == "wavlm") return read_wavlm_config(o.wavlm_dir).hidden_size;

@@ -4,6 +4,7 @@
 
 #include <string>
 
+#include "core/config.h"
 #include "data/features.h"
 
 namespace sa {
@@ -16,6 +17,9 @@ struct AudioFeatureOptions {
   double fps = 30.0;
   std::string cache_dir;  // "" = no cache
 };
+
+// The options of a config's audio section at `fps` (cache_dir left to the caller).
+AudioFeatureOptions audio_feature_options(const AudioConfig& audio, double fps);
 
 // [round(duration * fps), A] features of `path` (channel -1 = mixdown).
 FeatureMatrix audio_features(const std::string& path, int channel, const AudioFeatureOptions& o);

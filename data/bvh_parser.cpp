@@ -115,11 +115,9 @@ class BvhParser {
       skip_space();
       size_t start = pos_;
       std::string_view w = word("a channel name");
-      static const char* names[] = {"Xposition", "Yposition", "Zposition",
-                                    "Xrotation", "Yrotation", "Zrotation"};
       int found = -1;
       for (int c = 0; c < 6; ++c) {
-        if (w == names[c]) found = c;
+        if (w == bvh_channel_name(static_cast<BvhChannel>(c))) found = c;
       }
       if (found < 0) {
         pos_ = start;

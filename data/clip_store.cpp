@@ -9,6 +9,17 @@
 
 namespace sa {
 
+Skeleton store_skeleton(const StoreMeta& m) {
+  Skeleton s;
+  s.names = m.joint_names;
+  s.parents.assign(m.parents.begin(), m.parents.end());
+  for (size_t j = 0; j < m.joint_names.size(); ++j) {
+    s.offsets.emplace_back(m.offsets[3 * j], m.offsets[3 * j + 1], m.offsets[3 * j + 2]);
+    s.end_sites.emplace_back();
+  }
+  return s;
+}
+
 struct ClipStoreWriter::Impl {
   Impl(const std::string& path, const StoreMeta& m)
       : meta(m),

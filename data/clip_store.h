@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "data/motion.h"
+
 namespace sa {
 
 struct StoreMeta {
@@ -36,6 +38,9 @@ struct ClipBatch {
   std::vector<int32_t> start_frame;
   std::vector<std::string> split;
 };
+
+// The skeleton the store's attributes describe (no end sites).
+Skeleton store_skeleton(const StoreMeta& meta);
 
 // Streams clips into `path`; statistics accumulate over the train split (mirrored copies
 // included). Callers write to a temporary path and rename it (core/fs_util.h).

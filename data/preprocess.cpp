@@ -54,15 +54,11 @@ struct PersonTrack {
 class Preprocessor {
  public:
   explicit Preprocessor(const Config& c) : cfg_(c), manifest_(read_manifest(c.data.manifest)) {
-    audio_opts_.kind = c.audio.features;
-    audio_opts_.wavlm_dir = c.audio.wavlm_dir;
-    audio_opts_.wavlm_layer = c.audio.wavlm_layer;
+    audio_opts_ = audio_feature_options(c.audio, c.data.fps);
     if (c.audio.features == "wavlm" && c.audio.wavlm_dir.empty()) {
       throw ConfigError(c.source_file +
                         ": audio.wavlm_dir: is required when audio.features is wavlm");
     }
-    audio_opts_.sample_rate = c.audio.sample_rate;
-    audio_opts_.fps = c.data.fps;
     audio_opts_.cache_dir = c.audio.cache_dir.empty()
                                 ? (fs::path(c.data.store).parent_path() / "audio_cache").string()
                                 : c.audio.cache_dir;

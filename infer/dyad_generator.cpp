@@ -21,17 +21,6 @@ constexpr double kNodDegrees = 12.0;  // nod amplitude on the head's pitch
 constexpr double kNodHz = 2.0;
 constexpr double kImitationLeadS = 0.5;  // imitation starts this long before the trigger
 
-Skeleton skeleton_of(const StoreMeta& m) {
-  Skeleton s;
-  s.names = m.joint_names;
-  s.parents.assign(m.parents.begin(), m.parents.end());
-  for (size_t j = 0; j < m.joint_names.size(); ++j) {
-    s.offsets.emplace_back(m.offsets[3 * j], m.offsets[3 * j + 1], m.offsets[3 * j + 2]);
-    s.end_sites.emplace_back();
-  }
-  return s;
-}
-
 // Rows [start, start + K) of `f`, with rows past the end copied from `pad`.
 at::Tensor window(const FeatureMatrix& f, int64_t start, int64_t K, const Eigen::RowVectorXf& pad) {
   auto out = torch::empty({K, f.cols()});
@@ -49,7 +38,10 @@ Eigen::Vector3d rotate_about(const Eigen::Vector3d& v, const Eigen::Vector3d& ax
 }  // namespace
 
 DyadGenerator::DyadGenerator(Denoiser model, const CheckpointMeta& meta, const Config& config)
-    : model_(std::move(model)), meta_(meta), config_(config), skeleton_(skeleton_of(meta.store)) {
+    : model_(std::move(model)),
+      meta_(meta),
+      config_(config),
+      skeleton_(store_skeleton(meta.store)) {
   forward_ = skeleton_forward(skeleton_, find_mirror_pairs(skeleton_, config.data.mirror_pairs));
   mean_ = torch::tensor(meta.motion_mean);
   std_ = torch::tensor(meta.motion_std);

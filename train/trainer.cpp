@@ -45,11 +45,7 @@ std::vector<int64_t> sample_batch(const std::vector<int64_t>& pool, int count, u
 }
 
 std::string expected_audio_features(const Config& c) {
-  AudioFeatureOptions o;
-  o.kind = c.audio.features;
-  o.wavlm_dir = c.audio.wavlm_dir;
-  o.wavlm_layer = c.audio.wavlm_layer;
-  return audio_feature_settings(o);
+  return audio_feature_settings(audio_feature_options(c.audio, c.data.fps));
 }
 
 namespace {

@@ -26,13 +26,7 @@ struct Fixture {
     c.data.val_fraction = c.data.test_fraction = 0;
     preprocess(c);
     data = std::make_unique<ClipDataset>(c.data.store, 100);
-    const StoreMeta& m = data->meta();
-    skeleton.names = m.joint_names;
-    skeleton.parents.assign(m.parents.begin(), m.parents.end());
-    for (size_t j = 0; j < m.joint_names.size(); ++j) {
-      skeleton.offsets.emplace_back(m.offsets[3 * j], m.offsets[3 * j + 1], m.offsets[3 * j + 2]);
-      skeleton.end_sites.emplace_back();
-    }
+    skeleton = store_skeleton(data->meta());
     forward = skeleton_forward(skeleton, find_mirror_pairs(skeleton));
   }
 };

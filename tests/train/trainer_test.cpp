@@ -47,7 +47,6 @@ std::string write_config(const test::TempDir& dir, const Config& c, const std::s
 
 std::vector<at::Tensor> checkpoint_weights(const std::string& path) {
   CheckpointMeta meta = read_checkpoint_meta(path);
-  Config dummy;
   ModelConfig m;
   m.hidden = 64, m.blocks = 2, m.heads = 4, m.ff_mult = 2;
   Denoiser model(DenoiserOptions{meta.motion_dim, meta.audio_dim, m});

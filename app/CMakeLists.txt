@@ -9,7 +9,7 @@ add_library(sa_app
   cmd_train.cpp
   commands.cpp
   run_setup.cpp)
-target_link_libraries(sa_app PUBLIC sa_infer PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(sa_app PUBLIC sa_infer sa_agent PRIVATE nlohmann_json::nlohmann_json)
 
 add_executable(socialagent main.cpp)
 target_link_libraries(socialagent PRIVATE sa_app)

@@ -110,6 +110,40 @@ struct InferConfig {
   bool video = true;
 };
 
+// The Social Agent director (paper "LLM-based Social Agent System"); agent/README.md.
+struct AgentConfig {
+  // auto: `openai` when base_url is set, else the offline `rules` director.
+  std::string backend = "auto";  // auto | openai | rules | mock
+  std::string base_url;          // OpenAI-compatible endpoint, e.g. http://127.0.0.1:8080/v1
+  std::string model = "gpt-4o";
+  std::string api_key_env = "OPENAI_API_KEY";  // the variable holding the key (never logged)
+  std::string cache_dir;                       // default: <run.dir>/llm_cache
+  bool cache = true;
+  std::string prompt_variant = "full";  // baseline | stepwise | full
+  // Per-module prompt variant overrides, e.g. {gaze: baseline}.
+  std::map<std::string, std::string> module_variants;
+  std::string prompts_dir;  // default: the source tree's prompts/
+  double temperature = 0.0;
+  double timeout_s = 120.0;
+  double connect_timeout_s = 10.0;
+  int max_retries = 4;        // retries after the first try on 429, 5xx and network errors
+  double retry_base_s = 1.0;  // backoff base: base * 2^attempt, with jitter
+  double retry_max_s = 30.0;
+  std::string mock_file;  // scripted replies for the `mock` backend
+  // Ablation switches (paper "Architecture of Social Agent System").
+  bool scene_designer = true;
+  bool dynamic_controller = true;  // false = w/o DCA
+  bool spatial_predictor = true;
+  bool gesture_predictor = true;
+  bool gaze_predictor = true;
+  bool decision_integrator = true;
+  bool visual_descriptor = false;  // needs a vision-capable model
+  std::string vision_model;        // default: agent.model
+  // Word-level transcription (OpenAI-compatible /audio/transcriptions); empty = off.
+  std::string asr_base_url;
+  std::string asr_model = "whisper-1";
+};
+
 struct Config {
   RunConfig run;
   RuntimeConfig runtime;
@@ -119,6 +153,7 @@ struct Config {
   DiffusionConfig diffusion;
   TrainConfig train;
   InferConfig infer;
+  AgentConfig agent;
 
   std::string source_file;  // the top config file it was loaded from
 };

@@ -96,6 +96,35 @@ void visit(FieldVisitor& v, InferConfig& c) {
   v.field("video", c.video);
 }
 
+void visit(FieldVisitor& v, AgentConfig& c) {
+  v.field("backend", c.backend, {"auto", "openai", "rules", "mock"});
+  v.field("base_url", c.base_url);
+  v.field("model", c.model);
+  v.field("api_key_env", c.api_key_env);
+  v.field("cache_dir", c.cache_dir);
+  v.field("cache", c.cache);
+  v.field("prompt_variant", c.prompt_variant, {"baseline", "stepwise", "full"});
+  v.field("module_variants", c.module_variants);
+  v.field("prompts_dir", c.prompts_dir);
+  v.field("temperature", c.temperature, between(0, 2));
+  v.field("timeout_s", c.timeout_s, positive());
+  v.field("connect_timeout_s", c.connect_timeout_s, positive());
+  v.field("max_retries", c.max_retries, between(0, 100));
+  v.field("retry_base_s", c.retry_base_s, at_least(0));
+  v.field("retry_max_s", c.retry_max_s, at_least(0));
+  v.field("mock_file", c.mock_file);
+  v.field("scene_designer", c.scene_designer);
+  v.field("dynamic_controller", c.dynamic_controller);
+  v.field("spatial_predictor", c.spatial_predictor);
+  v.field("gesture_predictor", c.gesture_predictor);
+  v.field("gaze_predictor", c.gaze_predictor);
+  v.field("decision_integrator", c.decision_integrator);
+  v.field("visual_descriptor", c.visual_descriptor);
+  v.field("vision_model", c.vision_model);
+  v.field("asr_base_url", c.asr_base_url);
+  v.field("asr_model", c.asr_model);
+}
+
 template <typename Section>
 void section(FieldVisitor& v, const char* key, Section& s) {
   v.section(key, [&s](FieldVisitor& inner) { visit(inner, s); });
@@ -112,6 +141,7 @@ void visit_config(FieldVisitor& v, Config& config) {
   section(v, "diffusion", config.diffusion);
   section(v, "train", config.train);
   section(v, "infer", config.infer);
+  section(v, "agent", config.agent);
 }
 
 void validate_config(const Config& c) {
@@ -124,6 +154,15 @@ void validate_config(const Config& c) {
     fail("infer.hop: " + std::to_string(c.infer.hop) + " exceeds data.clip_frames " +
          std::to_string(c.data.clip_frames));
   }
+  for (const auto& [module, variant] : c.agent.module_variants) {
+    if (variant != "baseline" && variant != "stepwise" && variant != "full")
+      fail("agent.module_variants." + module + ": expected baseline|stepwise|full, got '" +
+           variant + "'");
+  }
+  if (c.agent.backend == "mock" && c.agent.mock_file.empty())
+    fail("agent.mock_file: the mock backend needs a file of scripted replies");
+  if (c.agent.backend == "openai" && c.agent.base_url.empty())
+    fail("agent.base_url: the openai backend needs an endpoint");
   if (c.data.clip_frames > c.model.max_frames) {
     fail("model.max_frames: " + std::to_string(c.model.max_frames) + " is below data.clip_frames " +
          std::to_string(c.data.clip_frames));

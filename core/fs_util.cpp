@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <array>
+#include <atomic>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
@@ -25,7 +26,9 @@ void write_atomic_with(const std::string& path,
     throw InputError(fmt::format("{}: cannot create directory: {}", target.parent_path().string(),
                                  ec.message()));
   }
-  std::string tmp = fmt::format("{}.tmp.{}", path, ::getpid());
+  // pid and a per-process counter: threads writing at once never share a temporary file.
+  static std::atomic<uint64_t> counter{0};
+  std::string tmp = fmt::format("{}.tmp.{}.{}", path, ::getpid(), counter++);
   try {
     write(tmp);
   } catch (...) {

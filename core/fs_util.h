@@ -6,7 +6,7 @@
 
 namespace sa {
 
-// Writes `contents` to `path` through `path.tmp.<pid>` and a rename, so readers never see a
+// Writes `contents` to `path` through `path.tmp.<pid>.<n>` and a rename, so readers never see a
 // half-written file; creates parent directories. Throws InputError naming the path.
 void write_file_atomic(const std::string& path, const std::string& contents);
 

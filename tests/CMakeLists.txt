@@ -44,3 +44,7 @@ sa_add_test_suite(test_infer
   SOURCES infer/generation_test.cpp infer/guidance_test.cpp
   LIBS sa_infer)
 sa_use_torch_pch(test_infer)
+
+sa_add_test_suite(test_agent
+  SOURCES agent/llm_client_test.cpp
+  LIBS sa_agent)

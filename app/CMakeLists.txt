@@ -5,6 +5,7 @@ add_library(sa_app
   cmd_bvh.cpp
   cmd_config.cpp
   cmd_data.cpp
+  cmd_direct.cpp
   cmd_generate.cpp
   cmd_train.cpp
   commands.cpp

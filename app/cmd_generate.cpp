@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "agent/director.h"
 #include "app/cli_args.h"
 #include "app/commands.h"
 #include "app/run_setup.h"
@@ -16,29 +17,6 @@
 #include "infer/video.h"
 
 namespace sa::app {
-namespace {
-
-nlohmann::json signals_json(const SignalSet& set, const Layout& layout) {
-  nlohmann::json list = nlohmann::json::array();
-  for (const Signal& s : set.signals) {
-    nlohmann::json o = {{"type", signal_type_name(s.type)},
-                        {"person", s.person ? "b" : "a"},
-                        {"start_s", s.start_s}};
-    if (s.type == SignalType::kMove) {
-      o["forward_m"] = s.forward_m, o["left_m"] = s.left_m, o["turn_deg"] = s.turn_deg;
-    } else {
-      o["duration_s"] = s.duration_s;
-    }
-    list.push_back(o);
-  }
-  return {{"layout",
-           {{"theta_deg", layout.theta_deg},
-            {"phi_deg", layout.phi_deg},
-            {"distance_m", layout.distance_m}}},
-          {"signals", list}};
-}
-
-}  // namespace
 
 int cmd_generate(const Words& words) {
   std::vector<OptionSpec> specs = config_options();
@@ -78,13 +56,26 @@ int cmd_generate(const Words& words) {
                        args.get("seed") + "'");
   }
   SignalSet signals;
+  std::unique_ptr<agent::Director> director;
+  agent::SceneDesign scene;
+  agent::Transcript transcript;
   if (args.has("signals")) {
     signals = read_signals(args.get("signals"));
   } else if (!args.has("no-agent")) {
-    log::warn(
-        "the Social Agent director is not in this build yet; generating without interaction "
-        "signals "
-        "(use --signals FILE to replay a direction)");
+    transcript = agent::obtain_transcript(config.agent, args.get("transcript", ""), audio_a,
+                                          audio_b, run_dir(config) + "/llm_cache");
+    director = agent::make_director(config);
+    scene = director->design_scene(transcript);
+    signals.has_layout = true;
+    signals.layout = scene.layout;
+    signals.posture[0] = scene.posture[0];
+    signals.posture[1] = scene.posture[1];
+  }
+  RoundDirector hook;
+  if (director) {
+    hook = [&](const RoundView& view, nlohmann::json& record) {
+      return director->direct_round(scene, view, transcript, record);
+    };
   }
   DyadGenerator generator = load_generator(checkpoint, config);
   CheckpointMeta meta = read_checkpoint_meta(checkpoint);
@@ -93,7 +84,7 @@ int cmd_generate(const Words& words) {
   FeatureMatrix fa = audio_features(audio_a, -1, ao), fb = audio_features(audio_b, -1, ao);
   log::info("generating {:.1f} s for two people from {}", std::max(fa.rows(), fb.rows()) / ao.fps,
             checkpoint);
-  GeneratedDyad dyad = generator.generate(fa, fb, signals, seed);
+  GeneratedDyad dyad = generator.generate(fa, fb, signals, seed, hook);
   std::filesystem::create_directories(out);
   for (int p = 0; p < 2; ++p) {
     write_bvh(fmt::format("{}/person_{}.bvh", out, p ? "b" : "a"),
@@ -101,8 +92,18 @@ int cmd_generate(const Words& words) {
   }
   Layout layout{config.infer.theta_deg, config.infer.phi_deg, config.infer.distance};
   if (signals.has_layout) layout = signals.layout;
-  nlohmann::json sj = signals_json(signals, layout);
+  nlohmann::json sj = signals_to_json(dyad.signals, layout);
   sj["rounds"] = dyad.rounds;
+  if (director) {
+    sj["scene"] = {{"context", scene.context.to_json()},
+                   {"formation", scene.formation},
+                   {"distance_class", scene.distance_class},
+                   {"modules", scene.record}};
+    sj["agent"] = director->summary();
+    sj["transcript_source"] = transcript.from_voice_activity ? "voice activity" : "words";
+  } else {
+    sj["agent"] = {{"backend", args.has("signals") ? "replay " + args.get("signals") : "none"}};
+  }
   sj["checkpoint"] = checkpoint;
   sj["seed"] = seed;
   write_file_atomic(out + "/signals.json", sj.dump(2) + "\n");

@@ -10,6 +10,7 @@ const std::vector<Command>& commands() {
       {"dataset", "write a manifest for a dataset release (photoreal | interact)", cmd_dataset},
       {"preprocess", "build the HDF5 clip store from a manifest", cmd_preprocess},
       {"train", "train the dual-person diffusion model", cmd_train},
+      {"direct", "run the Social Agent director over a conversation (a signals file)", cmd_direct},
       {"generate", "generate both people's motion for a conversation (BVH, signals, video)",
        cmd_generate},
   };

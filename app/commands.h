@@ -20,6 +20,7 @@ const std::vector<Command>& commands();
 int cmd_config(const Words& args);
 int cmd_train(const Words& args);
 int cmd_generate(const Words& args);
+int cmd_direct(const Words& args);
 int cmd_audio(const Words& args);
 int cmd_bvh(const Words& args);
 int cmd_dataset(const Words& args);

@@ -53,7 +53,9 @@ DyadGenerator::DyadGenerator(Denoiser model, const CheckpointMeta& meta, const C
 }
 
 GeneratedDyad DyadGenerator::generate(const FeatureMatrix& audio_a, const FeatureMatrix& audio_b,
-                                      const SignalSet& signals, uint64_t seed) {
+                                      const SignalSet& given, uint64_t seed,
+                                      const RoundDirector& director) {
+  SignalSet signals = given;  // the director's signals join round by round
   const InferConfig& ic = config_.infer;
   const int K = meta_.store.clip_frames, hop = ic.hop, L = K - hop;
   const double fps = meta_.store.fps;
@@ -116,10 +118,42 @@ GeneratedDyad DyadGenerator::generate(const FeatureMatrix& audio_a, const Featur
       as.push_back(window(*audio[p], w, K, silence));
       ap.push_back(window(*audio[1 - p], w, K, silence));
     }
+    nlohmann::json agent_record;
+    if (director) {
+      RoundView view;
+      view.round = r;
+      view.start_s = (w + first_new) / fps;
+      view.end_s = std::min<int64_t>(w + K, N) / fps;
+      view.last_frame = r == 0 ? -1 : w + L - 1;
+      for (int p = 0; p < 2; ++p) {
+        PersonView& pv = view.person[p];
+        pv.head_height = head_height_;
+        if (r == 0) {
+          pv.body = TopView{initial[p].shift.x(), -initial[p].shift.z(), initial[p].yaw};
+          pv.head_alpha = pv.body.alpha;
+        } else {
+          const Motion& world = out.motion[p];
+          const int f = w + L - 1;
+          pv.body = TopView{world.root_positions[f].x(), -world.root_positions[f].z(),
+                            heading(world, f, forward_)};
+          Motion last = slice_motion(world, f, 1);
+          Eigen::Vector3d d = world_rotations(last)[guidance.head_joint()] * forward_;
+          pv.head_alpha = std::atan2(-d.z(), d.x());
+          pv.head_height = world_positions(last)[guidance.head_joint()].y();
+        }
+        view.motion[p] = r == 0 ? nullptr : &out.motion[p];
+      }
+      for (const Signal& s : director(view, agent_record)) signals.signals.push_back(s);
+    }
     // Signals -> constraints in each person's canonical frame.
     nlohmann::json round_signals = nlohmann::json::array(), constraints = nlohmann::json::array();
-    const int base_state = ic.state == "walk" ? 1 : ic.state == "sit" ? 2 : 0;
-    std::vector<int> state(2, base_state);
+    auto state_of = [](const std::string& name) {
+      return name == "walk" ? 1 : name == "sit" ? 2 : 0;
+    };
+    std::vector<int> state(2, state_of(ic.state));
+    for (int p = 0; p < 2; ++p) {
+      if (!signals.posture[p].empty()) state[p] = state_of(signals.posture[p]);
+    }
     for (const Signal& s : signals.signals) {
       const int p = s.person;
       RoundConstraints& c = in.constraints[p];
@@ -230,12 +264,14 @@ GeneratedDyad DyadGenerator::generate(const FeatureMatrix& audio_a, const Featur
                             motion_state_name(static_cast<MotionState>(state[1]))}},
                           {"signals", round_signals},
                           {"constraints", constraints},
+                          {"agent", agent_record},
                           {"network_s", timing.network_s},
                           {"other_s", timing.other_s}});
     progress.advance(
         1, fmt::format("frames {}-{}{}", w + first_new, std::min<int64_t>(w + K, N),
                        guided ? fmt::format(", {} constraint(s)", constraints.size()) : ""));
   }
+  out.signals = signals;
   return out;
 }
 

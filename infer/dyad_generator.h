@@ -10,6 +10,7 @@
 
 #include "core/config.h"
 #include "data/features.h"
+#include "infer/round_view.h"
 #include "infer/signals.h"
 #include "train/checkpoint.h"
 
@@ -17,7 +18,8 @@ namespace sa {
 
 struct GeneratedDyad {
   Motion motion[2];       // world placement, the training skeleton, at the store's fps
-  nlohmann::json rounds;  // per round: window, signals, constraints, state, timing
+  nlohmann::json rounds;  // per round: window, signals, constraints, state, agent, timing
+  SignalSet signals;      // the given signals and the director's, as applied
   double network_s = 0, other_s = 0;
 };
 
@@ -27,8 +29,11 @@ class DyadGenerator {
   DyadGenerator(Denoiser model, const CheckpointMeta& meta, const Config& config);
 
   // audio_a, audio_b: [frames, A] features at the store's fps (person a's and b's own track).
+  // `director`, when given, is asked at the start of every round for more signals (the
+  // Dynamic Controller); its record joins the round's entry under "agent".
   GeneratedDyad generate(const FeatureMatrix& audio_a, const FeatureMatrix& audio_b,
-                         const SignalSet& signals, uint64_t seed);
+                         const SignalSet& signals, uint64_t seed,
+                         const RoundDirector& director = {});
 
   const Skeleton& skeleton() const { return skeleton_; }
 

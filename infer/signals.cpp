@@ -2,8 +2,6 @@
 
 #include <fmt/format.h>
 
-#include <nlohmann/json.hpp>
-
 #include "core/errors.h"
 #include "core/fs_util.h"
 
@@ -21,6 +19,28 @@ std::string signal_type_name(SignalType t) {
       return "imitate";
   }
   return "?";
+}
+
+nlohmann::json signal_to_json(const Signal& s) {
+  nlohmann::json o = {
+      {"type", signal_type_name(s.type)}, {"person", s.person ? "b" : "a"}, {"start_s", s.start_s}};
+  if (s.type == SignalType::kMove) {
+    o["forward_m"] = s.forward_m, o["left_m"] = s.left_m, o["turn_deg"] = s.turn_deg;
+  } else {
+    o["duration_s"] = s.duration_s;
+  }
+  return o;
+}
+
+nlohmann::json signals_to_json(const SignalSet& set, const Layout& layout) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const Signal& s : set.signals) list.push_back(signal_to_json(s));
+  const Layout& l = set.has_layout ? set.layout : layout;
+  nlohmann::json lj = {
+      {"theta_deg", l.theta_deg}, {"phi_deg", l.phi_deg}, {"distance_m", l.distance_m}};
+  if (!set.posture[0].empty() || !set.posture[1].empty())
+    lj["posture"] = {{"a", set.posture[0]}, {"b", set.posture[1]}};
+  return {{"layout", lj}, {"signals", list}};
 }
 
 SignalSet read_signals(const std::string& path) {
@@ -47,6 +67,16 @@ SignalSet read_signals(const std::string& path) {
     set.layout.distance_m = number(l, "distance_m", "layout", 1.0);
     if (!(set.layout.distance_m > 0))
       throw InputError(fmt::format("{}: layout.distance_m: must be > 0", path));
+    if (l.contains("posture")) {
+      for (int p = 0; p < 2; ++p) {
+        const char* who = p ? "b" : "a";
+        std::string v = l["posture"].value(who, "");
+        if (v != "" && v != "stand" && v != "sit")
+          throw InputError(
+              fmt::format("{}: layout.posture.{}: expected stand|sit, got '{}'", path, who, v));
+        set.posture[p] = v;
+      }
+    }
   }
   if (!j.contains("signals")) return set;
   if (!j["signals"].is_array()) throw InputError(fmt::format("{}: signals: expected a list", path));

@@ -1,7 +1,8 @@
 // Typed interaction control signals (paper "Interaction Guided Motion Generation"), as the
 // Control Signal Parser produces them or as a signals file states them, and the JSON format.
 //
-//   {"layout": {"theta_deg": 0, "phi_deg": 0, "distance_m": 1.2},        (optional)
+//   {"layout": {"theta_deg": 0, "phi_deg": 0, "distance_m": 1.2,        (optional)
+//               "posture": {"a": "stand", "b": "sit"}},                  (optional)
 //    "signals": [
 //      {"type": "gaze",    "person": "a", "start_s": 1.0, "duration_s": 2.0},
 //      {"type": "nod",     "person": "b", "start_s": 3.0, "duration_s": 1.0},
@@ -15,6 +16,8 @@
 // the person copies the partner's upper-body motion around start_s. A `generate` output's
 // signals.json (which adds per-round records) reads back as a signals file.
 #pragma once
+
+#include <nlohmann/json.hpp>
 
 #include <string>
 #include <vector>
@@ -40,12 +43,16 @@ struct Layout {
 struct SignalSet {
   bool has_layout = false;
   Layout layout;
+  std::string posture[2];  // "stand" | "sit" per person; empty: the config's infer.state
   std::vector<Signal> signals;
 };
 
 // Reads a signals file; throws InputError naming the file and the entry for a bad value.
 SignalSet read_signals(const std::string& path);
-// The JSON object of one signal (the format above).
 std::string signal_type_name(SignalType t);
+// The format above: {"layout": {...}, "signals": [...]} (layout always written, with `layout`
+// standing in when the set has none).
+nlohmann::json signals_to_json(const SignalSet& set, const Layout& layout);
+nlohmann::json signal_to_json(const Signal& s);
 
 }  // namespace sa

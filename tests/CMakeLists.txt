@@ -46,5 +46,6 @@ sa_add_test_suite(test_infer
 sa_use_torch_pch(test_infer)
 
 sa_add_test_suite(test_agent
-  SOURCES agent/llm_client_test.cpp
+  SOURCES agent/llm_client_test.cpp agent/mapping_test.cpp agent/signal_parser_test.cpp
+          agent/director_test.cpp
   LIBS sa_agent)

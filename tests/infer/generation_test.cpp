@@ -173,6 +173,54 @@ TEST_F(Generation, CliWritesBvhSignalsRoundsAndVideo) {
   EXPECT_NE(probe.output.find("audio"), std::string::npos) << probe.output;
 }
 
+// The director end to end: `direct` writes a direction, `generate` runs the rules director
+// round by round, and the direction replays through `generate --signals`.
+TEST_F(Generation, DirectorDrivesGenerationAndItsDirectionReplays) {
+  std::string cfg = *dir_ / "gen_agent.yaml";
+  Config c = *config_;
+  c.infer.video = false;
+  test::write_text(cfg, dump_config(c));
+  test::write_text(*dir_ / "words.json", R"([
+    {"speaker":"a","word":"Hey","start":0.3,"end":0.6},{"speaker":"a","word":"buddy","start":0.6,"end":1.0},
+    {"speaker":"a","word":"I","start":1.1,"end":1.2},{"speaker":"a","word":"really","start":1.2,"end":1.6},
+    {"speaker":"a","word":"love","start":1.6,"end":2.0},{"speaker":"a","word":"this","start":2.0,"end":2.4},
+    {"speaker":"b","word":"Yeah","start":5.2,"end":5.6},{"speaker":"b","word":"it's","start":5.6,"end":5.9},
+    {"speaker":"b","word":"great","start":5.9,"end":6.4},{"speaker":"b","word":"fun","start":6.5,"end":7.0}])");
+  const std::string audio =
+      " --audio-a " + (*dir_ / "data/s00_a.wav") + " --audio-b " + (*dir_ / "data/s00_b.wav");
+  std::string out = *dir_ / "gen_agent";
+  auto r = test::run_shell(test::cli() + " generate --config " + cfg + audio + " --transcript " +
+                           (*dir_ / "words.json") + " --seed 3 --out " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  auto j = nlohmann::json::parse(test::read_text(out + "/signals.json"));
+  EXPECT_EQ(j["agent"]["backend"], "rules");
+  EXPECT_EQ(j["scene"]["context"]["closeness"], "friendly");
+  EXPECT_DOUBLE_EQ(j["layout"]["theta_deg"].get<double>(), 45.0);  // L-shaped
+  ASSERT_EQ(j["rounds"].size(), 3u);
+  EXPECT_EQ(j["rounds"][0]["agent"]["speaker"], "a");
+  EXPECT_EQ(j["rounds"][1]["agent"]["speaker"], "b");
+  // Round 0 (the planned layout): B, listening, looks at A from "Hey". Round 1: A nods at B's
+  // "Yeah" (whether A can also look depends on where this small walking model has gone).
+  bool b_gaze = false, a_nod = false;
+  for (const auto& k : j["rounds"][0]["constraints"])
+    b_gaze |= k["person"] == "b" && k["kind"] == "gaze";
+  for (const auto& k : j["rounds"][1]["constraints"])
+    a_nod |= k["person"] == "a" && k["kind"] == "nod";
+  EXPECT_TRUE(b_gaze) << j["rounds"][0].dump();
+  EXPECT_TRUE(a_nod) << j["rounds"][1].dump();
+  // `direct` plans the same direction without generating; it replays into `generate`.
+  r = test::run_shell(test::cli() + " direct --config " + cfg + " --transcript " +
+                      (*dir_ / "words.json") + " --duration 8 --out " + (*dir_ / "direction.json"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  SignalSet planned = read_signals(*dir_ / "direction.json");
+  EXPECT_FALSE(planned.signals.empty());
+  r = test::run_shell(test::cli() + " generate --config " + cfg + audio + " --signals " +
+                      (*dir_ / "direction.json") + " --seed 3 --out " + (*dir_ / "replayed"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  SignalSet replayed = read_signals(*dir_ / "replayed/signals.json");
+  EXPECT_EQ(replayed.signals.size(), planned.signals.size());
+}
+
 TEST(GenerateCli, WithoutACheckpointSaysSoInOneLine) {
   test::TempDir dir;
   test::write_text(dir / "c.yaml", "run: {dir: " + (dir / "run") + "}\n");

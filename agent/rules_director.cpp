@@ -1,0 +1,213 @@
+#include "agent/rules_director.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+#include "agent/context.h"
+#include "agent/mapping.h"
+#include "agent/signal_parser.h"
+#include "core/log.h"
+
+namespace sa::agent {
+namespace {
+
+using Words = std::set<std::string>;
+
+const Words kIntimate = {"love", "honey", "darling", "sweetheart", "babe", "baby", "mom", "mum",
+                         "dad",  "sis",   "bro",     "dear",       "miss", "kiss", "hug"};
+const Words kFriendly = {"friend", "buddy",   "mate", "dude", "hey",   "guys",    "haha",
+                         "lol",    "awesome", "cool", "fun",  "party", "weekend", "hi"};
+const Words kFormal = {"sir",      "madam",     "mr",       "mrs",       "ms",
+                       "dr",       "professor", "meeting",  "interview", "appointment",
+                       "company",  "client",    "manager",  "please",    "regards",
+                       "schedule", "report",    "contract", "position"};
+const Words kHostile = {"hate",  "stupid",     "shut",  "liar",    "fault", "angry",
+                        "idiot", "ridiculous", "blame", "furious", "never"};
+const Words kShared = {"look",   "watch", "screen", "view",    "together", "walk",
+                       "window", "show",  "map",    "picture", "over"};
+const Words kSeated = {"sit",       "seat",   "seated", "chair", "table", "dinner", "lunch",
+                       "breakfast", "coffee", "sofa",   "couch", "desk",  "bench"};
+// Affirming or emotionally salient words that invite a listener's nod.
+const Words kNodWords = {"yes",        "yeah",   "right",     "exactly", "sure",       "agree",
+                         "true",       "okay",   "ok",        "love",    "great",      "amazing",
+                         "wonderful",  "sorry",  "sad",       "really",  "wow",        "absolutely",
+                         "definitely", "thanks", "thank",     "glad",    "happy",      "excited",
+                         "terrible",   "awful",  "important", "believe", "understand", "promise"};
+const Words kBackchannels = {"mhm", "mm", "uh-huh", "yeah", "yes", "right", "okay", "ok", "sure"};
+// Emphatic words a partner may mirror with a gesture.
+const Words kEmphasis = {"this",  "so",   "big",    "huge",  "all",    "everything",
+                         "whole", "like", "really", "never", "always", "tiny",
+                         "far",   "high", "here",   "there"};
+
+int count_hits(const Transcript& t, const Words& words) {
+  int n = 0;
+  for (const Word& w : t.words) n += words.count(normalise_word(w.word)) > 0;
+  return n;
+}
+
+const Word* first_in(const std::vector<Word>& words, int speaker, const Words& list) {
+  for (const Word& w : words) {
+    if (w.speaker == speaker && (list.empty() || list.count(normalise_word(w.word)))) return &w;
+  }
+  return nullptr;
+}
+
+double wrap_deg(double d) { return std::remainder(d, 360.0); }
+
+}  // namespace
+
+RulesDirector::RulesDirector(const Config& config) : config_(config) {}
+
+SceneDesign RulesDirector::design_scene(const Transcript& t) {
+  SceneDesign d = default_scene(config_);
+  if (!config_.agent.scene_designer) return d;
+  const int intimate = count_hits(t, kIntimate), friendly = count_hits(t, kFriendly),
+            formal = count_hits(t, kFormal), hostile = count_hits(t, kHostile);
+  const int best = std::max({intimate, friendly, formal, hostile});
+  SceneContext& c = d.context;
+  c.scenario =
+      t.from_voice_activity ? "a conversation (no words: voice activity only)" : "a conversation";
+  if (best == 0) {
+    c.closeness = "neutral";
+  } else if (hostile == best) {
+    c.closeness = "hostile";
+  } else if (intimate == best) {
+    c.closeness = "intimate";
+  } else if (formal == best) {
+    c.closeness = "formal";
+  } else {
+    c.closeness = "friendly";
+  }
+  c.formality = c.closeness == "formal"                                    ? "formal"
+                : (c.closeness == "friendly" || c.closeness == "intimate") ? "informal"
+                                                                           : "neutral";
+  c.relationship = c.closeness == "intimate"   ? "close partners or family"
+                   : c.closeness == "friendly" ? "friends"
+                   : c.closeness == "formal"   ? "professional acquaintances"
+                   : c.closeness == "hostile"  ? "people in conflict"
+                                               : "acquaintances";
+  // Distance (Hall) and formation (Kendon) from closeness and a shared focus.
+  double metres = 1.0;
+  DistanceClass dc = DistanceClass::kSocial;
+  if (c.closeness == "intimate") dc = DistanceClass::kInterpersonal, metres = 0.6;
+  if (c.closeness == "friendly") metres = 0.85;
+  if (c.closeness == "formal") metres = 1.15;
+  if (c.closeness == "hostile") dc = DistanceClass::kPublic, metres = 1.4;
+  Formation f = Formation::kVisAVis;
+  if (c.closeness == "friendly" || c.closeness == "intimate") f = Formation::kLShaped;
+  if (count_hits(t, kShared) >= 2) f = Formation::kSideBySide;
+  auto [b_from_a, a_from_b] = formation_clocks(f, true);
+  d.formation = formation_name(f);
+  d.distance_class = distance_class_name(dc);
+  d.layout = layout_from_clocks(b_from_a, a_from_b, metres);
+  const bool seated = count_hits(t, kSeated) > 0;
+  d.posture[0] = d.posture[1] = seated ? "sit" : "stand";
+  d.record = {{"hits",
+               {{"intimate", intimate},
+                {"friendly", friendly},
+                {"formal", formal},
+                {"hostile", hostile},
+                {"shared_focus", count_hits(t, kShared)},
+                {"seated", count_hits(t, kSeated)}}},
+              {"b_clock", clock_text(b_from_a)},
+              {"a_clock", clock_text(a_from_b)}};
+  log::info("scene (rules): {}, {} at {:.2f} m, {}", c.closeness, d.formation, metres,
+            d.posture[0]);
+  return d;
+}
+
+std::vector<Signal> RulesDirector::direct_round(const SceneDesign& scene, const RoundView& view,
+                                                const Transcript& t, nlohmann::json& record) {
+  const AgentConfig& ac = config_.agent;
+  if (!ac.dynamic_controller) {
+    record["dynamic_controller"] = "off";
+    return {};
+  }
+  record["context"] = describe_view(view);
+  std::vector<Signal> out;
+  nlohmann::json notes = nlohmann::json::array();
+  auto [talk_a, talk_b] = t.talk_time(view.start_s, view.end_s);
+  const std::vector<Word> words = t.between(view.start_s, view.end_s);
+  const std::string& closeness = scene.context.closeness;
+  const bool close = closeness == "intimate" || closeness == "friendly";
+  if (talk_a + talk_b > 0.1) {
+    const int speaker = talk_a >= talk_b ? 0 : 1, listener = 1 - speaker;
+    record["speaker"] = speaker ? "b" : "a";
+    const Word* first = first_in(words, speaker, {});
+    // Gaze: the listener attends to the speaker.
+    if (ac.gaze_predictor && first &&
+        std::abs(partner_angle(view.person[listener], view.person[speaker])) <= 100 * M_PI / 180) {
+      const char* cls = close ? "long" : closeness == "neutral" ? "medium" : "short";
+      out.push_back({SignalType::kGaze, listener, first->start, gaze_seconds(cls)});
+      notes.push_back(
+          {{"rule", "listener looks at the speaker"}, {"word", first->word}, {"class", cls}});
+    }
+    // Meshing: nods on the speaker's affirming or salient words, or the listener's backchannel.
+    if (ac.gesture_predictor && closeness != "hostile") {
+      const Word* cue = first_in(words, speaker, kNodWords);
+      if (!cue) cue = first_in(words, listener, kBackchannels);
+      if (cue) {
+        out.push_back({SignalType::kNod, listener, cue->start, kNodSeconds});
+        notes.push_back({{"rule", "listener nods"}, {"word", cue->word}});
+      } else if (t.from_voice_activity && first && (speaker ? talk_b : talk_a) > 1.5) {
+        // Without words: a nod where the speaker's segment ends (a pause invites feedback).
+        double end = 0;
+        for (const Word& w : words)
+          if (w.speaker == speaker) end = std::max(end, w.end);
+        out.push_back(
+            {SignalType::kNod, listener, std::min(end, view.end_s - kNodSeconds), kNodSeconds});
+        notes.push_back({{"rule", "listener nods at the speaker's pause"}});
+      }
+      // Matching: close partners mirror an emphatic speaker, at most every other round.
+      const Word* emphatic = first_in(words, speaker, kEmphasis);
+      if (close && emphatic && view.round - last_imitation_round_ >= 2 &&
+          (speaker ? talk_b : talk_a) >= 1.5) {
+        out.push_back({SignalType::kImitate, listener, emphatic->start, kImitationSeconds});
+        notes.push_back({{"rule", "close partner mirrors the speaker"}, {"word", emphatic->word}});
+        last_imitation_round_ = view.round;
+      }
+    }
+  }
+  // Spatial: keep the formation's directions and the distance class's range.
+  if (ac.spatial_predictor) {
+    auto formation = parse_formation(scene.formation).value_or(Formation::kVisAVis);
+    auto [b_from_a, a_from_b] = formation_clocks(formation, scene.layout.theta_deg >= 0);
+    const double want[2] = {clock_to_radians(b_from_a) * 180 / M_PI,
+                            clock_to_radians(a_from_b) * 180 / M_PI};
+    auto [lo, hi] =
+        distance_range(parse_distance_class(scene.distance_class).value_or(DistanceClass::kSocial));
+    const double d = distance_between(view.person[0], view.person[1]);
+    for (int p = 0; p < 2; ++p) {
+      double now = partner_angle(view.person[p], view.person[1 - p]) * 180 / M_PI;
+      double off = wrap_deg(now - want[p]);
+      Signal s{SignalType::kMove, p, view.start_s, view.end_s - view.start_s};
+      bool act = false;
+      if (std::abs(off) > 30) s.turn_deg = std::clamp(off, -60.0, 60.0), act = true;
+      // The listener (or A in silence) corrects the distance, stepping toward or away.
+      const bool mover = (talk_a >= talk_b ? 1 : 0) == p;
+      if (mover && (d < lo - 0.1 || d > hi + 0.1)) {
+        double target = std::clamp(d, lo, hi), step = std::min(kMaxStepM, std::abs(d - target));
+        double dir = (now * M_PI / 180) + (d > hi ? 0 : M_PI);
+        s.forward_m = step * std::cos(dir), s.left_m = step * std::sin(dir), act = true;
+      }
+      if (act) {
+        out.push_back(s);
+        notes.push_back({{"rule", "keep the formation and distance"},
+                         {"person", p ? "b" : "a"},
+                         {"partner_deg", now},
+                         {"distance_m", d}});
+      }
+    }
+  }
+  record["rules"] = notes;
+  return out;
+}
+
+nlohmann::json RulesDirector::summary() const {
+  return {{"backend", "rules"}, {"model", "none"}, {"prompt_variants", "n/a (rules)"}};
+}
+
+}  // namespace sa::agent

@@ -1,0 +1,72 @@
+// `socialagent direct --config FILE --transcript WORDS.json --out SIGNALS.json`: the director
+// over a whole conversation without generating motion.
+#include <fmt/format.h>
+
+#include <cstdio>
+
+#include "agent/director.h"
+#include "app/cli_args.h"
+#include "app/commands.h"
+#include "app/run_setup.h"
+#include "core/errors.h"
+#include "core/fs_util.h"
+#include "core/log.h"
+#include "data/audio_io.h"
+
+namespace sa::app {
+
+int cmd_direct(const Words& words) {
+  std::vector<OptionSpec> specs = config_options();
+  specs.insert(
+      specs.end(),
+      {{"transcript", true, false, "word-level transcript JSON"},
+       {"audio-a", true, false, "person A's speech (length; voice activity without words)"},
+       {"audio-b", true, false, "person B's speech"},
+       {"duration", true, false, "seconds to direct (default: transcript or audio length)"},
+       {"out", true, false, "the signals file to write"}});
+  Args args(words, specs, {}, "direct");
+  if (args.help()) {
+    std::fputs(
+        ("Runs the Scene Designer and the Dynamic Controller over a conversation and writes\n"
+         "the direction as a signals file for 'generate --signals'.\n" +
+         args.usage())
+            .c_str(),
+        stdout);
+    return 0;
+  }
+  Config config = config_from_args(args);
+  apply_runtime(config.runtime);
+  const std::string out = args.require("out");
+  const std::string audio_a = args.get("audio-a", ""), audio_b = args.get("audio-b", "");
+  agent::Transcript transcript = agent::obtain_transcript(
+      config.agent, args.get("transcript", ""), audio_a, audio_b, run_dir(config) + "/llm_cache");
+  double duration = transcript.duration();
+  for (const std::string& a : {audio_a, audio_b}) {
+    if (!a.empty()) duration = std::max(duration, read_audio(a).duration());
+  }
+  if (args.has("duration")) {
+    char* end = nullptr;
+    duration = std::strtod(args.get("duration").c_str(), &end);
+    if (*end != '\0' || !(duration > 0))
+      throw UsageError("direct: --duration: expected seconds > 0, got '" + args.get("duration") +
+                       "'");
+  }
+  if (!(duration > 0)) throw InputError("direct: the conversation is empty (no words, no audio)");
+  auto director = agent::make_director(config);
+  agent::RoundPlan plan{double(config.data.clip_frames) / config.data.fps,
+                        double(config.infer.hop) / config.data.fps};
+  nlohmann::json j = agent::direct_conversation(*director, transcript, duration, plan);
+  write_file_atomic(out, j.dump(2) + "\n");
+  log::info("wrote {}: {} round(s), {} signal(s) ({} director)", out, j["rounds"].size(),
+            j["signals"].size(), director->name());
+  if (j["agent"].contains("usage")) {
+    for (const auto& [module, u] : j["agent"]["usage"].items()) {
+      log::info("  {}: {} call(s), {} from cache, {}+{} tokens", module, u["calls"].get<int>(),
+                u["cache_hits"].get<int>(), u["prompt_tokens"].get<long>(),
+                u["completion_tokens"].get<long>());
+    }
+  }
+  return 0;
+}
+
+}  // namespace sa::app

@@ -1,0 +1,220 @@
+// Whole director runs over a two-speaker transcript (rules and mock), their signals read back
+// by infer/'s parser; voice activity and transcription without a transcript file.
+#include "agent/director.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "agent/llm_director.h"
+#include "agent/rules_director.h"
+#include "data/audio_io.h"
+#include "infer/signals.h"
+#include "tests/agent/http_test_server.h"
+#include "tests/test_utils.h"
+
+namespace sa::agent {
+namespace {
+
+// Two friends in a cafe, 9 s.
+Transcript friends() {
+  Transcript t;
+  double at = 0.2;
+  auto say = [&](int who, const std::string& line) {
+    std::string w;
+    for (char c : line + " ") {
+      if (c != ' ') {
+        w += c;
+        continue;
+      }
+      t.words.push_back({who, w, at, at + 0.3});
+      at += 0.35;
+      w.clear();
+    }
+    at += 0.4;
+  };
+  say(0, "Hey buddy, I really love this coffee place");
+  say(1, "Yeah it's so cool");
+  say(0, "We should come here every weekend with the whole gang");
+  say(1, "Exactly");
+  return t;
+}
+
+Config base_config(const test::TempDir& dir) {
+  Config c;
+  c.run.dir = dir / "run";
+  return c;
+}
+
+TEST(Director, RulesRunGivesSignalsInferReadsBack) {
+  test::TempDir dir;
+  Config c = base_config(dir);
+  RulesDirector director(c);
+  Transcript t = friends();
+  nlohmann::json j = direct_conversation(director, t, t.duration(), RoundPlan{5.0, 2.5});
+  ASSERT_EQ(j["rounds"].size(), 3u);  // 0-5, 5-7.5 and 7.5-9.4 s
+  test::write_text(dir / "signals.json", j.dump(2));
+  SignalSet set = read_signals(dir / "signals.json");
+  // Friends: L-shaped at 0.85 m (social), B front-left of A.
+  ASSERT_TRUE(set.has_layout);
+  EXPECT_NEAR(set.layout.theta_deg, 45, 1e-9);
+  EXPECT_NEAR(set.layout.phi_deg, -45, 1e-9);
+  EXPECT_DOUBLE_EQ(set.layout.distance_m, 0.85);
+  EXPECT_EQ(set.posture[0], "sit");  // "coffee" seats them
+  EXPECT_EQ(j["scene"]["context"]["closeness"], "friendly");
+  // Round 0: A speaks most; B looks at A from A's first word for a long gaze, nods at "really"
+  // and mirrors the emphatic "really" (close partners).
+  bool gaze = false, nod = false, imitate = false;
+  for (const Signal& s : set.signals) {
+    if (s.start_s >= 5.0) continue;
+    gaze |= s.type == SignalType::kGaze && s.person == 1 && std::abs(s.start_s - 0.2) < 1e-9 &&
+            s.duration_s == 2.15;
+    nod |= s.type == SignalType::kNod && s.person == 1 && std::abs(s.start_s - 1.25) < 1e-9;
+    imitate |= s.type == SignalType::kImitate && s.person == 1;
+  }
+  EXPECT_TRUE(gaze);
+  EXPECT_TRUE(nod);
+  EXPECT_TRUE(imitate);
+  // Deterministic: a second run writes the same file.
+  RulesDirector again(c);
+  EXPECT_EQ(direct_conversation(again, t, t.duration(), RoundPlan{5.0, 2.5}).dump(), j.dump());
+}
+
+TEST(Director, AblationSwitchesSilenceTheModules) {
+  test::TempDir dir;
+  Config c = base_config(dir);
+  c.agent.gaze_predictor = false;
+  RulesDirector no_gaze(c);
+  Transcript t = friends();
+  SignalSet set;
+  direct_conversation(no_gaze, t, t.duration(), RoundPlan{5.0, 2.5}, &set);
+  for (const Signal& s : set.signals) EXPECT_NE(s.type, SignalType::kGaze);
+  c.agent.dynamic_controller = false;
+  RulesDirector no_dca(c);
+  direct_conversation(no_dca, t, t.duration(), RoundPlan{5.0, 2.5}, &set);
+  EXPECT_TRUE(set.signals.empty());
+  EXPECT_TRUE(set.has_layout);  // the Scene Designer still places them
+}
+
+std::string mock_replies() {
+  return R"({"replies": {
+    "dialogue_analyzer": [{"scenario":"two friends plan weekends in a cafe","relationship":"friends",
+      "closeness":"friendly","power":"equal","formality":"informal",
+      "emotion":{"a":"enthusiastic","b":"pleased"},"character":{"a":"outgoing","b":"relaxed"}}],
+    "spatial_planner": [{"reasoning":"relaxed chat","formation":"vis_a_vis","b_from_a":"front",
+      "a_from_b":"front","b_clock":[12,0],"a_clock":[11,50],"distance_class":"social",
+      "distance_cm":90,"posture_a":"stand","posture_b":"stand"}],
+    "spatial_predictor": [{"reasoning":"B leans in","formation":"vis_a_vis",
+      "a":{"adjust":false,"partner_direction":"front","partner_clock":[12,0],"move":[0,0]},
+      "b":{"adjust":true,"partner_direction":"front","partner_clock":[12,0],"move":[0,15]}}],
+    "gesture_sync": [{"reasoning":"B nods","synchrony":"meshing","initiator":"a","responder":"b",
+      "trigger":"love"}, "this is not json", "{\"still\": \"wrong\"}"],
+    "gaze_predictor": [{"reasoning":"B listens","a":{"action":"none","duration":"short","trigger":""},
+      "b":{"action":"look_at_partner","duration":"medium","trigger":"buddy"}}],
+    "decision_integrator": [{"reasoning":"","a":{"spatial":false,"gesture":false,"gaze":false},
+      "b":{"spatial":false,"gesture":true,"gaze":true}}]}})";
+}
+
+TEST(Director, MockLlmRunParsesEveryModule) {
+  test::TempDir dir;
+  test::write_text(dir / "mock.json", mock_replies());
+  Config c = base_config(dir);
+  c.agent.backend = "mock";
+  c.agent.mock_file = dir / "mock.json";
+  c.agent.cache = false;
+  auto director = make_director(c);
+  EXPECT_EQ(director->name(), "mock");
+  Transcript t = friends();
+  nlohmann::json j = direct_conversation(*director, t, t.duration(), RoundPlan{5.0, 2.5});
+  test::write_text(dir / "signals.json", j.dump(2));
+  SignalSet set = read_signals(dir / "signals.json");
+  EXPECT_NEAR(set.layout.theta_deg, 0, 1e-9);
+  EXPECT_NEAR(set.layout.phi_deg, 5, 1e-9);  // 11:50
+  EXPECT_DOUBLE_EQ(set.layout.distance_m, 0.9);
+  EXPECT_EQ(j["scene"]["context"]["relationship"], "friends");
+  // Round 0: the integrator keeps B's nod at "love" and B's gaze at "buddy", drops B's step.
+  std::vector<Signal> first;
+  for (const Signal& s : set.signals)
+    if (s.start_s < 5.0) first.push_back(s);
+  ASSERT_EQ(first.size(), 2u);
+  std::sort(first.begin(), first.end(),
+            [](const Signal& x, const Signal& y) { return x.start_s < y.start_s; });
+  EXPECT_EQ(first[0].type, SignalType::kGaze);
+  EXPECT_EQ(first[0].person, 1);
+  EXPECT_DOUBLE_EQ(first[0].start_s, 0.55);  // "buddy,"
+  EXPECT_DOUBLE_EQ(first[0].duration_s, 1.4);
+  EXPECT_EQ(first[1].type, SignalType::kNod);
+  EXPECT_EQ(first[1].person, 1);
+  EXPECT_DOUBLE_EQ(first[1].start_s, 1.6);  // "love"
+  // Rounds 1 and 2: the gesture reply is malformed, then schema-invalid on the re-ask (the
+  // last scripted reply repeats) -> no gesture signal, the other modules go on.
+  const auto& r1 = j["rounds"][1];
+  EXPECT_TRUE(r1["proposals"]["gesture_sync"].is_null());
+  for (const auto& s : r1["signals"]) EXPECT_NE(s["type"], "nod");
+  EXPECT_EQ(j["agent"]["usage"]["gesture_sync"]["failures"], 2);
+  EXPECT_EQ(j["agent"]["usage"]["gesture_sync"]["reasks"], 2);
+  EXPECT_EQ(j["agent"]["backend"], "mock");
+}
+
+// A tone burst track: speech-like energy on [t0, t1), silence elsewhere.
+void write_bursts(const std::string& path, const std::vector<std::pair<double, double>>& on,
+                  double len) {
+  Audio a;
+  a.sample_rate = 16000;
+  a.samples.assign(static_cast<size_t>(len * a.sample_rate), 0.0f);
+  for (auto [t0, t1] : on) {
+    for (size_t i = static_cast<size_t>(t0 * 16000); i < static_cast<size_t>(t1 * 16000); ++i)
+      a.samples[i] = 0.3f * std::sin(2 * M_PI * 220 * i / 16000.0);
+  }
+  write_wav(path, a);
+}
+
+TEST(Director, VoiceActivityStandsInForWords) {
+  test::TempDir dir;
+  write_bursts(dir / "a.wav", {{0.5, 2.0}, {6.0, 7.0}}, 8.0);
+  write_bursts(dir / "b.wav", {{2.5, 5.0}}, 8.0);
+  AgentConfig ac;
+  Transcript t = obtain_transcript(ac, "", dir / "a.wav", dir / "b.wav", "");
+  ASSERT_TRUE(t.from_voice_activity);
+  ASSERT_EQ(t.words.size(), 3u);
+  EXPECT_EQ(t.words[0].speaker, 0);
+  EXPECT_NEAR(t.words[0].start, 0.5, 0.03);
+  EXPECT_NEAR(t.words[0].end, 2.0, 0.03);
+  EXPECT_EQ(t.words[1].speaker, 1);
+  EXPECT_NEAR(t.words[1].start, 2.5, 0.03);
+  EXPECT_NEAR(t.words[1].end, 5.0, 0.03);
+  EXPECT_EQ(transcript_text(t, 0, 5), "A speaks (0.5-2.0 s)\nB speaks (2.5-5.0 s)\n");
+}
+
+TEST(Director, TranscriptionEndpointGivesWordsAndIsCached) {
+  int calls = 0;
+  test::HttpTestServer server([&calls](const test::HttpRequest& r) {
+    ++calls;
+    bool b = r.body.find("b.wav") != std::string::npos;
+    nlohmann::json words = b ? nlohmann::json::parse(R"([{"word":"yes","start":1.0,"end":1.2}])")
+                             : nlohmann::json::parse(R"([{"word":"hello","start":0.1,"end":0.4},
+                                                          {"word":"there","start":0.5,"end":0.8}])");
+    return test::HttpReply{200, nlohmann::json({{"text", "x"}, {"words", words}}).dump()};
+  });
+  test::TempDir dir;
+  write_bursts(dir / "a.wav", {{0.1, 0.8}}, 2.0);
+  write_bursts(dir / "b.wav", {{1.0, 1.2}}, 2.0);
+  AgentConfig ac;
+  ac.asr_base_url = server.url() + "/v1";
+  Transcript t = obtain_transcript(ac, "", dir / "a.wav", dir / "b.wav", dir / "cache");
+  ASSERT_EQ(t.words.size(), 3u);
+  EXPECT_EQ(t.words[0].word, "hello");
+  EXPECT_EQ(t.words[2].speaker, 1);
+  auto reqs = server.requests();
+  ASSERT_EQ(reqs.size(), 2u);
+  EXPECT_EQ(reqs[0].path, "/v1/audio/transcriptions");
+  EXPECT_NE(reqs[0].headers["content-type"].find("multipart/form-data"), std::string::npos);
+  EXPECT_NE(reqs[0].body.find("whisper-1"), std::string::npos);
+  EXPECT_NE(reqs[0].body.find("timestamp_granularities[]"), std::string::npos);
+  obtain_transcript(ac, "", dir / "a.wav", dir / "b.wav", dir / "cache");
+  EXPECT_EQ(calls, 2);  // the second time from the cache
+}
+
+}  // namespace
+}  // namespace sa::agent

@@ -8,10 +8,12 @@
 #include <cmath>
 
 #include "agent/llm_director.h"
+#include "agent/pose_image.h"
 #include "agent/rules_director.h"
 #include "data/audio_io.h"
 #include "infer/signals.h"
 #include "tests/agent/http_test_server.h"
+#include "tests/data/motion_fixtures.h"
 #include "tests/test_utils.h"
 
 namespace sa::agent {
@@ -155,6 +157,40 @@ TEST(Director, MockLlmRunParsesEveryModule) {
   EXPECT_EQ(j["agent"]["usage"]["gesture_sync"]["failures"], 2);
   EXPECT_EQ(j["agent"]["usage"]["gesture_sync"]["reasks"], 2);
   EXPECT_EQ(j["agent"]["backend"], "mock");
+}
+
+// The Visual Motion Descriptor: both poses drawn to a PNG and sent with the request.
+TEST(Director, VisualDescriptorSendsThePoseImage) {
+  test::TempDir dir;
+  test::write_text(dir / "mock.json", R"({"replies": {
+    "visual_descriptor": [{"a": "A raises the right hand", "b": "B stands with arms down"}],
+    "spatial_predictor": [{"reasoning":"","formation":"vis_a_vis",
+      "a":{"adjust":false,"partner_direction":"front","partner_clock":[12,0],"move":[0,0]},
+      "b":{"adjust":false,"partner_direction":"front","partner_clock":[12,0],"move":[0,0]}}],
+    "gesture_sync": [{"reasoning":"","synchrony":"none","initiator":"none","responder":"none","trigger":""}],
+    "gaze_predictor": [{"reasoning":"","a":{"action":"none","duration":"short","trigger":""},
+      "b":{"action":"none","duration":"short","trigger":""}}]}})");
+  Config c = base_config(dir);
+  c.agent.backend = "mock";
+  c.agent.mock_file = dir / "mock.json";
+  c.agent.visual_descriptor = true;
+  c.agent.cache = false;
+  LlmDirector director(c);
+  Motion a = test::make_motion(), b = test::make_motion();
+  RoundView view;
+  view.round = 1;
+  view.start_s = 5.0, view.end_s = 7.5;
+  view.person[1].body = {1.0, 0, M_PI};
+  view.motion[0] = &a, view.motion[1] = &b;
+  view.last_frame = 59;
+  nlohmann::json record;
+  director.direct_round(SceneDesign{}, view, friends(), record);
+  EXPECT_EQ(record["visual_descriptor"]["a"], "A raises the right hand");
+  EXPECT_EQ(director.client().usage()["visual_descriptor"].calls, 1);
+  std::string png = render_pose_png(a, b, 59);
+  ASSERT_GT(png.size(), 1000u);
+  EXPECT_EQ(png.substr(1, 3), "PNG");
+  EXPECT_EQ(render_layout_png({0, 0, 0}, {1, 0, M_PI}).substr(1, 3), "PNG");
 }
 
 // A tone burst track: speech-like energy on [t0, t1), silence elsewhere.

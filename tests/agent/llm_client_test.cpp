@@ -209,6 +209,20 @@ TEST(LlmClient, ApiKeyNeverReachesLogsOrCache) {
   }
 }
 
+TEST(LlmClient, VisionRequestsCarryTheImageAsADataUrl) {
+  AgentConfig config;
+  config.base_url = "http://127.0.0.1:1/v1";
+  OpenAiChat chat(config);
+  LlmRequest r = request();
+  r.messages[1].image_png = "PNGDATA";
+  auto body = chat.body(r, "vision-model");
+  EXPECT_EQ(body["model"], "vision-model");
+  const auto& content = body["messages"][1]["content"];
+  ASSERT_TRUE(content.is_array());
+  EXPECT_EQ(content[0]["type"], "text");
+  EXPECT_EQ(content[1]["image_url"]["url"], "data:image/png;base64," + base64("PNGDATA"));
+}
+
 TEST(JsonSchema, ReportsThePathOfTheFirstViolation) {
   EXPECT_EQ(validate_json(nlohmann::json::parse(R"({"look":"away","seconds":1})"), kSchema), "");
   EXPECT_EQ(validate_json(nlohmann::json::parse(R"({"look":"away"})"), kSchema),

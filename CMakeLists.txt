@@ -35,6 +35,7 @@ add_subdirectory(model)
 add_subdirectory(train)
 add_subdirectory(infer)
 add_subdirectory(agent)
+add_subdirectory(eval)
 add_subdirectory(app)
 
 if(SA_BUILD_TESTS)

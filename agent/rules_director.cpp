@@ -127,6 +127,7 @@ std::vector<Signal> RulesDirector::direct_round(const SceneDesign& scene, const 
     return {};
   }
   record["context"] = describe_view(view);
+  record["transcript"] = transcript_text(t, view.start_s, view.end_s);
   std::vector<Signal> out;
   nlohmann::json notes = nlohmann::json::array();
   auto [talk_a, talk_b] = t.talk_time(view.start_s, view.end_s);

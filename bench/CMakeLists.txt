@@ -11,3 +11,7 @@ sa_use_torch_pch(model_bench)
 add_executable(infer_bench infer_bench.cpp)
 target_link_libraries(infer_bench PRIVATE sa_infer)
 sa_use_torch_pch(infer_bench)
+
+add_executable(eval_bench eval_bench.cpp)
+target_link_libraries(eval_bench PRIVATE sa_eval)
+sa_use_torch_pch(eval_bench)

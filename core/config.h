@@ -144,6 +144,25 @@ struct AgentConfig {
   std::string asr_model = "whisper-1";
 };
 
+// Evaluation (paper "Quantitative Evaluation"; eval/README.md defines every metric).
+struct EvalConfig {
+  std::string fgd_extractor;  // default: <run.dir>/fgd_extractor.pt
+  int fgd_window = 60;        // frames per FGD window (2 s at 30 fps)
+  int fgd_hop = 30;
+  int fgd_latent = 64;
+  int64_t fgd_steps = 1500;
+  int fgd_batch = 64;
+  double fgd_lr = 1e-3;
+  int clip_frames = 150;           // the clip the per-clip values are over (5 s at 30 fps)
+  double beat_sigma_s = 0.1;       // BeatAlign's Gaussian width
+  int dmss_window = 30;            // T
+  int dmss_max_lag = 5;            // L
+  int bootstrap = 1000;            // resamples for the 95% intervals
+  int64_t seed = 0;                // the bootstrap's seed
+  double contact_height_m = 0.05;  // foot skating: contact below this above the clip's lowest
+  double contact_speed_mps = 0.5;  // and vertical speed below this
+};
+
 struct Config {
   RunConfig run;
   RuntimeConfig runtime;
@@ -154,6 +173,7 @@ struct Config {
   TrainConfig train;
   InferConfig infer;
   AgentConfig agent;
+  EvalConfig eval;
 
   std::string source_file;  // the top config file it was loaded from
 };

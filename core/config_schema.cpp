@@ -125,6 +125,24 @@ void visit(FieldVisitor& v, AgentConfig& c) {
   v.field("asr_model", c.asr_model);
 }
 
+void visit(FieldVisitor& v, EvalConfig& c) {
+  v.field("fgd_extractor", c.fgd_extractor);
+  v.field("fgd_window", c.fgd_window, between(8, 100000));
+  v.field("fgd_hop", c.fgd_hop, between(1, 100000));
+  v.field("fgd_latent", c.fgd_latent, between(2, 4096));
+  v.field("fgd_steps", c.fgd_steps, at_least(0));
+  v.field("fgd_batch", c.fgd_batch, between(1, 1 << 20));
+  v.field("fgd_lr", c.fgd_lr, positive());
+  v.field("clip_frames", c.clip_frames, between(2, 1000000));
+  v.field("beat_sigma_s", c.beat_sigma_s, positive());
+  v.field("dmss_window", c.dmss_window, between(3, 100000));
+  v.field("dmss_max_lag", c.dmss_max_lag, between(0, 100000));
+  v.field("bootstrap", c.bootstrap, between(0, 1000000));
+  v.field("seed", c.seed);
+  v.field("contact_height_m", c.contact_height_m, positive());
+  v.field("contact_speed_mps", c.contact_speed_mps, positive());
+}
+
 template <typename Section>
 void section(FieldVisitor& v, const char* key, Section& s) {
   v.section(key, [&s](FieldVisitor& inner) { visit(inner, s); });
@@ -142,6 +160,7 @@ void visit_config(FieldVisitor& v, Config& config) {
   section(v, "train", config.train);
   section(v, "infer", config.infer);
   section(v, "agent", config.agent);
+  section(v, "eval", config.eval);
 }
 
 void validate_config(const Config& c) {
@@ -154,6 +173,9 @@ void validate_config(const Config& c) {
     fail("infer.hop: " + std::to_string(c.infer.hop) + " exceeds data.clip_frames " +
          std::to_string(c.data.clip_frames));
   }
+  if (c.eval.dmss_max_lag >= c.eval.dmss_window)
+    fail("eval.dmss_max_lag: " + std::to_string(c.eval.dmss_max_lag) +
+         " must be below eval.dmss_window " + std::to_string(c.eval.dmss_window));
   for (const auto& [module, variant] : c.agent.module_variants) {
     if (variant != "baseline" && variant != "stepwise" && variant != "full")
       fail("agent.module_variants." + module + ": expected baseline|stepwise|full, got '" +

@@ -1,0 +1,115 @@
+// `socialagent train-fgd`, `socialagent evaluate` and `socialagent judge`.
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <numeric>
+
+#include "agent/llm_client.h"
+#include "agent/prompts.h"
+#include "app/cli_args.h"
+#include "app/commands.h"
+#include "app/run_setup.h"
+#include "core/errors.h"
+#include "core/fs_util.h"
+#include "core/log.h"
+#include "eval/evaluate.h"
+#include "eval/fgd.h"
+#include "eval/judge.h"
+
+namespace sa::app {
+namespace {
+
+bool help_requested(const Args& args, const char* text) {
+  if (!args.help()) return false;
+  std::fputs((std::string(text) + args.usage()).c_str(), stdout);
+  return true;
+}
+
+}  // namespace
+
+int cmd_train_fgd(const Words& words) {
+  Args args(words, config_options(), {}, "train-fgd");
+  if (help_requested(args,
+                     "Trains the FGD feature extractor (a motion autoencoder) on data.store.\n"))
+    return 0;
+  Config config = config_from_args(args);
+  apply_runtime(config.runtime);
+  eval::FgdInfo info = eval::train_fgd_extractor(config);
+  std::fputs(
+      fmt::format("reconstruction MSE {:.4f} (mean-window baseline {:.4f}) on held-out windows\n",
+                  info.reconstruction_mse, info.baseline_mse)
+          .c_str(),
+      stdout);
+  return 0;
+}
+
+int cmd_evaluate(const Words& words) {
+  std::vector<OptionSpec> specs = config_options();
+  specs.insert(specs.end(), {{"generated", true, true,
+                              "a folder of generate outputs, one sub-folder per session"},
+                             {"out", true, false, "the report folder"}});
+  Args args(words, specs, {}, "evaluate");
+  if (help_requested(args, "Scores generated conversations against the test split's real ones.\n"))
+    return 0;
+  Config config = config_from_args(args);
+  apply_runtime(config.runtime);
+  const std::string out = args.require("out");
+  std::vector<std::string> dirs = args.all("generated");
+  if (dirs.empty()) throw UsageError("evaluate: give at least one --generated DIR");
+  eval::Report report = eval::evaluate(config, dirs);
+  eval::write_report(out, report);
+  std::fputs(report.markdown.substr(0, report.markdown.find("\nValues")).c_str(), stdout);
+  log::info("wrote {}/metrics.json and {}/metrics.md", out, out);
+  return 0;
+}
+
+int cmd_judge(const Words& words) {
+  std::vector<OptionSpec> specs = config_options();
+  specs.insert(specs.end(), {{"direction", true, true, "a signals file from direct or generate"},
+                             {"out", true, false, "the report folder"}});
+  Args args(words, specs, {}, "judge");
+  if (help_requested(args, "Scores directions with an LLM judge (agent.backend openai or mock).\n"))
+    return 0;
+  Config config = config_from_args(args);
+  apply_runtime(config.runtime);
+  if (config.agent.backend != "openai" && config.agent.backend != "mock" &&
+      !(config.agent.backend == "auto" && !config.agent.base_url.empty()))
+    throw ConfigError(
+        config.source_file +
+        ": agent.backend: the judge needs an LLM (openai with agent.base_url, or mock)");
+  auto client = agent::make_llm_client(config.agent, run_dir(config));
+  agent::PromptLibrary prompts(config.agent);
+  nlohmann::json all = nlohmann::json::array();
+  std::string md =
+      "| direction | layout plausibility | behaviour appropriateness (mean) | rounds judged |\n| "
+      "--- | --- | --- | --- |\n";
+  for (const std::string& path : args.all("direction")) {
+    nlohmann::json d;
+    try {
+      d = nlohmann::json::parse(read_file(path));
+    } catch (const nlohmann::json::exception& e) {
+      throw InputError(fmt::format("{}: not valid JSON: {}", path, e.what()));
+    }
+    eval::JudgeScores s = eval::judge_direction(*client, prompts, d);
+    all.push_back({{"direction", path},
+                   {"layout", s.layout ? nlohmann::json(*s.layout) : nlohmann::json()},
+                   {"behaviour", s.behaviour},
+                   {"behaviour_mean",
+                    s.behaviour.empty() ? nlohmann::json() : nlohmann::json(s.mean_behaviour())},
+                   {"replies", s.record}});
+    md += fmt::format("| {} | {} | {} | {} |\n", path, s.layout ? std::to_string(*s.layout) : "—",
+                      s.behaviour.empty() ? "—" : fmt::format("{:.2f}", s.mean_behaviour()),
+                      s.behaviour.size());
+  }
+  const std::string out = args.require("out");
+  write_file_atomic(out + "/judge.json", nlohmann::json({{"judge_model", config.agent.model},
+                                                         {"backend", client->backend_name()},
+                                                         {"directions", all}})
+                                                 .dump(1) +
+                                             "\n");
+  write_file_atomic(out + "/judge.md", md);
+  std::fputs(md.c_str(), stdout);
+  return 0;
+}
+
+}  // namespace sa::app

@@ -1,0 +1,340 @@
+#include "eval/evaluate.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <random>
+#include <set>
+
+#include "core/errors.h"
+#include "core/fs_util.h"
+#include "core/log.h"
+#include "core/progress.h"
+#include "data/audio_io.h"
+#include "data/bvh.h"
+#include "data/clip_store.h"
+#include "data/manifest.h"
+#include "data/mel_features.h"
+#include "data/mirror.h"
+#include "data/motion_ops.h"
+#include "eval/fgd.h"
+#include "eval/frechet.h"
+#include "eval/metrics.h"
+
+namespace sa::eval {
+namespace {
+
+namespace fs = std::filesystem;
+
+const char* kMetrics[] = {"fgd", "beat_align", "fdd", "dmss", "div_k", "foot_skate"};
+
+struct Session {
+  std::string id;
+  Motion motion[2];
+  std::vector<double> onsets[2];  // seconds, each person's own track
+};
+
+struct Clip {
+  std::string id;  // session:start
+  double beat_align = 0, foot_skate = 0, dmss = 0;
+  Eigen::VectorXd kinetic[2];
+  GaussianStats latents, distances;
+};
+
+Motion load_motion(const std::string& path, double metres_per_unit, double fps) {
+  Motion m = bvh_to_motion(read_bvh(path));
+  if (metres_per_unit != 1.0) scale_motion(m, metres_per_unit);
+  return std::abs(m.fps - fps) < 1e-9 ? m : resample(m, fps);
+}
+
+std::vector<double> onsets_of(const std::string& audio_path, int channel,
+                              const BeatAlignOptions& o) {
+  Audio a = resample_audio(read_audio(audio_path, channel), 16000);
+  FeatureMatrix f = mel_features_at_hop(a);
+  std::vector<double> strength(f.rows());
+  for (int64_t r = 0; r < f.rows(); ++r) strength[r] = f(r, f.cols() - 1);
+  return audio_onsets(strength, 100.0, o);
+}
+
+// The clips of one session's (or one generated pair's) motion.
+std::vector<Clip> clips_of(const std::string& id, const Motion m[2],
+                           const std::vector<double> onsets[2], const Config& config,
+                           const JointSets& js, const FgdExtractor& fgd,
+                           const Eigen::Vector3d& forward) {
+  const EvalConfig& ec = config.eval;
+  const double fps = m[0].fps;
+  const int K = ec.clip_frames;
+  const int frames = std::min(m[0].frames, m[1].frames);
+  BeatAlignOptions bo;
+  bo.sigma_s = ec.beat_sigma_s;
+  FootSkateOptions fo{ec.contact_height_m, ec.contact_speed_mps};
+  std::vector<Clip> out;
+  for (int s = 0; s + K <= frames; s += K) {
+    Clip c;
+    c.id = fmt::format("{}:{}", id, s);
+    Positions p[2];
+    for (int q = 0; q < 2; ++q) {
+      Motion w = slice_motion(m[q], s, K);
+      p[q] = positions_of(w);
+      std::vector<double> on;
+      for (double t : onsets[q])
+        if (t >= s / fps && t < (s + K) / fps) on.push_back(t - s / fps);
+      c.beat_align += 0.5 * beat_align(motion_beats(p[q], js.upper, fps, bo), on, bo);
+      c.foot_skate += 0.5 * foot_skate(p[q], js.foot, fps, fo);
+      c.kinetic[q] = kinetic_features(p[q], fps);
+      c.latents.add(fgd.encode(w, forward));
+    }
+    c.dmss = dmss(joint_speeds(p[0], js.upper), joint_speeds(p[1], js.upper),
+                  DmssOptions{ec.dmss_window, ec.dmss_max_lag});
+    c.distances.add(distance_matrices(p[0], p[1], js.key()));
+    out.push_back(std::move(c));
+  }
+  return out;
+}
+
+struct Reference {
+  GaussianStats latents, distances;
+  Eigen::VectorXd kinetic_mean, kinetic_std;
+};
+
+nlohmann::json interval(std::vector<double> v) {
+  if (v.empty()) return nullptr;
+  std::sort(v.begin(), v.end());
+  auto at = [&](double q) {
+    return v[std::min(v.size() - 1, static_cast<size_t>(q * (v.size() - 1) + 0.5))];
+  };
+  return {at(0.025), at(0.975)};
+}
+
+// Every metric of one system: value, per-clip values, 95% bootstrap interval.
+nlohmann::json score(const std::vector<Clip>& clips, const Reference& ref, const Config& config) {
+  const int N = static_cast<int>(clips.size());
+  std::map<std::string, std::vector<double>> per;
+  Eigen::MatrixXd kin(2 * N, ref.kinetic_mean.size());
+  GaussianStats lat, dist;
+  for (int i = 0; i < N; ++i) {
+    per["beat_align"].push_back(clips[i].beat_align);
+    per["foot_skate"].push_back(clips[i].foot_skate);
+    per["dmss"].push_back(clips[i].dmss);
+    kin.row(2 * i) = clips[i].kinetic[0].transpose();
+    kin.row(2 * i + 1) = clips[i].kinetic[1].transpose();
+    lat.add(clips[i].latents);
+    dist.add(clips[i].distances);
+  }
+  std::vector<double> dk = div_k(kin, ref.kinetic_mean, ref.kinetic_std);
+  for (int i = 0; i < N; ++i) per["div_k"].push_back(0.5 * (dk[2 * i] + dk[2 * i + 1]));
+  const double fgd = frechet_distance(ref.latents, lat),
+               fdd = frechet_distance(ref.distances, dist);
+  // Per clip for the distribution metrics: the change when the clip is left out,
+  // FD(all) - FD(all but the clip) (positive: the clip pulls the set away from the real one).
+  for (int i = 0; i < N && N > 1; ++i) {
+    GaussianStats l = lat, d = dist;
+    l.add(clips[i].latents, -1.0), d.add(clips[i].distances, -1.0);
+    per["fgd"].push_back(fgd - frechet_distance(ref.latents, l));
+    per["fdd"].push_back(fdd - frechet_distance(ref.distances, d));
+  }
+  // Bootstrap over clips (fixed seed: reports reproduce).
+  std::mt19937_64 rng(static_cast<uint64_t>(config.eval.seed));
+  std::uniform_int_distribution<int> pick(0, std::max(0, N - 1));
+  std::map<std::string, std::vector<double>> boot;
+  for (int b = 0; b < config.eval.bootstrap && N > 0; ++b) {
+    std::vector<int> idx(N);
+    for (int& k : idx) k = pick(rng);
+    GaussianStats l, d;
+    for (const char* m : {"beat_align", "foot_skate", "dmss", "div_k"}) {
+      double s = 0;
+      for (int k : idx) s += per[m][k];
+      boot[m].push_back(s / N);
+    }
+    for (int k : idx) l.add(clips[k].latents), d.add(clips[k].distances);
+    boot["fgd"].push_back(frechet_distance(ref.latents, l));
+    boot["fdd"].push_back(frechet_distance(ref.distances, d));
+  }
+  nlohmann::json j;
+  j["clips"] = N;
+  for (const char* m : kMetrics) {
+    double value = 0;
+    if (std::string(m) == "fgd")
+      value = fgd;
+    else if (std::string(m) == "fdd")
+      value = fdd;
+    else {
+      for (double v : per[m]) value += v;
+      value = N ? value / N : 0.0;
+    }
+    j[m] = {{"value", value}, {"ci95", interval(boot[m])}, {"per_clip", per[m]}};
+  }
+  std::vector<std::string> ids;
+  for (const Clip& c : clips) ids.push_back(c.id);
+  j["clip_ids"] = ids;
+  return j;
+}
+
+std::string markdown(const nlohmann::json& metrics) {
+  std::string md =
+      "# Evaluation\n\n| system | clips | FGD ↓ | BeatAlign ↑ | FDD ↓ | DMSS ↑ | Div_k | foot "
+      "skate (m/s) ↓ |\n"
+      "| --- | --- | --- | --- | --- | --- | --- | --- |\n";
+  auto cell = [](const nlohmann::json& m) {
+    if (m["ci95"].is_null()) return fmt::format("{:.3f}", m["value"].get<double>());
+    return fmt::format("{:.3f} [{:.3f}, {:.3f}]", m["value"].get<double>(),
+                       m["ci95"][0].get<double>(), m["ci95"][1].get<double>());
+  };
+  for (const auto& s : metrics["systems"]) {
+    md += fmt::format("| {} | {} |", s["name"].get<std::string>(), s["clips"].get<int>());
+    for (const char* m : kMetrics) md += " " + cell(s[m]) + " |";
+    md += "\n";
+  }
+  md +=
+      "\nValues with bootstrap 95% intervals over clips. The `real` row is the test split's own "
+      "motion\n"
+      "(FGD and FDD against itself are 0; their intervals show the sampling spread).\n\n## "
+      "Parameters\n\n";
+  for (const auto& [k, v] : metrics["parameters"].items())
+    md += fmt::format("- `{}`: {}\n", k, v.dump());
+  md += "\nDefinitions: eval/README.md.\n";
+  return md;
+}
+
+}  // namespace
+
+Report evaluate(const Config& config, const std::vector<std::string>& generated_dirs) {
+  const EvalConfig& ec = config.eval;
+  if (config.data.manifest.empty())
+    throw ConfigError(config.source_file + ": data.manifest: required for evaluate");
+  Manifest manifest = read_manifest(config.data.manifest);
+  ClipStore store(config.data.store);
+  std::set<std::string> test;
+  for (int64_t c = 0; c < store.size(); ++c)
+    if (store.splits()[c] == "test") test.insert(store.sessions()[c]);
+  if (test.empty())
+    throw InputError(
+        fmt::format("{}: the store has no test split (data.test_fraction)", config.data.store));
+  Skeleton skeleton = store_skeleton(store.meta());
+  const Eigen::Vector3d forward =
+      skeleton_forward(skeleton, find_mirror_pairs(skeleton, config.data.mirror_pairs));
+  const JointSets js = joint_sets(skeleton, config.data.mirror_pairs);
+  const FgdExtractor fgd(fgd_extractor_path(config));
+  const double fps = config.data.fps;
+  BeatAlignOptions bo;
+  bo.sigma_s = ec.beat_sigma_s;
+  std::vector<const SessionEntry*> entries;
+  for (const SessionEntry& e : manifest.sessions) {
+    if (!test.count(e.id)) continue;
+    if (e.people.size() != 2 || e.people[0].bvh.empty() || e.people[1].bvh.empty()) {
+      log::warn("evaluate: test session {} has no motion for both people; skipped", e.id);
+      continue;
+    }
+    entries.push_back(&e);
+  }
+  // Every generated file is there before any work starts.
+  for (const std::string& dir : generated_dirs) {
+    for (const SessionEntry* e : entries) {
+      for (const char* p : {"a", "b"}) {
+        std::string path = fmt::format("{}/{}/person_{}.bvh", dir, e->id, p);
+        if (!fs::is_regular_file(path))
+          throw InputError(
+              fmt::format("{}: missing (the test split holds session {})", path, e->id));
+      }
+    }
+  }
+  std::vector<Session> sessions;
+  for (const SessionEntry* ep : entries) {
+    const SessionEntry& e = *ep;
+    Session s;
+    s.id = e.id;
+    for (int p = 0; p < 2; ++p) {
+      s.motion[p] = load_motion(e.people[p].bvh, manifest.metres_per_unit(), fps);
+      s.onsets[p] = onsets_of(e.people[p].audio, e.people[p].audio_channel, bo);
+    }
+    sessions.push_back(std::move(s));
+  }
+  Progress progress("evaluate", static_cast<int64_t>(sessions.size() * (1 + generated_dirs.size())),
+                    "sessions");
+  std::vector<Clip> real;
+  for (const Session& s : sessions) {
+    auto c = clips_of(s.id, s.motion, s.onsets, config, js, fgd, forward);
+    real.insert(real.end(), std::make_move_iterator(c.begin()), std::make_move_iterator(c.end()));
+    progress.advance(1, "real " + s.id);
+  }
+  if (real.empty())
+    throw InputError("evaluate: the test sessions hold no full clip of eval.clip_frames frames");
+  Reference ref;
+  Eigen::MatrixXd kin(2 * real.size(), real[0].kinetic[0].size());
+  for (size_t i = 0; i < real.size(); ++i) {
+    ref.latents.add(real[i].latents), ref.distances.add(real[i].distances);
+    kin.row(2 * i) = real[i].kinetic[0].transpose(),
+                kin.row(2 * i + 1) = real[i].kinetic[1].transpose();
+  }
+  ref.kinetic_mean = kin.colwise().mean().transpose();
+  ref.kinetic_std =
+      ((kin.rowwise() - ref.kinetic_mean.transpose()).colwise().squaredNorm() / kin.rows())
+          .cwiseSqrt()
+          .transpose();
+  Report report;
+  nlohmann::json& j = report.metrics;
+  j["systems"] = nlohmann::json::array();
+  nlohmann::json r = score(real, ref, config);
+  r["name"] = "real";
+  r["dir"] = config.data.manifest;
+  j["systems"].push_back(r);
+  for (const std::string& dir : generated_dirs) {
+    std::vector<Clip> clips;
+    for (const Session& s : sessions) {
+      Motion g[2];
+      for (int p = 0; p < 2; ++p) {
+        std::string path = fmt::format("{}/{}/person_{}.bvh", dir, s.id, p ? "b" : "a");
+        g[p] = load_motion(path, 1.0, fps);
+        if (g[p].joints() != skeleton.size())
+          throw InputError(fmt::format("{}: {} joints, the dataset's skeleton has {}", path,
+                                       g[p].joints(), skeleton.size()));
+      }
+      auto c = clips_of(s.id, g, s.onsets, config, js, fgd, forward);
+      clips.insert(clips.end(), std::make_move_iterator(c.begin()),
+                   std::make_move_iterator(c.end()));
+      progress.advance(1, fs::path(dir).filename().string() + " " + s.id);
+    }
+    nlohmann::json sj = score(clips, ref, config);
+    sj["name"] = fs::path(dir).lexically_normal().filename().string();
+    if (sj["name"] == "") sj["name"] = dir;
+    sj["dir"] = dir;
+    j["systems"].push_back(sj);
+  }
+  std::vector<std::string> ids;
+  for (const Session& s : sessions) ids.push_back(s.id);
+  j["sessions"] = ids;
+  const auto& fi = fgd.info();
+  j["parameters"] = {{"fps", fps},
+                     {"clip_frames", ec.clip_frames},
+                     {"fgd_extractor", fgd_extractor_path(config)},
+                     {"fgd_window", fi.window},
+                     {"fgd_hop", fi.hop},
+                     {"fgd_latent", fi.latent},
+                     {"fgd_reconstruction_mse", fi.reconstruction_mse},
+                     {"beat_sigma_s", ec.beat_sigma_s},
+                     {"beat_smooth_s", bo.smooth_s},
+                     {"beat_min_separation_s", bo.min_separation_s},
+                     {"dmss_window", ec.dmss_window},
+                     {"dmss_max_lag", ec.dmss_max_lag},
+                     {"fdd_joints",
+                      [&] {
+                        std::vector<std::string> n;
+                        for (int k : js.key()) n.push_back(skeleton.names[k]);
+                        return n;
+                      }()},
+                     {"upper_body_joints", static_cast<int>(js.upper.size())},
+                     {"contact_height_m", ec.contact_height_m},
+                     {"contact_speed_mps", ec.contact_speed_mps},
+                     {"bootstrap", ec.bootstrap},
+                     {"seed", ec.seed}};
+  report.markdown = markdown(j);
+  return report;
+}
+
+void write_report(const std::string& out_dir, const Report& report) {
+  write_file_atomic(out_dir + "/metrics.json", report.metrics.dump(1) + "\n");
+  write_file_atomic(out_dir + "/metrics.md", report.markdown);
+}
+
+}  // namespace sa::eval

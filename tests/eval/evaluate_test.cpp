@@ -1,0 +1,106 @@
+// train-fgd and evaluate end to end on a small dataset: copies of the real test sessions
+// score near the real row; perturbed copies score worse, FGD and FDD growing with the
+// perturbation.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <random>
+
+#include "core/config.h"
+#include "data/bvh.h"
+#include "data/preprocess.h"
+#include "eval/fgd.h"
+#include "tests/data/dataset_fixtures.h"
+#include "tests/test_utils.h"
+
+namespace sa::eval {
+namespace {
+
+// Writes session `id`'s real BVH pair into `dir/id/`, with rotation noise of `sigma_deg` and
+// person B shifted by `shift_m` along x (cm in the source, metres in the output).
+void write_generated(const std::string& data, const std::string& dir, const std::string& id,
+                     double sigma_deg, double shift_m, uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> g;
+  for (const char* p : {"a", "b"}) {
+    Bvh bvh = read_bvh(data + "/" + id + "_" + p + ".bvh");
+    for (int f = 0; f < bvh.frames; ++f) {
+      double* v = bvh.values.data() + static_cast<size_t>(f) * bvh.channel_count;
+      for (int c = 3; c < bvh.channel_count; ++c) v[c] += sigma_deg * g(rng);
+      if (p[0] == 'b') v[0] += 100 * shift_m * (1 + 0.5 * std::sin(0.05 * f));
+    }
+    Motion m = bvh_to_motion(bvh);
+    scale_motion(m, 0.01);
+    write_bvh(dir + "/" + id + "/person_" + p + ".bvh", motion_to_bvh(m, parse_euler_order("ZXY")));
+  }
+}
+
+TEST(Evaluate, RanksPerturbedSystemsAndWritesReports) {
+  test::TempDir dir;
+  Config c;
+  c.data.manifest = test::make_generic_dataset(dir / "data", 4);
+  c.data.store = dir / "store.h5";
+  c.data.val_fraction = 0, c.data.test_fraction = 0.25;
+  c.run.dir = dir / "run";
+  c.eval.clip_frames = 60, c.eval.fgd_window = 30, c.eval.fgd_hop = 10;
+  c.eval.fgd_steps = 300, c.eval.fgd_latent = 16, c.eval.bootstrap = 200;
+  preprocess(c);
+  const std::string cfg = dir / "c.yaml";
+  test::write_text(cfg, dump_config(c));
+  auto r = test::run_shell(test::cli() + " train-fgd --config " + cfg);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("reconstruction MSE"), std::string::npos);
+  FgdExtractor fgd(dir / "run/fgd_extractor.pt");
+  EXPECT_LT(fgd.info().reconstruction_mse, fgd.info().baseline_mse);
+  std::string generated;
+  const double levels[][2] = {{0, 0}, {3, 0.1}, {10, 0.3}};
+  for (int k = 0; k < 3; ++k) {
+    std::string sys = dir / ("sys" + std::to_string(k));
+    for (const char* id : {"s00", "s01", "s02", "s03"})
+      write_generated(dir / "data", sys, id, levels[k][0], levels[k][1], 11 + k);
+    generated += " --generated " + sys;
+  }
+  r = test::run_shell(test::cli() + " evaluate --config " + cfg + generated + " --out " +
+                      (dir / "report"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  auto j = nlohmann::json::parse(test::read_text(dir / "report/metrics.json"));
+  ASSERT_EQ(j["systems"].size(), 4u);  // real + three
+  EXPECT_EQ(j["systems"][0]["name"], "real");
+  EXPECT_EQ(j["sessions"].size(), 1u);
+  const auto& exact = j["systems"][1];
+  EXPECT_EQ(exact["clips"], 4);  // 240 frames / 60
+  for (const char* m : {"fgd", "beat_align", "fdd", "dmss", "div_k", "foot_skate"}) {
+    ASSERT_TRUE(exact.contains(m)) << m;
+    EXPECT_EQ(exact[m]["per_clip"].size(), 4u) << m;
+    ASSERT_TRUE(exact[m]["ci95"].is_array()) << m;
+    EXPECT_LE(exact[m]["ci95"][0].get<double>(), exact[m]["ci95"][1].get<double>()) << m;
+  }
+  // The exact copy matches the real row; FGD and FDD grow with the perturbation.
+  EXPECT_NEAR(exact["fgd"]["value"].get<double>(), 0.0, 1e-6);
+  EXPECT_NEAR(exact["fdd"]["value"].get<double>(), 0.0, 1e-6);
+  EXPECT_NEAR(exact["dmss"]["value"].get<double>(), j["systems"][0]["dmss"]["value"].get<double>(),
+              1e-9);
+  double fgd_last = -1, fdd_last = -1;
+  for (int k = 1; k <= 3; ++k) {
+    const double fgd_k = j["systems"][k]["fgd"]["value"].get<double>();
+    const double fdd_k = j["systems"][k]["fdd"]["value"].get<double>();
+    EXPECT_GT(fgd_k, fgd_last) << k;
+    EXPECT_GT(fdd_k, fdd_last) << k;
+    fgd_last = fgd_k, fdd_last = fdd_k;
+  }
+  std::string md = test::read_text(dir / "report/metrics.md");
+  std::printf("%s\n", md.substr(0, md.find("\nValues")).c_str());
+  EXPECT_NE(md.find("| sys2 | 4 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("`dmss_window`: 30"), std::string::npos) << md;
+  // A missing session folder is named in one line.
+  r = test::run_shell(test::cli() + " evaluate --config " + cfg + " --generated " +
+                      (dir / "nothing") + " --out " + (dir / "r2"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(test::count_lines(r.output), 1) << r.output;
+  EXPECT_NE(r.output.find("missing (the test split holds session"), std::string::npos) << r.output;
+}
+
+}  // namespace
+}  // namespace sa::eval

@@ -1,0 +1,176 @@
+// Known answers for the Fréchet distance and the per-clip metrics.
+#include "eval/metrics.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+
+#include <cmath>
+#include <random>
+
+#include "eval/frechet.h"
+#include "eval/joint_sets.h"
+#include "tests/data/motion_fixtures.h"
+
+namespace sa::eval {
+namespace {
+
+Eigen::MatrixXd gaussian_samples(int n, const Eigen::VectorXd& mu, const Eigen::MatrixXd& cov,
+                                 uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> g;
+  Eigen::MatrixXd l = cov.llt().matrixL();
+  Eigen::MatrixXd out(n, mu.size());
+  for (int i = 0; i < n; ++i) {
+    Eigen::VectorXd z(mu.size());
+    for (int k = 0; k < mu.size(); ++k) z(k) = g(rng);
+    out.row(i) = (mu + l * z).transpose();
+  }
+  return out;
+}
+
+TEST(Frechet, OfASetWithItselfIsZero) {
+  Eigen::MatrixXd cov(3, 3);
+  cov << 2, 0.5, 0.1, 0.5, 1, 0.2, 0.1, 0.2, 0.5;
+  Eigen::MatrixXd x = gaussian_samples(500, Eigen::Vector3d(1, 2, 3), cov, 1);
+  GaussianStats a, b;
+  a.add(x), b.add(x);
+  EXPECT_NEAR(frechet_distance(a, b), 0.0, 1e-9);
+}
+
+TEST(Frechet, MatchesTheClosedForm) {
+  // Diagonal covariances: FD = |mu1 - mu2|^2 + sum (sqrt(s1) - sqrt(s2))^2.
+  Eigen::Vector3d m1(0, 0, 0), m2(1, -2, 0.5);
+  Eigen::MatrixXd s1 = Eigen::Vector3d(1, 4, 9).asDiagonal(),
+                  s2 = Eigen::Vector3d(4, 1, 9).asDiagonal();
+  EXPECT_NEAR(frechet_distance(m1, s1, m2, s2), 1 + 4 + 0.25 + 1 + 1 + 0, 1e-10);
+  // Rotated by the same orthogonal matrix: the same distance (the trace term is invariant).
+  Eigen::Matrix3d r =
+      Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  EXPECT_NEAR(frechet_distance(r * m1, r * s1 * r.transpose(), r * m2, r * s2 * r.transpose()),
+              7.25, 1e-9);
+  // Non-commuting 2-D case against the explicit formula tr(S1 + S2 - 2 sqrt(S1 S2)) computed by
+  // the eigenvalues of S1 S2 (real, non-negative for SPD S1, S2).
+  Eigen::Matrix2d a, b;
+  a << 2, 1, 1, 2;
+  b << 1, 0, 0, 3;
+  Eigen::EigenSolver<Eigen::Matrix2d> es(a * b);
+  double cross = es.eigenvalues().real().cwiseSqrt().sum();
+  EXPECT_NEAR(frechet_distance(Eigen::Vector2d::Zero(), a, Eigen::Vector2d::Zero(), b),
+              a.trace() + b.trace() - 2 * cross, 1e-10);
+  // A rank-deficient covariance (round-off negative eigenvalues) stays finite and >= 0.
+  Eigen::MatrixXd rank1 = Eigen::Vector3d(1, 1, 1) * Eigen::RowVector3d(1, 1, 1);
+  double fd = frechet_distance(m1, rank1, m1, rank1);
+  EXPECT_GE(fd, 0.0);
+  EXPECT_LT(fd, 1e-6);
+  // Sufficient statistics give the sample estimate.
+  Eigen::MatrixXd x = gaussian_samples(20000, m2, s2, 3);
+  GaussianStats st;
+  st.add(x);
+  EXPECT_NEAR(frechet_distance(st.mean(), st.covariance(), m2, s2), 0.0, 0.02);
+}
+
+TEST(Dmss, ShiftedCopyIsOneAndIndependentNoiseNearZero) {
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> g;
+  const int F = 300, J = 6;
+  Eigen::MatrixXd a(F, J), b(F, J), noise(F, J);
+  for (int f = 0; f < F; ++f)
+    for (int j = 0; j < J; ++j) a(f, j) = g(rng), noise(f, j) = g(rng);
+  for (int f = 0; f < F; ++f) b.row(f) = a.row(std::max(0, f - 3));  // II follows I by 3 frames
+  EXPECT_NEAR(dmss(a, b), 1.0, 1e-9);
+  EXPECT_NEAR(dmss(b, a), 1.0, 1e-9);
+  double independent = dmss(a, noise);
+  EXPECT_LT(std::abs(independent), 0.2) << independent;
+}
+
+TEST(BeatAlign, BeatsOnTheOnsetsScoreOne) {
+  std::vector<double> onsets = {0.5, 1.2, 2.0, 3.1};
+  EXPECT_DOUBLE_EQ(beat_align(onsets, onsets), 1.0);
+  // One beat 0.1 s off (sigma 0.1): exp(-0.5) for that beat.
+  EXPECT_NEAR(beat_align({0.5, 1.3}, onsets), 0.5 * (1 + std::exp(-0.5)), 1e-12);
+  EXPECT_DOUBLE_EQ(beat_align({}, onsets), 0.0);
+  // Motion beats come from speed minima: a hand moving with speed |sin(pi t)| stops at every
+  // whole second.
+  const double fps = 30;
+  Positions p = Positions::Zero(121, 3);
+  double x = 0;
+  for (int f = 1; f < 121; ++f) {
+    x += std::abs(std::sin(M_PI * (f - 0.5) / fps)) / fps;
+    p(f, 0) = x;
+  }
+  auto beats = motion_beats(p, {0}, fps);
+  ASSERT_EQ(beats.size(), 3u);
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(beats[k], k + 1.0, 1.0 / fps);
+  // Onset peaks above mean + 1 std.
+  std::vector<double> strength(200, 0.0);
+  strength[50] = 5, strength[120] = 4, strength[121] = 1;
+  auto on = audio_onsets(strength, 100.0);
+  ASSERT_EQ(on.size(), 2u);
+  EXPECT_DOUBLE_EQ(on[0], 0.5);
+  EXPECT_DOUBLE_EQ(on[1], 1.2);
+}
+
+TEST(FootSkate, PlantedFootIsZeroSlidingFootItsSpeed) {
+  const double fps = 30;
+  const int feet[2] = {0, 1};
+  Positions p = Positions::Zero(60, 6);
+  for (int f = 0; f < 60; ++f) p(f, 3) = 0.5, p(f, 4) = 0.02;  // both planted
+  EXPECT_DOUBLE_EQ(foot_skate(p, feet, fps), 0.0);
+  for (int f = 0; f < 60; ++f) p(f, 0) = 0.01 * f;  // foot 0 slides 0.3 m/s on the floor
+  EXPECT_NEAR(foot_skate(p, feet, fps), 0.5 * 0.3, 1e-9);
+  for (int f = 0; f < 60; ++f) p(f, 1) = 0.02 * f;  // foot 0 also rises at 0.6 m/s: no contact
+  EXPECT_DOUBLE_EQ(foot_skate(p, feet, fps), 0.0);
+}
+
+TEST(DivK, MeanPairwiseDistanceOfStandardisedFeatures) {
+  Eigen::MatrixXd f(3, 2);
+  f << 0, 0, 3, 0, 0, 4;
+  auto per = div_k(f, Eigen::Vector2d::Zero(), Eigen::Vector2d::Ones());
+  EXPECT_NEAR(per[0], (3 + 4) / 2.0, 1e-12);
+  EXPECT_NEAR(per[1], (3 + 5) / 2.0, 1e-12);
+  EXPECT_NEAR(per[2], (4 + 5) / 2.0, 1e-12);
+  auto scaled = div_k(2 * f, Eigen::Vector2d::Zero(), Eigen::Vector2d(2, 2));
+  EXPECT_NEAR(scaled[0], per[0], 1e-12);
+  // Kinetic features: a joint moving at 1 m/s horizontally has mean squared speed 1.
+  Positions p = Positions::Zero(31, 3);
+  for (int f = 0; f < 31; ++f) p(f, 0) = f / 30.0;
+  Eigen::VectorXd k = kinetic_features(p, 30);
+  EXPECT_NEAR(k(0), 1.0, 1e-9);
+  EXPECT_NEAR(k(1), 0.0, 1e-12);
+  EXPECT_NEAR(k(2), 0.0, 1e-9);
+}
+
+TEST(Fdd, GrowsAsThePairIsPerturbedMore) {
+  Motion m = test::make_motion("ZXY", 150, 30);
+  JointSets js = joint_sets(m.skeleton);
+  EXPECT_EQ(m.skeleton.names[js.head], "Head");
+  EXPECT_EQ(m.skeleton.names[js.hand[0]], "LeftHand");
+  EXPECT_EQ(m.skeleton.names[js.foot[1]], "RightFoot");
+  Positions a = positions_of(m);
+  Positions b = a;
+  for (int f = 0; f < b.rows(); ++f)
+    for (int j = 0; j < b.cols() / 3; ++j) b(f, 3 * j) += 1.0;  // B stands 1 m along x
+  GaussianStats real;
+  real.add(distance_matrices(a, b, js.key()));
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> g;
+  double last = -1;
+  for (double level : {0.0, 0.05, 0.15, 0.4}) {
+    Positions c = b;
+    for (int f = 0; f < c.rows(); ++f) {
+      double shift = level * (1 + 0.5 * std::sin(f * 0.1));  // B drifts
+      for (int j = 0; j < c.cols() / 3; ++j)
+        c(f, 3 * j) += shift, c(f, 3 * j + 2) += level * g(rng);
+    }
+    GaussianStats gen;
+    gen.add(distance_matrices(a, c, js.key()));
+    double fd = frechet_distance(real, gen);
+    EXPECT_GT(fd, last) << level;
+    last = fd;
+  }
+}
+
+}  // namespace
+}  // namespace sa::eval

@@ -11,6 +11,7 @@
 #include "core/log.h"
 #include "data/adapters.h"
 #include "data/preprocess.h"
+#include "data/synthetic.h"
 
 namespace sa::app {
 namespace {
@@ -71,15 +72,49 @@ int dataset_manifest(const Words& words) {
 
 }  // namespace
 
+int dataset_synthetic(const Words& words) {
+  Args args(words,
+            {{"out", true, false, "the corpus folder (manifest.yaml, BVH, WAV, states, words)"},
+             {"sessions", true, false, "number of conversations (default 4)"},
+             {"seconds", true, false, "seconds per conversation (default 60)"},
+             {"seed", true, false, "the random seed (default 0)"}},
+            {}, "dataset synthetic");
+  if (args.help()) {
+    std::fputs(("Writes a synthetic two-person corpus (procedural motion, espeak-ng speech).\n" +
+                args.usage())
+                   .c_str(),
+               stdout);
+    return 0;
+  }
+  auto number = [&](const char* key, double fallback, double lo) {
+    if (!args.has(key)) return fallback;
+    char* end = nullptr;
+    double v = std::strtod(args.get(key).c_str(), &end);
+    if (*end != '\0' || !(v >= lo))
+      throw UsageError(fmt::format("dataset synthetic: --{}: expected a number >= {}, got '{}'",
+                                   key, lo, args.get(key)));
+    return v;
+  };
+  SyntheticOptions o;
+  o.sessions = static_cast<int>(number("sessions", o.sessions, 1));
+  o.seconds = number("seconds", o.seconds, 6);
+  o.seed = static_cast<uint64_t>(number("seed", 0, 0));
+  std::string manifest = write_synthetic_corpus(args.require("out"), o);
+  log::info("wrote {}: {} sessions of {:.0f} s", manifest, o.sessions, o.seconds);
+  return 0;
+}
+
 int cmd_dataset(const Words& words) {
   if (words.empty() || words[0] == "--help" || words[0] == "-h") {
     std::fputs(
-        "usage: socialagent dataset manifest --layout photoreal|interact ROOT --out M.yaml\n",
+        "usage: socialagent dataset manifest --layout photoreal|interact ROOT --out M.yaml\n"
+        "       socialagent dataset synthetic --out DIR [--sessions N] [--seconds S] [--seed N]\n",
         stdout);
     return words.empty() ? 2 : 0;
   }
   if (words[0] == "manifest") return dataset_manifest(Words(words.begin() + 1, words.end()));
-  throw UsageError("dataset: unknown action '" + words[0] + "' (manifest)");
+  if (words[0] == "synthetic") return dataset_synthetic(Words(words.begin() + 1, words.end()));
+  throw UsageError("dataset: unknown action '" + words[0] + "' (manifest | synthetic)");
 }
 
 int cmd_preprocess(const Words& words) {

@@ -21,6 +21,7 @@ add_library(sa_data
   preprocess.cpp
   rotations.cpp
   safetensors.cpp
+  synthetic.cpp
   wavlm/attention.cpp
   wavlm/encoder_layer.cpp
   wavlm/feature_encoder.cpp

@@ -26,8 +26,8 @@ sa_add_test_suite(test_data
           data/motion_test.cpp data/fk_torch_test.cpp data/audio_test.cpp
           data/manifest_test.cpp data/preprocess_test.cpp
           data/wavlm/wavlm_reference_test.cpp data/wavlm/relative_position_bias_test.cpp
-          data/wavlm/wavlm_model_test.cpp
-  LIBS sa_data nlohmann_json::nlohmann_json)
+          data/wavlm/wavlm_model_test.cpp data/synthetic_test.cpp
+  LIBS sa_data sa_train nlohmann_json::nlohmann_json)
 sa_use_torch_pch(test_data)
 
 sa_add_test_suite(test_model

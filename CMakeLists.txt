@@ -36,6 +36,7 @@ add_subdirectory(train)
 add_subdirectory(infer)
 add_subdirectory(agent)
 add_subdirectory(eval)
+add_subdirectory(experiments)
 add_subdirectory(app)
 
 if(SA_BUILD_TESTS)

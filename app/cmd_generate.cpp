@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <set>
 
 #include "agent/director.h"
 #include "app/cli_args.h"
@@ -13,57 +14,35 @@
 #include "core/fs_util.h"
 #include "core/log.h"
 #include "data/audio_features.h"
+#include "data/clip_store.h"
+#include "data/manifest.h"
 #include "infer/dyad_generator.h"
 #include "infer/video.h"
 
 namespace sa::app {
 
-int cmd_generate(const Words& words) {
-  std::vector<OptionSpec> specs = config_options();
-  specs.insert(specs.end(),
-               {{"audio-a", true, false, "person A's speech"},
-                {"audio-b", true, false, "person B's speech"},
-                {"transcript", true, false, "word-level transcript JSON (for the director)"},
-                {"signals", true, false, "replay a signals file instead of calling the director"},
-                {"no-agent", false, false, "generate without the director's signals"},
-                {"seed", true, false, "the sampling seed (default runtime.seed)"},
-                {"checkpoint", true, false, "default <run.dir>/checkpoints/last.pt"},
-                {"out", true, false, "the output folder"}});
-  Args args(words, specs, {}, "generate");
-  if (args.help()) {
-    std::fputs(
-        ("Generates both people's motion for a two-track conversation.\n" + args.usage()).c_str(),
-        stdout);
-    return 0;
-  }
-  Config config = config_from_args(args);
-  apply_runtime(config.runtime);
-  const std::string audio_a = args.require("audio-a"), audio_b = args.require("audio-b"),
-                    out = args.require("out");
-  std::string checkpoint = args.get("checkpoint", config.infer.checkpoint);
-  if (checkpoint.empty()) checkpoint = run_dir(config) + "/checkpoints/last.pt";
-  if (!std::filesystem::is_regular_file(checkpoint)) {
-    throw InputError(
-        fmt::format("{}: no trained checkpoint; run 'socialagent train --config {}' first",
-                    checkpoint, config.source_file));
-  }
-  uint64_t seed = static_cast<uint64_t>(config.runtime.seed);
-  if (args.has("seed")) {
-    char* end = nullptr;
-    seed = std::strtoull(args.get("seed").c_str(), &end, 10);
-    if (*end != '\0')
-      throw UsageError("generate: --seed: expected a non-negative integer, got '" +
-                       args.get("seed") + "'");
-  }
+namespace {
+
+struct GenerateRequest {
+  std::string audio_a, audio_b, transcript, signals, out;
+  bool no_agent = false;
+  uint64_t seed = 0;
+};
+
+// One conversation: the director (or a replayed direction), the rounds, the outputs.
+void generate_one(const Config& config, DyadGenerator& generator, const CheckpointMeta& meta,
+                  const std::string& checkpoint, const GenerateRequest& req) {
+  const std::string &audio_a = req.audio_a, &audio_b = req.audio_b, &out = req.out;
+  const uint64_t seed = req.seed;
   SignalSet signals;
   std::unique_ptr<agent::Director> director;
   agent::SceneDesign scene;
   agent::Transcript transcript;
-  if (args.has("signals")) {
-    signals = read_signals(args.get("signals"));
-  } else if (!args.has("no-agent")) {
-    transcript = agent::obtain_transcript(config.agent, args.get("transcript", ""), audio_a,
-                                          audio_b, run_dir(config) + "/llm_cache");
+  if (!req.signals.empty()) {
+    signals = read_signals(req.signals);
+  } else if (!req.no_agent) {
+    transcript = agent::obtain_transcript(config.agent, req.transcript, audio_a, audio_b,
+                                          run_dir(config) + "/llm_cache");
     director = agent::make_director(config);
     scene = director->design_scene(transcript);
     signals.has_layout = true;
@@ -77,8 +56,6 @@ int cmd_generate(const Words& words) {
       return director->direct_round(scene, view, transcript, record);
     };
   }
-  DyadGenerator generator = load_generator(checkpoint, config);
-  CheckpointMeta meta = read_checkpoint_meta(checkpoint);
   Config trained = parse_config_text(meta.config_yaml, checkpoint + " (config)");
   AudioFeatureOptions ao = audio_feature_options(trained.audio, meta.store.fps);
   FeatureMatrix fa = audio_features(audio_a, -1, ao), fb = audio_features(audio_b, -1, ao);
@@ -102,7 +79,7 @@ int cmd_generate(const Words& words) {
     sj["agent"] = director->summary();
     sj["transcript_source"] = transcript.from_voice_activity ? "voice activity" : "words";
   } else {
-    sj["agent"] = {{"backend", args.has("signals") ? "replay " + args.get("signals") : "none"}};
+    sj["agent"] = {{"backend", !req.signals.empty() ? "replay " + req.signals : "none"}};
   }
   sj["checkpoint"] = checkpoint;
   sj["seed"] = seed;
@@ -117,6 +94,81 @@ int cmd_generate(const Words& words) {
   double seconds = dyad.motion[0].frames / dyad.motion[0].fps;
   log::info("wrote {}: {} frames ({:.1f} s) per person; network {:.1f} s, other {:.1f} s", out,
             dyad.motion[0].frames, seconds, dyad.network_s, dyad.other_s);
+}
+
+}  // namespace
+
+int cmd_generate(const Words& words) {
+  std::vector<OptionSpec> specs = config_options();
+  specs.insert(specs.end(),
+               {{"audio-a", true, false, "person A's speech"},
+                {"audio-b", true, false, "person B's speech"},
+                {"transcript", true, false, "word-level transcript JSON (for the director)"},
+                {"signals", true, false, "replay a signals file instead of calling the director"},
+                {"no-agent", false, false, "generate without the director's signals"},
+                {"seed", true, false, "the sampling seed (default runtime.seed)"},
+                {"checkpoint", true, false, "default <run.dir>/checkpoints/last.pt"},
+                {"split", true, false,
+                 "instead of --audio-a/--audio-b: every two-person session of this split of "
+                 "data.store (audio and transcripts from data.manifest), into OUT/<session>"},
+                {"out", true, false, "the output folder"}});
+  Args args(words, specs, {}, "generate");
+  if (args.help()) {
+    std::fputs(
+        ("Generates both people's motion for a two-track conversation.\n" + args.usage()).c_str(),
+        stdout);
+    return 0;
+  }
+  Config config = config_from_args(args);
+  apply_runtime(config.runtime);
+  const std::string out = args.require("out");
+  std::string checkpoint = args.get("checkpoint", config.infer.checkpoint);
+  if (checkpoint.empty()) checkpoint = run_dir(config) + "/checkpoints/last.pt";
+  if (!std::filesystem::is_regular_file(checkpoint)) {
+    throw InputError(
+        fmt::format("{}: no trained checkpoint; run 'socialagent train --config {}' first",
+                    checkpoint, config.source_file));
+  }
+  uint64_t seed = static_cast<uint64_t>(config.runtime.seed);
+  if (args.has("seed")) {
+    char* end = nullptr;
+    seed = std::strtoull(args.get("seed").c_str(), &end, 10);
+    if (*end != '\0')
+      throw UsageError("generate: --seed: expected a non-negative integer, got '" +
+                       args.get("seed") + "'");
+  }
+  DyadGenerator generator = load_generator(checkpoint, config);
+  CheckpointMeta meta = read_checkpoint_meta(checkpoint);
+  if (!args.has("split")) {
+    GenerateRequest req{args.require("audio-a"),
+                        args.require("audio-b"),
+                        args.get("transcript", ""),
+                        args.get("signals", ""),
+                        out,
+                        args.has("no-agent"),
+                        seed};
+    generate_one(config, generator, meta, checkpoint, req);
+    return 0;
+  }
+  const std::string split = args.get("split");
+  ClipStore store(config.data.store);
+  std::set<std::string> wanted;
+  for (int64_t c = 0; c < store.size(); ++c)
+    if (store.splits()[c] == split) wanted.insert(store.sessions()[c]);
+  Manifest manifest = read_manifest(config.data.manifest);
+  int n = 0;
+  for (const SessionEntry& e : manifest.sessions) {
+    if (!wanted.count(e.id) || e.people.size() != 2) continue;
+    log::info("generate: session {} ({} split)", e.id, split);
+    GenerateRequest req{
+        e.people[0].audio, e.people[1].audio,    e.transcript, args.get("signals", ""),
+        out + "/" + e.id,  args.has("no-agent"), seed};
+    generate_one(config, generator, meta, checkpoint, req);
+    ++n;
+  }
+  if (n == 0)
+    throw InputError(
+        fmt::format("{}: no two-person sessions in the '{}' split", config.data.store, split));
   return 0;
 }
 

@@ -24,6 +24,8 @@ int cmd_direct(const Words& args);
 int cmd_train_fgd(const Words& args);
 int cmd_evaluate(const Words& args);
 int cmd_judge(const Words& args);
+int cmd_sweep(const Words& args);
+int cmd_report(const Words& args);
 int cmd_audio(const Words& args);
 int cmd_bvh(const Words& args);
 int cmd_dataset(const Words& args);

@@ -1,16 +1,18 @@
-# The quickstart: a two-person demo session -> clip store -> small model -> generation.
+# The quickstart: a synthetic corpus -> clip store -> the small model -> a directed two-minute
+# conversation -> metrics on the test split -> an HTML report (scripts/quickstart.sh).
 base: small.yaml
 run:
   name: quickstart
 data:
-  manifest: runs/quickstart/data/manifest.yaml
+  manifest: runs/quickstart/corpus/manifest.yaml
   store: runs/quickstart/clips.h5
-  stride_frames: 15
-  val_fraction: 0
-  test_fraction: 0
+  val_fraction: 0.15
+  test_fraction: 0.15
 train:
-  steps: 600
-  checkpoint_every: 200
+  steps: 800
+  checkpoint_every: 400
+  val_every: 200
 infer:
   ddim_steps: 50
-  state: walk        # the demo capture walks
+eval:
+  fgd_steps: 400

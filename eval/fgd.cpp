@@ -33,6 +33,8 @@ TORCH_MODULE(StridedConv);
 
 int conv_out(int k) { return (k - 4) / 2 + 1; }
 
+constexpr double kStdFloor = 0.05;
+
 struct AutoencoderImpl : torch::nn::Module {
   StridedConv c1{nullptr}, c2{nullptr};
   torch::nn::Linear to_latent{nullptr}, d1{nullptr}, d2{nullptr};
@@ -182,7 +184,9 @@ FgdInfo train_fgd_extractor(const Config& config) {
   }
   torch::manual_seed(static_cast<uint64_t>(config.runtime.seed));
   auto x = stack_windows(train), v = stack_windows(held);
-  auto mean = x.mean({0}), std = x.std(0).clamp_min(1e-4);
+  // A floor on the std (feature units: radians, metres): near-constant dimensions of a
+  // regular dataset must not blow small deviations up by orders of magnitude.
+  auto mean = x.mean({0}), std = x.std(0).clamp_min(kStdFloor);
   x = (x - mean) / std, v = (v - mean) / std;
   Autoencoder model(ec.fgd_window, D, ec.fgd_latent);
   torch::optim::AdamW opt(model->parameters(),

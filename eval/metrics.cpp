@@ -168,7 +168,9 @@ std::vector<double> div_k(const Eigen::MatrixXd& features, const Eigen::VectorXd
                           const Eigen::VectorXd& std) {
   const int64_t N = features.rows();
   Eigen::MatrixXd z = features.rowwise() - mean.transpose();
-  for (int64_t c = 0; c < z.cols(); ++c) z.col(c) /= std::max(std(c), 1e-9);
+  // A floor of a tenth of the mean column std: near-constant columns do not dominate.
+  const double floor = std::max(1e-9, 0.1 * std.mean());
+  for (int64_t c = 0; c < z.cols(); ++c) z.col(c) /= std::max(std(c), floor);
   // Pairwise distances through the Gram matrix.
   Eigen::MatrixXd g = z * z.transpose();
   Eigen::VectorXd sq = g.diagonal();

@@ -59,7 +59,8 @@ double foot_skate(const Positions& p, const int feet[2], double fps,
 // speed (m^2/s^2) and mean acceleration magnitude (m/s^2): 3J values.
 Eigen::VectorXd kinetic_features(const Positions& p, double fps);
 // Div_k: the mean Euclidean distance between every pair of the rows of `features` [N, K],
-// after standardising each column by `mean` and `std` (the real clips' statistics); per row:
+// after standardising each column by `mean` and `std` (the real clips' statistics, the std
+// floored at a tenth of its mean over columns); per row:
 // its mean distance to the others.
 std::vector<double> div_k(const Eigen::MatrixXd& features, const Eigen::VectorXd& mean,
                           const Eigen::VectorXd& std);

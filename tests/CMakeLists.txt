@@ -54,3 +54,8 @@ sa_add_test_suite(test_eval
   SOURCES eval/metrics_test.cpp eval/evaluate_test.cpp eval/judge_test.cpp
   LIBS sa_eval)
 sa_use_torch_pch(test_eval)
+
+sa_add_test_suite(test_experiments
+  SOURCES experiments/sweep_test.cpp
+  LIBS sa_eval sa_experiments)
+sa_use_torch_pch(test_experiments)

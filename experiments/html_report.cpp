@@ -1,0 +1,184 @@
+#include "experiments/html_report.h"
+
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "core/errors.h"
+#include "core/fs_util.h"
+
+namespace sa::exp {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string esc(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    if (c == '<')
+      o += "&lt;";
+    else if (c == '>')
+      o += "&gt;";
+    else if (c == '&')
+      o += "&amp;";
+    else if (c == '"')
+      o += "&quot;";
+    else
+      o += c;
+  }
+  return o;
+}
+
+std::string relative(const std::string& path, const std::string& out) {
+  return fs::relative(fs::absolute(path), fs::absolute(out).parent_path()).string();
+}
+
+nlohmann::json load(const std::string& path) {
+  try {
+    return nlohmann::json::parse(read_file(path));
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(fmt::format("{}: not valid JSON: {}", path, e.what()));
+  }
+}
+
+std::string metrics_table(const nlohmann::json& m) {
+  const char* keys[] = {"fgd", "beat_align", "fdd", "dmss", "div_k", "foot_skate"};
+  std::string h =
+      "<table><tr><th>system</th><th>clips</th><th>FGD ↓</th><th>BeatAlign ↑</th><th>FDD ↓</th>"
+      "<th>DMSS ↑</th><th>Div<sub>k</sub></th><th>foot skate (m/s) ↓</th></tr>";
+  for (const auto& s : m["systems"]) {
+    h += fmt::format("<tr><td>{}</td><td>{}</td>", esc(s["name"].get<std::string>()),
+                     s["clips"].get<int>());
+    for (const char* k : keys) {
+      const auto& v = s[k];
+      h += v["ci95"].is_array() ? fmt::format("<td>{:.3f}<br><small>[{:.3f}, {:.3f}]</small></td>",
+                                              v["value"].get<double>(), v["ci95"][0].get<double>(),
+                                              v["ci95"][1].get<double>())
+                                : fmt::format("<td>{:.3f}</td>", v["value"].get<double>());
+    }
+    h += "</tr>";
+  }
+  h += "</table><p class=note>Means with bootstrap 95% intervals over 5 s clips; the <i>real</i> "
+       "row is the test split "
+       "itself. Parameters: ";
+  for (const auto& [k, v] : m["parameters"].items())
+    h += fmt::format("<code>{}={}</code> ", esc(k), esc(v.dump()));
+  return h + "</p>";
+}
+
+std::string timeline(const nlohmann::json& signals, const nlohmann::json& words) {
+  double duration = 1;
+  for (const auto& r : signals.value("rounds", nlohmann::json::array()))
+    duration = std::max(duration, r["new_frames"][1].get<double>() / 30.0);
+  for (const auto& w : words) duration = std::max(duration, w["end"].get<double>());
+  const double px = 40;  // pixels per second
+  const int W = static_cast<int>(duration * px) + 80, lane = 46;
+  std::string svg =
+      fmt::format("<svg width='{}' height='{}' xmlns='http://www.w3.org/2000/svg' font-size='11'>",
+                  W, 4 * lane + 30);
+  auto x = [&](double t) { return 70 + t * px; };
+  for (int s = 0; s <= static_cast<int>(duration); ++s)
+    svg += fmt::format(
+        "<line x1='{0}' y1='0' x2='{0}' y2='{1}' stroke='#eee'/><text x='{0}' y='{2}' "
+        "fill='#999'>{3}s</text>",
+        x(s), 4 * lane + 10, 4 * lane + 24, s);
+  for (const auto& r : signals.value("rounds", nlohmann::json::array())) {
+    double t = r["new_frames"][0].get<double>() / 30.0;
+    svg += fmt::format(
+        "<line x1='{0}' y1='0' x2='{0}' y2='{1}' stroke='#ccc' stroke-dasharray='3,3'/>", x(t),
+        4 * lane);
+  }
+  const char* lanes[] = {"A words", "A acts", "B acts", "B words"};
+  for (int l = 0; l < 4; ++l)
+    svg += fmt::format("<text x='4' y='{}' fill='#333'>{}</text>", l * lane + 26, lanes[l]);
+  for (const auto& w : words) {
+    int l = w["speaker"] == "a" ? 0 : 3;
+    double a = w["start"].get<double>(), b = w["end"].get<double>();
+    svg += fmt::format(
+        "<rect x='{}' y='{}' width='{}' height='16' fill='#dde8f5'/><text x='{}' y='{}'>{}</text>",
+        x(a), l * lane + 14, std::max(1.0, (b - a) * px), x(a) + 1, l * lane + 26,
+        esc(w["word"].get<std::string>()));
+  }
+  const std::map<std::string, std::string> colour = {
+      {"gaze", "#d9534f"}, {"imitate", "#337ab7"}, {"nod", "#5cb85c"}, {"move", "#888"}};
+  int stack[2] = {0, 0};
+  for (const auto& s : signals.value("signals", nlohmann::json::array())) {
+    const std::string type = s["type"];
+    int l = s["person"] == "a" ? 1 : 2, p = l - 1;
+    double a = s["start_s"].get<double>(), d = s.value("duration_s", 2.5);
+    int dy = (stack[p]++ % 3) * 10;
+    svg += fmt::format(
+        "<rect x='{}' y='{}' width='{}' height='9' rx='3' fill='{}' opacity='0.85'><title>{} {} at "
+        "{:.2f} s</title></rect>",
+        x(a), l * lane + 8 + dy, std::max(3.0, d * px),
+        colour.count(type) ? colour.at(type) : "#000", type, s["person"].get<std::string>(), a);
+  }
+  return svg + "</svg>";
+}
+
+std::string decisions_table(const nlohmann::json& signals) {
+  std::string h =
+      "<table><tr><th>round</th><th>new frames "
+      "(s)</th><th>states</th><th>signals</th><th>why</th></tr>";
+  for (const auto& r : signals.value("rounds", nlohmann::json::array())) {
+    std::string sig, why;
+    for (const auto& s : r.value("signals", nlohmann::json::array()))
+      sig += fmt::format("{} {} @ {:.2f}<br>", s["type"].get<std::string>(),
+                         s["person"].get<std::string>(), s["start_s"].get<double>());
+    const auto& agent = r.value("agent", nlohmann::json::object());
+    for (const auto& n : agent.value("rules", nlohmann::json::array()))
+      why += esc(n.value("rule", "")) +
+             (n.contains("word") ? " ('" + esc(n["word"].get<std::string>()) + "')" : "") + "<br>";
+    if (agent.contains("decision")) why += esc(agent["decision"].dump()).substr(0, 300);
+    h += fmt::format("<tr><td>{}</td><td>{:.1f}–{:.1f}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
+                     r["round"].get<int>(), r["new_frames"][0].get<double>() / 30,
+                     r["new_frames"][1].get<double>() / 30, esc(r["state"].dump()),
+                     sig.empty() ? "—" : sig, why.empty() ? "—" : why);
+  }
+  return h + "</table>";
+}
+
+}  // namespace
+
+void write_html_report(const std::string& out, const HtmlReportInputs& in) {
+  const nlohmann::json signals = load(in.generated + "/signals.json");
+  const nlohmann::json words =
+      in.transcript.empty() ? nlohmann::json::array() : load(in.transcript);
+  std::string h =
+      "<!doctype html><html><head><meta charset='utf-8'><title>" + esc(in.title) +
+      "</title><style>body{font-family:sans-serif;max-width:1200px;margin:2em auto;color:#222}"
+      "table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #ccc;padding:4px "
+      "8px;font-size:13px;vertical-align:top}"
+      ".note{color:#666;font-size:12px}.scroll{overflow-x:auto;border:1px solid "
+      "#eee}</style></head><body>";
+  h += "<h1>" + esc(in.title) + "</h1>";
+  const auto& agent = signals.value("agent", nlohmann::json::object());
+  const auto& layout = signals.value("layout", nlohmann::json::object());
+  h += fmt::format(
+      "<p>Director: <b>{}</b>{}. Layout: θ = {:.0f}°, φ = {:.0f}°, d = {:.2f} m{}.</p>",
+      esc(agent.value("backend", "none")),
+      agent.contains("model") ? ", model " + esc(agent["model"].get<std::string>()) : "",
+      layout.value("theta_deg", 0.0), layout.value("phi_deg", 0.0), layout.value("distance_m", 1.0),
+      signals.contains("scene") ? ", " + esc(signals["scene"]["context"].value("closeness", "")) +
+                                      " scene, " + esc(signals["scene"].value("formation", ""))
+                                : "");
+  if (fs::is_regular_file(in.generated + "/video.mp4")) {
+    h += "<h2>The conversation</h2><video controls width='100%' src='" +
+         esc(relative(in.generated + "/video.mp4", out)) +
+         "'></video><p class=note>Front and top views of both people; the two speech tracks "
+         "mixed.</p>";
+  }
+  h += "<h2>The director's decisions</h2><p class=note>Rounds (dashed) of 2.5 s; gaze red, "
+       "imitation blue, nod green, "
+       "move grey; hover a bar for its time.</p><div class=scroll>" +
+       timeline(signals, words) + "</div>" + decisions_table(signals);
+  if (!in.metrics.empty()) h += "<h2>Metrics</h2>" + metrics_table(load(in.metrics));
+  if (!in.training_curve.empty() && fs::is_regular_file(in.training_curve))
+    h += "<h2>Training</h2><img src='" + esc(relative(in.training_curve, out)) + "' width='640'>";
+  h += "<p class=note>Outputs: <code>" + esc(in.generated) +
+       "</code> (person_a.bvh, person_b.bvh, signals.json).</p></body></html>\n";
+  write_file_atomic(out, h);
+}
+
+}  // namespace sa::exp

@@ -1,0 +1,195 @@
+#include "experiments/report.h"
+
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "core/fs_util.h"
+#include "core/log.h"
+
+namespace sa::exp {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct MetricInfo {
+  const char* key;
+  const char* title;
+};
+const MetricInfo kMetrics[] = {{"fgd", "FGD (lower)"}, {"beat_align", "BeatAlign (higher)"},
+                               {"fdd", "FDD (lower)"}, {"dmss", "DMSS (higher)"},
+                               {"div_k", "Div_k"},     {"foot_skate", "foot skate m/s (lower)"}};
+
+std::string num(const nlohmann::json& v) {
+  return v.is_number() ? fmt::format("{:.6g}", v.get<double>()) : "";
+}
+
+void plot(const Sweep& s, const std::vector<nlohmann::json>& done, const std::string& path) {
+  const int W = 420, H = 260, cols = 3, rows = 2;
+  cv::Mat img(rows * H, cols * W, CV_8UC3, cv::Scalar(255, 255, 255));
+  bool numeric = s.axes.size() == 1;
+  std::vector<double> xs;
+  for (const auto& d : done) {
+    std::string v = d.is_null() ? "" : d["axes"].value(s.axes[0], "");
+    char* end = nullptr;
+    double x = std::strtod(v.c_str(), &end);
+    numeric = numeric && !v.empty() && *end == '\0';
+    xs.push_back(x);
+  }
+  for (size_t i = 0; i < xs.size() && !numeric; ++i) xs[i] = static_cast<double>(i);
+  double xlo = *std::min_element(xs.begin(), xs.end()),
+         xhi = *std::max_element(xs.begin(), xs.end());
+  if (xhi - xlo < 1e-12) xlo -= 0.5, xhi += 0.5;
+  for (int m = 0; m < 6; ++m) {
+    cv::Rect cell((m % cols) * W, (m / cols) * H, W, H);
+    cv::Mat panel = img(cell);
+    const int L = 60, R = 20, T = 30, B = 40;
+    std::vector<double> v, lo, hi;
+    for (const auto& d : done) {
+      if (d.is_null()) {
+        v.push_back(NAN), lo.push_back(NAN), hi.push_back(NAN);
+        continue;
+      }
+      const auto& mm = d["metrics"][kMetrics[m].key];
+      v.push_back(mm["value"].get<double>());
+      lo.push_back(mm["ci95"].is_array() ? mm["ci95"][0].get<double>() : v.back());
+      hi.push_back(mm["ci95"].is_array() ? mm["ci95"][1].get<double>() : v.back());
+    }
+    double ylo = 1e300, yhi = -1e300;
+    for (size_t i = 0; i < v.size(); ++i)
+      if (!std::isnan(v[i])) ylo = std::min(ylo, lo[i]), yhi = std::max(yhi, hi[i]);
+    if (ylo > yhi) ylo = 0, yhi = 1;
+    if (yhi - ylo < 1e-12) ylo -= 0.5, yhi += 0.5;
+    auto px = [&](double x) {
+      return L + static_cast<int>((x - xlo) / (xhi - xlo) * (W - L - R - 20)) + 10;
+    };
+    auto py = [&](double y) {
+      return H - B - static_cast<int>((y - ylo) / (yhi - ylo) * (H - T - B));
+    };
+    cv::rectangle(panel, {L, T}, {W - R, H - B}, cv::Scalar(200, 200, 200));
+    cv::putText(panel, kMetrics[m].title, {L, 20}, cv::FONT_HERSHEY_SIMPLEX, 0.5,
+                cv::Scalar(40, 40, 40), 1, cv::LINE_AA);
+    cv::putText(panel, fmt::format("{:.3g}", yhi), {4, T + 5}, cv::FONT_HERSHEY_SIMPLEX, 0.38,
+                cv::Scalar(90, 90, 90));
+    cv::putText(panel, fmt::format("{:.3g}", ylo), {4, H - B}, cv::FONT_HERSHEY_SIMPLEX, 0.38,
+                cv::Scalar(90, 90, 90));
+    cv::Point prev(-1, -1);
+    for (size_t i = 0; i < v.size(); ++i) {
+      if (std::isnan(v[i])) continue;
+      cv::Point p(px(xs[i]), py(v[i]));
+      cv::line(panel, {p.x, py(lo[i])}, {p.x, py(hi[i])}, cv::Scalar(180, 130, 60), 1, cv::LINE_AA);
+      cv::circle(panel, p, 4, cv::Scalar(180, 90, 20), -1, cv::LINE_AA);
+      if (numeric && prev.x >= 0) cv::line(panel, prev, p, cv::Scalar(180, 90, 20), 2, cv::LINE_AA);
+      prev = p;
+      std::string label = done[i]["axes"].value(s.axes[0], "");
+      cv::putText(panel, label.substr(0, 12), {p.x - 18, H - B + 16}, cv::FONT_HERSHEY_SIMPLEX,
+                  0.35, cv::Scalar(60, 60, 60), 1, cv::LINE_AA);
+    }
+    cv::putText(panel, s.axes[0], {W / 2 - 20, H - 8}, cv::FONT_HERSHEY_SIMPLEX, 0.4,
+                cv::Scalar(60, 60, 60));
+  }
+  std::vector<uchar> png;
+  cv::imencode(".png", img, png);
+  write_file_atomic(path, std::string(png.begin(), png.end()));
+}
+
+}  // namespace
+
+void write_reports(const Sweep& s) {
+  std::vector<nlohmann::json> done;
+  for (const SweepRun& r : s.runs) {
+    const std::string f = s.out + "/runs/" + r.id + "/done.json";
+    done.push_back(fs::is_regular_file(f) ? nlohmann::json::parse(read_file(f)) : nlohmann::json());
+  }
+  // CSV.
+  std::string csv = "run";
+  for (const auto& a : s.axes) csv += "," + a;
+  csv += ",seed,clips";
+  for (const auto& m : kMetrics) csv += fmt::format(",{0},{0}_lo,{0}_hi", m.key);
+  if (s.judge) csv += ",layout_plausibility,behaviour_appropriateness";
+  csv += "\n";
+  for (size_t i = 0; i < s.runs.size(); ++i) {
+    const SweepRun& r = s.runs[i];
+    csv += r.id;
+    for (const auto& [k, v] : r.axis_values) csv += "," + v;
+    csv += fmt::format(",{}", r.seed);
+    if (done[i].is_null()) {
+      csv += ",not finished\n";
+      continue;
+    }
+    csv += fmt::format(",{}", done[i]["clips"].get<int>());
+    for (const auto& m : kMetrics) {
+      const auto& mm = done[i]["metrics"][m.key];
+      csv += "," + num(mm["value"]) + "," +
+             (mm["ci95"].is_array() ? num(mm["ci95"][0]) + "," + num(mm["ci95"][1]) : ",");
+    }
+    if (s.judge) {
+      const auto& j = done[i].value("judge", nlohmann::json::object());
+      csv += "," + num(j.value("layout_plausibility", nlohmann::json())) + "," +
+             num(j.value("behaviour_appropriateness", nlohmann::json()));
+    }
+    csv += "\n";
+  }
+  write_file_atomic(s.out + "/report.csv", csv);
+  // Markdown.
+  std::string md = fmt::format("# Sweep `{}`\n\nBase config `{}`", s.name, s.config);
+  for (const auto& o : s.set) md += fmt::format(", `{}`", o);
+  md += fmt::format(
+      ". {} run(s). Means with bootstrap 95% intervals over the test clips.\n\n| system |",
+      s.runs.size());
+  for (const auto& m : kMetrics) md += fmt::format(" {} |", m.title);
+  if (s.judge) md += " layout plausibility | behaviour appropriateness |";
+  md += "\n|---|";
+  for (size_t k = 0; k < 6 + (s.judge ? 2 : 0); ++k) md += "---|";
+  md += "\n";
+  nlohmann::json prov = nlohmann::json::object();
+  for (size_t i = 0; i < s.runs.size(); ++i) {
+    std::string label;
+    for (const auto& [k, v] : s.runs[i].axis_values)
+      label += (label.empty() ? "" : ", ") + k + " = " + v;
+    if (s.runs.size() > 1 && s.runs[i].seed != s.runs[0].seed)
+      label += fmt::format(" (seed {})", s.runs[i].seed);
+    md += "| " + label + " |";
+    if (done[i].is_null()) {
+      md += " not finished |\n";
+      continue;
+    }
+    for (const auto& m : kMetrics) {
+      const auto& mm = done[i]["metrics"][m.key];
+      md += mm["ci95"].is_array()
+                ? fmt::format(" {:.3f} [{:.3f}, {:.3f}] |", mm["value"].get<double>(),
+                              mm["ci95"][0].get<double>(), mm["ci95"][1].get<double>())
+                : fmt::format(" {:.3f} |", mm["value"].get<double>());
+    }
+    if (s.judge) {
+      const auto& j = done[i].value("judge", nlohmann::json::object());
+      md += " " + num(j.value("layout_plausibility", nlohmann::json())) + " | " +
+            num(j.value("behaviour_appropriateness", nlohmann::json())) + " |";
+    }
+    md += "\n";
+    prov[s.runs[i].id] = done[i]["provenance"];
+  }
+  md +=
+      "\n![metrics](plots/metrics.png)\n\n## Provenance\n\n| run | config sha256 | git commit | "
+      "seed | checkpoint sha256 | LLM backend | calls | cache hits "
+      "|\n|---|---|---|---|---|---|---|---|\n";
+  for (size_t i = 0; i < s.runs.size(); ++i) {
+    if (done[i].is_null()) continue;
+    const auto& p = done[i]["provenance"];
+    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} |\n", s.runs[i].id,
+                      p["config_sha256"].get<std::string>().substr(0, 12),
+                      p["git_commit"].get<std::string>(), p["seed"].get<int64_t>(),
+                      p["checkpoint_sha256"].get<std::string>().substr(0, 12),
+                      p["llm_backend"].get<std::string>(), p["llm_calls"].get<long>(),
+                      p["llm_cache_hits"].get<long>());
+  }
+  write_file_atomic(s.out + "/report.md", md);
+  write_file_atomic(s.out + "/provenance.json", prov.dump(1) + "\n");
+  fs::create_directories(s.out + "/plots");
+  plot(s, done, s.out + "/plots/metrics.png");
+  log::info("sweep {}: wrote {}/report.md, report.csv, plots/metrics.png", s.name, s.out);
+}
+
+}  // namespace sa::exp

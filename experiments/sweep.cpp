@@ -1,0 +1,308 @@
+#include "experiments/sweep.h"
+
+#include <fcntl.h>
+#include <fmt/format.h>
+#include <sys/wait.h>
+#include <unistd.h>
+#include <yaml-cpp/yaml.h>
+
+#include <filesystem>
+#include <set>
+
+#include "core/config.h"
+#include "core/errors.h"
+#include "core/fs_util.h"
+#include "core/log.h"
+#include "core/runtime.h"
+#include "data/clip_store.h"
+#include "data/manifest.h"
+#include "experiments/report.h"
+
+namespace sa::exp {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string safe(std::string s) {
+  for (char& c : s)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '.' && c != '=' && c != '-' &&
+        c != '_')
+      c = '_';
+  return s;
+}
+
+struct TestSession {
+  std::string id, audio_a, audio_b, transcript;
+};
+
+std::vector<TestSession> test_sessions(const Config& config) {
+  ClipStore store(config.data.store);
+  std::set<std::string> test;
+  for (int64_t c = 0; c < store.size(); ++c)
+    if (store.splits()[c] == "test") test.insert(store.sessions()[c]);
+  Manifest m = read_manifest(config.data.manifest);
+  std::vector<TestSession> out;
+  for (const SessionEntry& e : m.sessions) {
+    if (!test.count(e.id) || e.people.size() != 2) continue;
+    out.push_back({e.id, e.people[0].audio, e.people[1].audio, e.transcript});
+  }
+  if (out.empty())
+    throw InputError(
+        fmt::format("{}: no two-person test sessions to sweep over", config.data.store));
+  return out;
+}
+
+// Runs argv as a child process, its output appended to `log`; returns its exit status.
+int run_child(const std::vector<std::string>& argv, const std::string& log) {
+  {
+    std::string line = "$";
+    for (const auto& a : argv) line += " " + a;
+    FILE* f = std::fopen(log.c_str(), "a");
+    if (f) std::fprintf(f, "%s\n", line.c_str()), std::fclose(f);
+  }
+  pid_t pid = fork();
+  if (pid == 0) {
+    int fd = ::open(log.c_str(), O_WRONLY | O_APPEND | O_CREAT, 0644);
+    if (fd >= 0) dup2(fd, 1), dup2(fd, 2), ::close(fd);
+    std::vector<char*> args;
+    for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+    args.push_back(nullptr);
+    execv(args[0], args.data());
+    _exit(127);
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+std::vector<std::string> config_args(const Sweep& s, const SweepRun& r) {
+  std::vector<std::string> a = {"--config", s.config};
+  for (const auto& o : s.set) a.insert(a.end(), {"--set", o});
+  for (const auto& o : r.overrides) a.insert(a.end(), {"--set", o});
+  a.insert(a.end(), {"--set", fmt::format("runtime.seed={}", r.seed)});
+  return a;
+}
+
+// One run: generate every test session, evaluate, judge; done.json last.
+bool execute_run(const Sweep& s, const SweepRun& r, const std::vector<TestSession>& sessions,
+                 const std::string& exe, const std::string& checkpoint) {
+  const std::string dir = s.out + "/runs/" + r.id;
+  if (fs::is_regular_file(dir + "/done.json")) {
+    log::info("sweep {}: {} finished earlier; skipped", s.name, r.id);
+    return true;
+  }
+  if (fs::exists(dir)) {
+    log::info("sweep {}: {} was left half-finished; redoing it", s.name, r.id);
+    fs::remove_all(dir);
+  }
+  fs::create_directories(dir);
+  const std::string log_file = dir + "/log.txt";
+  std::vector<std::string> cfg = config_args(s, r);
+  std::vector<std::string> overrides = s.set;
+  overrides.insert(overrides.end(), r.overrides.begin(), r.overrides.end());
+  overrides.push_back(fmt::format("runtime.seed={}", r.seed));
+  Config resolved = load_config(s.config, overrides);
+  const std::string yaml = dump_config(resolved);
+  write_file_atomic(dir + "/config.yaml", yaml);
+  auto fail = [&](const std::string& step, int rc) {
+    log::warn("sweep {}: {} failed in {} (exit {}); see {}", s.name, r.id, step, rc, log_file);
+    return false;
+  };
+  long cache_hits = 0, llm_calls = 0;
+  std::string backend;
+  for (const TestSession& t : sessions) {
+    std::vector<std::string> argv = {exe, "generate"};
+    argv.insert(argv.end(), cfg.begin(), cfg.end());
+    argv.insert(argv.end(), {"--audio-a", t.audio_a, "--audio-b", t.audio_b, "--seed",
+                             std::to_string(r.seed), "--out", dir + "/generated/" + t.id});
+    if (!t.transcript.empty()) argv.insert(argv.end(), {"--transcript", t.transcript});
+    if (int rc = run_child(argv, log_file)) return fail("generate " + t.id, rc);
+    auto sj = nlohmann::json::parse(read_file(dir + "/generated/" + t.id + "/signals.json"));
+    backend = sj["agent"].value("backend", "");
+    for (const auto& [m, u] : sj["agent"].value("usage", nlohmann::json::object()).items())
+      cache_hits += u.value("cache_hits", 0), llm_calls += u.value("calls", 0);
+  }
+  std::vector<std::string> ev = {exe, "evaluate"};
+  ev.insert(ev.end(), cfg.begin(), cfg.end());
+  ev.insert(ev.end(), {"--generated", dir + "/generated", "--out", dir + "/eval"});
+  if (int rc = run_child(ev, log_file)) return fail("evaluate", rc);
+  auto metrics = nlohmann::json::parse(read_file(dir + "/eval/metrics.json"));
+  nlohmann::json done = {{"id", r.id}, {"seed", r.seed}};
+  nlohmann::json axes = nlohmann::json::object();
+  for (const auto& [k, v] : r.axis_values) axes[k] = v;
+  done["axes"] = axes;
+  const auto& sys = metrics["systems"][1];
+  nlohmann::json m = nlohmann::json::object();
+  for (const char* k : {"fgd", "beat_align", "fdd", "dmss", "div_k", "foot_skate"})
+    m[k] = {{"value", sys[k]["value"]}, {"ci95", sys[k]["ci95"]}};
+  done["metrics"] = m;
+  done["clips"] = sys["clips"];
+  if (s.judge) {
+    std::vector<std::string> jv = {exe, "judge"};
+    jv.insert(jv.end(), cfg.begin(), cfg.end());
+    for (const auto& o : s.judge_set) jv.insert(jv.end(), {"--set", o});
+    for (const TestSession& t : sessions)
+      jv.insert(jv.end(), {"--direction", dir + "/generated/" + t.id + "/signals.json"});
+    jv.insert(jv.end(), {"--out", dir + "/judge"});
+    if (int rc = run_child(jv, log_file)) return fail("judge", rc);
+    auto jj = nlohmann::json::parse(read_file(dir + "/judge/judge.json"));
+    double layout = 0, behaviour = 0;
+    int nl = 0, nb = 0;
+    for (const auto& d : jj["directions"]) {
+      if (d["layout"].is_number()) layout += d["layout"].get<double>(), ++nl;
+      for (const auto& b : d["behaviour"]) behaviour += b.get<double>(), ++nb;
+    }
+    done["judge"] = {
+        {"layout_plausibility", nl ? nlohmann::json(layout / nl) : nlohmann::json()},
+        {"behaviour_appropriateness", nb ? nlohmann::json(behaviour / nb) : nlohmann::json()},
+        {"judge_backend", jj["backend"]}};
+  }
+  done["provenance"] = {{"config_sha256", sha256_hex(yaml)},
+                        {"git_commit", git_commit()},
+                        {"seed", r.seed},
+                        {"checkpoint", checkpoint},
+                        {"checkpoint_sha256", sha256_hex(read_file(checkpoint))},
+                        {"llm_backend", backend},
+                        {"llm_calls", llm_calls},
+                        {"llm_cache_hits", cache_hits}};
+  write_file_atomic(dir + "/done.json", done.dump(1) + "\n");
+  log::info("sweep {}: {} done", s.name, r.id);
+  return true;
+}
+
+void write_slurm(const Sweep& s, const std::string& exe) {
+  std::string ids;
+  for (const SweepRun& r : s.runs) ids += " '" + r.id + "'";
+  std::string script = fmt::format(
+      "#!/usr/bin/env bash\n"
+      "# One array task per run of sweep '{0}'. Submit:  sbatch {1}/slurm.sh\n"
+      "# then, when all tasks are done:  {2} sweep --config {3} --report\n"
+      "#SBATCH --job-name=sweep-{0}\n#SBATCH --array=0-{4}\n#SBATCH --output={1}/slurm-%A_%a.out\n"
+      "set -euo pipefail\nids=({5})\nexec {2} sweep --config {3} --only "
+      "\"${{ids[$SLURM_ARRAY_TASK_ID]}}\"\n",
+      s.name, s.out, exe, s.file, s.runs.size() - 1, ids.substr(1));
+  write_file_atomic(s.out + "/slurm.sh", script);
+  fs::permissions(s.out + "/slurm.sh", fs::perms::owner_exec, fs::perm_options::add);
+  log::info("wrote {}/slurm.sh: {} array tasks", s.out, s.runs.size());
+}
+
+}  // namespace
+
+Sweep read_sweep(const std::string& path) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::Exception& e) {
+    throw InputError(fmt::format("{}: {}", path, e.what()));
+  }
+  const YAML::Node n = root["sweep"];
+  if (!n || !n.IsMap()) throw ConfigError(path + ": sweep: expected a mapping");
+  auto where = [&](const std::string& key) { return fmt::format("{}: sweep.{}", path, key); };
+  Sweep s;
+  s.file = path;
+  s.name = n["name"] ? n["name"].as<std::string>() : fs::path(path).stem().string();
+  if (!n["config"]) throw ConfigError(where("config") + ": required (the base config)");
+  fs::path cfg = n["config"].as<std::string>();
+  s.config = cfg.is_absolute() ? cfg.string()
+                               : (fs::path(path).parent_path() / cfg).lexically_normal().string();
+  if (!fs::is_regular_file(s.config))
+    throw InputError(where("config") + ": no such file '" + s.config + "'");
+  s.out = n["out"] ? n["out"].as<std::string>() : "runs/sweeps/" + s.name;
+  for (const auto& v : n["set"]) s.set.push_back(v.as<std::string>());
+  s.judge = n["judge"] && n["judge"].as<bool>();
+  for (const auto& v : n["judge_set"]) s.judge_set.push_back(v.as<std::string>());
+  std::vector<int64_t> seeds;
+  for (const auto& v : n["seeds"]) seeds.push_back(v.as<int64_t>());
+  if (seeds.empty()) seeds.push_back(0);
+  // Each axis: {key, values} or {name, variants: {label: [key=value, ...]}}.
+  std::vector<std::vector<std::pair<std::string, std::vector<std::string>>>>
+      levels;  // per axis: (label, overrides)
+  const YAML::Node axes = n["axes"];
+  if (!axes || !axes.IsSequence() || axes.size() == 0)
+    throw ConfigError(where("axes") + ": expected a non-empty list");
+  for (size_t i = 0; i < axes.size(); ++i) {
+    const YAML::Node a = axes[i];
+    std::vector<std::pair<std::string, std::vector<std::string>>> lv;
+    if (a["key"]) {
+      const std::string key = a["key"].as<std::string>();
+      s.axes.push_back(key);
+      if (!a["values"] || !a["values"].IsSequence() || a["values"].size() == 0)
+        throw ConfigError(
+            fmt::format("{}[{}].values: expected a non-empty list", where("axes"), i));
+      for (const auto& v : a["values"])
+        lv.push_back({v.as<std::string>(), {key + "=" + v.as<std::string>()}});
+    } else if (a["variants"] && a["variants"].IsMap()) {
+      s.axes.push_back(a["name"] ? a["name"].as<std::string>() : fmt::format("axis{}", i));
+      for (const auto& kv : a["variants"]) {
+        std::vector<std::string> o;
+        for (const auto& v : kv.second) o.push_back(v.as<std::string>());
+        lv.push_back({kv.first.as<std::string>(), o});
+      }
+    } else {
+      throw ConfigError(
+          fmt::format("{}[{}]: expected {{key, values}} or {{name, variants}}", where("axes"), i));
+    }
+    levels.push_back(lv);
+  }
+  // The cartesian product, first axis slowest, then the seeds.
+  std::vector<size_t> at(levels.size(), 0);
+  while (true) {
+    for (int64_t seed : seeds) {
+      SweepRun r;
+      r.seed = seed;
+      std::string id;
+      for (size_t k = 0; k < levels.size(); ++k) {
+        const auto& [label, o] = levels[k][at[k]];
+        r.overrides.insert(r.overrides.end(), o.begin(), o.end());
+        r.axis_values.push_back({s.axes[k], label});
+        id += safe(s.axes[k] + "=" + label) + "__";
+      }
+      r.id = id + fmt::format("seed={}", seed);
+      s.runs.push_back(r);
+    }
+    size_t k = levels.size();
+    while (k > 0 && ++at[k - 1] == levels[k - 1].size()) at[--k] = 0;
+    if (k == 0) break;
+  }
+  // Every run's config must load: a typo fails here, before any work.
+  for (const SweepRun& r : s.runs) {
+    std::vector<std::string> o = s.set;
+    o.insert(o.end(), r.overrides.begin(), r.overrides.end());
+    load_config(s.config, o);
+  }
+  return s;
+}
+
+int run_sweep(const Sweep& s, const SweepOptions& options) {
+  std::string exe = options.executable;
+  if (exe.empty()) exe = fs::read_symlink("/proc/self/exe").string();
+  fs::create_directories(s.out);
+  if (options.slurm) {
+    write_slurm(s, exe);
+    return 0;
+  }
+  if (options.fresh && fs::exists(s.out + "/runs")) fs::remove_all(s.out + "/runs");
+  int failed = 0;
+  if (!options.report_only) {
+    Config base = load_config(s.config, s.set);
+    std::string checkpoint = base.infer.checkpoint.empty() ? run_dir(base) + "/checkpoints/last.pt"
+                                                           : base.infer.checkpoint;
+    if (!fs::is_regular_file(checkpoint))
+      throw InputError(fmt::format(
+          "{}: no trained checkpoint for the sweep; run 'socialagent train --config {}' first",
+          checkpoint, s.config));
+    std::vector<TestSession> sessions = test_sessions(base);
+    int index = 0;
+    for (const SweepRun& r : s.runs) {
+      ++index;
+      if (!options.only.empty() && r.id != options.only) continue;
+      log::info("sweep {}: run {}/{}: {}", s.name, index, s.runs.size(), r.id);
+      failed += !execute_run(s, r, sessions, exe, checkpoint);
+    }
+    if (!options.only.empty()) return failed;
+  }
+  write_reports(s);
+  return failed;
+}
+
+}  // namespace sa::exp

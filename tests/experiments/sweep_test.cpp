@@ -1,0 +1,112 @@
+// A control-scope sweep of three runs on a small model: killed mid-way, resumed without
+// redoing the finished run, and re-run from scratch (the LLM cache kept) to the same
+// report.csv, byte for byte; the Slurm script; the reports.
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <thread>
+
+#include "core/config.h"
+#include "data/preprocess.h"
+#include "data/synthetic.h"
+#include "eval/fgd.h"
+#include "tests/test_utils.h"
+#include "train/trainer.h"
+
+namespace sa {
+namespace {
+
+namespace fs = std::filesystem;
+
+TEST(Sweep, ResumesAfterAKillAndReproducesItsReport) {
+  test::TempDir dir;
+  SyntheticOptions o;
+  o.sessions = 4, o.seconds = 12, o.seed = 5;
+  Config c;
+  c.data.manifest = write_synthetic_corpus(dir / "corpus", o);
+  c.data.store = dir / "store.h5";
+  c.data.val_fraction = 0, c.data.test_fraction = 0.25;
+  c.run.dir = dir / "run";
+  c.model.hidden = 32, c.model.blocks = 1, c.model.heads = 2, c.model.ff_mult = 2;
+  c.train.batch_size = 8, c.train.steps = 30, c.train.val_every = 0;
+  c.eval.fgd_steps = 30, c.eval.bootstrap = 100;
+  c.infer.ddim_steps = 6, c.infer.video = false;
+  c.runtime.threads = 1;
+  preprocess(c);
+  Distributed dist;
+  train_model(c, c.run.dir, {}, dist);
+  eval::train_fgd_extractor(c);
+  test::write_text(dir / "base.yaml", dump_config(c));
+  test::write_text(dir / "tau.yaml",
+                   "sweep:\n  name: tau\n  config: base.yaml\n  out: " + (dir / "sweep") +
+                       "\n  set: [infer.video=false]\n  axes:\n    - key: infer.tau\n"
+                       "      values: [1.0, 0.8, 0.5]\n");
+  const std::string first = dir / "sweep/runs/infer.tau=1.0__seed=0/done.json";
+  // Start the sweep in its own process group and kill the whole group once the first run
+  // has finished (the second is then under way).
+  pid_t pid = fork();
+  if (pid == 0) {
+    setpgid(0, 0);
+    int fd = ::open((dir / "first.log").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    dup2(fd, 1), dup2(fd, 2);
+    execl(SA_CLI_PATH, SA_CLI_PATH, "sweep", "--config", (dir / "tau.yaml").c_str(), nullptr);
+    _exit(127);
+  }
+  setpgid(pid, pid);
+  auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(240);
+  while (!fs::exists(first) && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  ASSERT_TRUE(fs::exists(first)) << test::read_text(dir / "first.log");
+  kill(-pid, SIGKILL);
+  waitpid(pid, nullptr, 0);
+  const std::string first_done = test::read_text(first);
+  const auto first_time = fs::last_write_time(first);
+  EXPECT_FALSE(fs::exists(dir / "sweep/runs/infer.tau=0.5__seed=0/done.json"));
+  // Resume: the finished run is skipped, the interrupted one redone, the last one run.
+  auto r = test::run_shell(test::cli() + " sweep --config " + (dir / "tau.yaml"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("infer.tau=1.0__seed=0 finished earlier; skipped"), std::string::npos)
+      << r.output;
+  EXPECT_EQ(test::read_text(first), first_done);
+  EXPECT_EQ(fs::last_write_time(first), first_time);
+  for (const char* t : {"1.0", "0.8", "0.5"})
+    EXPECT_TRUE(fs::exists(dir / ("sweep/runs/infer.tau=" + std::string(t) + "__seed=0/done.json")))
+        << t;
+  const std::string csv = test::read_text(dir / "sweep/report.csv");
+  EXPECT_EQ(test::count_lines(csv), 4) << csv;
+  EXPECT_EQ(
+      csv.substr(0, csv.find('\n')),
+      "run,infer.tau,seed,clips,fgd,fgd_lo,fgd_hi,beat_align,beat_align_lo,beat_align_hi,fdd,fdd_"
+      "lo,"
+      "fdd_hi,dmss,dmss_lo,dmss_hi,div_k,div_k_lo,div_k_hi,foot_skate,foot_skate_lo,foot_skate_hi");
+  EXPECT_NE(csv.find("\ninfer.tau=0.8__seed=0,0.8,0,"), std::string::npos) << csv;
+  std::string md = test::read_text(dir / "sweep/report.md");
+  EXPECT_NE(md.find("| infer.tau = 0.5 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("checkpoint sha256"), std::string::npos);
+  EXPECT_GT(fs::file_size(dir / "sweep/plots/metrics.png"), 1000u);
+  // From scratch (run folders deleted, caches kept): the same report.csv, byte for byte.
+  r = test::run_shell(test::cli() + " sweep --fresh --config " + (dir / "tau.yaml"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(test::read_text(dir / "sweep/report.csv"), csv);
+  // The Slurm alternative: one array task per run.
+  r = test::run_shell(test::cli() + " sweep --slurm --config " + (dir / "tau.yaml"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::string slurm = test::read_text(dir / "sweep/slurm.sh");
+  EXPECT_NE(slurm.find("#SBATCH --array=0-2"), std::string::npos) << slurm;
+  EXPECT_NE(slurm.find("--only"), std::string::npos);
+  // A typo in an axis key fails before any work, naming the key.
+  test::write_text(
+      dir / "bad.yaml",
+      "sweep:\n  config: base.yaml\n  axes:\n    - key: infer.taux\n      values: [1]\n");
+  r = test::run_shell(test::cli() + " sweep --config " + (dir / "bad.yaml"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("infer.taux"), std::string::npos) << r.output;
+}
+
+}  // namespace
+}  // namespace sa

@@ -6,7 +6,7 @@
 # test split generated and evaluated -> runs/quickstart/report.html.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-scripts/setup.sh
+scripts/setup.sh socialagent   # the tests and benchmarks are not needed here
 BIN="${BUILD_DIR:-build}/app/socialagent"
 CFG=configs/quickstart.yaml
 OUT=runs/quickstart

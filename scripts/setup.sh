@@ -2,6 +2,7 @@
 # Installs every package the project needs (apt-get, idempotent) and builds a Release build.
 #   Torch_DIR=/path/to/libtorch/share/cmake/Torch scripts/setup.sh   # an official (CUDA) LibTorch
 #   BUILD_DIR=build-debug BUILD_TYPE=Debug scripts/setup.sh
+#   scripts/setup.sh socialagent        # build only these targets (the quickstart needs one)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -32,5 +33,7 @@ BUILD_TYPE="${BUILD_TYPE:-Release}"
 cmake_args=(-S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE="$BUILD_TYPE")
 if [ -n "${Torch_DIR:-}" ]; then cmake_args+=(-DTorch_DIR="$Torch_DIR"); fi
 cmake "${cmake_args[@]}" >/dev/null
-cmake --build "$BUILD_DIR" -j "$(nproc)"
-echo "setup: built $BUILD_DIR/app/socialagent"
+targets=()
+for t in "$@"; do targets+=(--target "$t"); done
+cmake --build "$BUILD_DIR" -j "$(nproc)" "${targets[@]}"
+echo "setup: built $BUILD_DIR/app/socialagent${*:+ (targets: $*)}"

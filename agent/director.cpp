@@ -57,6 +57,15 @@ SceneDesign default_scene(const Config& config) {
   return d;
 }
 
+void log_usage(const nlohmann::json& summary) {
+  for (const auto& [module, u] : summary.value("usage", nlohmann::json::object()).items()) {
+    log::info("  {}: {} call(s), {} from cache, {} re-ask(s), {} failure(s), {}+{} tokens", module,
+              u["calls"].get<int>(), u["cache_hits"].get<int>(), u["reasks"].get<int>(),
+              u["failures"].get<int>(), u["prompt_tokens"].get<long>(),
+              u["completion_tokens"].get<long>());
+  }
+}
+
 std::string resolved_backend(const AgentConfig& config) {
   if (config.backend != "auto") return config.backend;
   return config.base_url.empty() ? "rules" : "openai";

@@ -61,6 +61,9 @@ SceneDesign default_scene(const Config& config);
 
 // The director `agent.backend` names (auto: openai when agent.base_url is set, else rules).
 std::unique_ptr<Director> make_director(const Config& config);
+// Logs a director summary's token usage, one line per module (nothing for `rules`).
+void log_usage(const nlohmann::json& summary);
+
 // The backend `auto` resolves to.
 std::string resolved_backend(const AgentConfig& config);
 

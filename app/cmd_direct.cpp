@@ -59,13 +59,7 @@ int cmd_direct(const Words& words) {
   write_file_atomic(out, j.dump(2) + "\n");
   log::info("wrote {}: {} round(s), {} signal(s) ({} director)", out, j["rounds"].size(),
             j["signals"].size(), director->name());
-  if (j["agent"].contains("usage")) {
-    for (const auto& [module, u] : j["agent"]["usage"].items()) {
-      log::info("  {}: {} call(s), {} from cache, {}+{} tokens", module, u["calls"].get<int>(),
-                u["cache_hits"].get<int>(), u["prompt_tokens"].get<long>(),
-                u["completion_tokens"].get<long>());
-    }
-  }
+  agent::log_usage(j["agent"]);
   return 0;
 }
 

@@ -78,6 +78,7 @@ void generate_one(const Config& config, DyadGenerator& generator, const Checkpoi
                    {"modules", scene.record}};
     sj["agent"] = director->summary();
     sj["transcript_source"] = transcript.from_voice_activity ? "voice activity" : "words";
+    agent::log_usage(sj["agent"]);
   } else {
     sj["agent"] = {{"backend", !req.signals.empty() ? "replay " + req.signals : "none"}};
   }

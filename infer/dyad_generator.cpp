@@ -113,7 +113,11 @@ GeneratedDyad DyadGenerator::generate(const FeatureMatrix& audio_a, const Featur
         prev.y() = world.root_positions[w - 1].y();
         FeatureMatrix f = motion_to_features(known, prev);
         auto t = torch::from_blob(f.data(), {L, D}, torch::kFloat32).clone();
-        prefix.push_back((t - mean_) / std_);
+        // Clamped like x0: dimensions that are (near) constant in the data have a tiny std,
+        // and the previous round's small deviations there would reach hundreds of stds.
+        auto known_norm = (t - mean_) / std_;
+        if (ic.clamp_x0 > 0) known_norm = known_norm.clamp(-ic.clamp_x0, ic.clamp_x0);
+        prefix.push_back(known_norm);
       }
       as.push_back(window(*audio[p], w, K, silence));
       ap.push_back(window(*audio[1 - p], w, K, silence));

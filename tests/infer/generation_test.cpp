@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -72,6 +73,37 @@ double gaze_error_deg(const GeneratedDyad& d, int f0, int f1) {
     total += std::acos(std::clamp(dir.normalized().dot(to_b), -1.0, 1.0)) * 180 / M_PI;
   }
   return total / (f1 - f0);
+}
+
+// Mean joint speed (m/frame) from frame f - 1 to f.
+double joint_speed(const std::vector<Eigen::Vector3d>& w, int J, int f) {
+  double s = 0;
+  for (int j = 0; j < J; ++j) s += (w[f * J + j] - w[(f - 1) * J + j]).norm();
+  return s / J;
+}
+
+// Rounds join without seams: the speed into each round's first new frame (and the two after
+// it) stays within the 99th percentile of the speeds inside the windows.
+TEST_F(Generation, RoundsJoinWithoutSeams) {
+  GeneratedDyad d = run(SignalSet{});
+  const int K = 150, hop = 75;
+  for (int p = 0; p < 2; ++p) {
+    auto w = world_positions(d.motion[p]);
+    const int J = d.motion[p].joints(), F = d.motion[p].frames;
+    std::vector<double> within, joins;
+    for (int f = 1; f < F; ++f) {
+      const int into = f - K;  // frames since the first join
+      const bool near_join = into >= 0 && into % hop < 3;
+      (near_join ? joins : within).push_back(joint_speed(w, J, f));
+    }
+    ASSERT_FALSE(joins.empty());
+    std::sort(within.begin(), within.end());
+    const double p99 = within[within.size() * 99 / 100];
+    const double worst = *std::max_element(joins.begin(), joins.end());
+    std::printf("person %d: within-window p99 %.4f m/frame, median %.4f; join frames max %.4f\n", p,
+                p99, within[within.size() / 2], worst);
+    EXPECT_LE(worst, p99) << "person " << p;
+  }
 }
 
 TEST_F(Generation, GazeGuidanceTurnsTheHeadTowardThePartner) {

@@ -30,7 +30,7 @@ class Generation : public ::testing::Test {
     c.data.val_fraction = c.data.test_fraction = 0;
     c.run.dir = *dir_ / "run";
     c.model.hidden = 64, c.model.blocks = 2, c.model.heads = 4, c.model.ff_mult = 2;
-    c.train.batch_size = 8, c.train.steps = 150, c.train.lr = 5e-4, c.train.val_every = 0;
+    c.train.batch_size = 8, c.train.steps = 600, c.train.lr = 5e-4, c.train.val_every = 0;
     preprocess(c);
     Distributed dist;
     train_model(c, c.run.dir, {}, dist);
@@ -115,7 +115,8 @@ TEST_F(Generation, GazeGuidanceTurnsTheHeadTowardThePartner) {
         free += gaze_error_deg(run({}, seed), 30, 120) / 3;
   std::printf("gaze error over the interval (3 seeds): unguided %.1f deg, guided %.1f deg\n", free,
               guided);
-  EXPECT_LT(guided, 0.75 * free);
+  // This machine, the 600-step fixture model: 105.6 deg unguided, 5.9 deg guided.
+  EXPECT_LT(guided, 0.25 * free);
 }
 
 TEST_F(Generation, RootGuidanceReachesTheMoveTarget) {
@@ -132,9 +133,8 @@ TEST_F(Generation, RootGuidanceReachesTheMoveTarget) {
   for (uint64_t seed : {1, 2, 3})
     guided += error(run(move, seed)) / 3, free += error(run({}, seed)) / 3;
   std::printf("root end error (3 seeds): unguided %.3f m, guided %.3f m\n", free, guided);
-  // On this 150-step fixture model the paper's alpha = 0.1 moves the root only part of the way
-  // (0.57 -> 0.49 m); the issue's "well below" is not shown yet (see the issue notes).
-  EXPECT_LT(guided, 0.95 * free);
+  // This machine, the 600-step fixture model: 1.303 m unguided, 0.554 m guided.
+  EXPECT_LT(guided, 0.6 * free);
   EXPECT_EQ(run(move).rounds[0]["state"][0], "walk");
 }
 

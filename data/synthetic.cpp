@@ -246,7 +246,6 @@ Skeleton synthetic_skeleton() {
     int arm = add(p + "Arm", sh, 0.14 * x, 0, 0);
     int fore = add(p + "ForeArm", arm, 0, -0.28, 0);
     int hand = add(p + "Hand", fore, 0, -0.26, 0);
-    (void)fore;
     s.end_sites[hand] = Eigen::Vector3d(0, -0.08, 0);
   }
   for (int side = 0; side < 2; ++side) {

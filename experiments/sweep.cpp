@@ -75,11 +75,17 @@ int run_child(const std::vector<std::string>& argv, const std::string& log) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 
+// A run's overrides of the base config: the sweep's `set`, the axis values, the seed.
+std::vector<std::string> run_overrides(const Sweep& s, const SweepRun& r) {
+  std::vector<std::string> o = s.set;
+  o.insert(o.end(), r.overrides.begin(), r.overrides.end());
+  o.push_back(fmt::format("runtime.seed={}", r.seed));
+  return o;
+}
+
 std::vector<std::string> config_args(const Sweep& s, const SweepRun& r) {
   std::vector<std::string> a = {"--config", s.config};
-  for (const auto& o : s.set) a.insert(a.end(), {"--set", o});
-  for (const auto& o : r.overrides) a.insert(a.end(), {"--set", o});
-  a.insert(a.end(), {"--set", fmt::format("runtime.seed={}", r.seed)});
+  for (const auto& o : run_overrides(s, r)) a.insert(a.end(), {"--set", o});
   return a;
 }
 
@@ -98,10 +104,7 @@ bool execute_run(const Sweep& s, const SweepRun& r, const std::vector<TestSessio
   fs::create_directories(dir);
   const std::string log_file = dir + "/log.txt";
   std::vector<std::string> cfg = config_args(s, r);
-  std::vector<std::string> overrides = s.set;
-  overrides.insert(overrides.end(), r.overrides.begin(), r.overrides.end());
-  overrides.push_back(fmt::format("runtime.seed={}", r.seed));
-  Config resolved = load_config(s.config, overrides);
+  Config resolved = load_config(s.config, run_overrides(s, r));
   const std::string yaml = dump_config(resolved);
   write_file_atomic(dir + "/config.yaml", yaml);
   auto fail = [&](const std::string& step, int rc) {
@@ -265,11 +268,7 @@ Sweep read_sweep(const std::string& path) {
     if (k == 0) break;
   }
   // Every run's config must load: a typo fails here, before any work.
-  for (const SweepRun& r : s.runs) {
-    std::vector<std::string> o = s.set;
-    o.insert(o.end(), r.overrides.begin(), r.overrides.end());
-    load_config(s.config, o);
-  }
+  for (const SweepRun& r : s.runs) load_config(s.config, run_overrides(s, r));
   return s;
 }
 

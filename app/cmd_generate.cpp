@@ -16,6 +16,7 @@
 #include "data/audio_features.h"
 #include "data/clip_store.h"
 #include "data/manifest.h"
+#include "data/preprocess.h"
 #include "infer/dyad_generator.h"
 #include "infer/video.h"
 
@@ -27,6 +28,7 @@ struct GenerateRequest {
   std::string audio_a, audio_b, transcript, signals, out;
   bool no_agent = false;
   uint64_t seed = 0;
+  StateTracks states;  // a test session's own states (--split), else empty
 };
 
 // One conversation: the director (or a replayed direction), the rounds, the outputs.
@@ -61,7 +63,7 @@ void generate_one(const Config& config, DyadGenerator& generator, const Checkpoi
   FeatureMatrix fa = audio_features(audio_a, -1, ao), fb = audio_features(audio_b, -1, ao);
   log::info("generating {:.1f} s for two people from {}", std::max(fa.rows(), fb.rows()) / ao.fps,
             checkpoint);
-  GeneratedDyad dyad = generator.generate(fa, fb, signals, seed, hook);
+  GeneratedDyad dyad = generator.generate(fa, fb, signals, seed, hook, req.states);
   std::filesystem::create_directories(out);
   for (int p = 0; p < 2; ++p) {
     write_bvh(fmt::format("{}/person_{}.bvh", out, p ? "b" : "a"),
@@ -164,6 +166,14 @@ int cmd_generate(const Words& words) {
     GenerateRequest req{
         e.people[0].audio, e.people[1].audio,    e.transcript, args.get("signals", ""),
         out + "/" + e.id,  args.has("no-agent"), seed};
+    // The session's own motion states condition the model, as its audio does, so a sitting
+    // or walking test session is generated sitting or walking (--set infer.data_states=false:
+    // the director's postures instead).
+    for (int p = 0; p < 2 && config.infer.data_states; ++p) {
+      if (e.people[p].bvh.empty()) continue;
+      for (MotionState st : load_person_motion(config, manifest, e, p).states)
+        req.states.person[p].push_back(static_cast<int>(st));
+    }
     generate_one(config, generator, meta, checkpoint, req);
     ++n;
   }

@@ -15,3 +15,7 @@ sa_use_torch_pch(infer_bench)
 add_executable(eval_bench eval_bench.cpp)
 target_link_libraries(eval_bench PRIVATE sa_eval)
 sa_use_torch_pch(eval_bench)
+
+add_executable(objective_bench objective_bench.cpp)
+target_link_libraries(objective_bench PRIVATE sa_train)
+sa_use_torch_pch(objective_bench)

@@ -1,13 +1,14 @@
 // Generation cost: seconds per round and the real-time factor (seconds of compute per second
 // of generated motion, a round adding infer.hop frames) at the small and the paper
 // configuration, with and without guidance, split into network time and everything else.
-// Run: build/bench/infer_bench [DDIM steps, default 50]
+// Run: build/bench/infer_bench [DDIM step counts..., default 20 200]
 #include <fmt/format.h>
 #include <torch/torch.h>
 
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <vector>
 
 #include "infer/guidance.h"
 #include "infer/sampler.h"
@@ -49,7 +50,7 @@ void run(const char* name, const ModelConfig& m, bool guided, int steps) {
   const int rounds = 2;
   auto start = std::chrono::steady_clock::now();
   for (int r = 0; r < rounds; ++r)
-    sample_round(model, schedule, guided ? &guidance : nullptr, ic, in, gen, &t);
+    sample_round(model, schedule, Prediction::kEps, guided ? &guidance : nullptr, ic, in, gen, &t);
   double total =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() / rounds;
   double round_seconds = ic.hop / 30.0;
@@ -62,18 +63,25 @@ void run(const char* name, const ModelConfig& m, bool guided, int steps) {
 }  // namespace sa
 
 int main(int argc, char** argv) {
-  int steps = argc > 1 ? std::atoi(argv[1]) : 50;
+  // The DDIM step counts to compare: the arguments, or the x0 recipe's 20 against the paper's 200.
+  std::vector<int> steps;
+  for (int i = 1; i < argc; ++i) steps.push_back(std::atoi(argv[i]));
+  if (steps.empty()) steps = {20, 200};
   torch::NoGradGuard no_grad;
   std::printf("| config | guidance | steps | s / round  | network s  | other s    | RTF    |\n");
   std::printf("|--------|----------|-------|------------|------------|------------|--------|\n");
   sa::ModelConfig small;
   small.hidden = 128, small.blocks = 2, small.heads = 4, small.ff_mult = 2;
-  sa::run("small", small, false, steps);
-  sa::run("small", small, true, steps);
-  sa::run("paper", sa::ModelConfig{}, false, steps);
-  sa::run("paper", sa::ModelConfig{}, true, steps);
+  for (int n : steps) {
+    sa::run("small", small, false, n);
+    sa::run("small", small, true, n);
+  }
+  for (int n : steps) {
+    sa::run("paper", sa::ModelConfig{}, false, n);
+    sa::run("paper", sa::ModelConfig{}, true, n);
+  }
   std::printf(
-      "RTF: seconds of compute per second of motion (a round adds infer.hop = 75 frames = 2.5 s);\n"
-      "with the paper's 200 DDIM steps, multiply by 200 / steps.\n");
+      "RTF: seconds of compute per second of motion (a round adds infer.hop = 75 frames = "
+      "2.5 s).\n");
   return 0;
 }

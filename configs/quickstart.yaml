@@ -6,8 +6,8 @@ run:
 data:
   manifest: runs/quickstart/corpus/manifest.yaml
   store: runs/quickstart/clips.h5
-  val_fraction: 0.15
-  test_fraction: 0.15
+  val_fraction: 0.15   # 2 of the 12 sessions
+  test_fraction: 0.25  # 3: stratified by dominant state, one standing, one sitting, one walking
 train:
   steps: 800
   checkpoint_every: 400

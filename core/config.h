@@ -68,6 +68,9 @@ struct DiffusionConfig {
   std::string schedule = "linear";  // linear | cosine
   double beta_start = 1e-4;
   double beta_end = 0.02;
+  // What the network predicts (model/objective.h): eps (the paper's noise), x0 (the clean
+  // motion, as MDM and EDGE) or v (Salimans & Ho 2022: sqrt(abar) eps - sqrt(1 - abar) x0).
+  std::string prediction = "eps";
 };
 
 // Training (paper "Settings": lr 1e-4, condition dropout p = 0.2).
@@ -80,6 +83,21 @@ struct TrainConfig {
   double grad_clip = 1.0;     // max gradient norm; 0 = off
   double cond_dropout = 0.2;  // each audio stream dropped independently (CFG)
   double ema = 0.0;           // EMA decay of the weights; 0 = off (e.g. 0.999)
+  // Learning rate: linear warm-up over warmup_steps, then constant or cosine decay to 0.
+  int64_t warmup_steps = 0;
+  std::string lr_schedule = "constant";  // constant | cosine
+  // Auxiliary losses on the predicted clean motion (train/losses.h), each weighted; 0 = off.
+  double loss_velocity = 0.0;          // frame differences of the normalised features
+  double loss_fk = 0.0;                // joint positions through forward kinematics (metres)
+  double loss_fk_velocity = 0.0;       // joint velocities through forward kinematics (m/s)
+  double loss_foot = 0.0;              // foot velocity where the data's feet are in contact
+  double loss_root_consistency = 0.0;  // root position differences = root displacement channel
+  double min_snr_gamma = 0.0;  // min-SNR-gamma timestep weighting (Hang et al. 2023); 0 = off
+  // Feature normalisation (train/normalisation.h): dim = per-dimension std; group = one std
+  // per joint (its 3 rotation channels) and per root channel group; floor = per-dimension std
+  // floored at std_floor x its group's mean std.
+  std::string normalisation = "dim";  // dim | group | floor
+  double std_floor = 0.1;
   int64_t checkpoint_every = 500;
   int64_t log_every = 10;
   int64_t val_every = 100;  // 0 = only at the end
@@ -94,7 +112,13 @@ struct InferConfig {
   std::string checkpoint;  // default: <run.dir>/checkpoints/last.pt
   int ddim_steps = 200;
   double eta = 0.0;
-  double clamp_x0 = 6.0;     // clamp the predicted clean motion to +-this (normalised); 0 = off
+  double clamp_x0 = 6.0;  // clamp the predicted clean motion to +-this (normalised); 0 = off
+  bool use_ema = true;    // sample with the checkpoint's EMA weights when it has them
+  // The root trajectory from the features' root position and displacement (infer/root_decode.h):
+  // position (the absolute channel), velocity (integrate the displacement from the window's
+  // first frame), blend (least squares of both, position weighted by root_blend).
+  std::string root_decode = "position";
+  double root_blend = 0.05;
   double cfg_scale = 2.0;    // lambda * cond + (1 - lambda) * uncond
   int hop = 75;              // frames a round advances (2.5 s at 30 fps)
   double tau = 0.8;          // control scope: guided fraction of the denoising steps
@@ -104,9 +128,10 @@ struct InferConfig {
   double alpha_head = 100.0;
   int imitation_cutoff = 200;   // similarity replacement while t > this (of diffusion.steps)
   std::string state = "stand";  // the motion state of rounds without a move (stand | walk | sit)
-  double distance = 1.0;        // initial distance (m) and layout when no director places them
-  double theta_deg = 0.0;       // B's direction seen from A, relative to A's facing
-  double phi_deg = 0.0;         // B's facing relative to facing A
+  bool data_states = true;  // generate --split: condition on each session's own per-frame states
+  double distance = 1.0;    // initial distance (m) and layout when no director places them
+  double theta_deg = 0.0;   // B's direction seen from A, relative to A's facing
+  double phi_deg = 0.0;     // B's facing relative to facing A
   bool video = true;
 };
 

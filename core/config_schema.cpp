@@ -57,6 +57,7 @@ void visit(FieldVisitor& v, DiffusionConfig& c) {
   v.field("schedule", c.schedule, {"linear", "cosine"});
   v.field("beta_start", c.beta_start, {0.0, 1.0, true, true});
   v.field("beta_end", c.beta_end, {0.0, 1.0, true, true});
+  v.field("prediction", c.prediction, {"eps", "x0", "v"});
 }
 
 void visit(FieldVisitor& v, TrainConfig& c) {
@@ -68,6 +69,16 @@ void visit(FieldVisitor& v, TrainConfig& c) {
   v.field("grad_clip", c.grad_clip, at_least(0));
   v.field("cond_dropout", c.cond_dropout, between(0, 1));
   v.field("ema", c.ema, {0.0, 1.0, false, true});
+  v.field("warmup_steps", c.warmup_steps, at_least(0));
+  v.field("lr_schedule", c.lr_schedule, {"constant", "cosine"});
+  v.field("loss_velocity", c.loss_velocity, at_least(0));
+  v.field("loss_fk", c.loss_fk, at_least(0));
+  v.field("loss_fk_velocity", c.loss_fk_velocity, at_least(0));
+  v.field("loss_foot", c.loss_foot, at_least(0));
+  v.field("loss_root_consistency", c.loss_root_consistency, at_least(0));
+  v.field("min_snr_gamma", c.min_snr_gamma, at_least(0));
+  v.field("normalisation", c.normalisation, {"dim", "group", "floor"});
+  v.field("std_floor", c.std_floor, between(0, 1));
   v.field("checkpoint_every", c.checkpoint_every, at_least(1));
   v.field("log_every", c.log_every, at_least(1));
   v.field("val_every", c.val_every, at_least(0));
@@ -81,6 +92,9 @@ void visit(FieldVisitor& v, InferConfig& c) {
   v.field("ddim_steps", c.ddim_steps, between(1, 100000));
   v.field("eta", c.eta, between(0, 1));
   v.field("clamp_x0", c.clamp_x0, at_least(0));
+  v.field("use_ema", c.use_ema);
+  v.field("root_decode", c.root_decode, {"position", "velocity", "blend"});
+  v.field("root_blend", c.root_blend, positive());
   v.field("cfg_scale", c.cfg_scale, between(0, 100));
   v.field("hop", c.hop, between(1, 100000));
   v.field("tau", c.tau, between(0, 1));
@@ -90,6 +104,7 @@ void visit(FieldVisitor& v, InferConfig& c) {
   v.field("alpha_head", c.alpha_head, at_least(0));
   v.field("imitation_cutoff", c.imitation_cutoff, at_least(0));
   v.field("state", c.state, {"stand", "walk", "sit"});
+  v.field("data_states", c.data_states);
   v.field("distance", c.distance, positive());
   v.field("theta_deg", c.theta_deg, between(-360, 360));
   v.field("phi_deg", c.phi_deg, between(-360, 360));

@@ -11,6 +11,7 @@ add_library(sa_data
   clip_store.cpp
   features.cpp
   fk_torch.cpp
+  joint_sets.cpp
   hdf5_file.cpp
   manifest.cpp
   mel_features.cpp

@@ -21,12 +21,32 @@ namespace fs = std::filesystem;
 namespace sa {
 
 std::map<std::string, std::string> assign_splits(const Manifest& m, double val_fraction,
-                                                 double test_fraction, int64_t seed) {
+                                                 double test_fraction, int64_t seed,
+                                                 const std::map<std::string, std::string>& strata) {
   std::vector<std::string> ids;
   for (const auto& s : m.sessions) ids.push_back(s.id);
   std::sort(ids.begin(), ids.end());
   std::mt19937_64 rng(static_cast<uint64_t>(seed));
-  std::shuffle(ids.begin(), ids.end(), rng);
+  if (strata.empty()) {
+    std::shuffle(ids.begin(), ids.end(), rng);
+  } else {
+    std::map<std::string, std::vector<std::string>> groups;  // stratum -> sessions
+    for (const auto& id : ids) {
+      auto it = strata.find(id);
+      groups[it == strata.end() ? std::string() : it->second].push_back(id);
+    }
+    for (auto& [name, g] : groups) std::shuffle(g.begin(), g.end(), rng);
+    std::vector<std::string> order;
+    std::map<std::string, size_t> next;
+    for (bool dealt = true; dealt;) {
+      dealt = false;
+      for (auto& [name, g] : groups) {
+        if (g.size() - next[name] > 1) order.push_back(g[next[name]++]), dealt = true;
+      }
+    }
+    for (auto& [name, g] : groups) order.push_back(g[next[name]]);  // the last of each
+    ids = order;
+  }
   const int n = static_cast<int>(ids.size());
   auto count = [n](double fraction) {
     int c = static_cast<int>(std::lround(n * fraction));
@@ -39,6 +59,20 @@ std::map<std::string, std::string> assign_splits(const Manifest& m, double val_f
   for (int i = 0; i < n; ++i)
     split[ids[i]] = i < n_test ? "test" : i < n_test + n_val ? "val" : "train";
   return split;
+}
+
+PersonMotion load_person_motion(const Config& cfg, const Manifest& manifest,
+                                const SessionEntry& session, size_t i) {
+  const PersonEntry& person = session.people.at(i);
+  PersonMotion t;
+  Motion raw = bvh_to_motion(read_bvh(person.bvh));
+  scale_motion(raw, manifest.metres_per_unit());
+  const double source_fps = raw.fps;
+  t.motion = std::abs(raw.fps - cfg.data.fps) < 1e-9 ? std::move(raw) : resample(raw, cfg.data.fps);
+  const std::string& states = !person.states.empty() ? person.states : session.states;
+  t.states = !states.empty() ? read_states_csv(states, source_fps, t.motion.frames, cfg.data.fps)
+                             : derive_states(t.motion, {cfg.data.walk_speed, cfg.data.sit_height});
+  return t;
 }
 
 namespace {
@@ -69,8 +103,26 @@ class Preprocessor {
 
   PreprocessSummary run() {
     if (cfg_.data.store.empty()) throw ConfigError(cfg_.source_file + ": data.store: is required");
+    std::map<std::string, std::string> strata;  // each session's dominant state
+    for (const auto& session : manifest_.sessions) {
+      std::map<MotionState, int> frames;
+      for (size_t i = 0; i < session.people.size(); ++i) {
+        if (session.people[i].bvh.empty()) continue;
+        for (MotionState st : load_motion(session, i).states) ++frames[st];
+      }
+      auto best = std::max_element(frames.begin(), frames.end(), [](const auto& a, const auto& b) {
+        return a.second < b.second;
+      });
+      if (best != frames.end()) strata[session.id] = motion_state_name(best->first);
+    }
     auto splits = assign_splits(manifest_, cfg_.data.val_fraction, cfg_.data.test_fraction,
-                                cfg_.runtime.seed);
+                                cfg_.runtime.seed, strata);
+    for (const char* name : {"test", "val"}) {
+      std::string list;
+      for (const auto& [id, sp] : splits)
+        if (sp == name) list += fmt::format("{}{} ({})", list.empty() ? "" : ", ", id, strata[id]);
+      if (!list.empty()) log::info("preprocess: {} sessions: {}", name, list);
+    }
     PreprocessSummary summary;
     summary.sessions = static_cast<int>(manifest_.sessions.size());
     int people = 0;
@@ -117,22 +169,18 @@ class Preprocessor {
   }
 
  private:
+  PersonTrack load_motion(const SessionEntry& session, size_t i) const {
+    PersonTrack t;
+    PersonMotion pm = load_person_motion(cfg_, manifest_, session, i);
+    t.motion = std::move(pm.motion);
+    t.states = std::move(pm.states);
+    return t;
+  }
+
   PersonTrack load_track(const SessionEntry& session, size_t i,
                          const std::vector<FeatureMatrix>& audio) {
     const PersonEntry& person = session.people[i];
-    PersonTrack t;
-    Bvh bvh = read_bvh(person.bvh);
-    Motion raw = bvh_to_motion(bvh);
-    scale_motion(raw, manifest_.metres_per_unit());
-    double source_fps = raw.fps;
-    t.motion =
-        std::abs(raw.fps - cfg_.data.fps) < 1e-9 ? std::move(raw) : resample(raw, cfg_.data.fps);
-    const std::string& states = !person.states.empty() ? person.states : session.states;
-    if (!states.empty()) {
-      t.states = read_states_csv(states, source_fps, t.motion.frames, cfg_.data.fps);
-    } else {
-      t.states = derive_states(t.motion, {cfg_.data.walk_speed, cfg_.data.sit_height});
-    }
+    PersonTrack t = load_motion(session, i);
     t.audio_self = audio[i];
     const int A = static_cast<int>(audio[i].cols());
     if (session.people.size() == 2) {

@@ -10,6 +10,8 @@
 
 #include "core/config.h"
 #include "data/manifest.h"
+#include "data/motion.h"
+#include "data/motion_state.h"
 
 namespace sa {
 
@@ -24,8 +26,23 @@ struct PreprocessSummary {
 // The split of each session ("train" | "val" | "test"): sessions sorted by id, shuffled with
 // `seed`, the first round(n * test) to test, the next round(n * val) to val (at least one each
 // when the fraction is > 0 and there are 3 or more sessions), the rest to train.
-std::map<std::string, std::string> assign_splits(const Manifest& m, double val_fraction,
-                                                 double test_fraction, int64_t seed);
+// With `strata` (session id -> its dominant motion state), whole sessions are stratified: the
+// order that test and val take from deals one session of each stratum in turn (strata in name
+// order, each shuffled with `seed`), keeping each stratum's last session for train, so a test
+// split of n sessions covers min(n, strata with two or more sessions) states.
+std::map<std::string, std::string> assign_splits(
+    const Manifest& m, double val_fraction, double test_fraction, int64_t seed,
+    const std::map<std::string, std::string>& strata = {});
+
+struct PersonMotion {
+  Motion motion;                    // at data.fps, in metres
+  std::vector<MotionState> states;  // per frame: the states file, or derived from the motion
+};
+
+// Person `i` of `session` as preprocessing reads them (BVH scaled by the manifest's unit,
+// resampled to data.fps; states from the person's or session's file, else derived).
+PersonMotion load_person_motion(const Config& config, const Manifest& manifest,
+                                const SessionEntry& session, size_t i);
 
 // Writes config.data.store atomically (temporary file + rename).
 PreprocessSummary preprocess(const Config& config);

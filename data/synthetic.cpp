@@ -139,6 +139,7 @@ struct PersonPlan {
   std::vector<std::pair<double, double>> glances;  // (start, yaw degrees)
   double step_at = -1;                             // a step toward the partner and back
   bool sit = false;
+  double pace_phase = -1;  // >= 0: pacing toward the partner and back all session (walk)
 };
 
 Motion person_motion(const Skeleton& s, const PersonPlan& plan, double seconds,
@@ -188,6 +189,22 @@ Motion person_motion(const Skeleton& s, const PersonPlan& plan, double seconds,
     if (plan.sit) {
       root.y() -= 0.45;
       for (int h = 0; h < 2; ++h) r[upleg[h]] = rxyz(-90, 0, 0), r[leg[h]] = rxyz(90, 0, 0);
+    } else if (plan.pace_phase >= 0) {
+      // A 3 s cycle: 0.3 m toward the partner over 1 s, a 0.5 s pause, back over 1 s, a pause.
+      const double c = std::fmod(t + plan.pace_phase, 3.0);
+      auto ease = [](double x) { return x * x * (3 - 2 * x); };
+      double along = c < 1 ? ease(c) : c < 1.5 ? 1.0 : c < 2.5 ? 1 - ease(c - 1.5) : 0.0;
+      root += 0.3 * along * forward;
+      const bool moving = c < 1 || (c >= 1.5 && c < 2.5);
+      if (moving) {
+        double ph = 2 * M_PI * (c < 1 ? c : c - 1.5);
+        for (int h = 0; h < 2; ++h) {
+          double sgn = h ? -1 : 1;
+          r[upleg[h]] = rxyz(-20 * sgn * std::sin(ph), 0, 0);
+          r[leg[h]] = rxyz(15 * std::max(0.0, sgn * std::sin(ph)), 0, 0);
+        }
+        states[f] = 1;
+      }
     } else if (plan.step_at >= 0) {
       // 0.25 m toward the partner over 1 s, back 3 s later; legs swing while moving.
       double out = std::clamp(t - plan.step_at, 0.0, 1.0),
@@ -330,10 +347,12 @@ std::string write_synthetic_corpus(const std::string& dir, const SyntheticOption
       if (words[i].speaker != words[i - 1].speaker && !words[i].backchannel && u(rng) < 0.35)
         plan[words[i].speaker].glances.push_back({words[i].start, u(rng) < 0.5 ? 20.0 : -20.0});
     }
-    const bool sit = si % 4 == 3;
+    const bool sit = si % 4 == 3, pace = si % 4 == 1;
     for (int p = 0; p < 2; ++p) {
       plan[p].sit = sit;
-      if (!sit && u(rng) < 0.5 && o.seconds > 12) plan[p].step_at = 3 + u(rng) * (o.seconds - 9);
+      if (pace) plan[p].pace_phase = 3 * u(rng);
+      if (!sit && !pace && u(rng) < 0.5 && o.seconds > 12)
+        plan[p].step_at = 3 + u(rng) * (o.seconds - 9);
     }
     // A at the origin facing +Z, B in front facing back.
     const std::string id = fmt::format("s{:02}", si);

@@ -9,7 +9,9 @@
 // raise with an elbow bend, alternating hands) on content words; small head beats while
 // speaking and a glance away at some line starts; the listener faces the speaker, nods at
 // affirming words and with their own backchannels ("mhm", "yeah"); in some sessions one
-// person steps toward the other and back (state walk); every fourth session both sit.
+// person steps toward the other and back (state walk); every fourth session both sit, and in
+// every fourth (the second of each four) both pace toward each other and back all session
+// (mostly walk), so a stratified split finds standing, sitting and walking sessions.
 #pragma once
 
 #include <cstdint>

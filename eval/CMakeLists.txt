@@ -2,7 +2,6 @@ add_library(sa_eval
   evaluate.cpp
   fgd.cpp
   frechet.cpp
-  joint_sets.cpp
   judge.cpp
   metrics.cpp)
 target_link_libraries(sa_eval PUBLIC sa_agent sa_train nlohmann_json::nlohmann_json)

@@ -27,7 +27,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const char* kMetrics[] = {"fgd", "beat_align", "fdd", "dmss", "div_k", "foot_skate"};
+const char* kMetrics[] = {"fgd",   "beat_align", "fdd",   "dmss",
+                          "div_k", "foot_skate", "accel", "jerk"};
+// The metrics that are means of per-clip values (the others are distances between sets).
+const char* kClipMeans[] = {"beat_align", "foot_skate", "dmss", "div_k", "accel", "jerk"};
 
 struct Session {
   std::string id;
@@ -37,8 +40,9 @@ struct Session {
 
 struct Clip {
   std::string id;  // session:start
-  double beat_align = 0, foot_skate = 0, dmss = 0;
+  double beat_align = 0, foot_skate = 0, dmss = 0, accel = 0, jerk = 0;
   Eigen::VectorXd kinetic[2];
+  Eigen::MatrixXd speeds[2];  // [frames - 1, J] every joint's speed, m/s
   GaussianStats latents, distances;
 };
 
@@ -69,6 +73,8 @@ std::vector<Clip> clips_of(const std::string& id, const Motion m[2],
   BeatAlignOptions bo;
   bo.sigma_s = ec.beat_sigma_s;
   FootSkateOptions fo{ec.contact_height_m, ec.contact_speed_mps};
+  std::vector<int> all_joints(m[0].joints());
+  for (int j = 0; j < m[0].joints(); ++j) all_joints[j] = j;
   std::vector<Clip> out;
   for (int s = 0; s + K <= frames; s += K) {
     Clip c;
@@ -83,6 +89,9 @@ std::vector<Clip> clips_of(const std::string& id, const Motion m[2],
       c.beat_align += 0.5 * beat_align(motion_beats(p[q], js.upper, fps, bo), on, bo);
       c.foot_skate += 0.5 * foot_skate(p[q], js.foot, fps, fo);
       c.kinetic[q] = kinetic_features(p[q], fps);
+      c.accel += 0.5 * mean_acceleration(p[q], fps);
+      c.jerk += 0.5 * mean_jerk(p[q], fps);
+      c.speeds[q] = joint_speeds(p[q], all_joints) * fps;
       c.latents.add(fgd.encode(w, forward));
     }
     c.dmss = dmss(joint_speeds(p[0], js.upper), joint_speeds(p[1], js.upper),
@@ -108,7 +117,8 @@ nlohmann::json interval(std::vector<double> v) {
 }
 
 // Every metric of one system: value, per-clip values, 95% bootstrap interval.
-nlohmann::json score(const std::vector<Clip>& clips, const Reference& ref, const Config& config) {
+nlohmann::json score(const std::vector<Clip>& clips, const Reference& ref, const Config& config,
+                     const Skeleton& skeleton) {
   const int N = static_cast<int>(clips.size());
   std::map<std::string, std::vector<double>> per;
   Eigen::MatrixXd kin(2 * N, ref.kinetic_mean.size());
@@ -117,6 +127,8 @@ nlohmann::json score(const std::vector<Clip>& clips, const Reference& ref, const
     per["beat_align"].push_back(clips[i].beat_align);
     per["foot_skate"].push_back(clips[i].foot_skate);
     per["dmss"].push_back(clips[i].dmss);
+    per["accel"].push_back(clips[i].accel);
+    per["jerk"].push_back(clips[i].jerk);
     kin.row(2 * i) = clips[i].kinetic[0].transpose();
     kin.row(2 * i + 1) = clips[i].kinetic[1].transpose();
     lat.add(clips[i].latents);
@@ -142,7 +154,7 @@ nlohmann::json score(const std::vector<Clip>& clips, const Reference& ref, const
     std::vector<int> idx(N);
     for (int& k : idx) k = pick(rng);
     GaussianStats l, d;
-    for (const char* m : {"beat_align", "foot_skate", "dmss", "div_k"}) {
+    for (const char* m : kClipMeans) {
       double s = 0;
       for (int k : idx) s += per[m][k];
       boot[m].push_back(s / N);
@@ -165,6 +177,19 @@ nlohmann::json score(const std::vector<Clip>& clips, const Reference& ref, const
     }
     j[m] = {{"value", value}, {"ci95", interval(boot[m])}, {"per_clip", per[m]}};
   }
+  // Each joint's median speed over every frame of every clip (both people): a rigid whole-body
+  // shimmer moves all joints alike, limb noise only the limbs.
+  nlohmann::json medians = nlohmann::json::object();
+  for (int jt = 0; jt < skeleton.size() && N > 0; ++jt) {
+    std::vector<double> v;
+    for (const Clip& c : clips)
+      for (const auto& s : c.speeds)
+        v.insert(v.end(), s.col(jt).data(), s.col(jt).data() + s.rows());
+    if (v.empty()) continue;
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    medians[skeleton.names[jt]] = v[v.size() / 2];
+  }
+  j["joint_speed_median"] = medians;
   std::vector<std::string> ids;
   for (const Clip& c : clips) ids.push_back(c.id);
   j["clip_ids"] = ids;
@@ -174,12 +199,16 @@ nlohmann::json score(const std::vector<Clip>& clips, const Reference& ref, const
 std::string markdown(const nlohmann::json& metrics) {
   std::string md =
       "# Evaluation\n\n| system | clips | FGD ↓ | BeatAlign ↑ | FDD ↓ | DMSS ↑ | Div_k | foot "
-      "skate (m/s) ↓ |\n"
-      "| --- | --- | --- | --- | --- | --- | --- | --- |\n";
+      "skate (m/s) ↓ | accel (m/s²) | jerk (m/s³) |\n"
+      "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
   auto cell = [](const nlohmann::json& m) {
-    if (m["ci95"].is_null()) return fmt::format("{:.3f}", m["value"].get<double>());
-    return fmt::format("{:.3f} [{:.3f}, {:.3f}]", m["value"].get<double>(),
-                       m["ci95"][0].get<double>(), m["ci95"][1].get<double>());
+    std::string c = m["ci95"].is_null()
+                        ? fmt::format("{:.3f}", m["value"].get<double>())
+                        : fmt::format("{:.3f} [{:.3f}, {:.3f}]", m["value"].get<double>(),
+                                      m["ci95"][0].get<double>(), m["ci95"][1].get<double>());
+    if (m.contains("ratio_to_real") && m["ratio_to_real"].is_number())
+      c += fmt::format(" ({:.2f}× real)", m["ratio_to_real"].get<double>());
+    return c;
   };
   for (const auto& s : metrics["systems"]) {
     md += fmt::format("| {} | {} |", s["name"].get<std::string>(), s["clips"].get<int>());
@@ -189,8 +218,9 @@ std::string markdown(const nlohmann::json& metrics) {
   md +=
       "\nValues with bootstrap 95% intervals over clips. The `real` row is the test split's own "
       "motion\n"
-      "(FGD and FDD against itself are 0; their intervals show the sampling spread).\n\n## "
-      "Parameters\n\n";
+      "(FGD and FDD against itself are 0; their intervals show the sampling spread). Acceleration "
+      "and jerk\nare means over all joints and frames through forward kinematics, with each "
+      "system's ratio to real.\n\n## Parameters\n\n";
   for (const auto& [k, v] : metrics["parameters"].items())
     md += fmt::format("- `{}`: {}\n", k, v.dump());
   md += "\nDefinitions: eval/README.md.\n";
@@ -275,7 +305,7 @@ Report evaluate(const Config& config, const std::vector<std::string>& generated_
   Report report;
   nlohmann::json& j = report.metrics;
   j["systems"] = nlohmann::json::array();
-  nlohmann::json r = score(real, ref, config);
+  nlohmann::json r = score(real, ref, config, skeleton);
   r["name"] = "real";
   r["dir"] = config.data.manifest;
   j["systems"].push_back(r);
@@ -295,7 +325,13 @@ Report evaluate(const Config& config, const std::vector<std::string>& generated_
                    std::make_move_iterator(c.end()));
       progress.advance(1, fs::path(dir).filename().string() + " " + s.id);
     }
-    nlohmann::json sj = score(clips, ref, config);
+    nlohmann::json sj = score(clips, ref, config, skeleton);
+    for (const char* k : {"accel", "jerk"}) {
+      const double real_value = r[k]["value"].get<double>();
+      sj[k]["ratio_to_real"] = real_value > 0
+                                   ? nlohmann::json(sj[k]["value"].get<double>() / real_value)
+                                   : nlohmann::json();
+    }
     sj["name"] = fs::path(dir).lexically_normal().filename().string();
     if (sj["name"] == "") sj["name"] = dir;
     sj["dir"] = dir;

@@ -140,6 +140,31 @@ double foot_skate(const Positions& p, const int feet[2], double fps, const FootS
   return contacts ? total / contacts : 0.0;
 }
 
+namespace {
+
+// Mean norm of the n-th finite difference of every joint's position, times fps^n.
+double mean_difference_norm(const Positions& p, double fps, int order) {
+  static const double kCoefficients[4][4] = {
+      {0}, {-1, 1}, {1, -2, 1}, {-1, 3, -3, 1}};  // binomial, alternating
+  const int64_t F = p.rows(), J = p.cols() / 3;
+  if (F <= order || J == 0) return 0;
+  double total = 0;
+  for (int64_t f = 0; f + order < F; ++f) {
+    for (int64_t j = 0; j < J; ++j) {
+      Eigen::Vector3d d = Eigen::Vector3d::Zero();
+      for (int k = 0; k <= order; ++k)
+        d += kCoefficients[order][k] * p.block<1, 3>(f + k, 3 * j).transpose();
+      total += d.norm();
+    }
+  }
+  return total / double((F - order) * J) * std::pow(fps, order);
+}
+
+}  // namespace
+
+double mean_acceleration(const Positions& p, double fps) { return mean_difference_norm(p, fps, 2); }
+double mean_jerk(const Positions& p, double fps) { return mean_difference_norm(p, fps, 3); }
+
 Eigen::VectorXd kinetic_features(const Positions& p, double fps) {
   const int J = static_cast<int>(p.cols() / 3);
   Eigen::VectorXd k = Eigen::VectorXd::Zero(3 * J);

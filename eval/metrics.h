@@ -7,8 +7,8 @@
 
 #include <vector>
 
+#include "data/joint_sets.h"
 #include "data/motion.h"
-#include "eval/joint_sets.h"
 
 namespace sa::eval {
 
@@ -54,6 +54,12 @@ struct FootSkateOptions {
 // Mean horizontal speed (m/s) of the feet over the frames each is in contact; 0 without contact.
 double foot_skate(const Positions& p, const int feet[2], double fps,
                   const FootSkateOptions& o = {});
+
+// Kinematics as the GENEA numerical evaluations report them (Kucherenko et al. 2023): the mean
+// magnitude over all joints and frames of the second (acceleration, m/s^2) or third (jerk,
+// m/s^3) finite difference of the joint positions. 0 for clips too short to difference.
+double mean_acceleration(const Positions& p, double fps);
+double mean_jerk(const Positions& p, double fps);
 
 // Kinetic features of one clip: per joint, mean squared horizontal speed, mean squared vertical
 // speed (m^2/s^2) and mean acceleration magnitude (m/s^2): 3J values.

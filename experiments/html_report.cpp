@@ -43,10 +43,11 @@ nlohmann::json load(const std::string& path) {
 }
 
 std::string metrics_table(const nlohmann::json& m) {
-  const char* keys[] = {"fgd", "beat_align", "fdd", "dmss", "div_k", "foot_skate"};
+  const char* keys[] = {"fgd", "beat_align", "fdd", "dmss", "div_k", "foot_skate", "accel", "jerk"};
   std::string h =
       "<table><tr><th>system</th><th>clips</th><th>FGD ↓</th><th>BeatAlign ↑</th><th>FDD ↓</th>"
-      "<th>DMSS ↑</th><th>Div<sub>k</sub></th><th>foot skate (m/s) ↓</th></tr>";
+      "<th>DMSS ↑</th><th>Div<sub>k</sub></th><th>foot skate (m/s) ↓</th>"
+      "<th>accel (m/s²)</th><th>jerk (m/s³)</th></tr>";
   for (const auto& s : m["systems"]) {
     h += fmt::format("<tr><td>{}</td><td>{}</td>", esc(s["name"].get<std::string>()),
                      s["clips"].get<int>());
@@ -56,6 +57,9 @@ std::string metrics_table(const nlohmann::json& m) {
                                               v["value"].get<double>(), v["ci95"][0].get<double>(),
                                               v["ci95"][1].get<double>())
                                 : fmt::format("<td>{:.3f}</td>", v["value"].get<double>());
+      if (v.contains("ratio_to_real") && v["ratio_to_real"].is_number())
+        h.insert(h.size() - 5,
+                 fmt::format("<br><small>{:.2f}× real</small>", v["ratio_to_real"].get<double>()));
     }
     h += "</tr>";
   }

@@ -18,16 +18,29 @@ struct MetricInfo {
   const char* key;
   const char* title;
 };
-const MetricInfo kMetrics[] = {{"fgd", "FGD (lower)"}, {"beat_align", "BeatAlign (higher)"},
-                               {"fdd", "FDD (lower)"}, {"dmss", "DMSS (higher)"},
-                               {"div_k", "Div_k"},     {"foot_skate", "foot skate m/s (lower)"}};
+const MetricInfo kMetrics[] = {{"fgd", "FGD (lower)"},
+                               {"beat_align", "BeatAlign (higher)"},
+                               {"fdd", "FDD (lower)"},
+                               {"dmss", "DMSS (higher)"},
+                               {"div_k", "Div_k"},
+                               {"foot_skate", "foot skate m/s (lower)"},
+                               {"accel", "accel m/s2 (x real)"},
+                               {"jerk", "jerk m/s3 (x real)"}};
+constexpr int kMetricCount = sizeof(kMetrics) / sizeof(kMetrics[0]);
+
+// " (1.23x real)" when the metric carries its ratio to the real motion.
+std::string ratio(const nlohmann::json& m) {
+  return m.contains("ratio_to_real") && m["ratio_to_real"].is_number()
+             ? fmt::format(" ({:.2f}x real)", m["ratio_to_real"].get<double>())
+             : "";
+}
 
 std::string num(const nlohmann::json& v) {
   return v.is_number() ? fmt::format("{:.6g}", v.get<double>()) : "";
 }
 
 void plot(const Sweep& s, const std::vector<nlohmann::json>& done, const std::string& path) {
-  const int W = 420, H = 260, cols = 3, rows = 2;
+  const int W = 420, H = 260, cols = 4, rows = 2;
   cv::Mat img(rows * H, cols * W, CV_8UC3, cv::Scalar(255, 255, 255));
   bool numeric = s.axes.size() == 1;
   std::vector<double> xs;
@@ -42,7 +55,7 @@ void plot(const Sweep& s, const std::vector<nlohmann::json>& done, const std::st
   double xlo = *std::min_element(xs.begin(), xs.end()),
          xhi = *std::max_element(xs.begin(), xs.end());
   if (xhi - xlo < 1e-12) xlo -= 0.5, xhi += 0.5;
-  for (int m = 0; m < 6; ++m) {
+  for (int m = 0; m < kMetricCount; ++m) {
     cv::Rect cell((m % cols) * W, (m / cols) * H, W, H);
     cv::Mat panel = img(cell);
     const int L = 60, R = 20, T = 30, B = 40;
@@ -52,7 +65,11 @@ void plot(const Sweep& s, const std::vector<nlohmann::json>& done, const std::st
         v.push_back(NAN), lo.push_back(NAN), hi.push_back(NAN);
         continue;
       }
-      const auto& mm = d["metrics"][kMetrics[m].key];
+      const auto& mm = d["metrics"].value(kMetrics[m].key, nlohmann::json::object());
+      if (!mm.contains("value")) {  // a run from before the metric existed
+        v.push_back(NAN), lo.push_back(NAN), hi.push_back(NAN);
+        continue;
+      }
       v.push_back(mm["value"].get<double>());
       lo.push_back(mm["ci95"].is_array() ? mm["ci95"][0].get<double>() : v.back());
       hi.push_back(mm["ci95"].is_array() ? mm["ci95"][1].get<double>() : v.back());
@@ -108,6 +125,7 @@ void write_reports(const Sweep& s) {
   for (const auto& a : s.axes) csv += "," + a;
   csv += ",seed,clips";
   for (const auto& m : kMetrics) csv += fmt::format(",{0},{0}_lo,{0}_hi", m.key);
+  csv += ",accel_ratio_to_real,jerk_ratio_to_real";
   if (s.judge) csv += ",layout_plausibility,behaviour_appropriateness";
   csv += "\n";
   for (size_t i = 0; i < s.runs.size(); ++i) {
@@ -121,10 +139,15 @@ void write_reports(const Sweep& s) {
     }
     csv += fmt::format(",{}", done[i]["clips"].get<int>());
     for (const auto& m : kMetrics) {
-      const auto& mm = done[i]["metrics"][m.key];
-      csv += "," + num(mm["value"]) + "," +
-             (mm["ci95"].is_array() ? num(mm["ci95"][0]) + "," + num(mm["ci95"][1]) : ",");
+      const auto& mm = done[i]["metrics"].value(m.key, nlohmann::json::object());
+      const auto ci = mm.value("ci95", nlohmann::json());
+      csv += "," + num(mm.value("value", nlohmann::json())) + "," +
+             (ci.is_array() ? num(ci[0]) + "," + num(ci[1]) : ",");
     }
+    for (const char* k : {"accel", "jerk"})
+      csv += "," + num(done[i]["metrics"]
+                           .value(k, nlohmann::json::object())
+                           .value("ratio_to_real", nlohmann::json()));
     if (s.judge) {
       const auto& j = done[i].value("judge", nlohmann::json::object());
       csv += "," + num(j.value("layout_plausibility", nlohmann::json())) + "," +
@@ -142,7 +165,7 @@ void write_reports(const Sweep& s) {
   for (const auto& m : kMetrics) md += fmt::format(" {} |", m.title);
   if (s.judge) md += " layout plausibility | behaviour appropriateness |";
   md += "\n|---|";
-  for (size_t k = 0; k < 6 + (s.judge ? 2 : 0); ++k) md += "---|";
+  for (size_t k = 0; k < kMetricCount + (s.judge ? 2 : 0); ++k) md += "---|";
   md += "\n";
   nlohmann::json prov = nlohmann::json::object();
   for (size_t i = 0; i < s.runs.size(); ++i) {
@@ -157,11 +180,15 @@ void write_reports(const Sweep& s) {
       continue;
     }
     for (const auto& m : kMetrics) {
-      const auto& mm = done[i]["metrics"][m.key];
+      const auto& mm = done[i]["metrics"].value(m.key, nlohmann::json::object());
+      if (!mm.contains("value")) {
+        md += " |";
+        continue;
+      }
       md += mm["ci95"].is_array()
-                ? fmt::format(" {:.3f} [{:.3f}, {:.3f}] |", mm["value"].get<double>(),
-                              mm["ci95"][0].get<double>(), mm["ci95"][1].get<double>())
-                : fmt::format(" {:.3f} |", mm["value"].get<double>());
+                ? fmt::format(" {:.3f} [{:.3f}, {:.3f}]{} |", mm["value"].get<double>(),
+                              mm["ci95"][0].get<double>(), mm["ci95"][1].get<double>(), ratio(mm))
+                : fmt::format(" {:.3f}{} |", mm["value"].get<double>(), ratio(mm));
     }
     if (s.judge) {
       const auto& j = done[i].value("judge", nlohmann::json::object());

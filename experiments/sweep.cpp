@@ -89,9 +89,45 @@ std::vector<std::string> config_args(const Sweep& s, const SweepRun& r) {
   return a;
 }
 
-// One run: generate every test session, evaluate, judge; done.json last.
+// What a model is trained from: the config without the sections that only generation,
+// the director and evaluation read (so runs that differ only there share one model).
+std::string training_key(Config c) {
+  c.run = RunConfig{};
+  c.infer = InferConfig{};
+  c.agent = AgentConfig{};
+  c.eval = EvalConfig{};
+  return sha256_hex(dump_config(c)).substr(0, 16);
+}
+
+// The checkpoint a run samples from: the base config's, or, when the run changes what the
+// model is trained from (diffusion.prediction, train.loss_*, ...), a model trained for it
+// under <sweep out>/models/<training key> (shared by every run with the same key, resumable).
+std::string run_checkpoint(const Sweep& s, const SweepRun& r, const std::string& exe,
+                           const std::string& base_checkpoint, const std::string& log_file,
+                           bool* ok) {
+  *ok = true;
+  const std::string key = training_key(load_config(s.config, run_overrides(s, r)));
+  if (key == training_key(load_config(s.config, s.set))) return base_checkpoint;
+  const std::string dir = s.out + "/models/" + key, last = dir + "/checkpoints/last.pt";
+  if (fs::is_regular_file(dir + "/trained")) return last;
+  std::vector<std::string> argv = {exe, "train"};
+  for (const auto& a : config_args(s, r)) argv.push_back(a);
+  argv.insert(argv.end(), {"--set", "run.dir=" + dir});
+  if (fs::is_regular_file(last)) argv.push_back("--resume");
+  log::info("sweep {}: {} trains its own model -> {}", s.name, r.id, dir);
+  if (int rc = run_child(argv, log_file)) {
+    log::warn("sweep {}: {} failed in train (exit {}); see {}", s.name, r.id, rc, log_file);
+    *ok = false;
+    return {};
+  }
+  write_file_atomic(dir + "/trained", r.id + "\n");
+  return last;
+}
+
+// One run: (train when its model differs), generate every test session, evaluate, judge;
+// done.json last.
 bool execute_run(const Sweep& s, const SweepRun& r, const std::vector<TestSession>& sessions,
-                 const std::string& exe, const std::string& checkpoint) {
+                 const std::string& exe, const std::string& base_checkpoint) {
   const std::string dir = s.out + "/runs/" + r.id;
   if (fs::is_regular_file(dir + "/done.json")) {
     log::info("sweep {}: {} finished earlier; skipped", s.name, r.id);
@@ -103,8 +139,14 @@ bool execute_run(const Sweep& s, const SweepRun& r, const std::vector<TestSessio
   }
   fs::create_directories(dir);
   const std::string log_file = dir + "/log.txt";
+  bool trained = true;
+  const std::string checkpoint = run_checkpoint(s, r, exe, base_checkpoint, log_file, &trained);
+  if (!trained) return false;
   std::vector<std::string> cfg = config_args(s, r);
+  if (checkpoint != base_checkpoint)
+    cfg.insert(cfg.end(), {"--set", "infer.checkpoint=" + checkpoint});
   Config resolved = load_config(s.config, run_overrides(s, r));
+  resolved.infer.checkpoint = checkpoint;
   const std::string yaml = dump_config(resolved);
   write_file_atomic(dir + "/config.yaml", yaml);
   auto fail = [&](const std::string& step, int rc) {
@@ -136,8 +178,11 @@ bool execute_run(const Sweep& s, const SweepRun& r, const std::vector<TestSessio
   done["axes"] = axes;
   const auto& sys = metrics["systems"][1];
   nlohmann::json m = nlohmann::json::object();
-  for (const char* k : {"fgd", "beat_align", "fdd", "dmss", "div_k", "foot_skate"})
+  for (const char* k :
+       {"fgd", "beat_align", "fdd", "dmss", "div_k", "foot_skate", "accel", "jerk"}) {
     m[k] = {{"value", sys[k]["value"]}, {"ci95", sys[k]["ci95"]}};
+    if (sys[k].contains("ratio_to_real")) m[k]["ratio_to_real"] = sys[k]["ratio_to_real"];
+  }
   done["metrics"] = m;
   done["clips"] = sys["clips"];
   if (s.judge) {

@@ -11,6 +11,7 @@
 #include "data/mirror.h"
 #include "data/motion_ops.h"
 #include "data/motion_state.h"
+#include "infer/root_decode.h"
 #include "infer/sampler.h"
 #include "infer/world.h"
 
@@ -54,7 +55,7 @@ DyadGenerator::DyadGenerator(Denoiser model, const CheckpointMeta& meta, const C
 
 GeneratedDyad DyadGenerator::generate(const FeatureMatrix& audio_a, const FeatureMatrix& audio_b,
                                       const SignalSet& given, uint64_t seed,
-                                      const RoundDirector& director) {
+                                      const RoundDirector& director, const StateTracks& tracks) {
   SignalSet signals = given;  // the director's signals join round by round
   const InferConfig& ic = config_.infer;
   const int K = meta_.store.clip_frames, hop = ic.hop, L = K - hop;
@@ -69,6 +70,7 @@ GeneratedDyad DyadGenerator::generate(const FeatureMatrix& audio_a, const Featur
     if (audio_a.row(r).sum() < silence.sum()) silence = audio_a.row(r);
   }
   NoiseSchedule schedule(config_.diffusion);
+  const Prediction prediction = parse_prediction(config_.diffusion.prediction);
   Guidance guidance(skeleton_, mean_, std_, forward_, ic);
   at::Generator gen = at::detail::createCPUGenerator(seed);
 
@@ -235,18 +237,30 @@ GeneratedDyad DyadGenerator::generate(const FeatureMatrix& audio_a, const Featur
                                {"cutoff_t", ic.imitation_cutoff}});
       }
     }
-    for (int p = 0; p < 2; ++p) st.push_back(torch::full({K}, state[p], torch::kLong));
+    for (int p = 0; p < 2; ++p) {
+      auto s = torch::full({K}, state[p], torch::kLong);
+      const std::vector<int>& track = tracks.person[p];
+      const bool moved = state[p] == 1 && in.constraints[p].root;
+      if (!track.empty() && !moved) {
+        auto* d = s.data_ptr<int64_t>();
+        for (int k = 0; k < K; ++k) d[k] = track[std::min<size_t>(w + k, track.size() - 1)];
+        state[p] = d[std::min(K - 1, first_new)];
+      }
+      st.push_back(s);
+    }
     in.audio_self = torch::stack(as);
     in.audio_partner = torch::stack(ap);
     in.state = torch::stack(st);
     if (!prefix.empty()) in.prefix = torch::stack(prefix);
     bool guided = in.constraints[0].any() || in.constraints[1].any();
     SamplerTiming timing;
-    auto x0 = sample_round(model_, schedule, guided ? &guidance : nullptr, ic, in, gen, &timing);
+    auto x0 = sample_round(model_, schedule, prediction, guided ? &guidance : nullptr, ic, in, gen,
+                           &timing);
     auto feats = (x0 * std_ + mean_).contiguous();
     for (int p = 0; p < 2; ++p) {
       FeatureMatrix f(K, D);
       std::memcpy(f.data(), feats[p].data_ptr<float>(), sizeof(float) * K * D);
+      decode_root(f, J, ic.root_decode, ic.root_blend, r == 0 ? 0 : L);
       Motion m = features_to_motion(f, skeleton_, fps);
       transform_motion(m, place[p].yaw, place[p].shift);
       Motion& world = out.motion[p];
@@ -283,7 +297,8 @@ DyadGenerator load_generator(const std::string& checkpoint, const Config& overri
   CheckpointMeta meta = read_checkpoint_meta(checkpoint);
   Config trained = parse_config_text(meta.config_yaml, checkpoint + " (config)");
   Denoiser model(DenoiserOptions{meta.motion_dim, meta.audio_dim, trained.model});
-  load_checkpoint(checkpoint, model, nullptr, nullptr);
+  const bool ema = load_sampling_weights(checkpoint, model, overrides.infer.use_ema);
+  log::info("sampling with the {} weights of {}", ema ? "EMA" : "trained", checkpoint);
   Config c = overrides;
   c.model = trained.model;
   c.diffusion = trained.diffusion;

@@ -23,6 +23,13 @@ struct GeneratedDyad {
   double network_s = 0, other_s = 0;
 };
 
+// Per-frame motion states of each person (0 stand, 1 walk, 2 sit; data/motion_state.h) at the
+// store's fps, e.g. a test session's own (generate --split); an empty track leaves that person
+// to its posture or infer.state. A move signal still makes its round walk.
+struct StateTracks {
+  std::vector<int> person[2];
+};
+
 class DyadGenerator {
  public:
   // `config`: the infer and diffusion settings; meta: the checkpoint's skeleton and statistics.
@@ -33,7 +40,7 @@ class DyadGenerator {
   // Dynamic Controller); its record joins the round's entry under "agent".
   GeneratedDyad generate(const FeatureMatrix& audio_a, const FeatureMatrix& audio_b,
                          const SignalSet& signals, uint64_t seed,
-                         const RoundDirector& director = {});
+                         const RoundDirector& director = {}, const StateTracks& states = {});
 
   const Skeleton& skeleton() const { return skeleton_; }
 

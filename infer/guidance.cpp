@@ -64,6 +64,15 @@ at::Tensor Guidance::loss(const at::Tensor& x0, const std::vector<RoundConstrain
       auto root = feats[p].narrow(0, c.root_from, n).narrow(1, 3 * J, 3);  // [n, 3]
       auto got = torch::stack({root.select(1, 0), root.select(1, 2)}, 1);
       total = total + config_.alpha_root_position * (got - target).pow(2).sum();
+      if (n > 1) {
+        // The same trajectory through the displacement channel, integrated from the first
+        // frame: the decoders that integrate it (infer/root_decode.h) then follow it too.
+        auto disp = feats[p].narrow(0, c.root_from + 1, n - 1).narrow(1, 3 * J + 3, 3);
+        auto path =
+            got.narrow(0, 0, 1) + torch::stack({disp.select(1, 0), disp.select(1, 2)}, 1).cumsum(0);
+        total =
+            total + config_.alpha_root_position * (path - target.narrow(0, 1, n - 1)).pow(2).sum();
+      }
       auto facing =
           torch::matmul(fk.rotations[p].narrow(0, c.root_from, n).select(1, 0), fwd);  // [n, 3]
       auto face = torch::stack({facing.select(1, 0), facing.select(1, 2)}, 1);

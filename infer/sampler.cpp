@@ -15,9 +15,9 @@ std::vector<int64_t> ddim_timesteps(int T, int steps) {
   return ts;
 }
 
-at::Tensor sample_round(Denoiser& model, const NoiseSchedule& schedule, const Guidance* guidance,
-                        const InferConfig& config, const RoundInput& in, at::Generator& gen,
-                        SamplerTiming* timing) {
+at::Tensor sample_round(Denoiser& model, const NoiseSchedule& schedule, Prediction prediction,
+                        const Guidance* guidance, const InferConfig& config, const RoundInput& in,
+                        at::Generator& gen, SamplerTiming* timing) {
   using Clock = std::chrono::steady_clock;
   torch::NoGradGuard no_grad;
   const auto device = in.audio_self.device();
@@ -43,12 +43,14 @@ at::Tensor sample_round(Denoiser& model, const NoiseSchedule& schedule, const Gu
     auto tv = torch::full({P}, t, torch::kLong).to(device);
     if (L > 0) x.narrow(1, 0, L).copy_(schedule.q_sample(in.prefix, tv, randn({P, L, D})));
     auto net_start = Clock::now();
-    auto eps_both = model(torch::cat({x, x}), torch::cat({tv, tv}), audio_self, audio_partner,
+    auto out_both = model(torch::cat({x, x}), torch::cat({tv, tv}), audio_self, audio_partner,
                           state, drop_mask, drop_mask);
     auto net_end = Clock::now();
-    auto eps = config.cfg_scale * eps_both.narrow(0, 0, P) +
-               (1 - config.cfg_scale) * eps_both.narrow(0, P, P);
-    x0 = schedule.predict_x0(x, tv, eps);
+    auto out = config.cfg_scale * out_both.narrow(0, 0, P) +
+               (1 - config.cfg_scale) * out_both.narrow(0, P, P);
+    Denoised den = from_prediction(schedule, prediction, x, tv, out);
+    x0 = den.x0;
+    const at::Tensor& eps = den.eps;
     if (config.clamp_x0 > 0) x0 = x0.clamp(-config.clamp_x0, config.clamp_x0);
     if (guidance) {
       if (static_cast<int>(i) < guided_steps) x0 = guidance->apply_trajectory(x0, in.constraints);

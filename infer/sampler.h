@@ -12,6 +12,7 @@
 #include "infer/guidance.h"
 #include "model/denoiser.h"
 #include "model/noise_schedule.h"
+#include "model/prediction.h"
 
 namespace sa {
 
@@ -30,9 +31,12 @@ struct SamplerTiming {
 // The DDIM timesteps from T-1 down: steps values spaced T/steps apart.
 std::vector<int64_t> ddim_timesteps(int T, int steps);
 
-// x0 [P, K, D] normalised. `guidance` may be null (no trajectory or similarity constraints).
-at::Tensor sample_round(Denoiser& model, const NoiseSchedule& schedule, const Guidance* guidance,
-                        const InferConfig& config, const RoundInput& in, at::Generator& gen,
-                        SamplerTiming* timing = nullptr);
+// x0 [P, K, D] normalised. `prediction`: what the model predicts (model/prediction.h); the
+// conditional and unconditional outputs are mixed in that space (all three are affine in the
+// output at a given x_t, so the mix is the same in every space). `guidance` may be null (no
+// trajectory or similarity constraints).
+at::Tensor sample_round(Denoiser& model, const NoiseSchedule& schedule, Prediction prediction,
+                        const Guidance* guidance, const InferConfig& config, const RoundInput& in,
+                        at::Generator& gen, SamplerTiming* timing = nullptr);
 
 }  // namespace sa

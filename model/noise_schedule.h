@@ -17,6 +17,10 @@ class NoiseSchedule {
   const at::Tensor& betas() const { return betas_; }                    // [T] float64
   const at::Tensor& alphas_cumprod() const { return alphas_cumprod_; }  // [T] float64, abar_t
 
+  // abar_t for each element of t [B], shaped [B, 1, ...] to broadcast against `like`.
+  at::Tensor abar(const at::Tensor& t, const at::Tensor& like) const {
+    return gather(alphas_cumprod_, t, like);
+  }
   // x_t = sqrt(abar_t) x0 + sqrt(1 - abar_t) noise. x0, noise: [B, ...]; t: [B] int64 in [0, T).
   at::Tensor q_sample(const at::Tensor& x0, const at::Tensor& t, const at::Tensor& noise) const;
   // The clean motion implied by x_t and the predicted noise eps.

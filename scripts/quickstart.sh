@@ -12,8 +12,8 @@ CFG=configs/quickstart.yaml
 OUT=runs/quickstart
 step() { echo; echo "quickstart: [$1/8] $2"; }
 start=$(date +%s)
-step 1 "synthetic corpus: 8 conversations of 60 s -> $OUT/corpus"
-"$BIN" dataset synthetic --out "$OUT/corpus" --sessions 8 --seconds 60 --seed 0
+step 1 "synthetic corpus: 12 conversations of 60 s -> $OUT/corpus"
+"$BIN" dataset synthetic --out "$OUT/corpus" --sessions 12 --seconds 60 --seed 0
 step 2 "preprocess -> $OUT/clips.h5"
 "$BIN" preprocess --config "$CFG"
 step 3 "train the small model -> $OUT/checkpoints, training_curve.png"

@@ -1,18 +1,24 @@
 include(GoogleTest)
 find_package(GTest REQUIRED)
 
-# sa_add_test_suite(name SOURCES... LIBS...): one test executable per source folder.
-function(sa_add_test_suite name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
-  add_executable(${name} ${ARG_SOURCES})
-  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main)
+# sa_test_target(name): what every test program sees (tests/test_utils.h).
+function(sa_test_target name)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE
     SA_CLI_PATH="$<TARGET_FILE:socialagent>"
     SA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     SA_SHARED_FIXTURES="${PROJECT_SOURCE_DIR}/../shared/fixtures")
   add_dependencies(${name} socialagent)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endfunction()
+
+# sa_add_test_suite(name SOURCES... LIBS... [PROPERTIES...]): one test executable per source
+# folder; PROPERTIES go to every test it holds.
+function(sa_add_test_suite name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;PROPERTIES" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main)
+  sa_test_target(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 ${ARG_PROPERTIES})
 endfunction()
 
 sa_add_test_suite(test_core
@@ -31,18 +37,30 @@ sa_add_test_suite(test_data
 sa_use_torch_pch(test_data)
 
 sa_add_test_suite(test_model
-  SOURCES model/noise_schedule_test.cpp model/denoiser_test.cpp
+  SOURCES model/noise_schedule_test.cpp model/denoiser_test.cpp model/prediction_test.cpp
   LIBS sa_model)
 sa_use_torch_pch(test_model)
 
 sa_add_test_suite(test_train
-  SOURCES train/trainer_test.cpp
+  SOURCES train/trainer_test.cpp train/losses_test.cpp
   LIBS sa_train nlohmann_json::nlohmann_json)
 sa_use_torch_pch(test_train)
 
+# The generation suite's model trains once per ctest run (tests/infer/fixture_model.h).
+set(SA_FIXTURE_MODEL_DIR "${CMAKE_CURRENT_BINARY_DIR}/fixture_model")
+add_executable(make_fixture_model infer/fixture_model_main.cpp)
+target_link_libraries(make_fixture_model PRIVATE sa_infer)
+sa_test_target(make_fixture_model)
+sa_use_torch_pch(make_fixture_model)
+add_test(NAME fixture.generation_model
+         COMMAND make_fixture_model "${SA_FIXTURE_MODEL_DIR}")
+set_tests_properties(fixture.generation_model PROPERTIES
+  FIXTURES_SETUP generation_model TIMEOUT 900 ENVIRONMENT "OMP_NUM_THREADS=1")
 sa_add_test_suite(test_infer
-  SOURCES infer/generation_test.cpp infer/guidance_test.cpp
-  LIBS sa_infer)
+  SOURCES infer/generation_test.cpp infer/guidance_test.cpp infer/root_decode_test.cpp
+  LIBS sa_infer
+  PROPERTIES FIXTURES_REQUIRED generation_model)
+target_compile_definitions(test_infer PRIVATE SA_FIXTURE_MODEL_DIR="${SA_FIXTURE_MODEL_DIR}")
 sa_use_torch_pch(test_infer)
 
 sa_add_test_suite(test_agent

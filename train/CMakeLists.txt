@@ -3,6 +3,9 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 add_library(sa_train
   checkpoint.cpp
   clip_dataset.cpp
+  losses.cpp
+  lr_schedule.cpp
+  normalisation.cpp
   distributed.cpp
   trainer.cpp
   training_curve.cpp)

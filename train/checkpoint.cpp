@@ -150,4 +150,21 @@ CheckpointMeta load_checkpoint(const std::string& path, Denoiser& model,
   return meta;
 }
 
+bool load_sampling_weights(const std::string& path, Denoiser& model, bool prefer_ema) {
+  auto archive = open(path);
+  try {
+    torch::serialize::InputArchive ar;
+    if (prefer_ema && archive.try_read("ema", ar)) {
+      model->load(ar);
+      return true;
+    }
+    archive.read("model", ar);
+    model->load(ar);
+  } catch (const c10::Error& e) {
+    throw InputError(fmt::format("{}: does not fit this model ({})", path,
+                                 std::string(e.what_without_backtrace()).substr(0, 120)));
+  }
+  return false;
+}
+
 }  // namespace sa

@@ -29,6 +29,10 @@ void save_checkpoint(const std::string& path, const CheckpointMeta& meta, Denois
 CheckpointMeta load_checkpoint(const std::string& path, Denoiser& model,
                                torch::optim::AdamW* optimizer, Denoiser* ema);
 
+// The weights to sample with: the EMA weights when `prefer_ema` and the checkpoint has them,
+// else the trained ones. Returns true when the EMA weights were loaded.
+bool load_sampling_weights(const std::string& path, Denoiser& model, bool prefer_ema);
+
 // Only the meta (to build a model of the right shape before loading).
 CheckpointMeta read_checkpoint_meta(const std::string& path);
 

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "core/log.h"
+#include "train/normalisation.h"
 
 namespace sa {
 
@@ -23,12 +24,14 @@ struct ClipDataset::Impl {
   }
 };
 
-ClipDataset::ClipDataset(const std::string& store, int cache_mb)
+ClipDataset::ClipDataset(const std::string& store, int cache_mb, const std::string& normalisation,
+                         double std_floor)
     : impl_(std::make_unique<Impl>(store)) {
   Impl& s = *impl_;
   const StoreMeta& m = s.store.meta();
   s.states = s.store.states();
-  auto mean = s.store.motion_mean(), stdev = s.store.motion_std();
+  auto mean = s.store.motion_mean();
+  auto stdev = normalisation_std(s.store.motion_std(), normalisation, std_floor);
   s.mean = torch::tensor(mean);
   s.std = torch::tensor(stdev);
   const int64_t N = s.store.size(), K = m.clip_frames;

@@ -24,7 +24,10 @@ struct TrainBatch {
 class ClipDataset {
  public:
   // Loads `store`; keeps every clip in memory when the store is under cache_mb megabytes.
-  ClipDataset(const std::string& store, int cache_mb);
+  // `normalisation`/`std_floor`: how the store's std becomes the one motion is divided by
+  // (train/normalisation.h).
+  ClipDataset(const std::string& store, int cache_mb, const std::string& normalisation = "dim",
+              double std_floor = 0.1);
   ~ClipDataset();
 
   const StoreMeta& meta() const;

@@ -16,7 +16,10 @@
 #include "core/log.h"
 #include "core/progress.h"
 #include "data/audio_features.h"
+#include "data/joint_sets.h"
 #include "train/checkpoint.h"
+#include "train/losses.h"
+#include "train/lr_schedule.h"
 #include "train/training_curve.h"
 
 namespace fs = std::filesystem;
@@ -64,16 +67,34 @@ StepDraws draw(uint64_t seed, int64_t global, int64_t K, int64_t D, int T, doubl
   return d;
 }
 
-double eps_loss(Denoiser& model, const NoiseSchedule& schedule, const TrainBatch& b,
-                const StepDraws& d, const at::Device& device, bool drop, at::Tensor* loss_out) {
+// The diffusion loss of one batch (in the prediction's own target space, min-SNR weighted when
+// `weights` is defined) plus the auxiliary losses on the implied clean motion.
+struct BatchLoss {
+  at::Tensor total;
+  double diffusion = 0;
+  std::map<std::string, double> aux;
+};
+
+BatchLoss batch_loss(Denoiser& model, const NoiseSchedule& schedule, Prediction prediction,
+                     const TrainBatch& b, const StepDraws& d, const at::Device& device, bool drop,
+                     double min_snr_gamma, const AuxLossContext* aux, const TrainConfig& tc) {
   auto x0 = b.motion.to(device), noise = d.noise.to(device), t = d.t.to(device);
   auto x_t = schedule.q_sample(x0, t, noise);
-  auto eps = model(x_t, t, b.audio_self.to(device), b.audio_partner.to(device), b.state.to(device),
+  auto out = model(x_t, t, b.audio_self.to(device), b.audio_partner.to(device), b.state.to(device),
                    drop ? d.drop_self.to(device) : at::Tensor(),
                    drop ? d.drop_partner.to(device) : at::Tensor());
-  auto loss = torch::mse_loss(eps, noise);
-  if (loss_out) *loss_out = loss;
-  return loss.item<double>();
+  auto target = prediction_target(schedule, prediction, x0, noise, t);
+  auto per_sample = (out - target).pow(2).mean({1, 2});  // [B]
+  auto w = min_snr_weights(schedule, prediction, t, min_snr_gamma);
+  BatchLoss r;
+  r.total = (per_sample * w).mean();
+  r.diffusion = per_sample.mean().item<double>();
+  if (aux) {
+    AuxLosses a = aux_losses(from_prediction(schedule, prediction, x_t, t, out).x0, x0, *aux, tc);
+    r.total = r.total + a.total;
+    r.aux = a.values;
+  }
+  return r;
 }
 
 // Reads metrics.jsonl, keeping only lines up to `step` (a resumed run redoes what came later).
@@ -107,9 +128,9 @@ void write_metrics_and_curve(const std::string& run_dir,
 
 }  // namespace
 
-double denoising_loss(Denoiser& model, const NoiseSchedule& schedule, const ClipDataset& data,
-                      const std::vector<int64_t>& indices, int batch_size, int batches,
-                      int64_t seed, const at::Device& device) {
+double denoising_loss(Denoiser& model, const NoiseSchedule& schedule, Prediction prediction,
+                      const ClipDataset& data, const std::vector<int64_t>& indices, int batch_size,
+                      int batches, int64_t seed, const at::Device& device) {
   if (indices.empty()) return -1;
   torch::NoGradGuard no_grad;
   bool was_training = model->is_training();
@@ -123,7 +144,9 @@ double denoising_loss(Denoiser& model, const NoiseSchedule& schedule, const Clip
       idx.push_back(indices[(static_cast<size_t>(b) * batch_size + i) % indices.size()]);
     StepDraws d = draw(step_seed(seed, 1'000'000'000 + b), batch_size, m.clip_frames, m.motion_dim,
                        schedule.steps(), 0);
-    total += eps_loss(model, schedule, data.batch(idx), d, device, false, nullptr);
+    total += batch_loss(model, schedule, prediction, data.batch(idx), d, device, false, 0, nullptr,
+                        TrainConfig{})
+                 .diffusion;
     ++count;
     if (static_cast<size_t>((b + 1) * batch_size) >= indices.size()) break;
   }
@@ -134,7 +157,9 @@ double denoising_loss(Denoiser& model, const NoiseSchedule& schedule, const Clip
 TrainResult train_model(const Config& cfg, const std::string& run_dir, const TrainOptions& options,
                         Distributed& dist) {
   if (cfg.data.store.empty()) throw ConfigError(cfg.source_file + ": data.store: is required");
-  ClipDataset data(cfg.data.store, cfg.train.cache_mb);
+  ClipDataset data(cfg.data.store, cfg.train.cache_mb, cfg.train.normalisation,
+                   cfg.train.std_floor);
+  const Prediction prediction = parse_prediction(cfg.diffusion.prediction);
   const StoreMeta& meta = data.meta();
   std::string expected = expected_audio_features(cfg);
   if (meta.audio_features != expected) {
@@ -175,6 +200,18 @@ TrainResult train_model(const Config& cfg, const std::string& run_dir, const Tra
     for (size_t i = 0; i < src.size(); ++i) dst[i].copy_(src[i]);
   }
   NoiseSchedule schedule(cfg.diffusion);
+  std::optional<AuxLossContext> aux;
+  if (any_aux_loss(cfg.train)) {
+    aux.emplace();
+    aux->skeleton = store_skeleton(meta);
+    aux->mean = data.mean().to(device);
+    aux->std = data.std().to(device);
+    aux->fps = meta.fps;
+    if (cfg.train.loss_foot > 0) {
+      JointSets js = joint_sets(aux->skeleton, cfg.data.mirror_pairs);
+      aux->foot[0] = js.foot[0], aux->foot[1] = js.foot[1];
+    }
+  }
   const bool amp = cfg.train.amp && cuda;
   if (amp) at::autocast::set_autocast_gpu_dtype(at::kBFloat16);
   if (cfg.train.amp && !cuda)
@@ -190,8 +227,9 @@ TrainResult train_model(const Config& cfg, const std::string& run_dir, const Tra
   }
   std::vector<nlohmann::json> metrics = read_metrics(run_dir + "/metrics.jsonl", step);
   if (!options.resume) metrics.clear();
-  log::info("training {} parameters for {} steps (batch {} x {} ranks) on {}",
-            parameter_count(*model), total_steps, B, dist.world(), cuda ? "cuda" : "cpu");
+  log::info("training {} parameters for {} steps (batch {} x {} ranks) on {}; predicting {}{}",
+            parameter_count(*model), total_steps, B, dist.world(), cuda ? "cuda" : "cpu",
+            prediction_name(prediction), aux ? " with auxiliary losses" : "");
 
   CheckpointMeta cmeta{
       0, meta.motion_dim, meta.audio_dim, dump_config(cfg), meta.audio_features, meta, {}, {}};
@@ -214,7 +252,8 @@ TrainResult train_model(const Config& cfg, const std::string& run_dir, const Tra
   progress.advance(step);
   auto window_start = std::chrono::steady_clock::now();
   int64_t window_steps = 0;
-  double window_loss = 0;
+  double window_loss = 0, window_diffusion = 0;
+  std::map<std::string, double> window_aux;
   for (; step < total_steps; ++step) {
     const uint64_t seed = step_seed(cfg.runtime.seed, step);
     std::vector<int64_t> all = sample_batch(train_idx, global, seed);
@@ -224,9 +263,14 @@ TrainResult train_model(const Config& cfg, const std::string& run_dir, const Tra
     auto slice = [&](const at::Tensor& x) { return x.narrow(0, dist.rank() * B, B); };
     StepDraws local{slice(d.t), slice(d.noise), slice(d.drop_self), slice(d.drop_partner)};
     torch::manual_seed(seed);  // dropout inside the model
-    at::Tensor loss;
+    const double lr = learning_rate(cfg.train, step, total_steps);
+    for (auto& group : optimizer.param_groups())
+      static_cast<torch::optim::AdamWOptions&>(group.options()).lr(lr);
     if (amp) at::autocast::set_enabled(true);
-    double value = eps_loss(model, schedule, data.batch(mine), local, device, true, &loss);
+    BatchLoss bl = batch_loss(model, schedule, prediction, data.batch(mine), local, device, true,
+                              cfg.train.min_snr_gamma, aux ? &*aux : nullptr, cfg.train);
+    at::Tensor loss = bl.total;
+    double value = loss.item<double>();
     if (amp) {
       at::autocast::set_enabled(false);
       at::autocast::clear_cache();
@@ -257,6 +301,8 @@ TrainResult train_model(const Config& cfg, const std::string& run_dir, const Tra
         dst[i].mul_(cfg.train.ema).add_(src[i], 1 - cfg.train.ema);
     }
     window_loss += value;
+    window_diffusion += bl.diffusion;
+    for (const auto& [k, v] : bl.aux) window_aux[k] += v;
     ++window_steps;
     const int64_t done = step + 1;
     const bool last_step = done == total_steps;
@@ -265,18 +311,21 @@ TrainResult train_model(const Config& cfg, const std::string& run_dir, const Tra
           std::chrono::duration<double>(std::chrono::steady_clock::now() - window_start).count();
       nlohmann::json line = {{"step", done},
                              {"loss", window_loss / window_steps},
-                             {"lr", cfg.train.lr},
+                             {"loss_diffusion", window_diffusion / window_steps},
+                             {"lr", lr},
                              {"samples_per_s", secs > 0 ? window_steps * global / secs : 0.0}};
+      for (const auto& [k, v] : window_aux) line["loss_" + k] = v / window_steps;
       if ((cfg.train.val_every > 0 && done % cfg.train.val_every == 0) || last_step) {
-        double v = denoising_loss(model, schedule, data, val_idx, B, cfg.train.val_batches,
-                                  cfg.runtime.seed, device);
+        double v = denoising_loss(model, schedule, prediction, data, val_idx, B,
+                                  cfg.train.val_batches, cfg.runtime.seed, device);
         if (v >= 0) line["val_loss"] = v, result.val_loss = v;
       }
       metrics.push_back(line);
       if (dist.main()) {
         std::ofstream(run_dir + "/metrics.jsonl", std::ios::app) << line.dump() << "\n";
       }
-      window_loss = 0, window_steps = 0;
+      window_loss = 0, window_diffusion = 0, window_steps = 0;
+      window_aux.clear();
       window_start = std::chrono::steady_clock::now();
     }
     result.final_loss = value;

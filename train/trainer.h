@@ -1,4 +1,5 @@
-// The config-driven trainer (paper "Settings"): AdamW at train.lr on the epsilon MSE,
+// The config-driven trainer (paper "Settings"): AdamW at train.lr (warm-up, cosine decay) on the
+// diffusion MSE of diffusion.prediction (eps, x0 or v) plus auxiliary losses on x0,
 // classifier-free-guidance condition dropout, gradient clipping, optional EMA, validation
 // loss, atomic resumable checkpoints and data parallelism over c10d.
 #pragma once
@@ -9,6 +10,7 @@
 #include "core/config.h"
 #include "model/denoiser.h"
 #include "model/noise_schedule.h"
+#include "model/prediction.h"
 #include "train/clip_dataset.h"
 #include "train/distributed.h"
 
@@ -36,11 +38,12 @@ uint64_t step_seed(int64_t seed, int64_t step);
 // (with wrap-around when count exceeds the pool).
 std::vector<int64_t> sample_batch(const std::vector<int64_t>& pool, int count, uint64_t seed);
 
-// Mean epsilon MSE of `model` over `batches` batches of `indices`, with noise and steps
-// drawn from fixed seeds (comparable across calls and models). -1 when indices is empty.
-double denoising_loss(Denoiser& model, const NoiseSchedule& schedule, const ClipDataset& data,
-                      const std::vector<int64_t>& indices, int batch_size, int batches,
-                      int64_t seed, const at::Device& device);
+// Mean MSE against the prediction's target (the noise, x0 or v) of `model` over `batches`
+// batches of `indices`, with noise and steps drawn from fixed seeds (comparable across calls
+// and models of one prediction type). -1 when indices is empty.
+double denoising_loss(Denoiser& model, const NoiseSchedule& schedule, Prediction prediction,
+                      const ClipDataset& data, const std::vector<int64_t>& indices, int batch_size,
+                      int batches, int64_t seed, const at::Device& device);
 
 // The audio feature settings a config asks for (compared with the store's).
 std::string expected_audio_features(const Config& config);

@@ -43,6 +43,30 @@ TEST(Preprocess, SplitsBySessionDeterministically) {
   EXPECT_EQ(test, 1);
 }
 
+// Stratified by each session's dominant state: 12 sessions (6 stand, 3 walk, 3 sit), 3 test
+// and 2 val: the test split holds one of each state, and every state keeps train sessions.
+TEST(Preprocess, StratifiedSplitsCoverEveryState) {
+  Manifest m;
+  std::map<std::string, std::string> strata;
+  for (int i = 0; i < 12; ++i) {
+    std::string id = fmt::format("s{:02}", i);
+    m.sessions.push_back({id, {}, "", ""});
+    strata[id] = i % 4 == 3 ? "sit" : i % 4 == 1 ? "walk" : "stand";
+  }
+  for (int64_t seed : {0, 1, 2, 3}) {
+    auto split = assign_splits(m, 0.15, 0.25, seed, strata);
+    EXPECT_EQ(split, assign_splits(m, 0.15, 0.25, seed, strata));
+    std::map<std::string, std::map<std::string, int>> count;  // split -> state -> sessions
+    for (auto& [id, sp] : split) ++count[sp][strata[id]];
+    EXPECT_EQ(count["test"], (std::map<std::string, int>{{"sit", 1}, {"stand", 1}, {"walk", 1}}))
+        << seed;
+    int val = 0;
+    for (auto& [st, n] : count["val"]) val += n;
+    EXPECT_EQ(val, 2);
+    for (const char* st : {"sit", "stand", "walk"}) EXPECT_GE(count["train"][st], 1) << st;
+  }
+}
+
 TEST(Preprocess, GenericManifestStoreShapesSplitsAndStats) {
   test::TempDir dir;
   Config c = fixture_config(dir, test::make_generic_dataset(dir / "data", 4));

@@ -9,8 +9,8 @@
 #include <cmath>
 #include <random>
 
+#include "data/joint_sets.h"
 #include "eval/frechet.h"
-#include "eval/joint_sets.h"
 #include "tests/data/motion_fixtures.h"
 
 namespace sa::eval {
@@ -170,6 +170,28 @@ TEST(Fdd, GrowsAsThePairIsPerturbedMore) {
     EXPECT_GT(fd, last) << level;
     last = fd;
   }
+}
+
+// Constant acceleration a along x (p = a t^2 / 2) on every joint: mean acceleration a, jerk 0;
+// a cubic p = j t^3 / 6: jerk j. Both at 30 fps, exact up to rounding.
+TEST(Kinematics, AccelerationAndJerkOfKnownTrajectories) {
+  const double fps = 30, a = 2.5, j = 40;
+  const int frames = 90, joints = 3;
+  Positions quad(frames, 3 * joints), cubic(frames, 3 * joints);
+  for (int f = 0; f < frames; ++f) {
+    const double t = f / fps;
+    for (int k = 0; k < joints; ++k) {
+      quad.block<1, 3>(f, 3 * k) << 0.5 * a * t * t, 1.0 + k, 0.2 * k;
+      cubic.block<1, 3>(f, 3 * k) << 0, j * t * t * t / 6, 0;
+    }
+  }
+  EXPECT_NEAR(mean_acceleration(quad, fps), a, 1e-6);
+  EXPECT_NEAR(mean_jerk(quad, fps), 0, 1e-4);
+  EXPECT_NEAR(mean_jerk(cubic, fps), j, 1e-3);
+  // A still pose has neither; too few frames give 0.
+  Positions still = Positions::Constant(10, 6, 0.3);
+  EXPECT_EQ(mean_acceleration(still, fps), 0);
+  EXPECT_EQ(mean_jerk(quad.topRows(3), fps), 0);
 }
 
 }  // namespace

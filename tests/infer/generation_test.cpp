@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 
 #include "data/audio_features.h"
 #include "data/bvh.h"
@@ -13,8 +14,7 @@
 #include "data/preprocess.h"
 #include "infer/dyad_generator.h"
 #include "infer/world.h"
-#include "tests/data/dataset_fixtures.h"
-#include "train/trainer.h"
+#include "tests/infer/fixture_model.h"
 
 namespace sa {
 namespace {
@@ -24,24 +24,18 @@ class Generation : public ::testing::Test {
   static void SetUpTestSuite() {
     at::set_num_threads(1);  // one thread: the suite's model and samples repeat exactly
     dir_ = new test::TempDir();
-    Config c;
-    c.data.manifest = test::make_generic_dataset(*dir_ / "data", 2);
-    c.data.store = *dir_ / "store.h5";
-    c.data.val_fraction = c.data.test_fraction = 0;
-    c.run.dir = *dir_ / "run";
-    c.model.hidden = 64, c.model.blocks = 2, c.model.heads = 4, c.model.ff_mult = 2;
-    c.train.batch_size = 8, c.train.steps = 600, c.train.lr = 5e-4, c.train.val_every = 0;
-    preprocess(c);
-    Distributed dist;
-    train_model(c, c.run.dir, {}, dist);
+    Config c = test::fixture_model(*dir_ / "model");
     config_ = new Config(c);
     config_->infer.ddim_steps = 20;
     config_->infer.state = "walk";  // the fixture's clips all walk
     AudioFeatureOptions o;
-    audio_a_ = new FeatureMatrix(audio_features(*dir_ / "data/s00_a.wav", -1, o));
-    audio_b_ = new FeatureMatrix(audio_features(*dir_ / "data/s00_b.wav", -1, o));
+    data_ = new std::string(std::filesystem::path(c.data.manifest).parent_path().string());
+    audio_a_ = new FeatureMatrix(audio_features(*data_ + "/s00_a.wav", -1, o));
+    audio_b_ = new FeatureMatrix(audio_features(*data_ + "/s00_b.wav", -1, o));
   }
-  static void TearDownTestSuite() { delete audio_a_, delete audio_b_, delete config_, delete dir_; }
+  static void TearDownTestSuite() {
+    delete audio_a_, delete audio_b_, delete config_, delete data_, delete dir_;
+  }
 
   GeneratedDyad run(const SignalSet& signals, uint64_t seed = 5, double tau = 0.8) {
     Config c = *config_;
@@ -51,10 +45,12 @@ class Generation : public ::testing::Test {
   }
 
   static test::TempDir* dir_;
+  static std::string* data_;  // the fixture dataset's folder
   static Config* config_;
   static FeatureMatrix *audio_a_, *audio_b_;
 };
 test::TempDir* Generation::dir_ = nullptr;
+std::string* Generation::data_ = nullptr;
 Config* Generation::config_ = nullptr;
 FeatureMatrix* Generation::audio_a_ = nullptr;
 FeatureMatrix* Generation::audio_b_ = nullptr;
@@ -181,7 +177,7 @@ TEST_F(Generation, CliWritesBvhSignalsRoundsAndVideo) {
                                    {"type": "move", "person": "a", "start_s": 5.5, "forward_m": 0.3, "turn_deg": 15}]})");
   std::string out = *dir_ / "gen";
   auto r = test::run_shell(test::cli() + " generate --config " + cfg + " --audio-a " +
-                           (*dir_ / "data/s00_a.wav") + " --audio-b " + (*dir_ / "data/s00_b.wav") +
+                           (*data_ + "/s00_a.wav") + " --audio-b " + (*data_ + "/s00_b.wav") +
                            " --signals " + (*dir_ / "sig.json") + " --seed 3 --out " + out);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   for (const char* f :
@@ -219,7 +215,7 @@ TEST_F(Generation, DirectorDrivesGenerationAndItsDirectionReplays) {
     {"speaker":"b","word":"Yeah","start":5.2,"end":5.6},{"speaker":"b","word":"it's","start":5.6,"end":5.9},
     {"speaker":"b","word":"great","start":5.9,"end":6.4},{"speaker":"b","word":"fun","start":6.5,"end":7.0}])");
   const std::string audio =
-      " --audio-a " + (*dir_ / "data/s00_a.wav") + " --audio-b " + (*dir_ / "data/s00_b.wav");
+      " --audio-a " + (*data_ + "/s00_a.wav") + " --audio-b " + (*data_ + "/s00_b.wav");
   std::string out = *dir_ / "gen_agent";
   auto r = test::run_shell(test::cli() + " generate --config " + cfg + audio + " --transcript " +
                            (*dir_ / "words.json") + " --seed 3 --out " + out);

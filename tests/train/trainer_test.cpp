@@ -83,8 +83,8 @@ TEST(Trainer, LossFallsAndHeldOutErrorBeatsTheUntrainedModel) {
   ClipDataset data(c.data.store, 1000);
   NoiseSchedule schedule(c.diffusion);
   Denoiser untrained(DenoiserOptions{data.meta().motion_dim, data.meta().audio_dim, c.model});
-  double before =
-      denoising_loss(untrained, schedule, data, data.indices("test"), 8, 4, 99, at::kCPU);
+  double before = denoising_loss(untrained, schedule, Prediction::kEps, data, data.indices("test"),
+                                 8, 4, 99, at::kCPU);
   Distributed dist;
   TrainResult r = train_model(c, c.run.dir, {}, dist);
   EXPECT_EQ(r.steps, 240);
@@ -102,7 +102,8 @@ TEST(Trainer, LossFallsAndHeldOutErrorBeatsTheUntrainedModel) {
   // The trained weights denoise held-out clips better than the untrained ones.
   Denoiser trained(DenoiserOptions{data.meta().motion_dim, data.meta().audio_dim, c.model});
   load_checkpoint(r.last_checkpoint, trained, nullptr, nullptr);
-  double after = denoising_loss(trained, schedule, data, data.indices("test"), 8, 4, 99, at::kCPU);
+  double after = denoising_loss(trained, schedule, Prediction::kEps, data, data.indices("test"), 8,
+                                4, 99, at::kCPU);
   EXPECT_LT(after, 0.7 * before) << "held-out eps MSE " << before << " -> " << after;
   std::printf("train loss %.4f -> %.4f; held-out eps MSE untrained %.4f, trained %.4f\n", first,
               last, before, after);

@@ -1,4 +1,5 @@
-// The joints the metrics read, found by name on any skeleton (eval/README.md):
+// The joints the metrics and the training losses read, found by name on any skeleton
+// (eval/README.md):
 //   head      the first joint whose name contains "head" (else the highest at rest);
 //   hands     the first left/right pair (data/mirror.h rules) named *hand* or *wrist*,
 //             excluding fingers (thumb, index, middle, ring, pinky, finger);
@@ -14,7 +15,7 @@
 
 #include "data/motion.h"
 
-namespace sa::eval {
+namespace sa {
 
 struct JointSets {
   int root = 0, head = 0;
@@ -27,4 +28,4 @@ struct JointSets {
 JointSets joint_sets(const Skeleton& skeleton,
                      const std::map<std::string, std::string>& mirror_pairs = {});
 
-}  // namespace sa::eval
+}  // namespace sa

@@ -1,4 +1,4 @@
-#include "eval/joint_sets.h"
+#include "data/joint_sets.h"
 
 #include <fmt/format.h>
 
@@ -7,7 +7,7 @@
 #include "core/errors.h"
 #include "data/mirror.h"
 
-namespace sa::eval {
+namespace sa {
 namespace {
 
 std::string lower(std::string s) {
@@ -60,4 +60,4 @@ JointSets joint_sets(const Skeleton& s, const std::map<std::string, std::string>
   return js;
 }
 
-}  // namespace sa::eval
+}  // namespace sa

@@ -1,0 +1,55 @@
+#include "infer/root_decode.h"
+
+#include <stdexcept>
+#include <vector>
+
+namespace sa {
+namespace {
+
+// Solves the tridiagonal system (lower a, diagonal b, upper c) x = d in place of d.
+void thomas(std::vector<double> a, std::vector<double> b, std::vector<double> c,
+            std::vector<double>& d) {
+  const size_t n = d.size();
+  for (size_t i = 1; i < n; ++i) {
+    double m = a[i] / b[i - 1];
+    b[i] -= m * c[i - 1];
+    d[i] -= m * d[i - 1];
+  }
+  d[n - 1] /= b[n - 1];
+  for (size_t i = n - 1; i-- > 0;) d[i] = (d[i] - c[i] * d[i + 1]) / b[i];
+}
+
+}  // namespace
+
+void decode_root(FeatureMatrix& f, int joints, const std::string& mode, double blend, int known) {
+  if (mode == "position") return;
+  const int K = static_cast<int>(f.rows()), P = 3 * joints, V = P + 3;
+  if (K == 0) return;
+  if (mode == "velocity") {
+    const int anchor = known > 0 ? std::min(known, K) - 1 : 0;
+    for (int k = anchor + 1; k < K; ++k)
+      for (int a = 0; a < 3; ++a) f(k, P + a) = f(k - 1, P + a) + f(k, V + a);
+    return;
+  }
+  if (mode != "blend")
+    throw std::invalid_argument("infer.root_decode: unknown mode '" + mode + "'");
+  for (int a = 0; a < 3; ++a) {
+    // Normal equations: (W + L^T L) p = W position + L^T displacement, L the difference operator.
+    std::vector<double> lo(K, 0), di(K, 0), up(K, 0), rhs(K, 0);
+    for (int k = 0; k < K; ++k) {
+      const double w = k < known ? 1e4 : blend;
+      di[k] = w;
+      rhs[k] = w * f(k, P + a);
+    }
+    for (int k = 1; k < K; ++k) {  // the term (p_k - p_{k-1} - v_k)^2
+      const double v = f(k, V + a);
+      di[k] += 1, di[k - 1] += 1;
+      lo[k] -= 1, up[k - 1] -= 1;
+      rhs[k] += v, rhs[k - 1] -= v;
+    }
+    thomas(lo, di, up, rhs);
+    for (int k = 0; k < K; ++k) f(k, P + a) = static_cast<float>(rhs[k]);
+  }
+}
+
+}  // namespace sa

@@ -1,0 +1,72 @@
+// Known answers for the root decoders: consistent features decode to themselves, the
+// velocity decoder integrates the displacement, the blend removes frame-to-frame noise of the
+// position channel and keeps the known frames.
+#include "infer/root_decode.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+namespace sa {
+namespace {
+
+constexpr int kJ = 1, kP = 3 * kJ, kV = kP + 3, kK = 150;
+
+// A smooth walk along x with a sway in z, height 0.9 m: consistent position and displacement.
+FeatureMatrix walk() {
+  FeatureMatrix f = FeatureMatrix::Zero(kK, 3 * kJ + 6);
+  for (int k = 0; k < kK; ++k) {
+    f(k, kP) = 0.02f * k;
+    f(k, kP + 1) = 0.9f;
+    f(k, kP + 2) = 0.1f * std::sin(0.05f * k);
+    for (int a = 0; a < 3 && k > 0; ++a) f(k, kV + a) = f(k, kP + a) - f(k - 1, kP + a);
+  }
+  return f;
+}
+
+double mean_accel(const FeatureMatrix& f) {
+  double s = 0;
+  for (int k = 1; k + 1 < kK; ++k)
+    s += std::hypot(f(k + 1, kP) - 2 * f(k, kP) + f(k - 1, kP),
+                    f(k + 1, kP + 2) - 2 * f(k, kP + 2) + f(k - 1, kP + 2));
+  return s / (kK - 2);
+}
+
+TEST(RootDecode, ConsistentFeaturesDecodeToThemselves) {
+  for (const char* mode : {"position", "velocity", "blend"}) {
+    FeatureMatrix f = walk(), g = f;
+    decode_root(g, kJ, mode, 0.05, 0);
+    EXPECT_LT((g - f).cwiseAbs().maxCoeff(), 1e-5) << mode;
+  }
+}
+
+TEST(RootDecode, BlendRemovesPositionNoiseAndKeepsKnownFrames) {
+  FeatureMatrix clean = walk(), noisy = clean;
+  std::mt19937 rng(1);
+  std::normal_distribution<float> n(0, 0.03f);  // 3 cm of noise on the absolute channel only
+  for (int k = 0; k < kK; ++k)
+    for (int a = 0; a < 3; ++a) noisy(k, kP + a) += n(rng);
+  FeatureMatrix blended = noisy, integrated = noisy;
+  decode_root(blended, kJ, "blend", 0.05, 0);
+  decode_root(integrated, kJ, "velocity", 0.05, 0);
+  std::printf("mean root accel (m/frame^2): clean %.5f, noisy %.5f, blend %.5f, velocity %.5f\n",
+              mean_accel(clean), mean_accel(noisy), mean_accel(blended), mean_accel(integrated));
+  EXPECT_LT(mean_accel(blended), 0.1 * mean_accel(noisy));
+  // The blend stays near the true path (noise averages out); integration from a noisy first
+  // frame is off by that frame's noise everywhere.
+  double err = 0;
+  for (int k = 0; k < kK; ++k) err += std::abs(blended(k, kP) - clean(k, kP));
+  EXPECT_LT(err / kK, 0.02);
+  // Known frames: the first 75 are given and kept; the velocity decoder anchors at the last.
+  FeatureMatrix known = noisy;
+  decode_root(known, kJ, "blend", 0.05, 75);
+  for (int k = 0; k < 75; ++k) EXPECT_NEAR(known(k, kP), noisy(k, kP), 5e-3) << k;
+  FeatureMatrix anchored = noisy;
+  decode_root(anchored, kJ, "velocity", 0.05, 75);
+  EXPECT_EQ(anchored(74, kP), noisy(74, kP));
+  EXPECT_NEAR(anchored(100, kP), noisy(74, kP) + 26 * 0.02f, 1e-4);
+}
+
+}  // namespace
+}  // namespace sa

@@ -1,0 +1,121 @@
+// Known answers for the auxiliary losses, the learning-rate schedule and the normalisation.
+#include "train/losses.h"
+
+#include <gtest/gtest.h>
+#include <torch/torch.h>
+
+#include "data/features.h"
+#include "data/joint_sets.h"
+#include "data/motion_ops.h"
+#include "tests/data/motion_fixtures.h"
+#include "train/lr_schedule.h"
+#include "train/normalisation.h"
+
+namespace sa {
+namespace {
+
+// A real motion's features [1, K, D] normalised with mean 0, std 1 (metres as they are).
+struct Fixture {
+  AuxLossContext ctx;
+  at::Tensor x0;
+  Fixture() {
+    Motion m = test::make_motion("ZXY", 40, 30);
+    scale_motion(m, 0.01);
+    FeatureMatrix f = motion_to_features(m);
+    const int64_t K = f.rows(), D = f.cols();
+    x0 = torch::from_blob(f.data(), {1, K, D}, torch::kFloat32).clone();
+    ctx.skeleton = m.skeleton;
+    ctx.mean = torch::zeros({D});
+    ctx.std = torch::ones({D});
+    JointSets js = joint_sets(m.skeleton);
+    ctx.foot[0] = js.foot[0], ctx.foot[1] = js.foot[1];
+  }
+};
+
+TEST(AuxLosses, ZeroForTheDataItselfAndKnownForKnownErrors) {
+  Fixture fx;
+  TrainConfig w;
+  w.loss_velocity = w.loss_fk = w.loss_root_consistency = 1;
+  AuxLosses same = aux_losses(fx.x0, fx.x0, fx.ctx, w);
+  EXPECT_NEAR(same.values.at("velocity"), 0, 1e-12);
+  EXPECT_NEAR(same.values.at("fk"), 0, 1e-12);
+  // The data's displacement channel is its position's frame difference.
+  EXPECT_NEAR(same.values.at("root_consistency"), 0, 1e-10);
+  // Every root position 0.1 m higher: the joints all move 0.1 m (FK MSE = 0.01 / 3 per
+  // coordinate), frame differences do not change.
+  const int64_t J = fx.ctx.skeleton.size();
+  auto shifted = fx.x0.clone();
+  shifted.select(2, 3 * J + 1).add_(0.1);
+  AuxLosses up = aux_losses(shifted, fx.x0, fx.ctx, w);
+  EXPECT_NEAR(up.values.at("fk"), 0.01 / 3, 1e-6);
+  EXPECT_NEAR(up.values.at("velocity"), 0, 1e-12);
+  EXPECT_NEAR(up.values.at("root_consistency"), 0, 1e-10);
+  // Displacement channel off by 0.02 m in x on every frame: root consistency 0.02^2 / 3.
+  auto slid = fx.x0.clone();
+  slid.select(2, 3 * J + 3).add_(0.02);
+  EXPECT_NEAR(aux_losses(slid, fx.x0, fx.ctx, w).values.at("root_consistency"), 0.0004 / 3, 1e-8);
+  // The weighted total is the weighted sum, and it has a gradient.
+  auto x = shifted.clone().requires_grad_(true);
+  TrainConfig w2;
+  w2.loss_fk = 10;
+  AuxLosses g = aux_losses(x, fx.x0, fx.ctx, w2);
+  EXPECT_NEAR(g.total.item<double>(), 10 * g.values.at("fk"), 1e-9);
+  g.total.backward();
+  EXPECT_GT(x.grad().abs().sum().item<double>(), 0);
+  EXPECT_FALSE(any_aux_loss(TrainConfig{}));
+}
+
+TEST(AuxLosses, FootLossCountsOnlyContactFrames) {
+  Fixture fx;
+  const int64_t K = fx.x0.size(1), J = fx.ctx.skeleton.size();
+  // The data stands still (root and rotations frozen at frame 0): both feet in contact on
+  // every frame. A prediction sliding 0.01 m per frame in x skates at 0.3 m/s: loss 0.09.
+  auto still = fx.x0.narrow(1, 0, 1).expand({1, K, fx.x0.size(2)}).clone();
+  still.narrow(2, 3 * J + 3, 3).zero_();
+  auto slide = still.clone();
+  slide.select(2, 3 * J) += torch::arange(K, torch::kFloat32) * 0.01;
+  TrainConfig w;
+  w.loss_foot = 1;
+  EXPECT_NEAR(aux_losses(slide, still, fx.ctx, w).values.at("foot"), 0.09, 1e-5);
+  EXPECT_NEAR(aux_losses(still, still, fx.ctx, w).values.at("foot"), 0, 1e-10);
+  // Without contact frames (a zero speed threshold) sliding costs nothing.
+  AuxLossContext none = fx.ctx;
+  none.contact_speed_mps = 0;
+  EXPECT_NEAR(aux_losses(slide, still, none, w).values.at("foot"), 0, 1e-10);
+}
+
+TEST(LearningRate, WarmUpThenCosine) {
+  TrainConfig t;
+  t.lr = 1e-3;
+  EXPECT_DOUBLE_EQ(learning_rate(t, 0, 100), 1e-3);  // constant, no warm-up
+  t.warmup_steps = 10;
+  EXPECT_DOUBLE_EQ(learning_rate(t, 0, 100), 1e-4);
+  EXPECT_DOUBLE_EQ(learning_rate(t, 9, 100), 1e-3);
+  EXPECT_DOUBLE_EQ(learning_rate(t, 50, 100), 1e-3);
+  t.lr_schedule = "cosine";
+  EXPECT_DOUBLE_EQ(learning_rate(t, 10, 110), 1e-3);
+  EXPECT_NEAR(learning_rate(t, 60, 110), 5e-4, 1e-12);  // half way: half the rate
+  EXPECT_NEAR(learning_rate(t, 110, 110), 0, 1e-12);
+}
+
+TEST(Normalisation, DimGroupAndFloor) {
+  // J = 2: rotation channels (0.3, 0.4, 0.0001) and (1, 1, 1); root position, displacement.
+  std::vector<float> raw = {0.3f, 0.4f, 1e-4f, 1, 1, 1, 2, 0.05f, 2, 0.01f, 1e-4f, 0.01f};
+  EXPECT_EQ(normalisation_std(raw, "dim", 0.1), raw);
+  auto g = normalisation_std(raw, "group", 0.1);
+  const float rms = std::sqrt((0.09f + 0.16f + 1e-8f) / 3);
+  EXPECT_NEAR(g[0], rms, 1e-6);
+  EXPECT_NEAR(g[2], rms, 1e-6);
+  EXPECT_NEAR(g[4], 1, 1e-6);
+  EXPECT_EQ(g[7], 0.05f);  // root channels stay per dimension
+  auto f = normalisation_std(raw, "floor", 0.1);
+  const double rot_mean = (0.3 + 0.4 + 1e-4 + 3) / 6;
+  EXPECT_NEAR(f[2], 0.1 * rot_mean, 1e-6);
+  EXPECT_EQ(f[0], 0.3f);
+  EXPECT_NEAR(f[7], 0.1 * (2 + 0.05 + 2) / 3, 1e-6);
+  EXPECT_NEAR(f[10], 0.1 * (0.01 + 1e-4 + 0.01) / 3, 1e-7);
+  EXPECT_THROW(normalisation_std(raw, "global", 0.1), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace sa

@@ -1,0 +1,46 @@
+// Auxiliary losses on the predicted clean motion (train.loss_*), after EDGE (Tseng et al. 2023,
+// "Editable Dance Generation", section 3.2): they see x0 through the features' meaning, which
+// the plain diffusion loss does not. Each is a mean over its elements; units in the comments.
+#pragma once
+
+#include <ATen/core/Tensor.h>
+
+#include <map>
+#include <string>
+
+#include "core/config.h"
+#include "data/motion.h"
+
+namespace sa {
+
+struct AuxLossContext {
+  Skeleton skeleton;
+  at::Tensor mean, std;    // [D] the normalisation
+  int foot[2] = {-1, -1};  // joint indices of the feet (data/joint_sets.h); -1: no foot loss
+  double fps = 30;
+  // Contact: the data's foot moves slower than this (m/s) and lies within contact_height_m of
+  // its lowest point in the clip.
+  double contact_speed_mps = 0.3;
+  double contact_height_m = 0.05;
+};
+
+struct AuxLosses {
+  at::Tensor total;                      // scalar: the weighted sum (0 when every weight is 0)
+  std::map<std::string, double> values;  // each unweighted term, for the log
+};
+
+// x0_hat, x0: [B, K, D] normalised (prediction and data). Weights from `train`:
+//   loss_velocity         MSE of frame differences, normalised units^2;
+//   loss_fk               MSE of joint world positions through forward kinematics, m^2;
+//   loss_fk_velocity      MSE of the joints' velocities (frame differences x fps), (m/s)^2:
+//                         jitter in metres, whatever the normalisation of the channel causing it;
+//   loss_foot             mean squared horizontal foot speed at the data's contact frames, (m/s)^2;
+//   loss_root_consistency MSE between the root position's frame differences and the root
+//                         displacement channel, both predicted, m^2.
+AuxLosses aux_losses(const at::Tensor& x0_hat, const at::Tensor& x0, const AuxLossContext& ctx,
+                     const TrainConfig& train);
+
+// True when any auxiliary weight is set.
+bool any_aux_loss(const TrainConfig& train);
+
+}  // namespace sa

@@ -18,3 +18,6 @@ train:
   epochs: 300
   batch_size: 64
   cond_dropout: 0.2
+infer:
+  ddim_steps: 200
+  cfg_scale: 2.0

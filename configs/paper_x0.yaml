@@ -7,3 +7,19 @@ run:
   name: paper_x0
 diffusion:
   prediction: x0
+train:
+  warmup_steps: 1000
+  lr_schedule: cosine
+  ema: 0.999
+  loss_velocity: 1.0
+  loss_fk: 20.0
+  loss_fk_velocity: 1.0
+  loss_foot: 5.0
+  loss_root_consistency: 20.0
+  normalisation: floor
+  std_floor: 0.1
+infer:
+  ddim_steps: 20
+  cfg_scale: 2.0
+  cfg_min_t: 300
+  root_decode: blend

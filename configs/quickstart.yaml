@@ -9,10 +9,8 @@ data:
   val_fraction: 0.15   # 2 of the 12 sessions
   test_fraction: 0.25  # 3: stratified by dominant state, one standing, one sitting, one walking
 train:
-  steps: 800
-  checkpoint_every: 400
-  val_every: 200
-infer:
-  ddim_steps: 50
+  steps: 1600
+  checkpoint_every: 800
+  val_every: 400
 eval:
   fgd_steps: 400

@@ -1,4 +1,7 @@
-# A small configuration for CPU work and tests: the same code, smaller sizes.
+# A small configuration for CPU work and tests: the same code, smaller sizes, and the objective
+# that learns at a CPU budget (README "Objectives": measured on the quickstart's corpus, each
+# choice against the one before it, generated/real mean joint acceleration and jerk through
+# forward kinematics, FGD).
 base: base.yaml
 run:
   name: small
@@ -7,10 +10,27 @@ model:
   blocks: 2
   heads: 4
   ff_mult: 2
+diffusion:
+  prediction: x0             # eps at this budget samples noise: 308x real acceleration
 train:
   batch_size: 16
   steps: 300
-  lr: 5.0e-4
+  lr: 1.0e-3
+  warmup_steps: 100
+  lr_schedule: cosine
+  ema: 0.99                  # generation samples with the EMA weights
+  loss_velocity: 1.0         # frame differences of the normalised features
+  loss_fk: 20.0              # joint positions (m^2)
+  loss_fk_velocity: 1.0      # joint velocities ((m/s)^2): jerk 3.9x -> 2.5x real
+  loss_foot: 5.0             # foot speed at the data's contacts ((m/s)^2)
+  loss_root_consistency: 20.0
+  normalisation: floor       # vs dim: FGD 7.4 -> 6.6, jerk 3.1x -> 2.8x
+  std_floor: 0.1
   checkpoint_every: 100
   log_every: 10
   val_every: 50
+infer:
+  ddim_steps: 20             # 20 and 50 steps measure alike for x0; 200 is the paper's
+  cfg_scale: 2.0
+  cfg_min_t: 300             # CFG only at t >= 300: jerk 3.9x -> 3.1x at the same FGD
+  root_decode: blend

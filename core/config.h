@@ -119,8 +119,12 @@ struct InferConfig {
   // first frame), blend (least squares of both, position weighted by root_blend).
   std::string root_decode = "position";
   double root_blend = 0.05;
-  double cfg_scale = 2.0;    // lambda * cond + (1 - lambda) * uncond
+  double cfg_scale = 2.0;  // lambda * cond + (1 - lambda) * uncond
+  // CFG only at steps t >= cfg_min_t (of diffusion.steps), the conditional output alone below:
+  // guidance in a limited interval (Kynkaenniemi et al. 2024); 0 = every step (the paper).
+  int cfg_min_t = 0;
   int hop = 75;              // frames a round advances (2.5 s at 30 fps)
+  int join_frames = 15;      // new frames over which a round eases out of the known ones; 0 = off
   double tau = 0.8;          // control scope: guided fraction of the denoising steps
   int guidance_updates = 2;  // gradient updates per guided step
   double alpha_root_position = 0.1;

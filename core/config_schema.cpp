@@ -96,7 +96,9 @@ void visit(FieldVisitor& v, InferConfig& c) {
   v.field("root_decode", c.root_decode, {"position", "velocity", "blend"});
   v.field("root_blend", c.root_blend, positive());
   v.field("cfg_scale", c.cfg_scale, between(0, 100));
+  v.field("cfg_min_t", c.cfg_min_t, at_least(0));
   v.field("hop", c.hop, between(1, 100000));
+  v.field("join_frames", c.join_frames, between(0, 100000));
   v.field("tau", c.tau, between(0, 1));
   v.field("guidance_updates", c.guidance_updates, between(0, 100));
   v.field("alpha_root_position", c.alpha_root_position, at_least(0));

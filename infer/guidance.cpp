@@ -70,8 +70,10 @@ at::Tensor Guidance::loss(const at::Tensor& x0, const std::vector<RoundConstrain
         auto disp = feats[p].narrow(0, c.root_from + 1, n - 1).narrow(1, 3 * J + 3, 3);
         auto path =
             got.narrow(0, 0, 1) + torch::stack({disp.select(1, 0), disp.select(1, 2)}, 1).cumsum(0);
-        total =
-            total + config_.alpha_root_position * (path - target.narrow(0, 1, n - 1)).pow(2).sum();
+        // Divided by n: a displacement moves every later frame of the path, so the sum's
+        // curvature grows with n^2 and a unit gradient step would overshoot.
+        total = total + config_.alpha_root_position *
+                            (path - target.narrow(0, 1, n - 1)).pow(2).sum() / double(n);
       }
       auto facing =
           torch::matmul(fk.rotations[p].narrow(0, c.root_from, n).select(1, 0), fwd);  // [n, 3]

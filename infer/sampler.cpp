@@ -36,25 +36,37 @@ at::Tensor sample_round(Denoiser& model, const NoiseSchedule& schedule, Predicti
   auto audio_self = torch::cat({in.audio_self, in.audio_self}),
        audio_partner = torch::cat({in.audio_partner, in.audio_partner});
   auto state = torch::cat({in.state, in.state});
-  at::Tensor x0;
+  at::Tensor x0, carry;
   for (size_t i = 0; i < ts.size(); ++i) {
     auto start = Clock::now();
     const int64_t t = ts[i], t_prev = i + 1 < ts.size() ? ts[i + 1] : -1;
     auto tv = torch::full({P}, t, torch::kLong).to(device);
     if (L > 0) x.narrow(1, 0, L).copy_(schedule.q_sample(in.prefix, tv, randn({P, L, D})));
     auto net_start = Clock::now();
-    auto out_both = model(torch::cat({x, x}), torch::cat({tv, tv}), audio_self, audio_partner,
-                          state, drop_mask, drop_mask);
+    const double scale = t >= config.cfg_min_t ? config.cfg_scale : 1.0;
+    at::Tensor out;
+    if (scale == 1.0) {  // the conditional pass alone
+      out = model(x, tv, in.audio_self, in.audio_partner, in.state);
+    } else {
+      auto out_both = model(torch::cat({x, x}), torch::cat({tv, tv}), audio_self, audio_partner,
+                            state, drop_mask, drop_mask);
+      out = scale * out_both.narrow(0, 0, P) + (1 - scale) * out_both.narrow(0, P, P);
+    }
     auto net_end = Clock::now();
-    auto out = config.cfg_scale * out_both.narrow(0, 0, P) +
-               (1 - config.cfg_scale) * out_both.narrow(0, P, P);
     Denoised den = from_prediction(schedule, prediction, x, tv, out);
     x0 = den.x0;
     const at::Tensor& eps = den.eps;
     if (config.clamp_x0 > 0) x0 = x0.clamp(-config.clamp_x0, config.clamp_x0);
     if (guidance) {
+      // An eps model carries an edit of x0 to the next step through x_t (its x0 is x_t minus
+      // the predicted noise); an x0 or v model predicts x0 afresh and, at high noise, all but
+      // ignores x_t, so each step would lose the edits before it. Those models carry the
+      // accumulated edit forward explicitly.
+      if (carry.defined()) x0 = x0 + carry;
+      const at::Tensor before = carry.defined() ? x0 - carry : x0;
       if (static_cast<int>(i) < guided_steps) x0 = guidance->apply_trajectory(x0, in.constraints);
       if (t > config.imitation_cutoff) x0 = guidance->apply_imitation(x0, in.constraints);
+      if (prediction != Prediction::kEps) carry = x0 - before;
     }
     if (L > 0) x0.narrow(1, 0, L).copy_(in.prefix);
     // The network's eps is kept: the edited x0 then moves x_{t-1} by sqrt(abar_{t-1}) dx0
@@ -67,7 +79,19 @@ at::Tensor sample_round(Denoiser& model, const NoiseSchedule& schedule, Predicti
       timing->other_s += std::chrono::duration<double>(Clock::now() - start).count() - net;
     }
   }
+  if (L >= 2 && config.join_frames > 0) blend_join(x0, L, config.join_frames);
   return x0;
+}
+
+void blend_join(at::Tensor& x0, int64_t known, int frames) {
+  const int64_t K = x0.size(1), n = std::min<int64_t>(frames, K - known);
+  if (known < 2 || n <= 0) return;
+  auto continued = 2 * x0.select(1, known - 1) - x0.select(1, known - 2);  // [P, D]
+  auto offset = continued - x0.select(1, known);
+  for (int64_t k = 0; k < n; ++k) {
+    const double u = double(k) / n, fade = 1 - u * u * (3 - 2 * u);
+    x0.select(1, known + k).add_(offset, fade);
+  }
 }
 
 }  // namespace sa

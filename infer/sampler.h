@@ -39,4 +39,11 @@ at::Tensor sample_round(Denoiser& model, const NoiseSchedule& schedule, Predicti
                         const Guidance* guidance, const InferConfig& config, const RoundInput& in,
                         at::Generator& gen, SamplerTiming* timing = nullptr);
 
+// The join of a round's known first frames and its new ones (infer.join_frames), after
+// inertialization in game animation (Bollo 2016): the gap between the known motion continued
+// one frame at its last velocity and the first new frame is added to the new frames, faded
+// out with a smoothstep over `frames` frames, so the motion leaves the known part at its own
+// position and velocity. x0: [P, K, D] normalised, modified in place; `known`: frames given.
+void blend_join(at::Tensor& x0, int64_t known, int frames);
+
 }  // namespace sa

@@ -3,7 +3,8 @@
 # nothing from outside: corpus (procedural motion, espeak-ng speech) -> preprocess -> train the
 # small model -> the FGD extractor -> a two-minute conversation generated with the director
 # (the offline `rules` director, or an LLM when agent.base_url is set in the config) -> the
-# test split generated and evaluated -> runs/quickstart/report.html.
+# test split generated (the generator alone and with the director) and evaluated ->
+# runs/quickstart/report.html.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh socialagent   # the tests and benchmarks are not needed here
@@ -25,9 +26,12 @@ step 5 "a new two-minute conversation -> $OUT/demo"
 step 6 "generate it with the director -> $OUT/generated (BVH, signals.json, video.mp4)"
 "$BIN" generate --config "$CFG" --audio-a "$OUT/demo/s00_a.wav" --audio-b "$OUT/demo/s00_b.wav" \
   --transcript "$OUT/demo/s00_words.json" --out "$OUT/generated"
-step 7 "generate the test split and evaluate it -> $OUT/eval/metrics.md"
-"$BIN" generate --config "$CFG" --split test --set infer.video=false --out "$OUT/test_generated"
-"$BIN" evaluate --config "$CFG" --generated "$OUT/test_generated" --out "$OUT/eval"
+step 7 "generate the test split (the generator alone, then directed) and evaluate both -> $OUT/eval/metrics.md"
+"$BIN" generate --config "$CFG" --split test --no-agent --set infer.video=false --out "$OUT/test/generator"
+"$BIN" generate --config "$CFG" --split test --set infer.video=false --out "$OUT/test/directed"
+"$BIN" evaluate --config "$CFG" --generated "$OUT/test/generator" --generated "$OUT/test/directed" \
+  --out "$OUT/eval"
+cat "$OUT/eval/metrics.md" | sed -n '3,7p'
 step 8 "the report"
 "$BIN" report --generated "$OUT/generated" --metrics "$OUT/eval/metrics.json" \
   --curve "$OUT/training_curve.png" --transcript "$OUT/demo/s00_words.json" \

@@ -23,6 +23,11 @@ inline Config fixture_model_config(const std::string& dir) {
   c.run.dir = dir + "/run";
   c.model.hidden = 64, c.model.blocks = 2, c.model.heads = 4, c.model.ff_mult = 2;
   c.train.batch_size = 8, c.train.steps = 600, c.train.lr = 5e-4, c.train.val_every = 0;
+  // The objective configs/small.yaml uses (the x0 model), its root decoding and CFG interval.
+  c.diffusion.prediction = "x0";
+  c.train.ema = 0.99;
+  c.infer.root_decode = "blend";
+  c.infer.cfg_min_t = 300;
   return c;
 }
 

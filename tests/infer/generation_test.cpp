@@ -111,7 +111,7 @@ TEST_F(Generation, GazeGuidanceTurnsTheHeadTowardThePartner) {
         free += gaze_error_deg(run({}, seed), 30, 120) / 3;
   std::printf("gaze error over the interval (3 seeds): unguided %.1f deg, guided %.1f deg\n", free,
               guided);
-  // This machine, the 600-step fixture model: 105.6 deg unguided, 5.9 deg guided.
+  // This machine, the 600-step x0 fixture model: 121.2 deg unguided, 12.7 deg guided.
   EXPECT_LT(guided, 0.25 * free);
 }
 
@@ -129,7 +129,7 @@ TEST_F(Generation, RootGuidanceReachesTheMoveTarget) {
   for (uint64_t seed : {1, 2, 3})
     guided += error(run(move, seed)) / 3, free += error(run({}, seed)) / 3;
   std::printf("root end error (3 seeds): unguided %.3f m, guided %.3f m\n", free, guided);
-  // This machine, the 600-step fixture model: 1.303 m unguided, 0.554 m guided.
+  // This machine, the 600-step x0 fixture model: 1.081 m unguided, 0.536 m guided.
   EXPECT_LT(guided, 0.6 * free);
   EXPECT_EQ(run(move).rounds[0]["state"][0], "walk");
 }

@@ -9,6 +9,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <thread>
 
 #include "core/config.h"
@@ -83,7 +84,8 @@ TEST(Sweep, ResumesAfterAKillAndReproducesItsReport) {
       csv.substr(0, csv.find('\n')),
       "run,infer.tau,seed,clips,fgd,fgd_lo,fgd_hi,beat_align,beat_align_lo,beat_align_hi,fdd,fdd_"
       "lo,"
-      "fdd_hi,dmss,dmss_lo,dmss_hi,div_k,div_k_lo,div_k_hi,foot_skate,foot_skate_lo,foot_skate_hi");
+      "fdd_hi,dmss,dmss_lo,dmss_hi,div_k,div_k_lo,div_k_hi,foot_skate,foot_skate_lo,foot_skate_hi,"
+      "accel,accel_lo,accel_hi,jerk,jerk_lo,jerk_hi,accel_ratio_to_real,jerk_ratio_to_real");
   EXPECT_NE(csv.find("\ninfer.tau=0.8__seed=0,0.8,0,"), std::string::npos) << csv;
   std::string md = test::read_text(dir / "sweep/report.md");
   EXPECT_NE(md.find("| infer.tau = 0.5 |"), std::string::npos) << md;
@@ -99,6 +101,26 @@ TEST(Sweep, ResumesAfterAKillAndReproducesItsReport) {
   std::string slurm = test::read_text(dir / "sweep/slurm.sh");
   EXPECT_NE(slurm.find("#SBATCH --array=0-2"), std::string::npos) << slurm;
   EXPECT_NE(slurm.find("--only"), std::string::npos);
+  // An axis that changes training: the x0 runs train one model for both step counts (the
+  // eps runs are the base config's model).
+  test::write_text(dir / "pred.yaml",
+                   "sweep:\n  name: pred\n  config: base.yaml\n  out: " + (dir / "pred") +
+                       "\n  axes:\n    - key: diffusion.prediction\n      values: [eps, x0]\n"
+                       "    - key: infer.ddim_steps\n      values: [4, 6]\n");
+  r = test::run_shell(test::cli() + " sweep --config " + (dir / "pred.yaml"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  int models = 0;
+  for (const auto& e : fs::directory_iterator(dir / "pred/models")) models += e.is_directory();
+  EXPECT_EQ(models, 1);
+  auto checkpoint_of = [&](const std::string& run) {
+    auto j = nlohmann::json::parse(test::read_text(dir / ("pred/runs/" + run + "/done.json")));
+    return j["provenance"]["checkpoint"].get<std::string>();
+  };
+  const std::string x0 = checkpoint_of("diffusion.prediction=x0__infer.ddim_steps=4__seed=0");
+  EXPECT_NE(x0.find("/pred/models/"), std::string::npos) << x0;
+  EXPECT_EQ(checkpoint_of("diffusion.prediction=x0__infer.ddim_steps=6__seed=0"), x0);
+  EXPECT_EQ(checkpoint_of("diffusion.prediction=eps__infer.ddim_steps=4__seed=0"),
+            c.run.dir + "/checkpoints/last.pt");
   // A typo in an axis key fails before any work, naming the key.
   test::write_text(
       dir / "bad.yaml",

@@ -1,13 +1,14 @@
 // Generation cost: seconds per round and the real-time factor (seconds of compute per second
 // of generated motion, a round adding infer.hop frames) at the small and the paper
 // configuration, with and without guidance, split into network time and everything else.
-// Run: build/bench/infer_bench [DDIM step counts..., default 20 200]
+// Run: build/bench/infer_bench [--small] [DDIM step counts..., default 20 200]
 #include <fmt/format.h>
 #include <torch/torch.h>
 
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <string>
 #include <vector>
 
 #include "infer/guidance.h"
@@ -64,8 +65,15 @@ void run(const char* name, const ModelConfig& m, bool guided, int steps) {
 
 int main(int argc, char** argv) {
   // The DDIM step counts to compare: the arguments, or the x0 recipe's 20 against the paper's 200.
+  // "--small": the small model only (the paper's takes minutes a round at 200 steps here).
   std::vector<int> steps;
-  for (int i = 1; i < argc; ++i) steps.push_back(std::atoi(argv[i]));
+  bool paper = true;
+  for (int i = 1; i < argc; ++i) {
+    if (std::string(argv[i]) == "--small")
+      paper = false;
+    else
+      steps.push_back(std::atoi(argv[i]));
+  }
   if (steps.empty()) steps = {20, 200};
   torch::NoGradGuard no_grad;
   std::printf("| config | guidance | steps | s / round  | network s  | other s    | RTF    |\n");
@@ -77,6 +85,7 @@ int main(int argc, char** argv) {
     sa::run("small", small, true, n);
   }
   for (int n : steps) {
+    if (!paper) break;
     sa::run("paper", sa::ModelConfig{}, false, n);
     sa::run("paper", sa::ModelConfig{}, true, n);
   }

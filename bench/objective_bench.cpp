@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <thread>
 
 #include "data/joint_sets.h"
 #include "data/synthetic.h"
@@ -73,6 +74,7 @@ double samples_per_s(const Row& row, double seconds) {
 int main(int argc, char** argv) {
   using namespace sa;
   const double seconds = argc > 1 ? std::atof(argv[1]) : 3.0;
+  at::set_num_threads(static_cast<int>(std::thread::hardware_concurrency()));  // as threads: 0
   auto with = [](auto set) {
     TrainConfig t;
     set(t);
@@ -91,6 +93,7 @@ int main(int argc, char** argv) {
          t.loss_velocity = t.loss_fk = t.loss_foot = t.loss_root_consistency = 1;
        })},
   };
+  samples_per_s(rows[0], 1.0);  // warm-up: the first row would pay for the allocator and caches
   std::printf("| objective | samples/s | relative to eps |\n|---|---|---|\n");
   double base = 0;
   for (const Row& r : rows) {

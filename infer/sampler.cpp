@@ -62,11 +62,11 @@ at::Tensor sample_round(Denoiser& model, const NoiseSchedule& schedule, Predicti
       // the predicted noise); an x0 or v model predicts x0 afresh and, at high noise, all but
       // ignores x_t, so each step would lose the edits before it. Those models carry the
       // accumulated edit forward explicitly.
+      const at::Tensor predicted = x0;
       if (carry.defined()) x0 = x0 + carry;
-      const at::Tensor before = carry.defined() ? x0 - carry : x0;
       if (static_cast<int>(i) < guided_steps) x0 = guidance->apply_trajectory(x0, in.constraints);
       if (t > config.imitation_cutoff) x0 = guidance->apply_imitation(x0, in.constraints);
-      if (prediction != Prediction::kEps) carry = x0 - before;
+      if (prediction != Prediction::kEps) carry = x0 - predicted;
     }
     if (L > 0) x0.narrow(1, 0, L).copy_(in.prefix);
     // The network's eps is kept: the edited x0 then moves x_{t-1} by sqrt(abar_{t-1}) dx0

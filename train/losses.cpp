@@ -36,38 +36,32 @@ AuxLosses aux_losses(const at::Tensor& x0_hat, const at::Tensor& x0, const AuxLo
     add("root_consistency", w.loss_root_consistency,
         torch::mse_loss(diff, disp.narrow(1, 1, K - 1)));
   }
-  if (w.loss_fk > 0 || w.loss_fk_velocity > 0 || (w.loss_foot > 0 && ctx.foot[0] >= 0)) {
+  const bool foot = w.loss_foot > 0 && ctx.foot[0] >= 0;
+  if (w.loss_fk > 0 || w.loss_fk_velocity > 0 || foot) {
     auto p_hat = forward_kinematics(f_hat, ctx.skeleton).positions;  // [B, K, J, 3]
-    if (w.loss_fk > 0 || w.loss_fk_velocity > 0) {
-      at::Tensor p;
-      {
-        torch::NoGradGuard g;
-        p = forward_kinematics(f, ctx.skeleton).positions;
-      }
-      if (w.loss_fk > 0) add("fk", w.loss_fk, torch::mse_loss(p_hat, p));
-      if (w.loss_fk_velocity > 0) {
-        auto v_hat = (p_hat.narrow(1, 1, K - 1) - p_hat.narrow(1, 0, K - 1)) * ctx.fps;
-        auto v = (p.narrow(1, 1, K - 1) - p.narrow(1, 0, K - 1)) * ctx.fps;
-        add("fk_velocity", w.loss_fk_velocity, torch::mse_loss(v_hat, v));
-      }
+    at::Tensor p;  // the data's joints, computed once for every term below
+    {
+      torch::NoGradGuard g;
+      p = forward_kinematics(f, ctx.skeleton).positions;
     }
-    if (w.loss_foot > 0 && ctx.foot[0] >= 0) {
-      at::Tensor contact, speed_hat;
+    if (w.loss_fk > 0) add("fk", w.loss_fk, torch::mse_loss(p_hat, p));
+    auto velocity = [&](const at::Tensor& q) {
+      return (q.narrow(1, 1, K - 1) - q.narrow(1, 0, K - 1)) * ctx.fps;
+    };
+    if (w.loss_fk_velocity > 0)
+      add("fk_velocity", w.loss_fk_velocity, torch::mse_loss(velocity(p_hat), velocity(p)));
+    if (foot) {
+      auto idx = torch::tensor({int64_t(ctx.foot[0]), int64_t(ctx.foot[1])}).to(x0.device());
+      at::Tensor contact;
       {
         torch::NoGradGuard g;
-        auto feet = forward_kinematics(f, ctx.skeleton)
-                        .positions.index_select(
-                            2, torch::tensor({int64_t(ctx.foot[0]), int64_t(ctx.foot[1])})
-                                   .to(x0.device()));  // [B, K, 2, 3]
-        auto v = (feet.narrow(1, 1, K - 1) - feet.narrow(1, 0, K - 1)) * ctx.fps;
+        auto feet = p.index_select(2, idx);  // [B, K, 2, 3]
         auto height = feet.select(3, 1);
         auto low = std::get<0>(height.min(1, true));
         auto near = (height - low).narrow(1, 1, K - 1) < ctx.contact_height_m;
-        contact = ((v.norm(2, 3) < ctx.contact_speed_mps) & near).to(x0.scalar_type());
+        contact = ((velocity(feet).norm(2, 3) < ctx.contact_speed_mps) & near).to(x0.scalar_type());
       }
-      auto fh = p_hat.index_select(
-          2, torch::tensor({int64_t(ctx.foot[0]), int64_t(ctx.foot[1])}).to(x0.device()));
-      auto vh = (fh.narrow(1, 1, K - 1) - fh.narrow(1, 0, K - 1)) * ctx.fps;
+      auto vh = velocity(p_hat.index_select(2, idx));
       auto horiz = vh.select(3, 0).pow(2) + vh.select(3, 2).pow(2);  // [B, K-1, 2]
       add("foot", w.loss_foot, (horiz * contact).sum() / contact.sum().clamp_min(1.0));
     }

@@ -68,7 +68,7 @@ StepDraws draw(uint64_t seed, int64_t global, int64_t K, int64_t D, int T, doubl
 }
 
 // The diffusion loss of one batch (in the prediction's own target space, min-SNR weighted when
-// `weights` is defined) plus the auxiliary losses on the implied clean motion.
+// min_snr_gamma > 0) plus, with `aux`, the auxiliary losses on the implied clean motion.
 struct BatchLoss {
   at::Tensor total;
   double diffusion = 0;

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "core/runtime.h"
 #include "infer/guidance.h"
 #include "infer/sampler.h"
 
@@ -75,6 +76,7 @@ int main(int argc, char** argv) {
       steps.push_back(std::atoi(argv[i]));
   }
   if (steps.empty()) steps = {20, 200};
+  sa::apply_runtime(sa::RuntimeConfig{});  // threads and allocator as every command sets them
   torch::NoGradGuard no_grad;
   std::printf("| config | guidance | steps | s / round  | network s  | other s    | RTF    |\n");
   std::printf("|--------|----------|-------|------------|------------|------------|--------|\n");

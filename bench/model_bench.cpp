@@ -6,6 +6,7 @@
 
 #include "core/config.h"
 #include "core/fs_util.h"
+#include "core/runtime.h"
 #include "model/denoiser.h"
 #include "model/noise_schedule.h"
 
@@ -86,4 +87,11 @@ BENCHMARK(BM_TrainStepPaper)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 }  // namespace
 }  // namespace sa
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  sa::apply_runtime(sa::RuntimeConfig{});  // threads and allocator as every command sets them
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

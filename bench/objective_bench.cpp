@@ -7,8 +7,8 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
-#include <thread>
 
+#include "core/runtime.h"
 #include "data/joint_sets.h"
 #include "data/synthetic.h"
 #include "model/denoiser.h"
@@ -74,7 +74,7 @@ double samples_per_s(const Row& row, double seconds) {
 int main(int argc, char** argv) {
   using namespace sa;
   const double seconds = argc > 1 ? std::atof(argv[1]) : 3.0;
-  at::set_num_threads(static_cast<int>(std::thread::hardware_concurrency()));  // as threads: 0
+  apply_runtime(RuntimeConfig{});  // threads and allocator as every command sets them
   auto with = [](auto set) {
     TrainConfig t;
     set(t);

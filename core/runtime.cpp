@@ -6,6 +6,8 @@
 #include <torch/cuda.h>
 #include <nlohmann/json.hpp>
 
+#include <malloc.h>
+
 #include <cstdio>
 #include <filesystem>
 #include <thread>
@@ -21,8 +23,21 @@ std::mt19937_64& project_rng() {
   return rng;
 }
 
+void tune_allocator() {
+#ifdef M_MMAP_THRESHOLD
+  // glibc hands blocks above its mmap threshold straight back to the kernel, so every training
+  // step faulted its activations in again (16% of a step in the kernel, perf): blocks up to
+  // 32 MiB are kept in the heap, and the heap's top is neither trimmed nor grown page by page.
+  // Measured on the quickstart's training: 3.5 -> 5.5-6.7 steps/s.
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  mallopt(M_TOP_PAD, 64 << 20);
+#endif
+}
+
 RuntimeInfo apply_runtime(const RuntimeConfig& config) {
   RuntimeInfo info;
+  tune_allocator();
   log::set_level(config.log_level);
   unsigned cores = std::max(1u, std::thread::hardware_concurrency());
   info.threads = config.threads > 0 ? config.threads : static_cast<int>(cores);

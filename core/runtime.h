@@ -19,6 +19,10 @@ struct RuntimeInfo {
   int64_t seed = 0;
 };
 
+// Keeps freed tensor memory in the process (glibc malloc) instead of returning it to the kernel
+// after every step. Called by apply_runtime; benches call it themselves.
+void tune_allocator();
+
 // Applies runtime.threads (0 = all cores), seeds torch and the project's RNG with
 // runtime.seed, and picks the device (auto: CUDA when available). Throws InputError when
 // `cuda` is asked for and none is there.

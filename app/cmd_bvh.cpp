@@ -35,6 +35,18 @@ int bvh_info(const Words& words) {
   j["fps"] = bvh.fps();
   j["duration_s"] = bvh.frames / bvh.fps();
   j["channels"] = bvh.channel_count;
+  Motion m = bvh_to_motion(bvh);
+  j["translated_joints"] = nlohmann::ordered_json::array();  // moving position channels
+  for (int k : m.translated) j["translated_joints"].push_back(m.skeleton.names[k]);
+  auto pairs = find_mirror_pairs(m.skeleton);
+  j["mirror_pairs"] = nlohmann::ordered_json::array();
+  for (auto [l, r] : pairs) j["mirror_pairs"].push_back({m.skeleton.names[l], m.skeleton.names[r]});
+  j["unpaired_sided_joints"] = nlohmann::ordered_json::array();
+  for (int k : unpaired_sided_joints(m.skeleton, pairs)) {
+    j["unpaired_sided_joints"].push_back(m.skeleton.names[k]);
+    std::fprintf(stderr, "warning: %s: joint '%s' looks sided but has no partner by name\n",
+                 args.positionals()[0].c_str(), m.skeleton.names[k].c_str());
+  }
   std::puts(j.dump(2).c_str());
   return 0;
 }

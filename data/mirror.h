@@ -11,11 +11,17 @@
 
 namespace sa {
 
-// (left, right) joint index pairs. Names pair by the rules Left*/Right*, left*/right*,
-// L*/R* (followed by an upper-case letter or '_'), l_*/r_*, *_L/*_R, *_l/*_r, *.L/*.R,
-// and by `extra` (left name -> right name) for anything else.
+// (left, right) joint index pairs. A name is split into words (at `_ . : - |` and spaces, at
+// camelCase and digit boundaries, and "LArm" -> L, Arm); two joints pair when their names
+// differ in one side word: l/r or left/right in any case, anywhere in the name (b_l_shoulder,
+// mixamorig:LeftHand, hand.L, Bip01 L Thigh, LeftHandIndex1, l_eye). `extra` (left name ->
+// right name) adds pairs for anything else and comes first.
 std::vector<std::pair<int, int>> find_mirror_pairs(
     const Skeleton& skeleton, const std::map<std::string, std::string>& extra = {});
+
+// Joints whose names have a side word but that found no partner (worth a warning).
+std::vector<int> unpaired_sided_joints(const Skeleton& skeleton,
+                                       const std::vector<std::pair<int, int>>& pairs);
 
 struct MirrorPlan {
   std::vector<int> counterpart;  // [J] the paired joint, or the joint itself
@@ -28,7 +34,8 @@ MirrorPlan plan_mirror(const Skeleton& skeleton,
                        const std::map<std::string, std::string>& extra = {});
 
 // The mirrored motion: positions reflected across the plane normal to plan.axis, each joint's
-// rotation the reflection of its counterpart's, offsets swapped likewise. mirror(mirror(m)) = m.
+// rotation the reflection of its counterpart's, offsets and moving translations swapped likewise.
+// mirror(mirror(m)) = m.
 Motion mirror_motion(const Motion& motion, const MirrorPlan& plan);
 
 }  // namespace sa

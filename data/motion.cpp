@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <array>
 #include <cmath>
 
 #include "core/errors.h"
@@ -15,45 +16,77 @@ int Skeleton::find(const std::string& name) const {
   return -1;
 }
 
+std::vector<int> Motion::translation_slots() const {
+  std::vector<int> slot(joints(), -1);
+  for (int k = 0; k < translated_count(); ++k) slot[translated[k]] = k;
+  return slot;
+}
+
 Motion bvh_to_motion(const Bvh& bvh) {
   Motion m;
   const int J = static_cast<int>(bvh.joints.size());
-  for (const auto& joint : bvh.joints) {
+  m.skeleton.position_channels.assign(J, false);
+  std::vector<std::array<int, 3>> pos_channel(J, {-1, -1, -1});  // value index per axis
+  for (int j = 0; j < J; ++j) {
+    const BvhJoint& joint = bvh.joints[j];
     m.skeleton.names.push_back(joint.name);
     m.skeleton.parents.push_back(joint.parent);
     m.skeleton.offsets.push_back(joint.offset);
     m.skeleton.end_sites.push_back(joint.end_site);
+    for (size_t c = 0; c < joint.channels.size(); ++c) {
+      int kind = static_cast<int>(joint.channels[c]);
+      if (kind < 3) {
+        pos_channel[j][kind] = joint.first_channel + static_cast<int>(c);
+        m.skeleton.position_channels[j] = true;
+      }
+    }
   }
   m.fps = bvh.fps();
   m.frames = bvh.frames;
+  // Position channels replace their axis of the offset; constant ones become the offset.
+  auto local = [&](int f, int j) {
+    Eigen::Vector3d p = bvh.joints[j].offset;
+    for (int a = 0; a < 3; ++a) {
+      if (pos_channel[j][a] >= 0) p[a] = bvh.frame(f)[pos_channel[j][a]];
+    }
+    return p;
+  };
+  for (int j = 1; j < J; ++j) {
+    if (!m.skeleton.position_channels[j] || m.frames == 0) continue;
+    bool moves = false;
+    for (int a = 0; a < 3 && !moves; ++a) {
+      const int c = pos_channel[j][a];
+      if (c < 0) continue;
+      const double v0 = bvh.frame(0)[c];
+      for (int f = 1; f < m.frames && !moves; ++f) moves = bvh.frame(f)[c] != v0;
+    }
+    if (moves)
+      m.translated.push_back(j);
+    else
+      m.skeleton.offsets[j] = local(0, j);
+  }
+  const int T = m.translated_count();
   m.rotations.resize(static_cast<size_t>(m.frames) * J);
   m.root_positions.resize(m.frames);
+  m.translations.resize(static_cast<size_t>(m.frames) * T);
   constexpr double kDeg = M_PI / 180.0;
   for (int f = 0; f < m.frames; ++f) {
     const double* v = bvh.frame(f);
     for (int j = 0; j < J; ++j) {
       const BvhJoint& joint = bvh.joints[j];
       Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
-      Eigen::Vector3d pos = Eigen::Vector3d::Zero();
-      bool has_pos = false;
       for (size_t c = 0; c < joint.channels.size(); ++c) {
         int kind = static_cast<int>(joint.channels[c]);
-        double value = v[joint.first_channel + c];
-        if (kind < 3) {
-          pos[kind] = value;
-          has_pos = true;
-        } else {
+        if (kind >= 3) {
+          double value = v[joint.first_channel + c];
           q = q *
               Eigen::Quaterniond(Eigen::AngleAxisd(value * kDeg, Eigen::Vector3d::Unit(kind - 3)));
         }
       }
       m.rot(f, j) = q.normalized();
-      if (j == 0) {
-        m.root_positions[f] = joint.offset + pos;
-      } else if (has_pos && f == 0) {
-        m.skeleton.offsets[j] = pos;
-      }
     }
+    if (J > 0) m.root_positions[f] = local(f, 0);
+    for (int k = 0; k < T; ++k) m.translation(f, k) = local(f, m.translated[k]);
   }
   return m;
 }
@@ -76,6 +109,7 @@ Bvh motion_to_bvh(const Motion& m, const EulerOrder& order) {
   const BvhChannel rot[3] = {static_cast<BvhChannel>(3 + order[0]),
                              static_cast<BvhChannel>(3 + order[1]),
                              static_cast<BvhChannel>(3 + order[2])};
+  const std::vector<int> slot = m.translation_slots();
   int count = 0;
   for (int j = 0; j < J; ++j) {
     BvhJoint joint;
@@ -83,7 +117,8 @@ Bvh motion_to_bvh(const Motion& m, const EulerOrder& order) {
     joint.parent = m.skeleton.parents[j];
     joint.offset = m.skeleton.offsets[j];
     joint.end_site = m.skeleton.end_sites[j];
-    if (j == 0) joint.channels = {BvhChannel::kXpos, BvhChannel::kYpos, BvhChannel::kZpos};
+    if (j == 0 || m.skeleton.has_position_channels(j) || slot[j] >= 0)
+      joint.channels = {BvhChannel::kXpos, BvhChannel::kYpos, BvhChannel::kZpos};
     joint.channels.insert(joint.channels.end(), rot, rot + 3);
     joint.first_channel = count;
     count += static_cast<int>(joint.channels.size());
@@ -96,9 +131,13 @@ Bvh motion_to_bvh(const Motion& m, const EulerOrder& order) {
   constexpr double kRad = 180.0 / M_PI;
   for (int f = 0; f < m.frames; ++f) {
     double* v = bvh.values.data() + static_cast<size_t>(f) * count;
-    Eigen::Vector3d p = m.root_positions[f] - m.skeleton.offsets[0];
-    *v++ = p.x(), *v++ = p.y(), *v++ = p.z();
     for (int j = 0; j < J; ++j) {
+      if (bvh.joints[j].channels.size() == 6) {
+        const Eigen::Vector3d& p = j == 0         ? m.root_positions[f]
+                                   : slot[j] >= 0 ? m.translation(f, slot[j])
+                                                  : m.skeleton.offsets[j];
+        *v++ = p.x(), *v++ = p.y(), *v++ = p.z();
+      }
       Eigen::Vector3d e = matrix_to_euler(m.rot(f, j).toRotationMatrix(), order) * kRad;
       *v++ = e[0], *v++ = e[1], *v++ = e[2];
     }
@@ -112,6 +151,7 @@ void scale_motion(Motion& m, double factor) {
     if (e) *e *= factor;
   }
   for (auto& p : m.root_positions) p *= factor;
+  for (auto& t : m.translations) t *= factor;
 }
 
 Motion slice_motion(const Motion& m, int start, int count) {
@@ -127,6 +167,10 @@ Motion slice_motion(const Motion& m, int start, int count) {
   out.rotations.assign(m.rotations.begin() + start * J, m.rotations.begin() + (start + count) * J);
   out.root_positions.assign(m.root_positions.begin() + start,
                             m.root_positions.begin() + start + count);
+  const size_t T = m.translated.size();
+  out.translated = m.translated;
+  out.translations.assign(m.translations.begin() + start * T,
+                          m.translations.begin() + (start + count) * T);
   return out;
 }
 
@@ -147,6 +191,7 @@ std::vector<Eigen::Vector3d> world_positions(const Motion& m) {
   const int J = m.joints();
   std::vector<Eigen::Quaterniond> world(J);
   std::vector<Eigen::Vector3d> pos(static_cast<size_t>(m.frames) * J);
+  const std::vector<int> slot = m.translation_slots();
   for (int f = 0; f < m.frames; ++f) {
     Eigen::Vector3d* p = pos.data() + static_cast<size_t>(f) * J;
     for (int j = 0; j < J; ++j) {
@@ -156,7 +201,8 @@ std::vector<Eigen::Vector3d> world_positions(const Motion& m) {
         p[j] = m.root_positions[f];
       } else {
         world[j] = world[parent] * m.rot(f, j);
-        p[j] = p[parent] + world[parent] * m.skeleton.offsets[j];
+        p[j] = p[parent] +
+               world[parent] * (slot[j] < 0 ? m.skeleton.offsets[j] : m.translation(f, slot[j]));
       }
     }
   }

@@ -13,6 +13,9 @@ Motion resample(const Motion& m, double fps) {
   out.frames = static_cast<int>(std::floor(duration * fps + 1e-6)) + 1;
   out.rotations.resize(static_cast<size_t>(out.frames) * J);
   out.root_positions.resize(out.frames);
+  const int T = m.translated_count();
+  out.translated = m.translated;
+  out.translations.resize(static_cast<size_t>(out.frames) * T);
   for (int i = 0; i < out.frames; ++i) {
     double t = i * m.fps / fps;
     int k = std::min(static_cast<int>(std::floor(t + 1e-9)), m.frames - 1);
@@ -21,10 +24,13 @@ Motion resample(const Motion& m, double fps) {
     if (a < 1e-9) {
       for (int j = 0; j < J; ++j) out.rot(i, j) = m.rot(k, j);
       out.root_positions[i] = m.root_positions[k];
+      for (int q = 0; q < T; ++q) out.translation(i, q) = m.translation(k, q);
       continue;
     }
     for (int j = 0; j < J; ++j) out.rot(i, j) = quat_slerp(m.rot(k, j), m.rot(k1, j), a);
     out.root_positions[i] = (1 - a) * m.root_positions[k] + a * m.root_positions[k1];
+    for (int q = 0; q < T; ++q)
+      out.translation(i, q) = (1 - a) * m.translation(k, q) + a * m.translation(k1, q);
   }
   return out;
 }

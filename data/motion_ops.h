@@ -6,7 +6,8 @@
 
 namespace sa {
 
-// Resamples to `fps` by time: slerp for rotations, linear for root positions. Output frame i
+// Resamples to `fps` by time: slerp for rotations, linear for root positions and
+// translations. Output frame i
 // sits at time i / fps; frames up to the source's last instant are kept.
 Motion resample(const Motion& motion, double fps);
 

@@ -31,7 +31,7 @@ TEST(BvhParser, ReadsHierarchyChannelsAndFrames) {
   EXPECT_EQ(bvh.frames, 12);
   EXPECT_NEAR(bvh.fps(), 120, 1e-6);
   EXPECT_EQ(bvh.joints[1].channels[0], BvhChannel::kZrot);
-  EXPECT_DOUBLE_EQ(bvh.frame(0)[1], 2.0);  // Yposition at t=0: 2 cos 0
+  EXPECT_DOUBLE_EQ(bvh.frame(0)[1], 92.0);  // Yposition at t=0: 90 + 2 cos 0
 }
 
 TEST(BvhParser, CrlfTabsExponentsAndPositionChannelsOnEveryJoint) {

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "data/bvh.h"
 #include "data/motion.h"
 #include "tests/data/motion_fixtures.h"
@@ -41,6 +43,54 @@ TEST(BvhWriter, RealCaptureRoundTrip) {
   write_bvh(dir / "out.bvh", motion_to_bvh(m, bvh_rotation_order(bvh)));
   Motion back = bvh_to_motion(read_bvh(dir / "out.bvh"));
   EXPECT_LT(test::max_position_error(m, back), 1e-4);
+}
+
+double max_distance(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b) {
+  double worst = a.size() == b.size() ? 0.0 : 1e30;
+  for (size_t i = 0; i < a.size() && i < b.size(); ++i)
+    worst = std::max(worst, (a[i] - b[i]).norm());
+  return worst;
+}
+
+// Position channels on non-root joints are motion: read as Blender reads them (an independent
+// forward kinematics of the file's channels) and written back with the same channel layout.
+TEST(BvhWriter, AnimatedTranslationsOnAnyJointRoundTrip) {
+  Bvh bvh = parse_bvh(test::make_twh_like_bvh_text(90, 60));
+  const auto truth = test::bvh_world_positions(bvh);
+  Motion m = bvh_to_motion(bvh);
+  ASSERT_EQ(m.translated.size(), 2u);
+  EXPECT_EQ(m.skeleton.names[m.translated[0]], "b_root");
+  EXPECT_EQ(m.skeleton.names[m.translated[1]], "b_spine0");
+  EXPECT_LT(max_distance(world_positions(m), truth), 1e-9);
+  // The spine's translation moves the shoulders by centimetres: dropping it would show.
+  EXPECT_GT(std::abs(m.translation(45, 1).x() - m.translation(0, 1).x()), 0.3);
+
+  Bvh back = parse_bvh(format_bvh(motion_to_bvh(m, bvh_rotation_order(bvh))));
+  EXPECT_LT(max_distance(test::bvh_world_positions(back), truth), 1e-4);
+  ASSERT_EQ(back.joints.size(), bvh.joints.size());
+  for (size_t j = 0; j < bvh.joints.size(); ++j) {
+    EXPECT_EQ(back.joints[j].name, bvh.joints[j].name);
+    EXPECT_EQ(back.joints[j].channels, bvh.joints[j].channels) << bvh.joints[j].name;
+  }
+}
+
+// The root's position channels replace its OFFSET (they are not added to it).
+TEST(BvhWriter, RootPositionChannelsReplaceTheOffset) {
+  Bvh bvh = parse_bvh(test::make_bvh_text("ZXY", 5, 30));
+  ASSERT_NEAR(bvh.joints[0].offset.y(), 90, 1e-9);
+  Motion m = bvh_to_motion(bvh);
+  for (int f = 0; f < m.frames; ++f) EXPECT_NEAR(m.root_positions[f].y(), bvh.frame(f)[1], 1e-9);
+  EXPECT_LT(max_distance(world_positions(m), test::bvh_world_positions(bvh)), 1e-9);
+  // A partial set of position channels replaces only its axes.
+  Bvh partial = parse_bvh(
+      "HIERARCHY\nROOT a\n{\nOFFSET 1 2 3\nCHANNELS 4 Yposition Zrotation Xrotation Yrotation\n"
+      "JOINT b\n{\nOFFSET 0 5 0\nCHANNELS 4 Xposition Zrotation Xrotation Yrotation\n"
+      "End Site\n{\nOFFSET 0 1 0\n}\n}\n}\nMOTION\nFrames: 2\nFrame Time: 0.1\n"
+      "7 0 0 0 0.5 0 0 0\n8 0 0 0 1.5 0 0 0\n");
+  Motion p = bvh_to_motion(partial);
+  EXPECT_TRUE(p.root_positions[1].isApprox(Eigen::Vector3d(1, 8, 3)));
+  ASSERT_EQ(p.translated.size(), 1u);
+  EXPECT_TRUE(p.translation(1, 0).isApprox(Eigen::Vector3d(1.5, 5, 0)));
 }
 
 }  // namespace

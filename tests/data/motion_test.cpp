@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <set>
+
 #include "core/errors.h"
 #include "data/features.h"
 #include "data/mirror.h"
@@ -64,6 +66,63 @@ TEST(Mirror, FindsPairsByEveryNamingRule) {
   EXPECT_TRUE(has("odd_a", "odd_b"));
 }
 
+// Side words anywhere in the name, in the naming schemes real captures and rigs use.
+TEST(Mirror, FindsPairsInRealNamingSchemes) {
+  const std::vector<std::pair<std::string, std::string>> expected = {
+      {"b_l_shoulder", "b_r_shoulder"},
+      {"mixamorig:LeftHand", "mixamorig:RightHand"},
+      {"hand.L", "hand.R"},
+      {"Bip01 L Thigh", "Bip01 R Thigh"},
+      {"LeftHandIndex1", "RightHandIndex1"},
+      {"l_eye", "r_eye"},
+      {"LArm", "RArm"},
+      {"LEFT_TOE", "RIGHT_TOE"},
+      {"upperarm_l", "upperarm_r"},
+      {"leftEye", "rightEye"}};
+  Skeleton s;
+  auto add = [&](const std::string& n) {
+    s.names.push_back(n);
+    s.parents.push_back(s.names.size() == 1 ? -1 : 0);
+    s.offsets.emplace_back(0, 0, 0);
+    s.end_sites.emplace_back();
+  };
+  add("Hips");
+  for (const auto& [l, r] : expected) add(r), add(l);  // right first: the order does not matter
+  for (const char* n : {"Lower", "Leftover", "Rlink", "L5", "b_spine0"}) add(n);
+  auto pairs = find_mirror_pairs(s);
+  std::set<std::pair<std::string, std::string>> found;
+  for (auto [l, r] : pairs) found.emplace(s.names[l], s.names[r]);
+  using NamePairs = std::set<std::pair<std::string, std::string>>;
+  EXPECT_EQ(found, NamePairs(expected.begin(), expected.end()));
+  // "L5" has a side word and no partner; the others have no side word.
+  auto unpaired = unpaired_sided_joints(s, pairs);
+  ASSERT_EQ(unpaired.size(), 1u);
+  EXPECT_EQ(s.names[unpaired[0]], "L5");
+}
+
+// Mirroring a skeleton with moving translations (TWH-like): the translations follow their
+// joints, twice is the identity and the mirrored left wrist is the reflected right wrist.
+TEST(Mirror, TranslatedJointsOfATwhLikeSkeleton) {
+  Motion m = bvh_to_motion(parse_bvh(test::make_twh_like_bvh_text(60, 60)));
+  MirrorPlan plan = plan_mirror(m.skeleton);
+  EXPECT_EQ(plan.pairs.size(), 9u);
+  EXPECT_EQ(plan.axis, 0);
+  Motion once = mirror_motion(m, plan), twice = mirror_motion(once, plan);
+  EXPECT_LT(test::max_position_error(m, twice), 1e-9);
+  ASSERT_EQ(twice.translations.size(), m.translations.size());
+  for (size_t i = 0; i < m.translations.size(); ++i)
+    EXPECT_LT((twice.translations[i] - m.translations[i]).norm(), 1e-12);
+  auto p = world_positions(m), q = world_positions(once);
+  const int left = m.skeleton.find("b_l_wrist"), right = m.skeleton.find("b_r_wrist");
+  const int spine = m.skeleton.find("b_spine0"), J = m.joints();
+  for (int f = 0; f < m.frames; ++f) {
+    Eigen::Vector3d r = p[f * J + right];
+    EXPECT_LT((q[f * J + left] - Eigen::Vector3d(-r.x(), r.y(), r.z())).norm(), 1e-9);
+    Eigen::Vector3d s0 = p[f * J + spine];
+    EXPECT_LT((q[f * J + spine] - Eigen::Vector3d(-s0.x(), s0.y(), s0.z())).norm(), 1e-9);
+  }
+}
+
 TEST(Mirror, TwiceIsIdentityAndHandsReflect) {
   Motion m = test::make_motion("ZXY", 30, 30);
   MirrorPlan plan = plan_mirror(m.skeleton);
@@ -101,6 +160,21 @@ TEST(Resample, From120To30KeepsPoseAtSharedInstants) {
   Eigen::Vector3d expect =
       m25.root_positions[0] + (25.0 / 30.0) * (m25.root_positions[1] - m25.root_positions[0]);
   EXPECT_LT((r30.root_positions[1] - expect).norm(), 1e-12);
+}
+
+TEST(Resample, CarriesTranslationsLinearly) {
+  Motion m = bvh_to_motion(parse_bvh(test::make_twh_like_bvh_text(61, 60)));
+  Motion r = resample(m, 30);
+  ASSERT_EQ(r.frames, 31);
+  ASSERT_EQ(r.translated, m.translated);
+  for (int i = 0; i < r.frames; ++i) {
+    for (int k = 0; k < m.translated_count(); ++k)
+      EXPECT_LT((r.translation(i, k) - m.translation(2 * i, k)).norm(), 1e-12);
+  }
+  Motion r45 = resample(m, 45);  // frame 1 at t = 1/45 s = source frame 4/3
+  Eigen::Vector3d expect =
+      m.translation(1, 1) + (1.0 / 3.0) * (m.translation(2, 1) - m.translation(1, 1));
+  EXPECT_LT((r45.translation(1, 1) - expect).norm(), 1e-9);
 }
 
 TEST(Canonicalize, StartsAtOriginFacingPlusX) {

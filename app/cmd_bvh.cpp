@@ -37,7 +37,7 @@ int bvh_info(const Words& words) {
   j["channels"] = bvh.channel_count;
   Motion m = bvh_to_motion(bvh);
   j["translated_joints"] = nlohmann::ordered_json::array();  // moving position channels
-  for (int k : m.translated) j["translated_joints"].push_back(m.skeleton.names[k]);
+  for (int k : m.skeleton.translated) j["translated_joints"].push_back(m.skeleton.names[k]);
   auto pairs = find_mirror_pairs(m.skeleton);
   j["mirror_pairs"] = nlohmann::ordered_json::array();
   for (auto [l, r] : pairs) j["mirror_pairs"].push_back({m.skeleton.names[l], m.skeleton.names[r]});

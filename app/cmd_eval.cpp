@@ -47,6 +47,9 @@ int cmd_evaluate(const Words& words) {
   std::vector<OptionSpec> specs = config_options();
   specs.insert(specs.end(), {{"generated", true, true,
                               "a folder of generate outputs, one sub-folder per session"},
+                             {"length-unit", true, true,
+                              "the BVH length unit: m, cm, mm, inch or auto (default; one for "
+                              "all folders or one per --generated, in order)"},
                              {"out", true, false, "the report folder"}});
   Args args(words, specs, {}, "evaluate");
   if (help_requested(args, "Scores generated conversations against the test split's real ones.\n"))
@@ -56,7 +59,7 @@ int cmd_evaluate(const Words& words) {
   const std::string out = args.require("out");
   std::vector<std::string> dirs = args.all("generated");
   if (dirs.empty()) throw UsageError("evaluate: give at least one --generated DIR");
-  eval::Report report = eval::evaluate(config, dirs);
+  eval::Report report = eval::evaluate(config, dirs, args.all("length-unit"));
   eval::write_report(out, report);
   std::fputs(report.markdown.substr(0, report.markdown.find("\nValues")).c_str(), stdout);
   log::info("wrote {}/metrics.json and {}/metrics.md", out, out);

@@ -65,9 +65,12 @@ void generate_one(const Config& config, DyadGenerator& generator, const Checkpoi
             checkpoint);
   GeneratedDyad dyad = generator.generate(fa, fb, signals, seed, hook, req.states);
   std::filesystem::create_directories(out);
+  // On the source's hierarchy: the joints above the features' root, every joint's channels.
+  const FeatureRig rig = store_rig(meta.store);
   for (int p = 0; p < 2; ++p) {
     write_bvh(fmt::format("{}/person_{}.bvh", out, p ? "b" : "a"),
-              motion_to_bvh(dyad.motion[p], parse_euler_order("ZXY")));
+              motion_to_bvh(unfold_motion(dyad.motion[p], rig),
+                            parse_euler_order(meta.store.rotation_order)));
   }
   Layout layout{config.infer.theta_deg, config.infer.phi_deg, config.infer.distance};
   if (signals.has_layout) layout = signals.layout;
@@ -159,6 +162,7 @@ int cmd_generate(const Words& words) {
   for (int64_t c = 0; c < store.size(); ++c)
     if (store.splits()[c] == split) wanted.insert(store.sessions()[c]);
   Manifest manifest = read_manifest(config.data.manifest);
+  const FeatureRig rig = store_rig(meta.store);
   int n = 0;
   for (const SessionEntry& e : manifest.sessions) {
     if (!wanted.count(e.id) || e.people.size() != 2) continue;
@@ -171,7 +175,7 @@ int cmd_generate(const Words& words) {
     // the director's postures instead).
     for (int p = 0; p < 2 && config.infer.data_states; ++p) {
       if (e.people[p].bvh.empty()) continue;
-      for (MotionState st : load_person_motion(config, manifest, e, p).states)
+      for (MotionState st : load_person_motion(config, manifest, e, p, rig).states)
         req.states.person[p].push_back(static_cast<int>(st));
     }
     generate_one(config, generator, meta, checkpoint, req);

@@ -10,5 +10,6 @@ data:
   clip_frames: 150
   stride_frames: 30
   mirror: true
+  root_joint: auto  # the features' root: the topmost joint that turns (TWH: b_root), or a name
 train:
   lr: 1.0e-4        # paper "Settings"

@@ -36,6 +36,9 @@ struct DataConfig {
   double test_fraction = 0.1;  // sessions held out for testing
   // Extra left/right joint pairs for mirroring that the name rules do not find.
   std::map<std::string, std::string> mirror_pairs;
+  // The features' root (data/feature_rig.h): auto = the topmost joint whose rotation varies
+  // over the data; or a joint name.
+  std::string root_joint = "auto";
   // Motion state thresholds when a dataset has no annotations (data/motion_state.h).
   double walk_speed = 0.25;  // m/s of horizontal root speed above which a frame is `walk`
   double sit_height = 0.65;  // fraction of the standing hip height below which it is `sit`

@@ -30,6 +30,7 @@ void visit(FieldVisitor& v, DataConfig& c) {
   v.field("val_fraction", c.val_fraction, between(0, 0.5));
   v.field("test_fraction", c.test_fraction, between(0, 0.5));
   v.field("mirror_pairs", c.mirror_pairs);
+  v.field("root_joint", c.root_joint);
   v.field("walk_speed", c.walk_speed, positive());
   v.field("sit_height", c.sit_height, {0.0, 1.0, true, true});
 }

@@ -9,6 +9,7 @@ add_library(sa_data
   bvh_parser.cpp
   bvh_writer.cpp
   clip_store.cpp
+  feature_rig.cpp
   features.cpp
   fk_torch.cpp
   joint_sets.cpp

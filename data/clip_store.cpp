@@ -2,9 +2,13 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
+#include <nlohmann/json.hpp>
 #include <optional>
 
+#include "core/errors.h"
+#include "data/features.h"
 #include "data/hdf5_file.h"
 
 namespace sa {
@@ -17,7 +21,105 @@ Skeleton store_skeleton(const StoreMeta& m) {
     s.offsets.emplace_back(m.offsets[3 * j], m.offsets[3 * j + 1], m.offsets[3 * j + 2]);
     s.end_sites.emplace_back();
   }
+  for (int32_t k : m.translated) {
+    if (k < 1 || k >= s.size())
+      throw InputError(
+          fmt::format("translated joint {} outside the skeleton's {} joints", k, s.size()));
+    s.translated.push_back(k);
+  }
   return s;
+}
+
+void set_rig(StoreMeta& meta, const FeatureRig& rig) {
+  const Skeleton& s = rig.skeleton;
+  meta.joint_names = s.names;
+  meta.parents.assign(s.parents.begin(), s.parents.end());
+  meta.offsets.clear();
+  for (const auto& o : s.offsets) meta.offsets.insert(meta.offsets.end(), {o.x(), o.y(), o.z()});
+  meta.translated.assign(s.translated.begin(), s.translated.end());
+  meta.motion_dim = feature_dim(s);
+  bool plain = !rig.folds() && s.translated.empty();
+  for (int j = 1; j < rig.source.size(); ++j) plain = plain && !rig.source.has_position_channels(j);
+  meta.root_joint = rig.source.names.empty() ? "" : rig.source.names[rig.root];
+  meta.source = plain ? Skeleton{} : rig.source;
+  meta.source.translated.clear();
+}
+
+FeatureRig store_rig(const StoreMeta& meta) {
+  Skeleton features = store_skeleton(meta);
+  if (meta.source.names.empty()) {
+    FeatureRig rig;
+    rig.source = features;
+    rig.source.translated.clear();
+    for (int j = 0; j < features.size(); ++j) rig.joints.push_back(j);
+    rig.skeleton = features;
+    return rig;
+  }
+  std::vector<int> translated;  // in the source's indexing
+  for (int k : features.translated) {
+    const int j = meta.source.find(features.names.at(k));
+    if (j < 0)
+      throw InputError("store: translated joint '" + features.names[k] + "' not in the source");
+    translated.push_back(j);
+  }
+  FeatureRig rig = rig_with_root(meta.source, meta.source.find(meta.root_joint), translated);
+  if (rig.skeleton.names != features.names)
+    throw InputError("store: source_skeleton does not match joint_names");
+  return rig;
+}
+
+std::string source_skeleton_json(const StoreMeta& meta) {
+  if (meta.source.names.empty()) return "";
+  nlohmann::json j;
+  j["root_joint"] = meta.root_joint;
+  j["rotation_order"] = meta.rotation_order;
+  j["names"] = meta.source.names;
+  j["parents"] = meta.source.parents;
+  std::vector<double> offsets;
+  for (const auto& o : meta.source.offsets) offsets.insert(offsets.end(), {o.x(), o.y(), o.z()});
+  j["offsets"] = offsets;
+  std::vector<int> channels;
+  for (int k = 0; k < meta.source.size(); ++k)
+    channels.push_back(meta.source.has_position_channels(k));
+  j["position_channels"] = channels;
+  return j.dump();
+}
+
+void read_source_skeleton_json(StoreMeta& meta, const std::string& text, const std::string& where) {
+  meta.source = Skeleton{};
+  if (text.empty()) return;
+  try {
+    auto j = nlohmann::json::parse(text);
+    meta.root_joint = j.at("root_joint").get<std::string>();
+    meta.rotation_order = j.value("rotation_order", std::string("ZXY"));
+    try {
+      parse_euler_order(meta.rotation_order);
+    } catch (const std::invalid_argument&) {
+      throw InputError(where + ": source_skeleton: rotation_order '" + meta.rotation_order +
+                       "' is not an order of X, Y, Z");
+    }
+    Skeleton& s = meta.source;
+    s.names = j.at("names").get<std::vector<std::string>>();
+    s.parents = j.at("parents").get<std::vector<int>>();
+    auto offsets = j.at("offsets").get<std::vector<double>>();
+    auto channels = j.at("position_channels").get<std::vector<int>>();
+    const size_t J = s.names.size();
+    if (s.parents.size() != J || offsets.size() != 3 * J || channels.size() != J)
+      throw InputError(where + ": source_skeleton: its arrays differ in length");
+    for (size_t k = 0; k < J; ++k) {
+      if (s.parents[k] >= static_cast<int>(k) || s.parents[k] < (k == 0 ? -1 : 0))
+        throw InputError(
+            fmt::format("{}: source_skeleton: joint {} has parent {}", where, k, s.parents[k]));
+      s.offsets.emplace_back(offsets[3 * k], offsets[3 * k + 1], offsets[3 * k + 2]);
+      s.end_sites.emplace_back();
+      s.position_channels.push_back(channels[k] != 0);
+    }
+    if (s.find(meta.root_joint) < 0)
+      throw InputError(where + ": source_skeleton: root_joint '" + meta.root_joint +
+                       "' is not one of its joints");
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(where + ": source_skeleton: " + e.what());
+  }
 }
 
 struct ClipStoreWriter::Impl {
@@ -108,11 +210,24 @@ int64_t ClipStoreWriter::finish() {
   s.file.write_attr("joint_names", s.meta.joint_names);
   s.file.write_attr("parents", s.meta.parents);
   s.file.write_attr("offsets", s.meta.offsets, {s.meta.joint_names.size(), 3});
-  s.file.write_attr(
-      "feature_layout",
-      std::string("per frame: J x 3 exponential maps (joint_names order, root first), "
-                  "root position (3, m), root displacement since the previous frame "
-                  "(3, m); Y up; each clip starts at x=z=0 facing +X"));
+  std::string layout =
+      "per frame: J x 3 exponential maps (joint_names order, root first), root position (3, m), "
+      "root displacement since the previous frame (3, m)";
+  if (!s.meta.translated.empty()) {
+    std::vector<std::string> names;
+    layout += ", then the local translation (3, m) of each of";
+    for (int k : s.meta.translated) {
+      names.push_back(s.meta.joint_names.at(k));
+      layout += " " + names.back();
+    }
+    s.file.write_attr("translated_joints", names);
+  }
+  layout += "; Y up; each clip starts at x=z=0 facing +X";
+  s.file.write_attr("feature_layout", layout);
+  if (!s.meta.source.names.empty()) {
+    s.file.write_attr("root_joint", s.meta.root_joint);
+    s.file.write_attr("source_skeleton", source_skeleton_json(s.meta));
+  }
   s.file.write_attr("stats_rows", s.stat_rows);
   return static_cast<int64_t>(s.motion.rows());
 }
@@ -125,6 +240,16 @@ struct ClipStore::Impl {
     meta.joint_names = file.read_attr_strings("joint_names");
     meta.parents = file.read_attr_ints("parents");
     meta.offsets = file.read_attr_doubles("offsets");
+    if (file.has_attr("translated_joints")) {
+      for (const auto& name : file.read_attr_strings("translated_joints")) {
+        auto it = std::find(meta.joint_names.begin(), meta.joint_names.end(), name);
+        if (it == meta.joint_names.end())
+          file.fail("translated_joints: '" + name + "' is not in joint_names");
+        meta.translated.push_back(static_cast<int32_t>(it - meta.joint_names.begin()));
+      }
+    }
+    if (file.has_attr("source_skeleton"))
+      read_source_skeleton_json(meta, file.read_attr_string("source_skeleton"), path);
     auto md = file.dims("motion"), ad = file.dims("audio_self");
     if (md.size() != 3 || ad.size() != 3) file.fail("motion and audio_self must be [N, K, *]");
     count = static_cast<int64_t>(md[0]);

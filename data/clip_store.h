@@ -2,7 +2,9 @@
 // frames): motion [N,K,D] f32, audio_self / audio_partner [N,K,A] f32, state [N,K] u8,
 // session [N] str, person [N] i32, mirrored [N] u8, start_frame [N] i32, split [N] str,
 // stats/motion_mean [D], stats/motion_std [D]; attributes fps, clip_frames, joint_names,
-// parents, offsets [J,3] (metres), audio_features, feature_layout.
+// parents, offsets [J,3] (metres), audio_features, feature_layout; for skeletons with moving
+// translations or a chosen root (data/feature_rig.h): translated_joints (names), root_joint and
+// source_skeleton (JSON: the hierarchy that generated BVH files are written on).
 #pragma once
 
 #include <cstdint>
@@ -10,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "data/feature_rig.h"
 #include "data/motion.h"
 
 namespace sa {
@@ -22,8 +25,20 @@ struct StoreMeta {
   std::string audio_features;  // "mel" or "wavlm"
   std::vector<std::string> joint_names;
   std::vector<int32_t> parents;
-  std::vector<double> offsets;  // [J, 3] metres
+  std::vector<double> offsets;         // [J, 3] metres
+  std::vector<int32_t> translated;     // joints with translation columns (data/features.h)
+  std::string root_joint;              // the source joint that is the features' root
+  Skeleton source;                     // the source hierarchy; empty: the features' skeleton
+  std::string rotation_order = "ZXY";  // the source's rotation channels (generated BVH keep it)
 };
+
+// The store's meta for features on `rig` (fps, clip_frames and audio are the caller's).
+void set_rig(StoreMeta& meta, const FeatureRig& rig);
+// The rig the store's features were made on.
+FeatureRig store_rig(const StoreMeta& meta);
+// The source hierarchy and root as JSON text, and back (for the store and checkpoints).
+std::string source_skeleton_json(const StoreMeta& meta);
+void read_source_skeleton_json(StoreMeta& meta, const std::string& json, const std::string& where);
 
 // Clips of one person of one session, appended together.
 struct ClipBatch {
@@ -39,7 +54,8 @@ struct ClipBatch {
   std::vector<std::string> split;
 };
 
-// The skeleton the store's attributes describe (no end sites).
+// The features' skeleton the store's attributes describe, translated joints included (no end
+// sites).
 Skeleton store_skeleton(const StoreMeta& meta);
 
 // Streams clips into `path`; statistics accumulate over the train split (mirrored copies

@@ -9,7 +9,8 @@ namespace sa {
 FeatureMatrix motion_to_features(const Motion& m,
                                  const std::optional<Eigen::Vector3d>& previous_root) {
   const int J = m.joints();
-  FeatureMatrix out(m.frames, feature_dim(J));
+  const int T = m.translated_count();
+  FeatureMatrix out(m.frames, feature_dim(m.skeleton));
   for (int f = 0; f < m.frames; ++f) {
     float* row = out.row(f).data();
     for (int j = 0; j < J; ++j) {
@@ -25,15 +26,20 @@ FeatureMatrix motion_to_features(const Motion& m,
       row[3 * J + k] = static_cast<float>(p[k]);
       row[3 * J + 3 + k] = static_cast<float>(vel[k]);
     }
+    for (int t = 0; t < T; ++t) {
+      const Eigen::Vector3d& tr = m.translation(f, t);
+      for (int k = 0; k < 3; ++k) row[3 * J + 6 + 3 * t + k] = static_cast<float>(tr[k]);
+    }
   }
   return out;
 }
 
 Motion features_to_motion(const FeatureMatrix& features, const Skeleton& skeleton, double fps) {
   const int J = skeleton.size();
-  if (features.cols() != feature_dim(J)) {
+  const int T = static_cast<int>(skeleton.translated.size());
+  if (features.cols() != feature_dim(skeleton)) {
     throw std::invalid_argument(fmt::format("features have {} columns, the skeleton needs {}",
-                                            features.cols(), feature_dim(J)));
+                                            features.cols(), feature_dim(skeleton)));
   }
   Motion m;
   m.skeleton = skeleton;
@@ -41,12 +47,17 @@ Motion features_to_motion(const FeatureMatrix& features, const Skeleton& skeleto
   m.frames = static_cast<int>(features.rows());
   m.rotations.resize(static_cast<size_t>(m.frames) * J);
   m.root_positions.resize(m.frames);
+  m.translations.resize(static_cast<size_t>(m.frames) * T);
   for (int f = 0; f < m.frames; ++f) {
     const float* row = features.row(f).data();
     for (int j = 0; j < J; ++j) {
       m.rot(f, j) = quat_exp(Eigen::Vector3d(row[3 * j], row[3 * j + 1], row[3 * j + 2]));
     }
     m.root_positions[f] = Eigen::Vector3d(row[3 * J], row[3 * J + 1], row[3 * J + 2]);
+    for (int t = 0; t < T; ++t) {
+      const float* c = row + 3 * J + 6 + 3 * t;
+      m.translation(f, t) = Eigen::Vector3d(c[0], c[1], c[2]);
+    }
   }
   return m;
 }

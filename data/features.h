@@ -1,6 +1,8 @@
 // Motion features as in the paper's appendix "Data Process": per frame, each joint's local
 // rotation as an exponential map (J x 3, root first, skeleton order), the root's absolute
-// position (3) and its displacement since the previous frame (3): D = 3J + 6, in metres.
+// position (3) and its displacement since the previous frame (3), then, for skeletons whose
+// other joints translate (skeleton.translated, data/feature_rig.h), each such joint's local
+// translation (3 each): D = 3J + 6 + 3T, in metres.
 #pragma once
 
 #include <Eigen/Core>
@@ -13,15 +15,18 @@ namespace sa {
 
 using FeatureMatrix = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
-inline int feature_dim(int joints) { return 3 * joints + 6; }
+inline int feature_dim(int joints, int translated = 0) { return 3 * joints + 6 + 3 * translated; }
+inline int feature_dim(const Skeleton& s) {
+  return feature_dim(s.size(), static_cast<int>(s.translated.size()));
+}
 
-// features: [frames, 3J + 6]. `previous_root` is the root position of the frame before the
-// first (its velocity is zero when absent).
+// features: [frames, D]. `previous_root` is the root position of the frame before the first
+// (its velocity is zero when absent).
 FeatureMatrix motion_to_features(const Motion& motion,
                                  const std::optional<Eigen::Vector3d>& previous_root = {});
 
-// The motion that `features` [frames, 3J + 6] encode on `skeleton` (velocity is redundant
-// and ignored: the absolute root position is used).
+// The motion that `features` [frames, D] encode on `skeleton` (velocity is redundant and
+// ignored: the absolute root position is used).
 Motion features_to_motion(const FeatureMatrix& features, const Skeleton& skeleton, double fps);
 
 }  // namespace sa

@@ -25,10 +25,10 @@ at::Tensor expmap_to_matrix_t(const at::Tensor& v) {
 }
 
 FkResult forward_kinematics(const at::Tensor& features, const Skeleton& skeleton) {
-  const int64_t J = skeleton.size();
-  TORCH_CHECK(features.dim() == 3 && features.size(2) == 3 * J + 6,
-              "forward_kinematics: features must be [B, K, 3J+6] with J=", J, ", got ",
-              features.sizes());
+  const int64_t J = skeleton.size(), T = static_cast<int64_t>(skeleton.translated.size());
+  TORCH_CHECK(features.dim() == 3 && features.size(2) == 3 * J + 6 + 3 * T,
+              "forward_kinematics: features must be [B, K, 3J+6+3T] with J=", J, ", T=", T,
+              ", got ", features.sizes());
   const int64_t B = features.size(0), K = features.size(1);
   auto rot = expmap_to_matrix_t(features.narrow(2, 0, 3 * J).reshape({B, K, J, 3}));
   auto root = features.narrow(2, 3 * J, 3);
@@ -38,6 +38,8 @@ FkResult forward_kinematics(const at::Tensor& features, const Skeleton& skeleton
   }
   auto offsets =
       torch::from_blob(off.data(), {J, 3}, torch::kFloat32).clone().to(features.options());
+  std::vector<int64_t> slot(J, -1);
+  for (int64_t t = 0; t < T; ++t) slot[skeleton.translated[t]] = t;
   std::vector<at::Tensor> world_rot(J), world_pos(J);
   for (int64_t j = 0; j < J; ++j) {
     int p = skeleton.parents[j];
@@ -47,7 +49,12 @@ FkResult forward_kinematics(const at::Tensor& features, const Skeleton& skeleton
       world_pos[j] = root;
     } else {
       world_rot[j] = torch::matmul(world_rot[p], r);
-      world_pos[j] = world_pos[p] + torch::matmul(world_rot[p], offsets[j]);
+      if (slot[j] < 0) {
+        world_pos[j] = world_pos[p] + torch::matmul(world_rot[p], offsets[j]);
+      } else {  // the joint's translation columns replace its offset
+        auto t = features.narrow(2, 3 * J + 6 + 3 * slot[j], 3).unsqueeze(-1);  // [B, K, 3, 1]
+        world_pos[j] = world_pos[p] + torch::matmul(world_rot[p], t).squeeze(-1);
+      }
     }
   }
   return {torch::stack(world_pos, 2), torch::stack(world_rot, 2)};

@@ -17,7 +17,8 @@ struct FkResult {
   at::Tensor rotations;  // [B, K, J, 3, 3] world joint rotations
 };
 
-// features: [B, K, 3J + 6] de-normalised motion features (data/features.h) on `skeleton`.
+// features: [B, K, D] de-normalised motion features (data/features.h) on `skeleton`, its
+// translated joints' columns included.
 FkResult forward_kinematics(const at::Tensor& features, const Skeleton& skeleton);
 
 }  // namespace sa

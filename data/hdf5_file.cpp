@@ -144,6 +144,8 @@ std::vector<std::string> File::read_attr_strings(const std::string& name) const 
   return out;
 }
 
+bool File::has_attr(const std::string& name) const { return H5Aexists(id(), name.c_str()) > 0; }
+
 std::string File::read_attr_string(const std::string& name) const {
   auto v = read_attr_strings(name);
   return v.empty() ? "" : v[0];

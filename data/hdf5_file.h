@@ -46,6 +46,7 @@ class File {
   void write_attr(const std::string& name, const std::vector<double>& values,
                   const std::vector<hsize_t>& dims);
 
+  bool has_attr(const std::string& name) const;
   int64_t read_attr_int(const std::string& name) const;
   std::string read_attr_string(const std::string& name) const;
   std::vector<std::string> read_attr_strings(const std::string& name) const;

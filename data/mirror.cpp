@@ -155,9 +155,9 @@ Motion mirror_motion(const Motion& m, const MirrorPlan& plan) {
   }
   // Moving translations follow their joint to its counterpart, reflected.
   const std::vector<int> slot = m.translation_slots();
-  out.translated.clear();
+  out.skeleton.translated.clear();
   for (int j = 0; j < J; ++j) {
-    if (slot[plan.counterpart[j]] >= 0) out.translated.push_back(j);
+    if (slot[plan.counterpart[j]] >= 0) out.skeleton.translated.push_back(j);
   }
   const int T = m.translated_count();
   for (int f = 0; f < m.frames; ++f) {
@@ -167,7 +167,8 @@ Motion mirror_motion(const Motion& m, const MirrorPlan& plan) {
     }
     out.root_positions[f] = M * m.root_positions[f];
     for (int k = 0; k < T; ++k)
-      out.translation(f, k) = M * m.translation(f, slot[plan.counterpart[out.translated[k]]]);
+      out.translation(f, k) =
+          M * m.translation(f, slot[plan.counterpart[out.skeleton.translated[k]]]);
   }
   return out;
 }

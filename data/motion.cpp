@@ -18,7 +18,7 @@ int Skeleton::find(const std::string& name) const {
 
 std::vector<int> Motion::translation_slots() const {
   std::vector<int> slot(joints(), -1);
-  for (int k = 0; k < translated_count(); ++k) slot[translated[k]] = k;
+  for (int k = 0; k < translated_count(); ++k) slot[skeleton.translated[k]] = k;
   return slot;
 }
 
@@ -61,7 +61,7 @@ Motion bvh_to_motion(const Bvh& bvh) {
       for (int f = 1; f < m.frames && !moves; ++f) moves = bvh.frame(f)[c] != v0;
     }
     if (moves)
-      m.translated.push_back(j);
+      m.skeleton.translated.push_back(j);
     else
       m.skeleton.offsets[j] = local(0, j);
   }
@@ -86,7 +86,7 @@ Motion bvh_to_motion(const Bvh& bvh) {
       m.rot(f, j) = q.normalized();
     }
     if (J > 0) m.root_positions[f] = local(f, 0);
-    for (int k = 0; k < T; ++k) m.translation(f, k) = local(f, m.translated[k]);
+    for (int k = 0; k < T; ++k) m.translation(f, k) = local(f, m.skeleton.translated[k]);
   }
   return m;
 }
@@ -167,8 +167,7 @@ Motion slice_motion(const Motion& m, int start, int count) {
   out.rotations.assign(m.rotations.begin() + start * J, m.rotations.begin() + (start + count) * J);
   out.root_positions.assign(m.root_positions.begin() + start,
                             m.root_positions.begin() + start + count);
-  const size_t T = m.translated.size();
-  out.translated = m.translated;
+  const size_t T = m.skeleton.translated.size();
   out.translations.assign(m.translations.begin() + start * T,
                           m.translations.begin() + (start + count) * T);
   return out;

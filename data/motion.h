@@ -25,6 +25,9 @@ struct Skeleton {
   // [J] or empty: the joint has position channels in its file (the writer keeps them). A joint
   // whose channels hold one value on every frame has that value as its offset.
   std::vector<bool> position_channels;
+  // Joints below the root whose translation moves (per frame in Motion::translations; in
+  // features, 3 columns each), ascending.
+  std::vector<int> translated;
 
   bool has_position_channels(int j) const {
     return j < static_cast<int>(position_channels.size()) && position_channels[j];
@@ -40,20 +43,19 @@ struct Motion {
   int frames = 0;
   std::vector<Eigen::Quaterniond> rotations;    // [frames, J] local (joint to parent)
   std::vector<Eigen::Vector3d> root_positions;  // [frames] world root position, offset included
-  // Joints below the root whose translation moves, ascending, and their local translations
-  // (which replace the joint's offset on that frame): [frames, translated.size()].
-  std::vector<int> translated;
+  // The local translations of skeleton.translated (they replace the joint's offset on that
+  // frame): [frames, skeleton.translated.size()].
   std::vector<Eigen::Vector3d> translations;
 
   int joints() const { return skeleton.size(); }
-  int translated_count() const { return static_cast<int>(translated.size()); }
+  int translated_count() const { return static_cast<int>(skeleton.translated.size()); }
   Eigen::Vector3d& translation(int f, int k) {
-    return translations[static_cast<size_t>(f) * translated.size() + k];
+    return translations[static_cast<size_t>(f) * skeleton.translated.size() + k];
   }
   const Eigen::Vector3d& translation(int f, int k) const {
-    return translations[static_cast<size_t>(f) * translated.size() + k];
+    return translations[static_cast<size_t>(f) * skeleton.translated.size() + k];
   }
-  // [J]: the index into `translated` of each joint, -1 for joints whose offset is fixed.
+  // [J]: the index into skeleton.translated of each joint, -1 for joints with fixed offsets.
   std::vector<int> translation_slots() const;
   Eigen::Quaterniond& rot(int f, int j) { return rotations[static_cast<size_t>(f) * joints() + j]; }
   const Eigen::Quaterniond& rot(int f, int j) const {

@@ -14,7 +14,6 @@ Motion resample(const Motion& m, double fps) {
   out.rotations.resize(static_cast<size_t>(out.frames) * J);
   out.root_positions.resize(out.frames);
   const int T = m.translated_count();
-  out.translated = m.translated;
   out.translations.resize(static_cast<size_t>(out.frames) * T);
   for (int i = 0; i < out.frames; ++i) {
     double t = i * m.fps / fps;

@@ -61,14 +61,41 @@ std::map<std::string, std::string> assign_splits(const Manifest& m, double val_f
   return split;
 }
 
-PersonMotion load_person_motion(const Config& cfg, const Manifest& manifest,
-                                const SessionEntry& session, size_t i) {
-  const PersonEntry& person = session.people.at(i);
-  PersonMotion t;
+Motion load_source_motion(const Config& cfg, const Manifest& manifest, const PersonEntry& person,
+                          double* source_fps) {
   Motion raw = bvh_to_motion(read_bvh(person.bvh));
   scale_motion(raw, manifest.metres_per_unit());
-  const double source_fps = raw.fps;
-  t.motion = std::abs(raw.fps - cfg.data.fps) < 1e-9 ? std::move(raw) : resample(raw, cfg.data.fps);
+  if (source_fps) *source_fps = raw.fps;
+  return std::abs(raw.fps - cfg.data.fps) < 1e-9 ? raw : resample(raw, cfg.data.fps);
+}
+
+void check_same_skeleton(const Skeleton& s, const std::string& file, const Skeleton& ref,
+                         const std::string& ref_file, bool channels) {
+  if (s.names.size() != ref.names.size()) {
+    throw InputError(fmt::format("{}: {} joints, but {} has {}", file, s.names.size(), ref_file,
+                                 ref.names.size()));
+  }
+  for (int j = 0; j < s.size(); ++j) {
+    if (s.names[j] != ref.names[j] || s.parents[j] != ref.parents[j]) {
+      throw InputError(fmt::format("{}: joint {} is '{}', but {} has '{}' there", file, j,
+                                   s.names[j], ref_file, ref.names[j]));
+    }
+    if (channels && j > 0 && s.has_position_channels(j) != ref.has_position_channels(j)) {
+      throw InputError(fmt::format("{}: joint '{}' {} position channels, but in {} it {}", file,
+                                   s.names[j], s.has_position_channels(j) ? "has" : "has no",
+                                   ref_file, ref.has_position_channels(j) ? "has" : "has none"));
+    }
+  }
+}
+
+PersonMotion load_person_motion(const Config& cfg, const Manifest& manifest,
+                                const SessionEntry& session, size_t i, const FeatureRig& rig) {
+  const PersonEntry& person = session.people.at(i);
+  PersonMotion t;
+  double source_fps = 0;
+  Motion source = load_source_motion(cfg, manifest, person, &source_fps);
+  check_same_skeleton(source.skeleton, person.bvh, rig.source, "the store's skeleton");
+  t.motion = fold_motion(source, rig);
   const std::string& states = !person.states.empty() ? person.states : session.states;
   t.states = !states.empty() ? read_states_csv(states, source_fps, t.motion.frames, cfg.data.fps)
                              : derive_states(t.motion, {cfg.data.walk_speed, cfg.data.sit_height});
@@ -103,6 +130,7 @@ class Preprocessor {
 
   PreprocessSummary run() {
     if (cfg_.data.store.empty()) throw ConfigError(cfg_.source_file + ": data.store: is required");
+    survey_rig();
     std::map<std::string, std::string> strata;  // each session's dominant state
     for (const auto& session : manifest_.sessions) {
       std::map<MotionState, int> frames;
@@ -142,7 +170,6 @@ class Preprocessor {
           if (person.bvh.empty()) continue;
           PersonTrack track = load_track(session, i, audio);
           if (!writer) writer = std::make_unique<ClipStoreWriter>(tmp, make_meta(track));
-          check_skeleton(track.motion.skeleton, person.bvh);
           const std::string& split = splits.at(session.id);
           bool mirror = cfg_.data.mirror && split == "train";
           for (int variant = 0; variant < (mirror ? 2 : 1); ++variant) {
@@ -169,9 +196,39 @@ class Preprocessor {
   }
 
  private:
+  // The first pass: every person's skeleton is the first one's, and what moves over the data
+  // picks the features' rig (data.root_joint, translated joints).
+  void survey_rig() {
+    RigSurvey survey;
+    Skeleton first;
+    std::string first_file;
+    for (const auto& session : manifest_.sessions) {
+      for (const auto& person : session.people) {
+        if (person.bvh.empty()) continue;
+        Motion m = load_source_motion(cfg_, manifest_, person);
+        if (first_file.empty())
+          first = m.skeleton, first_file = person.bvh;
+        else
+          check_same_skeleton(m.skeleton, person.bvh, first, first_file);
+        survey.add(m);
+      }
+    }
+    if (first_file.empty()) throw InputError(manifest_.path + ": no person with motion");
+    rig_ = make_feature_rig(first, survey, cfg_.data.root_joint,
+                            cfg_.source_file + ": data.root_joint");
+    rotation_order_ = euler_order_name(bvh_rotation_order(read_bvh(first_file)));
+    std::string moving;
+    for (int k : rig_.skeleton.translated) moving += " " + rig_.skeleton.names[k];
+    if (rig_.folds() || !moving.empty()) {
+      log::info("preprocess: features' root {}{}{}", rig_.source.names[rig_.root],
+                rig_.folds() ? " (the joints above it folded into it)" : "",
+                moving.empty() ? "" : "; translations as features:" + moving);
+    }
+  }
+
   PersonTrack load_motion(const SessionEntry& session, size_t i) const {
     PersonTrack t;
-    PersonMotion pm = load_person_motion(cfg_, manifest_, session, i);
+    PersonMotion pm = load_person_motion(cfg_, manifest_, session, i, rig_);
     t.motion = std::move(pm.motion);
     t.states = std::move(pm.states);
     return t;
@@ -202,32 +259,14 @@ class Preprocessor {
     const Skeleton& s = t.motion.skeleton;
     meta_.fps = cfg_.data.fps;
     meta_.clip_frames = cfg_.data.clip_frames;
-    meta_.motion_dim = feature_dim(s.size());
+    set_rig(meta_, rig_);
+    meta_.rotation_order = rotation_order_;
     meta_.audio_dim = static_cast<int>(t.audio_self.cols());
     meta_.audio_features = audio_feature_settings(audio_opts_);
-    meta_.joint_names = s.names;
-    meta_.parents.assign(s.parents.begin(), s.parents.end());
-    for (const auto& o : s.offsets)
-      meta_.offsets.insert(meta_.offsets.end(), {o.x(), o.y(), o.z()});
-    skeleton_ = s;
     auto pairs = find_mirror_pairs(s, cfg_.data.mirror_pairs);
     forward_ = skeleton_forward(s, pairs);
     if (cfg_.data.mirror) mirror_plan_ = plan_mirror(s, cfg_.data.mirror_pairs);
     return meta_;
-  }
-
-  void check_skeleton(const Skeleton& s, const std::string& file) const {
-    if (s.names.size() != skeleton_.names.size()) {
-      throw InputError(fmt::format("{}: {} joints, but the store's skeleton has {}", file,
-                                   s.names.size(), skeleton_.names.size()));
-    }
-    for (int j = 0; j < s.size(); ++j) {
-      if (s.names[j] != skeleton_.names[j] || s.parents[j] != skeleton_.parents[j]) {
-        throw InputError(
-            fmt::format("{}: joint {} is '{}', but the store's skeleton has '{}' there", file, j,
-                        s.names[j], skeleton_.names[j]));
-      }
-    }
   }
 
   ClipBatch make_clips(const PersonTrack& t, const std::string& session, int person, bool mirrored,
@@ -263,7 +302,8 @@ class Preprocessor {
   Manifest manifest_;
   AudioFeatureOptions audio_opts_;
   StoreMeta meta_;
-  Skeleton skeleton_;
+  FeatureRig rig_;
+  std::string rotation_order_ = "ZXY";
   Eigen::Vector3d forward_ = Eigen::Vector3d::UnitZ();
   std::optional<MirrorPlan> mirror_plan_;
 };

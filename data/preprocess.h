@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/config.h"
+#include "data/feature_rig.h"
 #include "data/manifest.h"
 #include "data/motion.h"
 #include "data/motion_state.h"
@@ -39,10 +40,20 @@ struct PersonMotion {
   std::vector<MotionState> states;  // per frame: the states file, or derived from the motion
 };
 
-// Person `i` of `session` as preprocessing reads them (BVH scaled by the manifest's unit,
-// resampled to data.fps; states from the person's or session's file, else derived).
+// A person's BVH as read (Blender's reading), scaled to metres by the manifest's unit and
+// resampled to data.fps; `source_fps` gets the file's own rate.
+Motion load_source_motion(const Config& config, const Manifest& manifest, const PersonEntry& person,
+                          double* source_fps = nullptr);
+
+// InputError naming both files when `s` is not `ref`'s hierarchy (joints, parents and, with
+// `channels`, which joints below the root have position channels).
+void check_same_skeleton(const Skeleton& s, const std::string& file, const Skeleton& ref,
+                         const std::string& ref_file, bool channels = true);
+
+// Person `i` of `session` as preprocessing reads them: the source motion folded onto `rig`
+// (data/feature_rig.h), states from the person's or session's file, else derived.
 PersonMotion load_person_motion(const Config& config, const Manifest& manifest,
-                                const SessionEntry& session, size_t i);
+                                const SessionEntry& session, size_t i, const FeatureRig& rig);
 
 // Writes config.data.store atomically (temporary file + rename).
 PreprocessSummary preprocess(const Config& config);

@@ -18,6 +18,7 @@
 #include "data/mel_features.h"
 #include "data/mirror.h"
 #include "data/motion_ops.h"
+#include "data/preprocess.h"
 #include "eval/fgd.h"
 #include "eval/frechet.h"
 #include "eval/metrics.h"
@@ -46,10 +47,10 @@ struct Clip {
   GaussianStats latents, distances;
 };
 
-Motion load_motion(const std::string& path, double metres_per_unit, double fps) {
-  Motion m = bvh_to_motion(read_bvh(path));
-  if (metres_per_unit != 1.0) scale_motion(m, metres_per_unit);
-  return std::abs(m.fps - fps) < 1e-9 ? m : resample(m, fps);
+double total_bone_length(const Skeleton& s) {
+  double sum = 0;
+  for (int j = 1; j < s.size(); ++j) sum += s.offsets[j].norm();
+  return sum;
 }
 
 std::vector<double> onsets_of(const std::string& audio_path, int channel,
@@ -229,7 +230,39 @@ std::string markdown(const nlohmann::json& metrics) {
 
 }  // namespace
 
-Report evaluate(const Config& config, const std::vector<std::string>& generated_dirs) {
+double metres_per_length_unit(const std::string& unit) {
+  static const std::map<std::string, double> units = {
+      {"m", 1.0}, {"cm", 0.01}, {"mm", 0.001}, {"inch", 0.0254}, {"dm", 0.1}, {"ft", 0.3048}};
+  auto it = units.find(unit);
+  if (it == units.end())
+    throw InputError("evaluate: --length-unit: '" + unit + "' is none of m, cm, mm, inch, dm, ft");
+  return it->second;
+}
+
+std::pair<std::string, double> infer_length_unit(const Skeleton& skeleton,
+                                                 const Skeleton& reference) {
+  const double file = total_bone_length(skeleton), ref = total_bone_length(reference);
+  std::pair<std::string, double> best{"m", 1.0};
+  double best_error = 1e300;
+  for (const char* u : {"m", "cm", "mm", "inch", "dm", "ft"}) {
+    const double scale = metres_per_length_unit(u);
+    const double error = file > 0 && ref > 0 ? std::abs(std::log(file * scale / ref)) : 0.0;
+    if (error < best_error) best_error = error, best = {u, scale};
+  }
+  return best;
+}
+
+Report evaluate(const Config& config, const std::vector<std::string>& generated_dirs,
+                const std::vector<std::string>& length_units) {
+  if (!length_units.empty() && length_units.size() != 1 &&
+      length_units.size() != generated_dirs.size()) {
+    throw UsageError(fmt::format(
+        "evaluate: {} --length-unit for {} --generated folders (give one, or one per folder)",
+        length_units.size(), generated_dirs.size()));
+  }
+  for (const auto& u : length_units) {
+    if (u != "auto") metres_per_length_unit(u);  // names a unit
+  }
   const EvalConfig& ec = config.eval;
   if (config.data.manifest.empty())
     throw ConfigError(config.source_file + ": data.manifest: required for evaluate");
@@ -241,7 +274,8 @@ Report evaluate(const Config& config, const std::vector<std::string>& generated_
   if (test.empty())
     throw InputError(
         fmt::format("{}: the store has no test split (data.test_fraction)", config.data.store));
-  Skeleton skeleton = store_skeleton(store.meta());
+  const FeatureRig rig = store_rig(store.meta());
+  Skeleton skeleton = rig.skeleton;
   const Eigen::Vector3d forward =
       skeleton_forward(skeleton, find_mirror_pairs(skeleton, config.data.mirror_pairs));
   const JointSets js = joint_sets(skeleton, config.data.mirror_pairs);
@@ -275,7 +309,7 @@ Report evaluate(const Config& config, const std::vector<std::string>& generated_
     Session s;
     s.id = e.id;
     for (int p = 0; p < 2; ++p) {
-      s.motion[p] = load_motion(e.people[p].bvh, manifest.metres_per_unit(), fps);
+      s.motion[p] = load_person_motion(config, manifest, e, p, rig).motion;
       s.onsets[p] = onsets_of(e.people[p].audio, e.people[p].audio_channel, bo);
     }
     sessions.push_back(std::move(s));
@@ -309,16 +343,30 @@ Report evaluate(const Config& config, const std::vector<std::string>& generated_
   r["name"] = "real";
   r["dir"] = config.data.manifest;
   j["systems"].push_back(r);
-  for (const std::string& dir : generated_dirs) {
+  for (size_t d = 0; d < generated_dirs.size(); ++d) {
+    const std::string& dir = generated_dirs[d];
+    const std::string unit =
+        length_units.empty() ? "auto" : length_units[length_units.size() == 1 ? 0 : d];
     std::vector<Clip> clips;
     for (const Session& s : sessions) {
       Motion g[2];
       for (int p = 0; p < 2; ++p) {
         std::string path = fmt::format("{}/{}/person_{}.bvh", dir, s.id, p ? "b" : "a");
-        g[p] = load_motion(path, 1.0, fps);
-        if (g[p].joints() != skeleton.size())
-          throw InputError(fmt::format("{}: {} joints, the dataset's skeleton has {}", path,
-                                       g[p].joints(), skeleton.size()));
+        Motion m = bvh_to_motion(read_bvh(path));
+        check_same_skeleton(m.skeleton, path, rig.source, config.data.store, false);
+        double scale = 1.0;
+        if (unit == "auto") {
+          auto [name, metres] = infer_length_unit(m.skeleton, rig.source);
+          scale = metres;
+          if (p == 0 && &s == &sessions.front())
+            log::info("evaluate: {}: lengths read in {} (its bones against the store's)", dir,
+                      name);
+        } else {
+          scale = metres_per_length_unit(unit);
+        }
+        if (scale != 1.0) scale_motion(m, scale);
+        if (std::abs(m.fps - fps) > 1e-9) m = resample(m, fps);
+        g[p] = fold_motion(m, rig);
       }
       auto c = clips_of(s.id, g, s.onsets, config, js, fgd, forward);
       clips.insert(clips.end(), std::make_move_iterator(c.begin()),

@@ -7,10 +7,13 @@
 
 #include <nlohmann/json.hpp>
 
+#include <utility>
+
 #include <string>
 #include <vector>
 
 #include "core/config.h"
+#include "data/motion.h"
 
 namespace sa::eval {
 
@@ -19,7 +22,20 @@ struct Report {
   std::string markdown;    // metrics.md
 };
 
-Report evaluate(const Config& config, const std::vector<std::string>& generated_dirs);
+// `length_units`: empty, one for every folder, or one per folder: m, cm, mm, inch, or auto
+// (the unit whose scale makes the files' bone lengths the store's, logged). Each folder's BVH
+// are read in that unit at their own frame rate, on the store's hierarchy (InputError naming
+// the file and the store otherwise).
+Report evaluate(const Config& config, const std::vector<std::string>& generated_dirs,
+                const std::vector<std::string>& length_units = {});
+
+// Metres per unit of a length unit name (m, cm, mm, inch); InputError for anything else.
+double metres_per_length_unit(const std::string& unit);
+
+// The unit in which `skeleton`'s bones have `reference`'s lengths (given in metres): the name
+// and its metres per unit, from m, cm, mm, inch, dm and ft.
+std::pair<std::string, double> infer_length_unit(const Skeleton& skeleton,
+                                                 const Skeleton& reference);
 
 // Writes metrics.json and metrics.md into `out_dir` (atomically).
 void write_report(const std::string& out_dir, const Report& report);

@@ -138,10 +138,10 @@ const FgdInfo& FgdExtractor::info() const { return impl_->info; }
 
 Eigen::MatrixXd FgdExtractor::encode(const Motion& motion, const Eigen::Vector3d& forward) const {
   const FgdInfo& i = impl_->info;
-  if (feature_dim(motion.joints()) != i.motion_dim)
+  if (feature_dim(motion.skeleton) != i.motion_dim)
     throw InputError(fmt::format(
         "FGD extractor: trained on {}-dimensional features, the motion has {} joints ({})",
-        i.motion_dim, motion.joints(), feature_dim(motion.joints())));
+        i.motion_dim, motion.joints(), feature_dim(motion.skeleton)));
   auto windows = motion_windows(motion, i.window, i.hop, forward);
   Eigen::MatrixXd out(windows.size(), i.latent);
   if (windows.empty()) return out;

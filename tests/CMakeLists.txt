@@ -30,7 +30,7 @@ sa_add_test_suite(test_app
 sa_add_test_suite(test_data
   SOURCES data/rotations_test.cpp data/bvh_parser_test.cpp data/bvh_writer_test.cpp
           data/motion_test.cpp data/fk_torch_test.cpp data/audio_test.cpp
-          data/manifest_test.cpp data/preprocess_test.cpp
+          data/manifest_test.cpp data/preprocess_test.cpp data/feature_rig_test.cpp
           data/wavlm/wavlm_reference_test.cpp data/wavlm/relative_position_bias_test.cpp
           data/wavlm/wavlm_model_test.cpp data/synthetic_test.cpp
   LIBS sa_data sa_train nlohmann_json::nlohmann_json)

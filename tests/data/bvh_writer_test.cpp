@@ -58,9 +58,9 @@ TEST(BvhWriter, AnimatedTranslationsOnAnyJointRoundTrip) {
   Bvh bvh = parse_bvh(test::make_twh_like_bvh_text(90, 60));
   const auto truth = test::bvh_world_positions(bvh);
   Motion m = bvh_to_motion(bvh);
-  ASSERT_EQ(m.translated.size(), 2u);
-  EXPECT_EQ(m.skeleton.names[m.translated[0]], "b_root");
-  EXPECT_EQ(m.skeleton.names[m.translated[1]], "b_spine0");
+  ASSERT_EQ(m.skeleton.translated.size(), 2u);
+  EXPECT_EQ(m.skeleton.names[m.skeleton.translated[0]], "b_root");
+  EXPECT_EQ(m.skeleton.names[m.skeleton.translated[1]], "b_spine0");
   EXPECT_LT(max_distance(world_positions(m), truth), 1e-9);
   // The spine's translation moves the shoulders by centimetres: dropping it would show.
   EXPECT_GT(std::abs(m.translation(45, 1).x() - m.translation(0, 1).x()), 0.3);
@@ -89,7 +89,7 @@ TEST(BvhWriter, RootPositionChannelsReplaceTheOffset) {
       "7 0 0 0 0.5 0 0 0\n8 0 0 0 1.5 0 0 0\n");
   Motion p = bvh_to_motion(partial);
   EXPECT_TRUE(p.root_positions[1].isApprox(Eigen::Vector3d(1, 8, 3)));
-  ASSERT_EQ(p.translated.size(), 1u);
+  ASSERT_EQ(p.skeleton.translated.size(), 1u);
   EXPECT_TRUE(p.translation(1, 0).isApprox(Eigen::Vector3d(1.5, 5, 0)));
 }
 

@@ -65,8 +65,7 @@ inline void make_interact_tree(const std::string& root, int sequences) {
       for (int f = 0; f < out.frames; ++f) {
         double* v = out.values.data() + static_cast<size_t>(f) * out.channel_count;
         for (size_t j = 0; j < out.joints.size(); ++j) {
-          Eigen::Vector3d p = j == 0 ? Eigen::Vector3d(m.root_positions[f] - m.skeleton.offsets[0])
-                                     : m.skeleton.offsets[j];
+          Eigen::Vector3d p = j == 0 ? m.root_positions[f] : m.skeleton.offsets[j];
           Eigen::Vector3d e = matrix_to_euler(m.rot(f, static_cast<int>(j)).toRotationMatrix(),
                                               parse_euler_order("ZYX")) *
                               (180.0 / M_PI);

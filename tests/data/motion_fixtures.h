@@ -106,7 +106,7 @@ inline const std::vector<TwhJoint>& twh_like_joints() {
   return joints;
 }
 
-inline std::string make_twh_like_bvh_text(int frames, double fps) {
+inline std::string make_twh_like_bvh_text(int frames, double fps, double phase = 0) {
   const auto& joints = twh_like_joints();
   const int J = static_cast<int>(joints.size());
   std::string t = "HIERARCHY\n";
@@ -128,7 +128,7 @@ inline std::string make_twh_like_bvh_text(int frames, double fps) {
   write(0, 0);
   t += fmt::format("MOTION\nFrames: {}\nFrame Time: {:.10f}\n", frames, 1.0 / fps);
   for (int f = 0; f < frames; ++f) {
-    const double s = f / fps;
+    const double s = f / fps + phase;
     std::string line;
     for (int j = 0; j < J; ++j) {
       const TwhJoint& b = joints[j];

@@ -166,7 +166,7 @@ TEST(Resample, CarriesTranslationsLinearly) {
   Motion m = bvh_to_motion(parse_bvh(test::make_twh_like_bvh_text(61, 60)));
   Motion r = resample(m, 30);
   ASSERT_EQ(r.frames, 31);
-  ASSERT_EQ(r.translated, m.translated);
+  ASSERT_EQ(r.skeleton.translated, m.skeleton.translated);
   for (int i = 0; i < r.frames; ++i) {
     for (int k = 0; k < m.translated_count(); ++k)
       EXPECT_LT((r.translation(i, k) - m.translation(2 * i, k)).norm(), 1e-12);

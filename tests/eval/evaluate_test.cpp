@@ -10,6 +10,7 @@
 
 #include "core/config.h"
 #include "data/bvh.h"
+#include "data/motion_ops.h"
 #include "data/preprocess.h"
 #include "eval/fgd.h"
 #include "tests/data/dataset_fixtures.h"
@@ -19,9 +20,10 @@ namespace sa::eval {
 namespace {
 
 // Writes session `id`'s real BVH pair into `dir/id/`, with rotation noise of `sigma_deg` and
-// person B shifted by `shift_m` along x (cm in the source, metres in the output).
+// person B shifted by `shift_m` along x: in the dataset's own unit and rate (cm, 60 fps), or
+// in metres at 30 fps.
 void write_generated(const std::string& data, const std::string& dir, const std::string& id,
-                     double sigma_deg, double shift_m, uint64_t seed) {
+                     double sigma_deg, double shift_m, uint64_t seed, bool source_unit) {
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> g;
   for (const char* p : {"a", "b"}) {
@@ -32,7 +34,7 @@ void write_generated(const std::string& data, const std::string& dir, const std:
       if (p[0] == 'b') v[0] += 100 * shift_m * (1 + 0.5 * std::sin(0.05 * f));
     }
     Motion m = bvh_to_motion(bvh);
-    scale_motion(m, 0.01);
+    if (!source_unit) scale_motion(m, 0.01), m = resample(m, 30);
     write_bvh(dir + "/" + id + "/person_" + p + ".bvh", motion_to_bvh(m, parse_euler_order("ZXY")));
   }
 }
@@ -59,12 +61,15 @@ TEST(Evaluate, RanksPerturbedSystemsAndWritesReports) {
   for (int k = 0; k < 3; ++k) {
     std::string sys = dir / ("sys" + std::to_string(k));
     for (const char* id : {"s00", "s01", "s02", "s03"})
-      write_generated(dir / "data", sys, id, levels[k][0], levels[k][1], 11 + k);
+      write_generated(dir / "data", sys, id, levels[k][0], levels[k][1], 11 + k, k < 2);
     generated += " --generated " + sys;
   }
   r = test::run_shell(test::cli() + " evaluate --config " + cfg + generated + " --out " +
                       (dir / "report"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
+  // Each folder's unit from its bones: the copies in the dataset's cm, the last in metres.
+  EXPECT_NE(r.output.find("sys0: lengths read in cm"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("sys2: lengths read in m "), std::string::npos) << r.output;
   auto j = nlohmann::json::parse(test::read_text(dir / "report/metrics.json"));
   ASSERT_EQ(j["systems"].size(), 4u);  // real + three
   EXPECT_EQ(j["systems"][0]["name"], "real");
@@ -100,6 +105,19 @@ TEST(Evaluate, RanksPerturbedSystemsAndWritesReports) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_EQ(test::count_lines(r.output), 1) << r.output;
   EXPECT_NE(r.output.find("missing (the test split holds session"), std::string::npos) << r.output;
+  // The unit given wrongly (cm files read as metres) scores far worse than the copy.
+  r = test::run_shell(test::cli() + " evaluate --config " + cfg + " --generated " + (dir / "sys0") +
+                      " --length-unit m --out " + (dir / "r3"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  auto wrong = nlohmann::json::parse(test::read_text(dir / "r3/metrics.json"));
+  EXPECT_GT(wrong["systems"][1]["fgd"]["value"].get<double>(), 10 * fgd_last);
+  // Units that do not name one, or do not match the folders, are one line.
+  for (const char* bad : {" --length-unit furlong", " --length-unit cm --length-unit m"}) {
+    r = test::run_shell(test::cli() + " evaluate --config " + cfg + " --generated " +
+                        (dir / "sys0") + bad + " --out " + (dir / "r4"));
+    EXPECT_EQ(r.exit_code, 2) << bad;
+    EXPECT_EQ(test::count_lines(r.output), 1) << r.output;
+  }
 }
 
 }  // namespace

@@ -268,6 +268,8 @@ GeneratedDyad DyadGenerator::generate(const FeatureMatrix& audio_a, const Featur
       for (int k = first_new; k < keep_until; ++k) {
         for (int j = 0; j < J; ++j) world.rotations.push_back(m.rot(k, j));
         world.root_positions.push_back(m.root_positions[k]);
+        for (int t = 0; t < m.translated_count(); ++t)
+          world.translations.push_back(m.translation(k, t));
         ++world.frames;
       }
     }

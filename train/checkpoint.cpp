@@ -36,6 +36,10 @@ void save_checkpoint(const std::string& path, const CheckpointMeta& meta, Denois
   archive.write("parents", torch::tensor(std::vector<int64_t>(meta.store.parents.begin(),
                                                               meta.store.parents.end())));
   archive.write("offsets", torch::tensor(meta.store.offsets, torch::kFloat64));
+  archive.write("translated", torch::tensor(std::vector<int64_t>(meta.store.translated.begin(),
+                                                                 meta.store.translated.end()),
+                                            torch::kLong));
+  archive.write("source_skeleton", c10::IValue(source_skeleton_json(meta.store)));
   archive.write("fps", torch::tensor(int64_t{meta.store.fps}));
   archive.write("clip_frames", torch::tensor(int64_t{meta.store.clip_frames}));
   archive.write("motion_mean", torch::tensor(meta.motion_mean));
@@ -91,6 +95,13 @@ CheckpointMeta read_meta(torch::serialize::InputArchive& archive, const std::str
       meta.store.parents.push_back(static_cast<int32_t>(t[i].item<int64_t>()));
     t = tensor("offsets");
     meta.store.offsets.assign(t.data_ptr<double>(), t.data_ptr<double>() + t.numel());
+    at::Tensor tr;  // checkpoints from before translated joints have neither key
+    if (archive.try_read("translated", tr)) {
+      for (int64_t i = 0; i < tr.numel(); ++i)
+        meta.store.translated.push_back(static_cast<int32_t>(tr[i].item<int64_t>()));
+    }
+    if (archive.try_read("source_skeleton", v))
+      read_source_skeleton_json(meta.store, v.toStringRef(), path);
     t = tensor("fps");
     meta.store.fps = static_cast<int>(t.item<int64_t>());
     t = tensor("clip_frames");

@@ -2,6 +2,7 @@
 #include <fmt/format.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <sstream>
 
 #include "app/cli_args.h"
@@ -29,7 +30,7 @@ int dataset_manifest(const Words& words) {
   AdapterOptions o;
   Args args(
       words,
-      {{"layout", true, false, "photoreal | interact"},
+      {{"layout", true, false, "photoreal | interact | genea"},
        {"out", true, false, "the manifest to write"},
        {"length-unit", true, false, "cm | m | inch (default cm)"},
        {"audio-pattern", true, false,
@@ -40,7 +41,13 @@ int dataset_manifest(const Words& words) {
        {"states-pattern", true, false,
         "interact: motion-state CSV pattern (" + o.interact_states + ")"},
        {"people", true, false, "interact: the person names of a sequence (A,B)"},
-       {"speakers", true, false, "photoreal: only these speakers, e.g. PXB"}},
+       {"speakers", true, false, "photoreal: only these speakers, e.g. PXB"},
+       {"transcript-pattern", true, false, "genea: TSV transcript pattern (" + o.genea_tsv + ")"},
+       {"roles", true, false, "genea: the two role folders (main-agent,interloctr)"},
+       {"keep-splits", false, false, "genea: keep the release's trn/val/tst as train/val/test"},
+       {"transcripts", true, false,
+        "genea: the folder for the word-level transcripts (default: beside --out, "
+        "<name>_transcripts/)"}},
       {"ROOT"}, "dataset manifest");
   if (args.help()) {
     std::fputs(("Scans a dataset folder and writes a manifest.\n" + args.usage()).c_str(), stdout);
@@ -56,6 +63,18 @@ int dataset_manifest(const Words& words) {
   if (o.layout == "photoreal") {
     o.photoreal_audio = args.get("audio-pattern", o.photoreal_audio);
     o.photoreal_bvh = args.get("bvh-pattern", o.photoreal_bvh);
+  } else if (o.layout == "genea") {
+    o.genea_audio = args.get("audio-pattern", o.genea_audio);
+    o.genea_bvh = args.get("bvh-pattern", o.genea_bvh);
+    o.genea_tsv = args.get("transcript-pattern", o.genea_tsv);
+    if (args.has("roles")) o.genea_roles = split_list(args.get("roles"));
+    if (o.genea_roles.size() != 2)
+      throw UsageError("dataset manifest: --roles: expected two role folders, got '" +
+                       args.get("roles") + "'");
+    o.keep_splits = args.has("keep-splits");
+    const std::filesystem::path out = args.require("out");
+    o.transcript_dir = args.get(
+        "transcripts", (out.parent_path() / (out.stem().string() + "_transcripts")).string());
   } else {
     o.interact_audio = args.get("audio-pattern", o.interact_audio);
     o.interact_bvh = args.get("bvh-pattern", o.interact_bvh);
@@ -107,7 +126,7 @@ int dataset_synthetic(const Words& words) {
 int cmd_dataset(const Words& words) {
   if (words.empty() || words[0] == "--help" || words[0] == "-h") {
     std::fputs(
-        "usage: socialagent dataset manifest --layout photoreal|interact ROOT --out M.yaml\n"
+        "usage: socialagent dataset manifest --layout photoreal|interact|genea ROOT --out M.yaml\n"
         "       socialagent dataset synthetic --out DIR [--sessions N] [--seconds S] [--seed N]\n",
         stdout);
     return words.empty() ? 2 : 0;

@@ -2,12 +2,18 @@
 
 #include <fmt/format.h>
 
+#include <nlohmann/json.hpp>
+
 #include <algorithm>
+#include <cmath>
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <regex>
 
 #include "core/errors.h"
+#include "core/fs_util.h"
 #include "core/log.h"
 
 namespace fs = std::filesystem;
@@ -138,7 +144,98 @@ Manifest interact(const AdapterOptions& o) {
   return m;
 }
 
+Manifest genea(const AdapterOptions& o) {
+  Manifest m;
+  m.name = "genea2023";
+  if (o.transcript_dir.empty()) throw InputError("genea: no folder for the transcripts given");
+  std::map<std::pair<std::string, std::string>, bool> conversations;  // (split, id)
+  for (const auto& a : match_pattern(o.root, o.genea_audio, {{"role", o.genea_roles}})) {
+    auto v = values_of(o.genea_audio, a);
+    conversations[{v["split"], v["id"]}] = true;
+  }
+  const std::map<std::string, std::string> split_names = {
+      {"trn", "train"}, {"val", "val"}, {"tst", "test"}};
+  for (const auto& [key, unused] : conversations) {
+    const auto& [split, id] = key;
+    SessionEntry s;
+    s.id = split + "_" + id;
+    nlohmann::json words = nlohmann::json::array();
+    bool complete = true;
+    for (size_t r = 0; r < o.genea_roles.size(); ++r) {
+      std::map<std::string, std::string> v{
+          {"split", split}, {"id", id}, {"role", o.genea_roles[r]}};
+      fs::path audio = fs::path(o.root) / fill(o.genea_audio, v);
+      fs::path bvh = fs::path(o.root) / fill(o.genea_bvh, v);
+      fs::path tsv = fs::path(o.root) / fill(o.genea_tsv, v);
+      if (!fs::is_regular_file(audio)) {
+        log::warn("genea: conversation {} has no {} audio at {}; skipped", s.id, o.genea_roles[r],
+                  audio.string());
+        complete = false;
+        break;
+      }
+      s.people.push_back({fs::is_regular_file(bvh) ? bvh.string() : "", audio.string(), -1, ""});
+      if (fs::is_regular_file(tsv)) {
+        for (const TsvWord& w : read_tsv_words(tsv.string())) {
+          words.push_back(
+              {{"start", w.start}, {"end", w.end}, {"word", w.word}, {"speaker", r ? "b" : "a"}});
+        }
+      }
+    }
+    if (!complete) continue;
+    if (s.people[0].bvh.empty() && s.people[1].bvh.empty()) {
+      log::warn("genea: conversation {} has no BVH for either person; skipped", s.id);
+      continue;
+    }
+    if (!words.empty()) {
+      std::stable_sort(words.begin(), words.end(), [](const auto& a, const auto& b) {
+        return a["start"].template get<double>() < b["start"].template get<double>();
+      });
+      s.transcript = (fs::path(o.transcript_dir) / (s.id + ".json")).string();
+      write_file_atomic(s.transcript, words.dump(1) + "\n");
+    }
+    if (o.keep_splits) {
+      auto it = split_names.find(split);
+      if (it == split_names.end())
+        throw InputError(
+            fmt::format("genea: --keep-splits: split folder '{}' is none of trn, "
+                        "val, tst",
+                        split));
+      s.split = it->second;
+    }
+    m.sessions.push_back(std::move(s));
+  }
+  return m;
+}
+
 }  // namespace
+
+std::vector<TsvWord> read_tsv_words(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": cannot open transcript");
+  std::vector<TsvWord> out;
+  int line_no = 0;
+  auto number = [](const std::string& text, double& value) {
+    char* end = nullptr;
+    value = std::strtod(text.c_str(), &end);
+    return !text.empty() && *end == '\0' && std::isfinite(value) && value >= 0;
+  };
+  for (std::string line; std::getline(in, line);) {
+    ++line_no;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.find_first_not_of(" \t") == std::string::npos) continue;
+    const size_t a = line.find('\t');
+    const size_t b = a == std::string::npos ? a : line.find('\t', a + 1);
+    TsvWord w;
+    if (b == std::string::npos || !number(line.substr(0, a), w.start) ||
+        !number(line.substr(a + 1, b - a - 1), w.end) || w.end < w.start || b + 1 >= line.size()) {
+      throw InputError(fmt::format("{}:{}: expected start<TAB>end<TAB>word in seconds, got '{}'",
+                                   path, line_no, line.substr(0, 80)));
+    }
+    w.word = line.substr(b + 1);
+    out.push_back(std::move(w));
+  }
+  return out;
+}
 
 Manifest build_manifest(const AdapterOptions& o) {
   if (!fs::is_directory(o.root))
@@ -148,8 +245,11 @@ Manifest build_manifest(const AdapterOptions& o) {
     m = photoreal(o);
   } else if (o.layout == "interact") {
     m = interact(o);
+  } else if (o.layout == "genea") {
+    m = genea(o);
   } else {
-    throw InputError(fmt::format("--layout: expected photoreal|interact, got '{}'", o.layout));
+    throw InputError(
+        fmt::format("--layout: expected photoreal|interact|genea, got '{}'", o.layout));
   }
   m.length_unit = o.length_unit;
   if (m.sessions.empty()) {

@@ -11,7 +11,7 @@
 namespace sa {
 
 struct AdapterOptions {
-  std::string layout;  // photoreal | interact
+  std::string layout;  // photoreal | interact | genea
   std::string root;
   std::string length_unit = "cm";
   // Photoreal (audio2photoreal): {speaker}/{scene}; 48 kHz stereo audio, channel 0 the
@@ -24,7 +24,23 @@ struct AdapterOptions {
   std::string interact_audio = "{seq}/{person}.wav";
   std::string interact_states = "{seq}/{person}_states.csv";
   std::vector<std::string> interact_people = {"A", "B"};
+  // GENEA 2023 (Talking With Hands): ROOT/{split}/{role}/{bvh,wav,tsv}/ with files
+  // {split}_2023_v0_{id}_{role}.{ext}; the TSV transcripts are start<TAB>end<TAB>word (s).
+  // One session per conversation ({split}_{id}): the main agent first, the interlocutor second.
+  std::string genea_bvh = "{split}/{role}/bvh/{split}_2023_v0_{id}_{role}.bvh";
+  std::string genea_audio = "{split}/{role}/wav/{split}_2023_v0_{id}_{role}.wav";
+  std::string genea_tsv = "{split}/{role}/tsv/{split}_2023_v0_{id}_{role}.tsv";
+  std::vector<std::string> genea_roles = {"main-agent", "interloctr"};
+  bool keep_splits = false;    // the release's trn/val/tst as the sessions' train/val/test
+  std::string transcript_dir;  // genea: where the word-level transcripts (JSON) are written
 };
+
+// A GENEA TSV transcript's words: (start s, end s, word). InputError naming file:line.
+struct TsvWord {
+  double start = 0, end = 0;
+  std::string word;
+};
+std::vector<TsvWord> read_tsv_words(const std::string& path);
 
 // Throws InputError when the root is missing or nothing matches the patterns.
 Manifest build_manifest(const AdapterOptions& options);

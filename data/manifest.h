@@ -10,6 +10,8 @@
 //         - {bvh: s01_b.bvh, audio: s01_b.wav, audio_channel: 0, states: s01_b_states.csv}
 //       transcript: s01_words.json   # optional, word level
 //       states: s01_states.csv       # optional, for every person without its own
+//       split: test                  # optional: train | val | test (a release's own split;
+//                                    # then every session names one)
 #pragma once
 
 #include <string>
@@ -29,6 +31,7 @@ struct SessionEntry {
   std::vector<PersonEntry> people;  // 1 or 2
   std::string transcript;
   std::string states;  // applies to people without their own
+  std::string split;   // "" or train | val | test: the release's own split
 };
 
 struct Manifest {

@@ -61,6 +61,22 @@ std::map<std::string, std::string> assign_splits(const Manifest& m, double val_f
   return split;
 }
 
+std::map<std::string, std::string> manifest_splits(const Manifest& m) {
+  std::map<std::string, std::string> out;
+  for (const auto& s : m.sessions) {
+    if (!s.split.empty()) out[s.id] = s.split;
+  }
+  if (!out.empty() && out.size() != m.sessions.size()) {
+    for (const auto& s : m.sessions) {
+      if (s.split.empty())
+        throw InputError(fmt::format("{}: session {} has no split, but {} sessions name theirs",
+                                     m.path, s.id, out.size()));
+    }
+  }
+  if (!out.empty()) log::info("preprocess: the manifest's own splits");
+  return out;
+}
+
 Motion load_source_motion(const Config& cfg, const Manifest& manifest, const PersonEntry& person,
                           double* source_fps) {
   Motion raw = bvh_to_motion(read_bvh(person.bvh));
@@ -143,8 +159,10 @@ class Preprocessor {
       });
       if (best != frames.end()) strata[session.id] = motion_state_name(best->first);
     }
-    auto splits = assign_splits(manifest_, cfg_.data.val_fraction, cfg_.data.test_fraction,
-                                cfg_.runtime.seed, strata);
+    auto splits = manifest_splits(manifest_);
+    if (splits.empty())
+      splits = assign_splits(manifest_, cfg_.data.val_fraction, cfg_.data.test_fraction,
+                             cfg_.runtime.seed, strata);
     for (const char* name : {"test", "val"}) {
       std::string list;
       for (const auto& [id, sp] : splits)

@@ -35,6 +35,10 @@ std::map<std::string, std::string> assign_splits(
     const Manifest& m, double val_fraction, double test_fraction, int64_t seed,
     const std::map<std::string, std::string>& strata = {});
 
+// The manifest's own splits (sessions' `split`), or empty when none names one; InputError when
+// only some do.
+std::map<std::string, std::string> manifest_splits(const Manifest& m);
+
 struct PersonMotion {
   Motion motion;                    // at data.fps, in metres
   std::vector<MotionState> states;  // per frame: the states file, or derived from the motion

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include "core/errors.h"
 #include "data/adapters.h"
 #include "tests/data/dataset_fixtures.h"
@@ -99,6 +101,63 @@ TEST(Adapters, InteractLayoutPairsPeopleAndFindsStates) {
   EXPECT_EQ(m.sessions[1].people[1].states, dir / "root/seq01/B_states.csv");
   o.root = dir / "nothing";
   EXPECT_THROW(build_manifest(o), InputError);
+}
+
+// A GENEA 2023 release tree: trn and val with both people's BVH, WAV and TSV; tst without the
+// main agent's motion. One session per conversation, transcripts merged into the project's
+// word format, the release's splits kept.
+TEST(Adapters, Genea2023LayoutThroughTheCli) {
+  test::TempDir dir;
+  const std::string root = dir / "genea";
+  for (const char* split : {"trn", "val", "tst"}) {
+    for (const char* role : {"main-agent", "interloctr"}) {
+      const std::string stem = fmt::format("{}_2023_v0_000_{}", split, role);
+      const bool main = std::string(role) == "main-agent";
+      if (!(std::string(split) == "tst" && main))
+        test::write_text(fmt::format("{}/{}/{}/bvh/{}.bvh", root, split, role, stem),
+                         test::make_twh_like_bvh_text(481, 30));
+      test::write_tone_wav(fmt::format("{}/{}/{}/wav/{}.wav", root, split, role, stem),
+                           main ? 220 : 330, 16.0);
+      test::write_text(fmt::format("{}/{}/{}/tsv/{}.tsv", root, split, role, stem),
+                       main ? "0.5\t0.9\thello\n2.0\t2.4\tthere\n" : "1.0\t1.5\tyes\n");
+    }
+  }
+  const std::string out = dir / "m/genea.yaml";
+  auto r = test::run_shell(test::cli() + " dataset manifest --layout genea " + root + " --out " +
+                           out + " --keep-splits");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  Manifest m = read_manifest(out);
+  ASSERT_EQ(m.sessions.size(), 3u);
+  EXPECT_EQ(m.sessions[0].id, "trn_000");
+  EXPECT_EQ(m.sessions[0].split, "train");
+  EXPECT_EQ(m.sessions[1].id, "tst_000");
+  EXPECT_EQ(m.sessions[1].split, "test");
+  EXPECT_TRUE(m.sessions[1].people[0].bvh.empty());  // the hidden main agent: audio only
+  EXPECT_EQ(m.sessions[2].split, "val");
+  ASSERT_EQ(m.sessions[0].people.size(), 2u);
+  EXPECT_NE(m.sessions[0].people[1].bvh.find("interloctr/bvh/trn_2023_v0_000_interloctr.bvh"),
+            std::string::npos);
+  auto words = nlohmann::json::parse(test::read_text(m.sessions[0].transcript));
+  ASSERT_EQ(words.size(), 3u);
+  EXPECT_EQ(words[0]["word"], "hello");
+  EXPECT_EQ(words[1]["word"], "yes");
+  EXPECT_EQ(words[1]["speaker"], "b");
+  EXPECT_DOUBLE_EQ(words[2]["start"].get<double>(), 2.0);
+  // The manifest preprocesses: the release's splits, the TWH rig, mirroring on.
+  test::write_text(dir / "c.yaml", "run: {dir: " + (dir / "run") + "}\ndata: {manifest: " + out +
+                                       ", store: " + (dir / "s.h5") + "}\n");
+  r = test::run_shell(test::cli() + " preprocess --config " + (dir / "c.yaml"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("the manifest's own splits"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("features' root b_root"), std::string::npos) << r.output;
+  // A bad transcript line is named by file and line.
+  test::write_text(root + "/val/interloctr/tsv/val_2023_v0_000_interloctr.tsv",
+                   "1.0\t1.5\tyes\n2.0 2.5 no\n");
+  r = test::run_shell(test::cli() + " dataset manifest --layout genea " + root + " --out " + out);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("val_2023_v0_000_interloctr.tsv:2: expected start<TAB>end<TAB>word"),
+            std::string::npos)
+      << r.output;
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
 
 #include "data/bvh.h"
 #include "data/motion.h"
@@ -91,6 +92,50 @@ TEST(BvhWriter, RootPositionChannelsReplaceTheOffset) {
   EXPECT_TRUE(p.root_positions[1].isApprox(Eigen::Vector3d(1, 8, 3)));
   ASSERT_EQ(p.skeleton.translated.size(), 1u);
   EXPECT_TRUE(p.translation(1, 0).isApprox(Eigen::Vector3d(1.5, 5, 0)));
+}
+
+// Through the CLI: `bvh convert` keeps every joint's world position on every frame; mirrored
+// twice it is the file again; the mirrored left wrist is the reflected right wrist.
+TEST(BvhCli, ConvertAndMirrorKeepAnimatedTranslations) {
+  test::TempDir dir;
+  test::write_text(dir / "twh.bvh", test::make_twh_like_bvh_text(120, 60));
+  const Bvh src = read_bvh(dir / "twh.bvh");
+  const auto truth = test::bvh_world_positions(src);
+  auto run = [&](const std::string& args) {
+    auto r = test::run_shell(test::cli() + " bvh convert " + args);
+    EXPECT_EQ(r.exit_code, 0) << args << ": " << r.output;
+  };
+  run((dir / "twh.bvh") + " " + (dir / "same.bvh"));
+  const double same = max_distance(test::bvh_world_positions(read_bvh(dir / "same.bvh")), truth);
+  std::printf("bvh convert: largest world-position difference %.2e cm\n", same);
+  EXPECT_LT(same, 1e-4);
+  run((dir / "twh.bvh") + " " + (dir / "once.bvh") + " --mirror");
+  run((dir / "once.bvh") + " " + (dir / "twice.bvh") + " --mirror");
+  EXPECT_LT(max_distance(test::bvh_world_positions(read_bvh(dir / "twice.bvh")), truth), 1e-4);
+  const Bvh once = read_bvh(dir / "once.bvh");
+  const auto mirrored = test::bvh_world_positions(once);
+  int left = -1, right = -1;
+  for (size_t j = 0; j < src.joints.size(); ++j) {
+    if (src.joints[j].name == "b_l_wrist") left = static_cast<int>(j);
+    if (src.joints[j].name == "b_r_wrist") right = static_cast<int>(j);
+  }
+  ASSERT_GE(left, 0);
+  ASSERT_GE(right, 0);
+  const size_t J = src.joints.size();
+  double worst = 0;
+  for (int f = 0; f < src.frames; ++f) {
+    Eigen::Vector3d r = truth[f * J + right];
+    worst = std::max(worst, (mirrored[f * J + left] - Eigen::Vector3d(-r.x(), r.y(), r.z())).norm());
+  }
+  EXPECT_LT(worst, 1e-4);
+  // bvh info names what translates and the pairs.
+  auto info = test::run_shell(test::cli() + " bvh info " + (dir / "twh.bvh"));
+  ASSERT_EQ(info.exit_code, 0) << info.output;
+  EXPECT_NE(info.output.find("\"translated_joints\": [\n    \"b_root\",\n    \"b_spine0\""),
+            std::string::npos)
+      << info.output;
+  EXPECT_NE(info.output.find("\"b_l_wrist\",\n      \"b_r_wrist\""), std::string::npos)
+      << info.output;
 }
 
 }  // namespace

@@ -125,7 +125,8 @@ TEST(BvhCli, ConvertAndMirrorKeepAnimatedTranslations) {
   double worst = 0;
   for (int f = 0; f < src.frames; ++f) {
     Eigen::Vector3d r = truth[f * J + right];
-    worst = std::max(worst, (mirrored[f * J + left] - Eigen::Vector3d(-r.x(), r.y(), r.z())).norm());
+    worst =
+        std::max(worst, (mirrored[f * J + left] - Eigen::Vector3d(-r.x(), r.y(), r.z())).norm());
   }
   EXPECT_LT(worst, 1e-4);
   // bvh info names what translates and the pairs.

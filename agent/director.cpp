@@ -58,11 +58,17 @@ SceneDesign default_scene(const Config& config) {
 }
 
 void log_usage(const nlohmann::json& summary) {
-  for (const auto& [module, u] : summary.value("usage", nlohmann::json::object()).items()) {
+  // A named copy: iterating items() of the temporary that value() returns would outlive it.
+  const nlohmann::json usage = summary.value("usage", nlohmann::json::object());
+  if (!usage.is_object()) return;
+  for (const auto& [module, u] : usage.items()) {
+    auto count = [&u](const char* key) {
+      auto it = u.find(key);
+      return it != u.end() && it->is_number() ? it->get<long>() : 0L;
+    };
     log::info("  {}: {} call(s), {} from cache, {} re-ask(s), {} failure(s), {}+{} tokens", module,
-              u["calls"].get<int>(), u["cache_hits"].get<int>(), u["reasks"].get<int>(),
-              u["failures"].get<int>(), u["prompt_tokens"].get<long>(),
-              u["completion_tokens"].get<long>());
+              count("calls"), count("cache_hits"), count("reasks"), count("failures"),
+              count("prompt_tokens"), count("completion_tokens"));
   }
 }
 

@@ -101,8 +101,14 @@ ChatReply OpenAiChat::chat(const LlmRequest& request, const std::string& model) 
           throw std::runtime_error("refused: " + message["refusal"].get<std::string>());
         reply.content = message.at("content").get<std::string>();
         if (j.contains("usage") && j["usage"].is_object()) {
-          reply.prompt_tokens = j["usage"].value("prompt_tokens", 0);
-          reply.completion_tokens = j["usage"].value("completion_tokens", 0);
+          // Servers send null or leave counts out (llama.cpp, proxies): those count as 0.
+          const auto& u = j["usage"];
+          auto count = [&u](const char* key) {
+            auto it = u.find(key);
+            return it != u.end() && it->is_number() ? it->get<long>() : 0L;
+          };
+          reply.prompt_tokens = count("prompt_tokens");
+          reply.completion_tokens = count("completion_tokens");
         }
         reply.ok = true;
       } catch (const std::exception& e) {

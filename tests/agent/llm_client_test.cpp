@@ -1,5 +1,6 @@
 // The OpenAI-compatible client against a real HTTP server on 127.0.0.1.
 #include "agent/llm_client.h"
+#include "agent/director.h"
 
 #include <gtest/gtest.h>
 #include <stdlib.h>
@@ -80,6 +81,32 @@ TEST(LlmClient, WellFormedReplyIsParsedAndRequestIsOpenAiShaped) {
   auto usage = client.usage()["gaze_predictor"];
   EXPECT_EQ(usage.prompt_tokens, 11);
   EXPECT_EQ(usage.completion_tokens, 7);
+}
+
+// Token counts that a server sends as null or leaves out count as 0 (they ended `direct` with
+// "type must be number, but is null" after its output was written).
+TEST(LlmClient, NullOrMissingTokenCountsAreZero) {
+  int n = 0;
+  test::HttpTestServer server([&n](const test::HttpRequest&) {
+    nlohmann::json j = nlohmann::json::parse(completion(R"({"look":"partner","seconds":1.0})"));
+    j["usage"] = n++ == 0 ? nlohmann::json{{"prompt_tokens", nullptr}, {"completion_tokens", 5}}
+                          : nlohmann::json::object();
+    return test::HttpReply{200, j.dump()};
+  });
+  Fixture f(server.url());
+  LlmClient client = f.client();
+  for (int i = 0; i < 2; ++i) {
+    LlmResult r = client.ask(request());
+    ASSERT_TRUE(r.ok) << r.error;
+  }
+  auto usage = client.usage()["gaze_predictor"];
+  EXPECT_EQ(usage.prompt_tokens, 0);
+  EXPECT_EQ(usage.completion_tokens, 5);
+  // The run summary's usage table with nulls and missing counts logs without throwing.
+  nlohmann::json summary = {
+      {"usage", {{"gaze_predictor", {{"calls", 2}, {"prompt_tokens", nullptr}}}}}};
+  EXPECT_NO_THROW(log_usage(summary));
+  EXPECT_NO_THROW(log_usage(nlohmann::json::object()));
 }
 
 TEST(LlmClient, ServerErrorThenSuccessIsRetriedWithBackoff) {

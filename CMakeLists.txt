@@ -7,6 +7,25 @@ endif()
 
 option(SA_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(SA_BUILD_BENCH "Build the benchmarks" ON)
+option(SA_FUZZ "Build the libFuzzer targets in tests/fuzz (clang; implies SA_SANITIZE)" OFF)
+# SA_SANITIZE=address,undefined: every target built and linked with those sanitizers
+# (scripts/test.sh --sanitize builds this with clang into build-sanitize/).
+set(SA_SANITIZE "" CACHE STRING "Sanitizers for every target, e.g. address,undefined")
+if(SA_FUZZ AND NOT SA_SANITIZE)
+  set(SA_SANITIZE "address,undefined")
+endif()
+if(SA_SANITIZE)
+  # The Sanitize build type (scripts/test.sh --sanitize): fast enough to run the suites, with
+  # line numbers in the reports and assertions on.
+  set(CMAKE_C_FLAGS_SANITIZE "-O1 -gline-tables-only")
+  set(CMAKE_CXX_FLAGS_SANITIZE "-O1 -gline-tables-only")
+  add_compile_options(-fsanitize=${SA_SANITIZE} -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${SA_SANITIZE})
+endif()
+if(SA_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 # LibTorch: Debian's libtorch-dev is found as is; an official (CUDA) LibTorch through -DTorch_DIR=...
 find_package(Torch REQUIRED)
@@ -42,6 +61,9 @@ add_subdirectory(app)
 if(SA_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(SA_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 if(SA_BUILD_BENCH)
   add_subdirectory(bench)

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <ctime>
 #include <mutex>
 
@@ -105,13 +106,17 @@ HttpResponse http_post_multipart(const std::string& url, const std::vector<Multi
 }
 
 double parse_retry_after(const std::string& value) {
-  if (value.empty()) return -1;
-  char* end = nullptr;
-  double s = std::strtod(value.c_str(), &end);
-  if (end != value.c_str() && *end == '\0') return std::max(0.0, s);
+  if (value.empty() || value.size() > 64) return -1;
+  // delta-seconds: digits only (strtod would take "inf", "nan", hex and exponents).
+  if (value.find_first_not_of("0123456789.") == std::string::npos) {
+    char* end = nullptr;
+    double s = std::strtod(value.c_str(), &end);
+    if (end == value.c_str() || *end != '\0' || !std::isfinite(s)) return -1;
+    return std::min(s, kMaxRetryAfterS);
+  }
   time_t when = curl_getdate(value.c_str(), nullptr);
   if (when < 0) return -1;
-  return std::max(0.0, std::difftime(when, std::time(nullptr)));
+  return std::clamp(std::difftime(when, std::time(nullptr)), 0.0, kMaxRetryAfterS);
 }
 
 }  // namespace sa::agent

@@ -39,5 +39,6 @@ HttpResponse http_post_multipart(const std::string& url, const std::vector<Multi
 // Seconds to wait from a Retry-After header value (delta-seconds or an HTTP date); -1 if
 // it cannot be read.
 double parse_retry_after(const std::string& value);
+constexpr double kMaxRetryAfterS = 3600;  // a longer wait is taken as this
 
 }  // namespace sa::agent

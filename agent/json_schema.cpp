@@ -43,9 +43,15 @@ std::string check(const nlohmann::json& v, const nlohmann::json& s, const std::s
     if (s.contains("maximum") && x > s["maximum"].get<double>())
       return fmt::format("{}: {} is above the maximum {}", path, v.dump(), s["maximum"].dump());
   }
-  if (v.is_string() && s.contains("minLength") &&
-      v.get<std::string>().size() < s["minLength"].get<size_t>()) {
-    return fmt::format("{}: shorter than {} characters", path, s["minLength"].dump());
+  if (v.is_string()) {
+    // Characters are code points (the parser has checked the UTF-8).
+    size_t chars = 0;
+    for (unsigned char c : v.get_ref<const std::string&>()) chars += (c & 0xC0) != 0x80;
+    if (s.contains("minLength") && chars < s["minLength"].get<size_t>())
+      return fmt::format("{}: shorter than {} characters", path, s["minLength"].dump());
+    if (s.contains("maxLength") && chars > s["maxLength"].get<size_t>())
+      return fmt::format("{}: {} characters, at most {} allowed", path, chars,
+                         s["maxLength"].dump());
   }
   if (v.is_object()) {
     if (s.contains("required")) {

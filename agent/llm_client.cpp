@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
+#include <limits>
 #include <random>
 #include <thread>
 
@@ -21,7 +22,14 @@ bool retryable(const HttpResponse& r) {
   return r.status == 0 || r.status == 429 || r.status >= 500;
 }
 
-// Strips a ```json fence some servers wrap around the object.
+}  // namespace
+
+double seconds_left(std::chrono::steady_clock::time_point deadline) {
+  if (deadline == std::chrono::steady_clock::time_point::max())
+    return std::numeric_limits<double>::infinity();
+  return std::chrono::duration<double>(deadline - std::chrono::steady_clock::now()).count();
+}
+
 std::string unfence(std::string s) {
   auto first = s.find_first_not_of(" \t\r\n");
   if (first == std::string::npos || s.compare(first, 3, "```") != 0) return s;
@@ -31,7 +39,28 @@ std::string unfence(std::string s) {
   return s.substr(open + 1, close - open - 1);
 }
 
-}  // namespace
+void parse_chat_completion(const std::string& body, ChatReply& reply) {
+  auto j = nlohmann::json::parse(body);
+  const auto& choice = j.at("choices").at(0);
+  const auto& message = choice.at("message");
+  if (message.contains("refusal") && message["refusal"].is_string())
+    throw std::runtime_error("refused: " + message["refusal"].get<std::string>());
+  reply.content = message.at("content").get<std::string>();
+  auto finish = choice.find("finish_reason");
+  reply.cut = finish != choice.end() && finish->is_string() && *finish == "length";
+  if (j.contains("usage") && j["usage"].is_object()) {
+    // Servers send null or leave counts out (llama.cpp, proxies): those count as 0.
+    const auto& u = j["usage"];
+    auto count = [&u](const char* key) {
+      auto it = u.find(key);
+      if (it == u.end() || !it->is_number()) return 0;
+      double v = it->get<double>();
+      return v >= 0 && v < 1e9 ? static_cast<int>(v) : 0;
+    };
+    reply.prompt_tokens = count("prompt_tokens");
+    reply.completion_tokens = count("completion_tokens");
+  }
+}
 
 std::string base64(const std::string& bytes) {
   static const char* table = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
@@ -74,6 +103,7 @@ nlohmann::json OpenAiChat::body(const LlmRequest& request, const std::string& mo
   return {{"model", model},
           {"messages", messages},
           {"temperature", config_.temperature},
+          {"max_tokens", config_.max_tokens},
           {"response_format",
            {{"type", "json_schema"},
             {"json_schema",
@@ -90,26 +120,19 @@ ChatReply OpenAiChat::chat(const LlmRequest& request, const std::string& model) 
   thread_local std::mt19937 jitter(12345);
   ChatReply reply;
   for (int attempt = 0;; ++attempt) {
+    const double left = seconds_left(request.deadline);
+    if (left <= 0) {
+      reply.error = fmt::format("{}: the round's LLM budget ({} s) is spent after {} tries", url,
+                                config_.round_budget_s, attempt);
+      return reply;
+    }
     reply.attempts = attempt + 1;
-    HttpResponse r = http_post_json(url, payload, headers,
-                                    HttpOptions{config_.timeout_s, config_.connect_timeout_s});
+    const double timeout = std::min(config_.timeout_s, left);
+    HttpResponse r = http_post_json(
+        url, payload, headers, HttpOptions{timeout, std::min(config_.connect_timeout_s, timeout)});
     if (r.status == 200) {
       try {
-        auto j = nlohmann::json::parse(r.body);
-        const auto& message = j.at("choices").at(0).at("message");
-        if (message.contains("refusal") && message["refusal"].is_string())
-          throw std::runtime_error("refused: " + message["refusal"].get<std::string>());
-        reply.content = message.at("content").get<std::string>();
-        if (j.contains("usage") && j["usage"].is_object()) {
-          // Servers send null or leave counts out (llama.cpp, proxies): those count as 0.
-          const auto& u = j["usage"];
-          auto count = [&u](const char* key) {
-            auto it = u.find(key);
-            return it != u.end() && it->is_number() ? it->get<long>() : 0L;
-          };
-          reply.prompt_tokens = count("prompt_tokens");
-          reply.completion_tokens = count("completion_tokens");
-        }
+        parse_chat_completion(r.body, reply);
         reply.ok = true;
       } catch (const std::exception& e) {
         reply.error = fmt::format("{}: the reply is not a chat completion ({})", url, e.what());
@@ -128,6 +151,7 @@ ChatReply OpenAiChat::chat(const LlmRequest& request, const std::string& model) 
       double backoff = std::min(config_.retry_max_s, config_.retry_base_s * std::pow(2.0, attempt));
       wait = backoff * std::uniform_real_distribution<double>(0.5, 1.0)(jitter);
     }
+    wait = std::min(wait, std::max(0.0, seconds_left(request.deadline)));
     log::warn("{}: {}: {}; retrying in {:.2f} s ({}/{})", request.module, url, what, wait,
               attempt + 1, config_.max_retries);
     sleep_(wait);
@@ -222,11 +246,15 @@ LlmResult LlmClient::ask(const LlmRequest& request) {
       break;
     }
     std::string problem;
-    try {
-      result.value = nlohmann::json::parse(unfence(reply.content));
-      problem = validate_json(result.value, request.schema);
-    } catch (const nlohmann::json::exception& e) {
-      problem = std::string("not valid JSON: ") + e.what();
+    if (reply.cut) {
+      problem = "the reply was cut at the token limit (agent.max_tokens)";
+    } else {
+      try {
+        result.value = nlohmann::json::parse(unfence(reply.content));
+        problem = validate_json(result.value, request.schema);
+      } catch (const nlohmann::json::exception& e) {
+        problem = std::string("not valid JSON: ") + e.what();
+      }
     }
     if (problem.empty()) {
       result.ok = true;
@@ -238,14 +266,17 @@ LlmResult LlmClient::ask(const LlmRequest& request) {
       return result;
     }
     result.error = problem;
+    if (round == 0 && seconds_left(request.deadline) <= 0) break;
     if (round == 0) {
       log::warn("{}: the reply does not match the schema ({}); asking once more", request.module,
                 problem);
       current.messages.push_back({"assistant", reply.content, ""});
       current.messages.push_back(
           {"user",
-           "Your reply did not match the required JSON schema: " + problem +
-               ". Answer again with one JSON object that matches the schema exactly.",
+           reply.cut ? std::string("Your reply was cut off at the length limit. Answer again with "
+                                   "one shorter JSON object that matches the schema.")
+                     : "Your reply did not match the required JSON schema: " + problem +
+                           ". Answer again with one JSON object that matches the schema exactly.",
            ""});
     }
   }

@@ -6,11 +6,13 @@
 // LlmClient wraps either: the content-addressed reply cache, JSON-schema validation with one
 // re-ask carrying the validation error, the logged fall-back (ok = false, the caller applies
 // "no adjustment"), and token usage per module. Thread-safe: the Dynamic Controller's three
-// predictors ask at once.
+// predictors ask at once. Every request carries agent.max_tokens; a reply cut by it is
+// re-asked once; a request's deadline (the round's LLM budget) bounds its tries and timeouts.
 #pragma once
 
 #include <nlohmann/json.hpp>
 
+#include <chrono>
 #include <functional>
 #include <map>
 #include <memory>
@@ -33,7 +35,12 @@ struct LlmRequest {
   std::vector<ChatMessage> messages;
   nlohmann::json schema;  // the module's JSON schema (agent/prompts.h)
   std::string model;      // empty: the configured model
+  // No try starts after it and none outlasts it (agent.round_budget_s); max(): none.
+  std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
 };
+
+// Seconds left before `deadline` (infinity for none; <= 0 once it has passed).
+double seconds_left(std::chrono::steady_clock::time_point deadline);
 
 struct ChatReply {
   bool ok = false;      // false: no usable HTTP reply after the retries (`error` says why)
@@ -41,7 +48,14 @@ struct ChatReply {
   std::string error;
   int prompt_tokens = 0, completion_tokens = 0;
   int attempts = 0;
+  bool cut = false;  // the server stopped at max_tokens (finish_reason "length")
 };
+
+// Reads an OpenAI chat completion body into `reply` (content, token counts, finish reason);
+// throws std::runtime_error or nlohmann::json::exception when it is not one.
+void parse_chat_completion(const std::string& body, ChatReply& reply);
+// Strips a ```json fence some servers wrap around the object.
+std::string unfence(std::string s);
 
 class ChatBackend {
  public:

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <chrono>
 #include <future>
 
 #include "agent/context.h"
@@ -19,6 +20,22 @@ constexpr double kOpeningS = 20.0;          // the Spatial Relation Planner the 
 
 nlohmann::json reply_or_null(const LlmResult& r) { return r.ok ? r.value : nlohmann::json(); }
 
+std::chrono::steady_clock::time_point budget_end(const AgentConfig& ac) {
+  return std::chrono::steady_clock::now() +
+         std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+             std::chrono::duration<double>(ac.round_budget_s));
+}
+
+// One LLM budget (agent.round_budget_s) for every request of a round or of the scene design.
+struct Budget {
+  std::chrono::steady_clock::time_point end;
+  LlmRequest operator()(LlmRequest r) const {
+    r.deadline = end;
+    return r;
+  }
+  bool spent() const { return seconds_left(end) <= 0; }
+};
+
 }  // namespace
 
 LlmDirector::LlmDirector(const Config& config)
@@ -32,11 +49,16 @@ SceneDesign LlmDirector::design_scene(const Transcript& transcript) {
   if (!config_.agent.scene_designer) return d;
   if (transcript.from_voice_activity) log::info("scene designer: working from voice activity only");
   std::string text = transcript_text(transcript, 0, kSceneTranscriptS);
-  LlmResult analysis = client_->ask(prompts_.request("dialogue_analyzer", {{"transcript", text}}));
+  const Budget budget{budget_end(config_.agent)};
+  LlmResult analysis =
+      client_->ask(budget(prompts_.request("dialogue_analyzer", {{"transcript", text}})));
   if (analysis.ok) d.context = SceneContext::from_json(analysis.value);
-  LlmResult plan = client_->ask(prompts_.request(
+  LlmResult plan = client_->ask(budget(prompts_.request(
       "spatial_planner", {{"scene_context", d.context.text()},
-                          {"transcript", transcript_text(transcript, 0, kOpeningS)}}));
+                          {"transcript", transcript_text(transcript, 0, kOpeningS)}})));
+  if (budget.spent())
+    log::warn("scene designer: the LLM budget of {} s (agent.round_budget_s) was spent",
+              config_.agent.round_budget_s);
   if (plan.ok) parse_scene_design(plan.value, d);
   d.record = {{"dialogue_analyzer", reply_or_null(analysis)},
               {"spatial_planner", reply_or_null(plan)}};
@@ -46,9 +68,11 @@ SceneDesign LlmDirector::design_scene(const Transcript& transcript) {
 }
 
 std::string LlmDirector::visual_description(const RoundView& view, const std::string& context,
+                                            std::chrono::steady_clock::time_point deadline,
                                             nlohmann::json& record) {
   if (!config_.agent.visual_descriptor || !view.motion[0] || !view.motion[1]) return "";
   LlmRequest req = prompts_.request("visual_descriptor", {{"previous_motion", context}});
+  req.deadline = deadline;
   req.messages.back().image_png =
       render_pose_png(*view.motion[0], *view.motion[1], view.last_frame);
   req.model = config_.agent.vision_model;
@@ -66,9 +90,10 @@ std::vector<Signal> LlmDirector::direct_round(const SceneDesign& scene, const Ro
     record["dynamic_controller"] = "off";
     return {};
   }
+  const Budget budget{budget_end(ac)};
   const std::string context = describe_view(view);
   const std::string words = transcript_text(transcript, view.start_s, view.end_s);
-  const std::string visual = visual_description(view, context, record);
+  const std::string visual = visual_description(view, context, budget.end, record);
   std::map<std::string, std::string> values = {{"scene_context", scene.context.text()},
                                                {"previous_motion", context},
                                                {"visual_description", visual},
@@ -86,7 +111,7 @@ std::vector<Signal> LlmDirector::direct_round(const SceneDesign& scene, const Ro
                             {"gaze_predictor", ac.gaze_predictor, {}}};
   for (Predictor& p : predictors) {
     if (!p.on) continue;
-    LlmRequest req = prompts_.request(p.module, values);
+    LlmRequest req = budget(prompts_.request(p.module, values));
     p.reply = std::async(std::launch::async, [this, req] { return client_->ask(req); });
   }
   nlohmann::json replies = nlohmann::json::object();
@@ -94,6 +119,16 @@ std::vector<Signal> LlmDirector::direct_round(const SceneDesign& scene, const Ro
     replies[p.module] = p.on ? reply_or_null(p.reply.get()) : nlohmann::json("off");
   }
   record["proposals"] = replies;
+  auto over_budget = [&] {
+    if (!budget.spent()) return false;
+    log::warn(
+        "round {}: the LLM budget of {} s (agent.round_budget_s) is spent; no adjustment "
+        "this round",
+        view.round, ac.round_budget_s);
+    record["budget_spent"] = true;
+    return true;
+  };
+  if (over_budget()) return {};
   // Proposals -> candidate signals per module.
   nlohmann::json notes = nlohmann::json::array();
   std::map<std::string, std::vector<Signal>> proposed;
@@ -111,8 +146,9 @@ std::vector<Signal> LlmDirector::direct_round(const SceneDesign& scene, const Ro
   nlohmann::json decision;
   if (ac.decision_integrator) {
     values["proposals"] = replies.dump(2);
-    LlmResult r = client_->ask(prompts_.request("decision_integrator", values));
+    LlmResult r = client_->ask(budget(prompts_.request("decision_integrator", values)));
     decision = reply_or_null(r);
+    if (!r.ok && over_budget()) return {};
   }
   record["decision"] = decision.is_null() ? nlohmann::json("apply all") : decision;
   std::vector<Signal> out;

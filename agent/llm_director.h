@@ -28,6 +28,7 @@ class LlmDirector : public Director {
 
  private:
   std::string visual_description(const RoundView& view, const std::string& context,
+                                 std::chrono::steady_clock::time_point deadline,
                                  nlohmann::json& record);
 
   Config config_;

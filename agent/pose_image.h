@@ -5,7 +5,7 @@
 
 #include <string>
 
-#include "data/motion.h"
+#include "data/motion/motion.h"
 #include "infer/world.h"
 
 namespace sa::agent {

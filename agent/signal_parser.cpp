@@ -14,11 +14,18 @@ namespace {
 
 const char* who(int p) { return p ? "b" : "a"; }
 
-Clock clock_of(const nlohmann::json& pair) {
-  Clock c{pair.at(0).get<int>(), pair.at(1).get<int>()};
-  c.hour = std::clamp(c.hour, 0, 12);
-  c.minute = std::clamp(c.minute, 0, 59);
-  return c;
+// A reply's number held to [lo, hi] (a non-number is `lo`); the JSON schemas bound these too,
+// but a reply is data: nothing reaches the sampler unbounded. `clamped` is set when it moved.
+double bounded(const nlohmann::json& v, double lo, double hi, bool& clamped) {
+  double x = v.is_number() ? v.get<double>() : lo;
+  double y = std::isfinite(x) ? std::clamp(x, lo, hi) : lo;
+  clamped = clamped || y != x;
+  return y;
+}
+
+Clock clock_of(const nlohmann::json& pair, bool& clamped) {
+  return {static_cast<int>(std::lround(bounded(pair.at(0), 0, 12, clamped))),
+          static_cast<int>(std::lround(bounded(pair.at(1), 0, 59, clamped)))};
 }
 
 int person_of(const nlohmann::json& v) {
@@ -38,8 +45,12 @@ void parse_scene_design(const nlohmann::json& j, SceneDesign& d) {
   d.formation = j.value("formation", d.formation);
   d.distance_class = j.value("distance_class", d.distance_class);
   DistanceClass dc = parse_distance_class(d.distance_class).value_or(DistanceClass::kSocial);
-  double metres = distance_for(dc, j.value("distance_cm", 0.0) / 100.0);
-  Clock b_from_a = clock_of(j.at("b_clock")), a_from_b = clock_of(j.at("a_clock"));
+  bool clamped = false;
+  double cm = j.contains("distance_cm") ? bounded(j["distance_cm"], 0, 1000, clamped) : 0.0;
+  double metres = distance_for(dc, cm / 100.0);
+  Clock b_from_a = clock_of(j.at("b_clock"), clamped),
+        a_from_b = clock_of(j.at("a_clock"), clamped);
+  if (clamped) log::warn("spatial planner: a value outside its range was clamped ({})", j.dump());
   d.layout = layout_from_clocks(b_from_a, a_from_b, metres);
   d.posture[0] = j.value("posture_a", "stand");
   d.posture[1] = j.value("posture_b", "stand");
@@ -74,11 +85,12 @@ std::vector<Signal> parse_spatial(const nlohmann::json& reply, const RoundView& 
     s.start_s = view.start_s;
     s.duration_s = view.end_s - view.start_s;
     double current = partner_angle(view.person[p], view.person[1 - p]);
-    double target = clock_to_radians(clock_of(r.at("partner_clock")));
+    bool clamped = false;
+    double target = clock_to_radians(clock_of(r.at("partner_clock"), clamped));
     double turn = std::atan2(std::sin(current - target), std::cos(current - target)) * 180 / M_PI;
     s.turn_deg = std::clamp(turn, -kMaxTurnDeg, kMaxTurnDeg);
-    auto [fwd, left] =
-        movement_to_metres(r.at("move").at(0).get<double>(), r.at("move").at(1).get<double>());
+    auto [fwd, left] = movement_to_metres(bounded(r.at("move").at(0), 0, 360, clamped),
+                                          bounded(r.at("move").at(1), 0, 1000, clamped));
     double len = std::hypot(fwd, left);
     if (len > kMaxStepM) fwd *= kMaxStepM / len, left *= kMaxStepM / len;
     s.forward_m = fwd, s.left_m = left;
@@ -90,7 +102,8 @@ std::vector<Signal> parse_spatial(const nlohmann::json& reply, const RoundView& 
                      {"partner_clock_target", clock_text(radians_to_clock(target))},
                      {"turn_deg", s.turn_deg},
                      {"forward_m", fwd},
-                     {"left_m", left}});
+                     {"left_m", left},
+                     {"clamped", clamped}});
   }
   return out;
 }

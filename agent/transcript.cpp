@@ -12,7 +12,7 @@
 #include "core/errors.h"
 #include "core/fs_util.h"
 #include "core/log.h"
-#include "data/audio_io.h"
+#include "data/audio/audio_io.h"
 
 namespace sa::agent {
 namespace {
@@ -115,7 +115,8 @@ Transcript read_transcript(const std::string& path) {
     };
     if (!o.is_object()) throw bad("", "expected an object");
     Word w;
-    std::string speaker = o.value("speaker", "");
+    std::string speaker =
+        o.contains("speaker") && o["speaker"].is_string() ? o["speaker"].get<std::string>() : "";
     if (speaker != "a" && speaker != "b")
       throw bad("speaker", fmt::format("expected a|b, got '{}'", speaker));
     w.speaker = speaker == "b";

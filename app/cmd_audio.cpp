@@ -8,8 +8,8 @@
 #include "core/errors.h"
 #include "core/fs_util.h"
 #include "core/log.h"
-#include "data/audio_features.h"
-#include "data/hdf5_file.h"
+#include "data/audio/audio_features.h"
+#include "data/dataset/hdf5_file.h"
 
 namespace sa::app {
 namespace {

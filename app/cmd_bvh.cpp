@@ -7,9 +7,9 @@
 #include "app/cli_args.h"
 #include "app/commands.h"
 #include "core/errors.h"
-#include "data/bvh.h"
-#include "data/mirror.h"
-#include "data/motion_ops.h"
+#include "data/motion/bvh.h"
+#include "data/motion/mirror.h"
+#include "data/motion/motion_ops.h"
 
 namespace sa::app {
 namespace {

@@ -10,9 +10,9 @@
 #include "app/run_setup.h"
 #include "core/errors.h"
 #include "core/log.h"
-#include "data/adapters.h"
-#include "data/preprocess.h"
-#include "data/synthetic.h"
+#include "data/dataset/adapters.h"
+#include "data/dataset/preprocess.h"
+#include "data/dataset/synthetic.h"
 
 namespace sa::app {
 namespace {

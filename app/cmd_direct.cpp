@@ -11,7 +11,7 @@
 #include "core/errors.h"
 #include "core/fs_util.h"
 #include "core/log.h"
-#include "data/audio_io.h"
+#include "data/audio/audio_io.h"
 
 namespace sa::app {
 

@@ -13,10 +13,10 @@
 #include "core/errors.h"
 #include "core/fs_util.h"
 #include "core/log.h"
-#include "data/audio_features.h"
-#include "data/clip_store.h"
-#include "data/manifest.h"
-#include "data/preprocess.h"
+#include "data/audio/audio_features.h"
+#include "data/dataset/clip_store.h"
+#include "data/dataset/manifest.h"
+#include "data/dataset/preprocess.h"
 #include "infer/dyad_generator.h"
 #include "infer/video.h"
 
@@ -95,7 +95,7 @@ void generate_one(const Config& config, DyadGenerator& generator, const Checkpoi
   write_file_atomic(out + "/rounds.jsonl", round_log);
   if (config.infer.video) {
     render_dyad_video(out + "/video.mp4", dyad.motion[0], dyad.motion[1],
-                      VideoOptions{1280, 540, audio_a, audio_b});
+                      VideoOptions{1280, 720, audio_a, audio_b});
   }
   double seconds = dyad.motion[0].frames / dyad.motion[0].fps;
   log::info("wrote {}: {} frames ({:.1f} s) per person; network {:.1f} s, other {:.1f} s", out,
@@ -158,6 +158,7 @@ int cmd_generate(const Words& words) {
   }
   const std::string split = args.get("split");
   ClipStore store(config.data.store);
+  check_checkpoint_fits_store(meta, checkpoint, store.meta(), config.data.store);
   std::set<std::string> wanted;
   for (int64_t c = 0; c < store.size(); ++c)
     if (store.splits()[c] == split) wanted.insert(store.sessions()[c]);

@@ -7,12 +7,12 @@
 #include <cmath>
 #include <string>
 
-#include "data/bvh.h"
-#include "data/features.h"
-#include "data/mel_features.h"
-#include "data/mirror.h"
-#include "data/motion_ops.h"
-#include "data/wavlm/wavlm_model.h"
+#include "data/audio/mel_features.h"
+#include "data/audio/wavlm/wavlm_model.h"
+#include "data/motion/bvh.h"
+#include "data/motion/features.h"
+#include "data/motion/mirror.h"
+#include "data/motion/motion_ops.h"
 
 namespace sa {
 namespace {

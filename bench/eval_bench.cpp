@@ -9,7 +9,7 @@
 #include <cstdlib>
 #include <random>
 
-#include "data/motion_ops.h"
+#include "data/motion/motion_ops.h"
 #include "eval/fgd.h"
 #include "eval/frechet.h"
 #include "eval/metrics.h"

@@ -9,8 +9,8 @@
 #include <cstdlib>
 
 #include "core/runtime.h"
-#include "data/joint_sets.h"
-#include "data/synthetic.h"
+#include "data/dataset/synthetic.h"
+#include "data/motion/joint_sets.h"
 #include "model/denoiser.h"
 #include "model/prediction.h"
 #include "train/losses.h"

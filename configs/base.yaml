@@ -11,5 +11,6 @@ data:
   stride_frames: 30
   mirror: true
   root_joint: auto  # the features' root: the topmost joint that turns (TWH: b_root), or a name
+  max_length_mismatch_s: 1.0  # audio vs motion length a person may differ by (trimmed, logged)
 train:
   lr: 1.0e-4        # paper "Settings"

@@ -36,12 +36,15 @@ struct DataConfig {
   double test_fraction = 0.1;  // sessions held out for testing
   // Extra left/right joint pairs for mirroring that the name rules do not find.
   std::map<std::string, std::string> mirror_pairs;
-  // The features' root (data/feature_rig.h): auto = the topmost joint whose rotation varies
+  // The features' root (data/motion/feature_rig.h): auto = the topmost joint whose rotation varies
   // over the data; or a joint name.
   std::string root_joint = "auto";
-  // Motion state thresholds when a dataset has no annotations (data/motion_state.h).
+  // Motion state thresholds when a dataset has no annotations (data/motion/motion_state.h).
   double walk_speed = 0.25;  // m/s of horizontal root speed above which a frame is `walk`
   double sit_height = 0.65;  // fraction of the standing hip height below which it is `sit`
+  // A person whose audio and motion durations differ by more than this is refused; within it
+  // the longer one is trimmed to the shorter and the cut is logged.
+  double max_length_mismatch_s = 1.0;
 };
 
 // Audio features (paper appendix "Data Process"); `mel` is the fallback without WavLM weights.
@@ -158,8 +161,10 @@ struct AgentConfig {
   double temperature = 0.0;
   double timeout_s = 120.0;
   double connect_timeout_s = 10.0;
-  int max_retries = 4;        // retries after the first try on 429, 5xx and network errors
-  double retry_base_s = 1.0;  // backoff base: base * 2^attempt, with jitter
+  int max_tokens = 1024;        // every request's completion limit (a reply cut by it is re-asked)
+  double round_budget_s = 300;  // one round's LLM time; over it: no adjustment for that round
+  int max_retries = 4;          // retries after the first try on 429, 5xx and network errors
+  double retry_base_s = 1.0;    // backoff base: base * 2^attempt, with jitter
   double retry_max_s = 30.0;
   std::string mock_file;  // scripted replies for the `mock` backend
   // Ablation switches (paper "Architecture of Social Agent System").

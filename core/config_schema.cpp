@@ -33,6 +33,7 @@ void visit(FieldVisitor& v, DataConfig& c) {
   v.field("root_joint", c.root_joint);
   v.field("walk_speed", c.walk_speed, positive());
   v.field("sit_height", c.sit_height, {0.0, 1.0, true, true});
+  v.field("max_length_mismatch_s", c.max_length_mismatch_s, at_least(0));
 }
 
 void visit(FieldVisitor& v, AudioConfig& c) {
@@ -127,6 +128,8 @@ void visit(FieldVisitor& v, AgentConfig& c) {
   v.field("temperature", c.temperature, between(0, 2));
   v.field("timeout_s", c.timeout_s, positive());
   v.field("connect_timeout_s", c.connect_timeout_s, positive());
+  v.field("max_tokens", c.max_tokens, between(16, 1000000));
+  v.field("round_budget_s", c.round_budget_s, positive());
   v.field("max_retries", c.max_retries, between(0, 100));
   v.field("retry_base_s", c.retry_base_s, at_least(0));
   v.field("retry_max_s", c.retry_max_s, at_least(0));

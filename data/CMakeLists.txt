@@ -3,36 +3,36 @@ pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile)
 pkg_check_modules(SOXR REQUIRED IMPORTED_TARGET soxr)
 
 add_library(sa_data
-  adapters.cpp
-  audio_features.cpp
-  audio_io.cpp
-  bvh_parser.cpp
-  bvh_writer.cpp
-  clip_store.cpp
-  feature_rig.cpp
-  features.cpp
-  fk_torch.cpp
-  joint_sets.cpp
-  hdf5_file.cpp
-  manifest.cpp
-  mel_features.cpp
-  mirror.cpp
-  motion.cpp
-  motion_ops.cpp
-  motion_state.cpp
-  preprocess.cpp
-  rotations.cpp
-  safetensors.cpp
-  synthetic.cpp
-  wavlm/attention.cpp
-  wavlm/encoder_layer.cpp
-  wavlm/feature_encoder.cpp
-  wavlm/feature_projection.cpp
-  wavlm/positional_embedding.cpp
-  wavlm/relative_position_bias.cpp
-  wavlm/wavlm_config.cpp
-  wavlm/wavlm_features.cpp
-  wavlm/wavlm_model.cpp)
+  motion/bvh_parser.cpp
+  motion/bvh_writer.cpp
+  motion/feature_rig.cpp
+  motion/features.cpp
+  motion/fk_torch.cpp
+  motion/joint_sets.cpp
+  motion/mirror.cpp
+  motion/motion.cpp
+  motion/motion_ops.cpp
+  motion/motion_state.cpp
+  motion/rotations.cpp
+  audio/audio_features.cpp
+  audio/audio_io.cpp
+  audio/mel_features.cpp
+  audio/safetensors.cpp
+  audio/wavlm/attention.cpp
+  audio/wavlm/encoder_layer.cpp
+  audio/wavlm/feature_encoder.cpp
+  audio/wavlm/feature_projection.cpp
+  audio/wavlm/positional_embedding.cpp
+  audio/wavlm/relative_position_bias.cpp
+  audio/wavlm/wavlm_config.cpp
+  audio/wavlm/wavlm_features.cpp
+  audio/wavlm/wavlm_model.cpp
+  dataset/adapters.cpp
+  dataset/clip_store.cpp
+  dataset/hdf5_file.cpp
+  dataset/manifest.cpp
+  dataset/preprocess.cpp
+  dataset/synthetic.cpp)
 target_link_libraries(sa_data
   PUBLIC sa_core Eigen3::Eigen
   PRIVATE yaml-cpp nlohmann_json::nlohmann_json PkgConfig::SNDFILE PkgConfig::SOXR)

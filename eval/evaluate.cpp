@@ -11,14 +11,14 @@
 #include "core/fs_util.h"
 #include "core/log.h"
 #include "core/progress.h"
-#include "data/audio_io.h"
-#include "data/bvh.h"
-#include "data/clip_store.h"
-#include "data/manifest.h"
-#include "data/mel_features.h"
-#include "data/mirror.h"
-#include "data/motion_ops.h"
-#include "data/preprocess.h"
+#include "data/audio/audio_io.h"
+#include "data/audio/mel_features.h"
+#include "data/dataset/clip_store.h"
+#include "data/dataset/manifest.h"
+#include "data/dataset/preprocess.h"
+#include "data/motion/bvh.h"
+#include "data/motion/mirror.h"
+#include "data/motion/motion_ops.h"
 #include "eval/fgd.h"
 #include "eval/frechet.h"
 #include "eval/metrics.h"
@@ -209,6 +209,8 @@ std::string markdown(const nlohmann::json& metrics) {
                                       m["ci95"][0].get<double>(), m["ci95"][1].get<double>());
     if (m.contains("ratio_to_real") && m["ratio_to_real"].is_number())
       c += fmt::format(" ({:.2f}× real)", m["ratio_to_real"].get<double>());
+    if (m.contains("split_half") && m["split_half"].is_number())
+      c += fmt::format(" (split-half {:.3f})", m["split_half"].get<double>());
     return c;
   };
   for (const auto& s : metrics["systems"]) {
@@ -340,6 +342,18 @@ Report evaluate(const Config& config, const std::vector<std::string>& generated_
   nlohmann::json& j = report.metrics;
   j["systems"] = nlohmann::json::array();
   nlohmann::json r = score(real, ref, config, skeleton);
+  // The real row's FGD and FDD are 0 by definition (the set against itself) and get no
+  // interval; what two real samples score instead is the split-half noise floor: the clips
+  // of even index against those of odd index.
+  {
+    GaussianStats lat[2], dist[2];
+    for (size_t i = 0; i < real.size(); ++i)
+      lat[i % 2].add(real[i].latents), dist[i % 2].add(real[i].distances);
+    const bool two = real.size() >= 4;
+    r["fgd"]["ci95"] = r["fdd"]["ci95"] = nullptr;
+    r["fgd"]["split_half"] = two ? nlohmann::json(frechet_distance(lat[0], lat[1])) : nullptr;
+    r["fdd"]["split_half"] = two ? nlohmann::json(frechet_distance(dist[0], dist[1])) : nullptr;
+  }
   r["name"] = "real";
   r["dir"] = config.data.manifest;
   j["systems"].push_back(r);

@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "core/config.h"
-#include "data/motion.h"
+#include "data/motion/motion.h"
 
 namespace sa::eval {
 

@@ -9,9 +9,9 @@
 #include "core/fs_util.h"
 #include "core/log.h"
 #include "core/progress.h"
-#include "data/clip_store.h"
-#include "data/mirror.h"
-#include "data/motion_ops.h"
+#include "data/dataset/clip_store.h"
+#include "data/motion/mirror.h"
+#include "data/motion/motion_ops.h"
 #include "model/denoiser.h"
 
 namespace sa::eval {

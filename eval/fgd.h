@@ -1,6 +1,6 @@
 // The FGD feature extractor: a convolutional motion autoencoder over fixed windows of motion
 // features (eval/README.md). Windows of eval.fgd_window frames (hop eval.fgd_hop), each
-// canonicalised to start at the origin facing +X, as motion features (data/features.h),
+// canonicalised to start at the origin facing +X, as motion features (data/motion/features.h),
 // normalised by the training windows' mean and std. Encoder: two temporal convolutions of
 // kernel 4, stride 2 (written as unfold + linear, see model/denoiser.h), SiLU, then a linear
 // map of the flattened result to the latent; decoder: a two-layer MLP back to the window.
@@ -13,8 +13,8 @@
 #include <vector>
 
 #include "core/config.h"
-#include "data/features.h"
-#include "data/motion.h"
+#include "data/motion/features.h"
+#include "data/motion/motion.h"
 
 namespace sa::eval {
 

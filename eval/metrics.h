@@ -7,8 +7,8 @@
 
 #include <vector>
 
-#include "data/joint_sets.h"
-#include "data/motion.h"
+#include "data/motion/joint_sets.h"
+#include "data/motion/motion.h"
 
 namespace sa::eval {
 

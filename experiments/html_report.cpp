@@ -2,11 +2,17 @@
 
 #include <fmt/format.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
 #include "core/errors.h"
 #include "core/fs_util.h"
+#include "core/log.h"
+
+#ifndef SA_SOURCE_DIR
+#define SA_SOURCE_DIR "."
+#endif
 
 namespace sa::exp {
 namespace {
@@ -60,49 +66,68 @@ std::string metrics_table(const nlohmann::json& m) {
       if (v.contains("ratio_to_real") && v["ratio_to_real"].is_number())
         h.insert(h.size() - 5,
                  fmt::format("<br><small>{:.2f}× real</small>", v["ratio_to_real"].get<double>()));
+      if (v.contains("split_half") && v["split_half"].is_number())
+        h.insert(h.size() - 5, fmt::format("<br><small>split-half {:.3f}</small>",
+                                           v["split_half"].get<double>()));
     }
     h += "</tr>";
   }
   h += "</table><p class=note>Means with bootstrap 95% intervals over 5 s clips; the <i>real</i> "
-       "row is the test split "
-       "itself. Parameters: ";
+       "row is the test split itself, so its FGD and FDD are 0 without an interval; its "
+       "<i>split-half</i> figure (even clips against odd clips) is what two real samples score. "
+       "Parameters: ";
   for (const auto& [k, v] : m["parameters"].items())
     h += fmt::format("<code>{}={}</code> ", esc(k), esc(v.dump()));
   return h + "</p>";
 }
 
+// Word labels that would overlap the previous one in their row go to the next row (two per
+// speaker); a word with no free row keeps its bar and shows its text on hover only.
 std::string timeline(const nlohmann::json& signals, const nlohmann::json& words) {
   double duration = 1;
   for (const auto& r : signals.value("rounds", nlohmann::json::array()))
     duration = std::max(duration, r["new_frames"][1].get<double>() / 30.0);
   for (const auto& w : words) duration = std::max(duration, w["end"].get<double>());
-  const double px = 40;  // pixels per second
-  const int W = static_cast<int>(duration * px) + 80, lane = 46;
-  std::string svg =
-      fmt::format("<svg width='{}' height='{}' xmlns='http://www.w3.org/2000/svg' font-size='11'>",
-                  W, 4 * lane + 30);
-  auto x = [&](double t) { return 70 + t * px; };
+  const double px = 40, x0 = 70;  // pixels per second, the time axis' origin
+  const double char_px = 6.4;     // an 11 px sans-serif character, a little generously
+  const int lane = 46, lanes_h = 4 * lane;
+  const int W = static_cast<int>(duration * px + x0 + 10);
+  std::string svg = fmt::format(
+      "<svg id='timeline' width='{}' height='{}' xmlns='http://www.w3.org/2000/svg' "
+      "font-size='11'>",
+      W, lanes_h + 30);
+  auto x = [&](double t) { return x0 + t * px; };
   for (int s = 0; s <= static_cast<int>(duration); ++s)
     svg += fmt::format(
         "<line x1='{0}' y1='0' x2='{0}' y2='{1}' stroke='#eee'/><text x='{0}' y='{2}' "
         "fill='#999'>{3}s</text>",
-        x(s), 4 * lane + 10, 4 * lane + 24, s);
+        x(s), lanes_h + 10, lanes_h + 24, s);
   for (const auto& r : signals.value("rounds", nlohmann::json::array())) {
     double t = r["new_frames"][0].get<double>() / 30.0;
     svg += fmt::format(
         "<line x1='{0}' y1='0' x2='{0}' y2='{1}' stroke='#ccc' stroke-dasharray='3,3'/>", x(t),
-        4 * lane);
+        lanes_h);
   }
   const char* lanes[] = {"A words", "A acts", "B acts", "B words"};
   for (int l = 0; l < 4; ++l)
     svg += fmt::format("<text x='4' y='{}' fill='#333'>{}</text>", l * lane + 26, lanes[l]);
+  double row_end[2][2] = {{-1e9, -1e9}, {-1e9, -1e9}};  // [speaker][row]: where the last label ends
   for (const auto& w : words) {
-    int l = w["speaker"] == "a" ? 0 : 3;
-    double a = w["start"].get<double>(), b = w["end"].get<double>();
+    const int who = w["speaker"] == "a" ? 0 : 1, l = who ? 3 : 0;
+    const double a = w["start"].get<double>(), b = w["end"].get<double>();
+    const std::string text = w["word"].get<std::string>();
+    const double label = x(a) + 1, label_end = label + char_px * text.size() + 3;
+    int row = label >= row_end[who][0] ? 0 : label >= row_end[who][1] ? 1 : -1;
     svg += fmt::format(
-        "<rect x='{}' y='{}' width='{}' height='16' fill='#dde8f5'/><text x='{}' y='{}'>{}</text>",
-        x(a), l * lane + 14, std::max(1.0, (b - a) * px), x(a) + 1, l * lane + 26,
-        esc(w["word"].get<std::string>()));
+        "<g class='word' data-t='{:.3f}'><title>{} {:.2f}–{:.2f} s: {}</title>"
+        "<rect x='{}' y='{}' width='{}' height='30' fill='#dde8f5'/>",
+        a, who ? "B" : "A", a, b, esc(text), x(a), l * lane + 6, std::max(1.0, (b - a) * px));
+    if (row >= 0) {
+      row_end[who][row] = label_end;
+      svg +=
+          fmt::format("<text x='{}' y='{}'>{}</text>", label, l * lane + 18 + 14 * row, esc(text));
+    }
+    svg += "</g>";
   }
   const std::map<std::string, std::string> colour = {
       {"gaze", "#d9534f"}, {"imitate", "#337ab7"}, {"nod", "#5cb85c"}, {"move", "#888"}};
@@ -113,11 +138,15 @@ std::string timeline(const nlohmann::json& signals, const nlohmann::json& words)
     double a = s["start_s"].get<double>(), d = s.value("duration_s", 2.5);
     int dy = (stack[p]++ % 3) * 10;
     svg += fmt::format(
-        "<rect x='{}' y='{}' width='{}' height='9' rx='3' fill='{}' opacity='0.85'><title>{} {} at "
-        "{:.2f} s</title></rect>",
-        x(a), l * lane + 8 + dy, std::max(3.0, d * px),
+        "<rect class='signal' data-t='{:.3f}' x='{}' y='{}' width='{}' height='9' rx='3' "
+        "fill='{}' opacity='0.85'><title>{} {} at {:.2f} s (click to jump)</title></rect>",
+        a, x(a), l * lane + 8 + dy, std::max(3.0, d * px),
         colour.count(type) ? colour.at(type) : "#000", type, s["person"].get<std::string>(), a);
   }
+  svg += fmt::format(
+      "<line id='timeline-cursor' data-px='{}' data-x0='{}' x1='{}' y1='0' x2='{}' y2='{}' "
+      "stroke='#111' stroke-width='1.5'/>",
+      px, x0, x0, x0, lanes_h);
   return svg + "</svg>";
 }
 
@@ -143,6 +172,54 @@ std::string decisions_table(const nlohmann::json& signals) {
   return h + "</table>";
 }
 
+// "</script" inside an inlined script or text block would end it early.
+std::string inline_safe(std::string text) {
+  for (size_t at = 0; (at = text.find("</", at)) != std::string::npos; at += 3)
+    text.replace(at, 2, "<\\/");
+  return text;
+}
+
+std::string viewer_dir(const HtmlReportInputs& in) {
+  if (!in.viewer_dir.empty()) return in.viewer_dir;
+  if (const char* env = std::getenv("SA_VIEWER_DIR"); env && *env) return env;
+  return std::string(SA_SOURCE_DIR) + "/experiments/viewer";
+}
+
+// The 3D viewer: a canvas, its controls, three.js and the viewer script, the two BVH files.
+// Returns "" and sets `why` when it cannot be made.
+std::string viewer(const HtmlReportInputs& in, std::string& why) {
+  const std::string dir = viewer_dir(in), three = dir + "/node_modules/three";
+  const std::string files[] = {
+      three + "/build/three.min.js", three + "/examples/js/loaders/BVHLoader.js",
+      three + "/examples/js/controls/OrbitControls.js", dir + "/viewer.js"};
+  for (const auto& f : files) {
+    if (!fs::is_regular_file(f)) {
+      why = f + " is missing (scripts/setup.sh installs three.js with npm)";
+      return "";
+    }
+  }
+  for (const char* p : {"/person_a.bvh", "/person_b.bvh"}) {
+    if (!fs::is_regular_file(in.generated + p)) {
+      why = in.generated + p + " is missing";
+      return "";
+    }
+  }
+  std::string h = fmt::format(
+      "<h2>The motion in 3D</h2><div id='viewer'><canvas id='view3d' width='960' "
+      "height='540'></canvas><div class='controls'><button id='viewer-play'>play</button> "
+      "<input id='viewer-scrub' type='range' min='0' max='1' step='0.01' value='0'> "
+      "<span id='viewer-time'></span></div><p id='viewer-status' class=note>Drag to orbit, "
+      "scroll to zoom; the video's speech is the clock. Person A orange, person B blue. "
+      "Viewer: three.js {} (MIT), inlined.</p></div>",
+      kThreeVersion);
+  h += "<script type='text/plain' id='bvh-a'>" +
+       inline_safe(read_file(in.generated + "/person_a.bvh")) + "</script>";
+  h += "<script type='text/plain' id='bvh-b'>" +
+       inline_safe(read_file(in.generated + "/person_b.bvh")) + "</script>";
+  for (const auto& f : files) h += "<script>\n" + inline_safe(read_file(f)) + "\n</script>";
+  return h;
+}
+
 }  // namespace
 
 void write_html_report(const std::string& out, const HtmlReportInputs& in) {
@@ -155,7 +232,8 @@ void write_html_report(const std::string& out, const HtmlReportInputs& in) {
       "table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #ccc;padding:4px "
       "8px;font-size:13px;vertical-align:top}"
       ".note{color:#666;font-size:12px}.scroll{overflow-x:auto;border:1px solid "
-      "#eee}</style></head><body>";
+      "#eee}#view3d{width:100%;max-width:960px;border:1px solid #ddd}#viewer-scrub{width:60%}"
+      "#timeline [data-t]{cursor:pointer}</style></head><body>";
   h += "<h1>" + esc(in.title) + "</h1>";
   const auto& agent = signals.value("agent", nlohmann::json::object());
   const auto& layout = signals.value("layout", nlohmann::json::object());
@@ -168,10 +246,19 @@ void write_html_report(const std::string& out, const HtmlReportInputs& in) {
                                       " scene, " + esc(signals["scene"].value("formation", ""))
                                 : "");
   if (fs::is_regular_file(in.generated + "/video.mp4")) {
-    h += "<h2>The conversation</h2><video controls width='100%' src='" +
+    h += "<h2>The conversation</h2><video id='video' controls width='100%' src='" +
          esc(relative(in.generated + "/video.mp4", out)) +
-         "'></video><p class=note>Front and top views of both people; the two speech tracks "
-         "mixed.</p>";
+         "'></video><p class=note>A three-quarter view of both people with the top view inset; "
+         "the two speech tracks mixed.</p>";
+  }
+  // The viewer's canvas under the video, its scripts at the end (they wire up the timeline).
+  std::string why, view = viewer(in, why), scripts;
+  if (view.empty()) {
+    log::warn("report: no 3D viewer: {}", why);
+    h += "<p class=note>No 3D viewer: " + esc(why) + ".</p>";
+  } else {
+    scripts = view.substr(view.find("<script"));
+    h += view.substr(0, view.find("<script"));
   }
   h += "<h2>The director's decisions</h2><p class=note>Rounds (dashed) of 2.5 s; gaze red, "
        "imitation blue, nod green, "
@@ -181,7 +268,7 @@ void write_html_report(const std::string& out, const HtmlReportInputs& in) {
   if (!in.training_curve.empty() && fs::is_regular_file(in.training_curve))
     h += "<h2>Training</h2><img src='" + esc(relative(in.training_curve, out)) + "' width='640'>";
   h += "<p class=note>Outputs: <code>" + esc(in.generated) +
-       "</code> (person_a.bvh, person_b.bvh, signals.json).</p></body></html>\n";
+       "</code> (person_a.bvh, person_b.bvh, signals.json).</p>" + scripts + "</body></html>\n";
   write_file_atomic(out, h);
 }
 

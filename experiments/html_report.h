@@ -1,7 +1,10 @@
-// The quickstart's one-page HTML report: the generated conversation's video, the metrics
-// table (eval/ metrics.json), the training curve, and the director's decisions per round on
-// a timeline (an inline SVG: one lane per person, gaze red, imitation blue, nods green,
-// moves grey, with the trigger words), plus the words of both speakers underneath.
+// The quickstart's one-page HTML report: the generated conversation's video, an interactive
+// 3D viewer of both people's BVH (three.js r147, inlined so the page works offline from
+// file:// and when moved; experiments/viewer/), the metrics table (eval/ metrics.json), the
+// training curve, and the director's decisions per round on a timeline (an inline SVG: one
+// lane per person, gaze red, imitation blue, nods green, moves grey; the words of both
+// speakers in lanes of their own, thinned or stacked so that no label overlaps another, the
+// full text on hover). A cursor follows the playback; clicking a signal or word jumps there.
 #pragma once
 
 #include <string>
@@ -14,7 +17,13 @@ struct HtmlReportInputs {
   std::string training_curve;  // training_curve.png ("" = none)
   std::string transcript;      // the conversation's words ("" = none)
   std::string title = "Social Agent report";
+  // The viewer's assets (viewer.js, node_modules/three): "" = $SA_VIEWER_DIR, else the source
+  // tree's experiments/viewer. Missing: the report has no viewer and says why.
+  std::string viewer_dir;
 };
+
+// The three.js version the viewer inlines (experiments/viewer/package.json).
+constexpr const char* kThreeVersion = "0.147.0";
 
 // Writes `out` (atomically); media are referenced by paths relative to `out`'s folder.
 void write_html_report(const std::string& out, const HtmlReportInputs& in);

@@ -14,8 +14,8 @@
 #include "core/fs_util.h"
 #include "core/log.h"
 #include "core/runtime.h"
-#include "data/clip_store.h"
-#include "data/manifest.h"
+#include "data/dataset/clip_store.h"
+#include "data/dataset/manifest.h"
 #include "experiments/report.h"
 
 namespace sa::exp {

@@ -9,7 +9,7 @@
 #include <string>
 
 #include "core/config.h"
-#include "data/features.h"
+#include "data/motion/features.h"
 #include "infer/round_view.h"
 #include "infer/signals.h"
 #include "train/checkpoint.h"
@@ -23,8 +23,8 @@ struct GeneratedDyad {
   double network_s = 0, other_s = 0;
 };
 
-// Per-frame motion states of each person (0 stand, 1 walk, 2 sit; data/motion_state.h) at the
-// store's fps, e.g. a test session's own (generate --split); an empty track leaves that person
+// Per-frame motion states of each person (0 stand, 1 walk, 2 sit; data/motion/motion_state.h) at
+// the store's fps, e.g. a test session's own (generate --split); an empty track leaves that person
 // to its posture or infer.state. A move signal still makes its round walk.
 struct StateTracks {
   std::vector<int> person[2];

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "core/config.h"
-#include "data/motion.h"
+#include "data/motion/motion.h"
 
 namespace sa {
 

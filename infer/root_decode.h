@@ -1,5 +1,5 @@
 // The root trajectory of a generated window (infer.root_decode). The features carry the root's
-// absolute position and its displacement since the previous frame (data/features.h); the
+// absolute position and its displacement since the previous frame (data/motion/features.h); the
 // network predicts both independently, and the absolute channel, normalised by the corpus'
 // whole range of positions, carries centimetres of frame-to-frame noise that the displacement
 // channel (normalised by its own small std) does not. The modes:
@@ -14,7 +14,7 @@
 
 #include <string>
 
-#include "data/features.h"
+#include "data/motion/features.h"
 
 namespace sa {
 

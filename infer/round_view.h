@@ -9,7 +9,7 @@
 #include <functional>
 #include <vector>
 
-#include "data/motion.h"
+#include "data/motion/motion.h"
 #include "infer/signals.h"
 #include "infer/world.h"
 

@@ -1,5 +1,7 @@
 #include "infer/signals.h"
 
+#include <cmath>
+
 #include <fmt/format.h>
 
 #include "core/errors.h"
@@ -51,16 +53,30 @@ SignalSet read_signals(const std::string& path) {
     throw InputError(fmt::format("{}: not valid JSON: {}", path, e.what()));
   }
   SignalSet set;
+  auto object = [&](const nlohmann::json& o, const std::string& where) {
+    if (!o.is_object())
+      throw InputError(
+          fmt::format("{}: {}: expected an object, got {}", path, where, o.dump().substr(0, 60)));
+  };
   auto number = [&](const nlohmann::json& o, const char* key, const std::string& where,
                     double fallback) {
     if (!o.contains(key)) return fallback;
-    if (!o[key].is_number())
-      throw InputError(
-          fmt::format("{}: {}.{}: expected a number, got {}", path, where, key, o[key].dump()));
+    if (!o[key].is_number() || !std::isfinite(o[key].get<double>()))
+      throw InputError(fmt::format("{}: {}.{}: expected a number, got {}", path, where, key,
+                                   o[key].dump().substr(0, 60)));
     return o[key].get<double>();
   };
+  auto text = [&](const nlohmann::json& o, const char* key, const std::string& where) {
+    if (!o.contains(key)) return std::string();
+    if (!o[key].is_string())
+      throw InputError(fmt::format("{}: {}.{}: expected a string, got {}", path, where, key,
+                                   o[key].dump().substr(0, 60)));
+    return o[key].get<std::string>();
+  };
+  object(j, "the file");
   if (j.contains("layout")) {
     const auto& l = j["layout"];
+    object(l, "layout");
     set.has_layout = true;
     set.layout.theta_deg = number(l, "theta_deg", "layout", 0);
     set.layout.phi_deg = number(l, "phi_deg", "layout", 0);
@@ -70,7 +86,8 @@ SignalSet read_signals(const std::string& path) {
     if (l.contains("posture")) {
       for (int p = 0; p < 2; ++p) {
         const char* who = p ? "b" : "a";
-        std::string v = l["posture"].value(who, "");
+        object(l["posture"], "layout.posture");
+        std::string v = text(l["posture"], who, "layout.posture");
         if (v != "" && v != "stand" && v != "sit")
           throw InputError(
               fmt::format("{}: layout.posture.{}: expected stand|sit, got '{}'", path, who, v));
@@ -83,8 +100,9 @@ SignalSet read_signals(const std::string& path) {
   for (size_t i = 0; i < j["signals"].size(); ++i) {
     const auto& o = j["signals"][i];
     std::string where = fmt::format("signals[{}]", i);
+    object(o, where);
     Signal s;
-    std::string type = o.value("type", "");
+    std::string type = text(o, "type", where);
     if (type == "gaze")
       s.type = SignalType::kGaze;
     else if (type == "nod")
@@ -96,7 +114,7 @@ SignalSet read_signals(const std::string& path) {
     else
       throw InputError(
           fmt::format("{}: {}.type: expected gaze|nod|move|imitate, got '{}'", path, where, type));
-    std::string person = o.value("person", "");
+    std::string person = text(o, "person", where);
     if (person != "a" && person != "b") {
       throw InputError(fmt::format("{}: {}.person: expected a|b, got '{}'", path, where, person));
     }

@@ -2,34 +2,127 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <opencv2/imgproc.hpp>
 
 #include "core/errors.h"
 #include "core/fs_util.h"
-#include "data/audio_io.h"
+#include "data/audio/audio_io.h"
+#include "data/motion/joint_sets.h"
 
 namespace sa {
 namespace {
 
-struct View {
-  int x0, width, height;
-  double cx, cy, scale;  // world units of the panel centre, pixels per metre
-  bool top;              // top view: x right, -z up; front view: x right, y up
-  cv::Point project(const Eigen::Vector3d& p) const {
-    double u = p.x(), v = top ? -p.z() : p.y();
-    return {x0 + width / 2 + static_cast<int>((u - cx) * scale),
-            height / 2 - static_cast<int>((v - cy) * scale)};
+using Vec3 = Eigen::Vector3d;
+
+// The two people's colours (BGR): A orange, B blue, as in the report's 3D viewer.
+const cv::Scalar kColour[2] = {cv::Scalar(46, 87, 228), cv::Scalar(222, 134, 46)};
+
+// A pinhole camera looking from `eye` at `target`, y up.
+struct Camera {
+  Vec3 eye, right, up, forward;
+  double focal = 1, cx = 0, cy = 0;
+  Camera(const Vec3& e, const Vec3& target, double fov_deg, int width, int height) : eye(e) {
+    forward = (target - eye).normalized();
+    right = forward.cross(Vec3::UnitY()).normalized();
+    up = right.cross(forward);
+    focal = 0.5 * height / std::tan(0.5 * fov_deg * M_PI / 180);
+    cx = 0.5 * width, cy = 0.5 * height;
+  }
+  double depth(const Vec3& p) const { return (p - eye).dot(forward); }
+  cv::Point project(const Vec3& p) const {
+    Vec3 d = p - eye;
+    double z = std::max(d.dot(forward), 0.05);
+    return {static_cast<int>(std::lround(cx + focal * d.dot(right) / z)),
+            static_cast<int>(std::lround(cy - focal * d.dot(up) / z))};
+  }
+  // Pixels that `metres` span at point `p`.
+  double pixels(double metres, const Vec3& p) const {
+    return focal * metres / std::max(depth(p), 0.05);
   }
 };
 
-void draw_person(cv::Mat& img, const View& view, const std::vector<Eigen::Vector3d>& pos,
-                 const Skeleton& s, const cv::Scalar& color) {
-  for (int j = 1; j < s.size(); ++j) {
-    cv::line(img, view.project(pos[j]), view.project(pos[s.parents[j]]), color, 3, cv::LINE_AA);
+// Centred moving average over +-`half` frames (edges use what they have): the camera moves
+// smoothly with the pair instead of shaking with every step.
+std::vector<Vec3> smooth(const std::vector<Vec3>& v, int half) {
+  std::vector<Vec3> out(v.size());
+  for (size_t i = 0; i < v.size(); ++i) {
+    Vec3 sum = Vec3::Zero();
+    int n = 0;
+    for (int k = -half; k <= half; ++k) {
+      long j = static_cast<long>(i) + k;
+      if (j < 0 || j >= static_cast<long>(v.size())) continue;
+      sum += v[j], ++n;
+    }
+    out[i] = sum / n;
   }
-  for (const auto& p : pos) cv::circle(img, view.project(p), 3, color, -1, cv::LINE_AA);
+  return out;
+}
+
+void draw_floor(cv::Mat& img, const Camera& cam, const Vec3& centre) {
+  const double half = 6, step = 0.5;
+  const double x0 = std::round(centre.x() / step) * step, z0 = std::round(centre.z() / step) * step;
+  for (double d = -half; d <= half + 1e-9; d += step) {
+    const bool major = std::fmod(std::abs(d + x0), 1.0) < 1e-6;
+    const cv::Scalar c = major ? cv::Scalar(200, 200, 200) : cv::Scalar(225, 225, 225);
+    const Vec3 lines[2][2] = {{{x0 + d, 0, z0 - half}, {x0 + d, 0, z0 + half}},
+                              {{x0 - half, 0, z0 + d}, {x0 + half, 0, z0 + d}}};
+    for (const auto& l : lines) {
+      // Clip to the part in front of the camera.
+      Vec3 p = l[0], q = l[1];
+      double dp = cam.depth(p), dq = cam.depth(q);
+      if (dp < 0.2 && dq < 0.2) continue;
+      if (dp < 0.2) p = p + (q - p) * ((0.2 - dp) / (dq - dp));
+      if (dq < 0.2) q = q + (p - q) * ((0.2 - dq) / (dp - dq));
+      cv::line(img, cam.project(p), cam.project(q), c, 1, cv::LINE_AA);
+    }
+  }
+}
+
+// A translucent disc on the floor under the body: where the person stands (a contact mark).
+void draw_contact(cv::Mat& img, const Camera& cam, const Vec3& root, const cv::Scalar& colour) {
+  std::vector<cv::Point> ring;
+  for (int k = 0; k < 32; ++k) {
+    double a = 2 * M_PI * k / 32;
+    ring.push_back(cam.project({root.x() + 0.3 * std::cos(a), 0, root.z() + 0.3 * std::sin(a)}));
+  }
+  cv::Mat overlay = img.clone();
+  cv::fillConvexPoly(overlay, ring, colour * 0.55 + cv::Scalar(110, 110, 110), cv::LINE_AA);
+  cv::addWeighted(overlay, 0.45, img, 0.55, 0, img);
+}
+
+void draw_body(cv::Mat& img, const Camera& cam, const std::vector<Vec3>& pos, const Skeleton& s,
+               int head, const cv::Scalar& colour) {
+  for (int j = 1; j < s.size(); ++j) {
+    const Vec3 mid = 0.5 * (pos[j] + pos[s.parents[j]]);
+    const int thick = std::max(2, static_cast<int>(std::lround(cam.pixels(0.06, mid))));
+    cv::line(img, cam.project(pos[j]), cam.project(pos[s.parents[j]]), colour, thick, cv::LINE_AA);
+  }
+  const int r = std::max(4, static_cast<int>(std::lround(cam.pixels(0.11, pos[head]))));
+  cv::circle(img, cam.project(pos[head]), r, colour, -1, cv::LINE_AA);
+  cv::circle(img, cam.project(pos[head]), r, cv::Scalar(40, 40, 40), 1, cv::LINE_AA);
+}
+
+// The top view inset: both people from above (x right, -z up), 3 m across its height.
+void draw_top(cv::Mat& img, const cv::Rect& box, const std::vector<Vec3>* pos,
+              const Skeleton* skeleton, const Vec3& centre) {
+  cv::Mat roi = img(box);
+  roi.setTo(cv::Scalar(245, 245, 245));
+  cv::rectangle(img, box, cv::Scalar(150, 150, 150), 1);
+  const double scale = box.height / 3.0;
+  auto at = [&](const Vec3& p) {
+    return cv::Point(box.x + box.width / 2 + static_cast<int>((p.x() - centre.x()) * scale),
+                     box.y + box.height / 2 + static_cast<int>((p.z() - centre.z()) * scale));
+  };
+  for (int p = 0; p < 2; ++p) {
+    for (int j = 1; j < skeleton[p].size(); ++j)
+      cv::line(img, at(pos[p][j]), at(pos[p][skeleton[p].parents[j]]), kColour[p], 2, cv::LINE_AA);
+  }
+  cv::putText(img, "top", {box.x + 6, box.y + 18}, cv::FONT_HERSHEY_SIMPLEX, 0.5,
+              cv::Scalar(60, 60, 60), 1, cv::LINE_AA);
 }
 
 std::string mix_audio(const VideoOptions& o, const std::string& dir) {
@@ -51,13 +144,30 @@ std::string mix_audio(const VideoOptions& o, const std::string& dir) {
 
 void render_dyad_video(const std::string& path, const Motion& a, const Motion& b,
                        const VideoOptions& o) {
-  auto pa = world_positions(a), pb = world_positions(b);
-  const int J = a.joints(), frames = std::min(a.frames, b.frames);
-  // The camera follows the pair's midpoint at a fixed scale: 3 m across the panel height.
-  const int half = o.width / 2;
-  const double scale = std::min(half, o.height) / 3.0;
-  View front{0, half, o.height, 0, 0.9, scale, false};
-  View top{half, half, o.height, 0, 0, scale, true};
+  const Motion* m[2] = {&a, &b};
+  std::vector<Vec3> pos[2] = {world_positions(a), world_positions(b)};
+  const int frames = std::min(a.frames, b.frames);
+  const int J[2] = {a.joints(), b.joints()};
+  const int head[2] = {joint_sets(a.skeleton).head, joint_sets(b.skeleton).head};
+  // The camera: at three-quarters, on one side of the line between the two (the same side for
+  // the whole clip), aimed at their midpoint, far enough to frame their widest separation;
+  // the midpoint and the line are smoothed over 2 s.
+  std::vector<Vec3> mid(frames), line(frames);
+  double widest = 0.5;
+  for (int f = 0; f < frames; ++f) {
+    Vec3 ra = pos[0][f * J[0]], rb = pos[1][f * J[1]];
+    mid[f] = 0.5 * (ra + rb);
+    mid[f].y() = 0;
+    line[f] = Vec3(rb.x() - ra.x(), 0, rb.z() - ra.z());
+    widest = std::max(widest, line[f].norm());
+  }
+  const int half_window = static_cast<int>(a.fps);
+  mid = smooth(mid, half_window);
+  line = smooth(line, half_window);
+  const double fov = 40, distance = std::max(3.2, 1.25 * widest + 2.2);
+  const Skeleton skeletons[2] = {a.skeleton, b.skeleton};
+  cv::Mat img(o.height, o.width, CV_8UC3);
+  const cv::Rect inset(o.width - 250, o.height - 200, 240, 190);
   std::string tmp_dir = path + ".parts";
   std::filesystem::create_directories(tmp_dir);
   std::string audio = mix_audio(o, tmp_dir);
@@ -71,23 +181,27 @@ void render_dyad_video(const std::string& path, const Motion& a, const Motion& b
         audio.empty() ? "" : "-c:a aac", out);
     FILE* pipe = popen(cmd.c_str(), "w");
     if (!pipe) throw InputError("video: cannot start ffmpeg");
-    cv::Mat img(o.height, o.width, CV_8UC3);
     for (int f = 0; f < frames; ++f) {
-      img.setTo(cv::Scalar(250, 250, 250));
-      cv::line(img, {half, 0}, {half, o.height}, cv::Scalar(180, 180, 180), 1);
-      std::vector<Eigen::Vector3d> fa(pa.begin() + f * J, pa.begin() + (f + 1) * J),
-          fb(pb.begin() + f * J, pb.begin() + (f + 1) * J);
-      Eigen::Vector3d mid = 0.5 * (fa[0] + fb[0]);
-      front.cx = mid.x();
-      top.cx = mid.x(), top.cy = -mid.z();
-      for (const View* v : {&front, &top}) {
-        draw_person(img, *v, fa, a.skeleton, cv::Scalar(200, 110, 30));
-        draw_person(img, *v, fb, b.skeleton, cv::Scalar(60, 160, 60));
-      }
-      cv::putText(img, fmt::format("front   {:.2f} s", f / a.fps), {12, 26},
-                  cv::FONT_HERSHEY_SIMPLEX, 0.7, cv::Scalar(40, 40, 40), 1);
-      cv::putText(img, "top (A blue, B green)", {half + 12, 26}, cv::FONT_HERSHEY_SIMPLEX, 0.7,
-                  cv::Scalar(40, 40, 40), 1);
+      Vec3 across = line[f].norm() > 1e-6 ? line[f].normalized() : Vec3::UnitX();
+      Vec3 side(-across.z(), 0, across.x());
+      Vec3 eye = mid[f] + distance * (0.82 * side + 0.38 * across);
+      eye.y() = 1.7 + 0.12 * distance;
+      Camera cam(eye, mid[f] + Vec3(0, 0.85, 0), fov, o.width, o.height);
+      img.setTo(cv::Scalar(242, 244, 244));
+      draw_floor(img, cam, mid[f]);
+      std::vector<Vec3> now[2];
+      for (int p = 0; p < 2; ++p)
+        now[p].assign(pos[p].begin() + f * J[p], pos[p].begin() + (f + 1) * J[p]);
+      for (int p = 0; p < 2; ++p) draw_contact(img, cam, now[p][0], kColour[p]);
+      // The farther person first, so the nearer one is drawn over them.
+      int order[2] = {0, 1};
+      if (cam.depth(now[0][0]) < cam.depth(now[1][0])) std::swap(order[0], order[1]);
+      for (int p : order) draw_body(img, cam, now[p], m[p]->skeleton, head[p], kColour[p]);
+      draw_top(img, inset, now, skeletons, mid[f]);
+      cv::putText(img, fmt::format("{:.2f} s", f / a.fps), {14, 30}, cv::FONT_HERSHEY_SIMPLEX, 0.8,
+                  cv::Scalar(40, 40, 40), 2, cv::LINE_AA);
+      cv::putText(img, "A", {14, 62}, cv::FONT_HERSHEY_SIMPLEX, 0.8, kColour[0], 2, cv::LINE_AA);
+      cv::putText(img, "B", {40, 62}, cv::FONT_HERSHEY_SIMPLEX, 0.8, kColour[1], 2, cv::LINE_AA);
       fwrite(img.data, 1, img.total() * img.elemSize(), pipe);
     }
     int rc = pclose(pipe);

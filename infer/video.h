@@ -1,16 +1,19 @@
-// A video of both people as skeletons, a front and a top view side by side, with the two
-// audio tracks mixed and muxed by ffmpeg.
+// A video of both people: a perspective camera at three-quarters, perpendicular to the line
+// between them and far enough to frame both for the whole clip (its aim and side smoothed
+// over 2 s), a floor grid with a contact mark under each person, thick bones, A orange and B
+// blue with their heads marked, the top view as an inset; the two audio tracks mixed and
+// muxed by ffmpeg.
 #pragma once
 
 #include <string>
 
-#include "data/motion.h"
+#include "data/motion/motion.h"
 
 namespace sa {
 
 struct VideoOptions {
-  int width = 1280, height = 540;  // both panels together
-  std::string audio_a, audio_b;    // mixed into the sound track when given
+  int width = 1280, height = 720;
+  std::string audio_a, audio_b;  // mixed into the sound track when given
 };
 
 // Writes `path` (an .mp4) atomically; throws InputError when ffmpeg fails or is missing.

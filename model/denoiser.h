@@ -17,7 +17,7 @@
 namespace sa {
 
 struct DenoiserOptions {
-  int motion_dim = 0;  // D = 3J + 6 (data/features.h)
+  int motion_dim = 0;  // D = 3J + 6 (data/motion/features.h)
   int audio_dim = 0;   // A per speaker
   ModelConfig model;   // sizes; defaults are the paper's
 };

@@ -18,21 +18,24 @@ function(sa_add_test_suite name)
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main)
   sa_test_target(${name})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 ${ARG_PROPERTIES})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+                       PROPERTIES TIMEOUT 300 LABELS ${name} ${ARG_PROPERTIES})
 endfunction()
 
 sa_add_test_suite(test_core
   SOURCES core/config_loader_test.cpp core/fs_util_test.cpp core/progress_test.cpp
   LIBS sa_core)
 sa_add_test_suite(test_app
-  SOURCES app/cli_test.cpp app/cli_args_test.cpp
+  SOURCES app/cli_test.cpp app/cli_args_test.cpp app/hostile_input_test.cpp
   LIBS sa_app)
 sa_add_test_suite(test_data
-  SOURCES data/rotations_test.cpp data/bvh_parser_test.cpp data/bvh_writer_test.cpp
-          data/motion_test.cpp data/fk_torch_test.cpp data/audio_test.cpp
-          data/manifest_test.cpp data/preprocess_test.cpp data/feature_rig_test.cpp
-          data/wavlm/wavlm_reference_test.cpp data/wavlm/relative_position_bias_test.cpp
-          data/wavlm/wavlm_model_test.cpp data/synthetic_test.cpp
+  SOURCES data/motion/rotations_test.cpp data/motion/bvh_parser_test.cpp
+          data/motion/bvh_writer_test.cpp data/motion/motion_test.cpp data/motion/fk_torch_test.cpp
+          data/motion/feature_rig_test.cpp
+          data/audio/audio_test.cpp data/audio/wavlm/wavlm_reference_test.cpp
+          data/audio/wavlm/relative_position_bias_test.cpp data/audio/wavlm/wavlm_model_test.cpp
+          data/dataset/manifest_test.cpp data/dataset/preprocess_test.cpp
+          data/dataset/synthetic_test.cpp
   LIBS sa_data sa_train nlohmann_json::nlohmann_json)
 sa_use_torch_pch(test_data)
 

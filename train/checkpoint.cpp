@@ -9,6 +9,7 @@
 #include "core/errors.h"
 #include "core/fs_util.h"
 #include "core/runtime.h"
+#include "data/motion/features.h"
 
 namespace sa {
 
@@ -117,6 +118,29 @@ CheckpointMeta read_meta(torch::serialize::InputArchive& archive, const std::str
     throw InputError(fmt::format("{}: not a socialagent training checkpoint ({})", path,
                                  first_line(e.what_without_backtrace())));
   }
+  const StoreMeta& st = meta.store;
+  const size_t J = st.joint_names.size();
+  const int D = feature_dim(static_cast<int>(J), static_cast<int>(st.translated.size()));
+  std::string bad;
+  if (J == 0)
+    bad = "no joints";
+  else if (st.parents.size() != J)
+    bad = fmt::format("{} parents for {} joints", st.parents.size(), J);
+  else if (st.offsets.size() != 3 * J)
+    bad = fmt::format("{} offset values for {} joints", st.offsets.size(), J);
+  else if (meta.motion_dim != D)
+    bad = fmt::format("motion_dim {} where {} joints ({} translated) give {}", meta.motion_dim, J,
+                      st.translated.size(), D);
+  else if (meta.motion_mean.size() != size_t(D) || meta.motion_std.size() != size_t(D))
+    bad = fmt::format("normalisation of {} and {} values for {} features", meta.motion_mean.size(),
+                      meta.motion_std.size(), D);
+  else if (meta.audio_dim <= 0 || st.fps <= 0 || st.clip_frames <= 0)
+    bad =
+        fmt::format("audio_dim {}, fps {}, clip_frames {}", meta.audio_dim, st.fps, st.clip_frames);
+  for (size_t k = 0; bad.empty() && k < st.translated.size(); ++k)
+    if (st.translated[k] < 0 || size_t(st.translated[k]) >= J)
+      bad = fmt::format("translated joint {} of {}", st.translated[k], J);
+  if (!bad.empty()) throw InputError(fmt::format("{}: inconsistent checkpoint: {}", path, bad));
   return meta;
 }
 
@@ -176,6 +200,34 @@ bool load_sampling_weights(const std::string& path, Denoiser& model, bool prefer
                                  std::string(e.what_without_backtrace()).substr(0, 120)));
   }
   return false;
+}
+
+void check_checkpoint_fits_store(const CheckpointMeta& meta, const std::string& checkpoint,
+                                 const StoreMeta& store, const std::string& store_path) {
+  const StoreMeta& c = meta.store;
+  auto names = [](const StoreMeta& m) {
+    std::string s;
+    for (size_t j = 0; j < m.joint_names.size() && j < 4; ++j)
+      s += (j ? ", " : "") + m.joint_names[j];
+    return fmt::format("{} joints: {}{}", m.joint_names.size(), s,
+                       m.joint_names.size() > 4 ? ", ..." : "");
+  };
+  std::string what;
+  if (c.joint_names != store.joint_names)
+    what = fmt::format("another skeleton ({} against {})", names(c), names(store));
+  else if (c.translated != store.translated)
+    what = fmt::format("other translated joints ({} against {})", c.translated.size(),
+                       store.translated.size());
+  else if (meta.motion_dim != store.motion_dim)
+    what = fmt::format("{} motion features against {}", meta.motion_dim, store.motion_dim);
+  else if (meta.audio_dim != store.audio_dim || meta.audio_features != store.audio_features)
+    what = fmt::format("audio '{}' ({}) against '{}' ({})", meta.audio_features, meta.audio_dim,
+                       store.audio_features, store.audio_dim);
+  else if (c.fps != store.fps)
+    what = fmt::format("{} fps against {}", c.fps, store.fps);
+  if (!what.empty())
+    throw InputError(
+        fmt::format("{}: trained on {} than the store {}", checkpoint, what, store_path));
 }
 
 }  // namespace sa

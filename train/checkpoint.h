@@ -7,7 +7,7 @@
 #include <optional>
 #include <string>
 
-#include "data/clip_store.h"
+#include "data/dataset/clip_store.h"
 #include "model/denoiser.h"
 
 namespace sa {
@@ -33,7 +33,13 @@ CheckpointMeta load_checkpoint(const std::string& path, Denoiser& model,
 // else the trained ones. Returns true when the EMA weights were loaded.
 bool load_sampling_weights(const std::string& path, Denoiser& model, bool prefer_ema);
 
-// Only the meta (to build a model of the right shape before loading).
+// Only the meta (to build a model of the right shape before loading). Its sizes are checked
+// against each other (joints, parents, offsets, feature width, normalisation).
 CheckpointMeta read_checkpoint_meta(const std::string& path);
+
+// Throws InputError naming both files when the checkpoint was trained on another skeleton,
+// feature layout, audio features or frame rate than the store's.
+void check_checkpoint_fits_store(const CheckpointMeta& meta, const std::string& checkpoint,
+                                 const StoreMeta& store, const std::string& store_path);
 
 }  // namespace sa

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "data/clip_store.h"
+#include "data/dataset/clip_store.h"
 
 namespace sa {
 

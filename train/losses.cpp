@@ -2,7 +2,7 @@
 
 #include <torch/torch.h>
 
-#include "data/fk_torch.h"
+#include "data/motion/fk_torch.h"
 
 namespace sa {
 

@@ -9,14 +9,14 @@
 #include <string>
 
 #include "core/config.h"
-#include "data/motion.h"
+#include "data/motion/motion.h"
 
 namespace sa {
 
 struct AuxLossContext {
   Skeleton skeleton;
   at::Tensor mean, std;    // [D] the normalisation
-  int foot[2] = {-1, -1};  // joint indices of the feet (data/joint_sets.h); -1: no foot loss
+  int foot[2] = {-1, -1};  // joint indices of the feet (data/motion/joint_sets.h); -1: no foot loss
   double fps = 30;
   // Contact: the data's foot moves slower than this (m/s) and lies within contact_height_m of
   // its lowest point in the clip.

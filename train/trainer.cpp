@@ -15,8 +15,8 @@
 #include "core/fs_util.h"
 #include "core/log.h"
 #include "core/progress.h"
-#include "data/audio_features.h"
-#include "data/joint_sets.h"
+#include "data/audio/audio_features.h"
+#include "data/motion/joint_sets.h"
 #include "train/checkpoint.h"
 #include "train/losses.h"
 #include "train/lr_schedule.h"
@@ -219,6 +219,7 @@ TrainResult train_model(const Config& cfg, const std::string& run_dir, const Tra
   const std::string ckpt_dir = run_dir + "/checkpoints", last = ckpt_dir + "/last.pt";
   int64_t step = 0;
   if (options.resume && fs::exists(last)) {
+    check_checkpoint_fits_store(read_checkpoint_meta(last), last, meta, cfg.data.store);
     CheckpointMeta m = load_checkpoint(last, model, &optimizer, ema ? &*ema : nullptr);
     step = m.step;
     log::info("resumed from {} at step {}", last, step);

@@ -189,6 +189,56 @@ TEST(LlmClient, SchemaInvalidTwiceFallsBackToNoAdjustment) {
   EXPECT_EQ(server.requests().size(), 4u);
 }
 
+// Every request carries agent.max_tokens; a reply the server cut at that limit
+// (finish_reason "length") is re-asked once with a request for a shorter answer.
+TEST(LlmClient, RequestsCarryMaxTokensAndACutReplyIsReaskedOnce) {
+  int n = 0;
+  test::HttpTestServer server([&n](const test::HttpRequest&) {
+    if (n++ == 0) {
+      nlohmann::json j = nlohmann::json::parse(completion(R"({"look":"partner","seconds":1.0})"));
+      j["choices"][0]["message"]["content"] =
+          "{\"look\":\"partner\",\"seconds\":1.0,\"why\":\"aaaa";
+      j["choices"][0]["finish_reason"] = "length";
+      return test::HttpReply{200, j.dump()};
+    }
+    return test::HttpReply{200, completion(R"({"look":"away","seconds":0.5})")};
+  });
+  Fixture f(server.url());
+  f.config.max_tokens = 333;
+  LlmClient client = f.client();
+  LlmResult r = client.ask(request());
+  ASSERT_TRUE(r.ok) << r.error;
+  EXPECT_EQ(r.value["look"], "away");
+  auto reqs = server.requests();
+  ASSERT_EQ(reqs.size(), 2u);
+  for (const auto& q : reqs) EXPECT_EQ(nlohmann::json::parse(q.body)["max_tokens"], 333);
+  auto second = nlohmann::json::parse(reqs[1].body)["messages"];
+  ASSERT_EQ(second.size(), 4u);
+  EXPECT_NE(second[3]["content"].get<std::string>().find("cut off"), std::string::npos);
+  EXPECT_EQ(client.usage()["gaze_predictor"].reasks, 1);
+}
+
+// A request's deadline (the round's LLM budget) ends its tries: no try starts after it and
+// the one in flight times out at it, whatever agent.timeout_s says.
+TEST(LlmClient, DeadlineBoundsTriesAndTimeouts) {
+  test::HttpTestServer server([](const test::HttpRequest&) {
+    return test::HttpReply{200, completion(R"({"look":"partner","seconds":1.0})"), {}, 30.0};
+  });
+  Fixture f(server.url());
+  f.config.timeout_s = 20;
+  f.config.max_retries = 4;
+  LlmClient client = f.client();
+  LlmRequest req = request();
+  req.deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(400);
+  auto t0 = std::chrono::steady_clock::now();
+  LlmResult r = client.ask(req);
+  double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_FALSE(r.ok);
+  EXPECT_LT(took, 2.0);
+  EXPECT_GE(took, 0.35);
+  EXPECT_NE(r.error.find("budget"), std::string::npos) << r.error;
+}
+
 TEST(LlmClient, CacheAnswersRepeatedCallWithoutRequest) {
   test::HttpTestServer server([](const test::HttpRequest&) {
     return test::HttpReply{200, completion(R"({"look":"partner","seconds":2.5})")};

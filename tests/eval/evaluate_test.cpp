@@ -9,11 +9,11 @@
 #include <random>
 
 #include "core/config.h"
-#include "data/bvh.h"
-#include "data/motion_ops.h"
-#include "data/preprocess.h"
+#include "data/dataset/preprocess.h"
+#include "data/motion/bvh.h"
+#include "data/motion/motion_ops.h"
 #include "eval/fgd.h"
-#include "tests/data/dataset_fixtures.h"
+#include "tests/data/dataset/dataset_fixtures.h"
 #include "tests/test_utils.h"
 
 namespace sa::eval {

@@ -9,9 +9,9 @@
 #include <cmath>
 #include <random>
 
-#include "data/joint_sets.h"
+#include "data/motion/joint_sets.h"
 #include "eval/frechet.h"
-#include "tests/data/motion_fixtures.h"
+#include "tests/data/motion/motion_fixtures.h"
 
 namespace sa::eval {
 namespace {

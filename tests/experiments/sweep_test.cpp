@@ -13,8 +13,8 @@
 #include <thread>
 
 #include "core/config.h"
-#include "data/preprocess.h"
-#include "data/synthetic.h"
+#include "data/dataset/preprocess.h"
+#include "data/dataset/synthetic.h"
 #include "eval/fgd.h"
 #include "tests/test_utils.h"
 #include "train/trainer.h"

@@ -8,8 +8,8 @@
 
 #include "core/config.h"
 #include "core/fs_util.h"
-#include "data/preprocess.h"
-#include "tests/data/dataset_fixtures.h"
+#include "data/dataset/preprocess.h"
+#include "tests/data/dataset/dataset_fixtures.h"
 #include "train/trainer.h"
 
 namespace sa::test {

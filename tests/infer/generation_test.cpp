@@ -8,12 +8,13 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "data/audio_features.h"
-#include "data/bvh.h"
-#include "data/mel_features.h"
-#include "data/preprocess.h"
+#include "data/audio/audio_features.h"
+#include "data/audio/mel_features.h"
+#include "data/dataset/preprocess.h"
+#include "data/motion/bvh.h"
 #include "infer/dyad_generator.h"
 #include "infer/world.h"
+#include "tests/agent/http_test_server.h"
 #include "tests/infer/fixture_model.h"
 
 namespace sa {
@@ -247,6 +248,111 @@ TEST_F(Generation, DirectorDrivesGenerationAndItsDirectionReplays) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   SignalSet replayed = read_signals(*dir_ / "replayed/signals.json");
   EXPECT_EQ(replayed.signals.size(), planned.signals.size());
+}
+
+// The openai backend through the CLI against an OpenAI-compatible server on 127.0.0.1 that
+// answers each module with a schema-valid reply and null token counts (as llama.cpp's server
+// does): `direct` and `generate` both exit 0 with the backend's signals and usage.
+TEST_F(Generation, OpenAiBackendThroughTheCliExitsZero) {
+  const nlohmann::json replies = nlohmann::json::parse(R"({
+    "dialogue_analyzer": {"scenario":"a chat","relationship":"friends","closeness":"friendly",
+      "power":"equal","formality":"informal","emotion":{"a":"calm","b":"calm"},
+      "character":{"a":"warm","b":"warm"}},
+    "spatial_planner": {"reasoning":"","formation":"vis_a_vis","b_from_a":"front",
+      "a_from_b":"front","b_clock":[12,0],"a_clock":[12,0],"distance_class":"social",
+      "distance_cm":120,"posture_a":"stand","posture_b":"stand"},
+    "spatial_predictor": {"reasoning":"","formation":"vis_a_vis",
+      "a":{"adjust":false,"partner_direction":"front","partner_clock":[12,0],"move":[0,0]},
+      "b":{"adjust":false,"partner_direction":"front","partner_clock":[12,0],"move":[0,0]}},
+    "gesture_sync": {"reasoning":"","synchrony":"meshing","initiator":"a","responder":"b",
+      "trigger":"Yeah"},
+    "gaze_predictor": {"reasoning":"","a":{"action":"none","duration":"short","trigger":""},
+      "b":{"action":"look_at_partner","duration":"medium","trigger":"Hey"}},
+    "decision_integrator": {"reasoning":"","a":{"spatial":true,"gesture":true,"gaze":true},
+      "b":{"spatial":true,"gesture":true,"gaze":true}}})");
+  test::HttpTestServer server([&replies](const test::HttpRequest& req) {
+    auto body = nlohmann::json::parse(req.body);
+    const std::string module = body["response_format"]["json_schema"]["name"];
+    nlohmann::json j = {
+        {"choices",
+         {{{"index", 0},
+           {"message", {{"role", "assistant"}, {"content", replies.at(module).dump()}}},
+           {"finish_reason", "stop"}}}},
+        {"usage", {{"prompt_tokens", nullptr}, {"completion_tokens", 12}}}};
+    return test::HttpReply{200, j.dump()};
+  });
+  std::string cfg = *dir_ / "gen_openai.yaml";
+  Config c = *config_;
+  c.infer.video = false;
+  c.agent.backend = "openai";
+  c.agent.base_url = server.url() + "/v1";
+  c.agent.cache = false;
+  test::write_text(cfg, dump_config(c));
+  test::write_text(*dir_ / "words_openai.json", R"([
+    {"speaker":"a","word":"Hey","start":0.3,"end":0.6},{"speaker":"a","word":"there","start":0.6,"end":1.0},
+    {"speaker":"b","word":"Yeah","start":5.2,"end":5.6},{"speaker":"b","word":"sure","start":5.6,"end":5.9}])");
+  auto r = test::run_shell(test::cli() + " direct --config " + cfg + " --transcript " +
+                           (*dir_ / "words_openai.json") + " --duration 8 --out " +
+                           (*dir_ / "openai_direction.json"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  auto j = nlohmann::json::parse(test::read_text(*dir_ / "openai_direction.json"));
+  EXPECT_EQ(j["agent"]["backend"], "openai");
+  EXPECT_GE(j["agent"]["usage"]["gaze_predictor"]["completion_tokens"].get<int>(), 12);
+  EXPECT_FALSE(j["signals"].empty());
+  r = test::run_shell(test::cli() + " generate --config " + cfg + " --audio-a " +
+                      (*data_ + "/s00_a.wav") + " --audio-b " + (*data_ + "/s00_b.wav") +
+                      " --transcript " + (*dir_ / "words_openai.json") + " --seed 3 --out " +
+                      (*dir_ / "gen_openai"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  j = nlohmann::json::parse(test::read_text(*dir_ / "gen_openai/signals.json"));
+  EXPECT_EQ(j["agent"]["backend"], "openai");
+  EXPECT_GT(server.requests().size(), 10u);
+}
+
+// The report a reader opens: generated with video, then loaded in headless Chromium
+// (tests/experiments/report_browser.mjs): no console error, the 3D viewer drawing both people,
+// the video with audio and video tracks, no overlapping word labels. SA_REPORT_DIR=DIR keeps
+// the run (report.html, gen_report/, viewer.png) there.
+TEST_F(Generation, ReportOpensInHeadlessChromiumWithBothPeopleDrawn) {
+  const std::string viewer = std::string(SA_SOURCE_DIR) + "/experiments/viewer/node_modules";
+  if (!std::filesystem::exists("/usr/bin/chromium") ||
+      !std::filesystem::exists(viewer + "/puppeteer-core") ||
+      test::run_shell("node --version").exit_code != 0)
+    GTEST_SKIP() << "no chromium, node or experiments/viewer/node_modules (scripts/setup.sh "
+                    "installs them): the browser test did not run";
+  const char* keep = std::getenv("SA_REPORT_DIR");
+  const std::string dir = keep ? std::string(keep) : (*dir_ / "report");
+  std::filesystem::create_directories(dir);
+  std::string cfg = dir + "/gen_report.yaml";
+  Config c = *config_;
+  c.infer.video = true;
+  test::write_text(cfg, dump_config(c));
+  std::string words = dir + "/words_report.json";
+  std::string w = "[";
+  for (int i = 0; i < 40; ++i)  // dense speech: 40 words in 8 s, some long
+    w += fmt::format("{}{{\"speaker\":\"{}\",\"word\":\"{}\",\"start\":{},\"end\":{}}}",
+                     i ? "," : "", i % 7 < 4 ? "a" : "b", i % 5 ? "word" : "conversationally",
+                     0.2 * i, 0.2 * i + 0.18);
+  test::write_text(words, w + "]");
+  std::string out = dir + "/gen_report";
+  auto r = test::run_shell(test::cli() + " generate --config " + cfg + " --audio-a " +
+                           (*data_ + "/s00_a.wav") + " --audio-b " + (*data_ + "/s00_b.wav") +
+                           " --transcript " + words + " --seed 3 --out " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  r = test::run_shell(test::cli() + " report --generated " + out + " --transcript " + words +
+                      " --out " + dir + "/report.html");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  r = test::run_shell("node " + std::string(SA_SOURCE_DIR) +
+                      "/tests/experiments/report_browser.mjs " + dir + "/report.html " + dir +
+                      "/viewer.png");
+  std::printf("%s\n", r.output.c_str());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  auto j = nlohmann::json::parse(r.output.substr(r.output.find("{\"load_s\"")));
+  EXPECT_TRUE(j["ready"].get<bool>());
+  EXPECT_EQ(j["people"], 2);
+  EXPECT_GT(j["media"]["audio_bytes"].get<double>(), 0);
+  EXPECT_LT(j["labels"]["shown"].get<int>(), j["labels"]["words"].get<int>());  // thinned
+  EXPECT_EQ(j["labels"]["overlaps"], 0);
 }
 
 TEST(GenerateCli, WithoutACheckpointSaysSoInOneLine) {

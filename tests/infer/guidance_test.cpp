@@ -5,10 +5,10 @@
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
-#include "data/mirror.h"
-#include "data/motion_ops.h"
-#include "data/preprocess.h"
-#include "tests/data/dataset_fixtures.h"
+#include "data/dataset/preprocess.h"
+#include "data/motion/mirror.h"
+#include "data/motion/motion_ops.h"
+#include "tests/data/dataset/dataset_fixtures.h"
 #include "train/clip_dataset.h"
 
 namespace sa {

@@ -4,10 +4,10 @@
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
-#include "data/features.h"
-#include "data/joint_sets.h"
-#include "data/motion_ops.h"
-#include "tests/data/motion_fixtures.h"
+#include "data/motion/features.h"
+#include "data/motion/joint_sets.h"
+#include "data/motion/motion_ops.h"
+#include "tests/data/motion/motion_fixtures.h"
 #include "train/lr_schedule.h"
 #include "train/normalisation.h"
 

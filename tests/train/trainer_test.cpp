@@ -10,8 +10,8 @@
 #include <thread>
 
 #include "core/errors.h"
-#include "data/preprocess.h"
-#include "tests/data/dataset_fixtures.h"
+#include "data/dataset/preprocess.h"
+#include "tests/data/dataset/dataset_fixtures.h"
 #include "train/checkpoint.h"
 
 namespace sa {

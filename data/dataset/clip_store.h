@@ -1,0 +1,96 @@
+// The HDF5 clip store that preprocess writes and the trainer reads. Datasets (N clips of K
+// frames): motion [N,K,D] f32, audio_self / audio_partner [N,K,A] f32, state [N,K] u8,
+// session [N] str, person [N] i32, mirrored [N] u8, start_frame [N] i32, split [N] str,
+// stats/motion_mean [D], stats/motion_std [D]; attributes fps, clip_frames, joint_names,
+// parents, offsets [J,3] (metres), audio_features, feature_layout; for skeletons with moving
+// translations or a chosen root (data/motion/feature_rig.h): translated_joints (names), root_joint
+// and source_skeleton (JSON: the hierarchy that generated BVH files are written on).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "data/motion/feature_rig.h"
+#include "data/motion/motion.h"
+
+namespace sa {
+
+struct StoreMeta {
+  int fps = 30;
+  int clip_frames = 150;
+  int motion_dim = 0;
+  int audio_dim = 0;
+  std::string audio_features;  // "mel" or "wavlm"
+  std::vector<std::string> joint_names;
+  std::vector<int32_t> parents;
+  std::vector<double> offsets;         // [J, 3] metres
+  std::vector<int32_t> translated;     // joints with translation columns (data/motion/features.h)
+  std::string root_joint;              // the source joint that is the features' root
+  Skeleton source;                     // the source hierarchy; empty: the features' skeleton
+  std::string rotation_order = "ZXY";  // the source's rotation channels (generated BVH keep it)
+};
+
+// The store's meta for features on `rig` (fps, clip_frames and audio are the caller's).
+void set_rig(StoreMeta& meta, const FeatureRig& rig);
+// The rig the store's features were made on.
+FeatureRig store_rig(const StoreMeta& meta);
+// The source hierarchy and root as JSON text, and back (for the store and checkpoints).
+std::string source_skeleton_json(const StoreMeta& meta);
+void read_source_skeleton_json(StoreMeta& meta, const std::string& json, const std::string& where);
+
+// Clips of one person of one session, appended together.
+struct ClipBatch {
+  int count = 0;
+  std::vector<float> motion;         // [count, K, D]
+  std::vector<float> audio_self;     // [count, K, A]
+  std::vector<float> audio_partner;  // [count, K, A]
+  std::vector<uint8_t> state;        // [count, K]
+  std::vector<std::string> session;
+  std::vector<int32_t> person;
+  std::vector<uint8_t> mirrored;
+  std::vector<int32_t> start_frame;
+  std::vector<std::string> split;
+};
+
+// The features' skeleton the store's attributes describe, translated joints included (no end
+// sites).
+Skeleton store_skeleton(const StoreMeta& meta);
+
+// Streams clips into `path`; statistics accumulate over the train split (mirrored copies
+// included). Callers write to a temporary path and rename it (core/fs_util.h).
+class ClipStoreWriter {
+ public:
+  ClipStoreWriter(const std::string& path, const StoreMeta& meta);
+  ~ClipStoreWriter();
+  void append(const ClipBatch& batch);
+  // Writes stats/ and the clip count; returns the number of clips.
+  int64_t finish();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// Read access for the trainer and tools.
+class ClipStore {
+ public:
+  explicit ClipStore(const std::string& path);
+  ~ClipStore();
+  const StoreMeta& meta() const;
+  int64_t size() const;
+  const std::vector<std::string>& splits() const;
+  const std::vector<std::string>& sessions() const;
+  std::vector<float> motion_mean() const;
+  std::vector<float> motion_std() const;
+  // Rows [start, start + count) of "motion", "audio_self" or "audio_partner".
+  std::vector<float> read_rows(const std::string& dataset, int64_t start, int64_t count) const;
+  std::vector<uint8_t> states() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace sa

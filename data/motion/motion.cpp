@@ -1,0 +1,219 @@
+#include "data/motion/motion.h"
+
+#include <fmt/format.h>
+
+#include <array>
+#include <cmath>
+
+#include "core/errors.h"
+
+namespace sa {
+
+int Skeleton::find(const std::string& name) const {
+  for (int j = 0; j < size(); ++j) {
+    if (names[j] == name) return j;
+  }
+  return -1;
+}
+
+std::vector<int> Motion::translation_slots() const {
+  std::vector<int> slot(joints(), -1);
+  for (int k = 0; k < translated_count(); ++k) slot[skeleton.translated[k]] = k;
+  return slot;
+}
+
+Motion bvh_to_motion(const Bvh& bvh) {
+  Motion m;
+  const int J = static_cast<int>(bvh.joints.size());
+  m.skeleton.position_channels.assign(J, false);
+  std::vector<std::array<int, 3>> pos_channel(J, {-1, -1, -1});  // value index per axis
+  for (int j = 0; j < J; ++j) {
+    const BvhJoint& joint = bvh.joints[j];
+    m.skeleton.names.push_back(joint.name);
+    m.skeleton.parents.push_back(joint.parent);
+    m.skeleton.offsets.push_back(joint.offset);
+    m.skeleton.end_sites.push_back(joint.end_site);
+    for (size_t c = 0; c < joint.channels.size(); ++c) {
+      int kind = static_cast<int>(joint.channels[c]);
+      if (kind < 3) {
+        pos_channel[j][kind] = joint.first_channel + static_cast<int>(c);
+        m.skeleton.position_channels[j] = true;
+      }
+    }
+  }
+  m.fps = bvh.fps();
+  m.frames = bvh.frames;
+  // Position channels replace their axis of the offset; constant ones become the offset.
+  auto local = [&](int f, int j) {
+    Eigen::Vector3d p = bvh.joints[j].offset;
+    for (int a = 0; a < 3; ++a) {
+      if (pos_channel[j][a] >= 0) p[a] = bvh.frame(f)[pos_channel[j][a]];
+    }
+    return p;
+  };
+  for (int j = 1; j < J; ++j) {
+    if (!m.skeleton.position_channels[j] || m.frames == 0) continue;
+    bool moves = false;
+    for (int a = 0; a < 3 && !moves; ++a) {
+      const int c = pos_channel[j][a];
+      if (c < 0) continue;
+      const double v0 = bvh.frame(0)[c];
+      for (int f = 1; f < m.frames && !moves; ++f) moves = bvh.frame(f)[c] != v0;
+    }
+    if (moves)
+      m.skeleton.translated.push_back(j);
+    else
+      m.skeleton.offsets[j] = local(0, j);
+  }
+  const int T = m.translated_count();
+  m.rotations.resize(static_cast<size_t>(m.frames) * J);
+  m.root_positions.resize(m.frames);
+  m.translations.resize(static_cast<size_t>(m.frames) * T);
+  constexpr double kDeg = M_PI / 180.0;
+  for (int f = 0; f < m.frames; ++f) {
+    const double* v = bvh.frame(f);
+    for (int j = 0; j < J; ++j) {
+      const BvhJoint& joint = bvh.joints[j];
+      Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
+      for (size_t c = 0; c < joint.channels.size(); ++c) {
+        int kind = static_cast<int>(joint.channels[c]);
+        if (kind >= 3) {
+          double value = v[joint.first_channel + c];
+          q = q *
+              Eigen::Quaterniond(Eigen::AngleAxisd(value * kDeg, Eigen::Vector3d::Unit(kind - 3)));
+        }
+      }
+      m.rot(f, j) = q.normalized();
+    }
+    if (J > 0) m.root_positions[f] = local(f, 0);
+    for (int k = 0; k < T; ++k) m.translation(f, k) = local(f, m.skeleton.translated[k]);
+  }
+  return m;
+}
+
+EulerOrder bvh_rotation_order(const Bvh& bvh) {
+  for (const auto& joint : bvh.joints) {
+    std::string order;
+    for (BvhChannel c : joint.channels) {
+      int kind = static_cast<int>(c);
+      if (kind >= 3) order.push_back(static_cast<char>('X' + kind - 3));
+    }
+    if (order.size() == 3) return parse_euler_order(order);
+  }
+  return parse_euler_order("ZXY");
+}
+
+Bvh motion_to_bvh(const Motion& m, const EulerOrder& order) {
+  Bvh bvh;
+  const int J = m.joints();
+  const BvhChannel rot[3] = {static_cast<BvhChannel>(3 + order[0]),
+                             static_cast<BvhChannel>(3 + order[1]),
+                             static_cast<BvhChannel>(3 + order[2])};
+  const std::vector<int> slot = m.translation_slots();
+  int count = 0;
+  for (int j = 0; j < J; ++j) {
+    BvhJoint joint;
+    joint.name = m.skeleton.names[j];
+    joint.parent = m.skeleton.parents[j];
+    joint.offset = m.skeleton.offsets[j];
+    joint.end_site = m.skeleton.end_sites[j];
+    if (j == 0 || m.skeleton.has_position_channels(j) || slot[j] >= 0)
+      joint.channels = {BvhChannel::kXpos, BvhChannel::kYpos, BvhChannel::kZpos};
+    joint.channels.insert(joint.channels.end(), rot, rot + 3);
+    joint.first_channel = count;
+    count += static_cast<int>(joint.channels.size());
+    bvh.joints.push_back(std::move(joint));
+  }
+  bvh.channel_count = count;
+  bvh.frames = m.frames;
+  bvh.frame_time = 1.0 / m.fps;
+  bvh.values.resize(static_cast<size_t>(m.frames) * count);
+  constexpr double kRad = 180.0 / M_PI;
+  for (int f = 0; f < m.frames; ++f) {
+    double* v = bvh.values.data() + static_cast<size_t>(f) * count;
+    for (int j = 0; j < J; ++j) {
+      if (bvh.joints[j].channels.size() == 6) {
+        const Eigen::Vector3d& p = j == 0         ? m.root_positions[f]
+                                   : slot[j] >= 0 ? m.translation(f, slot[j])
+                                                  : m.skeleton.offsets[j];
+        *v++ = p.x(), *v++ = p.y(), *v++ = p.z();
+      }
+      Eigen::Vector3d e = matrix_to_euler(m.rot(f, j).toRotationMatrix(), order) * kRad;
+      *v++ = e[0], *v++ = e[1], *v++ = e[2];
+    }
+  }
+  return bvh;
+}
+
+void scale_motion(Motion& m, double factor) {
+  for (auto& o : m.skeleton.offsets) o *= factor;
+  for (auto& e : m.skeleton.end_sites) {
+    if (e) *e *= factor;
+  }
+  for (auto& p : m.root_positions) p *= factor;
+  for (auto& t : m.translations) t *= factor;
+}
+
+Motion slice_motion(const Motion& m, int start, int count) {
+  if (start < 0 || count < 0 || start + count > m.frames) {
+    throw std::out_of_range(
+        fmt::format("slice [{}, {}) outside {} frames", start, start + count, m.frames));
+  }
+  Motion out;
+  out.skeleton = m.skeleton;
+  out.fps = m.fps;
+  out.frames = count;
+  const size_t J = m.joints();
+  out.rotations.assign(m.rotations.begin() + start * J, m.rotations.begin() + (start + count) * J);
+  out.root_positions.assign(m.root_positions.begin() + start,
+                            m.root_positions.begin() + start + count);
+  const size_t T = m.skeleton.translated.size();
+  out.translations.assign(m.translations.begin() + start * T,
+                          m.translations.begin() + (start + count) * T);
+  return out;
+}
+
+std::vector<Eigen::Quaterniond> world_rotations(const Motion& m) {
+  const int J = m.joints();
+  std::vector<Eigen::Quaterniond> world(m.rotations.size());
+  for (int f = 0; f < m.frames; ++f) {
+    for (int j = 0; j < J; ++j) {
+      int p = m.skeleton.parents[j];
+      size_t i = static_cast<size_t>(f) * J + j;
+      world[i] = p < 0 ? m.rot(f, j) : world[static_cast<size_t>(f) * J + p] * m.rot(f, j);
+    }
+  }
+  return world;
+}
+
+std::vector<Eigen::Vector3d> world_positions(const Motion& m) {
+  const int J = m.joints();
+  std::vector<Eigen::Quaterniond> world(J);
+  std::vector<Eigen::Vector3d> pos(static_cast<size_t>(m.frames) * J);
+  const std::vector<int> slot = m.translation_slots();
+  for (int f = 0; f < m.frames; ++f) {
+    Eigen::Vector3d* p = pos.data() + static_cast<size_t>(f) * J;
+    for (int j = 0; j < J; ++j) {
+      int parent = m.skeleton.parents[j];
+      if (parent < 0) {
+        world[j] = m.rot(f, j);
+        p[j] = m.root_positions[f];
+      } else {
+        world[j] = world[parent] * m.rot(f, j);
+        p[j] = p[parent] +
+               world[parent] * (slot[j] < 0 ? m.skeleton.offsets[j] : m.translation(f, slot[j]));
+      }
+    }
+  }
+  return pos;
+}
+
+std::vector<Eigen::Vector3d> rest_positions(const Skeleton& s) {
+  std::vector<Eigen::Vector3d> p(s.size());
+  for (int j = 0; j < s.size(); ++j) {
+    p[j] = s.parents[j] < 0 ? s.offsets[j] : p[s.parents[j]] + s.offsets[j];
+  }
+  return p;
+}
+
+}  // namespace sa

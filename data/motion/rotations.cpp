@@ -1,0 +1,92 @@
+#include "data/motion/rotations.h"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace sa {
+
+EulerOrder parse_euler_order(const std::string& text) {
+  if (text.size() != 3) throw std::invalid_argument("Euler order must have 3 axes: " + text);
+  EulerOrder order{};
+  for (int i = 0; i < 3; ++i) {
+    char c = static_cast<char>(std::toupper(static_cast<unsigned char>(text[i])));
+    if (c < 'X' || c > 'Z')
+      throw std::invalid_argument("Euler order axis must be X, Y or Z: " + text);
+    order[i] = c - 'X';
+  }
+  if (order[0] == order[1] || order[1] == order[2] || order[0] == order[2]) {
+    throw std::invalid_argument("Euler order needs three distinct axes: " + text);
+  }
+  return order;
+}
+
+std::string euler_order_name(const EulerOrder& order) {
+  std::string s;
+  for (int a : order) s.push_back(static_cast<char>('X' + a));
+  return s;
+}
+
+Eigen::Matrix3d euler_to_matrix(const Eigen::Vector3d& angles, const EulerOrder& order) {
+  Eigen::Matrix3d m = Eigen::Matrix3d::Identity();
+  for (int i = 0; i < 3; ++i) {
+    m = m * Eigen::AngleAxisd(angles[i], Eigen::Vector3d::Unit(order[i])).toRotationMatrix();
+  }
+  return m;
+}
+
+// For R = Ri(a) Rj(b) Rk(c) with s = +1 for cyclic (i, j, k) and -1 otherwise:
+// sin b = s R(i,k); a = atan2(-s R(j,k), R(k,k)); c = atan2(-s R(i,j), R(i,i)).
+Eigen::Vector3d matrix_to_euler(const Eigen::Matrix3d& m, const EulerOrder& order) {
+  const int i = order[0], j = order[1], k = order[2];
+  const double s = ((j - i + 3) % 3 == 1) ? 1.0 : -1.0;
+  double sb = std::clamp(s * m(i, k), -1.0, 1.0);
+  double b = std::asin(sb);
+  double a, c;
+  if (std::abs(sb) < 1.0 - 1e-12) {
+    a = std::atan2(-s * m(j, k), m(k, k));
+    c = std::atan2(-s * m(i, j), m(i, i));
+  } else {
+    a = std::atan2(s * m(k, j), m(j, j));
+    c = 0.0;
+  }
+  return {a, b, c};
+}
+
+Eigen::Quaterniond quat_exp(const Eigen::Vector3d& v, double eps) {
+  double angle = v.norm();
+  if (angle < eps) {
+    Eigen::Quaterniond q(1.0, 0.5 * v.x(), 0.5 * v.y(), 0.5 * v.z());
+    return q.normalized();
+  }
+  Eigen::Vector3d axis = v / angle;
+  double s = std::sin(0.5 * angle);
+  return Eigen::Quaterniond(std::cos(0.5 * angle), axis.x() * s, axis.y() * s, axis.z() * s);
+}
+
+Eigen::Vector3d quat_log(const Eigen::Quaterniond& q_in, double eps) {
+  Eigen::Quaterniond q = q_in.normalized();
+  if (q.w() < 0) q.coeffs() = -q.coeffs();
+  Eigen::Vector3d xyz = q.vec();
+  double sin_half = xyz.norm();
+  if (sin_half < eps) return 2.0 * xyz;
+  double angle = 2.0 * std::atan2(sin_half, q.w());
+  return xyz * (angle / sin_half);
+}
+
+Eigen::Matrix3d expmap_to_matrix(const Eigen::Vector3d& v) {
+  return quat_exp(v).toRotationMatrix();
+}
+
+Eigen::Vector3d matrix_to_expmap(const Eigen::Matrix3d& m) {
+  return quat_log(Eigen::Quaterniond(m));
+}
+
+Eigen::Quaterniond quat_slerp(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b, double t) {
+  return a.slerp(t, b.dot(a) < 0 ? Eigen::Quaterniond(-b.coeffs()) : b);
+}
+
+Eigen::Quaterniond quat_from_yaw(double yaw) {
+  return Eigen::Quaterniond(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitY()));
+}
+
+}  // namespace sa

@@ -1,0 +1,74 @@
+// The synthetic corpus goes through preprocess and training like any other dataset; its
+// words, states and audio agree with each other.
+#include "data/dataset/synthetic.h"
+
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "core/config.h"
+#include "data/audio/audio_io.h"
+#include "data/dataset/clip_store.h"
+#include "data/dataset/manifest.h"
+#include "data/dataset/preprocess.h"
+#include "data/motion/bvh.h"
+#include "data/motion/motion_state.h"
+#include "tests/test_utils.h"
+#include "train/trainer.h"
+
+namespace sa {
+namespace {
+
+TEST(SyntheticCorpus, PreprocessesAndTrainsLikeAnyDataset) {
+  test::TempDir dir;
+  SyntheticOptions o;
+  o.sessions = 4;
+  o.seconds = 14;
+  o.seed = 3;
+  const std::string manifest_path = write_synthetic_corpus(dir / "corpus", o);
+  Manifest m = read_manifest(manifest_path);
+  ASSERT_EQ(m.sessions.size(), 4u);
+  EXPECT_EQ(m.length_unit, "m");
+  // Words lie inside their speaker's speech: the track is loud there and silent before 0.5 s.
+  auto words = nlohmann::json::parse(test::read_text(m.sessions[0].transcript));
+  ASSERT_GT(words.size(), 10u);
+  Audio a = read_audio(m.sessions[0].people[0].audio);
+  EXPECT_NEAR(a.duration(), 14.0, 1e-3);
+  for (const auto& w : words) {
+    if (w["speaker"] != "a") continue;
+    const size_t s = static_cast<size_t>(w["start"].get<double>() * a.sample_rate);
+    const size_t e = static_cast<size_t>(w["end"].get<double>() * a.sample_rate);
+    float peak = 0;
+    for (size_t i = s; i < e; ++i) peak = std::max(peak, std::abs(a.samples[i]));
+    EXPECT_GT(peak, 0.01f) << w.dump();
+  }
+  for (size_t i = 0; i < a.sample_rate / 2; ++i) ASSERT_EQ(a.samples[i], 0.0f);
+  // Session 3 sits throughout; the states file says so and the hips are low.
+  Motion sit = bvh_to_motion(read_bvh(m.sessions[3].people[0].bvh));
+  auto st = read_states_csv(m.sessions[3].people[0].states, sit.fps, sit.frames, 30);
+  EXPECT_EQ(st.front(), MotionState::kSit);
+  EXPECT_LT(sit.root_positions[0].y(), 0.6);
+  Config c;
+  c.data.manifest = manifest_path;
+  c.data.store = dir / "store.h5";
+  c.data.val_fraction = 0.25, c.data.test_fraction = 0.25;
+  c.run.dir = dir / "run";
+  c.model.hidden = 64, c.model.blocks = 1, c.model.heads = 4, c.model.ff_mult = 2;
+  c.train.batch_size = 8, c.train.steps = 60, c.train.lr = 1e-3, c.train.val_every = 0;
+  PreprocessSummary s = preprocess(c);
+  EXPECT_EQ(s.sessions, 4);
+  EXPECT_EQ(s.motion_dim, 3 * 21 + 6);
+  EXPECT_GT(s.clips_per_split["train"], 0);
+  EXPECT_GT(s.clips_per_split["test"], 0);
+  ClipStore store(c.data.store);
+  bool any_sit = false;
+  for (uint8_t v : store.states()) any_sit |= v == 2;
+  EXPECT_TRUE(any_sit);  // session 3's clips carry state sit, whatever split they fall in
+  Distributed dist;
+  TrainResult first = train_model(c, c.run.dir + "_probe", {}, dist);
+  EXPECT_EQ(first.steps, 60);
+  EXPECT_LT(first.final_loss, 0.8);  // from ~1 (unit-variance noise) at step 0
+}
+
+}  // namespace
+}  // namespace sa

@@ -1,0 +1,8 @@
+// The safetensors reader (WavLM weights).
+#include "data/audio/safetensors.h"
+#include "tests/fuzz/fuzz_util.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  const std::string path = sa::fuzz::write_input(data, size, ".safetensors");
+  return sa::fuzz::run([&] { (void)sa::read_safetensors(path); });
+}

@@ -61,7 +61,9 @@ void log_usage(const nlohmann::json& summary) {
   // A named copy: iterating items() of the temporary that value() returns would outlive it.
   const nlohmann::json usage = summary.value("usage", nlohmann::json::object());
   if (!usage.is_object()) return;
-  for (const auto& [module, u] : usage.items()) {
+  for (const auto& item : usage.items()) {
+    const std::string& module = item.key();
+    const nlohmann::json& u = item.value();
     auto count = [&u](const char* key) {
       auto it = u.find(key);
       return it != u.end() && it->is_number() ? it->get<long>() : 0L;

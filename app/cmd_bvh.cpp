@@ -64,7 +64,8 @@ int bvh_convert(const Words& words) {
   Motion m = bvh_to_motion(bvh);
   if (args.has("fps")) {
     char* end = nullptr;
-    double fps = std::strtod(args.get("fps").c_str(), &end);
+    const std::string text = args.get("fps");  // strtod's `end` points into it
+    double fps = std::strtod(text.c_str(), &end);
     if (*end != '\0' || !(fps > 0) || fps > 1000) {
       throw UsageError(fmt::format("bvh convert: --fps: expected a rate in (0, 1000], got '{}'",
                                    args.get("fps")));

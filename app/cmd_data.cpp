@@ -108,7 +108,9 @@ int dataset_synthetic(const Words& words) {
   auto number = [&](const char* key, double fallback, double lo) {
     if (!args.has(key)) return fallback;
     char* end = nullptr;
-    double v = std::strtod(args.get(key).c_str(), &end);
+    // A named copy: `end` points into it (into a destroyed temporary before: ASan found it).
+    const std::string text = args.get(key);
+    double v = std::strtod(text.c_str(), &end);
     if (*end != '\0' || !(v >= lo))
       throw UsageError(fmt::format("dataset synthetic: --{}: expected a number >= {}, got '{}'",
                                    key, lo, args.get(key)));

@@ -46,7 +46,8 @@ int cmd_direct(const Words& words) {
   }
   if (args.has("duration")) {
     char* end = nullptr;
-    duration = std::strtod(args.get("duration").c_str(), &end);
+    const std::string text = args.get("duration");  // strtod's `end` points into it
+    duration = std::strtod(text.c_str(), &end);
     if (*end != '\0' || !(duration > 0))
       throw UsageError("direct: --duration: expected seconds > 0, got '" + args.get("duration") +
                        "'");

@@ -138,7 +138,8 @@ int cmd_generate(const Words& words) {
   uint64_t seed = static_cast<uint64_t>(config.runtime.seed);
   if (args.has("seed")) {
     char* end = nullptr;
-    seed = std::strtoull(args.get("seed").c_str(), &end, 10);
+    const std::string text = args.get("seed");  // strtoull's `end` points into it
+    seed = std::strtoull(text.c_str(), &end, 10);
     if (*end != '\0')
       throw UsageError("generate: --seed: expected a non-negative integer, got '" +
                        args.get("seed") + "'");

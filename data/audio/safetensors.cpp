@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <torch/torch.h>
 
+#include <cstdint>
 #include <cstring>
 #include <nlohmann/json.hpp>
 
@@ -29,12 +30,29 @@ std::map<std::string, at::Tensor> read_safetensors(const std::string& path) {
   }
   const size_t data_start = 8 + header_len;
   std::map<std::string, at::Tensor> out;
+  if (!header.is_object()) fail("header: expected a JSON object of tensors");
+  const uint64_t data_bytes = bytes.size() - data_start;
   for (const auto& [name, info] : header.items()) {
     if (name == "__metadata__") continue;
-    std::string dtype = info.value("dtype", "");
-    std::vector<int64_t> shape = info.value("shape", std::vector<int64_t>{});
-    auto offsets = info.value("data_offsets", std::vector<uint64_t>{});
-    if (offsets.size() != 2 || offsets[1] < offsets[0] || data_start + offsets[1] > bytes.size()) {
+    // Every declared field is checked before use: types, then sizes against the file.
+    if (!info.is_object() || !info.contains("dtype") || !info["dtype"].is_string() ||
+        !info.contains("shape") || !info["shape"].is_array() || !info.contains("data_offsets") ||
+        !info["data_offsets"].is_array())
+      fail(fmt::format("tensor '{}': expected {{dtype, shape, data_offsets}}", name));
+    std::string dtype = info["dtype"].get<std::string>();
+    std::vector<int64_t> shape;
+    uint64_t numel = 1;
+    for (const auto& d : info["shape"]) {
+      if (!d.is_number_unsigned() || d.get<uint64_t>() > data_bytes)
+        fail(fmt::format("tensor '{}': shape {} is not a list of sizes within the file", name,
+                         info["shape"].dump().substr(0, 80)));
+      shape.push_back(static_cast<int64_t>(d.get<uint64_t>()));
+      numel = shape.back() == 0 ? 0 : (numel > data_bytes ? numel : numel * shape.back());
+    }
+    std::vector<uint64_t> offsets;
+    for (const auto& o : info["data_offsets"])
+      offsets.push_back(o.is_number_unsigned() ? o.get<uint64_t>() : UINT64_MAX);
+    if (offsets.size() != 2 || offsets[1] < offsets[0] || offsets[1] > data_bytes) {
       fail(fmt::format("tensor '{}' has data offsets outside the file", name));
     }
     torch::ScalarType type;
@@ -51,9 +69,7 @@ std::map<std::string, at::Tensor> read_safetensors(const std::string& path) {
       fail(fmt::format("tensor '{}' has unsupported dtype '{}'", name, dtype));
       continue;
     }
-    int64_t numel = 1;
-    for (int64_t d : shape) numel *= d;
-    if (static_cast<uint64_t>(numel) * elem != offsets[1] - offsets[0]) {
+    if (numel > data_bytes || numel * elem != offsets[1] - offsets[0]) {
       fail(fmt::format("tensor '{}' has {} bytes for shape of {} elements", name,
                        offsets[1] - offsets[0], numel));
     }

@@ -54,5 +54,34 @@ TEST(Cli, ConfigPrintsResolvedValuesWithOverrides) {
   EXPECT_NE(r.output.find("lr: 0.0002"), std::string::npos) << r.output;
 }
 
+// Numeric options are parsed from a named copy of their text: strtod's end pointer pointed
+// into a destroyed temporary (AddressSanitizer: stack-use-after-scope in `dataset synthetic`;
+// `bvh convert --fps`, `direct --duration` and `generate --seed` had the same pattern). Under
+// scripts/test.sh --sanitize this test is the regression check; here it checks the answers.
+TEST(Cli, NumericOptionsParseAndBadOnesNameTheirValue) {
+  test::TempDir dir;
+  auto r = test::run_shell(test::cli() + " bvh convert " +
+                           test::shared_fixture("walk_23joints_120fps.bvh") + " " +
+                           (dir / "w30.bvh") + " --fps 30");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(test::read_text(dir / "w30.bvh").find("Frame Time: 0.0333333"), std::string::npos);
+  r = test::run_shell(test::cli() + " bvh convert " +
+                      test::shared_fixture("walk_23joints_120fps.bvh") + " " + (dir / "x.bvh") +
+                      " --fps 30x");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("'30x'"), std::string::npos) << r.output;
+  test::write_text(dir / "w.json", R"([{"speaker":"a","word":"hi","start":0.2,"end":0.5}])");
+  test::write_text(dir / "c.yaml", "run: {dir: " + (dir / "run") + "}\n");
+  r = test::run_shell(test::cli() + " direct --config " + (dir / "c.yaml") + " --transcript " +
+                      (dir / "w.json") + " --duration 7.5 --out " + (dir / "d.json"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(test::read_text(dir / "d.json").find("\"rounds\""), std::string::npos);
+  r = test::run_shell(test::cli() + " dataset synthetic --out " + (dir / "syn") +
+                      " --sessions 1 --seconds 6 --seed 2x");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("--seed: expected a number >= 0, got '2x'"), std::string::npos)
+      << r.output;
+}
+
 }  // namespace
 }  // namespace sa

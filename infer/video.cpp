@@ -106,16 +106,20 @@ void draw_body(cv::Mat& img, const Camera& cam, const std::vector<Vec3>& pos, co
   cv::circle(img, cam.project(pos[head]), r, cv::Scalar(40, 40, 40), 1, cv::LINE_AA);
 }
 
-// The top view inset: both people from above (x right, -z up), 3 m across its height.
+// The top view inset: both people from above, turned with the camera (its view direction up,
+// its right to the right, so A and B keep their sides), 3 m across its height.
 void draw_top(cv::Mat& img, const cv::Rect& box, const std::vector<Vec3>* pos,
-              const Skeleton* skeleton, const Vec3& centre) {
+              const Skeleton* skeleton, const Vec3& centre, const Camera& cam) {
+  const Vec3 right = Vec3(cam.right.x(), 0, cam.right.z()).normalized();
+  const Vec3 ahead = Vec3(cam.forward.x(), 0, cam.forward.z()).normalized();
   cv::Mat roi = img(box);
   roi.setTo(cv::Scalar(245, 245, 245));
   cv::rectangle(img, box, cv::Scalar(150, 150, 150), 1);
   const double scale = box.height / 3.0;
   auto at = [&](const Vec3& p) {
-    return cv::Point(box.x + box.width / 2 + static_cast<int>((p.x() - centre.x()) * scale),
-                     box.y + box.height / 2 + static_cast<int>((p.z() - centre.z()) * scale));
+    const Vec3 d = p - centre;
+    return cv::Point(box.x + box.width / 2 + static_cast<int>(d.dot(right) * scale),
+                     box.y + box.height / 2 - static_cast<int>(d.dot(ahead) * scale));
   };
   for (int p = 0; p < 2; ++p) {
     for (int j = 1; j < skeleton[p].size(); ++j)
@@ -164,7 +168,7 @@ void render_dyad_video(const std::string& path, const Motion& a, const Motion& b
   const int half_window = static_cast<int>(a.fps);
   mid = smooth(mid, half_window);
   line = smooth(line, half_window);
-  const double fov = 40, distance = std::max(3.2, 1.25 * widest + 2.2);
+  const double fov = 40, distance = std::max(3.8, 1.3 * widest + 2.6);
   const Skeleton skeletons[2] = {a.skeleton, b.skeleton};
   cv::Mat img(o.height, o.width, CV_8UC3);
   const cv::Rect inset(o.width - 250, o.height - 200, 240, 190);
@@ -186,7 +190,7 @@ void render_dyad_video(const std::string& path, const Motion& a, const Motion& b
       Vec3 side(-across.z(), 0, across.x());
       Vec3 eye = mid[f] + distance * (0.82 * side + 0.38 * across);
       eye.y() = 1.7 + 0.12 * distance;
-      Camera cam(eye, mid[f] + Vec3(0, 0.85, 0), fov, o.width, o.height);
+      Camera cam(eye, mid[f] + Vec3(0, 0.7, 0), fov, o.width, o.height);
       img.setTo(cv::Scalar(242, 244, 244));
       draw_floor(img, cam, mid[f]);
       std::vector<Vec3> now[2];
@@ -197,7 +201,7 @@ void render_dyad_video(const std::string& path, const Motion& a, const Motion& b
       int order[2] = {0, 1};
       if (cam.depth(now[0][0]) < cam.depth(now[1][0])) std::swap(order[0], order[1]);
       for (int p : order) draw_body(img, cam, now[p], m[p]->skeleton, head[p], kColour[p]);
-      draw_top(img, inset, now, skeletons, mid[f]);
+      draw_top(img, inset, now, skeletons, mid[f], cam);
       cv::putText(img, fmt::format("{:.2f} s", f / a.fps), {14, 30}, cv::FONT_HERSHEY_SIMPLEX, 0.8,
                   cv::Scalar(40, 40, 40), 2, cv::LINE_AA);
       cv::putText(img, "A", {14, 62}, cv::FONT_HERSHEY_SIMPLEX, 0.8, kColour[0], 2, cv::LINE_AA);

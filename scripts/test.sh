@@ -19,7 +19,7 @@ if [ "${1:-}" = "--sanitize" ]; then
   label=$(IFS='|'; echo "^(${suites[*]})\$")
   # The training runs inside those suites are left to the Release run (slow here, no parsing).
   ctest --test-dir "$BUILD_DIR" --output-on-failure -j "$(nproc)" -L "$label" \
-    -E "${SANITIZE_EXCLUDE:-Trains|Training|Quickstart}"
+    -E "${SANITIZE_EXCLUDE:-Trains|Training|Quickstart|RanksPerturbedSystems}"
   exit 0
 fi
 scripts/setup.sh

@@ -4,7 +4,8 @@
 // (its mixed speech is the clock) or, without a video, with an internal clock. Orbit and zoom
 // with the mouse; play/pause, scrub; the director's timeline gets a cursor, and clicking a
 // signal or a word jumps there. window.viewerState tells a test what was drawn.
-(function () {
+// It starts after the page's load event, so the page shows before the BVH are parsed.
+function startViewer() {
   'use strict';
   const COLOURS = [0xe4572e, 0x2e86de];  // person A, person B (the video's colours)
   const canvas = document.getElementById('view3d');
@@ -149,10 +150,10 @@
   const span = Math.max(across.length(), 0.5);
   across.normalize();
   const side = new THREE.Vector3(-across.z, 0, across.x);
-  const distance = Math.max(3.2, 1.9 * span + 1.5);
+  const distance = Math.max(3.8, 1.9 * span + 1.8);
   camera.position.copy(mid).addScaledVector(side, distance * 0.8)
       .addScaledVector(across, distance * 0.35).setY(1.9 + 0.25 * span);
-  controls.target.set(mid.x, 0.9, mid.z);
+  controls.target.set(mid.x, 0.7, mid.z);
   controls.update();
 
   const duration = Math.min(people[0].duration, people[1].duration);
@@ -212,4 +213,6 @@
     requestAnimationFrame(frame);
   }
   requestAnimationFrame(frame);
-})();
+}
+if (document.readyState === 'complete') startViewer();
+else window.addEventListener('load', () => setTimeout(startViewer, 0));

@@ -25,12 +25,16 @@ try {
   await page.setViewport({width: 1280, height: 2000});
   page.on('console', (m) => { if (m.type() === 'error') problems.push('console: ' + m.text()); });
   page.on('pageerror', (e) => problems.push('page error: ' + e.message));
-  page.on('requestfailed', (r) => problems.push('request failed: ' + r.url()));
+  // The video element aborts its own range requests when it seeks or pauses (net::ERR_ABORTED).
+  page.on('requestfailed', (r) => {
+    if (r.failure()?.errorText !== 'net::ERR_ABORTED') problems.push('request failed: ' + r.url());
+  });
   // Time the report as a reader's running browser opens it, not the browser's own start.
   await page.goto('data:text/html,<p>warm-up</p>');
   const t0 = Date.now();
   await page.goto(pathToFileURL(path.resolve(report)).href, {waitUntil: 'load'});
   result.load_s = (Date.now() - t0) / 1000;
+  // load_s: the page is shown; open_s: the viewer has drawn its first frame.
   await page.waitForFunction(() => window.viewerState && (window.viewerState.ready ||
                                                           window.viewerState.error),
                              {timeout: 30000});

@@ -18,8 +18,11 @@ function(sa_add_test_suite name)
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main)
   sa_test_target(${name})
+  # ctest -j2 runs two LibTorch processes on the cores: OpenMP threads that spin while they wait
+  # made a neighbour 27x slower (README "Threads"); passive waiting shares the cores.
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-                       PROPERTIES TIMEOUT 300 LABELS ${name} ${ARG_PROPERTIES})
+                       PROPERTIES TIMEOUT 300 LABELS ${name} ENVIRONMENT OMP_WAIT_POLICY=PASSIVE
+                                  ${ARG_PROPERTIES})
 endfunction()
 
 sa_add_test_suite(test_core
@@ -58,7 +61,8 @@ sa_use_torch_pch(make_fixture_model)
 add_test(NAME fixture.generation_model
          COMMAND make_fixture_model "${SA_FIXTURE_MODEL_DIR}")
 set_tests_properties(fixture.generation_model PROPERTIES
-  FIXTURES_SETUP generation_model TIMEOUT 900 ENVIRONMENT "OMP_NUM_THREADS=1")
+  FIXTURES_SETUP generation_model TIMEOUT 900
+  ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE")
 sa_add_test_suite(test_infer
   SOURCES infer/generation_test.cpp infer/guidance_test.cpp infer/root_decode_test.cpp
   LIBS sa_infer

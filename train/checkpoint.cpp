@@ -121,25 +121,14 @@ CheckpointMeta read_meta(torch::serialize::InputArchive& archive, const std::str
   const StoreMeta& st = meta.store;
   const size_t J = st.joint_names.size();
   const int D = feature_dim(static_cast<int>(J), static_cast<int>(st.translated.size()));
-  std::string bad;
-  if (J == 0)
-    bad = "no joints";
-  else if (st.parents.size() != J)
-    bad = fmt::format("{} parents for {} joints", st.parents.size(), J);
-  else if (st.offsets.size() != 3 * J)
-    bad = fmt::format("{} offset values for {} joints", st.offsets.size(), J);
-  else if (meta.motion_dim != D)
+  std::string bad = skeleton_meta_problem(st);
+  if (bad.empty() && meta.motion_dim != D)
     bad = fmt::format("motion_dim {} where {} joints ({} translated) give {}", meta.motion_dim, J,
                       st.translated.size(), D);
-  else if (meta.motion_mean.size() != size_t(D) || meta.motion_std.size() != size_t(D))
+  if (bad.empty() && (meta.motion_mean.size() != size_t(D) || meta.motion_std.size() != size_t(D)))
     bad = fmt::format("normalisation of {} and {} values for {} features", meta.motion_mean.size(),
                       meta.motion_std.size(), D);
-  else if (meta.audio_dim <= 0 || st.fps <= 0 || st.clip_frames <= 0)
-    bad =
-        fmt::format("audio_dim {}, fps {}, clip_frames {}", meta.audio_dim, st.fps, st.clip_frames);
-  for (size_t k = 0; bad.empty() && k < st.translated.size(); ++k)
-    if (st.translated[k] < 0 || size_t(st.translated[k]) >= J)
-      bad = fmt::format("translated joint {} of {}", st.translated[k], J);
+  if (bad.empty() && meta.audio_dim <= 0) bad = fmt::format("audio_dim {}", meta.audio_dim);
   if (!bad.empty()) throw InputError(fmt::format("{}: inconsistent checkpoint: {}", path, bad));
   return meta;
 }

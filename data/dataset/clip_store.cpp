@@ -13,6 +13,25 @@
 
 namespace sa {
 
+std::string skeleton_meta_problem(const StoreMeta& m) {
+  const size_t J = m.joint_names.size();
+  if (J == 0) return "joint_names: empty";
+  if (m.parents.size() != J)
+    return fmt::format("parents: {} entries for {} joints", m.parents.size(), J);
+  for (size_t j = 0; j < J; ++j) {
+    const int p = m.parents[j];
+    if (j == 0 ? p != -1 : (p < 0 || p >= static_cast<int>(j)))
+      return fmt::format("parents[{}] = {}: not a joint before it", j, p);
+  }
+  if (m.offsets.size() != 3 * J)
+    return fmt::format("offsets: {} values for {} joints", m.offsets.size(), J);
+  for (int32_t k : m.translated)
+    if (k < 1 || size_t(k) >= J) return fmt::format("translated joint {} of {}", k, J);
+  if (m.fps <= 0 || m.clip_frames <= 0)
+    return fmt::format("fps {} and clip_frames {} must be positive", m.fps, m.clip_frames);
+  return "";
+}
+
 Skeleton store_skeleton(const StoreMeta& m) {
   Skeleton s;
   s.names = m.joint_names;
@@ -258,19 +277,7 @@ struct ClipStore::Impl {
   // What the file declares against what it holds, before anything reads a row.
   void check_shapes() {
     const size_t J = meta.joint_names.size();
-    if (J == 0) file.fail("joint_names: empty");
-    if (meta.parents.size() != J)
-      file.fail(fmt::format("parents: {} entries for {} joints", meta.parents.size(), J));
-    for (size_t j = 0; j < J; ++j) {
-      if (meta.parents[j] < -1 || meta.parents[j] >= static_cast<int>(j) ||
-          (j > 0 && meta.parents[j] < 0) || (j == 0 && meta.parents[j] != -1))
-        file.fail(fmt::format("parents[{}] = {}: not a joint before it", j, meta.parents[j]));
-    }
-    if (meta.offsets.size() != 3 * J)
-      file.fail(fmt::format("offsets: {} values for {} joints", meta.offsets.size(), J));
-    if (meta.fps <= 0 || meta.clip_frames <= 0)
-      file.fail(
-          fmt::format("fps {} and clip_frames {} must be positive", meta.fps, meta.clip_frames));
+    if (std::string problem = skeleton_meta_problem(meta); !problem.empty()) file.fail(problem);
     const int64_t declared_audio = file.read_attr_int("audio_dim");
     const int D = feature_dim(static_cast<int>(J), static_cast<int>(meta.translated.size()));
     auto md = file.dims("motion"), ad = file.dims("audio_self"), pd = file.dims("audio_partner");

@@ -54,6 +54,11 @@ struct ClipBatch {
   std::vector<std::string> split;
 };
 
+// What is wrong with the skeleton and clip layout a store or checkpoint declares ("" = nothing):
+// joints, parents (each a joint before it), offsets (3 per joint), translated joints, fps and
+// clip length. Both readers check this before they trust any size derived from it.
+std::string skeleton_meta_problem(const StoreMeta& meta);
+
 // The features' skeleton the store's attributes describe, translated joints included (no end
 // sites).
 Skeleton store_skeleton(const StoreMeta& meta);

@@ -131,7 +131,4 @@ class LlmClient {
 // The client a config asks for (openai or mock); throws ConfigError when it cannot be made.
 std::unique_ptr<LlmClient> make_llm_client(const AgentConfig& config, const std::string& run_dir);
 
-// Base64 (standard alphabet, padded) for image data URLs.
-std::string base64(const std::string& bytes);
-
 }  // namespace sa::agent

@@ -1,4 +1,5 @@
 add_library(sa_core
+  base64.cpp
   config_loader.cpp
   config_schema.cpp
   fs_util.cpp

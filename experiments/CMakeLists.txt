@@ -2,7 +2,8 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 add_library(sa_experiments
   html_report.cpp
   report.cpp
-  sweep.cpp)
+  sweep.cpp
+  viewer_motion.cpp)
 target_link_libraries(sa_experiments PUBLIC sa_core sa_data nlohmann_json::nlohmann_json
   PRIVATE yaml-cpp opencv_core opencv_imgproc opencv_imgcodecs)
 target_include_directories(sa_experiments PRIVATE ${OpenCV_INCLUDE_DIRS})

@@ -9,6 +9,8 @@
 #include "core/errors.h"
 #include "core/fs_util.h"
 #include "core/log.h"
+#include "data/motion/bvh.h"
+#include "experiments/viewer_motion.h"
 
 #ifndef SA_SOURCE_DIR
 #define SA_SOURCE_DIR "."
@@ -172,6 +174,13 @@ std::string decisions_table(const nlohmann::json& signals) {
   return h + "</table>";
 }
 
+// Sets the video's source from its data-src once; without a viewer, at the load event.
+constexpr const char* kLoadVideo =
+    "<script>window.loadVideo = function () { const v = document.getElementById('video'); "
+    "if (v && v.dataset.src && !v.getAttribute('src')) v.src = v.dataset.src; };"
+    "if (!document.getElementById('view3d')) window.addEventListener('load', loadVideo);"
+    "</script>";
+
 // "</script" inside an inlined script or text block would end it early.
 std::string inline_safe(std::string text) {
   for (size_t at = 0; (at = text.find("</", at)) != std::string::npos; at += 3)
@@ -185,13 +194,13 @@ std::string viewer_dir(const HtmlReportInputs& in) {
   return std::string(SA_SOURCE_DIR) + "/experiments/viewer";
 }
 
-// The 3D viewer: a canvas, its controls, three.js and the viewer script, the two BVH files.
+// The 3D viewer: a canvas, its controls, three.js and the viewer script, the two people's motion.
 // Returns "" and sets `why` when it cannot be made.
 std::string viewer(const HtmlReportInputs& in, std::string& why) {
   const std::string dir = viewer_dir(in), three = dir + "/node_modules/three";
-  const std::string files[] = {
-      three + "/build/three.min.js", three + "/examples/js/loaders/BVHLoader.js",
-      three + "/examples/js/controls/OrbitControls.js", dir + "/viewer.js"};
+  const std::string files[] = {three + "/build/three.min.js",
+                               three + "/examples/js/controls/OrbitControls.js",
+                               dir + "/viewer.js"};
   for (const auto& f : files) {
     if (!fs::is_regular_file(f)) {
       why = f + " is missing (scripts/setup.sh installs three.js with npm)";
@@ -212,10 +221,18 @@ std::string viewer(const HtmlReportInputs& in, std::string& why) {
       "scroll to zoom; the video's speech is the clock. Person A orange, person B blue. "
       "Viewer: three.js {} (MIT), inlined.</p></div>",
       kThreeVersion);
-  h += "<script type='text/plain' id='bvh-a'>" +
-       inline_safe(read_file(in.generated + "/person_a.bvh")) + "</script>";
-  h += "<script type='text/plain' id='bvh-b'>" +
-       inline_safe(read_file(in.generated + "/person_b.bvh")) + "</script>";
+  // The motion as rotations ready to draw (experiments/viewer_motion.h), not BVH text: parsing
+  // two 2-minute BVH files in the browser took 2.9 s of the viewer's 4.2 s to its first frame.
+  for (const char* who : {"a", "b"}) {
+    const std::string bvh = fmt::format("{}/person_{}.bvh", in.generated, who);
+    try {
+      h += fmt::format("<script type='application/json' id='motion-{}'>", who) +
+           inline_safe(viewer_motion(bvh_to_motion(read_bvh(bvh))).dump()) + "</script>";
+    } catch (const InputError& e) {
+      why = e.what();
+      return "";
+    }
+  }
   for (const auto& f : files) h += "<script>\n" + inline_safe(read_file(f)) + "\n</script>";
   return h;
 }
@@ -246,7 +263,10 @@ void write_html_report(const std::string& out, const HtmlReportInputs& in) {
                                       " scene, " + esc(signals["scene"].value("formation", ""))
                                 : "");
   if (fs::is_regular_file(in.generated + "/video.mp4")) {
-    h += "<h2>The conversation</h2><video id='video' controls width='100%' src='" +
+    // The source is set by window.loadVideo, once the viewer has drawn (viewer.js) or, without
+    // a viewer, at the page's load event.
+    h += "<h2>The conversation</h2><video id='video' controls width='100%' preload='metadata' "
+         "data-src='" +
          esc(relative(in.generated + "/video.mp4", out)) +
          "'></video><p class=note>A three-quarter view of both people with the top view inset; "
          "the two speech tracks mixed.</p>";
@@ -268,7 +288,8 @@ void write_html_report(const std::string& out, const HtmlReportInputs& in) {
   if (!in.training_curve.empty() && fs::is_regular_file(in.training_curve))
     h += "<h2>Training</h2><img src='" + esc(relative(in.training_curve, out)) + "' width='640'>";
   h += "<p class=note>Outputs: <code>" + esc(in.generated) +
-       "</code> (person_a.bvh, person_b.bvh, signals.json).</p>" + scripts + "</body></html>\n";
+       "</code> (person_a.bvh, person_b.bvh, signals.json).</p>" + kLoadVideo + scripts +
+       "</body></html>\n";
   write_file_atomic(out, h);
 }
 

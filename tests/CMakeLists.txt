@@ -26,7 +26,8 @@ function(sa_add_test_suite name)
 endfunction()
 
 sa_add_test_suite(test_core
-  SOURCES core/config_loader_test.cpp core/fs_util_test.cpp core/progress_test.cpp
+  SOURCES core/base64_test.cpp core/config_loader_test.cpp core/fs_util_test.cpp
+          core/progress_test.cpp
   LIBS sa_core)
 sa_add_test_suite(test_app
   SOURCES app/cli_test.cpp app/cli_args_test.cpp app/hostile_input_test.cpp

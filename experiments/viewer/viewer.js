@@ -1,91 +1,91 @@
 // The report's 3D viewer (experiments/html_report.cpp inlines this after three.js r147's
-// three.min.js, BVHLoader.js and OrbitControls.js). Both people's BVH, read from the
-// <script type="text/plain" id="bvh-a|bvh-b"> blocks, play in sync with the page's <video>
-// (its mixed speech is the clock) or, without a video, with an internal clock. Orbit and zoom
-// with the mouse; play/pause, scrub; the director's timeline gets a cursor, and clicking a
-// signal or a word jumps there. window.viewerState tells a test what was drawn.
-// It starts after the page's load event, so the page shows before the BVH are parsed.
+// three.min.js and OrbitControls.js). Both people's motion, read from the
+// <script type="application/json" id="motion-a|motion-b"> blocks (rotations per joint and
+// frame, experiments/viewer_motion.h), plays in sync with the page's <video> (its mixed speech
+// is the clock) or, without a video, with an internal clock. Orbit and zoom with the mouse;
+// play/pause, scrub; the director's timeline gets a cursor, and clicking a signal or a word
+// jumps there. window.viewerState tells a test what was drawn and how long it took.
+// It starts after the page's load event, so the page shows first.
 function startViewer() {
   'use strict';
   const COLOURS = [0xe4572e, 0x2e86de];  // person A, person B (the video's colours)
   const canvas = document.getElementById('view3d');
   const status = document.getElementById('viewer-status');
   const state = (window.viewerState = {ready: false, people: 0, frames: 0, error: null});
+  const t0 = performance.now();  // the viewer's own times (ms): parse_ms, first_frame_ms
+  state.start_ms = t0;  // since the page's navigation began
 
   function fail(message) {
     state.error = message;
+    if (window.loadVideo) window.loadVideo();
     if (status) status.textContent = 'The viewer cannot show this run: ' + message;
   }
-  if (!window.THREE || !THREE.BVHLoader || !THREE.OrbitControls) {
+  if (!window.THREE || !THREE.OrbitControls) {
     fail('three.js did not load');
     return;
   }
 
   const renderer = new THREE.WebGLRenderer({canvas, antialias: true, preserveDrawingBuffer: true});
   renderer.setPixelRatio(1);
-  renderer.shadowMap.enabled = true;
+  state.gl_ms = performance.now() - t0;
   const scene = new THREE.Scene();
   scene.background = new THREE.Color(0xf4f4f2);
   scene.add(new THREE.HemisphereLight(0xffffff, 0x888880, 0.75));
   const sun = new THREE.DirectionalLight(0xffffff, 0.6);
   sun.position.set(3, 8, 4);
-  sun.castShadow = true;
-  sun.shadow.mapSize.set(1024, 1024);
-  Object.assign(sun.shadow.camera, {left: -6, right: 6, top: 6, bottom: -6, near: 0.5, far: 30});
-  scene.add(sun, sun.target);
-  const floor = new THREE.Mesh(new THREE.PlaneGeometry(40, 40),
-                               new THREE.ShadowMaterial({opacity: 0.22}));
-  floor.rotation.x = -Math.PI / 2;
-  floor.receiveShadow = true;
-  scene.add(floor, new THREE.GridHelper(40, 80, 0xbbbbbb, 0xdddddd));
+  // No shadow map: its extra pass and shaders cost 0.6 s of the first frame in software GL;
+  // each person's contact mark on the floor shows where they stand.
+  scene.add(sun, new THREE.GridHelper(40, 80, 0xbbbbbb, 0xdddddd));
 
   const camera = new THREE.PerspectiveCamera(40, canvas.width / canvas.height, 0.05, 200);
   const controls = new THREE.OrbitControls(camera, canvas);
   controls.enableDamping = true;
 
-  // One person: the BVH's bones (animated by a mixer), drawn as capsule-like cylinders with a
-  // sphere on the head and a contact mark under the body.
-  function person(text, colour) {
-    const bvh = new THREE.BVHLoader().parse(text);
-    // three.js adds a joint's position channels to its OFFSET; Blender, MotionBuilder and this
-    // project read them as replacing it (README "Your own data"): take the offset back out.
-    const positioned = new Set();  // the joints whose CHANNELS include positions
-    let joint = null;
-    for (const line of text.slice(0, text.indexOf('MOTION')).split('\n')) {
-      const w = line.trim().split(/\s+/);
-      if (w[0] === 'ROOT' || w[0] === 'JOINT') joint = w.slice(1).join(' ');
-      else if (w[0] === 'CHANNELS' && /position/.test(line)) positioned.add(joint);
-    }
-    for (const track of bvh.clip.tracks) {
-      const m = /^\.bones\[(.+)\]\.position$/.exec(track.name);
-      const bone = m && positioned.has(m[1]) && bvh.skeleton.getBoneByName(m[1]);
-      if (!bone) continue;
-      const v = track.values;
-      for (let i = 0; i + 2 < v.length; i += 3) {
-        v[i] -= bone.position.x, v[i + 1] -= bone.position.y, v[i + 2] -= bone.position.z;
-      }
-    }
-    const root = bvh.skeleton.bones[0];
+  // One person's motion (experiments/viewer_motion.h: rotations already converted from the
+  // BVH): bones posed by hand each frame, drawn as cylinders with a sphere on the head and a
+  // contact mark under the body.
+  function bytes(text) {
+    const b = atob(text || ''), n = b.length, u8 = new Uint8Array(n);
+    for (let i = 0; i < n; ++i) u8[i] = b.charCodeAt(i);
+    return u8.buffer;
+  }
+  const floats = (text) => new Float32Array(bytes(text));
+  const QUATERNION_SCALE = 32767;  // experiments/viewer_motion.h: int16 = round(c × 32767)
+  const quaternions = (text) => Float32Array.from(new Int16Array(bytes(text)),
+                                                  (v) => v / QUATERNION_SCALE);
+  function person(data, colour) {
+    const F = data.frames, joints = data.joints;
+    const bones = joints.map((j) => {
+      const bone = new THREE.Bone();
+      bone.name = j.name;
+      bone.position.fromArray(j.offset);
+      return bone;
+    });
+    joints.forEach((j, i) => { if (j.parent >= 0) bones[j.parent].add(bones[i]); });
+    const rotated = joints.map((j, i) => i).filter((i) => !joints[i].end);  // rotations' order
+    const rotations = quaternions(data.rotations), rootPath = floats(data.root);
+    const translations = floats(data.translations);
+    const J = rotated.length, T = data.translated.length;
+    if (rotations.length !== F * J * 4 || rootPath.length !== F * 3 ||
+        translations.length !== F * T * 3)
+      throw new Error('motion arrays do not match ' + F + ' frames of ' + J + ' joints');
+    const root = bones[0];
     const holder = new THREE.Group();
     holder.add(root);
-    holder.skeleton = bvh.skeleton;  // the clip's tracks bind to ".bones[name]" through it
+    holder.scale.setScalar(data.scale);
     scene.add(holder);
-    const mixer = new THREE.AnimationMixer(holder);
-    mixer.clipAction(bvh.clip).play();
     const material = new THREE.MeshLambertMaterial({color: colour});
     const unit = new THREE.CylinderGeometry(1, 1, 1, 10);
     const limbs = [];
-    for (const bone of bvh.skeleton.bones) {
+    for (const bone of bones) {
       if (!bone.parent || !bone.parent.isBone) continue;
       const mesh = new THREE.Mesh(unit, material);
-      mesh.castShadow = true;
       scene.add(mesh);
       limbs.push({bone, mesh});
     }
-    const head = bvh.skeleton.bones.find((b) => /head/i.test(b.name)) ||
-                 bvh.skeleton.bones[bvh.skeleton.bones.length - 1];
+    const head = bones.find((b, i) => !joints[i].end && /head/i.test(b.name)) ||
+                 bones[bones.length - 1];
     const headMark = new THREE.Mesh(new THREE.SphereGeometry(1, 16, 12), material);
-    headMark.castShadow = true;
     scene.add(headMark);
     const contact = new THREE.Mesh(new THREE.CircleGeometry(0.28, 32),
                                    new THREE.MeshBasicMaterial({color: colour, transparent: true,
@@ -93,14 +93,29 @@ function startViewer() {
     contact.rotation.x = -Math.PI / 2;
     contact.position.y = 0.002;
     scene.add(contact);
-    return {bvh, root, holder, mixer, limbs, head, headMark, contact,
-            duration: bvh.clip.duration, frames: bvh.clip.tracks.length
-                                                   ? bvh.clip.tracks[0].times.length : 0};
+    // The pose at frame f + w (0 <= w < 1): rotations slerped, positions blended.
+    const q = [0, 0, 0, 0];
+    function setFrame(f, w) {
+      const g = Math.min(f + 1, F - 1);
+      for (let k = 0; k < J; ++k) {
+        THREE.Quaternion.slerpFlat(q, 0, rotations, (f * J + k) * 4, rotations, (g * J + k) * 4, w);
+        bones[rotated[k]].quaternion.fromArray(q).normalize();
+      }
+      const lerp = (v, a, b, out) => out.set(v[a] + w * (v[b] - v[a]),
+                                             v[a + 1] + w * (v[b + 1] - v[a + 1]),
+                                             v[a + 2] + w * (v[b + 2] - v[a + 2]));
+      lerp(rootPath, f * 3, g * 3, root.position);
+      for (let k = 0; k < T; ++k)
+        lerp(translations, (f * T + k) * 3, (g * T + k) * 3, bones[rotated[data.translated[k]]].position);
+    }
+    return {bones, root, holder, limbs, head, headMark, contact, setFrame, frames: F,
+            fps: data.fps, duration: F > 1 ? (F - 1) / data.fps : 0};
   }
 
   const up = new THREE.Vector3(0, 1, 0), a = new THREE.Vector3(), b = new THREE.Vector3();
   function pose(p, t) {
-    p.mixer.setTime(Math.min(t, Math.max(0, p.duration - 1e-4)));
+    const x = Math.max(0, Math.min(t * p.fps, p.frames - 1)), f = Math.floor(x);
+    p.setFrame(f, x - f);
     p.holder.updateMatrixWorld(true);
     const thick = 0.035;  // metres, in the scene's frame
     for (const {bone, mesh} of p.limbs) {
@@ -122,24 +137,16 @@ function startViewer() {
 
   let people;
   try {
-    people = ['bvh-a', 'bvh-b'].map((id, i) => {
+    people = ['motion-a', 'motion-b'].map((id, i) => {
       const block = document.getElementById(id);
       if (!block) throw new Error('no ' + id + ' block');
-      return person(block.textContent, COLOURS[i]);
+      return person(JSON.parse(block.textContent), COLOURS[i]);
     });
   } catch (e) {
     fail(String(e.message || e));
     return;
   }
-  // Lengths in centimetres (a standing body over 10 units tall) are shown in metres.
-  for (const p of people) {
-    p.mixer.setTime(0);
-    p.holder.updateMatrixWorld(true);
-    let top = -Infinity;
-    for (const bone of p.bvh.skeleton.bones) top = Math.max(top, bone.getWorldPosition(a).y);
-    if (top > 10) p.holder.scale.setScalar(0.01);
-  }
-
+  state.parse_ms = performance.now() - t0;
   // The camera: three-quarters, perpendicular to the line between the two, framing both.
   pose(people[0], 0);
   pose(people[1], 0);
@@ -207,8 +214,12 @@ function startViewer() {
     }
     if (!state.ready) {
       Object.assign(state, {ready: true, people: people.length,
-                            frames: Math.min(people[0].frames, people[1].frames), duration});
+                            first_frame_ms: performance.now() - t0,
+                                            frames: Math.min(people[0].frames, people[1].frames), duration});
       document.body.dataset.viewer = 'ready';
+      // The video loads once the viewer has drawn: loading it alongside tripled the time to
+      // the viewer's first frame (its decoders and the WebGL context start up together).
+      if (window.loadVideo) window.loadVideo();
     }
     requestAnimationFrame(frame);
   }

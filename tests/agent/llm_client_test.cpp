@@ -7,6 +7,7 @@
 
 #include "agent/http.h"
 #include "agent/json_schema.h"
+#include "core/base64.h"
 #include "core/log.h"
 #include "tests/agent/http_test_server.h"
 #include "tests/test_utils.h"
@@ -321,13 +322,6 @@ TEST(Http, RetryAfterParsesSecondsAndDates) {
   EXPECT_DOUBLE_EQ(parse_retry_after("7"), 7.0);
   EXPECT_DOUBLE_EQ(parse_retry_after("Wed, 21 Oct 2015 07:28:00 GMT"), 0.0);  // in the past
   EXPECT_DOUBLE_EQ(parse_retry_after("soon"), -1.0);
-}
-
-TEST(Base64, KnownAnswers) {
-  EXPECT_EQ(base64(""), "");
-  EXPECT_EQ(base64("f"), "Zg==");
-  EXPECT_EQ(base64("fo"), "Zm8=");
-  EXPECT_EQ(base64("foobar"), "Zm9vYmFy");
 }
 
 }  // namespace

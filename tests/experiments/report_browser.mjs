@@ -1,9 +1,12 @@
 // Loads a report.html in headless Chromium (puppeteer-core from experiments/viewer/node_modules,
 // Debian's /usr/bin/chromium) and checks what a reader sees: no console error, the 3D viewer
 // ready with both people drawn (pixels of both colours in its canvas), the video playing with
-// audio and video, the timeline cursor moving. Prints one JSON line; exit 1 on a failure.
-//   node tests/experiments/report_browser.mjs REPORT.html [SCREENSHOT.png]
+// audio and video, the timeline cursor moving; with the run's folder, that the viewer's joints
+// stand where three.js's own BVHLoader puts them (an independent reading of person_a.bvh and
+// person_b.bvh). Prints one JSON line; exit 1 on a failure.
+//   node tests/experiments/report_browser.mjs REPORT.html [SCREENSHOT.png [GENERATED_DIR]]
 import {createRequire} from 'node:module';
+import fs from 'node:fs';
 import path from 'node:path';
 import {fileURLToPath, pathToFileURL} from 'node:url';
 
@@ -11,13 +14,67 @@ const here = path.dirname(fileURLToPath(import.meta.url));
 const require = createRequire(path.join(here, '../../experiments/viewer/package.json'));
 const puppeteer = require('puppeteer-core');
 
-const [report, shot] = process.argv.slice(2);
+const [report, shot, generated] = process.argv.slice(2);
 const browser = await puppeteer.launch({
   executablePath: process.env.CHROMIUM || '/usr/bin/chromium',
   headless: true,
+  // WebGL in SwiftShader (software). Compositing in software too, as Chromium does by itself
+  // where no GPU is found: compositing the page through SwiftShader as well made the viewer's
+  // WebGL start-up wait on it (1.4-1.9 s instead of 0.1-0.2 s); SA_GPU_COMPOSITING=1 keeps it.
   args: ['--no-sandbox', '--use-angle=swiftshader', '--enable-unsafe-swiftshader',
+         ...(process.env.SA_GPU_COMPOSITING === '1' ? [] : ['--disable-gpu-compositing']),
          '--autoplay-policy=no-user-gesture-required', '--window-size=1280,2000'],
 });
+// In the page: the largest distance (m) and rotation difference (rad) between a viewer joint
+// and the same joint of THREE.BVHLoader's reading of the BVH text, at a few times. BVHLoader adds position channels to
+// the OFFSET where BVH readers (Blender, this project) replace it: taken back out here.
+function bvhAgreement(texts) {
+  let worst = 0, turn = 0;
+  const a = new THREE.Vector3(), b = new THREE.Vector3();
+  const qa = new THREE.Quaternion(), qb = new THREE.Quaternion();
+  texts.forEach((text, i) => {
+    const bvh = new THREE.BVHLoader().parse(text);
+    const positioned = new Set();
+    let joint = null;
+    for (const line of text.slice(0, text.indexOf('MOTION')).split('\n')) {
+      const w = line.trim().split(/\s+/);
+      if (w[0] === 'ROOT' || w[0] === 'JOINT') joint = w.slice(1).join(' ');
+      else if (w[0] === 'CHANNELS' && /position/.test(line)) positioned.add(joint);
+    }
+    for (const track of bvh.clip.tracks) {
+      const m = /^\.bones\[(.+)\]\.position$/.exec(track.name);
+      const bone = m && positioned.has(m[1]) && bvh.skeleton.getBoneByName(m[1]);
+      if (!bone) continue;
+      const v = track.values;
+      for (let k = 0; k + 2 < v.length; k += 3)
+        v[k] -= bone.position.x, v[k + 1] -= bone.position.y, v[k + 2] -= bone.position.z;
+    }
+    const holder = new THREE.Group();
+    holder.add(bvh.skeleton.bones[0]);
+    holder.skeleton = bvh.skeleton;
+    const mixer = new THREE.AnimationMixer(holder);
+    mixer.clipAction(bvh.clip).play();
+    const p = window.viewer.people[i];
+    holder.scale.copy(p.holder.scale);
+    const fps = p.fps, last = p.frames - 1;
+    for (const f of [0, 1, Math.floor(last / 3), last - 1]) {
+      mixer.setTime(f / fps);
+      holder.updateMatrixWorld(true);
+      p.setFrame(f, 0);
+      p.holder.updateMatrixWorld(true);
+      for (const bone of bvh.skeleton.bones) {
+        const mine = p.bones.find((x) => x.name === bone.name);
+        if (!mine) continue;  // End Sites: named differently
+        worst = Math.max(worst, bone.getWorldPosition(a).distanceTo(mine.getWorldPosition(b)));
+        // The angle of qa⁻¹ qb from its vector part (acos of the dot loses precision near 0).
+        const d = bone.getWorldQuaternion(qa).invert().multiply(mine.getWorldQuaternion(qb));
+        turn = Math.max(turn, 2 * Math.atan2(Math.hypot(d.x, d.y, d.z), Math.abs(d.w)));
+      }
+    }
+  });
+  return {m: worst, rad: turn};
+}
+
 const problems = [];
 const result = {};
 try {
@@ -89,6 +146,16 @@ try {
             overlaps};
   });
   if (result.labels.overlaps) problems.push(result.labels.overlaps + ' overlapping word labels');
+  if (generated) {
+    await page.addScriptTag({path: path.join(here,
+        '../../experiments/viewer/node_modules/three/examples/js/loaders/BVHLoader.js')});
+    const texts = ['a', 'b'].map((w) => fs.readFileSync(path.join(generated, `person_${w}.bvh`),
+                                                        'utf8'));
+    const e = await page.evaluate(bvhAgreement, texts);
+    Object.assign(result, {pose_error_m: e.m, rotation_error_rad: e.rad});
+    if (!(e.m < 1e-3 && e.rad < 1e-3))
+      problems.push(`viewer joints differ from BVHLoader's by ${e.m} m, ${e.rad} rad`);
+  }
   if (shot) {
     const el = await page.$('#viewer');
     await el.screenshot({path: shot});

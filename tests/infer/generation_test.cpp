@@ -311,7 +311,8 @@ TEST_F(Generation, OpenAiBackendThroughTheCliExitsZero) {
 
 // The report a reader opens: generated with video, then loaded in headless Chromium
 // (tests/experiments/report_browser.mjs): no console error, the 3D viewer drawing both people,
-// the video with audio and video tracks, no overlapping word labels. SA_REPORT_DIR=DIR keeps
+// the video with audio and video tracks, no overlapping word labels, the viewer's joints where
+// three.js's own BVHLoader puts them (under 1 mm, 1 mrad). SA_REPORT_DIR=DIR keeps
 // the run (report.html, gen_report/, viewer.png) there.
 TEST_F(Generation, ReportOpensInHeadlessChromiumWithBothPeopleDrawn) {
   const std::string viewer = std::string(SA_SOURCE_DIR) + "/experiments/viewer/node_modules";
@@ -344,7 +345,7 @@ TEST_F(Generation, ReportOpensInHeadlessChromiumWithBothPeopleDrawn) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   r = test::run_shell("node " + std::string(SA_SOURCE_DIR) +
                       "/tests/experiments/report_browser.mjs " + dir + "/report.html " + dir +
-                      "/viewer.png");
+                      "/viewer.png " + out);
   std::printf("%s\n", r.output.c_str());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   auto j = nlohmann::json::parse(r.output.substr(r.output.find("{\"load_s\"")));
@@ -353,6 +354,8 @@ TEST_F(Generation, ReportOpensInHeadlessChromiumWithBothPeopleDrawn) {
   EXPECT_GT(j["media"]["audio_bytes"].get<double>(), 0);
   EXPECT_LT(j["labels"]["shown"].get<int>(), j["labels"]["words"].get<int>());  // thinned
   EXPECT_EQ(j["labels"]["overlaps"], 0);
+  EXPECT_LT(j["pose_error_m"].get<double>(), 1e-3);
+  EXPECT_LT(j["rotation_error_rad"].get<double>(), 1e-3);
 }
 
 TEST(GenerateCli, WithoutACheckpointSaysSoInOneLine) {

@@ -106,7 +106,8 @@ function startViewer() {
                                              v[a + 2] + w * (v[b + 2] - v[a + 2]));
       lerp(rootPath, f * 3, g * 3, root.position);
       for (let k = 0; k < T; ++k)
-        lerp(translations, (f * T + k) * 3, (g * T + k) * 3, bones[rotated[data.translated[k]]].position);
+        lerp(translations, (f * T + k) * 3, (g * T + k) * 3,
+             bones[rotated[data.translated[k]]].position);
     }
     return {bones, root, holder, limbs, head, headMark, contact, setFrame, frames: F,
             fps: data.fps, duration: F > 1 ? (F - 1) / data.fps : 0};
@@ -215,10 +216,10 @@ function startViewer() {
     if (!state.ready) {
       Object.assign(state, {ready: true, people: people.length,
                             first_frame_ms: performance.now() - t0,
-                                            frames: Math.min(people[0].frames, people[1].frames), duration});
+                            frames: Math.min(people[0].frames, people[1].frames), duration});
       document.body.dataset.viewer = 'ready';
-      // The video loads once the viewer has drawn: loading it alongside tripled the time to
-      // the viewer's first frame (its decoders and the WebGL context start up together).
+      // The video loads once the viewer has drawn: loading both at once put the first frame
+      // 0.2-0.5 s later in headless Chromium here (2.3-2.9 s instead of 2.1-2.4 s).
       if (window.loadVideo) window.loadVideo();
     }
     requestAnimationFrame(frame);

@@ -18,16 +18,19 @@ const [report, shot, generated] = process.argv.slice(2);
 const browser = await puppeteer.launch({
   executablePath: process.env.CHROMIUM || '/usr/bin/chromium',
   headless: true,
-  // WebGL in SwiftShader (software). Compositing in software too, as Chromium does by itself
-  // where no GPU is found: compositing the page through SwiftShader as well made the viewer's
-  // WebGL start-up wait on it (1.4-1.9 s instead of 0.1-0.2 s); SA_GPU_COMPOSITING=1 keeps it.
-  args: ['--no-sandbox', '--use-angle=swiftshader', '--enable-unsafe-swiftshader',
-         ...(process.env.SA_GPU_COMPOSITING === '1' ? [] : ['--disable-gpu-compositing']),
+  // Chromium's own choice on this GPU-less machine (chrome://gpu: compositing, rasterization
+  // and WebGL "Software only"). Forcing SwiftShader as a GPU (--use-angle=swiftshader
+  // --enable-unsafe-swiftshader, SA_FORCE_SWIFTSHADER=1) composites the page through it as
+  // well, and the viewer's WebGL start-up waited on that: 1.4-1.9 s instead of 0.1-0.2 s.
+  args: ['--no-sandbox',
+         ...(process.env.SA_FORCE_SWIFTSHADER === '1'
+                 ? ['--use-angle=swiftshader', '--enable-unsafe-swiftshader'] : []),
          '--autoplay-policy=no-user-gesture-required', '--window-size=1280,2000'],
 });
 // In the page: the largest distance (m) and rotation difference (rad) between a viewer joint
-// and the same joint of THREE.BVHLoader's reading of the BVH text, at a few times. BVHLoader adds position channels to
-// the OFFSET where BVH readers (Blender, this project) replace it: taken back out here.
+// and the same joint of THREE.BVHLoader's reading of the BVH text, at a few times. BVHLoader
+// adds position channels to the OFFSET where BVH readers (Blender, this project) replace it:
+// taken back out here.
 function bvhAgreement(texts) {
   let worst = 0, turn = 0;
   const a = new THREE.Vector3(), b = new THREE.Vector3();
@@ -110,7 +113,8 @@ try {
             audio_bytes: v.webkitAudioDecodedByteCount, video_bytes: v.webkitVideoDecodedByteCount};
   });
   if (!result.media) problems.push('no video element');
-  else if (!(result.media.width > 0 && result.media.video_bytes > 0)) problems.push('no video track decoded');
+  else if (!(result.media.width > 0 && result.media.video_bytes > 0))
+    problems.push('no video track decoded');
   else if (!(result.media.audio_bytes > 0)) problems.push('no audio track decoded');
   result.cursor_x = await page.evaluate(() =>
     Number(document.getElementById('timeline-cursor')?.getAttribute('x1')));

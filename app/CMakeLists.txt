@@ -1,7 +1,10 @@
+# What the launcher needs, without LibTorch: argument parsing and `bvh info`.
+add_library(sa_app_light cli_args.cpp bvh_info.cpp)
+target_link_libraries(sa_app_light PUBLIC sa_motion_io PRIVATE nlohmann_json::nlohmann_json)
+
 add_library(sa_app
   cli.cpp
   cmd_audio.cpp
-  cli_args.cpp
   cmd_bvh.cpp
   cmd_config.cpp
   cmd_data.cpp
@@ -12,7 +15,12 @@ add_library(sa_app
   cmd_train.cpp
   commands.cpp
   run_setup.cpp)
-target_link_libraries(sa_app PUBLIC sa_infer sa_agent sa_eval sa_experiments PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(sa_app PUBLIC sa_app_light sa_infer sa_agent sa_eval sa_experiments
+  PRIVATE nlohmann_json::nlohmann_json)
 
-add_executable(socialagent main.cpp)
-target_link_libraries(socialagent PRIVATE sa_app)
+# socialagent-torch: every command; socialagent: the launcher users and tests run (app/launcher.cpp).
+add_executable(socialagent-torch main.cpp)
+target_link_libraries(socialagent-torch PRIVATE sa_app)
+add_executable(socialagent launcher.cpp)
+target_link_libraries(socialagent PRIVATE sa_app_light)
+add_dependencies(socialagent socialagent-torch)

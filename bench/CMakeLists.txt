@@ -5,7 +5,7 @@ target_link_libraries(data_bench PRIVATE sa_data benchmark::benchmark)
 sa_use_torch_pch(data_bench)
 
 add_executable(model_bench model_bench.cpp)
-target_link_libraries(model_bench PRIVATE sa_model benchmark::benchmark)
+target_link_libraries(model_bench PRIVATE sa_train benchmark::benchmark)
 sa_use_torch_pch(model_bench)
 
 add_executable(infer_bench infer_bench.cpp)

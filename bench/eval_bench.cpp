@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <random>
 
+#include "core/runtime.h"
 #include "data/motion/motion_ops.h"
 #include "eval/fgd.h"
 #include "eval/frechet.h"
@@ -48,6 +49,7 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 int main(int argc, char** argv) {
   using namespace sa::eval;
+  sa::apply_runtime(sa::RuntimeConfig{});  // threads and allocator as every command sets them
   const int N = argc > 1 ? std::atoi(argv[1]) : 10000, J = 23;
   std::mt19937_64 rng(1);
   // A pool of distinct clips reused round-robin (building 2N random motions would dominate).
@@ -92,7 +94,6 @@ int main(int argc, char** argv) {
   }
   sink += frechet_distance(real, gen);
   row("FDD (real + generated sets)", seconds_since(t0));
-  torch::set_num_threads(2);
   FgdInfo info;
   info.motion_dim = 3 * J + 6;
   FgdExtractor fgd(info);

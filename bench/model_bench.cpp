@@ -2,13 +2,16 @@
 // configuration, with achieved GFLOP/s next to a large matmul's (the machine's ceiling)
 // measured in the same run. Run: build/bench/model_bench
 #include <benchmark/benchmark.h>
+#include <torch/csrc/autograd/profiler_legacy.h>
 #include <torch/torch.h>
+#include <cstdlib>
 
 #include "core/config.h"
 #include "core/fs_util.h"
 #include "core/runtime.h"
 #include "model/denoiser.h"
 #include "model/noise_schedule.h"
+#include "train/fused_adamw.h"
 
 namespace sa {
 namespace {
@@ -44,6 +47,7 @@ void run_forward(benchmark::State& state, const ModelConfig& m, int64_t batch) {
   auto t = torch::randint(1000, {batch}, torch::kLong);
   auto a = torch::randn({batch, kFrames, kAudioDim}), p = torch::randn({batch, kFrames, kAudioDim});
   auto s = torch::zeros({batch, kFrames}, torch::kLong);
+  for (int i = 0; i < 2; ++i) d(x, t, a, p, s);  // warm-up, as bench/python_twin.py
   for (auto _ : state) benchmark::DoNotOptimize(d(x, t, a, p, s));
   state.counters["GFLOP/s"] =
       benchmark::Counter(denoiser_forward_flops(o, batch, kFrames) * 1e-9 * state.iterations(),
@@ -54,19 +58,27 @@ void run_forward(benchmark::State& state, const ModelConfig& m, int64_t batch) {
 void run_train_step(benchmark::State& state, const ModelConfig& m, int64_t batch) {
   DenoiserOptions o{kMotionDim, kAudioDim, m};
   Denoiser d(o);
-  torch::optim::AdamW opt(d->parameters(), torch::optim::AdamWOptions(1e-4));
+  FusedAdamW opt(d->parameters(), torch::optim::AdamWOptions(1e-4));  // as train
   NoiseSchedule schedule(DiffusionConfig{});
   auto x0 = torch::randn({batch, kFrames, kMotionDim});
   auto a = torch::randn({batch, kFrames, kAudioDim}), p = torch::randn({batch, kFrames, kAudioDim});
   auto s = torch::zeros({batch, kFrames}, torch::kLong);
-  for (auto _ : state) {
+  auto step = [&] {
     auto t = torch::randint(1000, {batch}, torch::kLong);
     auto noise = torch::randn_like(x0);
     auto loss = torch::mse_loss(d(schedule.q_sample(x0, t, noise), t, a, p, s), noise);
     opt.zero_grad();
     loss.backward();
     opt.step();
+  };
+  // Warm-up, as bench/python_twin.py: the first step allocates AdamW's state (1.5 GB at the
+  // paper's size) and faults its pages in.
+  for (int i = 0; i < 2; ++i) step();
+  if (std::getenv("SA_PROFILE")) {
+    torch::autograd::profiler::RecordProfile guard(std::getenv("SA_PROFILE"));
+    for (int i = 0; i < 5; ++i) step();
   }
+  for (auto _ : state) step();
   state.counters["samples/s"] =
       benchmark::Counter(double(batch) * state.iterations(), benchmark::Counter::kIsRate);
   // Forward + backward ~ 3 forwards.
@@ -74,6 +86,19 @@ void run_train_step(benchmark::State& state, const ModelConfig& m, int64_t batch
       benchmark::Counter(3 * denoiser_forward_flops(o, batch, kFrames) * 1e-9 * state.iterations(),
                          benchmark::Counter::kIsRate);
 }
+
+// One optimizer step at the paper's size (191M parameters, gradients set): LibTorch's AdamW
+// against the trainer's FusedAdamW (train/fused_adamw.h).
+template <typename Optimizer>
+void BM_AdamWPaper(benchmark::State& state) {
+  Denoiser d(DenoiserOptions{kMotionDim, kAudioDim, ModelConfig{}});
+  for (auto& p : d->parameters()) p.mutable_grad() = torch::randn_like(p) * 1e-3;
+  Optimizer opt(d->parameters(), torch::optim::AdamWOptions(1e-4).weight_decay(0.01));
+  for (int i = 0; i < 2; ++i) opt.step();
+  for (auto _ : state) opt.step();
+}
+BENCHMARK_TEMPLATE(BM_AdamWPaper, torch::optim::AdamW)->Unit(benchmark::kMillisecond)->MinTime(3.0);
+BENCHMARK_TEMPLATE(BM_AdamWPaper, FusedAdamW)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 
 void BM_ForwardSmall(benchmark::State& s) { run_forward(s, small_config(), 16); }
 void BM_ForwardPaper(benchmark::State& s) { run_forward(s, ModelConfig{}, 2); }

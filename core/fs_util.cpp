@@ -1,6 +1,7 @@
 #include "core/fs_util.h"
 
 #include <fmt/format.h>
+#include <sys/mman.h>
 #include <unistd.h>
 
 #include <array>
@@ -51,6 +52,18 @@ void write_file_atomic(const std::string& path, const std::string& contents) {
   });
 }
 
+void advise_huge_pages(void* data, size_t bytes) {
+#ifdef MADV_HUGEPAGE
+  constexpr uintptr_t kHuge = uintptr_t{2} << 20;
+  if (bytes < 2 * kHuge) return;
+  const uintptr_t begin = (reinterpret_cast<uintptr_t>(data) + kHuge - 1) & ~(kHuge - 1);
+  const uintptr_t end = (reinterpret_cast<uintptr_t>(data) + bytes) & ~(kHuge - 1);
+  if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+#else
+  (void)data, (void)bytes;
+#endif
+}
+
 std::string read_file(const std::string& path) {
   std::error_code ec;
   auto st = std::filesystem::status(path, ec);
@@ -58,9 +71,23 @@ std::string read_file(const std::string& path) {
     throw InputError(fmt::format("{}: not a regular file", path));
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(fmt::format("{}: cannot open file", path));
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  // One read into a buffer of the file's size: a string stream grew by doubling and copied the
+  // whole text again at the end (a 60 MB BVH: 20% of `bvh info`, most of it page faults).
+  std::string text;
+  const auto size = std::filesystem::file_size(path, ec);
+  if (!ec && size > 0) {
+    text.reserve(static_cast<size_t>(size));
+    advise_huge_pages(text.data(), static_cast<size_t>(size));
+    text.resize(static_cast<size_t>(size));
+    in.read(text.data(), static_cast<std::streamsize>(size));
+    text.resize(static_cast<size_t>(in.gcount()));
+    if (in.gcount() < static_cast<std::streamsize>(size) ||  // it shrank meanwhile
+        in.peek() == std::char_traits<char>::eof())
+      return text;
+  }
+  std::ostringstream rest;  // whatever is beyond the size (a growing file), or all of it
+  rest << in.rdbuf();
+  return text += rest.str();
 }
 
 // SHA-256 per FIPS 180-4.

@@ -18,6 +18,12 @@ void write_atomic_with(const std::string& path,
 // The whole file; throws InputError naming the path when it cannot be read.
 std::string read_file(const std::string& path);
 
+// Asks the kernel to back [data, data + bytes) with transparent huge pages (Linux madvise; a
+// no-op elsewhere or when refused), for large buffers about to be written for the first time:
+// each 4 KiB page otherwise costs a fault (on this VM a 60 MB BVH's text and values spent 30% of
+// `bvh info` faulting: 1.2 s -> 0.5 s).
+void advise_huge_pages(void* data, size_t bytes);
+
 // Hex SHA-256 of a byte string (provenance, caches).
 std::string sha256_hex(const std::string& bytes);
 

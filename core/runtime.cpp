@@ -7,8 +7,10 @@
 #include <nlohmann/json.hpp>
 
 #include <malloc.h>
+#include <sched.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <thread>
 
@@ -35,12 +37,27 @@ void tune_allocator() {
 #endif
 }
 
+int available_threads() {
+  if (const char* env = std::getenv("OMP_NUM_THREADS"); env && *env) {
+    // OpenMP's own syntax allows a list ("4,2": per nesting level); its first entry counts.
+    char* end = nullptr;
+    const long n = std::strtol(env, &end, 10);
+    if (end != env && n > 0 && n <= 4096) return static_cast<int>(n);
+  }
+  cpu_set_t mask;
+  CPU_ZERO(&mask);
+  if (sched_getaffinity(0, sizeof(mask), &mask) == 0) {
+    const int n = CPU_COUNT(&mask);
+    if (n > 0) return n;
+  }
+  return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
+
 RuntimeInfo apply_runtime(const RuntimeConfig& config) {
   RuntimeInfo info;
   tune_allocator();
   log::set_level(config.log_level);
-  unsigned cores = std::max(1u, std::thread::hardware_concurrency());
-  info.threads = config.threads > 0 ? config.threads : static_cast<int>(cores);
+  info.threads = config.threads > 0 ? config.threads : available_threads();
   at::set_num_threads(info.threads);
   info.seed = config.seed;
   at::manual_seed(static_cast<uint64_t>(config.seed));

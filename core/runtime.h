@@ -23,7 +23,12 @@ struct RuntimeInfo {
 // after every step. Called by apply_runtime; benches call it themselves.
 void tune_allocator();
 
-// Applies runtime.threads (0 = all cores), seeds torch and the project's RNG with
+// The intra-op threads runtime.threads = 0 means: OMP_NUM_THREADS when it is set (its first
+// entry), else the CPUs in this process's affinity mask (taskset, cgroups' cpusets), else the
+// machine's cores.
+int available_threads();
+
+// Applies runtime.threads (0 = available_threads()), seeds torch and the project's RNG with
 // runtime.seed, and picks the device (auto: CUDA when available). Throws InputError when
 // `cuda` is asked for and none is there.
 RuntimeInfo apply_runtime(const RuntimeConfig& config);

@@ -2,18 +2,23 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile)
 pkg_check_modules(SOXR REQUIRED IMPORTED_TARGET soxr)
 
-add_library(sa_data
+# BVH in and out, Motion, rotations and mirroring, without LibTorch (the launcher's `bvh info`
+# and everything else through sa_data).
+add_library(sa_motion_io
   motion/bvh_parser.cpp
   motion/bvh_writer.cpp
+  motion/mirror.cpp
+  motion/motion.cpp
+  motion/rotations.cpp)
+target_link_libraries(sa_motion_io PUBLIC sa_files Eigen3::Eigen fmt::fmt)
+
+add_library(sa_data
   motion/feature_rig.cpp
   motion/features.cpp
   motion/fk_torch.cpp
   motion/joint_sets.cpp
-  motion/mirror.cpp
-  motion/motion.cpp
   motion/motion_ops.cpp
   motion/motion_state.cpp
-  motion/rotations.cpp
   audio/audio_features.cpp
   audio/audio_io.cpp
   audio/mel_features.cpp
@@ -34,7 +39,7 @@ add_library(sa_data
   dataset/preprocess.cpp
   dataset/synthetic.cpp)
 target_link_libraries(sa_data
-  PUBLIC sa_core Eigen3::Eigen
+  PUBLIC sa_motion_io sa_core Eigen3::Eigen
   PRIVATE yaml-cpp nlohmann_json::nlohmann_json PkgConfig::SNDFILE PkgConfig::SOXR)
 target_include_directories(sa_data PUBLIC ${HDF5_INCLUDE_DIRS})
 target_link_libraries(sa_data PUBLIC ${HDF5_C_LIBRARIES})

@@ -2,6 +2,7 @@ add_library(sa_model
   adaln_block.cpp
   condition_encoder.cpp
   denoiser.cpp
+  cpu_kernels.cpp
   noise_schedule.cpp
   prediction.cpp)
 target_link_libraries(sa_model PUBLIC sa_data)

@@ -2,13 +2,15 @@
 
 #include <torch/torch.h>
 
+#include "model/cpu_kernels.h"
+
 #include <cmath>
 
 namespace sa {
 
 torch::Tensor modulate(const torch::Tensor& x, const torch::Tensor& shift,
                        const torch::Tensor& scale) {
-  return x * (1 + scale) + shift;
+  return torch::addcmul(shift, x, 1 + scale);
 }
 
 AdaLNZeroBlockImpl::AdaLNZeroBlockImpl(const AdaLNBlockOptions& o) : o_(o) {
@@ -31,19 +33,24 @@ AdaLNZeroBlockImpl::AdaLNZeroBlockImpl(const AdaLNBlockOptions& o) : o_(o) {
 }
 
 torch::Tensor AdaLNZeroBlockImpl::forward(const torch::Tensor& x, const torch::Tensor& c) {
-  auto mod = modulation_(c).chunk(6, -1);  // shift, scale, gate for attention, then feed-forward
+  auto mod =
+      dense(modulation_, c).chunk(6, -1);  // shift, scale, gate for attention, then feed-forward
   const int64_t B = x.size(0), K = x.size(1), head_dim = o_.hidden / o_.heads;
   auto h = modulate(norm1_(x), mod[0], mod[1]);
-  auto qkv =
-      qkv_(h).view({B, K, 3, o_.heads, head_dim}).permute({2, 0, 3, 1, 4});  // [3, B, heads, K, hd]
+  auto qkv = dense(qkv_, h)
+                 .view({B, K, 3, o_.heads, head_dim})
+                 .permute({2, 0, 3, 1, 4});  // [3, B, heads, K, hd]
+  // q / sqrt(d) before the product: the same scores as dividing them, on K/d times fewer values
+  // (forward and backward).
   auto att = torch::softmax(
-      torch::matmul(qkv[0], qkv[1].transpose(-1, -2)) / std::sqrt(double(head_dim)), -1);
+      batched_matmul(qkv[0] * (1.0 / std::sqrt(double(head_dim))), qkv[1].transpose(-1, -2)), -1);
   att = torch::dropout(att, o_.dropout, is_training());
-  auto a = out_(torch::matmul(att, qkv[2]).transpose(1, 2).reshape({B, K, o_.hidden}));
-  auto y = x + mod[2] * a;
-  auto f = fc2_(torch::dropout(torch::gelu(fc1_(modulate(norm2_(y), mod[3], mod[4])), "tanh"),
-                               o_.dropout, is_training()));
-  return y + mod[5] * f;
+  auto a = dense(out_, batched_matmul(att, qkv[2]).transpose(1, 2).reshape({B, K, o_.hidden}));
+  auto y = torch::addcmul(x, mod[2], a);  // x + gate * a, one pass
+  auto f = dense(
+      fc2_, torch::dropout(torch::gelu(dense(fc1_, modulate(norm2_(y), mod[3], mod[4])), "tanh"),
+                           o_.dropout, is_training()));
+  return torch::addcmul(y, mod[5], f);
 }
 
 }  // namespace sa

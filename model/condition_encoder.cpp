@@ -2,6 +2,8 @@
 
 #include <torch/torch.h>
 
+#include "model/cpu_kernels.h"
+
 #include <cmath>
 
 namespace sa {
@@ -40,9 +42,9 @@ torch::Tensor ConditionEncoderImpl::forward(const torch::Tensor& audio_self,
   auto audio = torch::cat({replace(audio_self, drop_self, null_self_),
                            replace(audio_partner, drop_partner, null_partner_)},
                           -1);
-  auto a = audio_out_(torch::silu(audio_in_(audio)));  // [B, K, H]
-  auto s =
-      time_out_(torch::silu(time_in_(timestep_embedding(t, hidden_)))).unsqueeze(1);  // [B, 1, H]
+  auto a = dense(audio_out_, torch::silu(dense(audio_in_, audio)));  // [B, K, H]
+  auto s = dense(time_out_, torch::silu(dense(time_in_, timestep_embedding(t, hidden_))))
+               .unsqueeze(1);  // [B, 1, H]
   return a + s + state_(state);
 }
 

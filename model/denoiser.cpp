@@ -2,6 +2,8 @@
 
 #include <torch/torch.h>
 
+#include "model/cpu_kernels.h"
+
 #include "model/adaln_block.h"
 
 namespace sa {
@@ -45,13 +47,14 @@ torch::Tensor DenoiserImpl::forward(const torch::Tensor& x_t, const torch::Tenso
   TORCH_CHECK(audio_self.size(-1) == o_.audio_dim, "Denoiser: audio must have ", o_.audio_dim,
               " features, got ", audio_self.sizes());
   const int k = o_.model.cnn_kernel;
-  auto h = torch::gelu(
-      conv2_(temporal_windows(torch::gelu(conv1_(temporal_windows(x_t, k))), k)));  // [B, K, H]
+  auto h = torch::gelu(dense(
+      conv2_,
+      temporal_windows(torch::gelu(dense(conv1_, temporal_windows(x_t, k))), k)));  // [B, K, H]
   h = h + position_.narrow(0, 0, K).unsqueeze(0);
   auto c = torch::silu(condition_(audio_self, audio_partner, t, state, drop_self, drop_partner));
   for (const auto& block : *blocks_) h = block->as<AdaLNZeroBlock>()->forward(h, c);
-  auto mod = final_modulation_(c).chunk(2, -1);
-  return final_out_(modulate(final_norm_(h), mod[0], mod[1]));
+  auto mod = dense(final_modulation_, c).chunk(2, -1);
+  return dense(final_out_, modulate(final_norm_(h), mod[0], mod[1]));
 }
 
 torch::Tensor temporal_windows(const torch::Tensor& x, int kernel) {

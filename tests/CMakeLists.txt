@@ -27,7 +27,7 @@ endfunction()
 
 sa_add_test_suite(test_core
   SOURCES core/base64_test.cpp core/config_loader_test.cpp core/fs_util_test.cpp
-          core/progress_test.cpp
+          core/progress_test.cpp core/runtime_test.cpp
   LIBS sa_core)
 sa_add_test_suite(test_app
   SOURCES app/cli_test.cpp app/cli_args_test.cpp app/hostile_input_test.cpp
@@ -45,11 +45,12 @@ sa_use_torch_pch(test_data)
 
 sa_add_test_suite(test_model
   SOURCES model/noise_schedule_test.cpp model/denoiser_test.cpp model/prediction_test.cpp
+          model/cpu_kernels_test.cpp
   LIBS sa_model)
 sa_use_torch_pch(test_model)
 
 sa_add_test_suite(test_train
-  SOURCES train/trainer_test.cpp train/losses_test.cpp
+  SOURCES train/trainer_test.cpp train/losses_test.cpp train/fused_adamw_test.cpp
   LIBS sa_train nlohmann_json::nlohmann_json)
 sa_use_torch_pch(test_train)
 

@@ -7,6 +7,7 @@ add_library(sa_train
   lr_schedule.cpp
   normalisation.cpp
   distributed.cpp
+  fused_adamw.cpp
   trainer.cpp
   training_curve.cpp)
 target_link_libraries(sa_train
@@ -25,3 +26,7 @@ if(SA_FOUND_GLOO_HEADERS)
 else()
   message(STATUS "socialagent: no gloo headers; training runs in one process only")
 endif()
+
+# The fused AdamW loop vectorises its square root only when sqrt need not set errno (its input is
+# never negative).
+set_source_files_properties(fused_adamw.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno")

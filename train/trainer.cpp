@@ -18,6 +18,7 @@
 #include "data/audio/audio_features.h"
 #include "data/motion/joint_sets.h"
 #include "train/checkpoint.h"
+#include "train/fused_adamw.h"
 #include "train/losses.h"
 #include "train/lr_schedule.h"
 #include "train/training_curve.h"
@@ -187,7 +188,7 @@ TrainResult train_model(const Config& cfg, const std::string& run_dir, const Tra
   torch::manual_seed(static_cast<uint64_t>(cfg.runtime.seed));  // the initial weights
   Denoiser model(dopts);
   model->to(device);
-  torch::optim::AdamW optimizer(
+  FusedAdamW optimizer(
       model->parameters(),
       torch::optim::AdamWOptions(cfg.train.lr).weight_decay(cfg.train.weight_decay));
   std::optional<Denoiser> ema;

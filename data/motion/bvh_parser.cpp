@@ -147,7 +147,10 @@ class BvhParser {
     }
     bvh.frames = static_cast<int>(frames);
     bvh.frame_time = frame_time;
-    bvh.values.resize(static_cast<size_t>(bvh.frames) * bvh.channel_count);
+    const size_t n = static_cast<size_t>(bvh.frames) * bvh.channel_count;
+    bvh.values.reserve(n);
+    advise_huge_pages(bvh.values.data(), n * sizeof(double));
+    bvh.values.resize(n);
     double* out = bvh.values.data();
     for (int f = 0; f < bvh.frames; ++f) {
       parse_frame(out, bvh.channel_count, f, bvh.frames);

@@ -22,28 +22,63 @@ std::vector<int> Motion::translation_slots() const {
   return slot;
 }
 
+namespace {
+
+// Each joint's value index per position axis (-1: no such channel).
+std::vector<std::array<int, 3>> position_channels(const Bvh& bvh) {
+  std::vector<std::array<int, 3>> pos(bvh.joints.size(), {-1, -1, -1});
+  for (size_t j = 0; j < bvh.joints.size(); ++j) {
+    const BvhJoint& joint = bvh.joints[j];
+    for (size_t c = 0; c < joint.channels.size(); ++c) {
+      const int kind = static_cast<int>(joint.channels[c]);
+      if (kind < 3) pos[j][kind] = joint.first_channel + static_cast<int>(c);
+    }
+  }
+  return pos;
+}
+
+}  // namespace
+
+Skeleton bvh_skeleton(const Bvh& bvh) {
+  Skeleton sk;
+  const int J = static_cast<int>(bvh.joints.size());
+  const auto pos_channel = position_channels(bvh);
+  sk.position_channels.assign(J, false);
+  for (int j = 0; j < J; ++j) {
+    const BvhJoint& joint = bvh.joints[j];
+    sk.names.push_back(joint.name);
+    sk.parents.push_back(joint.parent);
+    sk.offsets.push_back(joint.offset);
+    sk.end_sites.push_back(joint.end_site);
+    sk.position_channels[j] = pos_channel[j] != std::array<int, 3>{-1, -1, -1};
+  }
+  // Position channels replace their axis of the offset; constant ones become the offset.
+  for (int j = 1; j < J; ++j) {
+    if (!sk.position_channels[j] || bvh.frames == 0) continue;
+    bool moves = false;
+    for (int a = 0; a < 3 && !moves; ++a) {
+      const int c = pos_channel[j][a];
+      if (c < 0) continue;
+      const double v0 = bvh.frame(0)[c];
+      for (int f = 1; f < bvh.frames && !moves; ++f) moves = bvh.frame(f)[c] != v0;
+    }
+    if (moves) {
+      sk.translated.push_back(j);
+    } else {
+      for (int a = 0; a < 3; ++a)
+        if (pos_channel[j][a] >= 0) sk.offsets[j][a] = bvh.frame(0)[pos_channel[j][a]];
+    }
+  }
+  return sk;
+}
+
 Motion bvh_to_motion(const Bvh& bvh) {
   Motion m;
   const int J = static_cast<int>(bvh.joints.size());
-  m.skeleton.position_channels.assign(J, false);
-  std::vector<std::array<int, 3>> pos_channel(J, {-1, -1, -1});  // value index per axis
-  for (int j = 0; j < J; ++j) {
-    const BvhJoint& joint = bvh.joints[j];
-    m.skeleton.names.push_back(joint.name);
-    m.skeleton.parents.push_back(joint.parent);
-    m.skeleton.offsets.push_back(joint.offset);
-    m.skeleton.end_sites.push_back(joint.end_site);
-    for (size_t c = 0; c < joint.channels.size(); ++c) {
-      int kind = static_cast<int>(joint.channels[c]);
-      if (kind < 3) {
-        pos_channel[j][kind] = joint.first_channel + static_cast<int>(c);
-        m.skeleton.position_channels[j] = true;
-      }
-    }
-  }
+  m.skeleton = bvh_skeleton(bvh);
+  const auto pos_channel = position_channels(bvh);
   m.fps = bvh.fps();
   m.frames = bvh.frames;
-  // Position channels replace their axis of the offset; constant ones become the offset.
   auto local = [&](int f, int j) {
     Eigen::Vector3d p = bvh.joints[j].offset;
     for (int a = 0; a < 3; ++a) {
@@ -51,20 +86,6 @@ Motion bvh_to_motion(const Bvh& bvh) {
     }
     return p;
   };
-  for (int j = 1; j < J; ++j) {
-    if (!m.skeleton.position_channels[j] || m.frames == 0) continue;
-    bool moves = false;
-    for (int a = 0; a < 3 && !moves; ++a) {
-      const int c = pos_channel[j][a];
-      if (c < 0) continue;
-      const double v0 = bvh.frame(0)[c];
-      for (int f = 1; f < m.frames && !moves; ++f) moves = bvh.frame(f)[c] != v0;
-    }
-    if (moves)
-      m.skeleton.translated.push_back(j);
-    else
-      m.skeleton.offsets[j] = local(0, j);
-  }
   const int T = m.translated_count();
   m.rotations.resize(static_cast<size_t>(m.frames) * J);
   m.root_positions.resize(m.frames);

@@ -68,6 +68,10 @@ struct Motion {
 // per-frame translations.
 Motion bvh_to_motion(const Bvh& bvh);
 
+// bvh_to_motion's skeleton alone (which joints translate, the offsets constant position
+// channels give), without converting the frames' rotations.
+Skeleton bvh_skeleton(const Bvh& bvh);
+
 // A BVH with 6 channels (position then rotation) on the root and on every joint that has
 // position channels or moving translations, and 3 rotation channels on every other joint, all
 // in `order`.

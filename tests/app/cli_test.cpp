@@ -83,5 +83,30 @@ TEST(Cli, NumericOptionsParseAndBadOnesNameTheirValue) {
       << r.output;
 }
 
+// The launcher (app/launcher.cpp): OpenMP waits passively unless the environment chose
+// (libgomp's GOMP_SPINCOUNT shows it: 0 passive, 300000 its default, 3e10 active), and
+// `bvh info` answers without LibTorch in the process.
+TEST(Cli, LauncherMakesOpenMpWaitPassivelyUnlessTold) {
+  auto r = test::run_shell("env -u OMP_WAIT_POLICY OMP_DISPLAY_ENV=VERBOSE " + test::cli() +
+                           " --help 2>&1");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("GOMP_SPINCOUNT = '0'"), std::string::npos) << r.output;
+  r = test::run_shell("OMP_WAIT_POLICY=ACTIVE OMP_DISPLAY_ENV=VERBOSE " + test::cli() +
+                      " --help 2>&1");
+  EXPECT_NE(r.output.find("GOMP_SPINCOUNT = '30000000000'"), std::string::npos) << r.output;
+}
+
+TEST(Cli, BvhInfoRunsWithoutLibTorch) {
+  const std::string bvh = std::string(SA_SHARED_FIXTURES) + "/walk_23joints_120fps.bvh";
+  auto r = test::run_shell("LD_DEBUG=libs " + test::cli() + " bvh info " + bvh + " 2>&1");
+  ASSERT_EQ(r.exit_code, 0) << r.output.substr(0, 2000);
+  EXPECT_NE(r.output.find("\"joints\": 23"), std::string::npos);
+  EXPECT_EQ(r.output.find("libtorch"), std::string::npos);  // no library of LibTorch loaded
+  r = test::run_shell(test::cli() + " bvh info /no/such.bvh");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(test::count_lines(r.output), 1) << r.output;
+  EXPECT_NE(r.output.find("/no/such.bvh"), std::string::npos) << r.output;
+}
+
 }  // namespace
 }  // namespace sa

@@ -28,5 +28,6 @@ else()
 endif()
 
 # The fused AdamW loop vectorises its square root only when sqrt need not set errno (its input is
-# never negative).
-set_source_files_properties(fused_adamw.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno")
+# never negative). Without the shared precompiled header: clang refuses a PCH built with errno.
+set_source_files_properties(fused_adamw.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno"
+                            SKIP_PRECOMPILE_HEADERS ON)

@@ -2,7 +2,8 @@
 
 #include <ATen/Parallel.h>
 #include <c10/util/string_utils.h>
-#include <torch/torch.h>
+#include <torch/csrc/autograd/grad_mode.h>
+#include <torch/types.h>
 
 #include <cmath>
 

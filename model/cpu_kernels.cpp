@@ -15,16 +15,21 @@ std::atomic<bool> g_enabled{true};
 // 56 GFLOP/s against 264 at [6144, 1280]); larger weights go through in row blocks.
 constexpr int64_t kMaxWeightElements = int64_t{8} << 20;
 
+// Calls block(first_row, rows) over w's rows in blocks of at most kMaxWeightElements.
+template <typename Block>
+void in_row_blocks(const torch::Tensor& w, Block block) {
+  const int64_t rows = std::max<int64_t>(1, kMaxWeightElements / std::max<int64_t>(1, w.size(1)));
+  for (int64_t r = 0; r < w.size(0); r += rows) block(r, std::min(rows, w.size(0) - r));
+}
+
 torch::Tensor onednn_forward(const torch::Tensor& x2, const torch::Tensor& w,
                              const torch::Tensor& b) {
   const auto xm = x2.to_mkldnn();
   if (w.numel() <= kMaxWeightElements) return at::mkldnn_linear(xm, w, b).to_dense();
-  const int64_t rows = std::max<int64_t>(1, kMaxWeightElements / w.size(1));
   std::vector<torch::Tensor> parts;
-  for (int64_t r = 0; r < w.size(0); r += rows) {
-    const int64_t n = std::min(rows, w.size(0) - r);
+  in_row_blocks(w, [&](int64_t r, int64_t n) {
     parts.push_back(at::mkldnn_linear(xm, w.narrow(0, r, n), b.narrow(0, r, n)).to_dense());
-  }
+  });
   return torch::cat(parts, 1);
 }
 
@@ -47,12 +52,10 @@ class OneDnnLinear : public torch::autograd::Function<OneDnnLinear> {
       // The BLAS slowed down as much for the largest weights' gradients ([7680, 1280] from 300
       // rows: 29 GFLOP/s, 160 at [3840, 1280]): the same row blocks as the forward.
       gw = torch::empty_like(w);
-      const int64_t rows = std::max<int64_t>(1, kMaxWeightElements / w.size(1));
-      for (int64_t r = 0; r < w.size(0); r += rows) {
-        const int64_t n = std::min(rows, w.size(0) - r);
+      in_row_blocks(w, [&](int64_t r, int64_t n) {
         auto block = gw.narrow(0, r, n);
         at::mm_out(block, g.narrow(1, r, n).t(), x2);
-      }
+      });
     }
     if (ctx->needs_input_grad(2)) gb = g.sum(0);
     return {gx, gw, gb};
@@ -117,8 +120,7 @@ torch::Tensor batched_matmul(const torch::Tensor& a, const torch::Tensor& b) {
   TORCH_CHECK(a.dim() >= 3 && a.dim() == b.dim() &&
                   a.sizes().slice(0, a.dim() - 2) == b.sizes().slice(0, b.dim() - 2),
               "batched_matmul: ", a.sizes(), " and ", b.sizes(), " have different batch sizes");
-  static const bool available = at::hasMKLDNN();  // the same switch as dense()
-  if (!available || !g_enabled.load(std::memory_order_relaxed) || !a.device().is_cpu() ||
+  if (!g_enabled.load(std::memory_order_relaxed) || !a.device().is_cpu() ||
       a.scalar_type() != torch::kFloat || b.scalar_type() != torch::kFloat || a.numel() == 0 ||
       b.numel() == 0)
     return torch::matmul(a, b);

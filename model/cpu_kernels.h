@@ -1,6 +1,7 @@
 // The denoiser's matrix products on the CPU, faster than LibTorch's default path and with the
 // same mathematics (results agree to float rounding: tests/model/cpu_kernels_test.cpp). CUDA
-// tensors, other dtypes and LibTorch builds without MKL-DNN take LibTorch's own path.
+// tensors and other dtypes take LibTorch's own path, and so does dense() in a LibTorch built
+// without MKL-DNN.
 //
 // - dense(): the Linear layers through oneDNN (LibTorch's bundled MKL-DNN) instead of the BLAS:
 //   measured here at 2 threads, a [300, 1280] x [1280, 5120] layer runs at 280 GFLOP/s forward

@@ -40,6 +40,12 @@ size_t on_header(char* data, size_t size, size_t n, void* user) {
   return size * n;
 }
 
+// Seconds as libcurl's milliseconds, rounded up: libcurl reads 0 as "no timeout", so a
+// deadline a fraction of a millisecond away must not become one.
+long curl_ms(double seconds) {
+  return seconds > 0 ? std::max(1L, static_cast<long>(std::ceil(seconds * 1000))) : 1L;
+}
+
 // Runs a prepared handle; owns the header list.
 HttpResponse perform(CURL* curl, const std::string& url, curl_slist* list,
                      const HttpOptions& options) {
@@ -50,9 +56,8 @@ HttpResponse perform(CURL* curl, const std::string& url, curl_slist* list,
   curl_easy_setopt(curl, CURLOPT_WRITEDATA, &r.body);
   curl_easy_setopt(curl, CURLOPT_HEADERFUNCTION, on_header);
   curl_easy_setopt(curl, CURLOPT_HEADERDATA, &r.headers);
-  curl_easy_setopt(curl, CURLOPT_TIMEOUT_MS, static_cast<long>(options.timeout_s * 1000));
-  curl_easy_setopt(curl, CURLOPT_CONNECTTIMEOUT_MS,
-                   static_cast<long>(options.connect_timeout_s * 1000));
+  curl_easy_setopt(curl, CURLOPT_TIMEOUT_MS, curl_ms(options.timeout_s));
+  curl_easy_setopt(curl, CURLOPT_CONNECTTIMEOUT_MS, curl_ms(options.connect_timeout_s));
   curl_easy_setopt(curl, CURLOPT_NOSIGNAL, 1L);
   CURLcode code = curl_easy_perform(curl);
   if (code != CURLE_OK) {

@@ -324,5 +324,20 @@ TEST(Http, RetryAfterParsesSecondsAndDates) {
   EXPECT_DOUBLE_EQ(parse_retry_after("soon"), -1.0);
 }
 
+// libcurl reads a timeout of 0 ms as none: a deadline a fraction of a millisecond away (a
+// retry just before the round's budget ends) must still time out, not wait on the server.
+TEST(Http, SubMillisecondTimeoutStillTimesOut) {
+  test::HttpTestServer server([](const test::HttpRequest&) {
+    return test::HttpReply{200, completion("{}"), {}, 30.0};
+  });
+  auto t0 = std::chrono::steady_clock::now();
+  HttpResponse r =
+      http_post_json(server.url() + "/v1/chat/completions", "{}", {}, HttpOptions{0.0004, 0.0004});
+  double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_EQ(r.status, 0);
+  EXPECT_TRUE(r.timed_out) << r.error;
+  EXPECT_LT(took, 2.0);
+}
+
 }  // namespace
 }  // namespace sa::agent

@@ -55,9 +55,16 @@ TEST(CpuKernels, BatchedMatmulMatchesMatmulWithGradients) {
     (s * s.detach().sign()).sum().backward();
     return std::vector<torch::Tensor>{s.detach(), q.grad().clone(), k.grad().clone()};
   };
-  auto fast = run(), slow = reference(run);
-  EXPECT_EQ(fast[0].sizes(), (std::vector<int64_t>{3, 4, 150, 150}));
-  for (size_t i = 0; i < fast.size(); ++i) EXPECT_LT(max_rel(fast[i], slow[i]), 1e-5) << i;
+  // ctest gives each test one thread; the products are split over two here as well.
+  const int threads = at::get_num_threads();
+  for (int n : {1, 2}) {
+    at::set_num_threads(n);
+    auto fast = run(), slow = reference(run);
+    EXPECT_EQ(fast[0].sizes(), (std::vector<int64_t>{3, 4, 150, 150}));
+    for (size_t i = 0; i < fast.size(); ++i)
+      EXPECT_LT(max_rel(fast[i], slow[i]), 1e-5) << i << " with " << n << " threads";
+  }
+  at::set_num_threads(threads);
   EXPECT_THROW(batched_matmul(torch::zeros({2, 3, 4}), torch::zeros({3, 4, 5})), c10::Error);
 }
 

@@ -31,6 +31,6 @@ train:
   val_every: 50
 infer:
   ddim_steps: 20             # 20 and 50 steps measure alike for x0; 200 is the paper's
-  cfg_scale: 2.0
+  cfg_scale: 1.75            # FGD 5.0 -> 4.5 against 2 (4 seeds; README "Objectives")
   cfg_min_t: 300             # CFG only at t >= 300: jerk 3.9x -> 3.1x at the same FGD
   root_decode: blend

@@ -18,7 +18,7 @@ struct RunConfig {
 };
 
 struct RuntimeConfig {
-  int threads = 0;              // LibTorch intra-op threads; 0 = all cores
+  int threads = 0;  // LibTorch intra-op threads; 0 = available_threads() (core/runtime.h)
   std::string device = "auto";  // auto | cpu | cuda
   int64_t seed = 0;             // seeds every RNG of the project
   std::string log_level = "info";

@@ -178,6 +178,12 @@ nlohmann::json score(const std::vector<Clip>& clips, const Reference& ref, const
     }
     j[m] = {{"value", value}, {"ci95", interval(boot[m])}, {"per_clip", per[m]}};
   }
+  // What FGD is made of: the squared distance of the means, and the generated latents' spread
+  // (covariance trace) against the real ones' (1: as spread; above: more varied or noisier).
+  if (N > 1) {
+    j["fgd"]["mean_term"] = (ref.latents.mean() - lat.mean()).squaredNorm();
+    j["fgd"]["spread_ratio"] = lat.covariance().trace() / ref.latents.covariance().trace();
+  }
   // Each joint's median speed over every frame of every clip (both people): a rigid whole-body
   // shimmer moves all joints alike, limb noise only the limbs.
   nlohmann::json medians = nlohmann::json::object();

@@ -42,9 +42,7 @@ size_t on_header(char* data, size_t size, size_t n, void* user) {
 
 // Seconds as libcurl's milliseconds, rounded up: libcurl reads 0 as "no timeout", so a
 // deadline a fraction of a millisecond away must not become one.
-long curl_ms(double seconds) {
-  return seconds > 0 ? std::max(1L, static_cast<long>(std::ceil(seconds * 1000))) : 1L;
-}
+long curl_ms(double seconds) { return std::max(1L, static_cast<long>(std::ceil(seconds * 1000))); }
 
 // Runs a prepared handle; owns the header list.
 HttpResponse perform(CURL* curl, const std::string& url, curl_slist* list,

@@ -1,4 +1,5 @@
-// `socialagent train-fgd`, `socialagent evaluate` and `socialagent judge`.
+// `socialagent train-fgd`, `socialagent evaluate`, `socialagent constraints` and
+// `socialagent judge`.
 #include <fmt/format.h>
 
 #include <cstdio>
@@ -12,6 +13,11 @@
 #include "core/errors.h"
 #include "core/fs_util.h"
 #include "core/log.h"
+#include "data/motion/bvh.h"
+#include "data/motion/joint_sets.h"
+#include "data/motion/mirror.h"
+#include "data/motion/motion_ops.h"
+#include "eval/constraint_errors.h"
 #include "eval/evaluate.h"
 #include "eval/fgd.h"
 #include "eval/judge.h"
@@ -63,6 +69,43 @@ int cmd_evaluate(const Words& words) {
   eval::write_report(out, report);
   std::fputs(report.markdown.substr(0, report.markdown.find("\nValues")).c_str(), stdout);
   log::info("wrote {}/metrics.json and {}/metrics.md", out, out);
+  return 0;
+}
+
+int cmd_constraints(const Words& words) {
+  std::vector<OptionSpec> specs = {
+      {"generated", true, true,
+       "a generate output (person_a.bvh, person_b.bvh, signals.json, rounds.jsonl)"},
+      {"targets", true, false,
+       "score against this output's targets instead of each folder's own (e.g. the directed "
+       "run's, for an undirected one)"}};
+  Args args(words, specs, {}, "constraints");
+  if (help_requested(args,
+                     "Prints, as JSON, each generated conversation's gaze angle on its gaze "
+                     "frames and its root error where moves end (eval/README.md).\n"))
+    return 0;
+  std::vector<std::string> dirs = args.all("generated");
+  if (dirs.empty()) throw UsageError("constraints: give at least one --generated DIR");
+  nlohmann::json out = nlohmann::json::object();
+  for (const std::string& dir : dirs) {
+    Motion m[2];
+    for (int p = 0; p < 2; ++p)
+      m[p] = bvh_to_motion(read_bvh(fmt::format("{}/person_{}.bvh", dir, p ? "b" : "a")));
+    const std::string from = args.has("targets") ? args.get("targets") : dir;
+    eval::SessionTargets t = eval::read_session_targets(from, m[0].fps);
+    if (t.empty())
+      throw InputError(
+          fmt::format("{}: no gaze signals or move targets (signals.json, "
+                      "rounds.jsonl)",
+                      from));
+    const Eigen::Vector3d forward =
+        skeleton_forward(m[0].skeleton, find_mirror_pairs(m[0].skeleton));
+    eval::ConstraintErrors e;
+    eval::add_constraint_errors(e, m, t, joint_sets(m[0].skeleton).head, forward);
+    out[dir] = e.to_json();
+    out[dir]["targets_from"] = from;
+  }
+  std::fputs((out.dump(1) + "\n").c_str(), stdout);
   return 0;
 }
 

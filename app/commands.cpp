@@ -17,6 +17,8 @@ const std::vector<Command>& commands() {
       {"train-fgd", "train the FGD feature extractor on the store's real clips", cmd_train_fgd},
       {"evaluate", "metrics of generated conversations against the test split (metrics.json/md)",
        cmd_evaluate},
+      {"constraints", "how far generated conversations are from their director's targets",
+       cmd_constraints},
       {"sweep", "run an ablation sweep and write its reports (report.md, report.csv, plots)",
        cmd_sweep},
       {"report", "an HTML page: video, the director's timeline, metrics, training curve",

@@ -23,6 +23,7 @@ int cmd_generate(const Words& args);
 int cmd_direct(const Words& args);
 int cmd_train_fgd(const Words& args);
 int cmd_evaluate(const Words& args);
+int cmd_constraints(const Words& args);
 int cmd_judge(const Words& args);
 int cmd_sweep(const Words& args);
 int cmd_report(const Words& args);

@@ -37,7 +37,7 @@ void run(const char* name, const ModelConfig& m, bool guided, int steps) {
   InferConfig ic;
   ic.ddim_steps = steps;
   Skeleton s = chain_skeleton(J);
-  Guidance guidance(s, torch::zeros({D}), torch::ones({D}), Eigen::Vector3d::UnitZ(), ic);
+  Guidance guidance(s, torch::zeros({D}), torch::ones({D}), Eigen::Vector3d::UnitZ(), ic, 30.0);
   RoundInput in{torch::randn({2, K, A}), torch::randn({2, K, A}),
                 torch::zeros({2, K}, torch::kLong), torch::randn({2, K - ic.hop, D}),
                 std::vector<RoundConstraints>(2)};

@@ -129,10 +129,29 @@ struct InferConfig {
   // CFG only at steps t >= cfg_min_t (of diffusion.steps), the conditional output alone below:
   // guidance in a limited interval (Kynkaenniemi et al. 2024); 0 = every step (the paper).
   int cfg_min_t = 0;
-  int hop = 75;              // frames a round advances (2.5 s at 30 fps)
-  int join_frames = 15;      // new frames over which a round eases out of the known ones; 0 = off
-  double tau = 0.8;          // control scope: guided fraction of the denoising steps
+  int hop = 75;          // frames a round advances (2.5 s at 30 fps)
+  int join_frames = 15;  // new frames over which a round eases out of the known ones; 0 = off
+  double tau = 0.8;      // control scope: guided fraction of the denoising steps
+  // How trajectory constraints enter sampling (infer/projection.h, infer/guidance.h):
+  // project (the posture edit that meets them, at the guided steps and the last) or gradient
+  // (gradient steps on the loss, the paper's OmniControl-style update).
+  std::string guidance = "gradient";
+  // gradient: the accumulated edit added to later x0 predictions: all (every later step),
+  // guided (the guided steps only) or off.
+  std::string guidance_carry = "all";
+  double guidance_smooth_s = 0.1;  // project: the smoothing of the measured head and root
+  double guidance_ease_s = 0.4;    // gaze and nod targets eased in and out over this long
+  // project: a turn toward a gaze target is split between the upper body and the whole body
+  // (the root) as people do it: up to about head_turn_max_deg by the head, the neck and the
+  // spine (head_turn_share, neck_turn_share, the spine joints the rest), the remainder by
+  // turning the body (a soft split: max * tanh(turn / max) above the root).
+  double head_turn_max_deg = 20.0;
+  double head_turn_share = 0.55;
+  double neck_turn_share = 0.35;
   int guidance_updates = 2;  // gradient updates per guided step
+  // A Gaussian low-pass (sigma in seconds) over each round's output frames, the last step
+  // (infer/output_filter.h); 0 = off.
+  double output_smooth_s = 0.0;
   double alpha_root_position = 0.1;
   double alpha_root_rotation = 20.0;
   double alpha_head = 100.0;

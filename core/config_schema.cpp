@@ -102,7 +102,15 @@ void visit(FieldVisitor& v, InferConfig& c) {
   v.field("hop", c.hop, between(1, 100000));
   v.field("join_frames", c.join_frames, between(0, 100000));
   v.field("tau", c.tau, between(0, 1));
+  v.field("guidance", c.guidance, {"project", "gradient"});
+  v.field("guidance_carry", c.guidance_carry, {"all", "guided", "off"});
+  v.field("guidance_smooth_s", c.guidance_smooth_s, between(0, 10));
+  v.field("guidance_ease_s", c.guidance_ease_s, between(0, 10));
+  v.field("head_turn_max_deg", c.head_turn_max_deg, between(0, 360));
+  v.field("head_turn_share", c.head_turn_share, between(0, 1));
+  v.field("neck_turn_share", c.neck_turn_share, between(0, 1));
   v.field("guidance_updates", c.guidance_updates, between(0, 100));
+  v.field("output_smooth_s", c.output_smooth_s, between(0, 10));
   v.field("alpha_root_position", c.alpha_root_position, at_least(0));
   v.field("alpha_root_rotation", c.alpha_root_rotation, at_least(0));
   v.field("alpha_head", c.alpha_head, at_least(0));

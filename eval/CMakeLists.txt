@@ -1,4 +1,6 @@
 add_library(sa_eval
+  breakdown.cpp
+  constraint_errors.cpp
   evaluate.cpp
   fgd.cpp
   frechet.cpp

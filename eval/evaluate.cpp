@@ -19,6 +19,8 @@
 #include "data/motion/bvh.h"
 #include "data/motion/mirror.h"
 #include "data/motion/motion_ops.h"
+#include "eval/breakdown.h"
+#include "eval/constraint_errors.h"
 #include "eval/fgd.h"
 #include "eval/frechet.h"
 #include "eval/metrics.h"
@@ -43,7 +45,9 @@ struct Clip {
   std::string id;  // session:start
   double beat_align = 0, foot_skate = 0, dmss = 0, accel = 0, jerk = 0;
   Eigen::VectorXd kinetic[2];
-  Eigen::MatrixXd speeds[2];  // [frames - 1, J] every joint's speed, m/s
+  Eigen::MatrixXd speeds[2];                      // [frames - 1, J] every joint's speed, m/s
+  Eigen::MatrixXd accel_norms[2], jerk_norms[2];  // eval/breakdown.h
+  int64_t start = 0;                              // the clip's first frame in its session
   GaussianStats latents, distances;
 };
 
@@ -80,6 +84,7 @@ std::vector<Clip> clips_of(const std::string& id, const Motion m[2],
   for (int s = 0; s + K <= frames; s += K) {
     Clip c;
     c.id = fmt::format("{}:{}", id, s);
+    c.start = s;
     Positions p[2];
     for (int q = 0; q < 2; ++q) {
       Motion w = slice_motion(m[q], s, K);
@@ -93,6 +98,8 @@ std::vector<Clip> clips_of(const std::string& id, const Motion m[2],
       c.accel += 0.5 * mean_acceleration(p[q], fps);
       c.jerk += 0.5 * mean_jerk(p[q], fps);
       c.speeds[q] = joint_speeds(p[q], all_joints) * fps;
+      c.accel_norms[q] = difference_norms(p[q], fps, 2);
+      c.jerk_norms[q] = difference_norms(p[q], fps, 3);
       c.latents.add(fgd.encode(w, forward));
     }
     c.dmss = dmss(joint_speeds(p[0], js.upper), joint_speeds(p[1], js.upper),
@@ -119,7 +126,7 @@ nlohmann::json interval(std::vector<double> v) {
 
 // Every metric of one system: value, per-clip values, 95% bootstrap interval.
 nlohmann::json score(const std::vector<Clip>& clips, const Reference& ref, const Config& config,
-                     const Skeleton& skeleton) {
+                     const Skeleton& skeleton, const JointGroups& groups) {
   const int N = static_cast<int>(clips.size());
   std::map<std::string, std::vector<double>> per;
   Eigen::MatrixXd kin(2 * N, ref.kinetic_mean.size());
@@ -197,10 +204,71 @@ nlohmann::json score(const std::vector<Clip>& clips, const Reference& ref, const
     medians[skeleton.names[jt]] = v[v.size() / 2];
   }
   j["joint_speed_median"] = medians;
+  std::vector<KinematicsSample> samples;
+  for (const Clip& c : clips)
+    for (int q = 0; q < 2; ++q) samples.push_back({&c.accel_norms[q], &c.jerk_norms[q], c.start});
+  j["kinematics"] = kinematics_breakdown(samples, groups, skeleton, config.infer.hop);
   std::vector<std::string> ids;
   for (const Clip& c : clips) ids.push_back(c.id);
   j["clip_ids"] = ids;
   return j;
+}
+
+// The joint-group, hop-phase and constraint tables.
+std::string breakdown_markdown(const nlohmann::json& metrics) {
+  auto num = [](const nlohmann::json& v, const char* f) {
+    return v.is_number() ? fmt::format(fmt::runtime(f), v.get<double>()) : std::string("–");
+  };
+  std::string md =
+      "## Kinematics by joint group\n\nMean jerk (m/s³) per group, × real in brackets; the "
+      "jerk by phase within the generation hop (frame modulo infer.hop): its largest phase "
+      "over its median.\n\n| system | torso_head | arms | hands | legs_feet | hop phase max / "
+      "median |\n| --- | --- | --- | --- | --- | --- |\n";
+  for (const auto& s : metrics["systems"]) {
+    if (!s.contains("kinematics")) continue;
+    const auto& k = s["kinematics"];
+    md += "| " + s["name"].get<std::string>() + " |";
+    for (const char* g : {"torso_head", "arms", "hands", "legs_feet"}) {
+      if (!k["by_group"].contains(g)) {
+        md += " – |";
+        continue;
+      }
+      const auto& v = k["by_group"][g];
+      md += " " + num(v["jerk"], "{:.1f}");
+      if (v.contains("jerk_ratio_to_real"))
+        md += " (" + num(v["jerk_ratio_to_real"], "{:.2f}") + "×)";
+      md += " |";
+    }
+    if (k.contains("jerk_by_phase")) {
+      const auto& ph = k["jerk_by_phase"];
+      md += fmt::format(" {} at phase {} |", num(ph["max_over_median"], "{:.2f}"),
+                        ph["max_phase"].get<int>());
+    } else {
+      md += " – |";
+    }
+    md += "\n";
+  }
+  bool any = false;
+  for (const auto& s : metrics["systems"]) any = any || s.contains("constraints");
+  if (!any) return md + "\n";
+  md +=
+      "\n## Constraint errors\n\nOn the frames the director asked a person to look at the "
+      "partner, the horizontal angle between the head's facing and the partner's head; where "
+      "a move was asked to end, the root's distance and facing error. A system without "
+      "targets of its own is scored on another's (`targets from`).\n\n| system | gaze frames "
+      "| gaze angle ° (A, B) | moves | root error m | facing error ° | targets from |\n| --- "
+      "| --- | --- | --- | --- | --- | --- |\n";
+  for (const auto& s : metrics["systems"]) {
+    if (!s.contains("constraints")) continue;
+    const auto& c = s["constraints"];
+    md += fmt::format(
+        "| {} | {} | {} ({}, {}) | {} | {} | {} | {} |\n", s["name"].get<std::string>(),
+        c["gaze"]["frames"].get<int64_t>(), num(c["gaze"]["angle_deg"], "{:.1f}"),
+        num(c["gaze"]["angle_deg_a"], "{:.1f}"), num(c["gaze"]["angle_deg_b"], "{:.1f}"),
+        c["root"]["moves"].get<int>(), num(c["root"]["position_error_m"], "{:.3f}"),
+        num(c["root"]["yaw_error_deg"], "{:.1f}"), c["targets_from"].get<std::string>());
+  }
+  return md + "\n";
 }
 
 std::string markdown(const nlohmann::json& metrics) {
@@ -229,7 +297,9 @@ std::string markdown(const nlohmann::json& metrics) {
       "motion\n"
       "(FGD and FDD against itself are 0; their intervals show the sampling spread). Acceleration "
       "and jerk\nare means over all joints and frames through forward kinematics, with each "
-      "system's ratio to real.\n\n## Parameters\n\n";
+      "system's ratio to real.\n\n";
+  md += breakdown_markdown(metrics);
+  md += "## Parameters\n\n";
   for (const auto& [k, v] : metrics["parameters"].items())
     md += fmt::format("- `{}`: {}\n", k, v.dump());
   md += "\nDefinitions: eval/README.md.\n";
@@ -287,6 +357,7 @@ Report evaluate(const Config& config, const std::vector<std::string>& generated_
   const Eigen::Vector3d forward =
       skeleton_forward(skeleton, find_mirror_pairs(skeleton, config.data.mirror_pairs));
   const JointSets js = joint_sets(skeleton, config.data.mirror_pairs);
+  const JointGroups groups = joint_groups(skeleton, js);
   const FgdExtractor fgd(fgd_extractor_path(config));
   const double fps = config.data.fps;
   BeatAlignOptions bo;
@@ -347,7 +418,7 @@ Report evaluate(const Config& config, const std::vector<std::string>& generated_
   Report report;
   nlohmann::json& j = report.metrics;
   j["systems"] = nlohmann::json::array();
-  nlohmann::json r = score(real, ref, config, skeleton);
+  nlohmann::json r = score(real, ref, config, skeleton, groups);
   // The real row's FGD and FDD are 0 by definition (the set against itself) and get no
   // interval; what two real samples score instead is the split-half noise floor: the clips
   // of even index against those of odd index.
@@ -363,8 +434,24 @@ Report evaluate(const Config& config, const std::vector<std::string>& generated_
   r["name"] = "real";
   r["dir"] = config.data.manifest;
   j["systems"].push_back(r);
+  // The director's targets per session: each folder's own, else the first folder's that has
+  // some (the undirected generator scored against the directed run's targets).
+  std::vector<std::vector<SessionTargets>> targets(generated_dirs.size());
+  int targets_from = -1;
+  for (size_t d = 0; d < generated_dirs.size(); ++d) {
+    bool any = false;
+    for (const Session& s : sessions) {
+      targets[d].push_back(read_session_targets(generated_dirs[d] + "/" + s.id, fps));
+      any = any || !targets[d].back().empty();
+    }
+    if (any && targets_from < 0) targets_from = static_cast<int>(d);
+  }
   for (size_t d = 0; d < generated_dirs.size(); ++d) {
     const std::string& dir = generated_dirs[d];
+    bool own = false;
+    for (const auto& t : targets[d]) own = own || !t.empty();
+    const int from = own ? static_cast<int>(d) : targets_from;
+    ConstraintErrors errors;
     const std::string unit =
         length_units.empty() ? "auto" : length_units[length_units.size() == 1 ? 0 : d];
     std::vector<Clip> clips;
@@ -388,12 +475,19 @@ Report evaluate(const Config& config, const std::vector<std::string>& generated_
         if (std::abs(m.fps - fps) > 1e-9) m = resample(m, fps);
         g[p] = fold_motion(m, rig);
       }
+      if (from >= 0)
+        add_constraint_errors(errors, g, targets[from][&s - sessions.data()], js.head, forward);
       auto c = clips_of(s.id, g, s.onsets, config, js, fgd, forward);
       clips.insert(clips.end(), std::make_move_iterator(c.begin()),
                    std::make_move_iterator(c.end()));
       progress.advance(1, fs::path(dir).filename().string() + " " + s.id);
     }
-    nlohmann::json sj = score(clips, ref, config, skeleton);
+    nlohmann::json sj = score(clips, ref, config, skeleton, groups);
+    add_breakdown_ratios(sj["kinematics"], r["kinematics"]);
+    if (from >= 0) {
+      sj["constraints"] = errors.to_json();
+      sj["constraints"]["targets_from"] = generated_dirs[from];
+    }
     for (const char* k : {"accel", "jerk"}) {
       const double real_value = r[k]["value"].get<double>();
       sj[k]["ratio_to_real"] = real_value > 0

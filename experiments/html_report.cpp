@@ -83,6 +83,62 @@ std::string metrics_table(const nlohmann::json& m) {
   return h + "</p>";
 }
 
+// Where the jerk sits (per joint group, the hop-phase peak) and the director's constraint
+// errors, from the same metrics.json (eval/README.md "Breakdowns", "Constraint errors").
+std::string breakdown_tables(const nlohmann::json& m) {
+  auto num = [](const nlohmann::json& v, const char* f) {
+    return v.is_number() ? fmt::format(fmt::runtime(f), v.get<double>()) : std::string("–");
+  };
+  const char* groups[] = {"torso_head", "arms", "hands", "legs_feet"};
+  std::string h =
+      "<table><tr><th>system</th><th>jerk torso/head</th><th>arms</th><th>hands</th>"
+      "<th>legs/feet</th><th>hop-phase peak / median</th></tr>";
+  for (const auto& s : m["systems"]) {
+    if (!s.contains("kinematics")) continue;
+    const auto& k = s["kinematics"];
+    h += "<tr><td>" + esc(s["name"].get<std::string>()) + "</td>";
+    for (const char* g : groups) {
+      if (!k["by_group"].contains(g)) {
+        h += "<td>–</td>";
+        continue;
+      }
+      const auto& v = k["by_group"][g];
+      h += "<td>" + num(v["jerk"], "{:.1f}");
+      if (v.contains("jerk_ratio_to_real"))
+        h += "<br><small>" + num(v["jerk_ratio_to_real"], "{:.2f}") + "× real</small>";
+      h += "</td>";
+    }
+    h += k.contains("jerk_by_phase")
+             ? fmt::format("<td>{} <small>(phase {})</small></td>",
+                           num(k["jerk_by_phase"]["max_over_median"], "{:.2f}"),
+                           k["jerk_by_phase"]["max_phase"].get<int>())
+             : std::string("<td>–</td>");
+    h += "</tr>";
+  }
+  h += "</table><p class=note>Mean jerk (m/s³) per joint group; the hop-phase peak is the "
+       "largest mean jerk at one frame position within the generation hop over the median "
+       "position (round joins show there).</p>";
+  bool any = false;
+  for (const auto& s : m["systems"]) any = any || s.contains("constraints");
+  if (!any) return h;
+  h += "<table><tr><th>system</th><th>gaze frames</th><th>gaze angle °</th><th>moves</th>"
+       "<th>root error m</th><th>facing error °</th><th>targets from</th></tr>";
+  for (const auto& s : m["systems"]) {
+    if (!s.contains("constraints")) continue;
+    const auto& c = s["constraints"];
+    h += fmt::format(
+        "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
+        esc(s["name"].get<std::string>()), c["gaze"]["frames"].get<int64_t>(),
+        num(c["gaze"]["angle_deg"], "{:.1f}"), c["root"]["moves"].get<int>(),
+        num(c["root"]["position_error_m"], "{:.3f}"), num(c["root"]["yaw_error_deg"], "{:.1f}"),
+        esc(c["targets_from"].get<std::string>()));
+  }
+  return h +
+         "</table><p class=note>Gaze angle: on the frames the director asked a person to "
+         "look at the partner, the horizontal angle between the head's facing and the "
+         "partner's head. A system without targets of its own is scored on another's.</p>";
+}
+
 // Word labels that would overlap the previous one in their row go to the next row (two per
 // speaker); a word with no free row keeps its bar and shows its text on hover only.
 std::string timeline(const nlohmann::json& signals, const nlohmann::json& words) {
@@ -284,7 +340,10 @@ void write_html_report(const std::string& out, const HtmlReportInputs& in) {
        "imitation blue, nod green, "
        "move grey; hover a bar for its time.</p><div class=scroll>" +
        timeline(signals, words) + "</div>" + decisions_table(signals);
-  if (!in.metrics.empty()) h += "<h2>Metrics</h2>" + metrics_table(load(in.metrics));
+  if (!in.metrics.empty()) {
+    const nlohmann::json m = load(in.metrics);
+    h += "<h2>Metrics</h2>" + metrics_table(m) + breakdown_tables(m);
+  }
   if (!in.training_curve.empty() && fs::is_regular_file(in.training_curve))
     h += "<h2>Training</h2><img src='" + esc(relative(in.training_curve, out)) + "' width='640'>";
   h += "<p class=note>Outputs: <code>" + esc(in.generated) +

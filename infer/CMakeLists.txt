@@ -2,6 +2,8 @@ add_library(sa_infer
   dyad_generator.cpp
   root_decode.cpp
   guidance.cpp
+  output_filter.cpp
+  projection.cpp
   sampler.cpp
   signals.cpp
   video.cpp

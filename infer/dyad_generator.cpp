@@ -11,6 +11,8 @@
 #include "data/motion/mirror.h"
 #include "data/motion/motion_ops.h"
 #include "data/motion/motion_state.h"
+#include "infer/output_filter.h"
+#include "infer/projection.h"
 #include "infer/root_decode.h"
 #include "infer/sampler.h"
 #include "infer/world.h"
@@ -71,7 +73,7 @@ GeneratedDyad DyadGenerator::generate(const FeatureMatrix& audio_a, const Featur
   }
   NoiseSchedule schedule(config_.diffusion);
   const Prediction prediction = parse_prediction(config_.diffusion.prediction);
-  Guidance guidance(skeleton_, mean_, std_, forward_, ic);
+  Guidance guidance(skeleton_, mean_, std_, forward_, ic, fps);
   at::Generator gen = at::detail::createCPUGenerator(seed);
 
   Layout layout{ic.theta_deg, ic.phi_deg, ic.distance};
@@ -115,11 +117,8 @@ GeneratedDyad DyadGenerator::generate(const FeatureMatrix& audio_a, const Featur
         prev.y() = world.root_positions[w - 1].y();
         FeatureMatrix f = motion_to_features(known, prev);
         auto t = torch::from_blob(f.data(), {L, D}, torch::kFloat32).clone();
-        // Clamped like x0: dimensions that are (near) constant in the data have a tiny std,
-        // and the previous round's small deviations there would reach hundreds of stds.
-        auto known_norm = (t - mean_) / std_;
-        if (ic.clamp_x0 > 0) known_norm = known_norm.clamp(-ic.clamp_x0, ic.clamp_x0);
-        prefix.push_back(known_norm);
+        // As it is: the sampler clamps what the network sees of it, the join continues it.
+        prefix.push_back((t - mean_) / std_);
       }
       as.push_back(window(*audio[p], w, K, silence));
       ap.push_back(window(*audio[1 - p], w, K, silence));
@@ -168,6 +167,9 @@ GeneratedDyad DyadGenerator::generate(const FeatureMatrix& audio_a, const Featur
       const bool starts_here =
           f0 >= first_new && f0 < K;  // the new frames of rounds do not overlap
       const bool overlaps = f1 > first_new && f0 < K;
+      // Gaze and nod targets ease in after their start and out after their end.
+      const int ease = static_cast<int>(std::lround(ic.guidance_ease_s * fps));
+      const bool eased_overlap = f1 + ease > first_new && f0 < K;
       if (s.type == SignalType::kMove && starts_here) {
         // Displacement in the person's frame at the round's first new frame, reached at its end.
         Eigen::Vector3d base = r == 0
@@ -185,11 +187,16 @@ GeneratedDyad DyadGenerator::generate(const FeatureMatrix& audio_a, const Featur
         state[p] = 1;  // walk for the round (paper "Interaction Guided Motion Generation")
         round_signals.push_back(
             {{"type", "move"}, {"person", p ? "b" : "a"}, {"start_s", s.start_s}});
+        const Eigen::Vector3d world =
+            place[p].to_world(Eigen::Vector3d(c.root_xz.x(), 0, c.root_xz.y()));
         constraints.push_back({{"person", p ? "b" : "a"},
                                {"root_frame", c.root_frame},
                                {"root_xz", {c.root_xz.x(), c.root_xz.y()}},
-                               {"root_yaw_deg", c.root_yaw * 180 / M_PI}});
-      } else if ((s.type == SignalType::kGaze || s.type == SignalType::kNod) && overlaps) {
+                               {"root_yaw_deg", c.root_yaw * 180 / M_PI},
+                               {"world_frame", w + c.root_frame},
+                               {"world_xz", {world.x(), world.z()}},
+                               {"world_yaw_deg", (c.root_yaw + place[p].yaw) * 180 / M_PI}});
+      } else if ((s.type == SignalType::kGaze || s.type == SignalType::kNod) && eased_overlap) {
         Eigen::Vector3d own = place[p].to_canonical(head_world[p]);
         Eigen::Vector3d to_partner = (place[p].to_canonical(head_world[1 - p]) - own).normalized();
         Eigen::Vector3d base = s.type == SignalType::kGaze ? to_partner : Eigen::Vector3d(1, 0, 0);
@@ -201,21 +208,22 @@ GeneratedDyad DyadGenerator::generate(const FeatureMatrix& audio_a, const Featur
           }
         }
         Eigen::Vector3d lateral = base.cross(Eigen::Vector3d::UnitY());
-        int from = std::max(f0, first_new), to = std::min(f1, K);
+        int from = std::max(f0, first_new), to = std::min(f1 + ease, K);
         if (s.type == SignalType::kGaze) {
           // Partner canonical -> own canonical: R(yaw_q - yaw_p), R(-yaw_p) (s_q - s_p).
           c.partner_yaw = place[1 - p].yaw - place[p].yaw;
           c.partner_shift = place[p].direction_to_canonical(place[1 - p].shift - place[p].shift);
-          for (int f = from; f < to; ++f) c.gaze_frames.push_back(f);
+          for (int f = from; f < to; ++f) {
+            c.gaze_frames.push_back(f);
+            c.gaze_weights.push_back(constraint_weight(f, f0, f1, ease));
+          }
         }
         for (int f = from; f < to && s.type == SignalType::kNod; ++f) {
-          Eigen::Vector3d target = base;
-          if (s.type == SignalType::kNod) {
-            double angle = kNodDegrees * M_PI / 180 * std::sin(2 * M_PI * kNodHz * (f - f0) / fps);
-            target = rotate_about(base, lateral, angle);
-          }
+          double angle = kNodDegrees * M_PI / 180 * std::sin(2 * M_PI * kNodHz * (f - f0) / fps);
+          if (f >= f1) angle = 0;  // after the nod: back to the base direction, eased out
           c.head_frames.push_back(f);
-          c.head_targets.push_back(target);
+          c.head_targets.push_back(rotate_about(base, lateral, angle));
+          c.head_weights.push_back(constraint_weight(f, f0, f1, ease));
         }
         round_signals.push_back({{"type", signal_type_name(s.type)},
                                  {"person", p ? "b" : "a"},
@@ -260,7 +268,9 @@ GeneratedDyad DyadGenerator::generate(const FeatureMatrix& audio_a, const Featur
     for (int p = 0; p < 2; ++p) {
       FeatureMatrix f(K, D);
       std::memcpy(f.data(), feats[p].data_ptr<float>(), sizeof(float) * K * D);
-      decode_root(f, J, ic.root_decode, ic.root_blend, r == 0 ? 0 : L);
+      decode_root(f, J, ic.root_decode, ic.root_blend, r == 0 ? 0 : L, ic.join_frames);
+      smooth_features(f, J, static_cast<int>(skeleton_.translated.size()), ic.output_smooth_s * fps,
+                      first_new);
       Motion m = features_to_motion(f, skeleton_, fps);
       transform_motion(m, place[p].yaw, place[p].shift);
       Motion& world = out.motion[p];

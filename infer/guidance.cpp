@@ -3,11 +3,26 @@
 #include <torch/torch.h>
 
 #include "data/motion/fk_torch.h"
+#include "infer/projection.h"
 
 namespace sa {
+namespace {
+
+// The mean of per-frame errors [F], each weighted (empty weights: 1).
+at::Tensor weighted_mean(const at::Tensor& errors, const std::vector<double>& weights,
+                         const at::TensorOptions& options) {
+  if (weights.empty()) return errors.mean();
+  std::vector<float> w(weights.begin(), weights.end());
+  return (errors * torch::tensor(w, options)).mean();
+}
+
+}  // namespace
+
+Guidance::~Guidance() = default;
+Guidance::Guidance(Guidance&&) noexcept = default;
 
 Guidance::Guidance(const Skeleton& skeleton, const at::Tensor& mean, const at::Tensor& std,
-                   const Eigen::Vector3d& forward_local, const InferConfig& config)
+                   const Eigen::Vector3d& forward_local, const InferConfig& config, double fps)
     : skeleton_(skeleton), mean_(mean), std_(std), config_(config) {
   forward_ =
       torch::tensor({forward_local.x(), forward_local.y(), forward_local.z()}, torch::kFloat32);
@@ -25,6 +40,7 @@ Guidance::Guidance(const Skeleton& skeleton, const at::Tensor& mean, const at::T
       if (rest[j].y() > rest[head_].y()) head_ = j;
     }
   }
+  projection_ = std::make_unique<Projection>(skeleton, head_, forward_local, config, fps);
   // The upper body: every non-root joint above the root in the rest pose.
   for (int j = 1; j < skeleton.size(); ++j) {
     if (rest[j].y() > rest[0].y()) {
@@ -90,7 +106,8 @@ at::Tensor Guidance::loss(const at::Tensor& x0, const std::vector<RoundConstrain
                         .to(x0.device());
       auto dirs =
           torch::matmul(fk.rotations[p].select(1, head_).index_select(0, frames), fwd);  // [F, 3]
-      total = total + config_.alpha_head * (dirs - target).pow(2).sum(1).mean();
+      total = total + config_.alpha_head * weighted_mean((dirs - target).pow(2).sum(1),
+                                                         c.head_weights, x0.options());
     }
     if (!c.gaze_frames.empty() && cs.size() == 2) {
       auto frames = torch::tensor(std::vector<int64_t>(c.gaze_frames.begin(), c.gaze_frames.end()),
@@ -108,7 +125,8 @@ at::Tensor Guidance::loss(const at::Tensor& x0, const std::vector<RoundConstrain
           torch::nn::functional::normalize(torch::matmul(other, rot.t()) + shift - own,
                                            torch::nn::functional::NormalizeFuncOptions().dim(1));
       auto dirs = torch::matmul(fk.rotations[p].select(1, head_).index_select(0, frames), fwd);
-      total = total + config_.alpha_head * (dirs - target).pow(2).sum(1).mean();
+      total = total + config_.alpha_head * weighted_mean((dirs - target).pow(2).sum(1),
+                                                         c.gaze_weights, x0.options());
     }
   }
   return total;
@@ -128,6 +146,15 @@ at::Tensor Guidance::apply_trajectory(const at::Tensor& x0_in,
     x0 = (x0 - g).detach();
   }
   return x0;
+}
+
+at::Tensor Guidance::project(const at::Tensor& x0, const std::vector<RoundConstraints>& cs) const {
+  bool any = false;
+  for (const auto& c : cs) any = any || c.root || !c.head_frames.empty() || !c.gaze_frames.empty();
+  if (!any) return x0;
+  auto mean = mean_.to(x0.device()), std = std_.to(x0.device());
+  auto feats = projection_->apply(x0 * std + mean, cs);
+  return (feats.to(x0.device()) - mean) / std;
 }
 
 at::Tensor Guidance::apply_imitation(const at::Tensor& x0,

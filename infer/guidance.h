@@ -1,5 +1,6 @@
-// Interaction guidance (paper "Interaction Guided Motion Generation", after OmniControl):
-// trajectory constraints on the predicted clean motion as a loss
+// Interaction guidance (paper "Interaction Guided Motion Generation"). Two ways for trajectory
+// constraints (infer.guidance): `project`, the posture edit of infer/projection.h, or
+// `gradient`, after OmniControl: the constraints on the predicted clean motion as a loss
 // L(x0) = sum_c alpha_c * mean_frames ||W (J(x0) - J~)||^2 through differentiable forward
 // kinematics, followed by x0 <- x0 - grad L; and the similarity constraint that replaces the
 // imitator's upper body by the imitated partner's motion.
@@ -8,6 +9,7 @@
 #include <ATen/core/Tensor.h>
 #include <Eigen/Core>
 
+#include <memory>
 #include <vector>
 
 #include "core/config.h"
@@ -27,9 +29,11 @@ struct RoundConstraints {
   double root_yaw = 0;
   std::vector<int> head_frames;               // gaze and nod: target head directions
   std::vector<Eigen::Vector3d> head_targets;  // unit vectors, canonical frame
+  std::vector<double> head_weights;           // per head frame in [0, 1] (easing); empty: 1
   // Gaze: on these frames the head turns toward the partner's head as currently predicted;
   // the partner's canonical frame maps into this one by partner_yaw and partner_shift.
   std::vector<int> gaze_frames;
+  std::vector<double> gaze_weights;  // per gaze frame in [0, 1] (easing); empty: 1
   double partner_yaw = 0;
   Eigen::Vector3d partner_shift = Eigen::Vector3d::Zero();
   int imitate_from = -1, imitate_to = -1;  // frames copying the partner's upper body
@@ -43,11 +47,16 @@ class Guidance {
  public:
   // mean, std: [D] the feature normalisation; forward_local: the body's facing in its rest frame.
   Guidance(const Skeleton& skeleton, const at::Tensor& mean, const at::Tensor& std,
-           const Eigen::Vector3d& forward_local, const InferConfig& config);
+           const Eigen::Vector3d& forward_local, const InferConfig& config, double fps);
+  ~Guidance();
+  Guidance(Guidance&&) noexcept;
 
   // x0: [P, K, D] normalised predicted clean motions of the P people -> x0 after
   // config.guidance_updates gradient steps on the trajectory losses.
   at::Tensor apply_trajectory(const at::Tensor& x0, const std::vector<RoundConstraints>& c) const;
+  // x0 [P, K, D] normalised -> x0 with the constraints met by the posture edit of
+  // infer/projection.h (the same constraints, no loss).
+  at::Tensor project(const at::Tensor& x0, const std::vector<RoundConstraints>& c) const;
   // Replaces each imitator's upper-body rotations on its imitation frames by its partner's.
   at::Tensor apply_imitation(const at::Tensor& x0, const std::vector<RoundConstraints>& c) const;
 
@@ -64,6 +73,7 @@ class Guidance {
   InferConfig config_;
   int head_ = 0;
   std::vector<int64_t> upper_body_dims_;  // feature columns of the upper body's rotations
+  std::unique_ptr<class Projection> projection_;
 };
 
 }  // namespace sa

@@ -21,7 +21,8 @@ void thomas(std::vector<double> a, std::vector<double> b, std::vector<double> c,
 
 }  // namespace
 
-void decode_root(FeatureMatrix& f, int joints, const std::string& mode, double blend, int known) {
+void decode_root(FeatureMatrix& f, int joints, const std::string& mode, double blend, int known,
+                 int ease) {
   if (mode == "position") return;
   const int K = static_cast<int>(f.rows()), P = 3 * joints, V = P + 3;
   if (K == 0) return;
@@ -34,12 +35,28 @@ void decode_root(FeatureMatrix& f, int joints, const std::string& mode, double b
   if (mode != "blend")
     throw std::invalid_argument("infer.root_decode: unknown mode '" + mode + "'");
   for (int a = 0; a < 3; ++a) {
-    // Normal equations: (W + L^T L) p = W position + L^T displacement, L the difference operator.
+    // After known frames, the absolute channel's difference to the displacement integrated
+    // from the last known frame eases in over `ease` frames: the absolute channel's
+    // frame-to-frame noise at the first new frames would otherwise bend the path away from the
+    // known one there (a velocity kink at every join).
+    std::vector<double> target(K);
+    double path = 0;
+    for (int k = 0; k < K; ++k) {
+      target[k] = f(k, P + a);
+      if (known <= 0 || ease <= 0 || k < known) {
+        path = f(k, P + a);
+        continue;
+      }
+      path += f(k, V + a);
+      const double u = std::min(1.0, double(k - known + 1) / ease), e = u * u * (3 - 2 * u);
+      target[k] = path + e * (f(k, P + a) - path);
+    }
+    // Normal equations: (W + L^T L) p = W target + L^T displacement, L the difference operator.
     std::vector<double> lo(K, 0), di(K, 0), up(K, 0), rhs(K, 0);
     for (int k = 0; k < K; ++k) {
       const double w = k < known ? 1e4 : blend;
       di[k] = w;
-      rhs[k] = w * f(k, P + a);
+      rhs[k] = w * target[k];
     }
     for (int k = 1; k < K; ++k) {  // the term (p_k - p_{k-1} - v_k)^2
       const double v = f(k, V + a);

@@ -9,7 +9,10 @@
 //   blend     the least-squares trajectory p minimising
 //               sum_f w_f |p_f - position_f|^2 + sum_f |p_f - p_{f-1} - displacement_f|^2,
 //             w_f = infer.root_blend for generated frames and 1e4 for known ones (a
-//             tridiagonal system per axis, solved by the Thomas algorithm).
+//             tridiagonal system per axis, solved by the Thomas algorithm); after known frames
+//             the absolute channel's difference to the displacement integrated from the last
+//             known frame eases in over `ease` frames (a smoothstep), so the path leaves the
+//             known one at its velocity.
 #pragma once
 
 #include <string>
@@ -21,6 +24,6 @@ namespace sa {
 // Rewrites the root position columns [3J, 3J + 3) of `features` [K, 3J + 6] (de-normalised,
 // metres) in place. `known`: the first frames that are given (the inpainted prefix), 0 for none.
 void decode_root(FeatureMatrix& features, int joints, const std::string& mode, double blend,
-                 int known);
+                 int known, int ease = 0);
 
 }  // namespace sa

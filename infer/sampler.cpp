@@ -37,11 +37,20 @@ at::Tensor sample_round(Denoiser& model, const NoiseSchedule& schedule, Predicti
        audio_partner = torch::cat({in.audio_partner, in.audio_partner});
   auto state = torch::cat({in.state, in.state});
   at::Tensor x0, carry;
+  // What the network sees of the known frames is clamped like x0: dimensions that are (near)
+  // constant in the data have a tiny std, and the previous round's deviations there (a head
+  // the director turned) reach many stds. The output keeps them as they are, and the join
+  // continues them, so the round starts where the last one ended.
+  const at::Tensor prefix_in =
+      L > 0 && config.clamp_x0 > 0 ? in.prefix.clamp(-config.clamp_x0, config.clamp_x0) : in.prefix;
+  const bool project = config.guidance == "project";
+  const bool carry_all = config.guidance_carry == "all",
+             carry_guided = config.guidance_carry == "guided";
   for (size_t i = 0; i < ts.size(); ++i) {
     auto start = Clock::now();
     const int64_t t = ts[i], t_prev = i + 1 < ts.size() ? ts[i + 1] : -1;
     auto tv = torch::full({P}, t, torch::kLong).to(device);
-    if (L > 0) x.narrow(1, 0, L).copy_(schedule.q_sample(in.prefix, tv, randn({P, L, D})));
+    if (L > 0) x.narrow(1, 0, L).copy_(schedule.q_sample(prefix_in, tv, randn({P, L, D})));
     auto net_start = Clock::now();
     const double scale = t >= config.cfg_min_t ? config.cfg_scale : 1.0;
     at::Tensor out;
@@ -58,15 +67,25 @@ at::Tensor sample_round(Denoiser& model, const NoiseSchedule& schedule, Predicti
     const at::Tensor& eps = den.eps;
     if (config.clamp_x0 > 0) x0 = x0.clamp(-config.clamp_x0, config.clamp_x0);
     if (guidance) {
-      // An eps model carries an edit of x0 to the next step through x_t (its x0 is x_t minus
-      // the predicted noise); an x0 or v model predicts x0 afresh and, at high noise, all but
-      // ignores x_t, so each step would lose the edits before it. Those models carry the
-      // accumulated edit forward explicitly.
-      const at::Tensor predicted = x0;
-      if (carry.defined()) x0 = x0 + carry;
-      if (static_cast<int>(i) < guided_steps) x0 = guidance->apply_trajectory(x0, in.constraints);
-      if (t > config.imitation_cutoff) x0 = guidance->apply_imitation(x0, in.constraints);
-      if (prediction != Prediction::kEps) carry = x0 - predicted;
+      const bool guided = static_cast<int>(i) < guided_steps;
+      if (project) {
+        // The edit reaches the next step through x_t; the last step's x0 is edited too, so the
+        // output meets the constraints whatever the network did with them.
+        if (guided || (guided_steps > 0 && i + 1 == ts.size()))
+          x0 = guidance->project(x0, in.constraints);
+      } else {
+        // An eps model carries an edit of x0 to the next step through x_t (its x0 is x_t minus
+        // the predicted noise); an x0 or v model predicts x0 afresh and, at high noise, all
+        // but ignores x_t. infer.guidance_carry adds the accumulated edit to later x0
+        // predictions (all, or while guided) for those models.
+        const at::Tensor predicted = x0;
+        if (carry.defined() && (carry_all || guided)) x0 = x0 + carry;
+        if (guided) x0 = guidance->apply_trajectory(x0, in.constraints);
+        if (t > config.imitation_cutoff) x0 = guidance->apply_imitation(x0, in.constraints);
+        if (prediction != Prediction::kEps && (carry_all || carry_guided)) carry = x0 - predicted;
+      }
+      if (project && t > config.imitation_cutoff)
+        x0 = guidance->apply_imitation(x0, in.constraints);
     }
     if (L > 0) x0.narrow(1, 0, L).copy_(in.prefix);
     // The network's eps is kept: the edited x0 then moves x_{t-1} by sqrt(abar_{t-1}) dx0
@@ -86,11 +105,28 @@ at::Tensor sample_round(Denoiser& model, const NoiseSchedule& schedule, Predicti
 void blend_join(at::Tensor& x0, int64_t known, int frames) {
   const int64_t K = x0.size(1), n = std::min<int64_t>(frames, K - known);
   if (known < 2 || n <= 0) return;
-  auto continued = 2 * x0.select(1, known - 1) - x0.select(1, known - 2);  // [P, D]
-  auto offset = continued - x0.select(1, known);
+  auto at = [&](int64_t k) { return x0.select(1, k); };  // [P, D]
+  // The known motion continued one frame from its last (position, velocity and acceleration per
+  // frame by finite differences: the join must continue the frames as they are, noise and all),
+  // against the new frames' own at their first.
+  const at::Tensor v_known = at(known - 1) - at(known - 2);
+  const at::Tensor a_known =
+      known >= 3 ? v_known - (at(known - 2) - at(known - 3)) : torch::zeros_like(v_known);
+  const at::Tensor p_known = at(known - 1) + v_known + a_known;
+  const at::Tensor v_new = K - known >= 2 ? at(known + 1) - at(known) : v_known + a_known;
+  const at::Tensor a_new = K - known >= 3 ? at(known + 2) - 2 * at(known + 1) + at(known) : a_known;
+  const at::Tensor dp = p_known - at(known), dv = v_known + a_known - v_new, da = a_known - a_new;
+  // The offset o(k) = dp + dv k + da k^2 / 2 + c3 k^3 + c4 k^4 + c5 k^5 that reaches 0 with zero
+  // velocity and acceleration at k = n (the quintic of inertialization): added to the new
+  // frames, it makes the join continuous in position, velocity and acceleration.
+  const double N = static_cast<double>(n);
+  const at::Tensor c3 = -(20 * dp + 12 * dv * N + 3 * da * N * N) / (2 * N * N * N);
+  const at::Tensor c4 = (30 * dp + 16 * dv * N + 3 * da * N * N) / (2 * N * N * N * N);
+  const at::Tensor c5 = -(12 * dp + 6 * dv * N + da * N * N) / (2 * N * N * N * N * N);
   for (int64_t k = 0; k < n; ++k) {
-    const double u = double(k) / n, fade = 1 - u * u * (3 - 2 * u);
-    x0.select(1, known + k).add_(offset, fade);
+    const double x = static_cast<double>(k);
+    at(known + k).add_(dp + dv * x + da * (0.5 * x * x) + c3 * (x * x * x) + c4 * (x * x * x * x) +
+                       c5 * (x * x * x * x * x));
   }
 }
 

@@ -19,7 +19,7 @@ namespace sa {
 struct RoundInput {
   at::Tensor audio_self, audio_partner;  // [P, K, A]
   at::Tensor state;                      // [P, K] int64
-  at::Tensor prefix;                     // [P, L, D] normalised known first frames, or undefined
+  at::Tensor prefix;  // [P, L, D] normalised known first frames (unclamped), or undefined
   std::vector<RoundConstraints> constraints;  // per person (may be empty)
 };
 

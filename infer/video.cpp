@@ -12,6 +12,8 @@
 #include "core/fs_util.h"
 #include "data/audio/audio_io.h"
 #include "data/motion/joint_sets.h"
+#include "data/motion/mirror.h"
+#include "data/motion/motion_ops.h"
 
 namespace sa {
 namespace {
@@ -94,22 +96,59 @@ void draw_contact(cv::Mat& img, const Camera& cam, const Vec3& root, const cv::S
   cv::addWeighted(overlay, 0.45, img, 0.55, 0, img);
 }
 
+// Where a head faces: `facing` a horizontal unit vector (the head's forward on the floor).
+struct HeadPose {
+  Vec3 centre, facing;
+};
+
 void draw_body(cv::Mat& img, const Camera& cam, const std::vector<Vec3>& pos, const Skeleton& s,
-               int head, const cv::Scalar& colour) {
+               const HeadPose& head, int head_joint, const cv::Scalar& colour) {
   for (int j = 1; j < s.size(); ++j) {
+    if (j == head_joint) continue;  // the head's bone is drawn with the head, below
     const Vec3 mid = 0.5 * (pos[j] + pos[s.parents[j]]);
     const int thick = std::max(2, static_cast<int>(std::lround(cam.pixels(0.06, mid))));
     cv::line(img, cam.project(pos[j]), cam.project(pos[s.parents[j]]), colour, thick, cv::LINE_AA);
   }
-  const int r = std::max(4, static_cast<int>(std::lround(cam.pixels(0.11, pos[head]))));
-  cv::circle(img, cam.project(pos[head]), r, colour, -1, cv::LINE_AA);
-  cv::circle(img, cam.project(pos[head]), r, cv::Scalar(40, 40, 40), 1, cv::LINE_AA);
+  if (head_joint > 0) {
+    const Vec3 neck = pos[s.parents[head_joint]];
+    const Vec3 mid = 0.5 * (pos[head_joint] + neck);
+    const int thick = std::max(2, static_cast<int>(std::lround(cam.pixels(0.06, mid))));
+    cv::line(img, cam.project(pos[head_joint]), cam.project(neck), colour, thick, cv::LINE_AA);
+  }
+  // The head, with a nose: a wedge from the head's front edge 0.12 m along its facing, drawn
+  // behind the head when the head faces away from the camera; and a short gaze ray.
+  const Vec3 c = head.centre, f = head.facing;
+  const Vec3 side = f.cross(Vec3::UnitY()).normalized();
+  const double radius = 0.11;
+  const int r = std::max(4, static_cast<int>(std::lround(cam.pixels(radius, c))));
+  const cv::Scalar dark = colour * 0.55;
+  auto nose = [&] {
+    std::vector<cv::Point> wedge = {cam.project(c + 0.8 * radius * f + 0.05 * side),
+                                    cam.project(c + (radius + 0.12) * f - Vec3(0, 0.02, 0)),
+                                    cam.project(c + 0.8 * radius * f - 0.05 * side)};
+    cv::fillConvexPoly(img, wedge, dark, cv::LINE_AA);
+  };
+  const bool towards_camera = f.dot(cam.eye - c) > 0;
+  cv::line(img, cam.project(c + radius * f), cam.project(c + 0.55 * f), dark, 1, cv::LINE_AA);
+  if (!towards_camera) nose();
+  cv::circle(img, cam.project(c), r, colour, -1, cv::LINE_AA);
+  cv::circle(img, cam.project(c), r, cv::Scalar(40, 40, 40), 1, cv::LINE_AA);
+  // Eyes: two dots on the face's side of the head, visible when it faces the camera.
+  if (towards_camera) {
+    for (double s_ : {-1.0, 1.0}) {
+      const Vec3 eye = c + 0.75 * radius * f + s_ * 0.045 * side + Vec3(0, 0.025, 0);
+      cv::circle(img, cam.project(eye), std::max(1, r / 6), cv::Scalar(30, 30, 30), -1,
+                 cv::LINE_AA);
+    }
+    nose();
+  }
 }
 
 // The top view inset: both people from above, turned with the camera (its view direction up,
 // its right to the right, so A and B keep their sides), 3 m across its height.
 void draw_top(cv::Mat& img, const cv::Rect& box, const std::vector<Vec3>* pos,
-              const Skeleton* skeleton, const Vec3& centre, const Camera& cam) {
+              const Skeleton* skeleton, const HeadPose* heads, const Vec3& centre,
+              const Camera& cam) {
   const Vec3 right = Vec3(cam.right.x(), 0, cam.right.z()).normalized();
   const Vec3 ahead = Vec3(cam.forward.x(), 0, cam.forward.z()).normalized();
   cv::Mat roi = img(box);
@@ -124,6 +163,12 @@ void draw_top(cv::Mat& img, const cv::Rect& box, const std::vector<Vec3>* pos,
   for (int p = 0; p < 2; ++p) {
     for (int j = 1; j < skeleton[p].size(); ++j)
       cv::line(img, at(pos[p][j]), at(pos[p][skeleton[p].parents[j]]), kColour[p], 2, cv::LINE_AA);
+  }
+  // Each head's facing: a dot and a 0.6 m ray, the gaze seen from above.
+  for (int p = 0; p < 2; ++p) {
+    cv::line(img, at(heads[p].centre), at(heads[p].centre + 0.6 * heads[p].facing),
+             kColour[p] * 0.6, 2, cv::LINE_AA);
+    cv::circle(img, at(heads[p].centre), 5, kColour[p] * 0.6, -1, cv::LINE_AA);
   }
   cv::putText(img, "top", {box.x + 6, box.y + 18}, cv::FONT_HERSHEY_SIMPLEX, 0.5,
               cv::Scalar(60, 60, 60), 1, cv::LINE_AA);
@@ -153,6 +198,16 @@ void render_dyad_video(const std::string& path, const Motion& a, const Motion& b
   const int frames = std::min(a.frames, b.frames);
   const int J[2] = {a.joints(), b.joints()};
   const int head[2] = {joint_sets(a.skeleton).head, joint_sets(b.skeleton).head};
+  std::vector<Eigen::Quaterniond> rot[2] = {world_rotations(a), world_rotations(b)};
+  Vec3 forward[2];
+  for (int p = 0; p < 2; ++p)
+    forward[p] = skeleton_forward(m[p]->skeleton, find_mirror_pairs(m[p]->skeleton));
+  auto head_pose = [&](int p, int f) {
+    const size_t at = static_cast<size_t>(f) * J[p] + head[p];
+    Vec3 d = rot[p][at] * forward[p];
+    d.y() = 0;
+    return HeadPose{pos[p][at], d.norm() > 1e-6 ? d.normalized() : Vec3::UnitX()};
+  };
   // The camera: at three-quarters, on one side of the line between the two (the same side for
   // the whole clip), aimed at their midpoint, far enough to frame their widest separation;
   // the midpoint and the line are smoothed over 2 s.
@@ -200,8 +255,10 @@ void render_dyad_video(const std::string& path, const Motion& a, const Motion& b
       // The farther person first, so the nearer one is drawn over them.
       int order[2] = {0, 1};
       if (cam.depth(now[0][0]) < cam.depth(now[1][0])) std::swap(order[0], order[1]);
-      for (int p : order) draw_body(img, cam, now[p], m[p]->skeleton, head[p], kColour[p]);
-      draw_top(img, inset, now, skeletons, mid[f], cam);
+      const HeadPose heads[2] = {head_pose(0, f), head_pose(1, f)};
+      for (int p : order)
+        draw_body(img, cam, now[p], m[p]->skeleton, heads[p], head[p], kColour[p]);
+      draw_top(img, inset, now, skeletons, heads, mid[f], cam);
       cv::putText(img, fmt::format("{:.2f} s", f / a.fps), {14, 30}, cv::FONT_HERSHEY_SIMPLEX, 0.8,
                   cv::Scalar(40, 40, 40), 2, cv::LINE_AA);
       cv::putText(img, "A", {14, 62}, cv::FONT_HERSHEY_SIMPLEX, 0.8, kColour[0], 2, cv::LINE_AA);

@@ -70,6 +70,7 @@ set_tests_properties(fixture.generation_model PROPERTIES
   ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE")
 sa_add_test_suite(test_infer
   SOURCES infer/generation_test.cpp infer/guidance_test.cpp infer/root_decode_test.cpp
+          infer/projection_test.cpp
   LIBS sa_infer
   PROPERTIES FIXTURES_REQUIRED generation_model)
 target_compile_definitions(test_infer PRIVATE SA_FIXTURE_MODEL_DIR="${SA_FIXTURE_MODEL_DIR}")
@@ -82,6 +83,7 @@ sa_add_test_suite(test_agent
 
 sa_add_test_suite(test_eval
   SOURCES eval/metrics_test.cpp eval/evaluate_test.cpp eval/judge_test.cpp
+          eval/breakdown_test.cpp
   LIBS sa_eval)
 sa_use_torch_pch(test_eval)
 

@@ -34,7 +34,7 @@ struct Fixture {
 TEST(Guidance, GradientStepsReduceHeadAndRootErrors) {
   Fixture fx;
   InferConfig ic;
-  Guidance g(fx.skeleton, fx.data->mean(), fx.data->std(), fx.forward, ic);
+  Guidance g(fx.skeleton, fx.data->mean(), fx.data->std(), fx.forward, ic, 30.0);
   EXPECT_EQ(fx.skeleton.names[g.head_joint()], "Head");
   auto x = fx.data->batch({0, 1}).motion;
   std::vector<RoundConstraints> cs(2);
@@ -65,7 +65,7 @@ TEST(Guidance, GradientStepsReduceHeadAndRootErrors) {
 
 TEST(Guidance, ImitationCopiesThePartnersUpperBodyOnItsFrames) {
   Fixture fx;
-  Guidance g(fx.skeleton, fx.data->mean(), fx.data->std(), fx.forward, InferConfig{});
+  Guidance g(fx.skeleton, fx.data->mean(), fx.data->std(), fx.forward, InferConfig{}, 30.0);
   auto x = fx.data->batch({0, 3}).motion;
   std::vector<RoundConstraints> cs(2);
   cs[1].imitate_from = 40, cs[1].imitate_to = 80;

@@ -1,0 +1,163 @@
+#include "eval/breakdown.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace sa::eval {
+namespace {
+
+// j and every joint below it.
+std::vector<bool> subtree(const Skeleton& s, int j) {
+  std::vector<bool> in(s.size(), false);
+  if (j < 0 || j >= s.size()) return in;
+  in[j] = true;
+  for (int k = j + 1; k < s.size(); ++k) {  // parents precede children
+    if (s.parents[k] >= 0 && in[s.parents[k]]) in[k] = true;
+  }
+  return in;
+}
+
+}  // namespace
+
+JointGroups joint_groups(const Skeleton& s, const JointSets& sets) {
+  const int J = s.size();
+  std::vector<int> group(J, 3);  // legs_feet unless found otherwise
+  std::vector<bool> upper(J, false);
+  for (int j : sets.upper) upper[j] = true;
+  // The upper body's subtrees: everything below an upper-body joint is upper body too.
+  for (int j = 0; j < J; ++j) {
+    if (s.parents[j] >= 0 && upper[s.parents[j]]) upper[j] = true;
+  }
+  for (int j = 0; j < J; ++j)
+    if (upper[j]) group[j] = 1;
+  for (int h : sets.hand) {
+    auto in = subtree(s, h);
+    for (int j = 0; j < J; ++j)
+      if (in[j]) group[j] = 2;
+  }
+  auto head = subtree(s, sets.head);
+  for (int j = 0; j < J; ++j)
+    if (head[j]) group[j] = 0;
+  for (int j = sets.head; j >= 0; j = s.parents[j]) group[j] = 0;
+  group[sets.root] = 0;
+  JointGroups g;
+  g.names = {"torso_head", "arms", "hands", "legs_feet"};
+  g.joints.resize(4);
+  for (int j = 0; j < J; ++j) g.joints[group[j]].push_back(j);
+  return g;
+}
+
+Eigen::MatrixXd difference_norms(const Eigen::MatrixXd& p, double fps, int order) {
+  static const double kCoefficients[4][4] = {{1}, {-1, 1}, {1, -2, 1}, {-1, 3, -3, 1}};
+  const int64_t F = p.rows(), J = p.cols() / 3;
+  if (F <= order || order < 0 || order > 3) return Eigen::MatrixXd(0, J);
+  Eigen::MatrixXd out(F - order, J);
+  const double scale = std::pow(fps, order);
+  for (int64_t f = 0; f + order < F; ++f) {
+    for (int64_t j = 0; j < J; ++j) {
+      Eigen::Vector3d d = Eigen::Vector3d::Zero();
+      for (int k = 0; k <= order; ++k)
+        d += kCoefficients[order][k] * p.block<1, 3>(f + k, 3 * j).transpose();
+      out(f, j) = d.norm() * scale;
+    }
+  }
+  return out;
+}
+
+void PhaseProfile::add(const Eigen::MatrixXd& jerk_norms, int64_t start) {
+  if (hop <= 0 || jerk_norms.cols() == 0) return;
+  for (int64_t f = 0; f < jerk_norms.rows(); ++f) {
+    const int64_t phase = (start + f + 1) % hop;
+    sum[phase] += jerk_norms.row(f).mean();
+    ++count[phase];
+  }
+}
+
+std::vector<double> PhaseProfile::means() const {
+  std::vector<double> m(hop, 0.0);
+  for (int k = 0; k < hop; ++k) m[k] = count[k] ? sum[k] / count[k] : 0.0;
+  return m;
+}
+
+nlohmann::json kinematics_breakdown(const std::vector<KinematicsSample>& samples,
+                                    const JointGroups& groups, const Skeleton& skeleton, int hop) {
+  const int J = skeleton.size();
+  Eigen::VectorXd accel = Eigen::VectorXd::Zero(J), jerk = Eigen::VectorXd::Zero(J);
+  int64_t na = 0, nj = 0;
+  PhaseProfile phase(hop);
+  std::vector<PhaseProfile> group_phase(groups.names.size(), PhaseProfile(hop));
+  for (const auto& s : samples) {
+    if (hop > 0 && s.jerk->cols() == J && s.jerk->rows() > 0) {
+      for (size_t g = 0; g < groups.names.size(); ++g) {
+        if (groups.joints[g].empty()) continue;
+        Eigen::MatrixXd cols(s.jerk->rows(), groups.joints[g].size());
+        for (size_t i = 0; i < groups.joints[g].size(); ++i)
+          cols.col(i) = s.jerk->col(groups.joints[g][i]);
+        group_phase[g].add(cols, s.start);
+      }
+    }
+    if (s.accel->cols() == J && s.accel->rows() > 0)
+      accel += s.accel->colwise().sum().transpose(), na += s.accel->rows();
+    if (s.jerk->cols() == J && s.jerk->rows() > 0) {
+      jerk += s.jerk->colwise().sum().transpose(), nj += s.jerk->rows();
+      phase.add(*s.jerk, s.start);
+    }
+  }
+  if (na) accel /= double(na);
+  if (nj) jerk /= double(nj);
+  nlohmann::json out;
+  nlohmann::json by_group = nlohmann::json::object();
+  for (size_t g = 0; g < groups.names.size(); ++g) {
+    const auto& js = groups.joints[g];
+    if (js.empty()) continue;
+    double a = 0, k = 0;
+    std::vector<std::string> names;
+    for (int j : js) a += accel[j], k += jerk[j], names.push_back(skeleton.names[j]);
+    by_group[groups.names[g]] = {
+        {"accel", a / js.size()}, {"jerk", k / js.size()}, {"joints", names}};
+    if (hop > 0) {
+      std::vector<double> v = group_phase[g].means(), sorted = v;
+      std::sort(sorted.begin(), sorted.end());
+      const double median = sorted[sorted.size() / 2];
+      const auto top = std::max_element(v.begin(), v.end());
+      by_group[groups.names[g]]["jerk_phase_max_over_median"] = median > 0 ? *top / median : 0.0;
+      by_group[groups.names[g]]["jerk_phase_max_phase"] = static_cast<int>(top - v.begin());
+    }
+  }
+  out["by_group"] = by_group;
+  nlohmann::json pa = nlohmann::json::object(), pj = nlohmann::json::object();
+  for (int j = 0; j < J; ++j) pa[skeleton.names[j]] = accel[j], pj[skeleton.names[j]] = jerk[j];
+  out["accel_per_joint"] = pa;
+  out["jerk_per_joint"] = pj;
+  if (hop > 0) {
+    std::vector<double> v = phase.means(), sorted = v;
+    std::sort(sorted.begin(), sorted.end());
+    const double median = sorted[sorted.size() / 2];
+    const auto top = std::max_element(v.begin(), v.end());
+    out["jerk_by_phase"] = {{"hop", hop},
+                            {"values", v},
+                            {"median", median},
+                            {"max", *top},
+                            {"max_phase", static_cast<int>(top - v.begin())},
+                            {"max_over_median", median > 0 ? *top / median : 0.0}};
+  }
+  return out;
+}
+
+void add_breakdown_ratios(nlohmann::json& system, const nlohmann::json& real) {
+  auto ratio = [](const nlohmann::json& a, const nlohmann::json& b) {
+    return b.get<double>() > 0 ? nlohmann::json(a.get<double>() / b.get<double>())
+                               : nlohmann::json();
+  };
+  for (auto& [g, v] : system["by_group"].items()) {
+    if (!real["by_group"].contains(g)) continue;
+    for (const char* k : {"accel", "jerk"})
+      v[std::string(k) + "_ratio_to_real"] = ratio(v[k], real["by_group"][g][k]);
+  }
+  nlohmann::json r = nlohmann::json::object();
+  for (auto& [n, v] : system["jerk_per_joint"].items())
+    if (real["jerk_per_joint"].contains(n)) r[n] = ratio(v, real["jerk_per_joint"][n]);
+  system["jerk_per_joint_ratio_to_real"] = r;
+}
+
+}  // namespace sa::eval

@@ -1,0 +1,236 @@
+#include "infer/projection.h"
+
+#include <torch/torch.h>
+
+#include <cmath>
+
+#include "data/motion/fk_torch.h"
+#include "data/motion/rotations.h"
+
+namespace sa {
+namespace {
+
+using Mat3 = Eigen::Matrix3d;
+using Vec3 = Eigen::Vector3d;
+
+Mat3 yaw_matrix(double a) { return Eigen::AngleAxisd(a, Vec3::UnitY()).toRotationMatrix(); }
+double yaw_of(const Vec3& v) { return std::atan2(-v.z(), v.x()); }  // 0 = +X, as heading()
+double elevation_of(const Vec3& v) { return std::asin(std::clamp(v.normalized().y(), -1.0, 1.0)); }
+double wrap(double a) { return std::remainder(a, 2 * M_PI); }
+
+std::vector<double> unwrap(std::vector<double> v) {
+  for (size_t i = 1; i < v.size(); ++i) v[i] = v[i - 1] + wrap(v[i] - v[i - 1]);
+  return v;
+}
+
+// Reads and writes one person's features [K, D] (CPU float, contiguous).
+struct Rows {
+  float* data;
+  int64_t D;
+  Vec3 get(int64_t k, int64_t col) const {
+    const float* r = data + k * D + col;
+    return Vec3(r[0], r[1], r[2]);
+  }
+  void set(int64_t k, int64_t col, const Vec3& v) {
+    float* r = data + k * D + col;
+    for (int a = 0; a < 3; ++a) r[a] = static_cast<float>(v[a]);
+  }
+  Mat3 rotation(int64_t k, int j) const { return expmap_to_matrix(get(k, 3 * j)); }
+  void set_rotation(int64_t k, int j, const Mat3& m) { set(k, 3 * j, matrix_to_expmap(m)); }
+};
+
+struct Fk {
+  at::Tensor rot, pos;  // [P, K, J, 3, 3], [P, K, J, 3] (CPU float)
+  Mat3 R(int64_t p, int64_t k, int j) const {
+    auto a = rot.accessor<float, 5>();
+    Mat3 m;
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) m(r, c) = a[p][k][j][r][c];
+    return m;
+  }
+  Vec3 X(int64_t p, int64_t k, int j) const {
+    auto a = pos.accessor<float, 4>();
+    return Vec3(a[p][k][j][0], a[p][k][j][1], a[p][k][j][2]);
+  }
+};
+
+Fk run_fk(const at::Tensor& feats, const Skeleton& s) {
+  FkResult r = forward_kinematics(feats, s);
+  return {r.rotations.contiguous(), r.positions.contiguous()};
+}
+
+// The root's target at each frame from root_from on (held after root_frame): position and yaw
+// eased from the start with a smoothstep, as the gradient guidance's loss.
+void root_target(const RoundConstraints& c, int k, Eigen::Vector2d& xz, double& yaw) {
+  const int n = c.root_frame - c.root_from + 1;
+  const double u = n > 1 ? std::clamp(double(k - c.root_from) / (n - 1), 0.0, 1.0) : 1.0;
+  const double e = u * u * (3 - 2 * u);
+  xz = (1 - e) * c.root_start + e * c.root_xz;
+  yaw = (1 - e) * c.root_start_yaw + e * c.root_yaw;
+}
+
+}  // namespace
+
+std::vector<double> gaussian_smooth(const std::vector<double>& v, double sigma) {
+  if (sigma <= 0 || v.size() < 2) return v;
+  const int n = static_cast<int>(v.size()), r = static_cast<int>(std::ceil(3 * sigma));
+  std::vector<double> kernel(2 * r + 1);
+  for (int i = -r; i <= r; ++i) kernel[i + r] = std::exp(-0.5 * i * i / (sigma * sigma));
+  std::vector<double> out(n);
+  for (int f = 0; f < n; ++f) {
+    double sum = 0, wsum = 0;
+    for (int i = -r; i <= r; ++i) {
+      sum += kernel[i + r] * v[std::clamp(f + i, 0, n - 1)];
+      wsum += kernel[i + r];
+    }
+    out[f] = sum / wsum;
+  }
+  return out;
+}
+
+double constraint_weight(int f, int f0, int f1, int ease) {
+  if (ease <= 0) return f >= f0 && f < f1 ? 1.0 : 0.0;
+  auto smooth = [](double u) {
+    u = std::clamp(u, 0.0, 1.0);
+    return u * u * (3 - 2 * u);
+  };
+  if (f < f0 || f >= f1 + ease) return 0.0;
+  const double in = smooth(double(f - f0 + 1) / ease);
+  const double out = f < f1 ? 1.0 : 1.0 - smooth(double(f - f1 + 1) / ease);
+  return std::min(in, out);
+}
+
+Projection::Projection(const Skeleton& skeleton, int head, const Eigen::Vector3d& forward_local,
+                       const InferConfig& config, double fps)
+    : skeleton_(skeleton),
+      head_(head),
+      forward_(forward_local),
+      sigma_frames_(config.guidance_smooth_s * fps),
+      turn_max_(config.head_turn_max_deg * M_PI / 180) {
+  for (int j = head; j > 0; j = skeleton.parents[j]) chain_.insert(chain_.begin(), j);
+  const int n = static_cast<int>(chain_.size());
+  yaw_share_.assign(n, 0.0);
+  pitch_share_.assign(n, 0.0);
+  if (n == 0) return;
+  // From the head down: the head's share, the neck's (the joint below it), the rest split.
+  yaw_share_[n - 1] = config.head_turn_share;
+  pitch_share_[n - 1] = 0.6;
+  if (n >= 2) yaw_share_[n - 2] = config.neck_turn_share, pitch_share_[n - 2] = 0.4;
+  const double rest = std::max(0.0, 1.0 - config.head_turn_share - config.neck_turn_share);
+  for (int i = 0; i + 2 < n; ++i) yaw_share_[i] = rest / (n - 2);
+  for (auto* shares : {&yaw_share_, &pitch_share_}) {
+    double sum = 0;
+    for (double s : *shares) sum += s;
+    for (double& s : *shares) s = sum > 0 ? s / sum : 1.0 / n;
+  }
+}
+
+at::Tensor Projection::apply(const at::Tensor& feats_in,
+                             const std::vector<RoundConstraints>& cs) const {
+  at::Tensor feats = feats_in.to(torch::kCPU, torch::kFloat32).contiguous().clone();
+  const int64_t P = feats.size(0), K = feats.size(1), D = feats.size(2);
+  const int J = skeleton_.size();
+  auto rows = [&](int64_t p) { return Rows{feats[p].data_ptr<float>(), D}; };
+
+  // The root: position and facing along the eased trajectory.
+  for (int64_t p = 0; p < P && p < static_cast<int64_t>(cs.size()); ++p) {
+    const RoundConstraints& c = cs[p];
+    if (!c.root || c.root_from >= K) continue;
+    Rows r = rows(p);
+    std::vector<double> x(K), z(K), yaw(K);
+    for (int64_t k = 0; k < K; ++k) {
+      Vec3 pos = r.get(k, 3 * J);
+      x[k] = pos.x(), z[k] = pos.z();
+      yaw[k] = yaw_of(r.rotation(k, 0) * forward_);
+    }
+    x = gaussian_smooth(x, sigma_frames_), z = gaussian_smooth(z, sigma_frames_);
+    yaw = gaussian_smooth(unwrap(yaw), sigma_frames_);
+    Eigen::Vector2d prev_edit = Eigen::Vector2d::Zero();
+    for (int64_t k = c.root_from; k < K; ++k) {
+      Eigen::Vector2d want;
+      double want_yaw = 0;
+      root_target(c, static_cast<int>(k), want, want_yaw);
+      const Eigen::Vector2d edit = want - Eigen::Vector2d(x[k], z[k]);
+      Vec3 pos = r.get(k, 3 * J), disp = r.get(k, 3 * J + 3);
+      pos.x() += edit.x(), pos.z() += edit.y();
+      disp.x() += edit.x() - prev_edit.x(), disp.z() += edit.y() - prev_edit.y();
+      r.set(k, 3 * J, pos);
+      r.set(k, 3 * J + 3, disp);
+      prev_edit = edit;
+      r.set_rotation(k, 0, yaw_matrix(wrap(want_yaw - yaw[k])) * r.rotation(k, 0));
+    }
+  }
+
+  // The head: a direction per frame (gaze: toward the partner's head; nods: given), weighted.
+  bool any_head = false;
+  for (const auto& c : cs) any_head = any_head || !c.head_frames.empty() || !c.gaze_frames.empty();
+  if (!any_head || chain_.empty()) return feats.to(feats_in.device());
+  const Fk fk = run_fk(feats, skeleton_);
+  const int root_child_parent = skeleton_.parents[chain_.front()];  // the root, joint 0
+  for (int64_t p = 0; p < P && p < static_cast<int64_t>(cs.size()); ++p) {
+    const RoundConstraints& c = cs[p];
+    std::vector<double> w(K, 0.0);
+    std::vector<Vec3> target(K, Vec3::UnitX());
+    if (P == 2 && !c.gaze_frames.empty()) {
+      const Mat3 to_own = yaw_matrix(c.partner_yaw);
+      for (size_t i = 0; i < c.gaze_frames.size(); ++i) {
+        const int k = c.gaze_frames[i];
+        if (k < 0 || k >= K) continue;
+        Vec3 other = to_own * fk.X(1 - p, k, head_) + c.partner_shift;
+        Vec3 d = other - fk.X(p, k, head_);
+        if (d.norm() < 1e-6) continue;
+        target[k] = d.normalized();
+        w[k] = i < c.gaze_weights.size() ? c.gaze_weights[i] : 1.0;
+      }
+    }
+    for (size_t i = 0; i < c.head_frames.size(); ++i) {
+      const int k = c.head_frames[i];
+      if (k < 0 || k >= K) continue;
+      // A nod during a gaze nods around the partner's direction (its target's base): the
+      // stronger of the two weights holds, so the gaze does not let go as the nod eases in.
+      target[k] = c.head_targets[i].normalized();
+      w[k] = std::max(w[k], i < c.head_weights.size() ? c.head_weights[i] : 1.0);
+    }
+    std::vector<double> yaw(K), elev(K);
+    for (int64_t k = 0; k < K; ++k) {
+      Vec3 d = fk.R(p, k, head_) * forward_;
+      yaw[k] = yaw_of(d), elev[k] = elevation_of(d);
+    }
+    yaw = gaussian_smooth(unwrap(yaw), sigma_frames_);
+    elev = gaussian_smooth(elev, sigma_frames_);
+    Rows r = rows(p);
+    for (int64_t k = 0; k < K; ++k) {
+      if (w[k] <= 0) continue;
+      const double dyaw = w[k] * wrap(yaw_of(target[k]) - yaw[k]);
+      const double dpitch = w[k] * (elevation_of(target[k]) - elev[k]);
+      // The lateral axis of the head once turned: pitching about it raises the gaze.
+      Vec3 h = yaw_matrix(dyaw) * (fk.R(p, k, head_) * forward_);
+      h.y() = 0;
+      const bool pitch = h.norm() > 1e-6;
+      const Vec3 lateral = pitch ? h.normalized().cross(Vec3::UnitY()) : Vec3::UnitZ();
+      // The whole body takes what the upper body does not: a soft split, smooth in the turn.
+      const double upper = turn_max_ > 0 ? turn_max_ * std::tanh(dyaw / turn_max_) : dyaw;
+      const double body = dyaw - upper;
+      Mat3 parent_new = fk.R(p, k, root_child_parent);
+      if (body != 0) {
+        // The root's parent is the canonical frame: its world rotation is its local one.
+        const Mat3 root_world = yaw_matrix(body) * fk.R(p, k, 0);
+        r.set_rotation(k, 0, root_world);
+        parent_new = root_world;  // the chain starts at a child of the root
+      }
+      double yaw_sum = body, pitch_sum = 0;
+      for (size_t i = 0; i < chain_.size(); ++i) {
+        const int j = chain_[i];
+        yaw_sum += yaw_share_[i] * upper;
+        pitch_sum += pitch ? pitch_share_[i] * dpitch : 0.0;
+        Mat3 world = Eigen::AngleAxisd(pitch_sum, lateral).toRotationMatrix() *
+                     yaw_matrix(yaw_sum) * fk.R(p, k, j);
+        r.set_rotation(k, j, parent_new.transpose() * world);
+        parent_new = world;
+      }
+    }
+  }
+  return feats.to(feats_in.device());
+}
+
+}  // namespace sa

@@ -1,0 +1,66 @@
+// Projection guidance (infer.guidance = project): the director's trajectory constraints written
+// into the predicted clean motion as a posture edit that meets them, instead of gradient steps
+// on a loss. At each guided denoising step the edit is applied to x0 and reaches the next step
+// through x_t, as inpainting does; the last step's x0 is edited too, so the output holds the
+// constraint.
+//
+// The edit keeps the model's own motion: the current head direction and root trajectory are
+// measured through forward kinematics, smoothed over frames (a Gaussian of
+// infer.guidance_smooth_s), and only the smooth difference to the target is added back, weighted
+// per frame (the constraints' easing in and out). So the output's high-frequency motion is the
+// model's, its low-frequency pose the target's.
+//   root  a horizontal offset added to both root channels (absolute position and displacement)
+//         and a yaw about the vertical composed onto the root's rotation;
+//   head  a turn toward the target split as people make one: up to about
+//         infer.head_turn_max_deg by the upper body, shared along the chain from the root's
+//         child to the head (InferConfig head/neck shares, the spine joints the rest), and the
+//         remainder by turning the whole body (the root) about the vertical; each joint turned
+//         about the world vertical through it, so the head's heading changes by exactly the
+//         sum; then a pitch shared by the head and the joint below it about the head's lateral
+//         axis.
+#pragma once
+
+#include <ATen/core/Tensor.h>
+#include <Eigen/Core>
+
+#include <vector>
+
+#include "core/config.h"
+#include "data/motion/motion.h"
+#include "infer/guidance.h"
+
+namespace sa {
+
+class Projection {
+ public:
+  // forward_local: the body's facing in its rest frame; head: the joint gaze and nods steer.
+  Projection(const Skeleton& skeleton, int head, const Eigen::Vector3d& forward_local,
+             const InferConfig& config, double fps);
+
+  // feats: [P, K, D] de-normalised features (any device); returns the edited features.
+  at::Tensor apply(const at::Tensor& feats, const std::vector<RoundConstraints>& c) const;
+
+  // The chain that shares a head turn (root's child first, the head last) and each joint's
+  // share of the yaw and of the pitch (each sums to 1).
+  const std::vector<int>& chain() const { return chain_; }
+  const std::vector<double>& yaw_shares() const { return yaw_share_; }
+  const std::vector<double>& pitch_shares() const { return pitch_share_; }
+
+ private:
+  Skeleton skeleton_;
+  int head_;
+  Eigen::Vector3d forward_;
+  double sigma_frames_, turn_max_;
+  std::vector<int> chain_;
+  std::vector<double> yaw_share_, pitch_share_;
+};
+
+// A Gaussian smoothing of v (sigma in samples; edges clamp); sigma <= 0 returns v.
+std::vector<double> gaussian_smooth(const std::vector<double>& v, double sigma);
+
+// The weight of frame f of a constraint over frames [f0, f1) eased in over `ease` frames after
+// f0 and out over `ease` frames after f1: smoothstep up, 1 inside, smoothstep down; 0 outside
+// [f0, f1 + ease). ease <= 0: 1 on [f0, f1), 0 elsewhere.
+double constraint_weight(int f, int f0, int f1, int ease);
+
+}  // namespace sa

@@ -1,0 +1,110 @@
+// Known answers for the kinematics breakdown (joint groups, difference norms, the hop-phase
+// profile) and the constraint errors (gaze angle, root error) on motions built by hand.
+#include "eval/breakdown.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+
+#include "data/dataset/synthetic.h"
+#include "data/motion/mirror.h"
+#include "data/motion/motion_ops.h"
+#include "eval/constraint_errors.h"
+
+namespace sa::eval {
+namespace {
+
+TEST(Breakdown, JointGroupsCoverTheSkeletonOnce) {
+  const Skeleton s = synthetic_skeleton();
+  const JointSets js = joint_sets(s);
+  const JointGroups g = joint_groups(s, js);
+  ASSERT_EQ(g.names, (std::vector<std::string>{"torso_head", "arms", "hands", "legs_feet"}));
+  std::map<std::string, std::string> group_of;
+  size_t total = 0;
+  for (size_t k = 0; k < g.names.size(); ++k) {
+    for (int j : g.joints[k]) group_of[s.names[j]] = g.names[k];
+    total += g.joints[k].size();
+  }
+  EXPECT_EQ(total, static_cast<size_t>(s.size()));
+  EXPECT_EQ(group_of.size(), static_cast<size_t>(s.size()));
+  EXPECT_EQ(group_of["Hips"], "torso_head");
+  EXPECT_EQ(group_of["Spine1"], "torso_head");
+  EXPECT_EQ(group_of["Neck"], "torso_head");
+  EXPECT_EQ(group_of["Head"], "torso_head");
+  EXPECT_EQ(group_of["LeftArm"], "arms");
+  EXPECT_EQ(group_of["RightForeArm"], "arms");
+  EXPECT_EQ(group_of["LeftHand"], "hands");
+  EXPECT_EQ(group_of["LeftUpLeg"], "legs_feet");
+  EXPECT_EQ(group_of["RightFoot"], "legs_feet");
+}
+
+TEST(Breakdown, DifferenceNormsOfACubicAndThePhaseOfASpike) {
+  // One joint at x = (t)^3 m, t = f / 10 s at 10 fps: jerk 6 m/s^3 on every frame.
+  const double fps = 10;
+  Eigen::MatrixXd p = Eigen::MatrixXd::Zero(30, 3);
+  for (int f = 0; f < 30; ++f) p(f, 0) = std::pow(f / fps, 3);
+  Eigen::MatrixXd j = difference_norms(p, fps, 3), a = difference_norms(p, fps, 2);
+  ASSERT_EQ(j.rows(), 27);
+  ASSERT_EQ(a.rows(), 28);
+  for (int f = 0; f < j.rows(); ++f) EXPECT_NEAR(j(f, 0), 6.0, 1e-9);
+  EXPECT_NEAR(a(0, 0), 6 * 1 / fps, 1e-9);  // x'' = 6t at the middle frame t = 0.1 s
+  // A step of 0.01 m at frame 40 of a still joint (1 fps): jerk rows 37, 38 and 39 touch it
+  // (|+1|, |-3 + 1| and |3 - 3 + 1| x 0.01), at phases 18, 19 and 0 of hop 20 (row f: phase
+  // f + 1); each phase holds two rows of the 57.
+  Eigen::MatrixXd q = Eigen::MatrixXd::Zero(60, 3);
+  for (int f = 40; f < 60; ++f) q(f, 0) = 0.01;
+  PhaseProfile ph(20);
+  ph.add(difference_norms(q, 1.0, 3), 0);
+  auto m = ph.means();
+  ASSERT_EQ(m.size(), 20u);
+  EXPECT_NEAR(m[19], 0.5 * 0.02, 1e-12);
+  EXPECT_NEAR(m[18], 0.5 * 0.01, 1e-12);
+  EXPECT_NEAR(m[0], 0.5 * 0.01, 1e-12);
+  EXPECT_NEAR(m[5], 0.0, 1e-12);
+}
+
+// Two people of the synthetic skeleton 1 m apart on X, both facing +Z at rest.
+Motion standing(const Skeleton& s, double x, double head_yaw_deg, int frames) {
+  Motion m;
+  m.skeleton = s;
+  m.fps = 30;
+  m.frames = frames;
+  m.rotations.assign(size_t(frames) * s.size(), Eigen::Quaterniond::Identity());
+  const int head = s.find("Head");
+  for (int f = 0; f < frames; ++f) {
+    m.rot(f, head) =
+        Eigen::Quaterniond(Eigen::AngleAxisd(head_yaw_deg * M_PI / 180, Eigen::Vector3d::UnitY()));
+    m.root_positions.push_back(Eigen::Vector3d(x, s.offsets[0].y(), 0));
+  }
+  return m;
+}
+
+TEST(ConstraintErrors, GazeAngleAndRootErrorOfKnownPoses) {
+  const Skeleton s = synthetic_skeleton();
+  const Eigen::Vector3d forward = skeleton_forward(s, find_mirror_pairs(s));
+  const double facing = heading(standing(s, 0, 0, 1), 0, forward);  // the rest heading
+  // A at x = 0, B at x = 1: B is at heading 0 (+X) from A. A's head turned so that it faces
+  // 30 degrees short of B; B's head faces A exactly.
+  const double a_turn = -facing * 180 / M_PI + 30, b_turn = (M_PI - facing) * 180 / M_PI;
+  Motion m[2] = {standing(s, 0, a_turn, 40), standing(s, 1, b_turn, 40)};
+  SessionTargets t;
+  t.gaze[0].push_back({10, 20});
+  t.gaze[1].push_back({0, 50});  // clipped to the 40 frames
+  SessionTargets::Move mv;
+  mv.person = 1, mv.frame = 5, mv.x = 1.3, mv.z = 0.4, mv.yaw = facing + 0.2;
+  t.moves.push_back(mv);
+  ConstraintErrors e;
+  add_constraint_errors(e, m, t, s.find("Head"), forward);
+  auto j = e.to_json();
+  EXPECT_EQ(j["gaze"]["frames"], 50);
+  EXPECT_NEAR(j["gaze"]["angle_deg_a"].get<double>(), 30.0, 1e-6);
+  EXPECT_NEAR(j["gaze"]["angle_deg_b"].get<double>(), 0.0, 1e-6);
+  EXPECT_NEAR(j["gaze"]["angle_deg"].get<double>(), 300.0 / 50, 1e-6);
+  EXPECT_EQ(j["root"]["moves"], 1);
+  EXPECT_NEAR(j["root"]["position_error_m"].get<double>(), 0.5, 1e-9);  // (0.3, 0.4)
+  EXPECT_NEAR(j["root"]["yaw_error_deg"].get<double>(), 0.2 * 180 / M_PI, 1e-6);
+}
+
+}  // namespace
+}  // namespace sa::eval

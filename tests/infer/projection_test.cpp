@@ -1,0 +1,181 @@
+// Projection guidance on real clips of a store (no trained model needed): the head reaches its
+// target with the turn shared along the spine, the root follows its trajectory in both of its
+// channels, frames without constraints are untouched; the easing weights and the smoothing; the
+// join of rounds continuous in position, velocity and acceleration.
+#include "infer/projection.h"
+
+#include <gtest/gtest.h>
+#include <torch/torch.h>
+
+#include <cmath>
+
+#include "data/dataset/preprocess.h"
+#include "data/motion/fk_torch.h"
+#include "data/motion/mirror.h"
+#include "data/motion/motion_ops.h"
+#include "infer/sampler.h"
+#include "tests/data/dataset/dataset_fixtures.h"
+#include "train/clip_dataset.h"
+
+namespace sa {
+namespace {
+
+struct Fixture {
+  test::TempDir dir;
+  std::unique_ptr<ClipDataset> data;
+  Skeleton skeleton;
+  Eigen::Vector3d forward;
+  Fixture() {
+    Config c;
+    c.data.manifest = test::make_generic_dataset(dir / "data", 1);
+    c.data.store = dir / "store.h5";
+    c.data.val_fraction = c.data.test_fraction = 0;
+    preprocess(c);
+    data = std::make_unique<ClipDataset>(c.data.store, 100);
+    skeleton = store_skeleton(data->meta());
+    forward = skeleton_forward(skeleton, find_mirror_pairs(skeleton));
+  }
+  at::Tensor feats() { return data->batch({0, 1}).motion * data->std() + data->mean(); }
+};
+
+double yaw_of(const at::Tensor& v) {  // v [3]
+  return std::atan2(-v[2].item<double>(), v[0].item<double>());
+}
+
+at::Tensor forward_t(const Eigen::Vector3d& f) {
+  return torch::tensor({float(f.x()), float(f.y()), float(f.z())});
+}
+
+TEST(Projection, GazeTurnReachesTheTargetSharedAlongTheChain) {
+  Fixture fx;
+  InferConfig ic;
+  const int head = fx.skeleton.find("Head");
+  Projection proj(fx.skeleton, head, fx.forward, ic, 30.0);
+  // The chain from the root's child to the head, its yaw shares summing to 1.
+  ASSERT_GE(proj.chain().size(), 2u);
+  EXPECT_EQ(proj.chain().back(), head);
+  double sum = 0;
+  for (double s : proj.yaw_shares()) sum += s;
+  EXPECT_NEAR(sum, 1.0, 1e-12);
+  // This skeleton's chain is Spine, Head: the head's and the neck's shares, renormalised.
+  ASSERT_EQ(proj.chain().size(), 2u);
+  EXPECT_DOUBLE_EQ(proj.yaw_shares().back(),
+                   ic.head_turn_share / (ic.head_turn_share + ic.neck_turn_share));
+
+  auto x = fx.feats();
+  auto fwd = forward_t(fx.forward);
+  FkResult before = forward_kinematics(x, fx.skeleton);
+  auto turn = [&](const FkResult& fk, int j, int f) {
+    return yaw_of(torch::matmul(fk.rotations[0][f][j], fwd));
+  };
+  std::vector<RoundConstraints> cs(2);
+  // A looks level, 90 degrees to the right of where its head faces at frame 60, on frames 30-89.
+  const double want = turn(before, head, 60) - M_PI / 2;
+  Eigen::Vector3d target(std::cos(want), 0, -std::sin(want));
+  for (int f = 30; f < 90; ++f)
+    cs[0].head_frames.push_back(f), cs[0].head_targets.push_back(target);
+  auto y = proj.apply(x, cs);
+  FkResult after = forward_kinematics(y, fx.skeleton);
+  double worst = 0, elevation = 0;
+  for (int f = 30; f < 90; ++f) {
+    auto d = torch::matmul(after.rotations[0][f][head], fwd);
+    worst = std::max(worst, std::abs(std::remainder(yaw_of(d) - want, 2 * M_PI)));
+    elevation = std::max(elevation, std::abs(std::asin(d[1].item<double>())));
+  }
+  // The smooth part of the head's direction is the target; what is left is the clip's own
+  // frame-to-frame motion (a few degrees at most on this capture).
+  EXPECT_LT(worst * 180 / M_PI, 3.0);
+  EXPECT_LT(elevation * 180 / M_PI, 3.0);
+  // The turn is split as people make one: up to about head_turn_max_deg by the upper body
+  // (max tanh(turn / max)), shared along the chain, the rest by the whole body (the root).
+  const int spine = proj.chain().front();
+  auto change = [&](int j) {
+    return std::remainder(turn(after, j, 60) - turn(before, j, 60), 2 * M_PI);
+  };
+  const double total = change(head), max = ic.head_turn_max_deg * M_PI / 180;
+  const double upper = max * std::tanh(total / max);
+  EXPECT_NEAR(std::abs(total), M_PI / 2, 0.1);
+  EXPECT_NEAR(change(0), total - upper, 0.02) << total;
+  EXPECT_NEAR(change(spine) - change(0), proj.yaw_shares().front() * upper, 0.02);
+  // Untouched: frames outside the constraint, and person B.
+  EXPECT_TRUE(torch::equal(y[0].slice(0, 0, 30), x[0].slice(0, 0, 30)));
+  EXPECT_TRUE(torch::equal(y[0].slice(0, 90), x[0].slice(0, 90)));
+  EXPECT_TRUE(torch::equal(y[1], x[1]));
+}
+
+TEST(Projection, RootFollowsItsTrajectoryInBothChannels) {
+  Fixture fx;
+  InferConfig ic;
+  Projection proj(fx.skeleton, fx.skeleton.find("Head"), fx.forward, ic, 30.0);
+  auto x = fx.feats();
+  const int J = fx.skeleton.size(), K = static_cast<int>(x.size(1));
+  std::vector<RoundConstraints> cs(2);
+  RoundConstraints& c = cs[1];
+  c.root = true, c.root_from = 20, c.root_frame = K - 1;
+  c.root_start =
+      Eigen::Vector2d(x[1][20][3 * J].item<double>(), x[1][20][3 * J + 2].item<double>());
+  c.root_xz = c.root_start + Eigen::Vector2d(0.8, -0.3);
+  c.root_yaw = 0.5;
+  auto y = proj.apply(x, cs);
+  const double ex = y[1][K - 1][3 * J].item<double>() - c.root_xz.x(),
+               ez = y[1][K - 1][3 * J + 2].item<double>() - c.root_xz.y();
+  EXPECT_LT(std::hypot(ex, ez), 0.02);
+  auto fk = forward_kinematics(y, fx.skeleton);
+  const double facing = yaw_of(torch::matmul(fk.rotations[1][K - 1][0], forward_t(fx.forward)));
+  EXPECT_LT(std::abs(std::remainder(facing - 0.5, 2 * M_PI)) * 180 / M_PI, 3.0);
+  // The displacement channel carries the same edit as the position channel.
+  auto dpos = (y[1] - x[1]).narrow(1, 3 * J, 3), ddisp = (y[1] - x[1]).narrow(1, 3 * J + 3, 3);
+  auto integrated = ddisp.cumsum(0);
+  EXPECT_LT((integrated - dpos).abs().max().item<double>(), 1e-4);
+  EXPECT_TRUE(torch::equal(y[1].slice(0, 0, 20), x[1].slice(0, 0, 20)));
+  EXPECT_TRUE(torch::equal(y[0], x[0]));
+}
+
+TEST(Projection, ConstraintWeightsEaseInAndOut) {
+  EXPECT_DOUBLE_EQ(constraint_weight(9, 10, 20, 0), 0.0);
+  EXPECT_DOUBLE_EQ(constraint_weight(10, 10, 20, 0), 1.0);
+  EXPECT_DOUBLE_EQ(constraint_weight(20, 10, 20, 0), 0.0);
+  // ease 4: smoothstep(1/4) = 0.15625 at the first frame, 1 from the fourth, down after the end.
+  EXPECT_DOUBLE_EQ(constraint_weight(10, 10, 20, 4), 0.15625);
+  EXPECT_DOUBLE_EQ(constraint_weight(13, 10, 20, 4), 1.0);
+  EXPECT_DOUBLE_EQ(constraint_weight(19, 10, 20, 4), 1.0);
+  EXPECT_DOUBLE_EQ(constraint_weight(20, 10, 20, 4), 1 - 0.15625);
+  EXPECT_DOUBLE_EQ(constraint_weight(23, 10, 20, 4), 0.0);
+  EXPECT_DOUBLE_EQ(constraint_weight(24, 10, 20, 4), 0.0);
+  EXPECT_DOUBLE_EQ(constraint_weight(9, 10, 20, 4), 0.0);
+}
+
+TEST(Projection, GaussianSmoothingKeepsConstantsAndMass) {
+  std::vector<double> c(20, 2.5), impulse(41, 0.0);
+  for (double v : gaussian_smooth(c, 3.0)) EXPECT_NEAR(v, 2.5, 1e-12);
+  impulse[20] = 1;
+  auto s = gaussian_smooth(impulse, 2.0);
+  double total = 0;
+  for (double v : s) total += v;
+  EXPECT_NEAR(total, 1.0, 1e-9);
+  EXPECT_NEAR(s[20], 1 / (std::sqrt(2 * M_PI) * 2.0), 2e-3);  // the Gaussian's peak
+  EXPECT_EQ(gaussian_smooth(impulse, 0.0), impulse);
+}
+
+// A known part moving at 0.1 a frame, new frames 5 higher moving at 0.3: after the join the
+// motion leaves the known part at its position, velocity and acceleration, and the new frames'
+// own motion holds after the join's frames.
+TEST(Sampler, JoinIsContinuousInPositionVelocityAndAcceleration) {
+  const int K = 60, L = 20, n = 15;
+  auto x0 = torch::zeros({1, K, 1});
+  for (int k = 0; k < K; ++k) x0[0][k][0] = k < L ? 0.1 * k : 5 + 0.3 * (k - L);
+  auto original = x0.clone();
+  blend_join(x0, L, n);
+  auto v = [&](int k) { return (x0[0][k][0] - x0[0][k - 1][0]).item<double>(); };
+  EXPECT_NEAR(v(L), 0.1, 0.02);
+  EXPECT_NEAR(v(L + 1), 0.1, 0.03);
+  // Acceleration at the join (the change of velocity a frame): none to speak of, where a join
+  // continuous in position alone changes velocity by 0.2 at once (0.1 -> 0.3).
+  EXPECT_LT(std::abs(v(L) - v(L - 1)), 0.01);
+  EXPECT_LT(std::abs(v(L + 1) - v(L)), 0.03);
+  EXPECT_TRUE(torch::allclose(x0.slice(1, L + n), original.slice(1, L + n)));
+  EXPECT_TRUE(torch::equal(x0.slice(1, 0, L), original.slice(1, 0, L)));
+}
+
+}  // namespace
+}  // namespace sa

@@ -186,7 +186,10 @@ std::vector<Signal> RulesDirector::direct_round(const SceneDesign& scene, const 
       double off = wrap_deg(now - want[p]);
       Signal s{SignalType::kMove, p, view.start_s, view.end_s - view.start_s};
       bool act = false;
-      if (std::abs(off) > 30) s.turn_deg = std::clamp(off, -60.0, 60.0), act = true;
+      // Turning toward the partner (a listener who turned to look at the speaker and stayed
+      // turned) narrows the formation and is left alone; only turning away is corrected.
+      const bool toward = std::abs(now) < std::abs(want[p]);
+      if (std::abs(off) > 30 && !toward) s.turn_deg = std::clamp(off, -60.0, 60.0), act = true;
       // The listener (or A in silence) corrects the distance, stepping toward or away.
       const bool mover = (talk_a >= talk_b ? 1 : 0) == p;
       if (mover && (d < lo - 0.1 || d > hi + 0.1)) {

@@ -135,7 +135,7 @@ struct InferConfig {
   // How trajectory constraints enter sampling (infer/projection.h, infer/guidance.h):
   // project (the posture edit that meets them, at the guided steps and the last) or gradient
   // (gradient steps on the loss, the paper's OmniControl-style update).
-  std::string guidance = "gradient";
+  std::string guidance = "project";
   // gradient: the accumulated edit added to later x0 predictions: all (every later step),
   // guided (the guided steps only) or off.
   std::string guidance_carry = "all";
@@ -145,12 +145,12 @@ struct InferConfig {
   // (the root) as people do it: up to about head_turn_max_deg by the head, the neck and the
   // spine (head_turn_share, neck_turn_share, the spine joints the rest), the remainder by
   // turning the body (a soft split: max * tanh(turn / max) above the root).
-  double head_turn_max_deg = 20.0;
+  double head_turn_max_deg = 10.0;
   double head_turn_share = 0.55;
   double neck_turn_share = 0.35;
   int guidance_updates = 2;  // gradient updates per guided step
-  // A Gaussian low-pass (sigma in seconds) over each round's output frames, the last step
-  // (infer/output_filter.h); 0 = off.
+  // A Gaussian low-pass (sigma in seconds) over the upper body's rotations of each round's new
+  // frames, the last step before the join (infer/sampler.h smooth_frames); 0 = off.
   double output_smooth_s = 0.0;
   double alpha_root_position = 0.1;
   double alpha_root_rotation = 20.0;

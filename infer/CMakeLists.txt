@@ -2,7 +2,6 @@ add_library(sa_infer
   dyad_generator.cpp
   root_decode.cpp
   guidance.cpp
-  output_filter.cpp
   projection.cpp
   sampler.cpp
   signals.cpp

@@ -11,7 +11,6 @@
 #include "data/motion/mirror.h"
 #include "data/motion/motion_ops.h"
 #include "data/motion/motion_state.h"
-#include "infer/output_filter.h"
 #include "infer/projection.h"
 #include "infer/root_decode.h"
 #include "infer/sampler.h"
@@ -20,7 +19,9 @@
 namespace sa {
 namespace {
 
-constexpr double kNodDegrees = 12.0;  // nod amplitude on the head's pitch
+// Nod amplitude on the head's pitch at the nod's middle: a 2 Hz oscillation under a half-sine
+// envelope over the nod (as the synthetic corpus nods, 10 degrees).
+constexpr double kNodDegrees = 10.0;
 constexpr double kNodHz = 2.0;
 constexpr double kImitationLeadS = 0.5;  // imitation starts this long before the trigger
 
@@ -52,6 +53,10 @@ DyadGenerator::DyadGenerator(Denoiser model, const CheckpointMeta& meta, const C
   double low = rest[0].y(), high = rest[0].y();
   for (const auto& p : rest) low = std::min(low, p.y()), high = std::max(high, p.y());
   head_height_ = high - low;
+  // The upper body's rotation columns (joints above the root at rest): infer.output_smooth_s.
+  for (int j = 1; j < skeleton_.size(); ++j)
+    if (rest[j].y() > rest[0].y() + 0.05)
+      for (int k = 0; k < 3; ++k) upper_rotation_dims_.push_back(3 * j + k);
   model_->eval();
 }
 
@@ -213,14 +218,16 @@ GeneratedDyad DyadGenerator::generate(const FeatureMatrix& audio_a, const Featur
           // Partner canonical -> own canonical: R(yaw_q - yaw_p), R(-yaw_p) (s_q - s_p).
           c.partner_yaw = place[1 - p].yaw - place[p].yaw;
           c.partner_shift = place[p].direction_to_canonical(place[1 - p].shift - place[p].shift);
+          c.gaze_from = f0, c.gaze_to = f1, c.gaze_ease = ease;
           for (int f = from; f < to; ++f) {
             c.gaze_frames.push_back(f);
             c.gaze_weights.push_back(constraint_weight(f, f0, f1, ease));
           }
         }
         for (int f = from; f < to && s.type == SignalType::kNod; ++f) {
-          double angle = kNodDegrees * M_PI / 180 * std::sin(2 * M_PI * kNodHz * (f - f0) / fps);
-          if (f >= f1) angle = 0;  // after the nod: back to the base direction, eased out
+          const double envelope = f < f1 ? std::sin(M_PI * (f - f0 + 0.5) / (f1 - f0)) : 0.0;
+          const double angle =
+              kNodDegrees * M_PI / 180 * envelope * std::sin(2 * M_PI * kNodHz * (f - f0) / fps);
           c.head_frames.push_back(f);
           c.head_targets.push_back(rotate_about(base, lateral, angle));
           c.head_weights.push_back(constraint_weight(f, f0, f1, ease));
@@ -256,6 +263,8 @@ GeneratedDyad DyadGenerator::generate(const FeatureMatrix& audio_a, const Featur
       }
       st.push_back(s);
     }
+    in.smooth_dims = upper_rotation_dims_;
+    in.fps = fps;
     in.audio_self = torch::stack(as);
     in.audio_partner = torch::stack(ap);
     in.state = torch::stack(st);
@@ -269,8 +278,6 @@ GeneratedDyad DyadGenerator::generate(const FeatureMatrix& audio_a, const Featur
       FeatureMatrix f(K, D);
       std::memcpy(f.data(), feats[p].data_ptr<float>(), sizeof(float) * K * D);
       decode_root(f, J, ic.root_decode, ic.root_blend, r == 0 ? 0 : L, ic.join_frames);
-      smooth_features(f, J, static_cast<int>(skeleton_.translated.size()), ic.output_smooth_s * fps,
-                      first_new);
       Motion m = features_to_motion(f, skeleton_, fps);
       transform_motion(m, place[p].yaw, place[p].shift);
       Motion& world = out.motion[p];

@@ -51,6 +51,7 @@ class DyadGenerator {
   Skeleton skeleton_;
   Eigen::Vector3d forward_;
   at::Tensor mean_, std_;
+  std::vector<int64_t> upper_rotation_dims_;
   double head_height_ = 1.6;  // rest-pose head height above the root's ground projection
 };
 

@@ -34,6 +34,9 @@ struct RoundConstraints {
   // the partner's canonical frame maps into this one by partner_yaw and partner_shift.
   std::vector<int> gaze_frames;
   std::vector<double> gaze_weights;  // per gaze frame in [0, 1] (easing); empty: 1
+  // The gaze signal's frames [gaze_from, gaze_to) in this window (gaze_from < 0: it began in
+  // an earlier round) and its easing in frames: projection guidance's body turn follows them.
+  int gaze_from = 0, gaze_to = 0, gaze_ease = 0;
   double partner_yaw = 0;
   Eigen::Vector3d partner_shift = Eigen::Vector3d::Zero();
   int imitate_from = -1, imitate_to = -1;  // frames copying the partner's upper body

@@ -169,8 +169,10 @@ at::Tensor Projection::apply(const at::Tensor& feats_in,
   const int root_child_parent = skeleton_.parents[chain_.front()];  // the root, joint 0
   for (int64_t p = 0; p < P && p < static_cast<int64_t>(cs.size()); ++p) {
     const RoundConstraints& c = cs[p];
-    std::vector<double> w(K, 0.0);
-    std::vector<Vec3> target(K, Vec3::UnitX());
+    // Per frame: the heading and the elevation the head should have, each with its weight.
+    // Gaze sets both (toward the partner's head); a nod sets the elevation alone, so it nods
+    // wherever the head faces.
+    std::vector<double> w(K, 0.0), w_pitch(K, 0.0), yaw_target(K, 0.0), pitch_target(K, 0.0);
     if (P == 2 && !c.gaze_frames.empty()) {
       const Mat3 to_own = yaw_matrix(c.partner_yaw);
       for (size_t i = 0; i < c.gaze_frames.size(); ++i) {
@@ -179,17 +181,15 @@ at::Tensor Projection::apply(const at::Tensor& feats_in,
         Vec3 other = to_own * fk.X(1 - p, k, head_) + c.partner_shift;
         Vec3 d = other - fk.X(p, k, head_);
         if (d.norm() < 1e-6) continue;
-        target[k] = d.normalized();
-        w[k] = i < c.gaze_weights.size() ? c.gaze_weights[i] : 1.0;
+        yaw_target[k] = yaw_of(d), pitch_target[k] = elevation_of(d);
+        w[k] = w_pitch[k] = i < c.gaze_weights.size() ? c.gaze_weights[i] : 1.0;
       }
     }
     for (size_t i = 0; i < c.head_frames.size(); ++i) {
       const int k = c.head_frames[i];
       if (k < 0 || k >= K) continue;
-      // A nod during a gaze nods around the partner's direction (its target's base): the
-      // stronger of the two weights holds, so the gaze does not let go as the nod eases in.
-      target[k] = c.head_targets[i].normalized();
-      w[k] = std::max(w[k], i < c.head_weights.size() ? c.head_weights[i] : 1.0);
+      pitch_target[k] = elevation_of(c.head_targets[i]);
+      w_pitch[k] = std::max(w_pitch[k], i < c.head_weights.size() ? c.head_weights[i] : 1.0);
     }
     std::vector<double> yaw(K), elev(K);
     for (int64_t k = 0; k < K; ++k) {
@@ -198,27 +198,45 @@ at::Tensor Projection::apply(const at::Tensor& feats_in,
     }
     yaw = gaussian_smooth(unwrap(yaw), sigma_frames_);
     elev = gaussian_smooth(elev, sigma_frames_);
+    // The body's part of a gaze turn: eased in over twice the head's easing (the head leads,
+    // the body follows) and held from the gaze's end on (a listener who turned toward the
+    // speaker stays turned; the next rounds continue it).
+    std::vector<double> body(K, 0.0);
+    if (!c.gaze_frames.empty() && c.gaze_to > c.gaze_from) {
+      const int ease = std::max(1, 2 * c.gaze_ease);
+      for (int64_t k = std::max<int64_t>(0, c.gaze_from); k < K; ++k) {
+        if (k >= c.gaze_to) {
+          body[k] = c.gaze_to >= 1 && c.gaze_to <= K ? body[c.gaze_to - 1] : 0.0;
+          continue;
+        }
+        if (w[k] <= 0) continue;
+        const double u = std::min(1.0, double(k - c.gaze_from + 1) / ease);
+        const double err = wrap(yaw_target[k] - yaw[k]);
+        const double upper = turn_max_ > 0 ? turn_max_ * std::tanh(err / turn_max_) : err;
+        body[k] = u * u * (3 - 2 * u) * (err - upper);
+      }
+    }
     Rows r = rows(p);
     for (int64_t k = 0; k < K; ++k) {
-      if (w[k] <= 0) continue;
-      const double dyaw = w[k] * wrap(yaw_of(target[k]) - yaw[k]);
-      const double dpitch = w[k] * (elevation_of(target[k]) - elev[k]);
+      if (w[k] <= 0 && w_pitch[k] <= 0 && body[k] == 0) continue;
+      // The upper body turns the rest of the way, up to about turn_max_ (a soft limit).
+      const double rest = w[k] * (wrap(yaw_target[k] - yaw[k]) - body[k]);
+      const double upper = turn_max_ > 0 ? turn_max_ * std::tanh(rest / turn_max_) : rest;
+      const double dyaw = body[k] + upper;
+      const double dpitch = w_pitch[k] * (pitch_target[k] - elev[k]);
       // The lateral axis of the head once turned: pitching about it raises the gaze.
       Vec3 h = yaw_matrix(dyaw) * (fk.R(p, k, head_) * forward_);
       h.y() = 0;
       const bool pitch = h.norm() > 1e-6;
       const Vec3 lateral = pitch ? h.normalized().cross(Vec3::UnitY()) : Vec3::UnitZ();
-      // The whole body takes what the upper body does not: a soft split, smooth in the turn.
-      const double upper = turn_max_ > 0 ? turn_max_ * std::tanh(dyaw / turn_max_) : dyaw;
-      const double body = dyaw - upper;
       Mat3 parent_new = fk.R(p, k, root_child_parent);
-      if (body != 0) {
+      if (body[k] != 0) {
         // The root's parent is the canonical frame: its world rotation is its local one.
-        const Mat3 root_world = yaw_matrix(body) * fk.R(p, k, 0);
+        const Mat3 root_world = yaw_matrix(body[k]) * fk.R(p, k, 0);
         r.set_rotation(k, 0, root_world);
         parent_new = root_world;  // the chain starts at a child of the root
       }
-      double yaw_sum = body, pitch_sum = 0;
+      double yaw_sum = body[k], pitch_sum = 0;
       for (size_t i = 0; i < chain_.size(); ++i) {
         const int j = chain_[i];
         yaw_sum += yaw_share_[i] * upper;

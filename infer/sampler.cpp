@@ -98,8 +98,30 @@ at::Tensor sample_round(Denoiser& model, const NoiseSchedule& schedule, Predicti
       timing->other_s += std::chrono::duration<double>(Clock::now() - start).count() - net;
     }
   }
+  // The optional last step (off by default; README "What users watch"): the upper body's
+  // frame-to-frame shimmer low-passed before the join, so the join still continues the known
+  // frames as they are.
+  if (config.output_smooth_s > 0 && !in.smooth_dims.empty())
+    smooth_frames(x0, in.smooth_dims, config.output_smooth_s * in.fps, L);
   if (L >= 2 && config.join_frames > 0) blend_join(x0, L, config.join_frames);
   return x0;
+}
+
+void smooth_frames(at::Tensor& x0, const std::vector<int64_t>& dims, double sigma, int64_t from) {
+  const int64_t K = x0.size(1);
+  if (sigma <= 0 || dims.empty() || from >= K) return;
+  const int64_t r = std::max<int64_t>(1, static_cast<int64_t>(std::ceil(3 * sigma)));
+  auto k = torch::arange(-r, r + 1, torch::kFloat32);
+  auto kernel = torch::exp(-0.5 * k * k / (sigma * sigma));
+  kernel = (kernel / kernel.sum()).to(x0.device()).view({1, 1, -1});
+  auto idx = torch::tensor(dims, torch::kLong).to(x0.device());
+  auto cols = x0.index_select(2, idx).permute({0, 2, 1}).contiguous();  // [P, d, K]
+  const int64_t P = cols.size(0), d = cols.size(1);
+  auto padded = torch::nn::functional::pad(
+      cols.view({P * d, 1, K}),
+      torch::nn::functional::PadFuncOptions({r, r}).mode(torch::kReplicate));
+  auto smooth = torch::conv1d(padded, kernel).view({P, d, K}).permute({0, 2, 1});  // [P, K, d]
+  x0.narrow(1, from, K - from).index_copy_(2, idx, smooth.narrow(1, from, K - from).contiguous());
 }
 
 void blend_join(at::Tensor& x0, int64_t known, int frames) {

@@ -21,6 +21,10 @@ struct RoundInput {
   at::Tensor state;                      // [P, K] int64
   at::Tensor prefix;  // [P, L, D] normalised known first frames (unclamped), or undefined
   std::vector<RoundConstraints> constraints;  // per person (may be empty)
+  // infer.output_smooth_s: the feature columns it low-passes (the upper body's rotations) and
+  // the frame rate its width is in.
+  std::vector<int64_t> smooth_dims;
+  double fps = 30;
 };
 
 struct SamplerTiming {
@@ -38,6 +42,10 @@ std::vector<int64_t> ddim_timesteps(int T, int steps);
 at::Tensor sample_round(Denoiser& model, const NoiseSchedule& schedule, Prediction prediction,
                         const Guidance* guidance, const InferConfig& config, const RoundInput& in,
                         at::Generator& gen, SamplerTiming* timing = nullptr);
+
+// A Gaussian low-pass over frames (sigma in frames, edges clamped) of the columns `dims` of
+// x0 [P, K, D], written to frames from `from` on (the others serve as context).
+void smooth_frames(at::Tensor& x0, const std::vector<int64_t>& dims, double sigma, int64_t from);
 
 // The join of a round's known first frames and its new ones (infer.join_frames), after
 // inertialization in game animation (Bollo 2016): the gap between the known motion continued

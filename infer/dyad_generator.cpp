@@ -237,7 +237,8 @@ GeneratedDyad DyadGenerator::generate(const FeatureMatrix& audio_a, const Featur
                                  {"start_s", s.start_s},
                                  {"duration_s", s.duration_s}});
         constraints.push_back({{"person", p ? "b" : "a"},
-                               {"head_frames", {from, to}},
+                               {"head_frames", {from, std::min(f1, K)}},
+                               {"eased_to", to},
                                {"kind", signal_type_name(s.type)},
                                {"target_first", {base.x(), base.y(), base.z()}}});
       } else if (s.type == SignalType::kImitate && overlaps) {
@@ -261,9 +262,12 @@ GeneratedDyad DyadGenerator::generate(const FeatureMatrix& audio_a, const Featur
         for (int k = 0; k < K; ++k) d[k] = track[std::min<size_t>(w + k, track.size() - 1)];
         state[p] = d[std::min(K - 1, first_new)];
       }
+      in.constraints[p].seated = state[p] == 2;
       st.push_back(s);
     }
     in.smooth_dims = upper_rotation_dims_;
+    in.position_only_join = {3 * J + 1, 3 * J + 4};
+    for (int64_t col = 3 * J + 6; col < D; ++col) in.position_only_join.push_back(col);
     in.fps = fps;
     in.audio_self = torch::stack(as);
     in.audio_partner = torch::stack(ap);

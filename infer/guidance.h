@@ -37,6 +37,7 @@ struct RoundConstraints {
   // The gaze signal's frames [gaze_from, gaze_to) in this window (gaze_from < 0: it began in
   // an earlier round) and its easing in frames: projection guidance's body turn follows them.
   int gaze_from = 0, gaze_to = 0, gaze_ease = 0;
+  bool seated = false;  // the round's state is sit: a body turn turns the torso, not the legs
   double partner_yaw = 0;
   Eigen::Vector3d partner_shift = Eigen::Vector3d::Zero();
   int imitate_from = -1, imitate_to = -1;  // frames copying the partner's upper body

@@ -199,11 +199,12 @@ at::Tensor Projection::apply(const at::Tensor& feats_in,
     yaw = gaussian_smooth(unwrap(yaw), sigma_frames_);
     elev = gaussian_smooth(elev, sigma_frames_);
     // The body's part of a gaze turn: eased in over twice the head's easing (the head leads,
-    // the body follows) and held from the gaze's end on (a listener who turned toward the
-    // speaker stays turned; the next rounds continue it).
-    std::vector<double> body(K, 0.0);
+    // the body follows; a seated person's torso as fast as the head) and held from the gaze's
+    // end on (a listener who turned toward the speaker stays turned; the next rounds continue
+    // a turned body, a seated torso relaxes back).
+    std::vector<double> body(K, 0.0), upper_part(K, std::nan(""));
     if (!c.gaze_frames.empty() && c.gaze_to > c.gaze_from) {
-      const int ease = std::max(1, 2 * c.gaze_ease);
+      const int ease = std::max(1, (c.seated ? 1 : 2) * c.gaze_ease);
       for (int64_t k = std::max<int64_t>(0, c.gaze_from); k < K; ++k) {
         if (k >= c.gaze_to) {
           body[k] = c.gaze_to >= 1 && c.gaze_to <= K ? body[c.gaze_to - 1] : 0.0;
@@ -214,14 +215,20 @@ at::Tensor Projection::apply(const at::Tensor& feats_in,
         const double err = wrap(yaw_target[k] - yaw[k]);
         const double upper = turn_max_ > 0 ? turn_max_ * std::tanh(err / turn_max_) : err;
         body[k] = u * u * (3 - 2 * u) * (err - upper);
+        upper_part[k] = upper;
       }
     }
     Rows r = rows(p);
     for (int64_t k = 0; k < K; ++k) {
       if (w[k] <= 0 && w_pitch[k] <= 0 && body[k] == 0) continue;
       // The upper body turns the rest of the way, up to about turn_max_ (a soft limit).
-      const double rest = w[k] * (wrap(yaw_target[k] - yaw[k]) - body[k]);
-      const double upper = turn_max_ > 0 ? turn_max_ * std::tanh(rest / turn_max_) : rest;
+      // The upper body's part: during a gaze, what the body's part leaves at full weight (up to
+      // turn_max_); elsewhere (after the gaze, around the held body turn) the rest of the way,
+      // softly limited to turn_max_.
+      const double rest = wrap(yaw_target[k] - yaw[k]) - body[k];
+      const double upper = w[k] * (!std::isnan(upper_part[k]) ? upper_part[k]
+                                   : turn_max_ > 0 ? turn_max_ * std::tanh(rest / turn_max_)
+                                                   : rest);
       const double dyaw = body[k] + upper;
       const double dpitch = w_pitch[k] * (pitch_target[k] - elev[k]);
       // The lateral axis of the head once turned: pitching about it raises the gaze.
@@ -230,8 +237,10 @@ at::Tensor Projection::apply(const at::Tensor& feats_in,
       const bool pitch = h.norm() > 1e-6;
       const Vec3 lateral = pitch ? h.normalized().cross(Vec3::UnitY()) : Vec3::UnitZ();
       Mat3 parent_new = fk.R(p, k, root_child_parent);
-      if (body[k] != 0) {
-        // The root's parent is the canonical frame: its world rotation is its local one.
+      if (body[k] != 0 && !c.seated) {
+        // The root's parent is the canonical frame: its world rotation is its local one. (A
+        // seated person turns above the hips instead: the chain's first joint takes the body's
+        // part, the legs stay on the chair.)
         const Mat3 root_world = yaw_matrix(body[k]) * fk.R(p, k, 0);
         r.set_rotation(k, 0, root_world);
         parent_new = root_world;  // the chain starts at a child of the root

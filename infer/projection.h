@@ -14,7 +14,8 @@
 //   head  a turn toward the target split as people make one: up to about
 //         infer.head_turn_max_deg by the upper body, shared along the chain from the root's
 //         child to the head (InferConfig head/neck shares, the spine joints the rest), and the
-//         remainder by turning the whole body (the root) about the vertical; each joint turned
+//         remainder by turning the whole body (the root; a seated person's torso, from the
+//         chain's first joint, so the legs stay) about the vertical; each joint turned
 //         about the world vertical through it, so the head's heading changes by exactly the
 //         sum; then a pitch shared by the head and the joint below it about the head's lateral
 //         axis.

@@ -103,7 +103,8 @@ at::Tensor sample_round(Denoiser& model, const NoiseSchedule& schedule, Predicti
   // frames as they are.
   if (config.output_smooth_s > 0 && !in.smooth_dims.empty())
     smooth_frames(x0, in.smooth_dims, config.output_smooth_s * in.fps, L);
-  if (L >= 2 && config.join_frames > 0) blend_join(x0, L, config.join_frames);
+  if (L >= 2 && config.join_frames > 0)
+    blend_join(x0, L, config.join_frames, in.position_only_join);
   return x0;
 }
 
@@ -124,9 +125,25 @@ void smooth_frames(at::Tensor& x0, const std::vector<int64_t>& dims, double sigm
   x0.narrow(1, from, K - from).index_copy_(2, idx, smooth.narrow(1, from, K - from).contiguous());
 }
 
-void blend_join(at::Tensor& x0, int64_t known, int frames) {
+void blend_join(at::Tensor& x0, int64_t known, int frames,
+                const std::vector<int64_t>& position_only) {
   const int64_t K = x0.size(1), n = std::min<int64_t>(frames, K - known);
   if (known < 2 || n <= 0) return;
+  if (!position_only.empty()) {
+    // These columns join in position alone: the gap to the known part continued one frame,
+    // faded out with a smoothstep (their frame-to-frame noise in normalised units would throw
+    // a velocity match far off).
+    auto idx = torch::tensor(position_only, torch::kLong).to(x0.device());
+    auto rest = x0.index_select(2, idx);
+    auto offset = 2 * rest.select(1, known - 1) - rest.select(1, known - 2) - rest.select(1, known);
+    for (int64_t k = 0; k < n; ++k) {
+      const double u = double(k) / n, fade = 1 - u * u * (3 - 2 * u);
+      rest.select(1, known + k).add_(offset, fade);
+    }
+    blend_join(x0, known, frames);
+    x0.index_copy_(2, idx, rest);
+    return;
+  }
   auto at = [&](int64_t k) { return x0.select(1, k); };  // [P, D]
   // The known motion continued one frame from its last (position, velocity and acceleration per
   // frame by finite differences: the join must continue the frames as they are, noise and all),

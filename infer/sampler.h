@@ -25,6 +25,9 @@ struct RoundInput {
   // the frame rate its width is in.
   std::vector<int64_t> smooth_dims;
   double fps = 30;
+  // Columns the join continues in position alone (blend_join): the root's height and its
+  // change, the translated joints' translations.
+  std::vector<int64_t> position_only_join;
 };
 
 struct SamplerTiming {
@@ -52,6 +55,8 @@ void smooth_frames(at::Tensor& x0, const std::vector<int64_t>& dims, double sigm
 // one frame at its last velocity and the first new frame is added to the new frames, faded
 // out with a smoothstep over `frames` frames, so the motion leaves the known part at its own
 // position and velocity. x0: [P, K, D] normalised, modified in place; `known`: frames given.
-void blend_join(at::Tensor& x0, int64_t known, int frames);
+// The columns `position_only` join in position alone (the gap faded out with a smoothstep).
+void blend_join(at::Tensor& x0, int64_t known, int frames,
+                const std::vector<int64_t>& position_only = {});
 
 }  // namespace sa

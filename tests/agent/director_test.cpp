@@ -85,6 +85,33 @@ TEST(Director, RulesRunGivesSignalsInferReadsBack) {
   EXPECT_EQ(direct_conversation(again, t, t.duration(), RoundPlan{5.0, 2.5}).dump(), j.dump());
 }
 
+// Side by side, the formation wants B at A's side (90 degrees). A turned 80 degrees toward B (to
+// look at the speaker) is left alone; A turned 80 degrees away is turned back.
+TEST(Director, RulesCorrectATurnAwayFromThePartnerOnly) {
+  test::TempDir dir;
+  Config c = base_config(dir);
+  SceneDesign scene = default_scene(c);
+  scene.formation = "side_by_side";
+  scene.layout.theta_deg = 90;
+  auto a_turn = [&](double a_alpha_deg) {
+    RulesDirector director(c);
+    RoundView view;
+    view.round = 1, view.start_s = 5.0, view.end_s = 7.5;
+    view.person[0].body = {0, 0, a_alpha_deg * M_PI / 180};
+    view.person[1].body = {0, 1.5, 0};  // B beside A, both facing +u
+    view.person[0].head_alpha = view.person[0].body.alpha;
+    view.person[1].head_alpha = 0;
+    nlohmann::json record;
+    double turn = 0;
+    for (const Signal& s : director.direct_round(scene, view, friends(), record))
+      if (s.type == SignalType::kMove && s.person == 0) turn = s.turn_deg;
+    return turn;
+  };
+  EXPECT_EQ(a_turn(0), 0.0);    // as the formation wants
+  EXPECT_EQ(a_turn(80), 0.0);   // toward B: attending
+  EXPECT_NE(a_turn(-80), 0.0);  // away from B: back toward the formation
+}
+
 TEST(Director, AblationSwitchesSilenceTheModules) {
   test::TempDir dir;
   Config c = base_config(dir);

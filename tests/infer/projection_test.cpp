@@ -69,11 +69,18 @@ TEST(Projection, GazeTurnReachesTheTargetSharedAlongTheChain) {
     return yaw_of(torch::matmul(fk.rotations[0][f][j], fwd));
   };
   std::vector<RoundConstraints> cs(2);
-  // A looks level, 90 degrees to the right of where its head faces at frame 60, on frames 30-89.
+  // A looks at B, whose head is put 100 m away, level, 90 degrees to the right of where A's head
+  // faces at frame 60 (from A's head, B's is then in that direction within 0.6 degrees), on
+  // frames 30-89.
   const double want = turn(before, head, 60) - M_PI / 2;
-  Eigen::Vector3d target(std::cos(want), 0, -std::sin(want));
-  for (int f = 30; f < 90; ++f)
-    cs[0].head_frames.push_back(f), cs[0].head_targets.push_back(target);
+  auto head_at = [&](int p, int f) {
+    auto v = before.positions[p][f][head];
+    return Eigen::Vector3d(v[0].item<double>(), v[1].item<double>(), v[2].item<double>());
+  };
+  cs[0].partner_shift =
+      head_at(0, 60) - head_at(1, 60) + 100 * Eigen::Vector3d(std::cos(want), 0, -std::sin(want));
+  cs[0].gaze_from = 30, cs[0].gaze_to = 90, cs[0].gaze_ease = 0;
+  for (int f = 30; f < 90; ++f) cs[0].gaze_frames.push_back(f);
   auto y = proj.apply(x, cs);
   FkResult after = forward_kinematics(y, fx.skeleton);
   double worst = 0, elevation = 0;
@@ -84,8 +91,8 @@ TEST(Projection, GazeTurnReachesTheTargetSharedAlongTheChain) {
   }
   // The smooth part of the head's direction is the target; what is left is the clip's own
   // frame-to-frame motion (a few degrees at most on this capture).
-  EXPECT_LT(worst * 180 / M_PI, 3.0);
-  EXPECT_LT(elevation * 180 / M_PI, 3.0);
+  EXPECT_LT(worst * 180 / M_PI, 4.0);
+  EXPECT_LT(elevation * 180 / M_PI, 4.0);
   // The turn is split as people make one: up to about head_turn_max_deg by the upper body
   // (max tanh(turn / max)), shared along the chain, the rest by the whole body (the root).
   const int spine = proj.chain().front();
@@ -97,10 +104,16 @@ TEST(Projection, GazeTurnReachesTheTargetSharedAlongTheChain) {
   EXPECT_NEAR(std::abs(total), M_PI / 2, 0.1);
   EXPECT_NEAR(change(0), total - upper, 0.02) << total;
   EXPECT_NEAR(change(spine) - change(0), proj.yaw_shares().front() * upper, 0.02);
-  // Untouched: frames outside the constraint, and person B.
+  // Untouched: the frames before the gaze, and person B. After the gaze the body stays turned
+  // (the root's turn at the gaze's last frame, held) and the rest of the pose is the clip's.
   EXPECT_TRUE(torch::equal(y[0].slice(0, 0, 30), x[0].slice(0, 0, 30)));
-  EXPECT_TRUE(torch::equal(y[0].slice(0, 90), x[0].slice(0, 90)));
   EXPECT_TRUE(torch::equal(y[1], x[1]));
+  const int K = static_cast<int>(x.size(1));
+  const double held = std::remainder(turn(after, 0, 89) - turn(before, 0, 89), 2 * M_PI);
+  for (int f = 90; f < K; f += 20) {
+    EXPECT_NEAR(std::remainder(turn(after, 0, f) - turn(before, 0, f), 2 * M_PI), held, 1e-3) << f;
+    EXPECT_TRUE(torch::allclose(y[0][f].slice(0, 3), x[0][f].slice(0, 3))) << f;
+  }
 }
 
 TEST(Projection, RootFollowsItsTrajectoryInBothChannels) {

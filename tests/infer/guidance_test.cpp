@@ -5,31 +5,12 @@
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
-#include "data/dataset/preprocess.h"
-#include "data/motion/mirror.h"
-#include "data/motion/motion_ops.h"
-#include "tests/data/dataset/dataset_fixtures.h"
-#include "train/clip_dataset.h"
+#include "tests/infer/clip_fixture.h"
 
 namespace sa {
 namespace {
 
-struct Fixture {
-  test::TempDir dir;
-  std::unique_ptr<ClipDataset> data;
-  Skeleton skeleton;
-  Eigen::Vector3d forward;
-  Fixture() {
-    Config c;
-    c.data.manifest = test::make_generic_dataset(dir / "data", 1);
-    c.data.store = dir / "store.h5";
-    c.data.val_fraction = c.data.test_fraction = 0;
-    preprocess(c);
-    data = std::make_unique<ClipDataset>(c.data.store, 100);
-    skeleton = store_skeleton(data->meta());
-    forward = skeleton_forward(skeleton, find_mirror_pairs(skeleton));
-  }
-};
+using Fixture = test::ClipFixture;
 
 TEST(Guidance, GradientStepsReduceHeadAndRootErrors) {
   Fixture fx;

@@ -9,32 +9,14 @@
 
 #include <cmath>
 
-#include "data/dataset/preprocess.h"
 #include "data/motion/fk_torch.h"
-#include "data/motion/mirror.h"
-#include "data/motion/motion_ops.h"
 #include "infer/sampler.h"
-#include "tests/data/dataset/dataset_fixtures.h"
-#include "train/clip_dataset.h"
+#include "tests/infer/clip_fixture.h"
 
 namespace sa {
 namespace {
 
-struct Fixture {
-  test::TempDir dir;
-  std::unique_ptr<ClipDataset> data;
-  Skeleton skeleton;
-  Eigen::Vector3d forward;
-  Fixture() {
-    Config c;
-    c.data.manifest = test::make_generic_dataset(dir / "data", 1);
-    c.data.store = dir / "store.h5";
-    c.data.val_fraction = c.data.test_fraction = 0;
-    preprocess(c);
-    data = std::make_unique<ClipDataset>(c.data.store, 100);
-    skeleton = store_skeleton(data->meta());
-    forward = skeleton_forward(skeleton, find_mirror_pairs(skeleton));
-  }
+struct Fixture : test::ClipFixture {
   at::Tensor feats() { return data->batch({0, 1}).motion * data->std() + data->mean(); }
 };
 

@@ -200,6 +200,16 @@ TEST_F(Generation, CliWritesBvhSignalsRoundsAndVideo) {
                                out + "/video.mp4");
   EXPECT_NE(probe.output.find("video"), std::string::npos) << probe.output;
   EXPECT_NE(probe.output.find("audio"), std::string::npos) << probe.output;
+  // `constraints` reads the output back: B's 1.5 s gaze is 45 frames, A's move has its world
+  // target in rounds.jsonl and ends near it (projection guidance: within 0.1 m).
+  auto ce = test::run_shell(test::cli() + " constraints --generated " + out);
+  ASSERT_EQ(ce.exit_code, 0) << ce.output;
+  auto e = nlohmann::json::parse(ce.output.substr(ce.output.find('{')))[out];
+  EXPECT_EQ(e["gaze"]["frames"], 45);
+  EXPECT_TRUE(e["gaze"]["angle_deg_a"].is_null());
+  EXPECT_LT(e["gaze"]["angle_deg_b"].get<double>(), 30.0);
+  EXPECT_EQ(e["root"]["moves"], 1);
+  EXPECT_LT(e["root"]["position_error_m"].get<double>(), 0.1);
 }
 
 // The director end to end: `direct` writes a direction, `generate` runs the rules director

@@ -112,7 +112,9 @@ TEST_F(Generation, GazeGuidanceTurnsTheHeadTowardThePartner) {
         free += gaze_error_deg(run({}, seed), 30, 120) / 3;
   std::printf("gaze error over the interval (3 seeds): unguided %.1f deg, guided %.1f deg\n", free,
               guided);
-  // This machine, the 600-step x0 fixture model: 121.2 deg unguided, 12.7 deg guided.
+  // This machine, the 600-step x0 fixture model: 121.3 deg unguided, 28.0 deg guided by
+  // projection (the 3D angle over the whole interval, the body's 0.8 s turn-in included; 12.7
+  // deg with the gradient guidance).
   EXPECT_LT(guided, 0.25 * free);
 }
 
@@ -130,7 +132,8 @@ TEST_F(Generation, RootGuidanceReachesTheMoveTarget) {
   for (uint64_t seed : {1, 2, 3})
     guided += error(run(move, seed)) / 3, free += error(run({}, seed)) / 3;
   std::printf("root end error (3 seeds): unguided %.3f m, guided %.3f m\n", free, guided);
-  // This machine, the 600-step x0 fixture model: 1.081 m unguided, 0.536 m guided.
+  // This machine, the 600-step x0 fixture model: 1.081 m unguided, 0.109 m guided by
+  // projection (0.536 m with the gradient guidance).
   EXPECT_LT(guided, 0.6 * free);
   EXPECT_EQ(run(move).rounds[0]["state"][0], "walk");
 }

@@ -17,6 +17,19 @@ std::vector<bool> subtree(const Skeleton& s, int j) {
   return in;
 }
 
+// A phase profile's values, median, largest value, its phase and its ratio to the median.
+nlohmann::json phase_summary(const std::vector<double>& v) {
+  std::vector<double> sorted = v;
+  std::sort(sorted.begin(), sorted.end());
+  const double median = sorted[sorted.size() / 2];
+  const auto top = std::max_element(v.begin(), v.end());
+  return {{"values", v},
+          {"median", median},
+          {"max", *top},
+          {"max_phase", static_cast<int>(top - v.begin())},
+          {"max_over_median", median > 0 ? *top / median : 0.0}};
+}
+
 }  // namespace
 
 JointGroups joint_groups(const Skeleton& s, const JointSets& sets) {
@@ -116,12 +129,9 @@ nlohmann::json kinematics_breakdown(const std::vector<KinematicsSample>& samples
     by_group[groups.names[g]] = {
         {"accel", a / js.size()}, {"jerk", k / js.size()}, {"joints", names}};
     if (hop > 0) {
-      std::vector<double> v = group_phase[g].means(), sorted = v;
-      std::sort(sorted.begin(), sorted.end());
-      const double median = sorted[sorted.size() / 2];
-      const auto top = std::max_element(v.begin(), v.end());
-      by_group[groups.names[g]]["jerk_phase_max_over_median"] = median > 0 ? *top / median : 0.0;
-      by_group[groups.names[g]]["jerk_phase_max_phase"] = static_cast<int>(top - v.begin());
+      const nlohmann::json ph = phase_summary(group_phase[g].means());
+      by_group[groups.names[g]]["jerk_phase_max_over_median"] = ph["max_over_median"];
+      by_group[groups.names[g]]["jerk_phase_max_phase"] = ph["max_phase"];
     }
   }
   out["by_group"] = by_group;
@@ -130,16 +140,8 @@ nlohmann::json kinematics_breakdown(const std::vector<KinematicsSample>& samples
   out["accel_per_joint"] = pa;
   out["jerk_per_joint"] = pj;
   if (hop > 0) {
-    std::vector<double> v = phase.means(), sorted = v;
-    std::sort(sorted.begin(), sorted.end());
-    const double median = sorted[sorted.size() / 2];
-    const auto top = std::max_element(v.begin(), v.end());
-    out["jerk_by_phase"] = {{"hop", hop},
-                            {"values", v},
-                            {"median", median},
-                            {"max", *top},
-                            {"max_phase", static_cast<int>(top - v.begin())},
-                            {"max_over_median", median > 0 ? *top / median : 0.0}};
+    out["jerk_by_phase"] = phase_summary(phase.means());
+    out["jerk_by_phase"]["hop"] = hop;
   }
   return out;
 }

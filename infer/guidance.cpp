@@ -135,7 +135,7 @@ at::Tensor Guidance::loss(const at::Tensor& x0, const std::vector<RoundConstrain
 at::Tensor Guidance::apply_trajectory(const at::Tensor& x0_in,
                                       const std::vector<RoundConstraints>& cs) const {
   bool any = false;
-  for (const auto& c : cs) any = any || c.root || !c.head_frames.empty() || !c.gaze_frames.empty();
+  for (const auto& c : cs) any = any || c.trajectory();
   if (!any) return x0_in;
   at::Tensor x0 = x0_in.detach();
   for (int u = 0; u < config_.guidance_updates; ++u) {
@@ -150,7 +150,7 @@ at::Tensor Guidance::apply_trajectory(const at::Tensor& x0_in,
 
 at::Tensor Guidance::project(const at::Tensor& x0, const std::vector<RoundConstraints>& cs) const {
   bool any = false;
-  for (const auto& c : cs) any = any || c.root || !c.head_frames.empty() || !c.gaze_frames.empty();
+  for (const auto& c : cs) any = any || c.trajectory();
   if (!any) return x0;
   auto mean = mean_.to(x0.device()), std = std_.to(x0.device());
   auto feats = projection_->apply(x0 * std + mean, cs);

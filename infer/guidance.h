@@ -42,9 +42,9 @@ struct RoundConstraints {
   Eigen::Vector3d partner_shift = Eigen::Vector3d::Zero();
   int imitate_from = -1, imitate_to = -1;  // frames copying the partner's upper body
 
-  bool any() const {
-    return root || !head_frames.empty() || !gaze_frames.empty() || imitate_from >= 0;
-  }
+  // A root, head or gaze target (what trajectory guidance acts on).
+  bool trajectory() const { return root || !head_frames.empty() || !gaze_frames.empty(); }
+  bool any() const { return trajectory() || imitate_from >= 0; }
 };
 
 class Guidance {

@@ -221,7 +221,6 @@ at::Tensor Projection::apply(const at::Tensor& feats_in,
     Rows r = rows(p);
     for (int64_t k = 0; k < K; ++k) {
       if (w[k] <= 0 && w_pitch[k] <= 0 && body[k] == 0) continue;
-      // The upper body turns the rest of the way, up to about turn_max_ (a soft limit).
       // The upper body's part: during a gaze, what the body's part leaves at full weight (up to
       // turn_max_); elsewhere (after the gaze, around the held body turn) the rest of the way,
       // softly limited to turn_max_.

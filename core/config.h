@@ -62,8 +62,12 @@ struct ModelConfig {
   int hidden = 1280;
   int blocks = 6;
   int heads = 8;
-  int ff_mult = 4;       // feed-forward width = ff_mult * hidden
-  int cnn_kernel = 3;    // the temporal CNN front end: two 1-D convolutions of this kernel
+  int ff_mult = 4;     // feed-forward width = ff_mult * hidden
+  int cnn_kernel = 3;  // the temporal CNN front end: two 1-D convolutions of this kernel
+  // The output layer over this many frames (a 1-D convolution, zero-initialised like the
+  // per-frame layer it replaces): each frame's motion from its neighbours' features too.
+  // 1 = per frame (the paper's).
+  int output_kernel = 1;
   double dropout = 0.0;  // attention and feed-forward dropout
   int max_frames = 150;  // the longest window (learned positional embedding)
 };
@@ -94,8 +98,10 @@ struct TrainConfig {
   std::string lr_schedule = "constant";  // constant | cosine
   // Auxiliary losses on the predicted clean motion (train/losses.h), each weighted; 0 = off.
   double loss_velocity = 0.0;          // frame differences of the normalised features
+  double loss_acceleration = 0.0;      // second frame differences of the normalised features
   double loss_fk = 0.0;                // joint positions through forward kinematics (metres)
   double loss_fk_velocity = 0.0;       // joint velocities through forward kinematics (m/s)
+  double loss_fk_acceleration = 0.0;   // joint accelerations through forward kinematics (m/s^2)
   double loss_foot = 0.0;              // foot velocity where the data's feet are in contact
   double loss_root_consistency = 0.0;  // root position differences = root displacement channel
   double min_snr_gamma = 0.0;  // min-SNR-gamma timestep weighting (Hang et al. 2023); 0 = off
@@ -150,7 +156,7 @@ struct InferConfig {
   double neck_turn_share = 0.35;
   int guidance_updates = 2;  // gradient updates per guided step
   // A Gaussian low-pass (sigma in seconds) over the upper body's rotations of each round's new
-  // frames, the last step before the join (infer/sampler.h smooth_frames); 0 = off.
+  // frames, the last step after the join (infer/sampler.h smooth_frames); 0 = off.
   double output_smooth_s = 0.0;
   double alpha_root_position = 0.1;
   double alpha_root_rotation = 20.0;

@@ -50,6 +50,7 @@ void visit(FieldVisitor& v, ModelConfig& c) {
   v.field("heads", c.heads, between(1, 256));
   v.field("ff_mult", c.ff_mult, between(1, 64));
   v.field("cnn_kernel", c.cnn_kernel, between(1, 31));
+  v.field("output_kernel", c.output_kernel, between(1, 31));
   v.field("dropout", c.dropout, {0.0, 1.0, false, true});
   v.field("max_frames", c.max_frames, between(1, 100000));
 }
@@ -74,8 +75,10 @@ void visit(FieldVisitor& v, TrainConfig& c) {
   v.field("warmup_steps", c.warmup_steps, at_least(0));
   v.field("lr_schedule", c.lr_schedule, {"constant", "cosine"});
   v.field("loss_velocity", c.loss_velocity, at_least(0));
+  v.field("loss_acceleration", c.loss_acceleration, at_least(0));
   v.field("loss_fk", c.loss_fk, at_least(0));
   v.field("loss_fk_velocity", c.loss_fk_velocity, at_least(0));
+  v.field("loss_fk_acceleration", c.loss_fk_acceleration, at_least(0));
   v.field("loss_foot", c.loss_foot, at_least(0));
   v.field("loss_root_consistency", c.loss_root_consistency, at_least(0));
   v.field("min_snr_gamma", c.min_snr_gamma, at_least(0));

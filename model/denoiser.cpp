@@ -26,7 +26,8 @@ DenoiserImpl::DenoiserImpl(const DenoiserOptions& o) : o_(o) {
           torch::nn::LayerNormOptions({m.hidden}).elementwise_affine(false).eps(1e-6)));
   final_modulation_ =
       register_module("final_modulation", torch::nn::Linear(m.hidden, 2 * m.hidden));
-  final_out_ = register_module("final_out", torch::nn::Linear(m.hidden, o.motion_dim));
+  final_out_ =
+      register_module("final_out", torch::nn::Linear(m.hidden * m.output_kernel, o.motion_dim));
   torch::NoGradGuard no_grad;
   for (auto* l : {&final_modulation_, &final_out_}) {
     (*l)->weight.zero_();
@@ -54,13 +55,21 @@ torch::Tensor DenoiserImpl::forward(const torch::Tensor& x_t, const torch::Tenso
   auto c = torch::silu(condition_(audio_self, audio_partner, t, state, drop_self, drop_partner));
   for (const auto& block : *blocks_) h = block->as<AdaLNZeroBlock>()->forward(h, c);
   auto mod = dense(final_modulation_, c).chunk(2, -1);
-  return dense(final_out_, modulate(final_norm_(h), mod[0], mod[1]));
+  h = modulate(final_norm_(h), mod[0], mod[1]);
+  // The output layer's windows repeat the edge frames: zeros there would pull the window's last
+  // frames (the newest of a round) toward the layer's bias, a jerk at every round's end.
+  if (o_.model.output_kernel > 1) h = temporal_windows(h, o_.model.output_kernel, true);
+  return dense(final_out_, h);
 }
 
-torch::Tensor temporal_windows(const torch::Tensor& x, int kernel) {
+torch::Tensor temporal_windows(const torch::Tensor& x, int kernel, bool replicate) {
   const int left = kernel / 2, right = kernel - 1 - left;
-  auto padded = torch::constant_pad_nd(x, {0, 0, left, right});  // [B, K + k - 1, C]
-  auto windows = padded.unfold(1, kernel, 1);                    // [B, K, C, k]
+  const int64_t K = x.size(1);
+  auto padded = replicate ? torch::cat({x.narrow(1, 0, 1).expand({-1, left, -1}), x,
+                                        x.narrow(1, K - 1, 1).expand({-1, right, -1})},
+                                       1)
+                          : torch::constant_pad_nd(x, {0, 0, left, right});  // [B, K + k - 1, C]
+  auto windows = padded.unfold(1, kernel, 1);                                // [B, K, C, k]
   return windows.transpose(2, 3).reshape(
       {x.size(0), x.size(1), x.size(2) * kernel});  // [B, K, k * C]
 }
@@ -68,9 +77,9 @@ torch::Tensor temporal_windows(const torch::Tensor& x, int kernel) {
 double denoiser_forward_flops(const DenoiserOptions& o, int64_t batch, int64_t frames) {
   const double H = o.model.hidden, K = frames, k = o.model.cnn_kernel, D = o.motion_dim,
                A = o.audio_dim;
-  double per_frame = D * k * H + H * k * H  // temporal CNN
-                     + 2 * A * H + H * H    // audio MLP
-                     + H * 2 * H + H * D;   // final modulation and output
+  double per_frame = D * k * H + H * k * H                         // temporal CNN
+                     + 2 * A * H + H * H                           // audio MLP
+                     + H * 2 * H + H * o.model.output_kernel * D;  // final modulation, output
   double block = 6 * H * H + 3 * H * H + H * H + 2 * o.model.ff_mult * H * H;  // per frame
   double attention = 2 * K * H;  // QK^T and AV, per frame
   return 2.0 * batch * K * (per_frame + o.model.blocks * (block + attention));

@@ -1,7 +1,8 @@
 // The dual-person denoiser (paper section "Dual-person Gesture Generative Model" and appendix
 // "Model Architecture"): a temporal CNN on the noisy motion, N AdaLN-Zero transformer blocks
 // conditioned per frame on both speakers' audio, the diffusion step and the motion state,
-// and a zero-initialised output layer predicting the noise.
+// and a zero-initialised output layer predicting the noise (per frame, or over
+// model.output_kernel frames).
 #pragma once
 
 #include <torch/nn/module.h>
@@ -45,9 +46,10 @@ class DenoiserImpl : public torch::nn::Module {
 TORCH_MODULE(Denoiser);
 
 // A 1-D convolution over time as unfold + matmul: x [B, K, C] -> windows [B, K, C * kernel]
-// (zero-padded, centred), fed to a Linear(C * kernel, out). The same operator as Conv1d, through
-// the BLAS matmul (LibTorch 1.13's CPU conv1d backward returned inf gradients here).
-torch::Tensor temporal_windows(const torch::Tensor& x, int kernel);
+// (centred; padded with zeros, or with copies of the first and last frame), fed to a
+// Linear(C * kernel, out). The same operator as Conv1d, through the BLAS matmul (LibTorch
+// 1.13's CPU conv1d backward returned inf gradients here).
+torch::Tensor temporal_windows(const torch::Tensor& x, int kernel, bool replicate = false);
 
 // Floating-point operations of one forward pass over a [batch, frames] window (multiply-adds
 // counted as 2; the matmuls only), for throughput reports.

@@ -7,7 +7,8 @@
 namespace sa {
 
 bool any_aux_loss(const TrainConfig& t) {
-  return t.loss_velocity > 0 || t.loss_fk > 0 || t.loss_fk_velocity > 0 || t.loss_foot > 0 ||
+  return t.loss_velocity > 0 || t.loss_acceleration > 0 || t.loss_fk > 0 ||
+         t.loss_fk_velocity > 0 || t.loss_fk_acceleration > 0 || t.loss_foot > 0 ||
          t.loss_root_consistency > 0;
 }
 
@@ -20,24 +21,28 @@ AuxLosses aux_losses(const at::Tensor& x0_hat, const at::Tensor& x0, const AuxLo
     out.values[name] = term.item<double>();
     out.total = out.total + weight * term;
   };
-  if (w.loss_velocity > 0) {
-    auto dv = x0_hat.narrow(1, 1, K - 1) - x0_hat.narrow(1, 0, K - 1);
-    auto dt = x0.narrow(1, 1, K - 1) - x0.narrow(1, 0, K - 1);
-    add("velocity", w.loss_velocity, torch::mse_loss(dv, dt));
-  }
-  const bool need_metres =
-      w.loss_fk > 0 || w.loss_fk_velocity > 0 || w.loss_foot > 0 || w.loss_root_consistency > 0;
+  // Frame differences along time (dim 1), once or twice, times `scale`.
+  auto diff = [](const at::Tensor& q, double scale = 1.0) {
+    const int64_t n = q.size(1);
+    return (q.narrow(1, 1, n - 1) - q.narrow(1, 0, n - 1)) * scale;
+  };
+  auto diff2 = [&](const at::Tensor& q, double scale = 1.0) { return diff(diff(q), scale); };
+  if (w.loss_velocity > 0)
+    add("velocity", w.loss_velocity, torch::mse_loss(diff(x0_hat), diff(x0)));
+  if (w.loss_acceleration > 0 && K >= 3)
+    add("acceleration", w.loss_acceleration, torch::mse_loss(diff2(x0_hat), diff2(x0)));
+  const bool fk_terms = w.loss_fk > 0 || w.loss_fk_velocity > 0 || w.loss_fk_acceleration > 0;
+  const bool need_metres = fk_terms || w.loss_foot > 0 || w.loss_root_consistency > 0;
   if (!need_metres) return out;
   auto mean = ctx.mean.to(x0_hat.device()), std = ctx.std.to(x0_hat.device());
   auto f_hat = x0_hat * std + mean, f = x0 * std + mean;
   if (w.loss_root_consistency > 0) {
     auto pos = f_hat.narrow(2, 3 * J, 3), disp = f_hat.narrow(2, 3 * J + 3, 3);
-    auto diff = pos.narrow(1, 1, K - 1) - pos.narrow(1, 0, K - 1);
     add("root_consistency", w.loss_root_consistency,
-        torch::mse_loss(diff, disp.narrow(1, 1, K - 1)));
+        torch::mse_loss(diff(pos), disp.narrow(1, 1, K - 1)));
   }
   const bool foot = w.loss_foot > 0 && ctx.foot[0] >= 0;
-  if (w.loss_fk > 0 || w.loss_fk_velocity > 0 || foot) {
+  if (fk_terms || foot) {
     auto p_hat = forward_kinematics(f_hat, ctx.skeleton).positions;  // [B, K, J, 3]
     at::Tensor p;  // the data's joints, computed once for every term below
     {
@@ -45,11 +50,14 @@ AuxLosses aux_losses(const at::Tensor& x0_hat, const at::Tensor& x0, const AuxLo
       p = forward_kinematics(f, ctx.skeleton).positions;
     }
     if (w.loss_fk > 0) add("fk", w.loss_fk, torch::mse_loss(p_hat, p));
-    auto velocity = [&](const at::Tensor& q) {
-      return (q.narrow(1, 1, K - 1) - q.narrow(1, 0, K - 1)) * ctx.fps;
-    };
+    auto velocity = [&](const at::Tensor& q) { return diff(q, ctx.fps); };
     if (w.loss_fk_velocity > 0)
       add("fk_velocity", w.loss_fk_velocity, torch::mse_loss(velocity(p_hat), velocity(p)));
+    if (w.loss_fk_acceleration > 0 && K >= 3) {
+      const double fps2 = double(ctx.fps) * ctx.fps;
+      add("fk_acceleration", w.loss_fk_acceleration,
+          torch::mse_loss(diff2(p_hat, fps2), diff2(p, fps2)));
+    }
     if (foot) {
       auto idx = torch::tensor({int64_t(ctx.foot[0]), int64_t(ctx.foot[1])}).to(x0.device());
       at::Tensor contact;

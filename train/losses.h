@@ -31,9 +31,12 @@ struct AuxLosses {
 
 // x0_hat, x0: [B, K, D] normalised (prediction and data). Weights from `train`:
 //   loss_velocity         MSE of frame differences, normalised units^2;
+//   loss_acceleration     MSE of second frame differences, normalised units^2: the frame-to-
+//                         frame jitter an x0 prediction leaks from the noise it is given;
 //   loss_fk               MSE of joint world positions through forward kinematics, m^2;
 //   loss_fk_velocity      MSE of the joints' velocities (frame differences x fps), (m/s)^2:
 //                         jitter in metres, whatever the normalisation of the channel causing it;
+//   loss_fk_acceleration  MSE of the joints' accelerations (second differences x fps^2), (m/s^2)^2;
 //   loss_foot             mean squared horizontal foot speed at the data's contact frames, (m/s)^2;
 //   loss_root_consistency MSE between the root position's frame differences and the root
 //                         displacement channel, both predicted, m^2.

@@ -41,6 +41,36 @@ TEST(Denoiser, UntrainedPredictsZeroNoiseAndShapesHold) {
   EXPECT_EQ(eps.abs().max().item<float>(), 0.0f);  // zero-initialised output layer
 }
 
+TEST(Denoiser, TheOutputLayerOverFramesSeesOnlyItsNeighbours) {
+  ModelConfig m = tiny();
+  m.output_kernel = 5;
+  Denoiser d(DenoiserOptions{21, 10, m});
+  auto x = torch::randn({1, 40, 21});
+  auto t = torch::tensor({300}, torch::kLong);
+  auto a = torch::randn({1, 40, 10}), b = torch::randn({1, 40, 10});
+  auto s = torch::zeros({1, 40}, torch::kLong);
+  EXPECT_EQ(d(x, t, a, b, s).abs().max().item<float>(), 0.0f);  // zero-initialised too
+  // The layer's weight reads 5 frames of the hidden features.
+  for (auto& p : d->named_parameters())
+    if (p.key() == "final_out.weight") EXPECT_EQ(p.value().size(1), 5 * m.hidden);
+  // Without blocks (no attention mixing every frame) the receptive field is the front end's
+  // two kernel-3 convolutions (+-2 frames) and the output layer's (+-2 more): a change of the
+  // input at frame 20 reaches frames 16..24 with output_kernel 5, 18..22 with 1.
+  torch::NoGradGuard g;
+  for (int kernel : {1, 5}) {
+    ModelConfig flat = tiny();
+    flat.blocks = 0, flat.output_kernel = kernel;
+    Denoiser e(DenoiserOptions{21, 10, flat});
+    for (auto& p : e->parameters()) p.normal_(0, 0.2);  // as if trained
+    auto x2 = x.clone();
+    x2[0][20] += 1;
+    auto changed = (e(x2, t, a, b, s) - e(x, t, a, b, s)).abs().sum(-1).squeeze(0);  // [40]
+    const int reach = kernel == 5 ? 4 : 2;
+    for (int f = 0; f < 40; ++f)
+      EXPECT_EQ(changed[f].item<float>() > 0, std::abs(f - 20) <= reach) << kernel << " " << f;
+  }
+}
+
 TEST(Denoiser, DroppedAudioIsReplacedByTheNullEmbedding) {
   torch::manual_seed(3);
   Denoiser d(DenoiserOptions{21, 10, tiny()});

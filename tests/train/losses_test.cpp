@@ -65,6 +65,39 @@ TEST(AuxLosses, ZeroForTheDataItselfAndKnownForKnownErrors) {
   EXPECT_FALSE(any_aux_loss(TrainConfig{}));
 }
 
+TEST(AuxLosses, AccelerationTermsSeeJitterThatVelocityBarelyDoes) {
+  Fixture fx;
+  const int64_t K = fx.x0.size(1), D = fx.x0.size(2), J = fx.ctx.skeleton.size();
+  TrainConfig w;
+  w.loss_acceleration = w.loss_fk_acceleration = w.loss_velocity = 1;
+  AuxLosses same = aux_losses(fx.x0, fx.x0, fx.ctx, w);
+  EXPECT_NEAR(same.values.at("acceleration"), 0, 1e-12);
+  EXPECT_NEAR(same.values.at("fk_acceleration"), 0, 1e-9);
+  // A frame-to-frame jitter of +-e on one channel: first differences +-2e, second +-4e, so the
+  // acceleration term is 16 e^2 / D (the MSE over every channel) and the velocity term 4 e^2 / D.
+  const double e = 0.01;
+  auto sign = 1 - 2 * (torch::arange(K, torch::kLong) % 2).to(torch::kFloat32);  // +1, -1, ...
+  auto jitter = fx.x0.clone();
+  jitter.select(2, 0).add_(sign.unsqueeze(0) * e);
+  AuxLosses j = aux_losses(jitter, fx.x0, fx.ctx, w);
+  EXPECT_NEAR(j.values.at("acceleration"), 16 * e * e / D, 1e-9);
+  EXPECT_NEAR(j.values.at("velocity"), 4 * e * e / D, 1e-9);
+  // The root 1 mm up and down every other frame: each joint's height jitters by +-1 mm, its
+  // acceleration by +-4 mm x 30^2 = 3.6 m/s^2 in y alone: MSE 3.6^2 / 3 over the coordinates.
+  auto bob = fx.x0.clone();
+  bob.select(2, 3 * J + 1).add_(sign.unsqueeze(0) * 0.001);
+  EXPECT_NEAR(aux_losses(bob, fx.x0, fx.ctx, w).values.at("fk_acceleration"), 3.6 * 3.6 / 3, 1e-3);
+  // A constant velocity added to the root (a uniform glide) has no acceleration.
+  auto glide = fx.x0.clone();
+  glide.select(2, 3 * J).add_(torch::arange(K, torch::kFloat32).unsqueeze(0) * 0.01);
+  EXPECT_NEAR(aux_losses(glide, fx.x0, fx.ctx, w).values.at("fk_acceleration"), 0, 1e-6);
+  EXPECT_TRUE(any_aux_loss([] {
+    TrainConfig t;
+    t.loss_fk_acceleration = 1;
+    return t;
+  }()));
+}
+
 TEST(AuxLosses, FootLossCountsOnlyContactFrames) {
   Fixture fx;
   const int64_t K = fx.x0.size(1), J = fx.ctx.skeleton.size();

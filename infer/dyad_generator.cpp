@@ -19,8 +19,9 @@
 namespace sa {
 namespace {
 
-// Nod amplitude on the head's pitch at the nod's middle: a 2 Hz oscillation under a half-sine
-// envelope over the nod (as the synthetic corpus nods, 10 degrees).
+// Nod amplitude on the head's pitch at the nod's middle: a 2 Hz oscillation under a raised-
+// cosine envelope over the nod (as the synthetic corpus nods, 10 degrees; a half-sine envelope
+// starts and ends with a slope, a jerk the data never has).
 constexpr double kNodDegrees = 10.0;
 constexpr double kNodHz = 2.0;
 constexpr double kImitationLeadS = 0.5;  // imitation starts this long before the trigger
@@ -225,7 +226,8 @@ GeneratedDyad DyadGenerator::generate(const FeatureMatrix& audio_a, const Featur
           }
         }
         for (int f = from; f < to && s.type == SignalType::kNod; ++f) {
-          const double envelope = f < f1 ? std::sin(M_PI * (f - f0 + 0.5) / (f1 - f0)) : 0.0;
+          const double half = f < f1 ? std::sin(M_PI * (f - f0 + 0.5) / (f1 - f0)) : 0.0,
+                       envelope = half * half;
           const double angle =
               kNodDegrees * M_PI / 180 * envelope * std::sin(2 * M_PI * kNodHz * (f - f0) / fps);
           c.head_frames.push_back(f);

@@ -35,28 +35,12 @@ void decode_root(FeatureMatrix& f, int joints, const std::string& mode, double b
   if (mode != "blend")
     throw std::invalid_argument("infer.root_decode: unknown mode '" + mode + "'");
   for (int a = 0; a < 3; ++a) {
-    // After known frames, the absolute channel's difference to the displacement integrated
-    // from the last known frame eases in over `ease` frames: the absolute channel's
-    // frame-to-frame noise at the first new frames would otherwise bend the path away from the
-    // known one there (a velocity kink at every join).
-    std::vector<double> target(K);
-    double path = 0;
-    for (int k = 0; k < K; ++k) {
-      target[k] = f(k, P + a);
-      if (known <= 0 || ease <= 0 || k < known) {
-        path = f(k, P + a);
-        continue;
-      }
-      path += f(k, V + a);
-      const double u = std::min(1.0, double(k - known + 1) / ease), e = u * u * (3 - 2 * u);
-      target[k] = path + e * (f(k, P + a) - path);
-    }
-    // Normal equations: (W + L^T L) p = W target + L^T displacement, L the difference operator.
+    // Normal equations: (W + L^T L) p = W position + L^T displacement, L the difference operator.
     std::vector<double> lo(K, 0), di(K, 0), up(K, 0), rhs(K, 0);
     for (int k = 0; k < K; ++k) {
       const double w = k < known ? 1e4 : blend;
       di[k] = w;
-      rhs[k] = w * target[k];
+      rhs[k] = w * f(k, P + a);
     }
     for (int k = 1; k < K; ++k) {  // the term (p_k - p_{k-1} - v_k)^2
       const double v = f(k, V + a);
@@ -65,6 +49,20 @@ void decode_root(FeatureMatrix& f, int joints, const std::string& mode, double b
       rhs[k] += v, rhs[k - 1] -= v;
     }
     thomas(lo, di, up, rhs);
+    // After known frames the solution bends away from the displacement integrated from the
+    // last known frame at once (the pinned frames make its correction start with a slope: a
+    // velocity kink at every join). The correction eases in instead, with zero value, slope
+    // and curvature at the last known frame (a smootherstep over `ease` frames), so the path
+    // leaves the known one at the displacement's velocity and acceleration.
+    if (known > 0 && known < K && ease > 0) {
+      double path = f(known - 1, P + a);
+      for (int k = known; k < K; ++k) {
+        path += f(k, V + a);
+        const double u = std::min(1.0, double(k - known + 1) / ease),
+                     s = u * u * u * (10 + u * (6 * u - 15));
+        rhs[k] = path + s * (rhs[k] - path);
+      }
+    }
     for (int k = 0; k < K; ++k) f(k, P + a) = static_cast<float>(rhs[k]);
   }
 }

@@ -10,9 +10,10 @@
 //               sum_f w_f |p_f - position_f|^2 + sum_f |p_f - p_{f-1} - displacement_f|^2,
 //             w_f = infer.root_blend for generated frames and 1e4 for known ones (a
 //             tridiagonal system per axis, solved by the Thomas algorithm); after known frames
-//             the absolute channel's difference to the displacement integrated from the last
-//             known frame eases in over `ease` frames (a smoothstep), so the path leaves the
-//             known one at its velocity.
+//             the solution's difference to the displacement integrated from the last known
+//             frame eases in over `ease` frames (a smootherstep: zero value, slope and
+//             curvature there), so the path leaves the known one at the displacement's
+//             velocity and acceleration.
 #pragma once
 
 #include <string>

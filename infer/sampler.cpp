@@ -99,12 +99,13 @@ at::Tensor sample_round(Denoiser& model, const NoiseSchedule& schedule, Predicti
     }
   }
   // The optional last step (off by default; README "What users watch"): the upper body's
-  // frame-to-frame shimmer low-passed before the join, so the join still continues the known
-  // frames as they are.
-  if (config.output_smooth_s > 0 && !in.smooth_dims.empty())
-    smooth_frames(x0, in.smooth_dims, config.output_smooth_s * in.fps, L);
+  // frame-to-frame shimmer low-passed after the join, the known frames as context only (the
+  // join's own curve smoothed with the rest; before it, the join's jerk stood out 1.3-2x over
+  // the smoothed frames' median).
   if (L >= 2 && config.join_frames > 0)
     blend_join(x0, L, config.join_frames, in.position_only_join);
+  if (config.output_smooth_s > 0 && !in.smooth_dims.empty())
+    smooth_frames(x0, in.smooth_dims, config.output_smooth_s * in.fps, L);
   return x0;
 }
 
@@ -118,9 +119,20 @@ void smooth_frames(at::Tensor& x0, const std::vector<int64_t>& dims, double sigm
   auto idx = torch::tensor(dims, torch::kLong).to(x0.device());
   auto cols = x0.index_select(2, idx).permute({0, 2, 1}).contiguous();  // [P, d, K]
   const int64_t P = cols.size(0), d = cols.size(1);
-  auto padded = torch::nn::functional::pad(
-      cols.view({P * d, 1, K}),
-      torch::nn::functional::PadFuncOptions({r, r}).mode(torch::kReplicate));
+  // Padded by point reflection about the end frames (2 x_end - x_(end -+ i)): a straight line
+  // continues as itself and each end frame keeps its value. A replicated edge would bend a
+  // moving part flat at the window's last frames, the next round's known frames, whose velocity
+  // the join continues; a least-squares line through the last frames measured worse (generator
+  // FGD 6.07 against 5.62, the join 1.23 against 1.00 over the median).
+  auto flat = cols.view({P * d, 1, K});
+  const int64_t rr = std::min<int64_t>(r, K - 1);
+  auto first = flat.narrow(2, 0, 1), last = flat.narrow(2, K - 1, 1);
+  auto head = 2 * first - flat.narrow(2, 1, rr).flip({2});
+  auto tail = 2 * last - flat.narrow(2, K - 1 - rr, rr).flip({2});
+  auto padded = torch::cat({head, flat, tail}, 2);
+  if (rr < r)
+    padded = torch::nn::functional::pad(
+        padded, torch::nn::functional::PadFuncOptions({r - rr, r - rr}).mode(torch::kReplicate));
   auto smooth = torch::conv1d(padded, kernel).view({P, d, K}).permute({0, 2, 1});  // [P, K, d]
   x0.narrow(1, from, K - from).index_copy_(2, idx, smooth.narrow(1, from, K - from).contiguous());
 }

@@ -46,8 +46,9 @@ at::Tensor sample_round(Denoiser& model, const NoiseSchedule& schedule, Predicti
                         const Guidance* guidance, const InferConfig& config, const RoundInput& in,
                         at::Generator& gen, SamplerTiming* timing = nullptr);
 
-// A Gaussian low-pass over frames (sigma in frames, edges clamped) of the columns `dims` of
-// x0 [P, K, D], written to frames from `from` on (the others serve as context).
+// A Gaussian low-pass over frames (sigma in frames; the ends point-reflected, so a straight line
+// stays one and the last frame keeps its value) of the columns `dims` of x0 [P, K, D], written
+// to frames from `from` on (the others serve as context).
 void smooth_frames(at::Tensor& x0, const std::vector<int64_t>& dims, double sigma, int64_t from);
 
 // The join of a round's known first frames and its new ones (infer.join_frames), after

@@ -172,5 +172,38 @@ TEST(Sampler, JoinIsContinuousInPositionVelocityAndAcceleration) {
   EXPECT_TRUE(torch::equal(x0.slice(1, 0, L), original.slice(1, 0, L)));
 }
 
+// The output low-pass: frame-to-frame jitter on a ramp is removed, the ramp itself kept to its
+// last frame (the ends point-reflected: a replicated edge bends a moving line flat there),
+// columns not named and frames before `from` untouched.
+TEST(Sampler, OutputLowPassRemovesJitterAndKeepsAMovingLine) {
+  const int K = 40, from = 10;
+  auto x0 = torch::zeros({1, K, 2});
+  for (int k = 0; k < K; ++k) {
+    x0[0][k][0] = 0.1 * k + (k % 2 ? 0.01 : -0.01);  // a ramp with +-0.01 of jitter
+    x0[0][k][1] = 0.1 * k + (k % 2 ? 0.01 : -0.01);
+  }
+  auto original = x0.clone();
+  smooth_frames(x0, {0}, 1.2, from);
+  EXPECT_TRUE(torch::equal(x0.select(2, 1), original.select(2, 1)));            // not named
+  EXPECT_TRUE(torch::equal(x0.slice(1, 0, from), original.slice(1, 0, from)));  // context
+  double worst = 0;
+  for (int k = from; k < K; ++k)
+    worst = std::max(worst, std::abs(x0[0][k][0].item<double>() - 0.1 * k));
+  // The Gaussian's response at the alternating frequency, exp(-2 pi^2 sigma^2 / 4), is 0.1%,
+  // away from the end; the last frame keeps its value (the reflection's centre) and the frames
+  // beside it part of their jitter.
+  double inner = 0;
+  for (int k = from; k < K - 4; ++k)
+    inner = std::max(inner, std::abs(x0[0][k][0].item<double>() - 0.1 * k));
+  EXPECT_LT(inner, 2e-4);
+  EXPECT_FLOAT_EQ(x0[0][K - 1][0].item<float>(), original[0][K - 1][0].item<float>());
+  EXPECT_LT(worst, 0.0101);
+  // A still end stays still and a straight line stays straight, to its last frame.
+  auto line = torch::arange(K, torch::kFloat32).view({1, K, 1}) * 0.1;
+  auto smoothed = line.clone();
+  smooth_frames(smoothed, {0}, 2.0, 0);
+  EXPECT_TRUE(torch::allclose(smoothed, line, 1e-5, 1e-5));
+}
+
 }  // namespace
 }  // namespace sa

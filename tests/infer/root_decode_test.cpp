@@ -68,5 +68,30 @@ TEST(RootDecode, BlendRemovesPositionNoiseAndKeepsKnownFrames) {
   EXPECT_NEAR(anchored(100, kP), noisy(74, kP) + 26 * 0.02f, 1e-4);
 }
 
+TEST(RootDecode, BlendLeavesKnownFramesAtTheDisplacementsVelocity) {
+  // The absolute channel of the new frames 5 cm off the path (the network's two root channels
+  // disagree), the displacement consistent with the known walk: without easing, the pinned
+  // known frames make the least-squares correction start with a slope at once.
+  FeatureMatrix f = walk();
+  for (int k = 75; k < kK; ++k) f(k, kP + 2) += 0.05f;
+  auto velocity_step = [](const FeatureMatrix& g, int a) {  // change of velocity at the join
+    return (g(75, kP + a) - g(74, kP + a)) - (g(74, kP + a) - g(73, kP + a));
+  };
+  FeatureMatrix sharp = f, eased = f;
+  decode_root(sharp, kJ, "blend", 0.05, 75, 0);
+  decode_root(eased, kJ, "blend", 0.05, 75, 15);
+  std::printf("velocity change at the join (m/frame): z sharp %.5f, eased %.6f\n",
+              velocity_step(sharp, 2), velocity_step(eased, 2));
+  EXPECT_GT(std::abs(velocity_step(sharp, 2)), 2e-3);
+  // Eased: the first new frame moves by the displacement (the walk's 0.02 m in x, its sway in
+  // z) within the smootherstep's first value, 10/15^3 of the correction.
+  EXPECT_LT(std::abs(velocity_step(eased, 2)), 2e-4);
+  EXPECT_LT(std::abs(velocity_step(eased, 0)), 1e-5);
+  // After the easing the two decodes agree: the path still reaches the blend's solution.
+  for (int k = 90; k < kK; ++k) EXPECT_NEAR(eased(k, kP + 2), sharp(k, kP + 2), 1e-6) << k;
+  // The known frames are kept.
+  for (int k = 0; k < 75; ++k) EXPECT_NEAR(eased(k, kP + 2), f(k, kP + 2), 1e-3) << k;
+}
+
 }  // namespace
 }  // namespace sa

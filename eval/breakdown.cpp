@@ -17,17 +17,23 @@ std::vector<bool> subtree(const Skeleton& s, int j) {
   return in;
 }
 
-// A phase profile's values, median, largest value, its phase and its ratio to the median.
+// A phase profile's values, median, largest value, its phase and its ratio to the median; and
+// the join's: the largest of the phases whose rows span the step from phase hop - 1 to 0 (hop -
+// 2, hop - 1 and 0, PhaseProfile's convention) over the median. The data's own peaks (steps)
+// may be anywhere; the join's are there.
 nlohmann::json phase_summary(const std::vector<double>& v) {
   std::vector<double> sorted = v;
   std::sort(sorted.begin(), sorted.end());
   const double median = sorted[sorted.size() / 2];
   const auto top = std::max_element(v.begin(), v.end());
+  const size_t n = v.size();
+  const double boundary = n >= 3 ? std::max({v[n - 2], v[n - 1], v[0]}) : *top;
   return {{"values", v},
           {"median", median},
           {"max", *top},
           {"max_phase", static_cast<int>(top - v.begin())},
-          {"max_over_median", median > 0 ? *top / median : 0.0}};
+          {"max_over_median", median > 0 ? *top / median : 0.0},
+          {"boundary_over_median", median > 0 ? boundary / median : 0.0}};
 }
 
 }  // namespace
@@ -132,6 +138,7 @@ nlohmann::json kinematics_breakdown(const std::vector<KinematicsSample>& samples
       const nlohmann::json ph = phase_summary(group_phase[g].means());
       by_group[groups.names[g]]["jerk_phase_max_over_median"] = ph["max_over_median"];
       by_group[groups.names[g]]["jerk_phase_max_phase"] = ph["max_phase"];
+      by_group[groups.names[g]]["jerk_phase_boundary_over_median"] = ph["boundary_over_median"];
     }
   }
   out["by_group"] = by_group;

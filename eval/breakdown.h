@@ -49,7 +49,7 @@ struct KinematicsSample {
 
 // {"by_group": {group: {"accel", "jerk", "joints"}}, "accel_per_joint": {name: value},
 //  "jerk_per_joint": {...}, "jerk_by_phase": {"hop", "values", "median", "max", "max_phase",
-//  "max_over_median"}}: means over every frame of every sample.
+//  "max_over_median", "boundary_over_median"}}: means over every frame of every sample.
 nlohmann::json kinematics_breakdown(const std::vector<KinematicsSample>& samples,
                                     const JointGroups& groups, const Skeleton& skeleton, int hop);
 

@@ -3,7 +3,9 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
+#include <functional>
 #include <random>
 #include <set>
 
@@ -124,7 +126,33 @@ nlohmann::json interval(std::vector<double> v) {
   return {at(0.025), at(0.975)};
 }
 
-// Every metric of one system: value, per-clip values, 95% bootstrap interval.
+// A 95% interval for a distance between distributions, `value` on all N clips. A bootstrap
+// (resampling with replacement) repeats clips, which shrinks the fitted covariance's rank and
+// inflates the distance: its percentiles can miss the estimate altogether. Instead: `draws`
+// half-samples of floor(N / 2) clips without replacement; the spread of their distances about
+// their own mean, scaled by sqrt(m (N - 1) / (N (N - m))) (the variance of an m-of-N sample
+// mean without replacement against the N-sample's), is the estimate's; centred on the
+// estimate, the lower end clamped at 0 (a distance). Null below 4 clips.
+nlohmann::json half_sample_interval(double value, int N, int draws, std::mt19937_64& rng,
+                                    const std::function<double(const std::vector<int>&)>& fd) {
+  if (N < 4 || draws <= 0) return nullptr;
+  const int m = N / 2;
+  std::vector<int> all(N);
+  for (int i = 0; i < N; ++i) all[i] = i;
+  std::vector<double> v;
+  for (int b = 0; b < draws; ++b) {
+    std::shuffle(all.begin(), all.end(), rng);
+    v.push_back(fd(std::vector<int>(all.begin(), all.begin() + m)));
+  }
+  double mean = 0;
+  for (double x : v) mean += x / v.size();
+  const double scale = std::sqrt(double(m) * (N - 1) / (double(N) * (N - m)));
+  auto q = interval(v);
+  return {std::max(0.0, value + scale * (q[0].get<double>() - mean)),
+          value + scale * (q[1].get<double>() - mean)};
+}
+
+// Every metric of one system: value, per-clip values, 95% intervals.
 nlohmann::json score(const std::vector<Clip>& clips, const Reference& ref, const Config& config,
                      const Skeleton& skeleton, const JointGroups& groups) {
   const int N = static_cast<int>(clips.size());
@@ -154,22 +182,18 @@ nlohmann::json score(const std::vector<Clip>& clips, const Reference& ref, const
     per["fgd"].push_back(fgd - frechet_distance(ref.latents, l));
     per["fdd"].push_back(fdd - frechet_distance(ref.distances, d));
   }
-  // Bootstrap over clips (fixed seed: reports reproduce).
+  // The clip means: a bootstrap over clips (fixed seed: reports reproduce).
   std::mt19937_64 rng(static_cast<uint64_t>(config.eval.seed));
   std::uniform_int_distribution<int> pick(0, std::max(0, N - 1));
   std::map<std::string, std::vector<double>> boot;
   for (int b = 0; b < config.eval.bootstrap && N > 0; ++b) {
     std::vector<int> idx(N);
     for (int& k : idx) k = pick(rng);
-    GaussianStats l, d;
     for (const char* m : kClipMeans) {
       double s = 0;
       for (int k : idx) s += per[m][k];
       boot[m].push_back(s / N);
     }
-    for (int k : idx) l.add(clips[k].latents), d.add(clips[k].distances);
-    boot["fgd"].push_back(frechet_distance(ref.latents, l));
-    boot["fdd"].push_back(frechet_distance(ref.distances, d));
   }
   nlohmann::json j;
   j["clips"] = N;
@@ -185,6 +209,19 @@ nlohmann::json score(const std::vector<Clip>& clips, const Reference& ref, const
     }
     j[m] = {{"value", value}, {"ci95", interval(boot[m])}, {"per_clip", per[m]}};
   }
+  // The distances: half-samples without replacement (eval/README.md "Clips, intervals").
+  j["fgd"]["ci95"] =
+      half_sample_interval(fgd, N, config.eval.bootstrap, rng, [&](const std::vector<int>& idx) {
+        GaussianStats l;
+        for (int k : idx) l.add(clips[k].latents);
+        return frechet_distance(ref.latents, l);
+      });
+  j["fdd"]["ci95"] =
+      half_sample_interval(fdd, N, config.eval.bootstrap, rng, [&](const std::vector<int>& idx) {
+        GaussianStats d;
+        for (int k : idx) d.add(clips[k].distances);
+        return frechet_distance(ref.distances, d);
+      });
   // What FGD is made of: the squared distance of the means, and the generated latents' spread
   // (covariance trace) against the real ones' (1: as spread; above: more varied or noisier).
   if (N > 1) {
@@ -222,8 +259,9 @@ std::string breakdown_markdown(const nlohmann::json& metrics) {
   std::string md =
       "## Kinematics by joint group\n\nMean jerk (m/s³) per group, × real in brackets; the "
       "jerk by phase within the generation hop (frame modulo infer.hop): its largest phase "
-      "over its median.\n\n| system | torso_head | arms | hands | legs_feet | hop phase max / "
-      "median |\n| --- | --- | --- | --- | --- | --- |\n";
+      "over its median, and the round join's phases (the last two and the first) over it.\n\n"
+      "| system | torso_head | arms | hands | legs_feet | hop phase max / median | join / "
+      "median |\n| --- | --- | --- | --- | --- | --- | --- |\n";
   for (const auto& s : metrics["systems"]) {
     if (!s.contains("kinematics")) continue;
     const auto& k = s["kinematics"];
@@ -241,10 +279,10 @@ std::string breakdown_markdown(const nlohmann::json& metrics) {
     }
     if (k.contains("jerk_by_phase")) {
       const auto& ph = k["jerk_by_phase"];
-      md += fmt::format(" {} at phase {} |", num(ph["max_over_median"], "{:.2f}"),
-                        ph["max_phase"].get<int>());
+      md += fmt::format(" {} at phase {} | {} |", num(ph["max_over_median"], "{:.2f}"),
+                        ph["max_phase"].get<int>(), num(ph["boundary_over_median"], "{:.2f}"));
     } else {
-      md += " – |";
+      md += " – | – |";
     }
     md += "\n";
   }
@@ -293,9 +331,9 @@ std::string markdown(const nlohmann::json& metrics) {
     md += "\n";
   }
   md +=
-      "\nValues with bootstrap 95% intervals over clips. The `real` row is the test split's own "
-      "motion\n"
-      "(FGD and FDD against itself are 0; their intervals show the sampling spread). Acceleration "
+      "\nValues with 95% intervals over clips (clip means: a bootstrap; FGD and FDD: "
+      "half-samples\nwithout replacement, eval/README.md). The `real` row is the test split's own "
+      "motion (FGD and FDD\nagainst itself are 0, with the split-half noise floor). Acceleration "
       "and jerk\nare means over all joints and frames through forward kinematics, with each "
       "system's ratio to real.\n\n";
   md += breakdown_markdown(metrics);

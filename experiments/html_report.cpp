@@ -92,7 +92,7 @@ std::string breakdown_tables(const nlohmann::json& m) {
   const char* groups[] = {"torso_head", "arms", "hands", "legs_feet"};
   std::string h =
       "<table><tr><th>system</th><th>jerk torso/head</th><th>arms</th><th>hands</th>"
-      "<th>legs/feet</th><th>hop-phase peak / median</th></tr>";
+      "<th>legs/feet</th><th>hop-phase peak / median</th><th>join / median</th></tr>";
   for (const auto& s : m["systems"]) {
     if (!s.contains("kinematics")) continue;
     const auto& k = s["kinematics"];
@@ -109,15 +109,18 @@ std::string breakdown_tables(const nlohmann::json& m) {
       h += "</td>";
     }
     h += k.contains("jerk_by_phase")
-             ? fmt::format("<td>{} <small>(phase {})</small></td>",
+             ? fmt::format("<td>{} <small>(phase {})</small></td><td>{}</td>",
                            num(k["jerk_by_phase"]["max_over_median"], "{:.2f}"),
-                           k["jerk_by_phase"]["max_phase"].get<int>())
-             : std::string("<td>–</td>");
+                           k["jerk_by_phase"]["max_phase"].get<int>(),
+                           num(k["jerk_by_phase"]["boundary_over_median"], "{:.2f}"))
+             : std::string("<td>–</td><td>–</td>");
     h += "</tr>";
   }
   h += "</table><p class=note>Mean jerk (m/s³) per joint group; the hop-phase peak is the "
        "largest mean jerk at one frame position within the generation hop over the median "
-       "position (round joins show there).</p>";
+       "position; the join's is the largest of the phases spanning a round's join (the last two "
+       "and the "
+       "first) over the median (the data's own peaks, a walk's steps, can sit at any phase).</p>";
   bool any = false;
   for (const auto& s : m["systems"]) any = any || s.contains("constraints");
   if (!any) return h;

@@ -64,6 +64,33 @@ TEST(Breakdown, DifferenceNormsOfACubicAndThePhaseOfASpike) {
   EXPECT_NEAR(m[5], 0.0, 1e-12);
 }
 
+TEST(Breakdown, TheJoinsFigureSeesTheJoinNotTheDatasOwnPeaks) {
+  // Every joint's jerk 1 m/s^3 on every row, 5 at phase 7 (a step of the data) and 2 at phase
+  // 19 of hop 20 (a join): the largest phase is the step's, the join's figure the join's.
+  const Skeleton s = synthetic_skeleton();
+  const JointGroups g = joint_groups(s, joint_sets(s));
+  const int J = s.size(), rows = 200;
+  Eigen::MatrixXd jerk = Eigen::MatrixXd::Ones(rows, J), accel = Eigen::MatrixXd::Ones(rows, J);
+  for (int f = 0; f < rows; ++f) {
+    const int phase = (f + 1) % 20;  // PhaseProfile's row convention
+    if (phase == 7) jerk.row(f).setConstant(5);
+    if (phase == 19) jerk.row(f).setConstant(2);
+  }
+  const nlohmann::json k = kinematics_breakdown({{&accel, &jerk, 0}}, g, s, 20);
+  const auto& ph = k["jerk_by_phase"];
+  EXPECT_EQ(ph["max_phase"], 7);
+  EXPECT_NEAR(ph["max_over_median"].get<double>(), 5.0, 1e-12);
+  EXPECT_NEAR(ph["boundary_over_median"].get<double>(), 2.0, 1e-12);
+  EXPECT_NEAR(k["by_group"]["arms"]["jerk_phase_boundary_over_median"].get<double>(), 2.0, 1e-12);
+  // Without a join peak the figure is 1: phases 18, 19 and 0 as the median.
+  for (int f = 0; f < rows; ++f)
+    if ((f + 1) % 20 == 19) jerk.row(f).setConstant(1);
+  EXPECT_NEAR(
+      kinematics_breakdown({{&accel, &jerk, 0}}, g, s, 20)["jerk_by_phase"]["boundary_over_median"]
+          .get<double>(),
+      1.0, 1e-12);
+}
+
 // Two people of the synthetic skeleton 1 m apart on X, both facing +Z at rest.
 Motion standing(const Skeleton& s, double x, double head_yaw_deg, int frames) {
   Motion m;

@@ -82,6 +82,15 @@ TEST(Evaluate, RanksPerturbedSystemsAndWritesReports) {
     ASSERT_TRUE(exact[m]["ci95"].is_array()) << m;
     EXPECT_LE(exact[m]["ci95"][0].get<double>(), exact[m]["ci95"][1].get<double>()) << m;
   }
+  // Every interval holds its estimate (FGD and FDD from half-samples, not a bootstrap whose
+  // repeated clips inflate the distance), every system, every metric that has one.
+  for (const auto& sys : j["systems"])
+    for (const auto& [name, m] : sys.items()) {
+      if (!m.is_object() || !m.contains("ci95") || m["ci95"].is_null()) continue;
+      const double v = m["value"].get<double>();
+      EXPECT_LE(m["ci95"][0].get<double>(), v + 1e-12) << sys["name"] << " " << name;
+      EXPECT_GE(m["ci95"][1].get<double>(), v - 1e-12) << sys["name"] << " " << name;
+    }
   // The exact copy matches the real row; FGD and FDD grow with the perturbation.
   EXPECT_NEAR(exact["fgd"]["value"].get<double>(), 0.0, 1e-6);
   EXPECT_NEAR(exact["fdd"]["value"].get<double>(), 0.0, 1e-6);

@@ -10,6 +10,7 @@ model:
   blocks: 2
   heads: 4
   ff_mult: 2
+  output_kernel: 5           # the output over 5 frames: upper-body jerk 7.0x/9.0x -> 5.3x/6.4x real
 diffusion:
   prediction: x0             # eps at this budget samples noise: 308x real acceleration
 train:
@@ -34,4 +35,4 @@ infer:
   cfg_scale: 1.75            # FGD 5.0 -> 4.5 against 2 (4 seeds; README "Objectives")
   cfg_min_t: 300             # CFG only at t >= 300: jerk 3.9x -> 3.1x at the same FGD
   root_decode: blend
-  output_smooth_s: 0.033     # upper-body low-pass: jerk 2.14x -> 1.53x real, FGD 5.08 -> 5.02
+  output_smooth_s: 0.04      # upper-body low-pass after the join: torso/arms jerk 5.3x/6.4x -> 2.95x/2.99x real

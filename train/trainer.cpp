@@ -243,8 +243,10 @@ TrainResult train_model(const Config& cfg, const std::string& run_dir, const Tra
     if (!dist.main()) return;
     cmeta.step = at_step;
     std::string named = fmt::format("{}/step_{:06}.pt", ckpt_dir, at_step);
-    save_checkpoint(named, cmeta, model, optimizer, ema ? &*ema : nullptr);
+    // last.pt first: --resume reads it, and a kill between the two writes must not leave the
+    // newest step only in the named file (the first checkpoint's kill left no last.pt at all).
     save_checkpoint(last, cmeta, model, optimizer, ema ? &*ema : nullptr);
+    save_checkpoint(named, cmeta, model, optimizer, ema ? &*ema : nullptr);
     write_metrics_and_curve(run_dir, metrics);
   };
 

@@ -9,7 +9,7 @@ data:
   val_fraction: 0.15   # 2 of the 12 sessions
   test_fraction: 0.25  # 3: stratified by dominant state, one standing, one sitting, one walking
 train:
-  steps: 3000            # 8-11 min here (4.5-6.4 steps/s); val loss 0.080 at 1600 steps, 0.075 at 3000
+  steps: 3000            # 9-15 min here (3.4-5.9 steps/s); val loss 0.069 at 3000 steps
   checkpoint_every: 1000
   val_every: 500
 eval:

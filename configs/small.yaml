@@ -32,7 +32,7 @@ train:
   val_every: 50
 infer:
   ddim_steps: 20             # 20 and 50 steps measure alike for x0; 200 is the paper's
-  cfg_scale: 1.5             # the output over 5 frames: FGD 5.25 -> 4.77 against 1.75 (3 seeds; README "Objectives")
+  cfg_scale: 1.75            # FGD 5.0 -> 4.5 against 2 (4 seeds; README "Objectives")
   cfg_min_t: 300             # CFG only at t >= 300: jerk 3.9x -> 3.1x at the same FGD
   root_decode: blend
   output_smooth_s: 0.04      # upper-body low-pass after the join: torso/arms jerk 5.3x/6.4x -> 2.95x/2.99x real

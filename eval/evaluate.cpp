@@ -209,19 +209,18 @@ nlohmann::json score(const std::vector<Clip>& clips, const Reference& ref, const
     }
     j[m] = {{"value", value}, {"ci95", interval(boot[m])}, {"per_clip", per[m]}};
   }
-  // The distances: half-samples without replacement (eval/README.md "Clips, intervals").
-  j["fgd"]["ci95"] =
-      half_sample_interval(fgd, N, config.eval.bootstrap, rng, [&](const std::vector<int>& idx) {
-        GaussianStats l;
-        for (int k : idx) l.add(clips[k].latents);
-        return frechet_distance(ref.latents, l);
-      });
-  j["fdd"]["ci95"] =
-      half_sample_interval(fdd, N, config.eval.bootstrap, rng, [&](const std::vector<int>& idx) {
-        GaussianStats d;
-        for (int k : idx) d.add(clips[k].distances);
-        return frechet_distance(ref.distances, d);
-      });
+  // The distances: half-samples without replacement (eval/README.md "Clips, intervals"), of the
+  // latents (FGD) and of the distance matrices (FDD).
+  auto distance_interval = [&](double value, GaussianStats Clip::*set, const GaussianStats& real) {
+    return half_sample_interval(value, N, config.eval.bootstrap, rng,
+                                [&](const std::vector<int>& idx) {
+                                  GaussianStats g;
+                                  for (int k : idx) g.add(clips[k].*set);
+                                  return frechet_distance(real, g);
+                                });
+  };
+  j["fgd"]["ci95"] = distance_interval(fgd, &Clip::latents, ref.latents);
+  j["fdd"]["ci95"] = distance_interval(fdd, &Clip::distances, ref.distances);
   // What FGD is made of: the squared distance of the means, and the generated latents' spread
   // (covariance trace) against the real ones' (1: as spread; above: more varied or noisier).
   if (N > 1) {

@@ -119,8 +119,8 @@ std::string breakdown_tables(const nlohmann::json& m) {
   h += "</table><p class=note>Mean jerk (m/s³) per joint group; the hop-phase peak is the "
        "largest mean jerk at one frame position within the generation hop over the median "
        "position; the join's is the largest of the phases spanning a round's join (the last two "
-       "and the "
-       "first) over the median (the data's own peaks, a walk's steps, can sit at any phase).</p>";
+       "and the first) over the median (the data's own peaks, a walk's steps, can sit at any "
+       "phase).</p>";
   bool any = false;
   for (const auto& s : m["systems"]) any = any || s.contains("constraints");
   if (!any) return h;

@@ -57,6 +57,27 @@ const Word* first_in(const std::vector<Word>& words, int speaker, const Words& l
 
 double wrap_deg(double d) { return std::remainder(d, 360.0); }
 
+constexpr double kTalkGap = 0.6;    // s: one speaker's words closer than this are one stretch
+constexpr double kGazeHoldS = 0.3;  // s: a listener's gaze outlasts the talk by this
+
+struct Stretch {
+  double from, to;
+  std::string first_word;
+};
+
+// The stretches of `speaker`'s talk among `words` (sorted by start).
+std::vector<Stretch> talk_stretches(const std::vector<Word>& words, int speaker) {
+  std::vector<Stretch> out;
+  for (const Word& w : words) {
+    if (w.speaker != speaker) continue;
+    if (!out.empty() && w.start - out.back().to < kTalkGap)
+      out.back().to = std::max(out.back().to, w.end);
+    else
+      out.push_back({w.start, w.end, w.word});
+  }
+  return out;
+}
+
 }  // namespace
 
 RulesDirector::RulesDirector(const Config& config) : config_(config) {}
@@ -138,13 +159,22 @@ std::vector<Signal> RulesDirector::direct_round(const SceneDesign& scene, const 
     const int speaker = talk_a >= talk_b ? 0 : 1, listener = 1 - speaker;
     record["speaker"] = speaker ? "b" : "a";
     const Word* first = first_in(words, speaker, {});
-    // Gaze: the listener attends to the speaker.
-    if (ac.gaze_predictor && first &&
-        std::abs(partner_angle(view.person[listener], view.person[speaker])) <= 100 * M_PI / 180) {
-      const char* cls = close ? "long" : closeness == "neutral" ? "medium" : "short";
-      out.push_back({SignalType::kGaze, listener, first->start, gaze_seconds(cls)});
-      notes.push_back(
-          {{"rule", "listener looks at the speaker"}, {"word", first->word}, {"class", cls}});
+    // Gaze: a listener attends to the speaker for as long as they talk. Each stretch of the
+    // partner's talk in the round (words less than kTalkGap apart) gets one gaze signal, from
+    // its first word to its end plus a short hold, never shorter than the closeness class's
+    // duration. Both people: the round's listener, and the speaker during a backchannel.
+    const char* cls = close ? "long" : closeness == "neutral" ? "medium" : "short";
+    for (int p = 0; p < 2 && ac.gaze_predictor; ++p) {
+      if (std::abs(partner_angle(view.person[p], view.person[1 - p])) > 100 * M_PI / 180) continue;
+      for (auto [from, to, word] : talk_stretches(words, 1 - p)) {
+        out.push_back(
+            {SignalType::kGaze, p, from, std::max(gaze_seconds(cls), to - from + kGazeHoldS)});
+        notes.push_back({{"rule", p == listener ? "listener looks at the speaker"
+                                                : "speaker looks at the backchannel"},
+                         {"word", word},
+                         {"class", cls},
+                         {"until_s", to}});
+      }
     }
     // Meshing: nods on the speaker's affirming or salient words, or the listener's backchannel.
     if (ac.gesture_predictor && closeness != "hostile") {

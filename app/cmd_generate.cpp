@@ -144,6 +144,7 @@ int cmd_generate(const Words& words) {
       throw UsageError("generate: --seed: expected a non-negative integer, got '" +
                        args.get("seed") + "'");
   }
+  const bool no_agent = args.has("no-agent") || !config.agent.enabled;
   DyadGenerator generator = load_generator(checkpoint, config);
   CheckpointMeta meta = read_checkpoint_meta(checkpoint);
   if (!args.has("split")) {
@@ -152,7 +153,7 @@ int cmd_generate(const Words& words) {
                         args.get("transcript", ""),
                         args.get("signals", ""),
                         out,
-                        args.has("no-agent"),
+                        no_agent,
                         seed};
     generate_one(config, generator, meta, checkpoint, req);
     return 0;
@@ -169,9 +170,8 @@ int cmd_generate(const Words& words) {
   for (const SessionEntry& e : manifest.sessions) {
     if (!wanted.count(e.id) || e.people.size() != 2) continue;
     log::info("generate: session {} ({} split)", e.id, split);
-    GenerateRequest req{
-        e.people[0].audio, e.people[1].audio,    e.transcript, args.get("signals", ""),
-        out + "/" + e.id,  args.has("no-agent"), seed};
+    GenerateRequest req{e.people[0].audio, e.people[1].audio, e.transcript, args.get("signals", ""),
+                        out + "/" + e.id,  no_agent,          seed};
     // The session's own motion states condition the model, as its audio does, so a sitting
     // or walking test session is generated sitting or walking (--set infer.data_states=false:
     // the director's postures instead).

@@ -50,6 +50,7 @@ int cmd_report(const Words& words) {
             {{"generated", true, false, "a generate output folder (video.mp4, signals.json)"},
              {"metrics", true, false, "an evaluate metrics.json"},
              {"curve", true, false, "a training_curve.png"},
+             {"paper-table", true, false, "a sweep's paper_table.json"},
              {"transcript", true, false, "the conversation's word-level transcript"},
              {"title", true, false, "the page title"},
              {"out", true, false, "the HTML file to write"}},
@@ -66,6 +67,7 @@ int cmd_report(const Words& words) {
   in.generated = args.require("generated");
   in.metrics = args.get("metrics", "");
   in.training_curve = args.get("curve", "");
+  in.paper_table = args.get("paper-table", "");
   in.transcript = args.get("transcript", "");
   in.title = args.get("title", in.title);
   const std::string out = args.require("out");

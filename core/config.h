@@ -193,6 +193,7 @@ struct AgentConfig {
   double retry_max_s = 30.0;
   std::string mock_file;  // scripted replies for the `mock` backend
   // Ablation switches (paper "Architecture of Social Agent System").
+  bool enabled = true;  // false: no director at all, as `generate --no-agent` (the generator)
   bool scene_designer = true;
   bool dynamic_controller = true;  // false = w/o DCA
   bool spatial_predictor = true;

@@ -145,6 +145,7 @@ void visit(FieldVisitor& v, AgentConfig& c) {
   v.field("retry_base_s", c.retry_base_s, at_least(0));
   v.field("retry_max_s", c.retry_max_s, at_least(0));
   v.field("mock_file", c.mock_file);
+  v.field("enabled", c.enabled);
   v.field("scene_designer", c.scene_designer);
   v.field("dynamic_controller", c.dynamic_controller);
   v.field("spatial_predictor", c.spatial_predictor);

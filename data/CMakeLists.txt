@@ -37,7 +37,8 @@ add_library(sa_data
   dataset/hdf5_file.cpp
   dataset/manifest.cpp
   dataset/preprocess.cpp
-  dataset/synthetic.cpp)
+  dataset/synthetic.cpp
+  dataset/synthetic_motion.cpp)
 target_link_libraries(sa_data
   PUBLIC sa_motion_io sa_core Eigen3::Eigen
   PRIVATE yaml-cpp nlohmann_json::nlohmann_json PkgConfig::SNDFILE PkgConfig::SOXR)

@@ -4,7 +4,9 @@ add_library(sa_eval
   evaluate.cpp
   fgd.cpp
   frechet.cpp
+  interaction.cpp
   judge.cpp
-  metrics.cpp)
+  metrics.cpp
+  metrics_markdown.cpp)
 target_link_libraries(sa_eval PUBLIC sa_agent sa_train nlohmann_json::nlohmann_json)
 sa_use_torch_pch(sa_eval)

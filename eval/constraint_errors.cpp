@@ -9,16 +9,10 @@
 
 #include "core/errors.h"
 #include "data/motion/motion_ops.h"
+#include "eval/interaction.h"
 #include "infer/signals.h"
 
 namespace sa::eval {
-namespace {
-
-double horizontal_angle(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-  return std::abs(std::remainder(std::atan2(-a.z(), a.x()) - std::atan2(-b.z(), b.x()), 2 * M_PI));
-}
-
-}  // namespace
 
 SessionTargets read_session_targets(const std::string& dir, double fps) {
   SessionTargets t;

@@ -9,6 +9,7 @@
 #include <random>
 #include <set>
 
+#include "agent/transcript.h"
 #include "core/errors.h"
 #include "core/fs_util.h"
 #include "core/log.h"
@@ -25,7 +26,9 @@
 #include "eval/constraint_errors.h"
 #include "eval/fgd.h"
 #include "eval/frechet.h"
+#include "eval/interaction.h"
 #include "eval/metrics.h"
+#include "eval/metrics_markdown.h"
 
 namespace sa::eval {
 namespace {
@@ -40,8 +43,37 @@ const char* kClipMeans[] = {"beat_align", "foot_skate", "dmss", "div_k", "accel"
 struct Session {
   std::string id;
   Motion motion[2];
-  std::vector<double> onsets[2];  // seconds, each person's own track
+  std::vector<double> onsets[2];    // seconds, each person's own track
+  std::vector<uint8_t> talking[2];  // per frame, from the transcript (else voice activity)
+  std::vector<double> nod_events[2];
+  bool has_events = false;
 };
+
+// The session's speech and corpus events for the interaction metrics (eval/interaction.h).
+void read_speech(Session& s, const SessionEntry& e, double fps) {
+  const agent::Transcript t =
+      e.transcript.empty() ? agent::voice_activity_transcript(e.people[0].audio, e.people[1].audio)
+                           : agent::read_transcript(e.transcript);
+  std::vector<TimedSpan> words;
+  for (const agent::Word& w : t.words) words.push_back({w.speaker, w.start, w.end});
+  const int frames = std::max(s.motion[0].frames, s.motion[1].frames);
+  for (int p = 0; p < 2; ++p) {
+    s.talking[p] = talking_frames(words, p, frames, fps, InteractionOptions().speech_gap_s);
+    if (!e.events.empty()) s.nod_events[p] = read_nod_events(e.events, p);
+  }
+  s.has_events = !e.events.empty();
+}
+
+std::vector<InteractionClip> interaction_of(const Session& s, const Motion& a, const Motion& b,
+                                            const JointSets& js, const Eigen::Vector3d& forward,
+                                            int clip_frames) {
+  InteractionInput in;
+  in.id = s.id;
+  in.motion[0] = &a, in.motion[1] = &b;
+  for (int p = 0; p < 2; ++p) in.talking[p] = s.talking[p], in.nod_events[p] = s.nod_events[p];
+  in.has_events = s.has_events;
+  return interaction_clips(in, js, forward, clip_frames);
+}
 
 struct Clip {
   std::string id;  // session:start
@@ -250,99 +282,6 @@ nlohmann::json score(const std::vector<Clip>& clips, const Reference& ref, const
   return j;
 }
 
-// The joint-group, hop-phase and constraint tables.
-std::string breakdown_markdown(const nlohmann::json& metrics) {
-  auto num = [](const nlohmann::json& v, const char* f) {
-    return v.is_number() ? fmt::format(fmt::runtime(f), v.get<double>()) : std::string("–");
-  };
-  std::string md =
-      "## Kinematics by joint group\n\nMean jerk (m/s³) per group, × real in brackets; the "
-      "jerk by phase within the generation hop (frame modulo infer.hop): its largest phase "
-      "over its median, and the round join's phases (the last two and the first) over it.\n\n"
-      "| system | torso_head | arms | hands | legs_feet | hop phase max / median | join / "
-      "median |\n| --- | --- | --- | --- | --- | --- | --- |\n";
-  for (const auto& s : metrics["systems"]) {
-    if (!s.contains("kinematics")) continue;
-    const auto& k = s["kinematics"];
-    md += "| " + s["name"].get<std::string>() + " |";
-    for (const char* g : {"torso_head", "arms", "hands", "legs_feet"}) {
-      if (!k["by_group"].contains(g)) {
-        md += " – |";
-        continue;
-      }
-      const auto& v = k["by_group"][g];
-      md += " " + num(v["jerk"], "{:.1f}");
-      if (v.contains("jerk_ratio_to_real"))
-        md += " (" + num(v["jerk_ratio_to_real"], "{:.2f}") + "×)";
-      md += " |";
-    }
-    if (k.contains("jerk_by_phase")) {
-      const auto& ph = k["jerk_by_phase"];
-      md += fmt::format(" {} at phase {} | {} |", num(ph["max_over_median"], "{:.2f}"),
-                        ph["max_phase"].get<int>(), num(ph["boundary_over_median"], "{:.2f}"));
-    } else {
-      md += " – | – |";
-    }
-    md += "\n";
-  }
-  bool any = false;
-  for (const auto& s : metrics["systems"]) any = any || s.contains("constraints");
-  if (!any) return md + "\n";
-  md +=
-      "\n## Constraint errors\n\nOn the frames the director asked a person to look at the "
-      "partner, the horizontal angle between the head's facing and the partner's head; where "
-      "a move was asked to end, the root's distance and facing error. A system without "
-      "targets of its own is scored on another's (`targets from`).\n\n| system | gaze frames "
-      "| gaze angle ° (A, B) | moves | root error m | facing error ° | targets from |\n| --- "
-      "| --- | --- | --- | --- | --- | --- |\n";
-  for (const auto& s : metrics["systems"]) {
-    if (!s.contains("constraints")) continue;
-    const auto& c = s["constraints"];
-    md += fmt::format(
-        "| {} | {} | {} ({}, {}) | {} | {} | {} | {} |\n", s["name"].get<std::string>(),
-        c["gaze"]["frames"].get<int64_t>(), num(c["gaze"]["angle_deg"], "{:.1f}"),
-        num(c["gaze"]["angle_deg_a"], "{:.1f}"), num(c["gaze"]["angle_deg_b"], "{:.1f}"),
-        c["root"]["moves"].get<int>(), num(c["root"]["position_error_m"], "{:.3f}"),
-        num(c["root"]["yaw_error_deg"], "{:.1f}"), c["targets_from"].get<std::string>());
-  }
-  return md + "\n";
-}
-
-std::string markdown(const nlohmann::json& metrics) {
-  std::string md =
-      "# Evaluation\n\n| system | clips | FGD ↓ | BeatAlign ↑ | FDD ↓ | DMSS ↑ | Div_k | foot "
-      "skate (m/s) ↓ | accel (m/s²) | jerk (m/s³) |\n"
-      "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
-  auto cell = [](const nlohmann::json& m) {
-    std::string c = m["ci95"].is_null()
-                        ? fmt::format("{:.3f}", m["value"].get<double>())
-                        : fmt::format("{:.3f} [{:.3f}, {:.3f}]", m["value"].get<double>(),
-                                      m["ci95"][0].get<double>(), m["ci95"][1].get<double>());
-    if (m.contains("ratio_to_real") && m["ratio_to_real"].is_number())
-      c += fmt::format(" ({:.2f}× real)", m["ratio_to_real"].get<double>());
-    if (m.contains("split_half") && m["split_half"].is_number())
-      c += fmt::format(" (split-half {:.3f})", m["split_half"].get<double>());
-    return c;
-  };
-  for (const auto& s : metrics["systems"]) {
-    md += fmt::format("| {} | {} |", s["name"].get<std::string>(), s["clips"].get<int>());
-    for (const char* m : kMetrics) md += " " + cell(s[m]) + " |";
-    md += "\n";
-  }
-  md +=
-      "\nValues with 95% intervals over clips (clip means: a bootstrap; FGD and FDD: "
-      "half-samples\nwithout replacement, eval/README.md). The `real` row is the test split's own "
-      "motion (FGD and FDD\nagainst itself are 0, with the split-half noise floor). Acceleration "
-      "and jerk\nare means over all joints and frames through forward kinematics, with each "
-      "system's ratio to real.\n\n";
-  md += breakdown_markdown(metrics);
-  md += "## Parameters\n\n";
-  for (const auto& [k, v] : metrics["parameters"].items())
-    md += fmt::format("- `{}`: {}\n", k, v.dump());
-  md += "\nDefinitions: eval/README.md.\n";
-  return md;
-}
-
 }  // namespace
 
 double metres_per_length_unit(const std::string& unit) {
@@ -428,6 +367,7 @@ Report evaluate(const Config& config, const std::vector<std::string>& generated_
       s.motion[p] = load_person_motion(config, manifest, e, p, rig).motion;
       s.onsets[p] = onsets_of(e.people[p].audio, e.people[p].audio_channel, bo);
     }
+    read_speech(s, e, fps);
     sessions.push_back(std::move(s));
   }
   Progress progress("evaluate", static_cast<int64_t>(sessions.size() * (1 + generated_dirs.size())),
@@ -468,6 +408,29 @@ Report evaluate(const Config& config, const std::vector<std::string>& generated_
     r["fgd"]["split_half"] = two ? nlohmann::json(frechet_distance(lat[0], lat[1])) : nullptr;
     r["fdd"]["split_half"] = two ? nlohmann::json(frechet_distance(dist[0], dist[1])) : nullptr;
   }
+  {
+    std::vector<InteractionClip> own, unrelated;
+    for (size_t i = 0; i < sessions.size(); ++i) {
+      const Session& si = sessions[i];
+      auto c = interaction_of(si, si.motion[0], si.motion[1], js, forward, ec.clip_frames);
+      own.insert(own.end(), c.begin(), c.end());
+      if (sessions.size() < 2) continue;
+      // A of this session with B of the next, B standing where this session's B stood.
+      const Session& sj = sessions[(i + 1) % sessions.size()];
+      Motion b = sj.motion[1];
+      place_like(b, si.motion[1], forward);
+      Session pair = si;
+      pair.talking[1] = sj.talking[1];
+      pair.has_events = false;
+      pair.nod_events[0].clear(), pair.nod_events[1].clear();
+      c = interaction_of(pair, si.motion[0], b, js, forward, ec.clip_frames);
+      unrelated.insert(unrelated.end(), c.begin(), c.end());
+    }
+    r["interaction"] = interaction_score(own, ec.bootstrap, static_cast<uint64_t>(ec.seed));
+    if (!unrelated.empty())
+      r["interaction_unrelated"] =
+          interaction_score(unrelated, ec.bootstrap, static_cast<uint64_t>(ec.seed));
+  }
   r["name"] = "real";
   r["dir"] = config.data.manifest;
   j["systems"].push_back(r);
@@ -492,6 +455,7 @@ Report evaluate(const Config& config, const std::vector<std::string>& generated_
     const std::string unit =
         length_units.empty() ? "auto" : length_units[length_units.size() == 1 ? 0 : d];
     std::vector<Clip> clips;
+    std::vector<InteractionClip> interaction;
     for (const Session& s : sessions) {
       Motion g[2];
       for (int p = 0; p < 2; ++p) {
@@ -517,10 +481,14 @@ Report evaluate(const Config& config, const std::vector<std::string>& generated_
       auto c = clips_of(s.id, g, s.onsets, config, js, fgd, forward);
       clips.insert(clips.end(), std::make_move_iterator(c.begin()),
                    std::make_move_iterator(c.end()));
+      auto ic = interaction_of(s, g[0], g[1], js, forward, ec.clip_frames);
+      interaction.insert(interaction.end(), ic.begin(), ic.end());
       progress.advance(1, fs::path(dir).filename().string() + " " + s.id);
     }
     nlohmann::json sj = score(clips, ref, config, skeleton, groups);
     add_breakdown_ratios(sj["kinematics"], r["kinematics"]);
+    sj["interaction"] =
+        interaction_score(interaction, ec.bootstrap, static_cast<uint64_t>(ec.seed));
     if (from >= 0) {
       sj["constraints"] = errors.to_json();
       sj["constraints"]["targets_from"] = generated_dirs[from];
@@ -563,7 +531,7 @@ Report evaluate(const Config& config, const std::vector<std::string>& generated_
                      {"contact_speed_mps", ec.contact_speed_mps},
                      {"bootstrap", ec.bootstrap},
                      {"seed", ec.seed}};
-  report.markdown = markdown(j);
+  report.markdown = metrics_markdown(j);
   return report;
 }
 

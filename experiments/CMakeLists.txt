@@ -1,6 +1,7 @@
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 add_library(sa_experiments
   html_report.cpp
+  html_tables.cpp
   report.cpp
   sweep.cpp
   viewer_motion.cpp)

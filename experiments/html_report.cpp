@@ -10,6 +10,7 @@
 #include "core/fs_util.h"
 #include "core/log.h"
 #include "data/motion/bvh.h"
+#include "experiments/html_tables.h"
 #include "experiments/viewer_motion.h"
 
 #ifndef SA_SOURCE_DIR
@@ -21,22 +22,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string esc(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    if (c == '<')
-      o += "&lt;";
-    else if (c == '>')
-      o += "&gt;";
-    else if (c == '&')
-      o += "&amp;";
-    else if (c == '"')
-      o += "&quot;";
-    else
-      o += c;
-  }
-  return o;
-}
+std::string esc(const std::string& s) { return html_escape(s); }
 
 std::string relative(const std::string& path, const std::string& out) {
   return fs::relative(fs::absolute(path), fs::absolute(out).parent_path()).string();
@@ -345,7 +331,10 @@ void write_html_report(const std::string& out, const HtmlReportInputs& in) {
        timeline(signals, words) + "</div>" + decisions_table(signals);
   if (!in.metrics.empty()) {
     const nlohmann::json m = load(in.metrics);
-    h += "<h2>Metrics</h2>" + metrics_table(m) + breakdown_tables(m);
+    h += "<h2>Metrics</h2>" + metrics_table(m) + breakdown_tables(m) + interaction_table_html(m);
+  }
+  if (!in.paper_table.empty()) {
+    h += "<h2>The paper's comparison</h2>" + paper_table_html(load(in.paper_table));
   }
   if (!in.training_curve.empty() && fs::is_regular_file(in.training_curve))
     h += "<h2>Training</h2><img src='" + esc(relative(in.training_curve, out)) + "' width='640'>";

@@ -15,6 +15,7 @@ struct HtmlReportInputs {
   std::string generated;       // a `generate` output folder (video.mp4, signals.json)
   std::string metrics;         // an `evaluate` metrics.json ("" = none)
   std::string training_curve;  // training_curve.png ("" = none)
+  std::string paper_table;     // a sweep's paper_table.json ("" = none)
   std::string transcript;      // the conversation's words ("" = none)
   std::string title = "Social Agent report";
   // The viewer's assets (viewer.js, node_modules/three): "" = $SA_VIEWER_DIR, else the source

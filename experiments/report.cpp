@@ -112,6 +112,99 @@ void plot(const Sweep& s, const std::vector<nlohmann::json>& done, const std::st
   write_file_atomic(path, std::string(png.begin(), png.end()));
 }
 
+// "v [lo, hi]" with `digits` decimals, "v" without an interval, "–" without a value.
+std::string cell(const nlohmann::json& m, int digits) {
+  if (!m.is_object() || !m.contains("value") || !m["value"].is_number()) return "–";
+  std::string c = fmt::format("{:.{}f}", m["value"].get<double>(), digits);
+  if (m.contains("ci95") && m["ci95"].is_array())
+    c += fmt::format(" [{:.{}f}, {:.{}f}]", m["ci95"][0].get<double>(), digits,
+                     m["ci95"][1].get<double>(), digits);
+  return c;
+}
+
+const MetricInfo kInteraction[] = {{"gaze_at_partner", "gaze at partner ↑"},
+                                   {"nod_rate_per_min", "nods / min"},
+                                   {"nods_while_listening", "nods while listening ↑"},
+                                   {"nod_recall", "nod recall ↑"},
+                                   {"imitation", "imitation ↑"}};
+
+// The paper's comparison (its main table and the τ ablation): the motion metrics, the
+// interaction metrics and the director's constraint errors per run, under the real motion's
+// rows (from the first finished run: every run evaluates the same test split).
+nlohmann::json paper_table(const Sweep& s, const std::vector<nlohmann::json>& done) {
+  const nlohmann::json* real = nullptr;
+  for (const auto& d : done)
+    if (!d.is_null() && d.contains("real")) {
+      real = &d["real"];
+      break;
+    }
+  std::vector<std::string> header = {"system", "FGD ↓", "BeatAlign ↑", "FDD ↓",
+                                     "DMSS ↑", "Div_k", "accel ×real", "jerk ×real"};
+  for (const auto& m : kInteraction) header.push_back(m.title);
+  header.insert(header.end(), {"gaze error °", "root error m"});
+  nlohmann::json rows = nlohmann::json::array();
+  auto ratio_cell = [](const nlohmann::json& m) {
+    return m.is_object() && m.contains("ratio_to_real") && m["ratio_to_real"].is_number()
+               ? fmt::format("{:.2f}", m["ratio_to_real"].get<double>())
+               : std::string("1.00");
+  };
+  auto field = [](const nlohmann::json& j, const char* k) {
+    return j.is_object() ? j.value(k, nlohmann::json()) : nlohmann::json();
+  };
+  auto row = [&](const std::string& label, const nlohmann::json& metrics,
+                 const nlohmann::json& interaction, const nlohmann::json& constraints) {
+    std::vector<std::string> r = {label};
+    for (const char* k : {"fgd", "beat_align", "fdd", "dmss", "div_k"}) {
+      const auto m = field(metrics, k);
+      r.push_back(m.is_object() && m.contains("split_half") && m["split_half"].is_number()
+                      ? fmt::format("0 (split-half {:.3f})", m["split_half"].get<double>())
+                      : cell(m, 3));
+    }
+    for (const char* k : {"accel", "jerk"})
+      r.push_back(field(metrics, k).is_object() ? ratio_cell(metrics[k]) : std::string("–"));
+    for (const auto& m : kInteraction) r.push_back(cell(field(interaction, m.key), 2));
+    auto c = [&](const char* a, const char* b, int digits) {
+      const auto v = field(field(constraints, a), b);
+      return v.is_number() ? fmt::format("{:.{}f}", v.get<double>(), digits) : std::string("–");
+    };
+    r.push_back(c("gaze", "angle_deg", 1));
+    r.push_back(c("root", "position_error_m", 3));
+    rows.push_back(r);
+  };
+  if (real) {
+    row("real", (*real)["metrics"], (*real)["interaction"], nlohmann::json());
+    row("real (unrelated pairs)", nlohmann::json(), (*real)["interaction_unrelated"],
+        nlohmann::json());
+  }
+  for (size_t i = 0; i < s.runs.size(); ++i) {
+    std::string label;
+    for (const auto& [k, v] : s.runs[i].axis_values) label += (label.empty() ? "" : ", ") + v;
+    if (done[i].is_null()) {
+      rows.push_back(std::vector<std::string>{label, "not finished"});
+      continue;
+    }
+    row(label, done[i]["metrics"], field(done[i], "interaction"), field(done[i], "constraints"));
+  }
+  return {{"sweep", s.name},
+          {"command", "socialagent sweep --config " + s.file},
+          {"header", header},
+          {"rows", rows}};
+}
+
+std::string table_markdown(const nlohmann::json& t) {
+  std::string md = "|";
+  for (const auto& h : t["header"]) md += " " + h.get<std::string>() + " |";
+  md += "\n|";
+  for (size_t k = 0; k < t["header"].size(); ++k) md += "---|";
+  md += "\n";
+  for (const auto& r : t["rows"]) {
+    md += "|";
+    for (const auto& c : r) md += " " + c.get<std::string>() + " |";
+    md += "\n";
+  }
+  return md;
+}
+
 }  // namespace
 
 void write_reports(const Sweep& s) {
@@ -126,6 +219,7 @@ void write_reports(const Sweep& s) {
   csv += ",seed,clips";
   for (const auto& m : kMetrics) csv += fmt::format(",{0},{0}_lo,{0}_hi", m.key);
   csv += ",accel_ratio_to_real,jerk_ratio_to_real";
+  for (const auto& m : kInteraction) csv += fmt::format(",{0},{0}_lo,{0}_hi", m.key);
   if (s.judge) csv += ",layout_plausibility,behaviour_appropriateness";
   csv += "\n";
   for (size_t i = 0; i < s.runs.size(); ++i) {
@@ -148,6 +242,14 @@ void write_reports(const Sweep& s) {
       csv += "," + num(done[i]["metrics"]
                            .value(k, nlohmann::json::object())
                            .value("ratio_to_real", nlohmann::json()));
+    for (const auto& m : kInteraction) {
+      const auto& mm = done[i]
+                           .value("interaction", nlohmann::json::object())
+                           .value(m.key, nlohmann::json::object());
+      const auto ci = mm.value("ci95", nlohmann::json());
+      csv += "," + num(mm.value("value", nlohmann::json())) + "," +
+             (ci.is_array() ? num(ci[0]) + "," + num(ci[1]) : ",");
+    }
     if (s.judge) {
       const auto& j = done[i].value("judge", nlohmann::json::object());
       csv += "," + num(j.value("layout_plausibility", nlohmann::json())) + "," +
@@ -198,8 +300,16 @@ void write_reports(const Sweep& s) {
     md += "\n";
     prov[s.runs[i].id] = done[i]["provenance"];
   }
+  const nlohmann::json table = paper_table(s, done);
   md +=
-      "\n![metrics](plots/metrics.png)\n\n## Provenance\n\n| run | config sha256 | git commit | "
+      "\n## The paper's comparison\n\nMotion (FGD, BeatAlign, FDD, DMSS, Div_k; acceleration and "
+      "jerk as ratios to real), interaction (eval/README.md \"Interaction\") and, for directed "
+      "runs, the constraint errors: the gaze angle on the frames the director asked for and the "
+      "root's distance from where a move was asked to end. 95% intervals in brackets. `" +
+      table["command"].get<std::string>() + "`\n\n" + table_markdown(table) + "\n";
+  write_file_atomic(s.out + "/paper_table.json", table.dump(1) + "\n");
+  md +=
+      "![metrics](plots/metrics.png)\n\n## Provenance\n\n| run | config sha256 | git commit | "
       "seed | checkpoint sha256 | LLM backend | calls | cache hits "
       "|\n|---|---|---|---|---|---|---|---|\n";
   for (size_t i = 0; i < s.runs.size(); ++i) {
@@ -216,7 +326,8 @@ void write_reports(const Sweep& s) {
   write_file_atomic(s.out + "/provenance.json", prov.dump(1) + "\n");
   fs::create_directories(s.out + "/plots");
   plot(s, done, s.out + "/plots/metrics.png");
-  log::info("sweep {}: wrote {}/report.md, report.csv, plots/metrics.png", s.name, s.out);
+  log::info("sweep {}: wrote {}/report.md, report.csv, paper_table.json, plots/metrics.png", s.name,
+            s.out);
 }
 
 }  // namespace sa::exp

@@ -124,6 +124,28 @@ std::string run_checkpoint(const Sweep& s, const SweepRun& r, const std::string&
   return last;
 }
 
+// A system's row of metrics.json as done.json keeps it: value, interval, ratio to real.
+nlohmann::json summary_metrics(const nlohmann::json& sys) {
+  nlohmann::json m = nlohmann::json::object();
+  for (const char* k :
+       {"fgd", "beat_align", "fdd", "dmss", "div_k", "foot_skate", "accel", "jerk"}) {
+    m[k] = {{"value", sys[k]["value"]}, {"ci95", sys[k]["ci95"]}};
+    if (sys[k].contains("ratio_to_real")) m[k]["ratio_to_real"] = sys[k]["ratio_to_real"];
+    if (sys[k].contains("split_half")) m[k]["split_half"] = sys[k]["split_half"];
+  }
+  return m;
+}
+
+// The interaction metrics without their per-clip values.
+nlohmann::json summary_interaction(const nlohmann::json& in) {
+  nlohmann::json out = nlohmann::json::object();
+  if (!in.is_object()) return out;
+  for (const auto& [k, v] : in.items())
+    if (v.is_object() && v.contains("value"))
+      out[k] = {{"value", v["value"]}, {"ci95", v["ci95"]}, {"clips", v["clips"]}};
+  return out;
+}
+
 // One run: (train when its model differs), generate every test session, evaluate, judge;
 // done.json last.
 bool execute_run(const Sweep& s, const SweepRun& r, const std::vector<TestSession>& sessions,
@@ -155,16 +177,22 @@ bool execute_run(const Sweep& s, const SweepRun& r, const std::vector<TestSessio
   };
   long cache_hits = 0, llm_calls = 0;
   std::string backend;
+  // The test split exactly as `generate --split test` makes it (each session's transcript and
+  // motion states), so a run's row and the quickstart's of the same settings agree.
+  std::vector<std::string> argv = {exe, "generate"};
+  argv.insert(argv.end(), cfg.begin(), cfg.end());
+  argv.insert(argv.end(),
+              {"--split", "test", "--seed", std::to_string(r.seed), "--out", dir + "/generated"});
+  if (int rc = run_child(argv, log_file)) return fail("generate", rc);
   for (const TestSession& t : sessions) {
-    std::vector<std::string> argv = {exe, "generate"};
-    argv.insert(argv.end(), cfg.begin(), cfg.end());
-    argv.insert(argv.end(), {"--audio-a", t.audio_a, "--audio-b", t.audio_b, "--seed",
-                             std::to_string(r.seed), "--out", dir + "/generated/" + t.id});
-    if (!t.transcript.empty()) argv.insert(argv.end(), {"--transcript", t.transcript});
-    if (int rc = run_child(argv, log_file)) return fail("generate " + t.id, rc);
-    auto sj = nlohmann::json::parse(read_file(dir + "/generated/" + t.id + "/signals.json"));
+    const std::string signals = dir + "/generated/" + t.id + "/signals.json";
+    if (!fs::is_regular_file(signals)) continue;
+    auto sj = nlohmann::json::parse(read_file(signals));
+    if (!sj.contains("agent") || !sj["agent"].is_object()) continue;
     backend = sj["agent"].value("backend", "");
-    for (const auto& [m, u] : sj["agent"].value("usage", nlohmann::json::object()).items())
+    // A named copy: items() of the temporary value() returns would dangle in the loop.
+    const nlohmann::json usage = sj["agent"].value("usage", nlohmann::json::object());
+    for (const auto& [m, u] : usage.items())
       cache_hits += u.value("cache_hits", 0), llm_calls += u.value("calls", 0);
   }
   std::vector<std::string> ev = {exe, "evaluate"};
@@ -177,14 +205,16 @@ bool execute_run(const Sweep& s, const SweepRun& r, const std::vector<TestSessio
   for (const auto& [k, v] : r.axis_values) axes[k] = v;
   done["axes"] = axes;
   const auto& sys = metrics["systems"][1];
-  nlohmann::json m = nlohmann::json::object();
-  for (const char* k :
-       {"fgd", "beat_align", "fdd", "dmss", "div_k", "foot_skate", "accel", "jerk"}) {
-    m[k] = {{"value", sys[k]["value"]}, {"ci95", sys[k]["ci95"]}};
-    if (sys[k].contains("ratio_to_real")) m[k]["ratio_to_real"] = sys[k]["ratio_to_real"];
-  }
-  done["metrics"] = m;
+  done["metrics"] = summary_metrics(sys);
   done["clips"] = sys["clips"];
+  done["interaction"] = summary_interaction(sys.value("interaction", nlohmann::json()));
+  if (sys.contains("constraints")) done["constraints"] = sys["constraints"];
+  // The real motion's rows, the same in every run: the report's reference lines.
+  const auto& real = metrics["systems"][0];
+  done["real"] = {{"metrics", summary_metrics(real)},
+                  {"interaction", summary_interaction(real.value("interaction", nlohmann::json()))},
+                  {"interaction_unrelated",
+                   summary_interaction(real.value("interaction_unrelated", nlohmann::json()))}};
   if (s.judge) {
     std::vector<std::string> jv = {exe, "judge"};
     jv.insert(jv.end(), cfg.begin(), cfg.end());

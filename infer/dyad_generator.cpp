@@ -219,7 +219,11 @@ GeneratedDyad DyadGenerator::generate(const FeatureMatrix& audio_a, const Featur
           // Partner canonical -> own canonical: R(yaw_q - yaw_p), R(-yaw_p) (s_q - s_p).
           c.partner_yaw = place[1 - p].yaw - place[p].yaw;
           c.partner_shift = place[p].direction_to_canonical(place[1 - p].shift - place[p].shift);
-          c.gaze_from = f0, c.gaze_to = f1, c.gaze_ease = ease;
+          // Several gaze signals in one window: their union.
+          const bool first = c.gaze_frames.empty();
+          c.gaze_from = first ? f0 : std::min(c.gaze_from, f0);
+          c.gaze_to = first ? f1 : std::max(c.gaze_to, f1);
+          c.gaze_ease = ease;
           for (int f = from; f < to; ++f) {
             c.gaze_frames.push_back(f);
             c.gaze_weights.push_back(constraint_weight(f, f0, f1, ease));

@@ -182,7 +182,8 @@ at::Tensor Projection::apply(const at::Tensor& feats_in,
         Vec3 d = other - fk.X(p, k, head_);
         if (d.norm() < 1e-6) continue;
         yaw_target[k] = yaw_of(d), pitch_target[k] = elevation_of(d);
-        w[k] = w_pitch[k] = i < c.gaze_weights.size() ? c.gaze_weights[i] : 1.0;
+        // Overlapping gaze signals: the strongest weight holds.
+        w[k] = w_pitch[k] = std::max(w[k], i < c.gaze_weights.size() ? c.gaze_weights[i] : 1.0);
       }
     }
     for (size_t i = 0; i < c.head_frames.size(); ++i) {
@@ -210,7 +211,10 @@ at::Tensor Projection::apply(const at::Tensor& feats_in,
           body[k] = c.gaze_to >= 1 && c.gaze_to <= K ? body[c.gaze_to - 1] : 0.0;
           continue;
         }
-        if (w[k] <= 0) continue;
+        if (w[k] <= 0) {  // between two gaze signals of the window: the turn holds
+          body[k] = k > 0 ? body[k - 1] : 0.0;
+          continue;
+        }
         const double u = std::min(1.0, double(k - c.gaze_from + 1) / ease);
         const double err = wrap(yaw_target[k] - yaw[k]);
         const double upper = turn_max_ > 0 ? turn_max_ * std::tanh(err / turn_max_) : err;

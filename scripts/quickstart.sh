@@ -3,15 +3,15 @@
 # nothing from outside: corpus (procedural motion, espeak-ng speech) -> preprocess -> train the
 # small model -> the FGD extractor -> a two-minute conversation generated with the director
 # (the offline `rules` director, or an LLM when agent.base_url is set in the config) -> the
-# test split generated (the generator alone and with the director) and evaluated ->
-# runs/quickstart/report.html.
+# test split generated six ways for the paper's comparison (experiments/paper_table.yaml) and
+# evaluated -> runs/quickstart/report.html.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh socialagent   # the tests and benchmarks are not needed here
 BIN="${BUILD_DIR:-build}/app/socialagent"
 CFG=configs/quickstart.yaml
 OUT=runs/quickstart
-step() { echo; echo "quickstart: [$1/8] $2"; }
+step() { echo; echo "quickstart: [$1/9] $2"; }
 start=$(date +%s)
 step 1 "synthetic corpus: 12 conversations of 60 s -> $OUT/corpus"
 "$BIN" dataset synthetic --out "$OUT/corpus" --sessions 12 --seconds 60 --seed 0
@@ -26,15 +26,28 @@ step 5 "a new two-minute conversation -> $OUT/demo"
 step 6 "generate it with the director -> $OUT/generated (BVH, signals.json, video.mp4)"
 "$BIN" generate --config "$CFG" --audio-a "$OUT/demo/s00_a.wav" --audio-b "$OUT/demo/s00_b.wav" \
   --transcript "$OUT/demo/s00_words.json" --out "$OUT/generated"
-step 7 "generate the test split (the generator alone, then directed) and evaluate both -> $OUT/eval/metrics.md"
-"$BIN" generate --config "$CFG" --split test --no-agent --set infer.video=false --out "$OUT/test/generator"
-"$BIN" generate --config "$CFG" --split test --set infer.video=false --out "$OUT/test/directed"
+step 7 "the paper's comparison on the test split -> $OUT/paper_table (report.md, paper_table.json)"
+# Six systems, each generating the test split as `generate --split test` does and evaluated:
+# the generator alone, w/o DCA, the director (rules; and through the OpenAI-compatible path,
+# scripted replies from a local server), tau 100/80/50%.
+python3 scripts/llm_server.py --replies experiments/llm_director_replies.json --port 18734 \
+  --port-file "$OUT/llm_server.port" &
+server=$!
+trap 'kill $server 2>/dev/null || true' EXIT
+for _ in $(seq 50); do [ -s "$OUT/llm_server.port" ] && break; sleep 0.1; done
+"$BIN" sweep --config experiments/paper_table.yaml --fresh
+kill $server 2>/dev/null || true
+step 8 "the generator alone and directed, side by side -> $OUT/eval/metrics.md"
+mkdir -p "$OUT/test"
+ln -sfn ../paper_table/runs/system=generator__seed=0/generated "$OUT/test/generator"
+ln -sfn ../paper_table/runs/system=director__seed=0/generated "$OUT/test/directed"
 "$BIN" evaluate --config "$CFG" --generated "$OUT/test/generator" --generated "$OUT/test/directed" \
   --out "$OUT/eval"
 cat "$OUT/eval/metrics.md" | sed -n '3,7p'
-step 8 "the report"
+step 9 "the report"
 "$BIN" report --generated "$OUT/generated" --metrics "$OUT/eval/metrics.json" \
   --curve "$OUT/training_curve.png" --transcript "$OUT/demo/s00_words.json" \
+  --paper-table "$OUT/paper_table/paper_table.json" \
   --title "Social Agent quickstart" --out "$OUT/report.html"
 echo
 echo "quickstart: done in $(( $(date +%s) - start )) s after the build."

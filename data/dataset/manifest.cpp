@@ -64,13 +64,14 @@ class ManifestReader {
  private:
   SessionEntry read_session(const YAML::Node& n, const std::string& key) {
     if (!n.IsMap()) fail(key, "expected a mapping");
-    only_keys(n, key, {"id", "people", "transcript", "states", "split"});
+    only_keys(n, key, {"id", "people", "transcript", "events", "states", "split"});
     SessionEntry s;
     s.id = text(n, "id", key, true);
     s.split = text(n, "split", key, false);
     if (!s.split.empty() && s.split != "train" && s.split != "val" && s.split != "test")
       fail(key + ".split", "expected train, val or test, got '" + s.split + "'");
     s.transcript = file(n, "transcript", key, false);
+    s.events = file(n, "events", key, false);
     s.states = file(n, "states", key, false);
     YAML::Node people = n["people"];
     if (!people || !people.IsSequence() || people.size() < 1 || people.size() > 2) {
@@ -169,6 +170,8 @@ void write_manifest(const std::string& path, const Manifest& m) {
     if (!s.transcript.empty()) {
       out << YAML::Key << "transcript" << YAML::Value << relative_to(s.transcript, dir);
     }
+    if (!s.events.empty())
+      out << YAML::Key << "events" << YAML::Value << relative_to(s.events, dir);
     if (!s.states.empty())
       out << YAML::Key << "states" << YAML::Value << relative_to(s.states, dir);
     if (!s.split.empty()) out << YAML::Key << "split" << YAML::Value << s.split;

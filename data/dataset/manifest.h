@@ -9,6 +9,7 @@
 //         - {bvh: s01_a.bvh, audio: s01_a.wav}
 //         - {bvh: s01_b.bvh, audio: s01_b.wav, audio_channel: 0, states: s01_b_states.csv}
 //       transcript: s01_words.json   # optional, word level
+//       events: s01_events.json      # optional, the interaction events (eval/interaction.h)
 //       states: s01_states.csv       # optional, for every person without its own
 //       split: test                  # optional: train | val | test (a release's own split;
 //                                    # then every session names one)
@@ -30,6 +31,7 @@ struct SessionEntry {
   std::string id;
   std::vector<PersonEntry> people;  // 1 or 2
   std::string transcript;
+  std::string events;  // the corpus's interaction events (JSON), optional
   std::string states;  // applies to people without their own
   std::string split;   // "" or train | val | test: the release's own split
 };

@@ -15,12 +15,17 @@
 #include "core/progress.h"
 #include "data/audio/audio_io.h"
 #include "data/dataset/manifest.h"
+#include "data/dataset/synthetic_motion.h"
 #include "data/motion/bvh.h"
 
 namespace sa {
 namespace {
 
-constexpr int kFps = 30;
+using synthetic::person_motion;
+using synthetic::PersonPlan;
+using synthetic::Stroke;
+
+using synthetic::kFps;
 constexpr int kRate = 16000;
 
 // Dialogue scripts (our own lines): speaker 0 = A, 1 = B.
@@ -119,116 +124,141 @@ struct TimedWord {
   bool backchannel;
 };
 
-// Smooth 0 -> 1 -> 0 bump over [t0, t0 + len] (raised cosine), evaluated at t.
-double bump(double t, double t0, double len) {
-  if (t < t0 || t > t0 + len) return 0.0;
-  return 0.5 - 0.5 * std::cos(2 * M_PI * (t - t0) / len);
-}
-
-Eigen::Quaterniond rxyz(double x_deg, double y_deg, double z_deg) {
-  const double k = M_PI / 180;
-  return Eigen::AngleAxisd(y_deg * k, Eigen::Vector3d::UnitY()) *
-         Eigen::AngleAxisd(x_deg * k, Eigen::Vector3d::UnitX()) *
-         Eigen::AngleAxisd(z_deg * k, Eigen::Vector3d::UnitZ());
-}
-
-struct PersonPlan {
-  std::vector<double> strokes;                     // gesture stroke starts (s)
-  std::vector<double> nods;                        // nod starts
-  std::vector<double> beats;                       // head beats
-  std::vector<std::pair<double, double>> glances;  // (start, yaw degrees)
-  double step_at = -1;                             // a step toward the partner and back
-  bool sit = false;
-  double pace_phase = -1;  // >= 0: pacing toward the partner and back all session (walk)
+struct LineSpan {
+  int speaker;
+  double start, end;
 };
 
-Motion person_motion(const Skeleton& s, const PersonPlan& plan, double seconds,
-                     double facing_yaw_deg, const Eigen::Vector3d& origin, uint64_t seed,
-                     std::vector<int>& states) {
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> u(0, 2 * M_PI);
-  const double ph1 = u(rng), ph2 = u(rng), ph3 = u(rng);
-  Motion m;
-  m.skeleton = s;
-  m.fps = kFps;
-  m.frames = static_cast<int>(std::lround(seconds * kFps));
-  const int J = s.size();
-  auto idx = [&](const char* n) { return s.find(n); };
-  const int spine = idx("Spine"), spine1 = idx("Spine1"), neck = idx("Neck"), head = idx("Head");
-  const int arm[2] = {idx("LeftArm"), idx("RightArm")},
-            fore[2] = {idx("LeftForeArm"), idx("RightForeArm")};
-  const int upleg[2] = {idx("LeftUpLeg"), idx("RightUpLeg")},
-            leg[2] = {idx("LeftLeg"), idx("RightLeg")};
-  const Eigen::Vector3d forward(std::sin(facing_yaw_deg * M_PI / 180), 0,
-                                std::cos(facing_yaw_deg * M_PI / 180));
-  states.assign(m.frames, plan.sit ? 2 : 0);
-  for (int f = 0; f < m.frames; ++f) {
-    const double t = double(f) / kFps;
-    std::vector<Eigen::Quaterniond> r(J, Eigen::Quaterniond::Identity());
-    // Idle: breathing and sway in the spine, a slow head drift.
-    double breathe = 1.5 * std::sin(2 * M_PI * 0.25 * t + ph1);
-    double sway = 2.0 * std::sin(2 * M_PI * 0.13 * t + ph2);
-    r[spine] = rxyz(breathe, 0, sway);
-    r[spine1] = rxyz(0.5 * breathe, 1.5 * std::sin(2 * M_PI * 0.09 * t + ph3), 0);
-    double head_pitch = 0, head_yaw = 3 * std::sin(2 * M_PI * 0.07 * t + ph1);
-    for (double n : plan.nods)
-      head_pitch += 10 * std::sin(2 * M_PI * 2.0 * std::max(0.0, t - n)) * bump(t, n, 1.0);
-    for (double b : plan.beats) head_pitch += 4 * bump(t, b, 0.3);
-    for (auto [g, yaw] : plan.glances) head_yaw += yaw * bump(t, g, 1.2);
-    r[neck] = rxyz(0.4 * head_pitch, 0.4 * head_yaw, 0);
-    r[head] = rxyz(0.6 * head_pitch, 0.6 * head_yaw, 0);
-    // Arms: a slight bend at rest, gesture strokes alternating hands.
-    double raise[2] = {0, 0};
-    for (size_t k = 0; k < plan.strokes.size(); ++k) raise[k % 2] += bump(t, plan.strokes[k], 0.9);
-    for (int h = 0; h < 2; ++h) {
-      double a = std::min(1.0, raise[h]);
-      r[arm[h]] = rxyz(-5 - 40 * a, 0, (h ? -1 : 1) * (4 + 6 * a));
-      r[fore[h]] = rxyz(-15 - 55 * a, 0, 0);
-    }
-    Eigen::Vector3d root = origin + Eigen::Vector3d(0, s.offsets[0].y(), 0);
-    if (plan.sit) {
-      root.y() -= 0.45;
-      for (int h = 0; h < 2; ++h) r[upleg[h]] = rxyz(-90, 0, 0), r[leg[h]] = rxyz(90, 0, 0);
-    } else if (plan.pace_phase >= 0) {
-      // A 3 s cycle: 0.3 m toward the partner over 1 s, a 0.5 s pause, back over 1 s, a pause.
-      const double c = std::fmod(t + plan.pace_phase, 3.0);
-      auto ease = [](double x) { return x * x * (3 - 2 * x); };
-      double along = c < 1 ? ease(c) : c < 1.5 ? 1.0 : c < 2.5 ? 1 - ease(c - 1.5) : 0.0;
-      root += 0.3 * along * forward;
-      const bool moving = c < 1 || (c >= 1.5 && c < 2.5);
-      if (moving) {
-        double ph = 2 * M_PI * (c < 1 ? c : c - 1.5);
-        for (int h = 0; h < 2; ++h) {
-          double sgn = h ? -1 : 1;
-          r[upleg[h]] = rxyz(-20 * sgn * std::sin(ph), 0, 0);
-          r[leg[h]] = rxyz(15 * std::max(0.0, sgn * std::sin(ph)), 0, 0);
-        }
-        states[f] = 1;
-      }
-    } else if (plan.step_at >= 0) {
-      // 0.25 m toward the partner over 1 s, back 3 s later; legs swing while moving.
-      double out = std::clamp(t - plan.step_at, 0.0, 1.0),
-             back = std::clamp(t - plan.step_at - 3.0, 0.0, 1.0);
-      double ease = [](double x) { return x * x * (3 - 2 * x); }(out) -
-                    [](double x) { return x * x * (3 - 2 * x); }(back);
-      root += 0.25 * ease * forward;
-      bool moving = (t > plan.step_at && t < plan.step_at + 1) ||
-                    (t > plan.step_at + 3 && t < plan.step_at + 4);
-      if (moving) {
-        double ph = 2 * M_PI * 1.0 * (t - plan.step_at);
-        for (int h = 0; h < 2; ++h) {
-          double sgn = h ? -1 : 1;
-          r[upleg[h]] = rxyz(-20 * sgn * std::sin(ph), 0, 0);
-          r[leg[h]] = rxyz(15 * std::max(0.0, sgn * std::sin(ph)), 0, 0);
-        }
-        states[f] = 1;
-      }
-    }
-    r[0] = rxyz(0, facing_yaw_deg, 0);
-    m.root_positions.push_back(root);
-    for (int j = 0; j < J; ++j) m.rotations.push_back(r[j].normalized());
+// Where the two people stand: a formation per session (by index, so that every motion state
+// meets every formation and the quickstart's stratified test split holds all three), A at the
+// origin facing +Z.
+struct Layout {
+  std::string formation;
+  Eigen::Vector3d at[2];
+  double yaw_deg[2];
+  double bearing_deg[2];  // the partner's direction from each body's forward (+: to the left)
+  bool mirroring = false;
+};
+
+Layout layout_of(int session, double distance) {
+  // Per session of twelve: standing s0 s2 s4 s6 s8 s10, walking s1 s5 s9, sitting s3 s7 s11.
+  static const char kFormation[] = "FFSLLSSSFLLF";  // F face to face, L L-shaped, S side by side
+  static const bool kMirror[] = {false, true,  false, true,  true,  false,
+                                 true,  false, true,  false, false, true};
+  Layout l;
+  const char f = kFormation[session % 12];
+  l.mirroring = kMirror[session % 12];
+  l.at[0] = Eigen::Vector3d::Zero();
+  l.yaw_deg[0] = 0;
+  if (f == 'F') {
+    l.formation = "face_to_face";
+    l.at[1] = Eigen::Vector3d(0, 0, distance);
+    l.yaw_deg[1] = 180;
+  } else if (f == 'L') {
+    l.formation = "l_shaped";  // B ahead on A's left, facing across A's front
+    l.at[1] = Eigen::Vector3d(distance / std::sqrt(2.0), 0, distance / std::sqrt(2.0));
+    l.yaw_deg[1] = -90;
+  } else {
+    l.formation = "side_by_side";  // B on A's left, both facing +Z
+    l.at[1] = Eigen::Vector3d(distance, 0, 0);
+    l.yaw_deg[1] = 0;
   }
-  return m;
+  for (int p = 0; p < 2; ++p) {
+    const Eigen::Vector3d d = l.at[1 - p] - l.at[p];
+    l.bearing_deg[p] = std::remainder(std::atan2(d.x(), d.z()) * 180 / M_PI - l.yaw_deg[p], 360.0);
+  }
+  return l;
+}
+
+// Both people's behaviour from the words and the layout, and the interaction events that
+// result (the corpus's ground truth, eval/README.md "Interaction"): the listener turns toward
+// the speaker 0.3-0.7 s after each line starts (gaze), nods at their own backchannels, at the
+// speaker's affirming words and at some line ends (nod), and in mirroring sessions repeats the
+// speaker's strokes with the other hand 1-3 s later (mirror); the speaker glances away at some
+// line starts (turn).
+nlohmann::json plan_session(int session, const std::vector<TimedWord>& words,
+                            const std::vector<LineSpan>& lines, const Layout& layout,
+                            double seconds, std::mt19937_64& rng, PersonPlan plan[2]) {
+  std::uniform_real_distribution<double> u(0, 1);
+  nlohmann::json ev = nlohmann::json::array();
+  const char* who[2] = {"a", "b"};
+  auto event = [&](const char* type, int p, double start, double end) -> nlohmann::json& {
+    ev.push_back({{"type", type}, {"person", who[p]}, {"start", start}, {"end", end}});
+    return ev.back();
+  };
+  auto nod = [&](int p, double at, const char* cue) {
+    for (double n : plan[p].nods)
+      if (std::abs(n - at) < 1.0) return;  // one nod per second at most
+    plan[p].nods.push_back(at);
+    event("nod", p, at, at + 1.0)["cue"] = cue;
+  };
+  int stroke_count[2] = {0, 0};
+  double last_stroke[2] = {-9, -9};
+  for (const TimedWord& w : words) {
+    const int p = w.speaker;
+    if (w.backchannel) {
+      nod(p, w.start, "backchannel");
+      continue;
+    }
+    if (w.word.size() >= 5 && w.start - last_stroke[p] > 0.8) {
+      plan[p].strokes.push_back({std::max(0.0, w.start - 0.3), stroke_count[p]++ % 2, 1.0});
+      last_stroke[p] = w.start;
+    } else {
+      plan[p].beats.push_back(w.start);
+    }
+    if (affirming(w.word)) nod(1 - p, w.start + 0.2, "affirming");
+  }
+  for (size_t i = 0; i < lines.size(); ++i) {
+    const LineSpan& l = lines[i];
+    const int listener = 1 - l.speaker;
+    const double from = l.start + 0.3 + 0.4 * u(rng);
+    plan[listener].attending.push_back({from, l.end + 0.3});
+    event("gaze", listener, from, l.end + 0.3);
+    if (u(rng) < 0.5) nod(listener, l.end + 0.1, "phrase_end");
+    if (i > 0 && lines[i - 1].speaker != l.speaker && u(rng) < 0.35) {  // a glance away
+      const double yaw = u(rng) < 0.5 ? 20.0 : -20.0;
+      plan[l.speaker].glances.push_back({l.start, yaw});
+      event("turn", l.speaker, l.start, l.start + 1.2)["yaw_deg"] = yaw;
+    }
+  }
+  if (layout.mirroring) {
+    const double lag = 1.0 + 2.0 * u(rng);
+    for (int p = 0; p < 2; ++p) {
+      for (const Stroke& k : std::vector<Stroke>(plan[p].strokes)) {
+        if (k.amplitude < 1.0) continue;  // a mirror of a mirror
+        const double at = k.start + lag;
+        bool speaking = false;  // the partner mirrors only while listening
+        for (const TimedWord& w : words)
+          speaking = speaking ||
+                     (w.speaker == 1 - p && !w.backchannel && w.end > at && w.start < at + 0.9);
+        if (speaking || at + 0.9 > seconds) continue;
+        plan[1 - p].strokes.push_back({at, 1 - k.hand, 0.6});
+        auto& e = event("mirror", 1 - p, at, at + 0.9);
+        e["lag_s"] = lag;
+        e["of"] = k.start;
+      }
+    }
+  }
+  const bool sit = session % 4 == 3, pace = session % 4 == 1;
+  for (int p = 0; p < 2; ++p) {
+    plan[p].sit = sit;
+    plan[p].partner_bearing_deg = layout.bearing_deg[p];
+    if (pace) plan[p].pace_phase = 3 * u(rng);
+    if (!sit && !pace && u(rng) < 0.5 && seconds > 12) plan[p].step_at = 3 + u(rng) * (seconds - 9);
+  }
+  std::sort(ev.begin(), ev.end(), [](const nlohmann::json& a, const nlohmann::json& b) {
+    return a["start"].get<double>() < b["start"].get<double>();
+  });
+  nlohmann::json people = nlohmann::json::object();
+  for (int p = 0; p < 2; ++p)
+    people[who[p]] = {{"x", layout.at[p].x()},
+                      {"z", layout.at[p].z()},
+                      {"yaw_deg", layout.yaw_deg[p]},
+                      {"partner_bearing_deg", layout.bearing_deg[p]}};
+  return {{"formation", layout.formation},
+          {"mirroring", layout.mirroring},
+          {"people", people},
+          {"events", ev}};
 }
 
 void write_states(const std::string& path, const std::vector<int>& states) {
@@ -297,6 +327,7 @@ std::string write_synthetic_corpus(const std::string& dir, const SyntheticOption
     std::vector<float> track[2] = {std::vector<float>(total, 0.0f),
                                    std::vector<float>(total, 0.0f)};
     std::vector<TimedWord> words;
+    std::vector<LineSpan> lines;
     double t = 0.6;
     for (size_t li = 0; t < o.seconds - 1.0; ++li) {
       const Line& line = script[li % script.size()];
@@ -311,6 +342,7 @@ std::string write_synthetic_corpus(const std::string& dir, const SyntheticOption
         words.push_back({p, w, t, t + double(audio.size()) / kRate, false});
         t += double(audio.size()) / kRate + 0.05;
       }
+      if (t > line_start) lines.push_back({p, line_start, t - 0.05});
       // The listener's backchannel in the middle of a long line.
       if (ws.size() >= 7 && u(rng) < 0.6) {
         const char* bc = kBackchannels[static_cast<int>(u(rng) * 4) % 4];
@@ -326,42 +358,15 @@ std::string write_synthetic_corpus(const std::string& dir, const SyntheticOption
     }
     std::sort(words.begin(), words.end(),
               [](const auto& a, const auto& b) { return a.start < b.start; });
-    // Behaviour plans from the words.
+    const Layout layout = layout_of(si, o.distance);
     PersonPlan plan[2];
-    double last_stroke[2] = {-9, -9};
-    for (const TimedWord& w : words) {
-      const int p = w.speaker;
-      if (w.backchannel) {
-        plan[p].nods.push_back(w.start);
-        continue;
-      }
-      if (w.word.size() >= 5 && w.start - last_stroke[p] > 0.8) {
-        plan[p].strokes.push_back(std::max(0.0, w.start - 0.3));
-        last_stroke[p] = w.start;
-      } else {
-        plan[p].beats.push_back(w.start);
-      }
-      if (affirming(w.word)) plan[1 - p].nods.push_back(w.start + 0.2);
-    }
-    for (size_t i = 1; i < words.size(); ++i) {  // a glance away at some line starts
-      if (words[i].speaker != words[i - 1].speaker && !words[i].backchannel && u(rng) < 0.35)
-        plan[words[i].speaker].glances.push_back({words[i].start, u(rng) < 0.5 ? 20.0 : -20.0});
-    }
-    const bool sit = si % 4 == 3, pace = si % 4 == 1;
-    for (int p = 0; p < 2; ++p) {
-      plan[p].sit = sit;
-      if (pace) plan[p].pace_phase = 3 * u(rng);
-      if (!sit && !pace && u(rng) < 0.5 && o.seconds > 12)
-        plan[p].step_at = 3 + u(rng) * (o.seconds - 9);
-    }
-    // A at the origin facing +Z, B in front facing back.
+    nlohmann::json events = plan_session(si, words, lines, layout, o.seconds, rng, plan);
     const std::string id = fmt::format("s{:02}", si);
     SessionEntry entry;
     entry.id = id;
     for (int p = 0; p < 2; ++p) {
       std::vector<int> states;
-      Motion m = person_motion(skeleton, plan[p], o.seconds, p ? 180.0 : 0.0,
-                               p ? Eigen::Vector3d(0, 0, o.distance) : Eigen::Vector3d::Zero(),
+      Motion m = person_motion(skeleton, plan[p], o.seconds, layout.yaw_deg[p], layout.at[p],
                                o.seed * 7919 + si * 2 + p, states);
       const char* who = p ? "b" : "a";
       const std::string base = fmt::format("{}/{}_{}", dir, id, who);
@@ -377,6 +382,8 @@ std::string write_synthetic_corpus(const std::string& dir, const SyntheticOption
       pe.states = base + "_states.csv";
       entry.people.push_back(pe);
     }
+    entry.events = fmt::format("{}/{}_events.json", dir, id);
+    write_file_atomic(entry.events, events.dump(1) + "\n");
     nlohmann::json wj = nlohmann::json::array();
     for (const TimedWord& w : words)
       wj.push_back({{"speaker", w.speaker ? "b" : "a"},

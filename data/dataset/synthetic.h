@@ -3,15 +3,21 @@
 // and their speech, spoken word by word by espeak-ng in two voices from dialogue scripts, so
 // every word's timestamps are known exactly. Per session: sNN_a.bvh, sNN_b.bvh (30 fps,
 // metres), sNN_a.wav, sNN_b.wav (16 kHz, each person's own voice), sNN_a_states.csv,
-// sNN_b_states.csv, sNN_words.json (word level), and one manifest.yaml for all.
+// sNN_b_states.csv, sNN_words.json (word level), sNN_events.json, and one manifest.yaml for all.
 //
 // Motion: idle sway and breathing in the spine; the speaker's beat gestures (a forward arm
 // raise with an elbow bend, alternating hands) on content words; small head beats while
-// speaking and a glance away at some line starts; the listener faces the speaker, nods at
-// affirming words and with their own backchannels ("mhm", "yeah"); in some sessions one
-// person steps toward the other and back (state walk); every fourth session both sit, and in
-// every fourth (the second of each four) both pace toward each other and back all session
-// (mostly walk), so a stratified split finds standing, sitting and walking sessions.
+// speaking. The two people respond to each other, and every response is written as an event
+// with its times (sNN_events.json, the manifest's `events`): the listener turns the chest, neck
+// and head toward the speaker 0.3-0.7 s after each line starts (gaze), nods at their own
+// backchannels ("mhm", "yeah"), at the speaker's affirming words and at some line ends (nod),
+// and in some sessions repeats the speaker's gestures with the other hand 1-3 s later
+// (mirror); the new speaker glances away at some turn changes (turn). Formations: face to face,
+// L-shaped and side by side (the partner 0, 45 or 90 degrees off each body's forward; a speaker
+// looks 45% of the way toward the partner, a listener 85%). In some sessions one person steps
+// forward and back (state walk); every fourth session both sit, and in every fourth (the second
+// of each four) both pace forward and back all session (mostly walk), so a stratified split
+// finds standing, sitting and walking sessions, each in more than one formation.
 #pragma once
 
 #include <cstdint>

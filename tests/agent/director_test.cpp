@@ -67,17 +67,22 @@ TEST(Director, RulesRunGivesSignalsInferReadsBack) {
   EXPECT_DOUBLE_EQ(set.layout.distance_m, 0.85);
   EXPECT_EQ(set.posture[0], "sit");  // "coffee" seats them
   EXPECT_EQ(j["scene"]["context"]["closeness"], "friendly");
-  // Round 0: A speaks most; B looks at A from A's first word for a long gaze, nods at "really"
-  // and mirrors the emphatic "really" (close partners).
-  bool gaze = false, nod = false, imitate = false;
+  // Round 0: A speaks most; B looks at A from A's first word to the end of A's line (2.95 s)
+  // and 0.3 s more, longer than a long gaze (2.15 s); A looks at B through B's short reply
+  // (3.4-4.75 s: the long gaze's 2.15 s); B nods at "really" and mirrors the emphatic "really"
+  // (close partners).
+  bool gaze = false, back = false, nod = false, imitate = false;
   for (const Signal& s : set.signals) {
     if (s.start_s >= 5.0) continue;
     gaze |= s.type == SignalType::kGaze && s.person == 1 && std::abs(s.start_s - 0.2) < 1e-9 &&
+            std::abs(s.duration_s - 3.05) < 1e-9;
+    back |= s.type == SignalType::kGaze && s.person == 0 && std::abs(s.start_s - 3.4) < 1e-9 &&
             s.duration_s == 2.15;
     nod |= s.type == SignalType::kNod && s.person == 1 && std::abs(s.start_s - 1.25) < 1e-9;
     imitate |= s.type == SignalType::kImitate && s.person == 1;
   }
   EXPECT_TRUE(gaze);
+  EXPECT_TRUE(back);
   EXPECT_TRUE(nod);
   EXPECT_TRUE(imitate);
   // Deterministic: a second run writes the same file.

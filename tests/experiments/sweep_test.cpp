@@ -85,7 +85,10 @@ TEST(Sweep, ResumesAfterAKillAndReproducesItsReport) {
       "run,infer.tau,seed,clips,fgd,fgd_lo,fgd_hi,beat_align,beat_align_lo,beat_align_hi,fdd,fdd_"
       "lo,"
       "fdd_hi,dmss,dmss_lo,dmss_hi,div_k,div_k_lo,div_k_hi,foot_skate,foot_skate_lo,foot_skate_hi,"
-      "accel,accel_lo,accel_hi,jerk,jerk_lo,jerk_hi,accel_ratio_to_real,jerk_ratio_to_real");
+      "accel,accel_lo,accel_hi,jerk,jerk_lo,jerk_hi,accel_ratio_to_real,jerk_ratio_to_real,"
+      "gaze_at_partner,gaze_at_partner_lo,gaze_at_partner_hi,nod_rate_per_min,nod_rate_per_min_"
+      "lo,nod_rate_per_min_hi,nods_while_listening,nods_while_listening_lo,nods_while_listening_"
+      "hi,nod_recall,nod_recall_lo,nod_recall_hi,imitation,imitation_lo,imitation_hi");
   EXPECT_NE(csv.find("\ninfer.tau=0.8__seed=0,0.8,0,"), std::string::npos) << csv;
   std::string md = test::read_text(dir / "sweep/report.md");
   EXPECT_NE(md.find("| infer.tau = 0.5 |"), std::string::npos) << md;
@@ -121,6 +124,63 @@ TEST(Sweep, ResumesAfterAKillAndReproducesItsReport) {
   EXPECT_EQ(checkpoint_of("diffusion.prediction=x0__infer.ddim_steps=6__seed=0"), x0);
   EXPECT_EQ(checkpoint_of("diffusion.prediction=eps__infer.ddim_steps=4__seed=0"),
             c.run.dir + "/checkpoints/last.pt");
+  // The paper's table: the generator alone and the director through the OpenAI-compatible
+  // path, its replies scripted by the project's server on 127.0.0.1. Each row is what
+  // `generate --split test` and `evaluate` give for the same settings, to the last digit.
+  pid_t server = fork();
+  if (server == 0) {
+    int fd = ::open((dir / "server.log").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    dup2(fd, 1), dup2(fd, 2);
+    const std::string script = std::string(SA_SOURCE_DIR) + "/scripts/llm_server.py",
+                      replies =
+                          std::string(SA_SOURCE_DIR) + "/experiments/llm_director_replies.json";
+    execlp("python3", "python3", script.c_str(), "--replies", replies.c_str(), "--port-file",
+           (dir / "port").c_str(), nullptr);
+    _exit(127);
+  }
+  deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  while (!fs::exists(dir / "port") && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  ASSERT_TRUE(fs::exists(dir / "port")) << test::read_text(dir / "server.log");
+  const std::string port = test::read_text(dir / "port").substr(0, 5);
+  test::write_text(dir / "paper.yaml",
+                   "sweep:\n  name: paper\n  config: base.yaml\n  out: " + (dir / "paper") +
+                       "\n  set: [infer.video=false]\n  axes:\n    - name: system\n"
+                       "      variants:\n        generator: [agent.enabled=false]\n"
+                       "        director (LLM): [agent.backend=openai, "
+                       "\"agent.base_url=http://127.0.0.1:" +
+                       std::to_string(std::stoi(port)) + "/v1\", agent.cache=false]\n");
+  r = test::run_shell(test::cli() + " sweep --config " + (dir / "paper.yaml"));
+  kill(server, SIGTERM);
+  waitpid(server, nullptr, 0);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  auto done_of = [&](const std::string& run) {
+    return nlohmann::json::parse(test::read_text(dir / ("paper/runs/" + run + "/done.json")));
+  };
+  const auto llm = done_of("system=director__LLM___seed=0");
+  EXPECT_EQ(llm["provenance"]["llm_backend"], "openai");
+  EXPECT_GT(llm["provenance"]["llm_calls"].get<long>(), 5);
+  EXPECT_TRUE(llm["constraints"]["gaze"]["frames"].get<int64_t>() > 0) << llm.dump();
+  r = test::run_shell(test::cli() + " generate --config " + (dir / "base.yaml") +
+                      " --split test --no-agent --set infer.video=false --out " +
+                      (dir / "by_hand/generator") + " && " + test::cli() + " evaluate --config " +
+                      (dir / "base.yaml") + " --generated " + (dir / "by_hand/generator") +
+                      " --out " + (dir / "by_hand/eval"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto by_hand =
+      nlohmann::json::parse(test::read_text(dir / "by_hand/eval/metrics.json"))["systems"][1];
+  const auto gen = done_of("system=generator__seed=0");
+  for (const char* k : {"fgd", "beat_align", "jerk"})
+    EXPECT_EQ(gen["metrics"][k]["value"].get<double>(), by_hand[k]["value"].get<double>()) << k;
+  EXPECT_EQ(gen["interaction"]["gaze_at_partner"]["value"],
+            by_hand["interaction"]["gaze_at_partner"]["value"]);
+  const auto table = nlohmann::json::parse(test::read_text(dir / "paper/paper_table.json"));
+  ASSERT_EQ(table["rows"].size(), 4u);  // real, unrelated pairs, the two runs
+  EXPECT_EQ(table["rows"][0][0], "real");
+  EXPECT_EQ(table["rows"][1][0], "real (unrelated pairs)");
+  EXPECT_EQ(table["rows"][3][0], "director (LLM)");
+  md = test::read_text(dir / "paper/report.md");
+  EXPECT_NE(md.find("## The paper's comparison"), std::string::npos) << md;
   // A typo in an axis key fails before any work, naming the key.
   test::write_text(
       dir / "bad.yaml",

@@ -1,0 +1,319 @@
+#include "eval/interaction.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <fstream>
+#include <random>
+
+#include "core/errors.h"
+#include "data/motion/motion_ops.h"
+
+namespace sa::eval {
+namespace {
+
+Eigen::Vector3d joint_at(const std::vector<Eigen::Vector3d>& w, int joints, int f, int j) {
+  return w[static_cast<size_t>(f) * joints + j];
+}
+
+// Per frame, the mean speed (m/s) of the upper-body joints relative to the root: gestures and
+// posture without the walking.
+Eigen::VectorXd upper_body_speed(const std::vector<Eigen::Vector3d>& w, int joints, int frames,
+                                 const JointSets& js, double fps) {
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(std::max(0, frames - 1));
+  if (js.upper.empty()) return x;
+  for (int f = 0; f + 1 < frames; ++f) {
+    double s = 0;
+    for (int j : js.upper) {
+      const Eigen::Vector3d a = joint_at(w, joints, f, j) - joint_at(w, joints, f, js.root);
+      const Eigen::Vector3d b = joint_at(w, joints, f + 1, j) - joint_at(w, joints, f + 1, js.root);
+      s += (b - a).norm();
+    }
+    x[f] = s * fps / js.upper.size();
+  }
+  return x;
+}
+
+}  // namespace
+
+double horizontal_angle(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return std::abs(std::remainder(std::atan2(-a.z(), a.x()) - std::atan2(-b.z(), b.x()), 2 * M_PI));
+}
+
+std::vector<uint8_t> talking_frames(const std::vector<TimedSpan>& words, int speaker, int frames,
+                                    double fps, double gap_s) {
+  std::vector<uint8_t> out(std::max(0, frames), 0);
+  double run_start = -1, run_end = -1;
+  auto mark = [&](double from, double to) {
+    const int a = std::max(0, static_cast<int>(std::floor(from * fps)));
+    const int b = std::min(frames, static_cast<int>(std::ceil(to * fps)));
+    for (int f = a; f < b; ++f) out[f] = 1;
+  };
+  std::vector<TimedSpan> own;
+  for (const TimedSpan& w : words)
+    if (w.speaker == speaker) own.push_back(w);
+  std::sort(own.begin(), own.end(), [](auto& x, auto& y) { return x.start < y.start; });
+  for (const TimedSpan& w : own) {
+    if (run_end >= 0 && w.start - run_end < gap_s) {
+      run_end = std::max(run_end, w.end);
+      continue;
+    }
+    if (run_end >= 0) mark(run_start, run_end);
+    run_start = w.start, run_end = w.end;
+  }
+  if (run_end >= 0) mark(run_start, run_end);
+  return out;
+}
+
+std::vector<double> detect_nods(const std::vector<double>& pitch_deg, double fps,
+                                const InteractionOptions& o) {
+  const int n = static_cast<int>(pitch_deg.size());
+  // A 0.1 s moving average against frame-to-frame noise.
+  const int r = std::max(0, static_cast<int>(std::lround(0.05 * fps)));
+  std::vector<double> h(n);
+  for (int f = 0; f < n; ++f) {
+    double s = 0;
+    int c = 0;
+    for (int k = std::max(0, f - r); k <= std::min(n - 1, f + r); ++k) s += pitch_deg[k], ++c;
+    h[f] = s / c;
+  }
+  const int half_max = static_cast<int>(std::lround(fps / (2 * o.nod_min_hz)));
+  const int half_min = std::max(1, static_cast<int>(std::lround(fps / (2 * o.nod_max_hz))));
+  std::vector<double> out;
+  double last_dip = -1e9;
+  for (int f = 1; f + 1 < n; ++f) {
+    if (!(h[f] >= h[f - 1] && h[f] > h[f + 1])) continue;  // the head at its lowest
+    // The highest points (smallest pitch) within half a slow cycle on either side.
+    int before = f, after = f;
+    for (int k = std::max(0, f - half_max); k < f; ++k)
+      if (h[k] < h[before]) before = k;
+    for (int k = f + 1; k <= std::min(n - 1, f + half_max); ++k)
+      if (h[k] < h[after]) after = k;
+    if (h[f] - h[before] < o.nod_min_deg || h[f] - h[after] < o.nod_min_deg) continue;
+    if (f - before < half_min || after - f < half_min) continue;
+    const double t = f / fps;
+    if (t - last_dip >= 1.0 / o.nod_min_hz) out.push_back(before / fps);
+    last_dip = t;
+  }
+  return out;
+}
+
+double correlation(const Eigen::VectorXd& a, int64_t from_a, const Eigen::VectorXd& b,
+                   int64_t from_b, int64_t n) {
+  if (n < 2 || from_a < 0 || from_b < 0 || from_a + n > a.size() || from_b + n > b.size())
+    return 0.0;
+  const Eigen::ArrayXd x = a.segment(from_a, n).array() - a.segment(from_a, n).mean();
+  const Eigen::ArrayXd y = b.segment(from_b, n).array() - b.segment(from_b, n).mean();
+  const double d = std::sqrt((x * x).sum() * (y * y).sum());
+  return d > 1e-12 ? (x * y).sum() / d : 0.0;
+}
+
+std::vector<InteractionClip> interaction_clips(const InteractionInput& in, const JointSets& js,
+                                               const Eigen::Vector3d& forward_local,
+                                               int clip_frames, const InteractionOptions& o) {
+  const Motion& m0 = *in.motion[0];
+  const double fps = m0.fps;
+  const int frames = std::min(in.motion[0]->frames, in.motion[1]->frames);
+  const int K = clip_frames;
+  std::vector<Eigen::Vector3d> pos[2];
+  std::vector<Eigen::Quaterniond> rot[2];
+  int J[2];
+  std::vector<double> angle[2], pitch[2], nods[2];
+  Eigen::VectorXd speed[2];
+  for (int p = 0; p < 2; ++p) {
+    pos[p] = world_positions(*in.motion[p]);
+    rot[p] = world_rotations(*in.motion[p]);
+    J[p] = in.motion[p]->joints();
+  }
+  for (int p = 0; p < 2; ++p) {
+    for (int f = 0; f < frames; ++f) {
+      const Eigen::Vector3d facing = rot[p][size_t(f) * J[p] + js.head] * forward_local;
+      const Eigen::Vector3d to =
+          joint_at(pos[1 - p], J[1 - p], f, js.head) - joint_at(pos[p], J[p], f, js.head);
+      angle[p].push_back(horizontal_angle(facing, to) * 180 / M_PI);
+      pitch[p].push_back(-std::asin(std::clamp(facing.normalized().y(), -1.0, 1.0)) * 180 / M_PI);
+    }
+    nods[p] = detect_nods(pitch[p], fps, o);
+    speed[p] = upper_body_speed(pos[p], J[p], frames, js, fps);
+  }
+  auto talking = [&](int p, int f) {
+    return f >= 0 && f < static_cast<int>(in.talking[p].size()) && in.talking[p][f];
+  };
+  // Imitation: the session's lag, the one at which the clips' correlations are highest on
+  // average (either person leading).
+  const int lag_lo = static_cast<int>(std::lround(o.imitation_min_lag_s * fps)),
+            lag_hi = static_cast<int>(std::lround(o.imitation_max_lag_s * fps));
+  const int64_t n_speed = speed[0].size();
+  int best_lag = 0;
+  double best = -2;
+  for (int sign : {1, -1}) {
+    for (int l = lag_lo; l <= lag_hi; ++l) {
+      const int lag = sign * l;
+      double sum = 0;
+      int count = 0;
+      for (int s = 0; s + K <= frames; s += K) {
+        if (s + lag < 0 || s + lag + K - 1 > n_speed) continue;
+        sum += correlation(speed[0], s, speed[1], s + lag, std::min<int64_t>(K - 1, n_speed - s));
+        ++count;
+      }
+      if (count && sum / count > best) best = sum / count, best_lag = lag;
+    }
+  }
+  std::vector<InteractionClip> out;
+  for (int s = 0; s + K <= frames; s += K) {
+    InteractionClip c;
+    c.id = in.id + ":" + std::to_string(s);
+    int64_t listening = 0, hits = 0;
+    double angle_sum = 0;
+    for (int p = 0; p < 2; ++p) {
+      for (int f = s; f < s + K; ++f) {
+        if (!talking(1 - p, f) || talking(p, f)) continue;
+        ++listening;
+        hits += angle[p][f] <= o.gaze_within_deg;
+        angle_sum += angle[p][f];
+      }
+    }
+    if (listening) c.gaze = double(hits) / listening, c.gaze_angle = angle_sum / listening;
+    int n_nods = 0, while_listening = 0, events = 0, matched = 0;
+    for (int p = 0; p < 2; ++p) {
+      for (double t : nods[p]) {
+        if (t < s / fps || t >= (s + K) / fps) continue;
+        ++n_nods;
+        bool partner = false;
+        const int a = static_cast<int>(std::floor((t - o.nod_listen_before_s) * fps)),
+                  b = static_cast<int>(std::ceil((t + o.nod_listen_after_s) * fps));
+        for (int f = a; f <= b && !partner; ++f) partner = talking(1 - p, f);
+        while_listening += partner;
+      }
+      for (double e : in.nod_events[p]) {
+        if (e < s / fps || e >= (s + K) / fps) continue;
+        ++events;
+        bool hit = false;
+        for (double t : nods[p]) hit = hit || std::abs(t - e) <= o.nod_match_s;
+        matched += hit;
+      }
+    }
+    c.nod_rate = n_nods / 2.0 / (K / fps / 60.0);
+    if (n_nods) c.nods_listening = double(while_listening) / n_nods;
+    if (in.has_events && events) c.nod_recall = double(matched) / events;
+    if (best > -2 && s + best_lag >= 0 && s + best_lag + K - 1 <= n_speed) {
+      c.imitation =
+          correlation(speed[0], s, speed[1], s + best_lag, std::min<int64_t>(K - 1, n_speed - s));
+      c.imitation_lag_s = best_lag / fps;
+    }
+    out.push_back(c);
+  }
+  return out;
+}
+
+nlohmann::json interaction_score(const std::vector<InteractionClip>& clips, int draws,
+                                 uint64_t seed) {
+  nlohmann::json j;
+  auto add = [&](const char* name, double InteractionClip::*field) {
+    std::vector<double> v;
+    nlohmann::json per = nlohmann::json::array();
+    for (const InteractionClip& c : clips) {
+      const double x = c.*field;
+      per.push_back(std::isnan(x) ? nlohmann::json() : nlohmann::json(x));
+      if (!std::isnan(x)) v.push_back(x);
+    }
+    nlohmann::json e = {{"clips", v.size()}, {"per_clip", per}};
+    if (v.empty()) {
+      e["value"] = nullptr;
+      e["ci95"] = nullptr;
+      j[name] = e;
+      return;
+    }
+    double mean = 0;
+    for (double x : v) mean += x / v.size();
+    e["value"] = mean;
+    std::mt19937_64 rng(seed);
+    std::uniform_int_distribution<size_t> pick(0, v.size() - 1);
+    std::vector<double> boot;
+    for (int b = 0; b < draws; ++b) {
+      double s = 0;
+      for (size_t k = 0; k < v.size(); ++k) s += v[pick(rng)];
+      boot.push_back(s / v.size());
+    }
+    std::sort(boot.begin(), boot.end());
+    auto at = [&](double q) {
+      return boot[std::min(boot.size() - 1, static_cast<size_t>(q * (boot.size() - 1) + 0.5))];
+    };
+    e["ci95"] =
+        boot.empty() || v.size() < 2 ? nlohmann::json() : nlohmann::json({at(0.025), at(0.975)});
+    j[name] = e;
+  };
+  add("gaze_at_partner", &InteractionClip::gaze);
+  add("gaze_angle_deg", &InteractionClip::gaze_angle);
+  add("nod_rate_per_min", &InteractionClip::nod_rate);
+  add("nods_while_listening", &InteractionClip::nods_listening);
+  add("nod_recall", &InteractionClip::nod_recall);
+  add("imitation", &InteractionClip::imitation);
+  nlohmann::json lags = nlohmann::json::object();  // each session's
+  for (const InteractionClip& c : clips)
+    if (!std::isnan(c.imitation_lag_s)) lags[c.id.substr(0, c.id.rfind(':'))] = c.imitation_lag_s;
+  j["imitation_lag_s"] = lags;
+  return j;
+}
+
+std::vector<double> read_nod_events(const std::string& path, int person) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": cannot open file");
+  std::vector<double> out;
+  try {
+    const nlohmann::json j = nlohmann::json::parse(in);
+    const char* who = person ? "b" : "a";
+    for (const auto& e : j.at("events"))
+      if (e.at("type") == "nod" && e.at("person") == who)
+        out.push_back(e.at("start").get<double>());
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(fmt::format("{}: {}", path, e.what()));
+  }
+  return out;
+}
+
+void place_like(Motion& m, const Motion& ref, const Eigen::Vector3d& forward_local) {
+  canonicalize(m, 0, forward_local);
+  const Eigen::Vector3d& at = ref.root_positions[0];
+  transform_motion(m, heading(ref, 0, forward_local), Eigen::Vector3d(at.x(), 0, at.z()));
+}
+
+std::string interaction_markdown(const nlohmann::json& metrics) {
+  auto cell = [](const nlohmann::json& m, const char* f) {
+    if (!m.contains("value") || !m["value"].is_number()) return std::string("–");
+    std::string c = fmt::format(fmt::runtime(f), m["value"].get<double>());
+    if (m["ci95"].is_array())
+      c += fmt::format(fmt::runtime(std::string(" [") + f + ", " + f + "]"),
+                       m["ci95"][0].get<double>(), m["ci95"][1].get<double>());
+    return c;
+  };
+  std::string md =
+      "## Interaction\n\nOn each person's listening frames (the partner talks, they do not), "
+      "the share whose head faces within 20° of the partner's head, and the mean angle; nods "
+      "(head-pitch dips at 1-3 Hz) per minute, the share made while the partner talks, and the "
+      "share of the corpus's nod events nodded at; imitation, the two people's upper-body speeds "
+      "correlated at the session's lag of 1-3 s. `real (unrelated pairs)`: each session's A with "
+      "the next session's B, put where this session's B stood, and their own speech: what the "
+      "metrics score without interaction.\n\n| system | gaze at partner ↑ | gaze angle ° | nods / "
+      "min | nods while listening ↑ | nod recall ↑ | imitation ↑ |\n| --- | --- | --- | --- | --- "
+      "| "
+      "--- | --- |\n";
+  auto row = [&](const std::string& name, const nlohmann::json& i) {
+    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} |\n", name,
+                      cell(i["gaze_at_partner"], "{:.2f}"), cell(i["gaze_angle_deg"], "{:.1f}"),
+                      cell(i["nod_rate_per_min"], "{:.1f}"),
+                      cell(i["nods_while_listening"], "{:.2f}"), cell(i["nod_recall"], "{:.2f}"),
+                      cell(i["imitation"], "{:.2f}"));
+  };
+  bool any = false;
+  for (const auto& s : metrics["systems"]) {
+    if (!s.contains("interaction")) continue;
+    any = true;
+    row(s["name"].get<std::string>(), s["interaction"]);
+    if (s.contains("interaction_unrelated"))
+      row(s["name"].get<std::string>() + " (unrelated pairs)", s["interaction_unrelated"]);
+  }
+  return any ? md + "\n" : std::string();
+}
+
+}  // namespace sa::eval

@@ -1,0 +1,108 @@
+#include "eval/metrics_markdown.h"
+
+#include <fmt/format.h>
+
+#include "eval/interaction.h"
+
+namespace sa::eval {
+namespace {
+
+// The joint-group, hop-phase and constraint tables.
+std::string breakdown_markdown(const nlohmann::json& metrics) {
+  auto num = [](const nlohmann::json& v, const char* f) {
+    return v.is_number() ? fmt::format(fmt::runtime(f), v.get<double>()) : std::string("–");
+  };
+  std::string md =
+      "## Kinematics by joint group\n\nMean jerk (m/s³) per group, × real in brackets; the "
+      "jerk by phase within the generation hop (frame modulo infer.hop): its largest phase "
+      "over its median, and the round join's phases (the last two and the first) over it.\n\n"
+      "| system | torso_head | arms | hands | legs_feet | hop phase max / median | join / "
+      "median |\n| --- | --- | --- | --- | --- | --- | --- |\n";
+  for (const auto& s : metrics["systems"]) {
+    if (!s.contains("kinematics")) continue;
+    const auto& k = s["kinematics"];
+    md += "| " + s["name"].get<std::string>() + " |";
+    for (const char* g : {"torso_head", "arms", "hands", "legs_feet"}) {
+      if (!k["by_group"].contains(g)) {
+        md += " – |";
+        continue;
+      }
+      const auto& v = k["by_group"][g];
+      md += " " + num(v["jerk"], "{:.1f}");
+      if (v.contains("jerk_ratio_to_real"))
+        md += " (" + num(v["jerk_ratio_to_real"], "{:.2f}") + "×)";
+      md += " |";
+    }
+    if (k.contains("jerk_by_phase")) {
+      const auto& ph = k["jerk_by_phase"];
+      md += fmt::format(" {} at phase {} | {} |", num(ph["max_over_median"], "{:.2f}"),
+                        ph["max_phase"].get<int>(), num(ph["boundary_over_median"], "{:.2f}"));
+    } else {
+      md += " – | – |";
+    }
+    md += "\n";
+  }
+  bool any = false;
+  for (const auto& s : metrics["systems"]) any = any || s.contains("constraints");
+  if (!any) return md + "\n";
+  md +=
+      "\n## Constraint errors\n\nOn the frames the director asked a person to look at the "
+      "partner, the horizontal angle between the head's facing and the partner's head; where "
+      "a move was asked to end, the root's distance and facing error. A system without "
+      "targets of its own is scored on another's (`targets from`).\n\n| system | gaze frames "
+      "| gaze angle ° (A, B) | moves | root error m | facing error ° | targets from |\n| --- "
+      "| --- | --- | --- | --- | --- | --- |\n";
+  for (const auto& s : metrics["systems"]) {
+    if (!s.contains("constraints")) continue;
+    const auto& c = s["constraints"];
+    md += fmt::format(
+        "| {} | {} | {} ({}, {}) | {} | {} | {} | {} |\n", s["name"].get<std::string>(),
+        c["gaze"]["frames"].get<int64_t>(), num(c["gaze"]["angle_deg"], "{:.1f}"),
+        num(c["gaze"]["angle_deg_a"], "{:.1f}"), num(c["gaze"]["angle_deg_b"], "{:.1f}"),
+        c["root"]["moves"].get<int>(), num(c["root"]["position_error_m"], "{:.3f}"),
+        num(c["root"]["yaw_error_deg"], "{:.1f}"), c["targets_from"].get<std::string>());
+  }
+  return md + "\n";
+}
+
+}  // namespace
+
+std::string metrics_markdown(const nlohmann::json& metrics) {
+  std::string md =
+      "# Evaluation\n\n| system | clips | FGD ↓ | BeatAlign ↑ | FDD ↓ | DMSS ↑ | Div_k | foot "
+      "skate (m/s) ↓ | accel (m/s²) | jerk (m/s³) |\n"
+      "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
+  auto cell = [](const nlohmann::json& m) {
+    std::string c = m["ci95"].is_null()
+                        ? fmt::format("{:.3f}", m["value"].get<double>())
+                        : fmt::format("{:.3f} [{:.3f}, {:.3f}]", m["value"].get<double>(),
+                                      m["ci95"][0].get<double>(), m["ci95"][1].get<double>());
+    if (m.contains("ratio_to_real") && m["ratio_to_real"].is_number())
+      c += fmt::format(" ({:.2f}× real)", m["ratio_to_real"].get<double>());
+    if (m.contains("split_half") && m["split_half"].is_number())
+      c += fmt::format(" (split-half {:.3f})", m["split_half"].get<double>());
+    return c;
+  };
+  for (const auto& s : metrics["systems"]) {
+    md += fmt::format("| {} | {} |", s["name"].get<std::string>(), s["clips"].get<int>());
+    for (const char* m :
+         {"fgd", "beat_align", "fdd", "dmss", "div_k", "foot_skate", "accel", "jerk"})
+      md += " " + cell(s[m]) + " |";
+    md += "\n";
+  }
+  md +=
+      "\nValues with 95% intervals over clips (clip means: a bootstrap; FGD and FDD: "
+      "half-samples\nwithout replacement, eval/README.md). The `real` row is the test split's own "
+      "motion (FGD and FDD\nagainst itself are 0, with the split-half noise floor). Acceleration "
+      "and jerk\nare means over all joints and frames through forward kinematics, with each "
+      "system's ratio to real.\n\n";
+  md += breakdown_markdown(metrics);
+  md += interaction_markdown(metrics);
+  md += "## Parameters\n\n";
+  for (const auto& [k, v] : metrics["parameters"].items())
+    md += fmt::format("- `{}`: {}\n", k, v.dump());
+  md += "\nDefinitions: eval/README.md.\n";
+  return md;
+}
+
+}  // namespace sa::eval

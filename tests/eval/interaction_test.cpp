@@ -1,0 +1,159 @@
+// The interaction metrics against known answers: nods in a head-pitch curve, stretches of
+// talk, correlation; and on the synthetic corpus, whose events say where each listener looked,
+// nodded and mirrored, the metrics find them, and do not find them in unrelated pairs.
+#include "eval/interaction.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "agent/transcript.h"
+#include "data/dataset/manifest.h"
+#include "data/dataset/synthetic.h"
+#include "data/motion/bvh.h"
+#include "data/motion/joint_sets.h"
+#include "tests/test_utils.h"
+
+namespace sa::eval {
+namespace {
+
+// The corpus's nod: 10° at 2 Hz under a 1 s raised cosine, starting at `at`.
+double nod_at(double t, double at) {
+  if (t < at || t > at + 1) return 0;
+  return 10 * std::sin(2 * M_PI * 2 * (t - at)) * (0.5 - 0.5 * std::cos(2 * M_PI * (t - at)));
+}
+
+TEST(Interaction, NodsAreDipsAtOneToThreeHertzNotBeatsOrDrift) {
+  const double fps = 30;
+  std::vector<double> pitch;
+  for (int f = 0; f < 8 * 30; ++f) {
+    const double t = f / fps;
+    double v = nod_at(t, 1.0) + nod_at(t, 5.0);
+    if (t >= 3 && t <= 3.3) v += 4 * (0.5 - 0.5 * std::cos(2 * M_PI * (t - 3) / 0.3));  // a beat
+    v += 10 * std::clamp((t - 6) / 2, 0.0, 1.0);  // the head lowered slowly, 10° over 2 s
+    pitch.push_back(v);
+  }
+  const auto nods = detect_nods(pitch, fps);
+  ASSERT_EQ(nods.size(), 2u);
+  // The start: the highest point before the deep dip (the upward swing at 0.375 s).
+  EXPECT_NEAR(nods[0], 1.375, 0.05);
+  EXPECT_NEAR(nods[1], 5.375, 0.05);
+  // Slower than 1 Hz is no nod: the same shape stretched four times.
+  std::vector<double> slow;
+  for (int f = 0; f < 8 * 30; ++f) slow.push_back(nod_at(f / fps / 4, 0.5));
+  EXPECT_TRUE(detect_nods(slow, fps).empty());
+}
+
+TEST(Interaction, TalkingFramesJoinCloseWords) {
+  const std::vector<TimedSpan> words = {{0, 0.0, 0.5}, {0, 0.6, 1.0}, {1, 1.0, 1.5}, {0, 2.0, 2.5}};
+  const auto a = talking_frames(words, 0, 30, 10, 0.3);
+  for (int f = 0; f < 30; ++f) EXPECT_EQ(a[f], (f < 10 || (f >= 20 && f < 25)) ? 1 : 0) << f;
+  const auto b = talking_frames(words, 1, 30, 10, 0.3);
+  for (int f = 0; f < 30; ++f) EXPECT_EQ(b[f], f >= 10 && f < 15 ? 1 : 0) << f;
+}
+
+TEST(Interaction, CorrelationKnownAnswers) {
+  Eigen::VectorXd a(5), b(5);
+  a << 1, 2, 3, 4, 5;
+  b << 9, 2, 4, 6, 8;
+  EXPECT_NEAR(correlation(a, 0, b, 1, 4), 1.0, 1e-12);
+  EXPECT_NEAR(correlation(a, 0, -b, 1, 4), -1.0, 1e-12);
+  EXPECT_EQ(correlation(a, 0, Eigen::VectorXd::Constant(5, 2.0), 0, 5), 0.0);
+  EXPECT_EQ(correlation(a, 3, b, 0, 4), 0.0);  // out of range
+}
+
+struct Corpus {
+  Manifest manifest;
+  std::vector<std::array<Motion, 2>> motion;
+  std::vector<nlohmann::json> events;
+  std::vector<std::vector<TimedSpan>> words;
+};
+
+Corpus corpus(const std::string& dir) {
+  SyntheticOptions o;
+  o.sessions = 3;
+  o.seconds = 30;
+  Corpus c;
+  c.manifest = read_manifest(write_synthetic_corpus(dir, o));
+  for (const SessionEntry& e : c.manifest.sessions) {
+    c.motion.push_back(
+        {bvh_to_motion(read_bvh(e.people[0].bvh)), bvh_to_motion(read_bvh(e.people[1].bvh))});
+    c.events.push_back(nlohmann::json::parse(test::read_text(e.events)));
+    std::vector<TimedSpan> w;
+    for (const auto& x : agent::read_transcript(e.transcript).words)
+      w.push_back({x.speaker, x.start, x.end});
+    c.words.push_back(w);
+  }
+  return c;
+}
+
+InteractionInput input(const Corpus& c, size_t s, const Motion& a, const Motion& b, bool events) {
+  InteractionInput in;
+  in.id = c.manifest.sessions[s].id;
+  in.motion[0] = &a, in.motion[1] = &b;
+  for (int p = 0; p < 2; ++p) {
+    in.talking[p] = talking_frames(c.words[s], p, a.frames, a.fps, 0.3);
+    if (events) in.nod_events[p] = read_nod_events(c.manifest.sessions[s].events, p);
+  }
+  in.has_events = events;
+  return in;
+}
+
+double mean_of(const std::vector<InteractionClip>& clips, double InteractionClip::*f) {
+  double s = 0;
+  int n = 0;
+  for (const auto& c : clips)
+    if (!std::isnan(c.*f)) s += c.*f, ++n;
+  return n ? s / n : NAN;
+}
+
+TEST(Interaction, TheCorpusListenersAreFoundAndUnrelatedPairsAreNot) {
+  test::TempDir dir;
+  const Corpus c = corpus(dir / "corpus");
+  const Skeleton& sk = c.motion[0][0].skeleton;
+  const JointSets js = joint_sets(sk);
+  const Eigen::Vector3d forward(0, 0, 1);
+  // s02 stands side by side: the partner 90° off each body's forward.
+  ASSERT_EQ(c.events[2]["formation"], "side_by_side");
+  EXPECT_NEAR(c.events[2]["people"]["a"]["partner_bearing_deg"].get<double>(), 90, 1e-9);
+  const auto own =
+      interaction_clips(input(c, 2, c.motion[2][0], c.motion[2][1], true), js, forward, 150);
+  ASSERT_EQ(own.size(), 6u);
+  // Listeners turn 85% of 90° once turned (0.3-0.7 s after the partner starts, eased over
+  // 0.5 s): most listening frames, not all.
+  const double gaze = mean_of(own, &InteractionClip::gaze);
+  EXPECT_GT(gaze, 0.7);
+  EXPECT_LT(mean_of(own, &InteractionClip::gaze_angle), 25);
+  EXPECT_NEAR(mean_of(own, &InteractionClip::nod_recall), 1.0, 0.05);  // every nod event found
+  EXPECT_GT(mean_of(own, &InteractionClip::nods_listening), 0.95);
+  // A of s02 with B of s01 where s02's B stood: A still turns, but not when this B talks.
+  Motion b = c.motion[1][1];
+  place_like(b, c.motion[2][1], forward);
+  EXPECT_NEAR((b.root_positions[0] - c.motion[2][1].root_positions[0]).norm(), 0, 1e-9);
+  InteractionInput pair = input(c, 2, c.motion[2][0], b, false);
+  pair.talking[1] = talking_frames(c.words[1], 1, b.frames, b.fps, 0.3);
+  const auto unrelated = interaction_clips(pair, js, forward, 150);
+  EXPECT_LT(mean_of(unrelated, &InteractionClip::gaze), gaze - 0.3);
+  EXPECT_TRUE(std::isnan(mean_of(unrelated, &InteractionClip::nod_recall)));  // no events
+  // s01 mirrors: the imitation lag found is the corpus's, and the correlation is clear.
+  ASSERT_TRUE(c.events[1]["mirroring"].get<bool>());
+  double lag = 0;
+  for (const auto& e : c.events[1]["events"])
+    if (e["type"] == "mirror") lag = e["lag_s"].get<double>();
+  ASSERT_GT(lag, 0.99);
+  const auto mirrored =
+      interaction_clips(input(c, 1, c.motion[1][0], c.motion[1][1], true), js, forward, 150);
+  EXPECT_NEAR(std::abs(mirrored[0].imitation_lag_s), lag, 0.15);
+  EXPECT_GT(mean_of(mirrored, &InteractionClip::imitation), 0.3);
+  // The scores: values with intervals that hold them.
+  const nlohmann::json j = interaction_score(own, 200, 1);
+  for (const char* k : {"gaze_at_partner", "nod_rate_per_min", "nod_recall", "imitation"}) {
+    ASSERT_TRUE(j[k]["ci95"].is_array()) << k;
+    EXPECT_LE(j[k]["ci95"][0].get<double>(), j[k]["value"].get<double>()) << k;
+    EXPECT_GE(j[k]["ci95"][1].get<double>(), j[k]["value"].get<double>()) << k;
+  }
+}
+
+}  // namespace
+}  // namespace sa::eval

@@ -11,6 +11,7 @@ model:
   heads: 4
   ff_mult: 2
   output_kernel: 5           # the output over 5 frames: upper-body jerk 7.0x/9.0x -> 5.3x/6.4x real
+  partner_condition: true    # where the partner stands: heads turn toward them (README "Interaction")
 diffusion:
   prediction: x0             # eps at this budget samples noise: 308x real acceleration
 train:
@@ -35,4 +36,8 @@ infer:
   cfg_scale: 1.75            # FGD 5.0 -> 4.5 against 2 (4 seeds; README "Objectives")
   cfg_min_t: 300             # CFG only at t >= 300: jerk 3.9x -> 3.1x at the same FGD
   root_decode: blend
+  # A gaze turn up to 60° in the chest, neck and head, the body (feet) only beyond: the corpus's
+  # listeners turn the upper body up to 76°. At 10° (base.yaml) the guidance turned the body and,
+  # seated, twisted the spine 60-100° against a model that turns its head itself: FGD 3644 -> 5.8.
+  head_turn_max_deg: 60
   output_smooth_s: 0.04      # upper-body low-pass after the join: torso/arms jerk 5.3x/6.4x -> 2.95x/2.99x real

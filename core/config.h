@@ -68,6 +68,10 @@ struct ModelConfig {
   // per-frame layer it replaces): each frame's motion from its neighbours' features too.
   // 1 = per frame (the paper's).
   int output_kernel = 1;
+  // Condition on where the partner stands (model/condition_encoder.h): the partner's root in
+  // the person's own frame at the window's first frame, so that the model can turn toward them.
+  // false: no such input (the paper's model; the checkpoints trained before it).
+  bool partner_condition = false;
   double dropout = 0.0;  // attention and feed-forward dropout
   int max_frames = 150;  // the longest window (learned positional embedding)
 };
@@ -92,6 +96,9 @@ struct TrainConfig {
   double weight_decay = 0.0;
   double grad_clip = 1.0;     // max gradient norm; 0 = off
   double cond_dropout = 0.2;  // each audio stream dropped independently (CFG)
+  // With model.partner_condition: the partner's place dropped with this probability (the
+  // model also learns to move without knowing it: the generator without a director).
+  double partner_dropout = 0.2;
   double ema = 0.0;           // EMA decay of the weights; 0 = off (e.g. 0.999)
   // Learning rate: linear warm-up over warmup_steps, then constant or cosine decay to 0.
   int64_t warmup_steps = 0;

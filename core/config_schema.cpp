@@ -51,6 +51,7 @@ void visit(FieldVisitor& v, ModelConfig& c) {
   v.field("ff_mult", c.ff_mult, between(1, 64));
   v.field("cnn_kernel", c.cnn_kernel, between(1, 31));
   v.field("output_kernel", c.output_kernel, between(1, 31));
+  v.field("partner_condition", c.partner_condition);
   v.field("dropout", c.dropout, {0.0, 1.0, false, true});
   v.field("max_frames", c.max_frames, between(1, 100000));
 }
@@ -71,6 +72,7 @@ void visit(FieldVisitor& v, TrainConfig& c) {
   v.field("weight_decay", c.weight_decay, at_least(0));
   v.field("grad_clip", c.grad_clip, at_least(0));
   v.field("cond_dropout", c.cond_dropout, between(0, 1));
+  v.field("partner_dropout", c.partner_dropout, between(0, 1));
   v.field("ema", c.ema, {0.0, 1.0, false, true});
   v.field("warmup_steps", c.warmup_steps, at_least(0));
   v.field("lr_schedule", c.lr_schedule, {"constant", "cosine"});

@@ -15,6 +15,7 @@
 #include "infer/root_decode.h"
 #include "infer/sampler.h"
 #include "infer/world.h"
+#include "model/condition_encoder.h"
 
 namespace sa {
 namespace {
@@ -279,6 +280,23 @@ GeneratedDyad DyadGenerator::generate(const FeatureMatrix& audio_a, const Featur
     in.audio_partner = torch::stack(ap);
     in.state = torch::stack(st);
     if (!prefix.empty()) in.prefix = torch::stack(prefix);
+    // Where each one's partner stands at the window's first frame, in the person's own frame:
+    // known when the director placed them (a layout), else unknown to the model.
+    if (model_->options().model.partner_condition) {
+      std::vector<float> pp;
+      for (int p = 0; p < 2; ++p) {
+        if (!signals.has_layout) {
+          pp.insert(pp.end(), 3, std::nanf(""));
+          continue;
+        }
+        const Eigen::Vector3d other =
+            r == 0 ? initial[1 - p].shift : out.motion[1 - p].root_positions[w];
+        const Eigen::Vector3d c = place[p].to_canonical(other);
+        const auto f = partner_position_features(c.x(), c.z());
+        pp.insert(pp.end(), f.begin(), f.end());
+      }
+      in.partner = torch::tensor(pp).view({2, 3});
+    }
     bool guided = in.constraints[0].any() || in.constraints[1].any();
     SamplerTiming timing;
     auto x0 = sample_round(model_, schedule, prediction, guided ? &guidance : nullptr, ic, in, gen,

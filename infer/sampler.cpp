@@ -36,6 +36,9 @@ at::Tensor sample_round(Denoiser& model, const NoiseSchedule& schedule, Predicti
   auto audio_self = torch::cat({in.audio_self, in.audio_self}),
        audio_partner = torch::cat({in.audio_partner, in.audio_partner});
   auto state = torch::cat({in.state, in.state});
+  // The partner's place conditions both passes: CFG mixes the audio only.
+  const at::Tensor partner = in.partner.defined() ? in.partner.to(device) : at::Tensor();
+  const at::Tensor partner_both = partner.defined() ? torch::cat({partner, partner}) : at::Tensor();
   at::Tensor x0, carry;
   // What the network sees of the known frames is clamped like x0: dimensions that are (near)
   // constant in the data have a tiny std, and the previous round's deviations there (a head
@@ -55,10 +58,11 @@ at::Tensor sample_round(Denoiser& model, const NoiseSchedule& schedule, Predicti
     const double scale = t >= config.cfg_min_t ? config.cfg_scale : 1.0;
     at::Tensor out;
     if (scale == 1.0) {  // the conditional pass alone
-      out = model(x, tv, in.audio_self, in.audio_partner, in.state);
+      out = model(x, tv, in.audio_self, in.audio_partner, in.state, at::Tensor(), at::Tensor(),
+                  partner);
     } else {
       auto out_both = model(torch::cat({x, x}), torch::cat({tv, tv}), audio_self, audio_partner,
-                            state, drop_mask, drop_mask);
+                            state, drop_mask, drop_mask, partner_both);
       out = scale * out_both.narrow(0, 0, P) + (1 - scale) * out_both.narrow(0, P, P);
     }
     auto net_end = Clock::now();

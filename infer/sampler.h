@@ -19,6 +19,7 @@ namespace sa {
 struct RoundInput {
   at::Tensor audio_self, audio_partner;  // [P, K, A]
   at::Tensor state;                      // [P, K] int64
+  at::Tensor partner;  // [P, 3] where each one's partner stands (NaN rows, undefined: unknown)
   at::Tensor prefix;  // [P, L, D] normalised known first frames (unclamped), or undefined
   std::vector<RoundConstraints> constraints;  // per person (may be empty)
   // infer.output_smooth_s: the feature columns it low-passes (the upper body's rotations) and

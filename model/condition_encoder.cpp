@@ -18,7 +18,14 @@ torch::Tensor timestep_embedding(const torch::Tensor& t, int dim, double max_per
   return emb;
 }
 
-ConditionEncoderImpl::ConditionEncoderImpl(int audio_dim, int hidden, int num_states)
+std::array<float, 3> partner_position_features(double x, double z) {
+  const double d = std::hypot(x, z);
+  if (d < 1e-9) return {0.0f, 0.0f, 0.0f};
+  return {static_cast<float>(x / d), static_cast<float>(z / d), static_cast<float>(d)};
+}
+
+ConditionEncoderImpl::ConditionEncoderImpl(int audio_dim, int hidden, int num_states,
+                                           bool partner_position)
     : hidden_(hidden) {
   null_self_ = register_parameter("null_self", torch::zeros({audio_dim}));
   null_partner_ = register_parameter("null_partner", torch::zeros({audio_dim}));
@@ -27,13 +34,19 @@ ConditionEncoderImpl::ConditionEncoderImpl(int audio_dim, int hidden, int num_st
   time_in_ = register_module("time_in", torch::nn::Linear(hidden, hidden));
   time_out_ = register_module("time_out", torch::nn::Linear(hidden, hidden));
   state_ = register_module("state", torch::nn::Embedding(num_states, hidden));
+  if (partner_position) {
+    partner_in_ = register_module("partner_in", torch::nn::Linear(3, hidden));
+    partner_out_ = register_module("partner_out", torch::nn::Linear(hidden, hidden));
+    null_place_ = register_parameter("null_place", torch::zeros({hidden}));
+  }
 }
 
 torch::Tensor ConditionEncoderImpl::forward(const torch::Tensor& audio_self,
                                             const torch::Tensor& audio_partner,
                                             const torch::Tensor& t, const torch::Tensor& state,
                                             const torch::Tensor& drop_self,
-                                            const torch::Tensor& drop_partner) {
+                                            const torch::Tensor& drop_partner,
+                                            const torch::Tensor& partner) {
   auto replace = [](const torch::Tensor& audio, const torch::Tensor& drop,
                     const torch::Tensor& null) {
     if (!drop.defined()) return audio;
@@ -45,7 +58,17 @@ torch::Tensor ConditionEncoderImpl::forward(const torch::Tensor& audio_self,
   auto a = dense(audio_out_, torch::silu(dense(audio_in_, audio)));  // [B, K, H]
   auto s = dense(time_out_, torch::silu(dense(time_in_, timestep_embedding(t, hidden_))))
                .unsqueeze(1);  // [B, 1, H]
-  return a + s + state_(state);
+  auto c = a + s + state_(state);
+  if (partner_in_.is_empty()) return c;
+  // The partner's place: an MLP of its features, the learned null where it is unknown.
+  const int64_t B = audio_self.size(0);
+  at::Tensor place = null_place_.view({1, -1}).expand({B, hidden_});
+  if (partner.defined()) {
+    auto known = torch::isnan(partner.select(1, 0)).logical_not().view({-1, 1});
+    auto e = dense(partner_out_, torch::silu(dense(partner_in_, torch::nan_to_num(partner, 0.0))));
+    place = torch::where(known, e, place);
+  }
+  return c + place.unsqueeze(1);
 }
 
 }  // namespace sa

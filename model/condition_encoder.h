@@ -9,25 +9,38 @@
 #include <torch/nn/modules/linear.h>
 #include <torch/nn/pimpl.h>
 
+#include <array>
+
 namespace sa {
 
 class ConditionEncoderImpl : public torch::nn::Module {
  public:
-  ConditionEncoderImpl(int audio_dim, int hidden, int num_states = 3);
+  // partner_position: the partner's place is an input (model.partner_condition).
+  ConditionEncoderImpl(int audio_dim, int hidden, int num_states = 3,
+                       bool partner_position = false);
   // audio_self, audio_partner: [B, K, A]; t: [B] int64 steps; state: [B, K] int64 (0 stand,
-  // 1 walk, 2 sit); drop_self, drop_partner: [B] bool (undefined: keep) -> [B, K, H]
+  // 1 walk, 2 sit); drop_self, drop_partner: [B] bool (undefined: keep); partner: [B, 3]
+  // partner_position_features, a row of NaN where the place is unknown (undefined: unknown for
+  // all; ignored without partner_position) -> [B, K, H]
   torch::Tensor forward(const torch::Tensor& audio_self, const torch::Tensor& audio_partner,
                         const torch::Tensor& t, const torch::Tensor& state,
-                        const torch::Tensor& drop_self = {},
-                        const torch::Tensor& drop_partner = {});
+                        const torch::Tensor& drop_self = {}, const torch::Tensor& drop_partner = {},
+                        const torch::Tensor& partner = {});
 
  private:
   int hidden_;
   torch::Tensor null_self_, null_partner_;
   torch::nn::Linear audio_in_{nullptr}, audio_out_{nullptr}, time_in_{nullptr}, time_out_{nullptr};
   torch::nn::Embedding state_{nullptr};
+  torch::nn::Linear partner_in_{nullptr}, partner_out_{nullptr};
+  torch::Tensor null_place_;
 };
 TORCH_MODULE(ConditionEncoder);
+
+// The partner's place as the model sees it: (x, z), the partner's root on the floor in the
+// person's canonical frame (metres, facing +X), as its direction and distance
+// (x / d, z / d, d); (0, 0, 0) at d = 0.
+std::array<float, 3> partner_position_features(double x, double z);
 
 // Sinusoidal embedding of diffusion steps (Vaswani et al. 2017): t [B] -> [B, dim].
 torch::Tensor timestep_embedding(const torch::Tensor& t, int dim, double max_period = 10000.0);

@@ -1,8 +1,8 @@
 // The dual-person denoiser (paper section "Dual-person Gesture Generative Model" and appendix
 // "Model Architecture"): a temporal CNN on the noisy motion, N AdaLN-Zero transformer blocks
-// conditioned per frame on both speakers' audio, the diffusion step and the motion state,
-// and a zero-initialised output layer predicting the noise (per frame, or over
-// model.output_kernel frames).
+// conditioned per frame on both speakers' audio, the diffusion step and the motion state (and,
+// with model.partner_condition, where the partner stands), and a zero-initialised output layer
+// predicting eps, x0 or v (diffusion.prediction; per frame, or over model.output_kernel frames).
 #pragma once
 
 #include <torch/nn/module.h>
@@ -27,11 +27,12 @@ class DenoiserImpl : public torch::nn::Module {
  public:
   explicit DenoiserImpl(const DenoiserOptions& o);
   // x_t: [B, K, D] normalised noisy motion; t: [B] int64; audio_*: [B, K, A]; state: [B, K]
-  // int64; drop_*: [B] bool (undefined: keep the audio) -> predicted noise [B, K, D]
+  // int64; drop_*: [B] bool (undefined: keep the audio); partner: [B, 3] the partner's place
+  // (model/condition_encoder.h; NaN rows or undefined: unknown) -> the prediction [B, K, D]
   torch::Tensor forward(const torch::Tensor& x_t, const torch::Tensor& t,
                         const torch::Tensor& audio_self, const torch::Tensor& audio_partner,
                         const torch::Tensor& state, const torch::Tensor& drop_self = {},
-                        const torch::Tensor& drop_partner = {});
+                        const torch::Tensor& drop_partner = {}, const torch::Tensor& partner = {});
   const DenoiserOptions& options() const { return o_; }
 
  private:

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "core/log.h"
+#include "model/condition_encoder.h"
 #include "train/normalisation.h"
 
 namespace sa {
@@ -13,6 +14,7 @@ struct ClipDataset::Impl {
   explicit Impl(const std::string& path) : store(path) {}
   ClipStore store;
   std::vector<uint8_t> states;
+  std::vector<float> partner;  // [N, 3] partner_position_features, NaN: no partner
   at::Tensor mean, std;
   at::Tensor motion, audio_self, audio_partner;  // [N, K, *] when cached
   bool cached = false;
@@ -30,6 +32,15 @@ ClipDataset::ClipDataset(const std::string& store, int cache_mb, const std::stri
   Impl& s = *impl_;
   const StoreMeta& m = s.store.meta();
   s.states = s.store.states();
+  const std::vector<float> xz = s.store.partner_xz();
+  for (size_t i = 0; i + 1 < xz.size(); i += 2) {
+    if (std::isnan(xz[i]) || std::isnan(xz[i + 1])) {
+      s.partner.insert(s.partner.end(), 3, std::nanf(""));
+    } else {
+      const auto f = partner_position_features(xz[i], xz[i + 1]);
+      s.partner.insert(s.partner.end(), f.begin(), f.end());
+    }
+  }
   auto mean = s.store.motion_mean();
   auto stdev = normalisation_std(s.store.motion_std(), normalisation, std_floor);
   s.mean = torch::tensor(mean);
@@ -91,6 +102,9 @@ TrainBatch ClipDataset::batch(const std::vector<int64_t>& idx) const {
   for (int64_t i : idx)
     st.insert(st.end(), s.states.begin() + i * K, s.states.begin() + (i + 1) * K);
   b.state = torch::tensor(st, torch::kLong).view({static_cast<int64_t>(idx.size()), K});
+  std::vector<float> pp;
+  for (int64_t i : idx) pp.insert(pp.end(), s.partner.begin() + 3 * i, s.partner.begin() + 3 * i + 3);
+  b.partner = torch::tensor(pp).view({static_cast<int64_t>(idx.size()), 3});
   return b;
 }
 

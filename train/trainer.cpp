@@ -56,15 +56,19 @@ namespace {
 
 struct StepDraws {
   at::Tensor t, noise, drop_self, drop_partner;  // for the whole global batch
+  at::Tensor drop_place;                         // the partner's place (model.partner_condition)
 };
 
-StepDraws draw(uint64_t seed, int64_t global, int64_t K, int64_t D, int T, double p) {
+// `p`: each audio stream's dropout; `q`: the partner place's.
+StepDraws draw(uint64_t seed, int64_t global, int64_t K, int64_t D, int T, double p,
+               double q = 0) {
   at::Generator gen = at::detail::createCPUGenerator(seed);
   StepDraws d;
   d.t = torch::randint(T, {global}, gen, torch::kLong);
   d.noise = torch::randn({global, K, D}, gen, torch::kFloat32);
   d.drop_self = torch::rand({global}, gen) < p;
   d.drop_partner = torch::rand({global}, gen) < p;
+  d.drop_place = torch::rand({global}, gen) < q;
   return d;
 }
 
@@ -81,9 +85,13 @@ BatchLoss batch_loss(Denoiser& model, const NoiseSchedule& schedule, Prediction 
                      double min_snr_gamma, const AuxLossContext* aux, const TrainConfig& tc) {
   auto x0 = b.motion.to(device), noise = d.noise.to(device), t = d.t.to(device);
   auto x_t = schedule.q_sample(x0, t, noise);
+  at::Tensor place = b.partner;
+  if (place.defined() && drop)
+    place = torch::where(d.drop_place.view({-1, 1}), torch::full_like(place, NAN), place);
   auto out = model(x_t, t, b.audio_self.to(device), b.audio_partner.to(device), b.state.to(device),
                    drop ? d.drop_self.to(device) : at::Tensor(),
-                   drop ? d.drop_partner.to(device) : at::Tensor());
+                   drop ? d.drop_partner.to(device) : at::Tensor(),
+                   place.defined() ? place.to(device) : at::Tensor());
   auto target = prediction_target(schedule, prediction, x0, noise, t);
   auto per_sample = (out - target).pow(2).mean({1, 2});  // [B]
   auto w = min_snr_weights(schedule, prediction, t, min_snr_gamma);
@@ -263,9 +271,10 @@ TrainResult train_model(const Config& cfg, const std::string& run_dir, const Tra
     std::vector<int64_t> all = sample_batch(train_idx, global, seed);
     std::vector<int64_t> mine(all.begin() + dist.rank() * B, all.begin() + (dist.rank() + 1) * B);
     StepDraws d = draw(seed, global, meta.clip_frames, meta.motion_dim, schedule.steps(),
-                       cfg.train.cond_dropout);
+                       cfg.train.cond_dropout, cfg.train.partner_dropout);
     auto slice = [&](const at::Tensor& x) { return x.narrow(0, dist.rank() * B, B); };
-    StepDraws local{slice(d.t), slice(d.noise), slice(d.drop_self), slice(d.drop_partner)};
+    StepDraws local{slice(d.t), slice(d.noise), slice(d.drop_self), slice(d.drop_partner),
+                    slice(d.drop_place)};
     torch::manual_seed(seed);  // dropout inside the model
     const double lr = learning_rate(cfg.train, step, total_steps);
     for (auto& group : optimizer.param_groups())

@@ -157,13 +157,14 @@ struct ClipStoreWriter::Impl {
         mirrored(file, "mirrored", h5::Type::kUint8, {}, 256),
         start_frame(file, "start_frame", h5::Type::kInt32, {}, 256),
         split(file, "split", h5::Type::kString, {}, 256),
+        partner_xz(file, "partner_xz", h5::Type::kFloat32, {2}, 256),
         sum(m.motion_dim, 0.0),
         sum_sq(m.motion_dim, 0.0) {}
 
   StoreMeta meta;
   h5::File file;
   h5::AppendableDataset motion, audio_self, audio_partner, state, session, person, mirrored,
-      start_frame, split;
+      start_frame, split, partner_xz;
   std::vector<double> sum, sum_sq;
   int64_t stat_rows = 0;
 };
@@ -191,6 +192,9 @@ void ClipStoreWriter::append(const ClipBatch& b) {
   s.mirrored.append(b.mirrored.data(), n);
   s.start_frame.append(b.start_frame.data(), n);
   s.split.append(strings(b.split).data(), n);
+  std::vector<float> xz = b.partner_xz;
+  xz.resize(2 * n, std::nanf(""));  // a batch without it: no partner
+  s.partner_xz.append(xz.data(), n);
   const int K = s.meta.clip_frames, D = s.meta.motion_dim;
   for (int c = 0; c < b.count; ++c) {
     if (b.split[c] != "train") continue;
@@ -341,5 +345,14 @@ std::vector<float> ClipStore::read_rows(const std::string& dataset, int64_t star
                                      static_cast<hsize_t>(count));
 }
 std::vector<uint8_t> ClipStore::states() const { return impl_->file.read_bytes("state"); }
+std::vector<float> ClipStore::partner_xz() const {
+  if (!impl_->file.exists("partner_xz"))
+    return std::vector<float>(2 * static_cast<size_t>(impl_->count), std::nanf(""));
+  std::vector<float> v = impl_->file.read_floats("partner_xz");
+  if (v.size() != 2 * static_cast<size_t>(impl_->count))
+    impl_->file.fail(fmt::format("partner_xz holds {} values, but the store holds {} clips",
+                                 v.size(), impl_->count));
+  return v;
+}
 
 }  // namespace sa

@@ -1,6 +1,7 @@
 // The HDF5 clip store that preprocess writes and the trainer reads. Datasets (N clips of K
 // frames): motion [N,K,D] f32, audio_self / audio_partner [N,K,A] f32, state [N,K] u8,
 // session [N] str, person [N] i32, mirrored [N] u8, start_frame [N] i32, split [N] str,
+// partner_xz [N,2] f32 (where the partner stands; absent in older stores),
 // stats/motion_mean [D], stats/motion_std [D]; attributes fps, clip_frames, joint_names,
 // parents, offsets [J,3] (metres), audio_features, feature_layout; for skeletons with moving
 // translations or a chosen root (data/motion/feature_rig.h): translated_joints (names), root_joint
@@ -52,6 +53,9 @@ struct ClipBatch {
   std::vector<uint8_t> mirrored;
   std::vector<int32_t> start_frame;
   std::vector<std::string> split;
+  // [count, 2]: the partner's root on the floor (x, z) in the clip's canonical frame at its
+  // first frame (metres; NaN: no partner with motion).
+  std::vector<float> partner_xz;
 };
 
 // What is wrong with the skeleton and clip layout a store or checkpoint declares ("" = nothing):
@@ -92,6 +96,8 @@ class ClipStore {
   // Rows [start, start + count) of "motion", "audio_self" or "audio_partner".
   std::vector<float> read_rows(const std::string& dataset, int64_t start, int64_t count) const;
   std::vector<uint8_t> states() const;
+  // [N, 2] (ClipBatch::partner_xz); NaN throughout for a store written before it existed.
+  std::vector<float> partner_xz() const;
 
  private:
   struct Impl;

@@ -128,6 +128,9 @@ struct PersonTrack {
   std::vector<MotionState> states;
   FeatureMatrix audio_self, audio_partner;
   int frames = 0;  // usable frames (motion and audio both present)
+  // Per frame, the partner's root on the floor in this person's heading frame (x forward along
+  // the heading, z as the canonical frame has it); empty without a partner with motion.
+  std::vector<Eigen::Vector2f> partner;
 };
 
 class Preprocessor {
@@ -190,6 +193,8 @@ class Preprocessor {
           if (person.bvh.empty()) continue;
           PersonTrack track = load_track(session, i, audio);
           if (!writer) writer = std::make_unique<ClipStoreWriter>(tmp, make_meta(track));
+          if (session.people.size() == 2 && !session.people[1 - i].bvh.empty())
+            track.partner = partner_track(track.motion, load_motion(session, 1 - i).motion);
           const std::string& split = splits.at(session.id);
           bool mirror = cfg_.data.mirror && split == "train";
           for (int variant = 0; variant < (mirror ? 2 : 1); ++variant) {
@@ -310,6 +315,19 @@ class Preprocessor {
     return meta_;
   }
 
+  // Where the partner stands, frame by frame, in the frame a clip starting there is put in
+  // (own root at the origin, heading along +X): unmirrored; a mirrored clip negates z.
+  std::vector<Eigen::Vector2f> partner_track(const Motion& own, const Motion& partner) const {
+    std::vector<Eigen::Vector2f> out;
+    const int frames = std::min(own.frames, partner.frames);
+    for (int f = 0; f < frames; ++f) {
+      const Eigen::Vector3d d = quat_from_yaw(-heading(own, f, forward_)) *
+                                (partner.root_positions[f] - own.root_positions[f]);
+      out.emplace_back(static_cast<float>(d.x()), static_cast<float>(d.z()));
+    }
+    return out;
+  }
+
   ClipBatch make_clips(const PersonTrack& t, const std::string& session, int person, bool mirrored,
                        const std::string& split) const {
     const int K = cfg_.data.clip_frames, D = meta_.motion_dim, A = meta_.audio_dim;
@@ -334,6 +352,12 @@ class Preprocessor {
       b.mirrored.push_back(mirrored ? 1 : 0);
       b.start_frame.push_back(start);
       b.split.push_back(split);
+      if (start < static_cast<int>(t.partner.size())) {
+        b.partner_xz.push_back(t.partner[start].x());
+        b.partner_xz.push_back(mirrored ? -t.partner[start].y() : t.partner[start].y());
+      } else {
+        b.partner_xz.insert(b.partner_xz.end(), 2, std::nanf(""));
+      }
       ++b.count;
     }
     return b;

@@ -83,14 +83,24 @@ TEST(Evaluate, RanksPerturbedSystemsAndWritesReports) {
     EXPECT_LE(exact[m]["ci95"][0].get<double>(), exact[m]["ci95"][1].get<double>()) << m;
   }
   // Every interval holds its estimate (FGD and FDD from half-samples, not a bootstrap whose
-  // repeated clips inflate the distance), every system, every metric that has one.
-  for (const auto& sys : j["systems"])
-    for (const auto& [name, m] : sys.items()) {
+  // repeated clips inflate the distance), every system, every metric that has one, the
+  // interaction metrics too.
+  int intervals = 0;
+  auto check = [&](const nlohmann::json& metrics, const std::string& who) {
+    for (const auto& [name, m] : metrics.items()) {
       if (!m.is_object() || !m.contains("ci95") || m["ci95"].is_null()) continue;
       const double v = m["value"].get<double>();
-      EXPECT_LE(m["ci95"][0].get<double>(), v + 1e-12) << sys["name"] << " " << name;
-      EXPECT_GE(m["ci95"][1].get<double>(), v - 1e-12) << sys["name"] << " " << name;
+      EXPECT_LE(m["ci95"][0].get<double>(), v + 1e-12) << who << " " << name;
+      EXPECT_GE(m["ci95"][1].get<double>(), v - 1e-12) << who << " " << name;
+      ++intervals;
     }
+  };
+  for (const auto& sys : j["systems"]) {
+    check(sys, sys["name"]);
+    ASSERT_TRUE(sys.contains("interaction")) << sys["name"];
+    check(sys["interaction"], sys["name"].get<std::string>() + " interaction");
+  }
+  EXPECT_GT(intervals, 30);  // 6 + 3 x 8 of the motion metrics, and the interaction ones
   // The exact copy matches the real row; FGD and FDD grow with the perturbation.
   EXPECT_NEAR(exact["fgd"]["value"].get<double>(), 0.0, 1e-6);
   EXPECT_NEAR(exact["fdd"]["value"].get<double>(), 0.0, 1e-6);

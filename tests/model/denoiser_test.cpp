@@ -4,6 +4,7 @@
 #include <torch/torch.h>
 
 #include "model/adaln_block.h"
+#include "model/condition_encoder.h"
 
 namespace sa {
 namespace {
@@ -96,6 +97,50 @@ TEST(Denoiser, PaperConfigurationSize) {
   int64_t n = parameter_count(*d);
   EXPECT_GT(n, 100'000'000);  // each block alone holds 6H^2 (modulation) + 12H^2 (attention, FF)
   EXPECT_LT(n, 200'000'000);
+}
+
+// model.partner_condition: the partner's place reaches the prediction; an unknown place (a
+// NaN row, or no tensor) is the learned null, the same for both; the features are direction
+// and distance. Without the option the argument changes nothing.
+TEST(Denoiser, ThePartnersPlaceConditionsOnlyWhenAsked) {
+  const auto f = partner_position_features(0.0, -1.2);
+  EXPECT_FLOAT_EQ(f[0], 0.0f);
+  EXPECT_FLOAT_EQ(f[1], -1.0f);
+  EXPECT_FLOAT_EQ(f[2], 1.2f);
+  ModelConfig m = tiny();
+  m.partner_condition = true;
+  torch::manual_seed(1);
+  Denoiser d(DenoiserOptions{21, 10, m});
+  torch::NoGradGuard g;
+  for (auto& p : d->named_parameters())
+    if (p.key().find("final_out") != std::string::npos) p.value().normal_(0, 0.1);
+  auto x = torch::randn({2, 20, 21});
+  auto t = torch::tensor({300, 300}, torch::kLong);
+  auto a = torch::randn({1, 20, 10}).repeat({2, 1, 1}), b = torch::randn({1, 20, 10}).repeat({2, 1, 1});
+  x = x.narrow(0, 0, 1).repeat({2, 1, 1});
+  auto s = torch::zeros({2, 20}, torch::kLong);
+  for (auto& p : d->named_parameters())
+    if (p.key().find("null_place") != std::string::npos) p.value().normal_(0, 1.0);
+  auto place = torch::tensor({f[0], f[1], f[2], 1.0f, 0.0f, 1.0f}).view({2, 3});
+  auto out = d(x, t, a, b, s, at::Tensor(), at::Tensor(), place);
+  EXPECT_GT((out[0] - out[1]).abs().max().item<float>(), 1e-4);  // left vs ahead
+  auto unknown = torch::full({2, 3}, NAN);
+  auto u = d(x, t, a, b, s, at::Tensor(), at::Tensor(), unknown), none = d(x, t, a, b, s);
+  EXPECT_TRUE(torch::allclose(u, none));
+  EXPECT_FALSE(torch::isnan(u).any().item<bool>());
+  EXPECT_GT((u[0] - out[0]).abs().max().item<float>(), 1e-4);
+  // One known, one unknown: each row as it would be alone.
+  auto mixed = d(x, t, a, b, s, at::Tensor(), at::Tensor(), torch::cat({place.narrow(0, 0, 1), unknown.narrow(0, 0, 1)}));
+  EXPECT_TRUE(torch::allclose(mixed[0], out[0], 1e-5, 1e-6));
+  EXPECT_TRUE(torch::allclose(mixed[1], u[1], 1e-5, 1e-6));
+  // Without the option: no parameters for it, the argument ignored.
+  torch::manual_seed(1);
+  Denoiser plain(DenoiserOptions{21, 10, tiny()});
+  for (auto& p : plain->named_parameters()) {
+    EXPECT_EQ(p.key().find("partner_in"), std::string::npos) << p.key();
+    if (p.key().find("final_out") != std::string::npos) p.value().normal_(0, 0.1);
+  }
+  EXPECT_TRUE(torch::equal(plain(x, t, a, b, s, at::Tensor(), at::Tensor(), place), plain(x, t, a, b, s)));
 }
 
 }  // namespace

@@ -64,6 +64,27 @@ TEST(SyntheticCorpus, PreprocessesAndTrainsLikeAnyDataset) {
   bool any_sit = false;
   for (uint8_t v : store.states()) any_sit |= v == 2;
   EXPECT_TRUE(any_sit);  // session 3's clips carry state sit, whatever split they fall in
+  // Where the partner stands, in each clip's own frame (facing +X): s00 face to face at 1.2 m
+  // (ahead, closer while one of them steps forward), s02 side by side (1.2 m to the side,
+  // z = -1.2 on the left, mirrored clips on the right; a step forward moves x alone).
+  const std::vector<float> xz = store.partner_xz();
+  ASSERT_EQ(xz.size(), 2 * static_cast<size_t>(store.size()));
+  int face = 0, side = 0;
+  for (int64_t i = 0; i < store.size(); ++i) {
+    const float x = xz[2 * i], z = xz[2 * i + 1];
+    if (store.sessions()[i] == "s00") {
+      EXPECT_NEAR(z, 0.0, 1e-4) << i;
+      EXPECT_GT(x, 0.69) << i;
+      EXPECT_LT(x, 1.2001) << i;
+      ++face;
+    } else if (store.sessions()[i] == "s02") {
+      EXPECT_NEAR(std::abs(z), 1.2, 1e-4) << i;
+      EXPECT_LT(std::abs(x), 0.26) << i;
+      ++side;
+    }
+  }
+  EXPECT_GT(face, 0);
+  EXPECT_GT(side, 0);
   Distributed dist;
   TrainResult first = train_model(c, c.run.dir + "_probe", {}, dist);
   EXPECT_EQ(first.steps, 60);

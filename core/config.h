@@ -99,7 +99,7 @@ struct TrainConfig {
   // With model.partner_condition: the partner's place dropped with this probability (the
   // model also learns to move without knowing it: the generator without a director).
   double partner_dropout = 0.2;
-  double ema = 0.0;           // EMA decay of the weights; 0 = off (e.g. 0.999)
+  double ema = 0.0;  // EMA decay of the weights; 0 = off (e.g. 0.999)
   // Learning rate: linear warm-up over warmup_steps, then constant or cosine decay to 0.
   int64_t warmup_steps = 0;
   std::string lr_schedule = "constant";  // constant | cosine

@@ -91,6 +91,9 @@ std::vector<double> detect_nods(const std::vector<double>& pitch_deg, double fps
       if (h[k] < h[after]) after = k;
     if (h[f] - h[before] < o.nod_min_deg || h[f] - h[after] < o.nod_min_deg) continue;
     if (f - before < half_min || after - f < half_min) continue;
+    // Each side's turning point within half a slow cycle: a low at the window's edge is a
+    // slope that goes on (slower than nod_min_hz).
+    if (f - before >= half_max || after - f >= half_max) continue;
     const double t = f / fps;
     if (t - last_dip >= 1.0 / o.nod_min_hz) out.push_back(before / fps);
     last_dip = t;

@@ -175,7 +175,7 @@ bool execute_run(const Sweep& s, const SweepRun& r, const std::vector<TestSessio
     log::warn("sweep {}: {} failed in {} (exit {}); see {}", s.name, r.id, step, rc, log_file);
     return false;
   };
-  long cache_hits = 0, llm_calls = 0;
+  long cache_hits = 0, llm_calls = 0, llm_failures = 0;
   std::string backend;
   // The test split exactly as `generate --split test` makes it (each session's transcript and
   // motion states), so a run's row and the quickstart's of the same settings agree.
@@ -193,7 +193,15 @@ bool execute_run(const Sweep& s, const SweepRun& r, const std::vector<TestSessio
     // A named copy: items() of the temporary value() returns would dangle in the loop.
     const nlohmann::json usage = sj["agent"].value("usage", nlohmann::json::object());
     for (const auto& [m, u] : usage.items())
-      cache_hits += u.value("cache_hits", 0), llm_calls += u.value("calls", 0);
+      cache_hits += u.value("cache_hits", 0), llm_calls += u.value("calls", 0),
+          llm_failures += u.value("failures", 0);
+  }
+  // A director whose every request failed directed nothing: its row would be the Scene
+  // Designer's default under the LLM's name.
+  if (llm_calls > 0 && llm_failures >= llm_calls) {
+    log::warn("sweep {}: {}: all {} LLM requests failed (is the endpoint up? {}); see {}", s.name,
+              r.id, llm_calls, resolved.agent.base_url, log_file);
+    return false;
   }
   std::vector<std::string> ev = {exe, "evaluate"};
   ev.insert(ev.end(), cfg.begin(), cfg.end());
@@ -242,6 +250,7 @@ bool execute_run(const Sweep& s, const SweepRun& r, const std::vector<TestSessio
                         {"checkpoint_sha256", sha256_hex(read_file(checkpoint))},
                         {"llm_backend", backend},
                         {"llm_calls", llm_calls},
+                        {"llm_failures", llm_failures},
                         {"llm_cache_hits", cache_hits}};
   write_file_atomic(dir + "/done.json", done.dump(1) + "\n");
   log::info("sweep {}: {} done", s.name, r.id);

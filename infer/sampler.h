@@ -19,7 +19,6 @@ namespace sa {
 struct RoundInput {
   at::Tensor audio_self, audio_partner;  // [P, K, A]
   at::Tensor state;                      // [P, K] int64
-  at::Tensor partner;  // [P, 3] where each one's partner stands (NaN rows, undefined: unknown)
   at::Tensor prefix;  // [P, L, D] normalised known first frames (unclamped), or undefined
   std::vector<RoundConstraints> constraints;  // per person (may be empty)
   // infer.output_smooth_s: the feature columns it low-passes (the upper body's rotations) and
@@ -29,6 +28,7 @@ struct RoundInput {
   // Columns the join continues in position alone (blend_join): the root's height and its
   // change, the translated joints' translations.
   std::vector<int64_t> position_only_join;
+  at::Tensor partner;  // [P, 3] where each one's partner stands (NaN rows, undefined: unknown)
 };
 
 struct SamplerTiming {

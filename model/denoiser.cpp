@@ -16,7 +16,8 @@ DenoiserImpl::DenoiserImpl(const DenoiserOptions& o) : o_(o) {
   conv1_ = register_module("cnn1", conv(o.motion_dim));
   conv2_ = register_module("cnn2", conv(m.hidden));
   position_ = register_parameter("position", torch::randn({m.max_frames, m.hidden}) * 0.02);
-  condition_ = register_module("condition", ConditionEncoder(o.audio_dim, m.hidden, 3, m.partner_condition));
+  condition_ =
+      register_module("condition", ConditionEncoder(o.audio_dim, m.hidden, 3, m.partner_condition));
   blocks_ = register_module("blocks", torch::nn::ModuleList());
   for (int i = 0; i < m.blocks; ++i)
     blocks_->push_back(AdaLNZeroBlock(AdaLNBlockOptions{m.hidden, m.heads, m.ff_mult, m.dropout}));
@@ -53,7 +54,8 @@ torch::Tensor DenoiserImpl::forward(const torch::Tensor& x_t, const torch::Tenso
       conv2_,
       temporal_windows(torch::gelu(dense(conv1_, temporal_windows(x_t, k))), k)));  // [B, K, H]
   h = h + position_.narrow(0, 0, K).unsqueeze(0);
-  auto c = torch::silu(condition_(audio_self, audio_partner, t, state, drop_self, drop_partner, partner));
+  auto c = torch::silu(
+      condition_(audio_self, audio_partner, t, state, drop_self, drop_partner, partner));
   for (const auto& block : *blocks_) h = block->as<AdaLNZeroBlock>()->forward(h, c);
   auto mod = dense(final_modulation_, c).chunk(2, -1);
   h = modulate(final_norm_(h), mod[0], mod[1]);

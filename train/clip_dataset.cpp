@@ -103,7 +103,8 @@ TrainBatch ClipDataset::batch(const std::vector<int64_t>& idx) const {
     st.insert(st.end(), s.states.begin() + i * K, s.states.begin() + (i + 1) * K);
   b.state = torch::tensor(st, torch::kLong).view({static_cast<int64_t>(idx.size()), K});
   std::vector<float> pp;
-  for (int64_t i : idx) pp.insert(pp.end(), s.partner.begin() + 3 * i, s.partner.begin() + 3 * i + 3);
+  for (int64_t i : idx)
+    pp.insert(pp.end(), s.partner.begin() + 3 * i, s.partner.begin() + 3 * i + 3);
   b.partner = torch::tensor(pp).view({static_cast<int64_t>(idx.size()), 3});
   return b;
 }

@@ -19,7 +19,8 @@ struct TrainBatch {
   at::Tensor audio_self;     // [B, K, A]
   at::Tensor audio_partner;  // [B, K, A]
   at::Tensor state;          // [B, K] int64
-  at::Tensor partner;        // [B, 3] where the partner stands (model/condition_encoder.h), NaN rows: unknown
+  at::Tensor
+      partner;  // [B, 3] where the partner stands (model/condition_encoder.h), NaN rows: unknown
 };
 
 class ClipDataset {

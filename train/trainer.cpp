@@ -60,8 +60,7 @@ struct StepDraws {
 };
 
 // `p`: each audio stream's dropout; `q`: the partner place's.
-StepDraws draw(uint64_t seed, int64_t global, int64_t K, int64_t D, int T, double p,
-               double q = 0) {
+StepDraws draw(uint64_t seed, int64_t global, int64_t K, int64_t D, int T, double p, double q = 0) {
   at::Generator gen = at::detail::createCPUGenerator(seed);
   StepDraws d;
   d.t = torch::randint(T, {global}, gen, torch::kLong);

@@ -144,7 +144,7 @@ TEST(Interaction, TheCorpusListenersAreFoundAndUnrelatedPairsAreNot) {
   ASSERT_GT(lag, 0.99);
   const auto mirrored =
       interaction_clips(input(c, 1, c.motion[1][0], c.motion[1][1], true), js, forward, 150);
-  EXPECT_NEAR(std::abs(mirrored[0].imitation_lag_s), lag, 0.15);
+  EXPECT_NEAR(std::abs(mean_of(mirrored, &InteractionClip::imitation_lag_s)), lag, 0.15);
   EXPECT_GT(mean_of(mirrored, &InteractionClip::imitation), 0.3);
   // The scores: values with intervals that hold them.
   const nlohmann::json j = interaction_score(own, 200, 1);

@@ -112,11 +112,19 @@ TEST(Denoiser, ThePartnersPlaceConditionsOnlyWhenAsked) {
   torch::manual_seed(1);
   Denoiser d(DenoiserOptions{21, 10, m});
   torch::NoGradGuard g;
-  for (auto& p : d->named_parameters())
-    if (p.key().find("final_out") != std::string::npos) p.value().normal_(0, 0.1);
+  // Zero-initialised layers (the output, every AdaLN modulation) made live, so the condition
+  // reaches the prediction.
+  auto live = [](Denoiser& m) {
+    for (auto& p : m->named_parameters())
+      if (p.key().find("final_out") != std::string::npos ||
+          p.key().find("modulation") != std::string::npos)
+        p.value().normal_(0, 0.1);
+  };
+  live(d);
   auto x = torch::randn({2, 20, 21});
   auto t = torch::tensor({300, 300}, torch::kLong);
-  auto a = torch::randn({1, 20, 10}).repeat({2, 1, 1}), b = torch::randn({1, 20, 10}).repeat({2, 1, 1});
+  auto a = torch::randn({1, 20, 10}).repeat({2, 1, 1}),
+       b = torch::randn({1, 20, 10}).repeat({2, 1, 1});
   x = x.narrow(0, 0, 1).repeat({2, 1, 1});
   auto s = torch::zeros({2, 20}, torch::kLong);
   for (auto& p : d->named_parameters())
@@ -130,17 +138,18 @@ TEST(Denoiser, ThePartnersPlaceConditionsOnlyWhenAsked) {
   EXPECT_FALSE(torch::isnan(u).any().item<bool>());
   EXPECT_GT((u[0] - out[0]).abs().max().item<float>(), 1e-4);
   // One known, one unknown: each row as it would be alone.
-  auto mixed = d(x, t, a, b, s, at::Tensor(), at::Tensor(), torch::cat({place.narrow(0, 0, 1), unknown.narrow(0, 0, 1)}));
+  auto mixed = d(x, t, a, b, s, at::Tensor(), at::Tensor(),
+                 torch::cat({place.narrow(0, 0, 1), unknown.narrow(0, 0, 1)}));
   EXPECT_TRUE(torch::allclose(mixed[0], out[0], 1e-5, 1e-6));
   EXPECT_TRUE(torch::allclose(mixed[1], u[1], 1e-5, 1e-6));
   // Without the option: no parameters for it, the argument ignored.
   torch::manual_seed(1);
   Denoiser plain(DenoiserOptions{21, 10, tiny()});
-  for (auto& p : plain->named_parameters()) {
+  for (auto& p : plain->named_parameters())
     EXPECT_EQ(p.key().find("partner_in"), std::string::npos) << p.key();
-    if (p.key().find("final_out") != std::string::npos) p.value().normal_(0, 0.1);
-  }
-  EXPECT_TRUE(torch::equal(plain(x, t, a, b, s, at::Tensor(), at::Tensor(), place), plain(x, t, a, b, s)));
+  live(plain);
+  EXPECT_TRUE(
+      torch::equal(plain(x, t, a, b, s, at::Tensor(), at::Tensor(), place), plain(x, t, a, b, s)));
 }
 
 }  // namespace

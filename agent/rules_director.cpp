@@ -170,7 +170,7 @@ std::vector<Signal> RulesDirector::direct_round(const SceneDesign& scene, const 
         out.push_back(
             {SignalType::kGaze, p, from, std::max(gaze_seconds(cls), to - from + kGazeHoldS)});
         notes.push_back({{"rule", p == listener ? "listener looks at the speaker"
-                                                : "speaker looks at the backchannel"},
+                                                : "looks at the partner while they talk"},
                          {"word", word},
                          {"class", cls},
                          {"until_s", to}});

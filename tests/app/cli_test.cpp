@@ -1,4 +1,5 @@
 // The executable end to end: help, exit codes and one-line errors.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -54,20 +55,33 @@ TEST(Cli, ConfigPrintsResolvedValuesWithOverrides) {
   EXPECT_NE(r.output.find("lr: 0.0002"), std::string::npos) << r.output;
 }
 
+// A three-joint BVH at 120 fps that the test writes itself (a user's clone has no
+// ../shared/fixtures): 8 frames, the root moving and turning.
+std::string write_small_bvh(const std::string& path) {
+  std::string text =
+      "HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0 0\n  CHANNELS 6 Xposition Yposition Zposition "
+      "Zrotation Xrotation Yrotation\n  JOINT Spine\n  {\n    OFFSET 0 10 0\n    CHANNELS 3 "
+      "Zrotation Xrotation Yrotation\n    JOINT Head\n    {\n      OFFSET 0 20 0\n      CHANNELS "
+      "3 Zrotation Xrotation Yrotation\n      End Site\n      {\n        OFFSET 0 10 0\n      }\n"
+      "    }\n  }\n}\nMOTION\nFrames: 8\nFrame Time: 0.00833333\n";
+  for (int f = 0; f < 8; ++f)
+    text += fmt::format("{} 90 0 0 0 {} {} 0 0 0 {} 0\n", f, 2 * f, f, -f);
+  test::write_text(path, text);
+  return path;
+}
+
 // Numeric options are parsed from a named copy of their text: strtod's end pointer pointed
 // into a destroyed temporary (AddressSanitizer: stack-use-after-scope in `dataset synthetic`;
 // `bvh convert --fps`, `direct --duration` and `generate --seed` had the same pattern). Under
 // scripts/test.sh --sanitize this test is the regression check; here it checks the answers.
 TEST(Cli, NumericOptionsParseAndBadOnesNameTheirValue) {
   test::TempDir dir;
-  auto r = test::run_shell(test::cli() + " bvh convert " +
-                           test::shared_fixture("walk_23joints_120fps.bvh") + " " +
-                           (dir / "w30.bvh") + " --fps 30");
+  const std::string bvh = write_small_bvh(dir / "walk.bvh");
+  auto r =
+      test::run_shell(test::cli() + " bvh convert " + bvh + " " + (dir / "w30.bvh") + " --fps 30");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(test::read_text(dir / "w30.bvh").find("Frame Time: 0.0333333"), std::string::npos);
-  r = test::run_shell(test::cli() + " bvh convert " +
-                      test::shared_fixture("walk_23joints_120fps.bvh") + " " + (dir / "x.bvh") +
-                      " --fps 30x");
+  r = test::run_shell(test::cli() + " bvh convert " + bvh + " " + (dir / "x.bvh") + " --fps 30x");
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("'30x'"), std::string::npos) << r.output;
   test::write_text(dir / "w.json", R"([{"speaker":"a","word":"hi","start":0.2,"end":0.5}])");
@@ -97,10 +111,11 @@ TEST(Cli, LauncherMakesOpenMpWaitPassivelyUnlessTold) {
 }
 
 TEST(Cli, BvhInfoRunsWithoutLibTorch) {
-  const std::string bvh = std::string(SA_SHARED_FIXTURES) + "/walk_23joints_120fps.bvh";
+  test::TempDir dir;
+  const std::string bvh = write_small_bvh(dir / "walk.bvh");
   auto r = test::run_shell("LD_DEBUG=libs " + test::cli() + " bvh info " + bvh + " 2>&1");
   ASSERT_EQ(r.exit_code, 0) << r.output.substr(0, 2000);
-  EXPECT_NE(r.output.find("\"joints\": 23"), std::string::npos);
+  EXPECT_NE(r.output.find("\"joints\": 3"), std::string::npos) << r.output.substr(0, 2000);
   EXPECT_EQ(r.output.find("libtorch"), std::string::npos);  // no library of LibTorch loaded
   r = test::run_shell(test::cli() + " bvh info /no/such.bvh");
   EXPECT_EQ(r.exit_code, 2);

@@ -61,6 +61,16 @@ void generate_one(const Config& config, DyadGenerator& generator, const Checkpoi
   Config trained = parse_config_text(meta.config_yaml, checkpoint + " (config)");
   AudioFeatureOptions ao = audio_feature_options(trained.audio, meta.store.fps);
   FeatureMatrix fa = audio_features(audio_a, -1, ao), fb = audio_features(audio_b, -1, ao);
+  if (fa.rows() != fb.rows()) {  // the shorter person is silent past their track's end: say so
+    const bool a_shorter = fa.rows() < fb.rows();
+    const double short_s = std::min(fa.rows(), fb.rows()) / ao.fps,
+                 long_s = std::max(fa.rows(), fb.rows()) / ao.fps;
+    log::warn(
+        "generate: {} lasts {:.2f} s and {} {:.2f} s: person {} is given silence for the last "
+        "{:.2f} s",
+        a_shorter ? audio_a : audio_b, short_s, a_shorter ? audio_b : audio_a, long_s,
+        a_shorter ? "A" : "B", long_s - short_s);
+  }
   log::info("generating {:.1f} s for two people from {}", std::max(fa.rows(), fb.rows()) / ao.fps,
             checkpoint);
   GeneratedDyad dyad = generator.generate(fa, fb, signals, seed, hook, req.states);

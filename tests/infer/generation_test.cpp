@@ -9,6 +9,7 @@
 #include <filesystem>
 
 #include "data/audio/audio_features.h"
+#include "data/audio/audio_io.h"
 #include "data/audio/mel_features.h"
 #include "data/dataset/preprocess.h"
 #include "data/motion/bvh.h"
@@ -205,6 +206,17 @@ TEST_F(Generation, CliWritesBvhSignalsRoundsAndVideo) {
   EXPECT_NE(probe.output.find("audio"), std::string::npos) << probe.output;
   // `constraints` reads the output back: B's 1.5 s gaze is 45 frames, A's move has its world
   // target in rounds.jsonl and ends near it (projection guidance: within 0.1 m).
+  // Tracks of unequal length: the shorter person's silence is said, with how long it lasts.
+  Audio shorter = read_audio(*data_ + "/s00_b.wav");
+  shorter.samples.resize(static_cast<size_t>(3 * shorter.sample_rate));
+  write_wav(*dir_ / "short_b.wav", shorter);
+  auto un = test::run_shell(test::cli() + " generate --config " + cfg + " --audio-a " +
+                            (*data_ + "/s00_a.wav") + " --audio-b " + (*dir_ / "short_b.wav") +
+                            " --no-agent --set infer.video=false --out " + (*dir_ / "uneven"));
+  ASSERT_EQ(un.exit_code, 0) << un.output;
+  EXPECT_NE(un.output.find("person B is given silence for the last 5.00 s"), std::string::npos)
+      << un.output;
+  EXPECT_NE(un.output.find("short_b.wav lasts 3.00 s"), std::string::npos) << un.output;
   auto ce = test::run_shell(test::cli() + " constraints --generated " + out);
   ASSERT_EQ(ce.exit_code, 0) << ce.output;
   auto e = nlohmann::json::parse(ce.output.substr(ce.output.find('{')))[out];

@@ -27,6 +27,7 @@
 #include "eval/fgd.h"
 #include "eval/frechet.h"
 #include "eval/interaction.h"
+#include "eval/intervals.h"
 #include "eval/metrics.h"
 #include "eval/metrics_markdown.h"
 
@@ -43,10 +44,9 @@ const char* kClipMeans[] = {"beat_align", "foot_skate", "dmss", "div_k", "accel"
 struct Session {
   std::string id;
   Motion motion[2];
-  std::vector<double> onsets[2];    // seconds, each person's own track
-  std::vector<uint8_t> talking[2];  // per frame, from the transcript (else voice activity)
-  std::vector<double> nod_events[2];
-  bool has_events = false;
+  std::vector<double> onsets[2];      // seconds, each person's own track
+  std::vector<uint8_t> talking[2];    // per frame, from the transcript (else voice activity)
+  std::vector<double> nod_events[2];  // the corpus's (the manifest's `events`), else empty
 };
 
 // The session's speech and corpus events for the interaction metrics (eval/interaction.h).
@@ -61,18 +61,15 @@ void read_speech(Session& s, const SessionEntry& e, double fps) {
     s.talking[p] = talking_frames(words, p, frames, fps, InteractionOptions().speech_gap_s);
     if (!e.events.empty()) s.nod_events[p] = read_nod_events(e.events, p);
   }
-  s.has_events = !e.events.empty();
 }
 
-std::vector<InteractionClip> interaction_of(const Session& s, const Motion& a, const Motion& b,
-                                            const JointSets& js, const Eigen::Vector3d& forward,
-                                            int clip_frames) {
+// The interaction metrics' input: motion `a` and `b` with session `s`'s speech and events.
+InteractionInput interaction_input(const Session& s, const Motion& a, const Motion& b) {
   InteractionInput in;
   in.id = s.id;
   in.motion[0] = &a, in.motion[1] = &b;
   for (int p = 0; p < 2; ++p) in.talking[p] = s.talking[p], in.nod_events[p] = s.nod_events[p];
-  in.has_events = s.has_events;
-  return interaction_clips(in, js, forward, clip_frames);
+  return in;
 }
 
 struct Clip {
@@ -149,15 +146,6 @@ struct Reference {
   Eigen::VectorXd kinetic_mean, kinetic_std;
 };
 
-nlohmann::json interval(std::vector<double> v) {
-  if (v.empty()) return nullptr;
-  std::sort(v.begin(), v.end());
-  auto at = [&](double q) {
-    return v[std::min(v.size() - 1, static_cast<size_t>(q * (v.size() - 1) + 0.5))];
-  };
-  return {at(0.025), at(0.975)};
-}
-
 // A 95% interval for a distance between distributions, `value` on all N clips. A bootstrap
 // (resampling with replacement) repeats clips, which shrinks the fitted covariance's rank and
 // inflates the distance: its percentiles can miss the estimate altogether. Instead: `draws`
@@ -179,7 +167,7 @@ nlohmann::json half_sample_interval(double value, int N, int draws, std::mt19937
   double mean = 0;
   for (double x : v) mean += x / v.size();
   const double scale = std::sqrt(double(m) * (N - 1) / (double(N) * (N - m)));
-  auto q = interval(v);
+  auto q = percentile_interval(v);
   return {std::max(0.0, value + scale * (q[0].get<double>() - mean)),
           value + scale * (q[1].get<double>() - mean)};
 }
@@ -239,7 +227,7 @@ nlohmann::json score(const std::vector<Clip>& clips, const Reference& ref, const
       for (double v : per[m]) value += v;
       value = N ? value / N : 0.0;
     }
-    j[m] = {{"value", value}, {"ci95", interval(boot[m])}, {"per_clip", per[m]}};
+    j[m] = {{"value", value}, {"ci95", percentile_interval(boot[m])}, {"per_clip", per[m]}};
   }
   // The distances: half-samples without replacement (eval/README.md "Clips, intervals"), of the
   // latents (FGD) and of the distance matrices (FDD).
@@ -412,18 +400,19 @@ Report evaluate(const Config& config, const std::vector<std::string>& generated_
     std::vector<InteractionClip> own, unrelated;
     for (size_t i = 0; i < sessions.size(); ++i) {
       const Session& si = sessions[i];
-      auto c = interaction_of(si, si.motion[0], si.motion[1], js, forward, ec.clip_frames);
+      auto c = interaction_clips(interaction_input(si, si.motion[0], si.motion[1]), js, forward,
+                                 ec.clip_frames);
       own.insert(own.end(), c.begin(), c.end());
       if (sessions.size() < 2) continue;
-      // A of this session with B of the next, B standing where this session's B stood.
+      // A of this session with B of the next, B standing where this session's B stood, each with
+      // their own speech; no events (nobody responded to anybody).
       const Session& sj = sessions[(i + 1) % sessions.size()];
       Motion b = sj.motion[1];
       place_like(b, si.motion[1], forward);
-      Session pair = si;
+      InteractionInput pair = interaction_input(si, si.motion[0], b);
       pair.talking[1] = sj.talking[1];
-      pair.has_events = false;
       pair.nod_events[0].clear(), pair.nod_events[1].clear();
-      c = interaction_of(pair, si.motion[0], b, js, forward, ec.clip_frames);
+      c = interaction_clips(pair, js, forward, ec.clip_frames);
       unrelated.insert(unrelated.end(), c.begin(), c.end());
     }
     r["interaction"] = interaction_score(own, ec.bootstrap, static_cast<uint64_t>(ec.seed));
@@ -481,7 +470,7 @@ Report evaluate(const Config& config, const std::vector<std::string>& generated_
       auto c = clips_of(s.id, g, s.onsets, config, js, fgd, forward);
       clips.insert(clips.end(), std::make_move_iterator(c.begin()),
                    std::make_move_iterator(c.end()));
-      auto ic = interaction_of(s, g[0], g[1], js, forward, ec.clip_frames);
+      auto ic = interaction_clips(interaction_input(s, g[0], g[1]), js, forward, ec.clip_frames);
       interaction.insert(interaction.end(), ic.begin(), ic.end());
       progress.advance(1, fs::path(dir).filename().string() + " " + s.id);
     }

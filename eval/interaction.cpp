@@ -8,6 +8,7 @@
 
 #include "core/errors.h"
 #include "data/motion/motion_ops.h"
+#include "eval/intervals.h"
 
 namespace sa::eval {
 namespace {
@@ -114,8 +115,7 @@ double correlation(const Eigen::VectorXd& a, int64_t from_a, const Eigen::Vector
 std::vector<InteractionClip> interaction_clips(const InteractionInput& in, const JointSets& js,
                                                const Eigen::Vector3d& forward_local,
                                                int clip_frames, const InteractionOptions& o) {
-  const Motion& m0 = *in.motion[0];
-  const double fps = m0.fps;
+  const double fps = in.motion[0]->fps;
   const int frames = std::min(in.motion[0]->frames, in.motion[1]->frames);
   const int K = clip_frames;
   std::vector<Eigen::Vector3d> pos[2];
@@ -146,7 +146,9 @@ std::vector<InteractionClip> interaction_clips(const InteractionInput& in, const
   // average (either person leading).
   const int lag_lo = static_cast<int>(std::lround(o.imitation_min_lag_s * fps)),
             lag_hi = static_cast<int>(std::lround(o.imitation_max_lag_s * fps));
+  // A clip's K - 1 speeds from frame s, B's shifted by `lag`, when B's lie in the session.
   const int64_t n_speed = speed[0].size();
+  auto fits = [&](int s, int lag) { return s + lag >= 0 && s + lag + K - 1 <= n_speed; };
   int best_lag = 0;
   double best = -2;
   for (int sign : {1, -1}) {
@@ -155,8 +157,8 @@ std::vector<InteractionClip> interaction_clips(const InteractionInput& in, const
       double sum = 0;
       int count = 0;
       for (int s = 0; s + K <= frames; s += K) {
-        if (s + lag < 0 || s + lag + K - 1 > n_speed) continue;
-        sum += correlation(speed[0], s, speed[1], s + lag, std::min<int64_t>(K - 1, n_speed - s));
+        if (!fits(s, lag)) continue;
+        sum += correlation(speed[0], s, speed[1], s + lag, K - 1);
         ++count;
       }
       if (count && sum / count > best) best = sum / count, best_lag = lag;
@@ -198,10 +200,9 @@ std::vector<InteractionClip> interaction_clips(const InteractionInput& in, const
     }
     c.nod_rate = n_nods / 2.0 / (K / fps / 60.0);
     if (n_nods) c.nods_listening = double(while_listening) / n_nods;
-    if (in.has_events && events) c.nod_recall = double(matched) / events;
-    if (best > -2 && s + best_lag >= 0 && s + best_lag + K - 1 <= n_speed) {
-      c.imitation =
-          correlation(speed[0], s, speed[1], s + best_lag, std::min<int64_t>(K - 1, n_speed - s));
+    if (events) c.nod_recall = double(matched) / events;
+    if (best > -2 && fits(s, best_lag)) {
+      c.imitation = correlation(speed[0], s, speed[1], s + best_lag, K - 1);
       c.imitation_lag_s = best_lag / fps;
     }
     out.push_back(c);
@@ -238,12 +239,7 @@ nlohmann::json interaction_score(const std::vector<InteractionClip>& clips, int 
       for (size_t k = 0; k < v.size(); ++k) s += v[pick(rng)];
       boot.push_back(s / v.size());
     }
-    std::sort(boot.begin(), boot.end());
-    auto at = [&](double q) {
-      return boot[std::min(boot.size() - 1, static_cast<size_t>(q * (boot.size() - 1) + 0.5))];
-    };
-    e["ci95"] =
-        boot.empty() || v.size() < 2 ? nlohmann::json() : nlohmann::json({at(0.025), at(0.975)});
+    e["ci95"] = v.size() < 2 ? nlohmann::json() : percentile_interval(boot);
     j[name] = e;
   };
   add("gaze_at_partner", &InteractionClip::gaze);

@@ -30,13 +30,12 @@ struct InteractionOptions {
 
 // One session's two people as a system moved them, in world coordinates at `fps`, with the
 // session's speech: per frame whether each person talks, and the corpus's nod events (starts,
-// seconds) for each person, when the corpus has them.
+// seconds) for each person (empty when the corpus has none: no nod recall).
 struct InteractionInput {
   std::string id;
   const Motion* motion[2] = {nullptr, nullptr};
   std::vector<uint8_t> talking[2];
   std::vector<double> nod_events[2];
-  bool has_events = false;
 };
 
 // The angle between two directions projected on the floor (radians, in [0, pi]).

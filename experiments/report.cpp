@@ -232,24 +232,20 @@ void write_reports(const Sweep& s) {
       continue;
     }
     csv += fmt::format(",{}", done[i]["clips"].get<int>());
-    for (const auto& m : kMetrics) {
-      const auto& mm = done[i]["metrics"].value(m.key, nlohmann::json::object());
-      const auto ci = mm.value("ci95", nlohmann::json());
-      csv += "," + num(mm.value("value", nlohmann::json())) + "," +
+    // ",value,lo,hi" of one metric of a group of done.json ("metrics", "interaction").
+    auto value_ci = [&](const char* group, const char* key) {
+      const nlohmann::json mm =
+          done[i].value(group, nlohmann::json::object()).value(key, nlohmann::json::object());
+      const nlohmann::json ci = mm.value("ci95", nlohmann::json());
+      return "," + num(mm.value("value", nlohmann::json())) + "," +
              (ci.is_array() ? num(ci[0]) + "," + num(ci[1]) : ",");
-    }
+    };
+    for (const auto& m : kMetrics) csv += value_ci("metrics", m.key);
     for (const char* k : {"accel", "jerk"})
       csv += "," + num(done[i]["metrics"]
                            .value(k, nlohmann::json::object())
                            .value("ratio_to_real", nlohmann::json()));
-    for (const auto& m : kInteraction) {
-      const auto& mm = done[i]
-                           .value("interaction", nlohmann::json::object())
-                           .value(m.key, nlohmann::json::object());
-      const auto ci = mm.value("ci95", nlohmann::json());
-      csv += "," + num(mm.value("value", nlohmann::json())) + "," +
-             (ci.is_array() ? num(ci[0]) + "," + num(ci[1]) : ",");
-    }
+    for (const auto& m : kInteraction) csv += value_ci("interaction", m.key);
     if (s.judge) {
       const auto& j = done[i].value("judge", nlohmann::json::object());
       csv += "," + num(j.value("layout_plausibility", nlohmann::json())) + "," +

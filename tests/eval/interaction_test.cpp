@@ -96,7 +96,6 @@ InteractionInput input(const Corpus& c, size_t s, const Motion& a, const Motion&
     in.talking[p] = talking_frames(c.words[s], p, a.frames, a.fps, 0.3);
     if (events) in.nod_events[p] = read_nod_events(c.manifest.sessions[s].events, p);
   }
-  in.has_events = events;
   return in;
 }
 

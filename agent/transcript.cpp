@@ -181,20 +181,20 @@ std::optional<double> find_trigger(const Transcript& t, const std::string& phras
   return std::nullopt;
 }
 
-Transcript voice_activity_transcript(const std::string& audio_a, const std::string& audio_b) {
+Transcript voice_activity_transcript(const AudioTrack& audio_a, const AudioTrack& audio_b) {
   Transcript t;
   t.from_voice_activity = true;
-  const std::string paths[2] = {audio_a, audio_b};
+  const AudioTrack tracks[2] = {audio_a, audio_b};
   for (int p = 0; p < 2; ++p) {
-    for (const auto& [s, e] : speech_segments(read_audio(paths[p])))
+    for (const auto& [s, e] : speech_segments(read_audio(tracks[p])))
       t.words.push_back({p, "<speech>", s, e});
   }
   sort_words(t);
   return t;
 }
 
-Transcript transcribe(const AgentConfig& config, const std::string& audio_a,
-                      const std::string& audio_b, const std::string& cache_dir) {
+Transcript transcribe(const AgentConfig& config, const AudioTrack& audio_a,
+                      const AudioTrack& audio_b, const std::string& cache_dir) {
   std::string url = config.asr_base_url;
   while (!url.empty() && url.back() == '/') url.pop_back();
   url += "/audio/transcriptions";
@@ -202,24 +202,30 @@ Transcript transcribe(const AgentConfig& config, const std::string& audio_a,
   if (const char* key = std::getenv(config.api_key_env.c_str()))
     headers.push_back(std::string("Authorization: Bearer ") + key);
   Transcript t;
-  const std::string paths[2] = {audio_a, audio_b};
+  const AudioTrack tracks[2] = {audio_a, audio_b};
   for (int p = 0; p < 2; ++p) {
-    const std::string bytes = read_file(paths[p]);
+    const AudioTrack& track = tracks[p];
+    // A whole file as it is; one channel of it as a mono WAV of that channel.
+    const std::string bytes =
+        track.channel < 0 ? read_file(track.path) : encode_wav(read_audio(track));
+    std::string upload_name = std::filesystem::path(track.path).filename().string();
+    if (track.channel >= 0)
+      upload_name = std::filesystem::path(track.path).stem().string() +
+                    fmt::format("_channel{}.wav", track.channel);
     const std::string key = sha256_hex(config.asr_model + "\n" + bytes);
     const std::string cached = cache_dir.empty() ? "" : cache_dir + "/asr_" + key + ".json";
     std::string body;
     if (!cached.empty() && std::filesystem::is_regular_file(cached)) {
       body = read_file(cached);
     } else {
-      std::vector<MultipartField> fields = {
-          {"file", bytes, std::filesystem::path(paths[p]).filename().string(), "audio/wav"},
-          {"model", config.asr_model, "", ""},
-          {"response_format", "verbose_json", "", ""},
-          {"timestamp_granularities[]", "word", "", ""}};
+      std::vector<MultipartField> fields = {{"file", bytes, upload_name, "audio/wav"},
+                                            {"model", config.asr_model, "", ""},
+                                            {"response_format", "verbose_json", "", ""},
+                                            {"timestamp_granularities[]", "word", "", ""}};
       HttpResponse r = http_post_multipart(url, fields, headers,
                                            HttpOptions{config.timeout_s, config.connect_timeout_s});
       if (r.status != 200) {
-        throw InputError(fmt::format("{}: transcription of {} failed: {}", url, paths[p],
+        throw InputError(fmt::format("{}: transcription of {} failed: {}", url, track.name(),
                                      r.status ? fmt::format("HTTP {}", r.status) : r.error));
       }
       body = r.body;
@@ -231,10 +237,10 @@ Transcript transcribe(const AgentConfig& config, const std::string& audio_a,
                            w.at("end").get<double>()});
     } catch (const std::exception& e) {
       throw InputError(fmt::format("{}: the transcription of {} has no word list ({})", url,
-                                   paths[p], e.what()));
+                                   track.name(), e.what()));
     }
     if (!cached.empty()) write_file_atomic(cached, body);
-    log::info("transcribed {}: {} words", paths[p],
+    log::info("transcribed {}: {} words", track.name(),
               std::count_if(t.words.begin(), t.words.end(),
                             [p](const Word& w) { return w.speaker == p; }));
   }
@@ -243,7 +249,7 @@ Transcript transcribe(const AgentConfig& config, const std::string& audio_a,
 }
 
 Transcript obtain_transcript(const AgentConfig& config, const std::string& path,
-                             const std::string& audio_a, const std::string& audio_b,
+                             const AudioTrack& audio_a, const AudioTrack& audio_b,
                              const std::string& cache_dir) {
   if (!path.empty()) return read_transcript(path);
   if (!config.asr_base_url.empty()) return transcribe(config, audio_a, audio_b, cache_dir);

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/config.h"
+#include "data/audio/audio_io.h"
 
 namespace sa::agent {
 
@@ -50,18 +51,19 @@ std::string normalise_word(const std::string& word);
 // Speech segments of each track from short-time energy (agent/README.md: 20 ms frames,
 // threshold 30 dB below the track's loud frames' level, gaps under 0.3 s merged, segments
 // under 0.2 s dropped).
-Transcript voice_activity_transcript(const std::string& audio_a, const std::string& audio_b);
+Transcript voice_activity_transcript(const AudioTrack& audio_a, const AudioTrack& audio_b);
 
 // Both tracks through {agent.asr_base_url}/audio/transcriptions (multipart, agent.asr_model,
 // timestamp_granularities[]=word), cached under `cache_dir` by the audio's SHA-256; throws
-// InputError when the endpoint fails.
-Transcript transcribe(const AgentConfig& config, const std::string& audio_a,
-                      const std::string& audio_b, const std::string& cache_dir);
+// InputError when the endpoint fails. A track with a channel is sent as that channel alone
+// (a mono WAV), so each person's words are their own.
+Transcript transcribe(const AgentConfig& config, const AudioTrack& audio_a,
+                      const AudioTrack& audio_b, const std::string& cache_dir);
 
 // The conversation's transcript for the director: `path` when given; else transcription when
 // agent.asr_base_url is set; else voice activity of the two tracks (logged as such).
 Transcript obtain_transcript(const AgentConfig& config, const std::string& path,
-                             const std::string& audio_a, const std::string& audio_b,
+                             const AudioTrack& audio_a, const AudioTrack& audio_b,
                              const std::string& cache_dir);
 
 }  // namespace sa::agent

@@ -22,6 +22,8 @@ int cmd_direct(const Words& words) {
       {{"transcript", true, false, "word-level transcript JSON"},
        {"audio-a", true, false, "person A's speech (length; voice activity without words)"},
        {"audio-b", true, false, "person B's speech"},
+       {"channel-a", true, false, "the channel of --audio-a that is person A's"},
+       {"channel-b", true, false, "the channel of --audio-b that is person B's"},
        {"duration", true, false, "seconds to direct (default: transcript or audio length)"},
        {"out", true, false, "the signals file to write"}});
   Args args(words, specs, {}, "direct");
@@ -37,11 +39,12 @@ int cmd_direct(const Words& words) {
   Config config = config_from_args(args);
   apply_runtime(config.runtime);
   const std::string out = args.require("out");
-  const std::string audio_a = args.get("audio-a", ""), audio_b = args.get("audio-b", "");
+  const AudioTrack audio_a = audio_track_option(args, "a", false),
+                   audio_b = audio_track_option(args, "b", false);
   agent::Transcript transcript = agent::obtain_transcript(
       config.agent, args.get("transcript", ""), audio_a, audio_b, run_dir(config) + "/llm_cache");
   double duration = transcript.duration();
-  for (const std::string& a : {audio_a, audio_b}) {
+  for (const AudioTrack& a : {audio_a, audio_b}) {
     if (!a.empty()) duration = std::max(duration, read_audio(a).duration());
   }
   if (args.has("duration")) {

@@ -25,7 +25,8 @@ namespace sa::app {
 namespace {
 
 struct GenerateRequest {
-  std::string audio_a, audio_b, transcript, signals, out;
+  AudioTrack audio_a, audio_b;  // each person's own speech (a channel of a shared file)
+  std::string transcript, signals, out;
   bool no_agent = false;
   uint64_t seed = 0;
   StateTracks states;  // a test session's own states (--split), else empty
@@ -34,7 +35,8 @@ struct GenerateRequest {
 // One conversation: the director (or a replayed direction), the rounds, the outputs.
 void generate_one(const Config& config, DyadGenerator& generator, const CheckpointMeta& meta,
                   const std::string& checkpoint, const GenerateRequest& req) {
-  const std::string &audio_a = req.audio_a, &audio_b = req.audio_b, &out = req.out;
+  const AudioTrack &audio_a = req.audio_a, &audio_b = req.audio_b;
+  const std::string& out = req.out;
   const uint64_t seed = req.seed;
   SignalSet signals;
   std::unique_ptr<agent::Director> director;
@@ -60,7 +62,8 @@ void generate_one(const Config& config, DyadGenerator& generator, const Checkpoi
   }
   Config trained = parse_config_text(meta.config_yaml, checkpoint + " (config)");
   AudioFeatureOptions ao = audio_feature_options(trained.audio, meta.store.fps);
-  FeatureMatrix fa = audio_features(audio_a, -1, ao), fb = audio_features(audio_b, -1, ao);
+  FeatureMatrix fa = audio_features(audio_a.path, audio_a.channel, ao),
+                fb = audio_features(audio_b.path, audio_b.channel, ao);
   if (fa.rows() != fb.rows()) {  // the shorter person is silent past their track's end: say so
     const bool a_shorter = fa.rows() < fb.rows();
     const double short_s = std::min(fa.rows(), fb.rows()) / ao.fps,
@@ -68,9 +71,14 @@ void generate_one(const Config& config, DyadGenerator& generator, const Checkpoi
     log::warn(
         "generate: {} lasts {:.2f} s and {} {:.2f} s: person {} is given silence for the last "
         "{:.2f} s",
-        a_shorter ? audio_a : audio_b, short_s, a_shorter ? audio_b : audio_a, long_s,
-        a_shorter ? "A" : "B", long_s - short_s);
+        (a_shorter ? audio_a : audio_b).name(), short_s, (a_shorter ? audio_b : audio_a).name(),
+        long_s, a_shorter ? "A" : "B", long_s - short_s);
   }
+  if (audio_a.path == audio_b.path && audio_a.channel == audio_b.channel)
+    log::warn(
+        "generate: both people are given the same audio, {} (a stereo file with one "
+        "person per channel: --channel-a 0 --channel-b 1)",
+        audio_a.name());
   log::info("generating {:.1f} s for two people from {}", std::max(fa.rows(), fb.rows()) / ao.fps,
             checkpoint);
   GeneratedDyad dyad = generator.generate(fa, fb, signals, seed, hook, req.states);
@@ -97,6 +105,8 @@ void generate_one(const Config& config, DyadGenerator& generator, const Checkpoi
   } else {
     sj["agent"] = {{"backend", !req.signals.empty() ? "replay " + req.signals : "none"}};
   }
+  sj["audio"] = {{"a", {{"path", audio_a.path}, {"channel", audio_a.channel}}},
+                 {"b", {{"path", audio_b.path}, {"channel", audio_b.channel}}}};
   sj["checkpoint"] = checkpoint;
   sj["seed"] = seed;
   write_file_atomic(out + "/signals.json", sj.dump(2) + "\n");
@@ -119,6 +129,9 @@ int cmd_generate(const Words& words) {
   specs.insert(specs.end(),
                {{"audio-a", true, false, "person A's speech"},
                 {"audio-b", true, false, "person B's speech"},
+                {"channel-a", true, false,
+                 "the channel of --audio-a that is person A's (default: the mean of all)"},
+                {"channel-b", true, false, "the channel of --audio-b that is person B's"},
                 {"transcript", true, false, "word-level transcript JSON (for the director)"},
                 {"signals", true, false, "replay a signals file instead of calling the director"},
                 {"no-agent", false, false, "generate without the director's signals"},
@@ -158,8 +171,8 @@ int cmd_generate(const Words& words) {
   DyadGenerator generator = load_generator(checkpoint, config);
   CheckpointMeta meta = read_checkpoint_meta(checkpoint);
   if (!args.has("split")) {
-    GenerateRequest req{args.require("audio-a"),
-                        args.require("audio-b"),
+    GenerateRequest req{audio_track_option(args, "a", true),
+                        audio_track_option(args, "b", true),
                         args.get("transcript", ""),
                         args.get("signals", ""),
                         out,
@@ -180,8 +193,13 @@ int cmd_generate(const Words& words) {
   for (const SessionEntry& e : manifest.sessions) {
     if (!wanted.count(e.id) || e.people.size() != 2) continue;
     log::info("generate: session {} ({} split)", e.id, split);
-    GenerateRequest req{e.people[0].audio, e.people[1].audio, e.transcript, args.get("signals", ""),
-                        out + "/" + e.id,  no_agent,          seed};
+    GenerateRequest req{e.people[0].track(),
+                        e.people[1].track(),
+                        e.transcript,
+                        args.get("signals", ""),
+                        out + "/" + e.id,
+                        no_agent,
+                        seed};
     // The session's own motion states condition the model, as its audio does, so a sitting
     // or walking test session is generated sitting or walking (--set infer.data_states=false:
     // the director's postures instead).

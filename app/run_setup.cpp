@@ -1,5 +1,10 @@
 #include "app/run_setup.h"
 
+#include <fmt/format.h>
+
+#include <cstdlib>
+
+#include "core/errors.h"
 #include "core/log.h"
 
 namespace sa::app {
@@ -22,6 +27,22 @@ std::string join_command(const std::string& command, const Words& words) {
   std::string line = "socialagent " + command;
   for (const auto& w : words) line += " " + w;
   return line;
+}
+
+AudioTrack audio_track_option(const Args& args, const std::string& who, bool required) {
+  const std::string file = "audio-" + who, channel = "channel-" + who;
+  AudioTrack t;
+  t.path = required ? args.require(file) : args.get(file, "");
+  if (!args.has(channel)) return t;
+  if (t.path.empty()) throw UsageError(fmt::format("--{}: given without --{}", channel, file));
+  const std::string text = args.get(channel);
+  char* end = nullptr;
+  const long c = std::strtol(text.c_str(), &end, 10);
+  if (text.empty() || *end != '\0' || c < 0 || c > 255)
+    throw UsageError(
+        fmt::format("--{}: expected a channel number (0 = the first), got '{}'", channel, text));
+  t.channel = static_cast<int>(c);
+  return t;
 }
 
 }  // namespace sa::app

@@ -8,6 +8,7 @@
 #include "app/commands.h"
 #include "core/config.h"
 #include "core/runtime.h"
+#include "data/audio/audio_io.h"
 
 namespace sa::app {
 
@@ -23,6 +24,10 @@ Config config_from_args(const Args& args);
 // config_from_args, apply_runtime, then prepare_run_dir (config.yaml + provenance.json) and
 // a log file in the run directory.
 RunSetup start_run(const Args& args, const std::string& command_line);
+
+// --audio-<who> with --channel-<who> (who: "a" or "b"); a channel without its file, or one
+// that is not a non-negative integer, is a UsageError. `required`: --audio-<who> must be given.
+AudioTrack audio_track_option(const Args& args, const std::string& who, bool required);
 
 // The command line as one string, for provenance.
 std::string join_command(const std::string& command, const Words& words);

@@ -51,9 +51,9 @@ struct Session {
 
 // The session's speech and corpus events for the interaction metrics (eval/interaction.h).
 void read_speech(Session& s, const SessionEntry& e, double fps) {
-  const agent::Transcript t =
-      e.transcript.empty() ? agent::voice_activity_transcript(e.people[0].audio, e.people[1].audio)
-                           : agent::read_transcript(e.transcript);
+  const agent::Transcript t = e.transcript.empty() ? agent::voice_activity_transcript(
+                                                         e.people[0].track(), e.people[1].track())
+                                                   : agent::read_transcript(e.transcript);
   std::vector<TimedSpan> words;
   for (const agent::Word& w : t.words) words.push_back({w.speaker, w.start, w.end});
   const int frames = std::max(s.motion[0].frames, s.motion[1].frames);
@@ -88,9 +88,8 @@ double total_bone_length(const Skeleton& s) {
   return sum;
 }
 
-std::vector<double> onsets_of(const std::string& audio_path, int channel,
-                              const BeatAlignOptions& o) {
-  Audio a = resample_audio(read_audio(audio_path, channel), 16000);
+std::vector<double> onsets_of(const AudioTrack& track, const BeatAlignOptions& o) {
+  Audio a = resample_audio(read_audio(track), 16000);
   FeatureMatrix f = mel_features_at_hop(a);
   std::vector<double> strength(f.rows());
   for (int64_t r = 0; r < f.rows(); ++r) strength[r] = f(r, f.cols() - 1);
@@ -353,7 +352,7 @@ Report evaluate(const Config& config, const std::vector<std::string>& generated_
     s.id = e.id;
     for (int p = 0; p < 2; ++p) {
       s.motion[p] = load_person_motion(config, manifest, e, p, rig).motion;
-      s.onsets[p] = onsets_of(e.people[p].audio, e.people[p].audio_channel, bo);
+      s.onsets[p] = onsets_of(e.people[p].track(), bo);
     }
     read_speech(s, e, fps);
     sessions.push_back(std::move(s));

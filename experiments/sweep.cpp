@@ -32,7 +32,7 @@ std::string safe(std::string s) {
 }
 
 struct TestSession {
-  std::string id, audio_a, audio_b, transcript;
+  std::string id;
 };
 
 std::vector<TestSession> test_sessions(const Config& config) {
@@ -44,7 +44,7 @@ std::vector<TestSession> test_sessions(const Config& config) {
   std::vector<TestSession> out;
   for (const SessionEntry& e : m.sessions) {
     if (!test.count(e.id) || e.people.size() != 2) continue;
-    out.push_back({e.id, e.people[0].audio, e.people[1].audio, e.transcript});
+    out.push_back({e.id});
   }
   if (out.empty())
     throw InputError(

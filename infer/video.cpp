@@ -176,6 +176,13 @@ void draw_top(cv::Mat& img, const cv::Rect& box, const std::vector<Vec3>* pos,
 
 std::string mix_audio(const VideoOptions& o, const std::string& dir) {
   if (o.audio_a.empty() || o.audio_b.empty()) return "";
+  // A stereo file that holds both people is one file: its own mix, not its channels twice.
+  if (o.audio_a.path == o.audio_b.path) {
+    const Audio both = resample_audio(read_audio(o.audio_a.path), 16000);
+    const std::string path = dir + "/mix.wav";
+    write_wav(path, both);
+    return path;
+  }
   Audio a = resample_audio(read_audio(o.audio_a), 16000),
         b = resample_audio(read_audio(o.audio_b), 16000);
   Audio mix;

@@ -7,13 +7,14 @@
 
 #include <string>
 
+#include "data/audio/audio_io.h"
 #include "data/motion/motion.h"
 
 namespace sa {
 
 struct VideoOptions {
   int width = 1280, height = 720;
-  std::string audio_a, audio_b;  // mixed into the sound track when given
+  AudioTrack audio_a, audio_b;  // mixed into the sound track when given
 };
 
 // Writes `path` (an .mp4) atomically; throws InputError when ffmpeg fails or is missing.

@@ -4,6 +4,7 @@
 #include <sndfile.h>
 #include <soxr.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -55,7 +56,38 @@ WavData wav_data_sizes(const std::string& path) {
   return {};
 }
 
+void put_le(std::string& out, uint32_t v, int bytes) {
+  for (int i = 0; i < bytes; ++i) out.push_back(static_cast<char>((v >> (8 * i)) & 0xFF));
+}
+
 }  // namespace
+
+std::string AudioTrack::name() const {
+  return channel < 0 ? path : fmt::format("{} (channel {})", path, channel);
+}
+
+std::string encode_wav(const Audio& audio) {
+  const uint32_t data_bytes = static_cast<uint32_t>(audio.samples.size() * 2);
+  const uint32_t rate = static_cast<uint32_t>(audio.sample_rate);
+  std::string out = "RIFF";
+  put_le(out, 36 + data_bytes, 4);
+  out += "WAVEfmt ";
+  put_le(out, 16, 4);        // the format chunk's size
+  put_le(out, 1, 2);         // PCM
+  put_le(out, 1, 2);         // one channel
+  put_le(out, rate, 4);      // samples per second
+  put_le(out, rate * 2, 4);  // bytes per second
+  put_le(out, 2, 2);         // bytes per frame
+  put_le(out, 16, 2);        // bits per sample
+  out += "data";
+  put_le(out, data_bytes, 4);
+  out.reserve(out.size() + data_bytes);
+  for (float x : audio.samples) {
+    const long v = std::lround(std::clamp(x, -1.0f, 1.0f) * 32767.0f);
+    put_le(out, static_cast<uint32_t>(static_cast<uint16_t>(static_cast<int16_t>(v))), 2);
+  }
+  return out;
+}
 
 Audio read_audio(const std::string& path, int channel) {
   SF_INFO info{};

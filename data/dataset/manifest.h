@@ -18,6 +18,8 @@
 #include <string>
 #include <vector>
 
+#include "data/audio/audio_io.h"
+
 namespace sa {
 
 struct PersonEntry {
@@ -25,6 +27,8 @@ struct PersonEntry {
   std::string audio;       // required
   int audio_channel = -1;  // -1: mono, or the mean of all channels
   std::string states;      // per-frame motion states CSV (data/motion/motion_state.h), optional
+
+  AudioTrack track() const { return {audio, audio_channel}; }
 };
 
 struct SessionEntry {

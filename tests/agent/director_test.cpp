@@ -337,7 +337,7 @@ TEST(Director, VoiceActivityStandsInForWords) {
   write_bursts(dir / "a.wav", {{0.5, 2.0}, {6.0, 7.0}}, 8.0);
   write_bursts(dir / "b.wav", {{2.5, 5.0}}, 8.0);
   AgentConfig ac;
-  Transcript t = obtain_transcript(ac, "", dir / "a.wav", dir / "b.wav", "");
+  Transcript t = obtain_transcript(ac, "", {dir / "a.wav"}, {dir / "b.wav"}, "");
   ASSERT_TRUE(t.from_voice_activity);
   ASSERT_EQ(t.words.size(), 3u);
   EXPECT_EQ(t.words[0].speaker, 0);
@@ -347,6 +347,25 @@ TEST(Director, VoiceActivityStandsInForWords) {
   EXPECT_NEAR(t.words[1].start, 2.5, 0.03);
   EXPECT_NEAR(t.words[1].end, 5.0, 0.03);
   EXPECT_EQ(transcript_text(t, 0, 5), "A speaks (0.5-2.0 s)\nB speaks (2.5-5.0 s)\n");
+}
+
+// Photoreal keeps both people in one stereo file: each person's voice activity is their channel's.
+TEST(Director, VoiceActivityOfEachPersonsChannel) {
+  test::TempDir dir;
+  write_bursts(dir / "a.wav", {{0.5, 2.0}}, 6.0);
+  write_bursts(dir / "b.wav", {{3.0, 5.0}}, 6.0);
+  const Audio a = read_audio(dir / "a.wav"), b = read_audio(dir / "b.wav");
+  write_wav_channels(dir / "both.wav", {a.samples, b.samples}, a.sample_rate);
+  const std::string both = dir / "both.wav";
+  Transcript t = voice_activity_transcript({both, 0}, {both, 1});
+  ASSERT_EQ(t.words.size(), 2u);
+  EXPECT_EQ(t.words[0].speaker, 0);
+  EXPECT_NEAR(t.words[0].start, 0.5, 0.03);
+  EXPECT_EQ(t.words[1].speaker, 1);
+  EXPECT_NEAR(t.words[1].start, 3.0, 0.03);
+  // The mix gives both people both bursts.
+  Transcript mixed = voice_activity_transcript({both, -1}, {both, -1});
+  EXPECT_EQ(mixed.words.size(), 4u);
 }
 
 TEST(Director, TranscriptionEndpointGivesWordsAndIsCached) {
@@ -364,7 +383,7 @@ TEST(Director, TranscriptionEndpointGivesWordsAndIsCached) {
   write_bursts(dir / "b.wav", {{1.0, 1.2}}, 2.0);
   AgentConfig ac;
   ac.asr_base_url = server.url() + "/v1";
-  Transcript t = obtain_transcript(ac, "", dir / "a.wav", dir / "b.wav", dir / "cache");
+  Transcript t = obtain_transcript(ac, "", {dir / "a.wav"}, {dir / "b.wav"}, dir / "cache");
   ASSERT_EQ(t.words.size(), 3u);
   EXPECT_EQ(t.words[0].word, "hello");
   EXPECT_EQ(t.words[2].speaker, 1);
@@ -374,8 +393,34 @@ TEST(Director, TranscriptionEndpointGivesWordsAndIsCached) {
   EXPECT_NE(reqs[0].headers["content-type"].find("multipart/form-data"), std::string::npos);
   EXPECT_NE(reqs[0].body.find("whisper-1"), std::string::npos);
   EXPECT_NE(reqs[0].body.find("timestamp_granularities[]"), std::string::npos);
-  obtain_transcript(ac, "", dir / "a.wav", dir / "b.wav", dir / "cache");
+  obtain_transcript(ac, "", {dir / "a.wav"}, {dir / "b.wav"}, dir / "cache");
   EXPECT_EQ(calls, 2);  // the second time from the cache
+  // One stereo file: each person's channel goes up alone, as a mono WAV named for it.
+  const Audio a = read_audio(dir / "a.wav"), b = read_audio(dir / "b.wav");
+  write_wav_channels(dir / "both.wav", {a.samples, b.samples}, a.sample_rate);
+  const std::string both = dir / "both.wav";
+  Transcript s = obtain_transcript(ac, "", {both, 0}, {both, 1}, dir / "cache2");
+  EXPECT_EQ(s.words.size(), 4u);
+  reqs = server.requests();
+  ASSERT_EQ(reqs.size(), 4u);
+  EXPECT_NE(reqs[2].body.find("filename=\"both_channel0.wav\""), std::string::npos);
+  EXPECT_NE(reqs[3].body.find("filename=\"both_channel1.wav\""), std::string::npos);
+  // The uploaded file is that channel: mono, with its samples.
+  const std::string& body = reqs[3].body;
+  const size_t riff = body.find("RIFF");
+  ASSERT_NE(riff, std::string::npos);
+  EXPECT_EQ(static_cast<unsigned char>(body[riff + 22]), 1u);  // one channel
+  const std::string wav = dir / "up.wav";
+  const std::string data_size(body.substr(riff + 40, 4));
+  uint32_t n = 0;
+  for (int i = 3; i >= 0; --i) n = n << 8 | static_cast<unsigned char>(data_size[i]);
+  test::write_text(wav, body.substr(riff, 44 + n));
+  const Audio up = read_audio(wav);
+  ASSERT_EQ(up.samples.size(), b.samples.size());
+  double diff = 0;
+  for (size_t i = 0; i < up.samples.size(); ++i)
+    diff = std::max(diff, double(std::abs(up.samples[i] - b.samples[i])));
+  EXPECT_LT(diff, 1e-4);
 }
 
 }  // namespace

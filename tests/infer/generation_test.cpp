@@ -227,6 +227,60 @@ TEST_F(Generation, CliWritesBvhSignalsRoundsAndVideo) {
   EXPECT_LT(e["root"]["position_error_m"].get<double>(), 0.1);
 }
 
+// One stereo file holding both people (Photoreal's layout): `--channel-a 0 --channel-b 1`
+// generates exactly what the two people's own mono files do, and not what the mix does.
+TEST_F(Generation, StereoChannelsGiveEachPersonTheirOwnSpeech) {
+  std::string cfg = *dir_ / "stereo.yaml";
+  Config c = *config_;
+  c.infer.video = false;
+  test::write_text(cfg, dump_config(c));
+  const Audio a = read_audio(*data_ + "/s00_a.wav"), b = read_audio(*data_ + "/s00_b.wav");
+  ASSERT_EQ(a.samples.size(), b.samples.size());
+  const std::string stereo = *dir_ / "both.wav";
+  write_wav_channels(stereo, {a.samples, b.samples}, a.sample_rate);
+  auto gen = [&](const std::string& audio, const std::string& out) {
+    auto r = test::run_shell(test::cli() + " generate --config " + cfg + audio +
+                             " --no-agent --seed 4 --out " + (*dir_ / out));
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    return r.output;
+  };
+  gen(" --audio-a " + *data_ + "/s00_a.wav --audio-b " + *data_ + "/s00_b.wav", "st_mono");
+  gen(" --audio-a " + stereo + " --channel-a 0 --audio-b " + stereo + " --channel-b 1",
+      "st_channels");
+  const std::string mixed = gen(" --audio-a " + stereo + " --audio-b " + stereo, "st_mixed");
+  EXPECT_NE(mixed.find("both people are given the same audio"), std::string::npos) << mixed;
+  for (const char* p : {"a", "b"}) {
+    const std::string f = std::string("/person_") + p + ".bvh";
+    const Bvh mono = read_bvh(*dir_ / ("st_mono" + f)), ch = read_bvh(*dir_ / ("st_channels" + f)),
+              mix = read_bvh(*dir_ / ("st_mixed" + f));
+    ASSERT_EQ(mono.values.size(), ch.values.size()) << p;
+    ASSERT_EQ(mix.values.size(), ch.values.size()) << p;
+    double same = 0, apart = 0;
+    for (size_t i = 0; i < ch.values.size(); ++i)
+      same = std::max(same, std::abs(ch.values[i] - mono.values[i])),
+      apart = std::max(apart, std::abs(ch.values[i] - mix.values[i]));
+    EXPECT_LT(same, 1e-4) << p;   // the channel is the person's own track
+    EXPECT_GT(apart, 0.05) << p;  // the mix is not
+  }
+  auto sj = nlohmann::json::parse(test::read_text(*dir_ / "st_channels/signals.json"));
+  EXPECT_EQ(sj["audio"]["b"]["channel"], 1);
+  // A channel the file does not have names the file and the channel.
+  auto bad = test::run_shell(test::cli() + " generate --config " + cfg + " --audio-a " + stereo +
+                             " --channel-a 2 --audio-b " + stereo + " --no-agent --out " +
+                             (*dir_ / "st_bad"));
+  EXPECT_NE(bad.exit_code, 0);
+  EXPECT_NE(bad.output.find("audio channel 2 asked for, but the file has 2 channel(s)"),
+            std::string::npos)
+      << bad.output;
+  auto noint =
+      test::run_shell(test::cli() + " generate --config " + cfg + " --audio-a " + stereo +
+                      " --channel-a left --audio-b " + stereo + " --out " + (*dir_ / "st_bad"));
+  EXPECT_EQ(noint.exit_code, 2) << noint.output;
+  EXPECT_NE(noint.output.find("--channel-a: expected a channel number (0 = the first), got 'left'"),
+            std::string::npos)
+      << noint.output;
+}
+
 // The director end to end: `direct` writes a direction, `generate` runs the rules director
 // round by round, and the direction replays through `generate --signals`.
 TEST_F(Generation, DirectorDrivesGenerationAndItsDirectionReplays) {

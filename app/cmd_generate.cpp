@@ -1,6 +1,7 @@
 // `socialagent generate --config FILE --audio-a A.wav --audio-b B.wav --out DIR ...`
 #include <fmt/format.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -29,8 +30,42 @@ struct GenerateRequest {
   std::string transcript, signals, out;
   bool no_agent = false;
   uint64_t seed = 0;
-  StateTracks states;  // a test session's own states (--split), else empty
+  double duration_s = 0;  // > 0: generate this long (--duration)
+  bool trim = false;      // cut both tracks to the shorter one (--trim)
+  StateTracks states;     // a test session's own states (--split), else empty
 };
+
+// The tracks' lengths as asked: --duration cuts both to that length, --trim both to the
+// shorter; else the shorter person is given silence after their track ends, said in a warning.
+void fit_lengths(FeatureMatrix& fa, FeatureMatrix& fb, const AudioTrack& audio_a,
+                 const AudioTrack& audio_b, double fps, const GenerateRequest& req) {
+  const int64_t longer = std::max(fa.rows(), fb.rows()), shorter = std::min(fa.rows(), fb.rows());
+  int64_t keep = longer;
+  if (req.duration_s > 0) {
+    keep = static_cast<int64_t>(std::llround(req.duration_s * fps));
+    if (keep > longer)
+      throw UsageError(fmt::format(
+          "generate: --duration {:.2f} s is longer than both tracks ({} {:.2f} s, {} {:.2f} s)",
+          req.duration_s, audio_a.name(), fa.rows() / fps, audio_b.name(), fb.rows() / fps));
+    if (keep < 1) throw UsageError("generate: --duration: expected seconds > 0");
+  } else if (req.trim) {
+    keep = shorter;
+  }
+  if (keep < longer)
+    log::info("generate: the first {:.2f} s of the tracks ({} {:.2f} s, {} {:.2f} s)", keep / fps,
+              audio_a.name(), fa.rows() / fps, audio_b.name(), fb.rows() / fps);
+  if (fa.rows() > keep) fa.conservativeResize(keep, Eigen::NoChange);
+  if (fb.rows() > keep) fb.conservativeResize(keep, Eigen::NoChange);
+  if (fa.rows() == fb.rows()) return;
+  const bool a_shorter = fa.rows() < fb.rows();
+  const double short_s = std::min(fa.rows(), fb.rows()) / fps,
+               long_s = std::max(fa.rows(), fb.rows()) / fps;
+  log::warn(
+      "generate: {} lasts {:.2f} s and {} {:.2f} s: person {} is given silence from {:.2f} s, for "
+      "the last {:.2f} s (--trim: both cut to {:.2f} s; --duration S)",
+      (a_shorter ? audio_a : audio_b).name(), short_s, (a_shorter ? audio_b : audio_a).name(),
+      long_s, a_shorter ? "A" : "B", short_s, long_s - short_s, short_s);
+}
 
 // One conversation: the director (or a replayed direction), the rounds, the outputs.
 void generate_one(const Config& config, DyadGenerator& generator, const CheckpointMeta& meta,
@@ -64,16 +99,7 @@ void generate_one(const Config& config, DyadGenerator& generator, const Checkpoi
   AudioFeatureOptions ao = audio_feature_options(trained.audio, meta.store.fps);
   FeatureMatrix fa = audio_features(audio_a.path, audio_a.channel, ao),
                 fb = audio_features(audio_b.path, audio_b.channel, ao);
-  if (fa.rows() != fb.rows()) {  // the shorter person is silent past their track's end: say so
-    const bool a_shorter = fa.rows() < fb.rows();
-    const double short_s = std::min(fa.rows(), fb.rows()) / ao.fps,
-                 long_s = std::max(fa.rows(), fb.rows()) / ao.fps;
-    log::warn(
-        "generate: {} lasts {:.2f} s and {} {:.2f} s: person {} is given silence for the last "
-        "{:.2f} s",
-        (a_shorter ? audio_a : audio_b).name(), short_s, (a_shorter ? audio_b : audio_a).name(),
-        long_s, a_shorter ? "A" : "B", long_s - short_s);
-  }
+  fit_lengths(fa, fb, audio_a, audio_b, ao.fps, req);
   if (audio_a.path == audio_b.path && audio_a.channel == audio_b.channel)
     log::warn(
         "generate: both people are given the same audio, {} (a stereo file with one "
@@ -136,6 +162,9 @@ int cmd_generate(const Words& words) {
                 {"signals", true, false, "replay a signals file instead of calling the director"},
                 {"no-agent", false, false, "generate without the director's signals"},
                 {"seed", true, false, "the sampling seed (default runtime.seed)"},
+                {"duration", true, false,
+                 "seconds to generate (the tracks' first S seconds; default: the longer track)"},
+                {"trim", false, false, "cut both tracks to the shorter one's length"},
                 {"checkpoint", true, false, "default <run.dir>/checkpoints/last.pt"},
                 {"split", true, false,
                  "instead of --audio-a/--audio-b: every two-person session of this split of "
@@ -168,6 +197,16 @@ int cmd_generate(const Words& words) {
                        args.get("seed") + "'");
   }
   const bool no_agent = args.has("no-agent") || !config.agent.enabled;
+  double duration_s = 0;
+  if (args.has("duration")) {
+    char* end = nullptr;
+    const std::string text = args.get("duration");  // strtod's `end` points into it
+    duration_s = std::strtod(text.c_str(), &end);
+    if (text.empty() || *end != '\0' || !(duration_s > 0) || !std::isfinite(duration_s))
+      throw UsageError("generate: --duration: expected seconds > 0, got '" + text + "'");
+  }
+  if (args.has("trim") && args.has("duration"))
+    throw UsageError("generate: --trim and --duration: give one");
   DyadGenerator generator = load_generator(checkpoint, config);
   CheckpointMeta meta = read_checkpoint_meta(checkpoint);
   if (!args.has("split")) {
@@ -177,7 +216,9 @@ int cmd_generate(const Words& words) {
                         args.get("signals", ""),
                         out,
                         no_agent,
-                        seed};
+                        seed,
+                        duration_s,
+                        args.has("trim")};
     generate_one(config, generator, meta, checkpoint, req);
     return 0;
   }

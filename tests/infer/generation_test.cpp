@@ -214,9 +214,29 @@ TEST_F(Generation, CliWritesBvhSignalsRoundsAndVideo) {
                             (*data_ + "/s00_a.wav") + " --audio-b " + (*dir_ / "short_b.wav") +
                             " --no-agent --set infer.video=false --out " + (*dir_ / "uneven"));
   ASSERT_EQ(un.exit_code, 0) << un.output;
-  EXPECT_NE(un.output.find("person B is given silence for the last 5.00 s"), std::string::npos)
+  EXPECT_NE(un.output.find("person B is given silence from 3.00 s, for the last 5.00 s"),
+            std::string::npos)
       << un.output;
   EXPECT_NE(un.output.find("short_b.wav lasts 3.00 s"), std::string::npos) << un.output;
+  EXPECT_EQ(read_bvh(*dir_ / "uneven/person_a.bvh").frames, 240);
+  // --trim cuts both to the shorter track, --duration to the seconds asked; longer than both
+  // tracks is refused.
+  const std::string uneven = test::cli() + " generate --config " + cfg + " --audio-a " +
+                             (*data_ + "/s00_a.wav") + " --audio-b " + (*dir_ / "short_b.wav") +
+                             " --no-agent --set infer.video=false";
+  auto tr = test::run_shell(uneven + " --trim --out " + (*dir_ / "trimmed"));
+  ASSERT_EQ(tr.exit_code, 0) << tr.output;
+  EXPECT_EQ(tr.output.find("given silence"), std::string::npos) << tr.output;
+  EXPECT_EQ(read_bvh(*dir_ / "trimmed/person_a.bvh").frames, 90);
+  EXPECT_EQ(read_bvh(*dir_ / "trimmed/person_b.bvh").frames, 90);
+  auto du = test::run_shell(uneven + " --duration 2.5 --out " + (*dir_ / "cut"));
+  ASSERT_EQ(du.exit_code, 0) << du.output;
+  EXPECT_EQ(read_bvh(*dir_ / "cut/person_b.bvh").frames, 75);
+  auto lo = test::run_shell(uneven + " --duration 20 --out " + (*dir_ / "long"));
+  EXPECT_EQ(lo.exit_code, 2) << lo.output;
+  EXPECT_NE(lo.output.find("--duration 20.00 s is longer than both tracks"), std::string::npos)
+      << lo.output;
+  EXPECT_FALSE(std::filesystem::exists(*dir_ / "long"));
   auto ce = test::run_shell(test::cli() + " constraints --generated " + out);
   ASSERT_EQ(ce.exit_code, 0) << ce.output;
   auto e = nlohmann::json::parse(ce.output.substr(ce.output.find('{')))[out];

@@ -84,6 +84,8 @@ FeatureRig store_rig(const StoreMeta& meta) {
   FeatureRig rig = rig_with_root(meta.source, meta.source.find(meta.root_joint), translated);
   if (rig.skeleton.names != features.names)
     throw InputError("store: source_skeleton does not match joint_names");
+  // The store's offsets below the root (a jittering translation's mean stands in for it).
+  for (int i = 1; i < rig.skeleton.size(); ++i) rig.skeleton.offsets[i] = features.offsets[i];
   return rig;
 }
 

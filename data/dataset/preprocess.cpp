@@ -239,16 +239,24 @@ class Preprocessor {
       }
     }
     if (first_file.empty()) throw InputError(manifest_.path + ": no person with motion");
+    std::string why;
     rig_ = make_feature_rig(first, survey, cfg_.data.root_joint,
-                            cfg_.source_file + ": data.root_joint");
+                            cfg_.source_file + ": data.root_joint", &why);
     rotation_order_ = euler_order_name(bvh_rotation_order(read_bvh(first_file)));
-    std::string moving;
+    std::string moving, jitter;
     for (int k : rig_.skeleton.translated) moving += " " + rig_.skeleton.names[k];
-    if (rig_.folds() || !moving.empty()) {
-      log::info("preprocess: features' root {}{}{}", rig_.source.names[rig_.root],
-                rig_.folds() ? " (the joints above it folded into it)" : "",
-                moving.empty() ? "" : "; translations as features:" + moving);
+    for (size_t i = 1; i < rig_.joints.size(); ++i) {
+      const int j = rig_.joints[i];
+      if (survey.mean_translation(j))
+        jitter += fmt::format(" {} ({:.2f} mm)", rig_.source.names[j],
+                              1000 * survey.translation_range_m[j]);
     }
+    log::info("preprocess: features' root {}: {}{}{}{}", rig_.source.names[rig_.root], why,
+              rig_.folds() ? " (the joints above it folded into it)" : "",
+              moving.empty() ? "" : "; translations as features:" + moving,
+              jitter.empty() ? ""
+                             : fmt::format("; translations within {:.0f} mm held at their mean:{}",
+                                           1000 * RigSurvey::kTranslatesM, jitter));
   }
 
   PersonTrack load_motion(const SessionEntry& session, size_t i) const {

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "core/errors.h"
 
@@ -64,37 +65,76 @@ FeatureRig build(const Skeleton& source, int root, const std::vector<bool>& tran
 
 void RigSurvey::add(const Motion& m) {
   const int J = m.joints();
-  if (rotation_moves.empty()) rotation_moves.assign(J, false), translation_moves.assign(J, false);
-  for (int j = 0; j < J; ++j) {
-    for (int f = 1; f < m.frames && !rotation_moves[j]; ++f)
-      rotation_moves[j] = m.rot(f, j).angularDistance(m.rot(0, j)) > 1e-9;
+  if (rotation_range_deg.empty()) {
+    rotation_range_deg.assign(J, 0.0), translation_range_m.assign(J, 0.0);
+    translation_sum.assign(J, Eigen::Vector3d::Zero()), translation_frames.assign(J, 0.0);
   }
-  for (int f = 1; f < m.frames && !translation_moves[0]; ++f)
-    translation_moves[0] = (m.root_positions[f] - m.root_positions[0]).norm() > 1e-9;
-  for (int k = 0; k < m.translated_count(); ++k) translation_moves[m.skeleton.translated[k]] = true;
+  for (int j = 0; j < J; ++j) {
+    double most = 0;
+    for (int f = 1; f < m.frames; ++f)
+      most = std::max(most, m.rot(f, j).angularDistance(m.rot(0, j)));
+    rotation_range_deg[j] = std::max(rotation_range_deg[j], most * 180.0 / M_PI);
+  }
+  for (int f = 1; f < m.frames; ++f)
+    translation_range_m[0] =
+        std::max(translation_range_m[0], (m.root_positions[f] - m.root_positions[0]).norm());
+  for (int k = 0; k < m.translated_count(); ++k) {
+    const int j = m.skeleton.translated[k];
+    for (int f = 0; f < m.frames; ++f) {
+      translation_range_m[j] =
+          std::max(translation_range_m[j], (m.translation(f, k) - m.translation(0, k)).norm());
+      translation_sum[j] += m.translation(f, k);
+    }
+    translation_frames[j] += m.frames;
+  }
+}
+
+std::optional<Eigen::Vector3d> RigSurvey::mean_translation(int j) const {
+  if (j >= int(translation_frames.size()) || translation_frames[j] <= 0 || translates(j))
+    return std::nullopt;
+  return Eigen::Vector3d(translation_sum[j] / translation_frames[j]);
 }
 
 FeatureRig make_feature_rig(const Skeleton& source, const RigSurvey& survey,
-                            const std::string& root_joint, const std::string& key) {
+                            const std::string& root_joint, const std::string& key,
+                            std::string* why) {
   const int J = source.size();
-  std::vector<bool> rot = survey.rotation_moves, trans = survey.translation_moves;
-  rot.resize(J, true), trans.resize(J, false);
+  std::vector<bool> trans(J, false);
+  for (int j = 0; j < J; ++j) trans[j] = survey.translates(j);
+  auto turns = [&](int j) { return survey.rotation_range_deg.empty() || survey.turns(j); };
   int root = 0;
   if (root_joint == "auto") {
-    while (!rot[root]) {
+    std::string passed;
+    while (!turns(root)) {
       const std::vector<int> kids = children_of(source, root);
       if (kids.size() != 1) break;
+      passed += fmt::format("{}'{}' strays {:.4f}°", passed.empty() ? "" : ", ", source.names[root],
+                            survey.rotation_range_deg[root]);
       root = kids[0];
     }
-    if (!rot[root]) root = 0;  // nothing turns: keep the file's root
+    if (!turns(root)) root = 0;  // nothing turns: keep the file's root
+    if (why) {
+      *why = turns(root) && !survey.rotation_range_deg.empty()
+                 ? fmt::format(
+                       "the topmost joint that turns (strays {:.1f}° from its first "
+                       "frame's rotation, over the {:.0f}° threshold)",
+                       survey.rotation_range_deg[root], RigSurvey::kTurnsDeg)
+                 : std::string("no joint turns: the file's root");
+      if (!passed.empty()) *why += "; above it, not turning: " + passed;
+    }
   } else {
     root = source.find(root_joint);
     if (root < 0) {
       throw InputError(fmt::format("{}: '{}' is not a joint of the skeleton (its root is '{}')",
                                    key, root_joint, source.names.empty() ? "" : source.names[0]));
     }
+    if (why) *why = "named by data.root_joint";
   }
-  return build(source, root, trans, key);
+  FeatureRig rig = build(source, root, trans, key);
+  // A joint whose translation only jitters holds its mean as its offset.
+  for (size_t i = 1; i < rig.joints.size(); ++i)
+    if (auto mean = survey.mean_translation(rig.joints[i])) rig.skeleton.offsets[i] = *mean;
+  return rig;
 }
 
 FeatureRig rig_with_root(const Skeleton& source, int root, const std::vector<int>& translated) {
@@ -119,6 +159,10 @@ Motion fold_motion(const Motion& src, const FeatureRig& rig) {
     const int fj = it == rig.joints.end() ? -1 : static_cast<int>(it - rig.joints.begin());
     if (j != rig.root && fj >= 0 &&
         std::find(translated.begin(), translated.end(), fj) == translated.end()) {
+      double range = 0;
+      for (int f = 1; f < src.frames; ++f)
+        range = std::max(range, (src.translation(f, k) - src.translation(0, k)).norm());
+      if (range <= RigSurvey::kTranslatesM) continue;  // jitter: the rig's offset stands for it
       throw InputError(fmt::format(
           "joint '{}' translates in this motion, but the store's features hold no translation "
           "for it (preprocess this data with it)",
@@ -154,6 +198,8 @@ Motion unfold_motion(const Motion& m, const FeatureRig& rig) {
   const int J = s.size(), F = rig.skeleton.size();
   Motion out;
   out.skeleton = s;
+  // Below the root, the rig's offsets (a jittering translation's mean stands for it).
+  for (int i = 1; i < F; ++i) out.skeleton.offsets[rig.joints[i]] = rig.skeleton.offsets[i];
   out.fps = m.fps;
   out.frames = m.frames;
   out.rotations.assign(static_cast<size_t>(m.frames) * J, Eigen::Quaterniond::Identity());

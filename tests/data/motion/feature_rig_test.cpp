@@ -16,8 +16,9 @@
 namespace sa {
 namespace {
 
-Motion twh_motion(int frames = 90, double phase = 0) {
-  Motion m = bvh_to_motion(parse_bvh(test::make_twh_like_bvh_text(frames, 60, phase)));
+Motion twh_motion(int frames = 90, double phase = 0, bool capture_noise = false) {
+  Motion m =
+      bvh_to_motion(parse_bvh(test::make_twh_like_bvh_text(frames, 60, phase, capture_noise)));
   scale_motion(m, 0.01);
   return m;
 }
@@ -60,6 +61,39 @@ TEST(FeatureRig, AutoRootIsTheJointThatTurnsAndUnfoldingGivesTheSourceBack) {
   ASSERT_GE(slot, 0);
   EXPECT_NEAR(back.translation(30, slot).y(), m.translation(30, 0).y(), 1e-5);
   EXPECT_NEAR(back.translation(30, slot).x(), 0.0, 1e-12);
+}
+
+// A real capture's noise is not motion: body_world's 0.0023° jitter does not make it the
+// root, b_spine1's 0.5 mm jitter does not make it a translated joint (its mean is its offset).
+TEST(FeatureRig, CaptureNoiseNeitherTurnsNorTranslates) {
+  Motion m = twh_motion(300, 0, true);
+  ASSERT_EQ(m.translated_count(), 3);  // the file: b_root, b_spine0 and b_spine1 vary
+  RigSurvey survey;
+  survey.add(m);
+  EXPECT_LT(survey.rotation_range_deg[0], 0.01);
+  EXPECT_GT(survey.rotation_range_deg[0], 0.0);
+  std::string why;
+  FeatureRig rig = make_feature_rig(m.skeleton, survey, "auto", "data.root_joint", &why);
+  EXPECT_EQ(m.skeleton.names[rig.root], "b_root");
+  EXPECT_NE(why.find("above it, not turning: 'body_world' strays 0.00"), std::string::npos) << why;
+  ASSERT_EQ(rig.skeleton.translated.size(), 1u);
+  EXPECT_EQ(rig.skeleton.names[rig.skeleton.translated[0]], "b_spine0");
+  const int spine1 = rig.skeleton.find("b_spine1");
+  EXPECT_NEAR(rig.skeleton.offsets[spine1].y(), 0.12, 0.0005);  // its mean, metres
+  // Folding drops the jitter, and nothing else: joint positions within the jitter's 0.5 mm.
+  Motion folded = fold_motion(m, rig);
+  Motion back = unfold_motion(folded, rig);
+  EXPECT_LT(test::max_position_error(m, back), 0.0011);
+  // A joint translating further than the threshold is refused, naming it.
+  Motion moved = m;
+  for (int f = 0; f < moved.frames; ++f) moved.translation(f, 2).y() += 0.01 * (f % 2);
+  try {
+    fold_motion(moved, rig);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("joint 'b_spine1' translates"), std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(FeatureRig, NamedRootsAndTheirErrors) {
@@ -115,8 +149,10 @@ TEST(FeatureRig, TwhLikeDatasetPreprocessesTrainsAndGeneratesTheSourceHierarchy)
     m += fmt::format("  - id: s{:02}\n    people:\n", s);
     for (int p = 0; p < 2; ++p) {
       const std::string base = fmt::format("s{:02}_{}", s, "ab"[p]);
+      // Half the captures with a real capture's noise (the GENEA 2023 held-out pair: one noisy,
+      // one exact), all of them read alike.
       test::write_text(dir / ("data/" + base + ".bvh"),
-                       test::make_twh_like_bvh_text(481, 60, 3.0 * s + 1.5 * p));
+                       test::make_twh_like_bvh_text(481, 60, 3.0 * s + 1.5 * p, (s + p) % 2 == 1));
       test::write_tone_wav(dir / ("data/" + base + ".wav"), p ? 330 : 220, 8.0);
       m += fmt::format("      - {{bvh: {}.bvh, audio: {}.wav}}\n", base, base);
     }
@@ -135,7 +171,13 @@ TEST(FeatureRig, TwhLikeDatasetPreprocessesTrainsAndGeneratesTheSourceHierarchy)
   test::write_text(cfg, dump_config(c));
   auto r = test::run_shell(test::cli() + " preprocess --config " + cfg);
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("features' root b_root"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("features' root b_root: the topmost joint that turns"), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("above it, not turning: 'body_world' strays 0.00"), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("translations within 2 mm held at their mean: b_spine1"),
+            std::string::npos)
+      << r.output;
   {
     ClipStore store(c.data.store);
     EXPECT_EQ(store.meta().root_joint, "b_root");

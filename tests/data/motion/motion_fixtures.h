@@ -106,7 +106,10 @@ inline const std::vector<TwhJoint>& twh_like_joints() {
   return joints;
 }
 
-inline std::string make_twh_like_bvh_text(int frames, double fps, double phase = 0) {
+// `capture_noise`: as a real Talking With Hands capture, body_world's Zrotation jitters by
+// 0.0023° (std) and b_spine1's position channels by up to 0.5 mm, neither of them motion.
+inline std::string make_twh_like_bvh_text(int frames, double fps, double phase = 0,
+                                          bool capture_noise = false) {
   const auto& joints = twh_like_joints();
   const int J = static_cast<int>(joints.size());
   std::string t = "HIERARCHY\n";
@@ -135,6 +138,7 @@ inline std::string make_twh_like_bvh_text(int frames, double fps, double phase =
       double p[3] = {b.x, b.y, b.z}, r[3] = {0, 0, 0};  // r: Z, X, Y degrees
       if (j == 0) {
         p[0] = 20 * std::sin(0.5 * s), p[2] = 30 * s;
+        if (capture_noise) r[0] = 0.0023 * std::sqrt(2.0) * std::sin(2.399 * f + 0.3);
       } else if (j == 1) {
         p[1] = 95 + 3 * std::sin(1.1 * s);
         r[0] = 5 * std::sin(0.9 * s), r[1] = 4 * std::sin(1.2 * s), r[2] = 40 * std::sin(0.35 * s);
@@ -143,6 +147,7 @@ inline std::string make_twh_like_bvh_text(int frames, double fps, double phase =
           p[0] += 0.6 * std::sin(1.7 * s), p[1] += 0.8 * std::sin(2.3 * s);
           p[2] += 0.4 * std::cos(1.3 * s);
         }
+        if (j == 3 && capture_noise) p[1] += 0.05 * std::sin(3.7 * f);
         for (int k = 0; k < 3; ++k) r[k] = 20 * std::sin(1.3 * s + 0.7 * j + 1.9 * k);
       }
       line += fmt::format("{}{:.6f} {:.6f} {:.6f} {:.6f} {:.6f} {:.6f}", j ? " " : "", p[0], p[1],

@@ -7,11 +7,13 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <map>
 
 #include "agent/llm_director.h"
 #include "agent/pose_image.h"
 #include "agent/rules_director.h"
 #include "agent/signal_parser.h"
+#include "core/base64.h"
 #include "data/audio/audio_io.h"
 #include "infer/signals.h"
 #include "tests/agent/http_test_server.h"
@@ -286,23 +288,35 @@ TEST(Director, InstructionsInTheTranscriptChangeOnlySchemaValidChoices) {
 }
 
 // The Visual Motion Descriptor: both poses drawn to a PNG and sent with the request.
+// The Visual Descriptor's request, as an OpenAI-compatible server receives it, carries the
+// picture of the two people's poses at the round's last frame, and the description comes back
+// into the round's record.
 TEST(Director, VisualDescriptorSendsThePoseImage) {
-  test::TempDir dir;
-  test::write_text(dir / "mock.json", R"({"replies": {
-    "visual_descriptor": [{"a": "A raises the right hand", "b": "B stands with arms down"}],
-    "spatial_predictor": [{"reasoning":"","formation":"vis_a_vis",
+  const std::map<std::string, nlohmann::json> replies = {
+      {"visual_descriptor", {{"a", "A raises the right hand"}, {"b", "B stands with arms down"}}},
+      {"spatial_predictor", nlohmann::json::parse(R"({"reasoning":"","formation":"vis_a_vis",
       "a":{"adjust":false,"partner_direction":"front","partner_clock":[12,0],"move":[0,0]},
-      "b":{"adjust":false,"partner_direction":"front","partner_clock":[12,0],"move":[0,0]}}],
-    "gesture_sync": [{"reasoning":"","synchrony":"none","initiator":"none","responder":"none","trigger":""}],
-    "gaze_predictor": [{"reasoning":"","a":{"action":"none","duration":"short","trigger":""},
-      "b":{"action":"none","duration":"short","trigger":""}}]}})");
+      "b":{"adjust":false,"partner_direction":"front","partner_clock":[12,0],"move":[0,0]}})")},
+      {"gesture_sync", nlohmann::json::parse(R"({"reasoning":"","synchrony":"none",
+      "initiator":"none","responder":"none","trigger":""})")},
+      {"gaze_predictor", nlohmann::json::parse(R"({"reasoning":"",
+      "a":{"action":"none","duration":"short","trigger":""},
+      "b":{"action":"none","duration":"short","trigger":""}})")}};
+  test::HttpTestServer server([&](const test::HttpRequest& r) {
+    auto it = replies.find(test::requested_module(r));
+    return it == replies.end() ? test::HttpReply{404, "{}"} : test::chat_completion(it->second);
+  });
+  test::TempDir dir;
   Config c = base_config(dir);
-  c.agent.backend = "mock";
-  c.agent.mock_file = dir / "mock.json";
+  c.agent.backend = "openai";
+  c.agent.base_url = server.url() + "/v1";
   c.agent.visual_descriptor = true;
+  c.agent.vision_model = "a-vision-model";
   c.agent.cache = false;
   LlmDirector director(c);
   Motion a = test::make_motion(), b = test::make_motion();
+  for (int f = 0; f < b.frames; ++f)
+    b.rot(f, 0) = Eigen::Quaterniond(Eigen::AngleAxisd(0.02 * f, Eigen::Vector3d::UnitY()));
   RoundView view;
   view.round = 1;
   view.start_s = 5.0, view.end_s = 7.5;
@@ -312,11 +326,22 @@ TEST(Director, VisualDescriptorSendsThePoseImage) {
   nlohmann::json record;
   director.direct_round(SceneDesign{}, view, friends(), record);
   EXPECT_EQ(record["visual_descriptor"]["a"], "A raises the right hand");
-  EXPECT_EQ(director.client().usage()["visual_descriptor"].calls, 1);
-  std::string png = render_pose_png(a, b, 59);
-  ASSERT_GT(png.size(), 1000u);
-  EXPECT_EQ(png.substr(1, 3), "PNG");
-  EXPECT_EQ(render_layout_png({0, 0, 0}, {1, 0, M_PI}).substr(1, 3), "PNG");
+  const test::HttpRequest* vd = nullptr;
+  auto reqs = server.requests();
+  for (const auto& r : reqs)
+    if (test::requested_module(r) == "visual_descriptor") vd = &r;
+  ASSERT_NE(vd, nullptr) << reqs.size() << " requests, none from the Visual Descriptor";
+  EXPECT_EQ(test::request_json(*vd)["model"], "a-vision-model");
+  // The picture is the poses at frame 59 (another frame's differs: B turns).
+  const std::string png = render_pose_png(a, b, 59);
+  ASSERT_EQ(png.substr(1, 3), "PNG");
+  EXPECT_EQ(test::request_image_url(*vd), "data:image/png;base64," + base64(png));
+  EXPECT_NE(test::request_image_url(*vd),
+            "data:image/png;base64," + base64(render_pose_png(a, b, 10)));
+  // The other modules' requests carry no picture.
+  for (const auto& r : reqs)
+    if (test::requested_module(r) != "visual_descriptor")
+      EXPECT_EQ(test::request_image_url(r), "") << test::requested_module(r);
 }
 
 // A tone burst track: speech-like energy on [t0, t1), silence elsewhere.

@@ -9,6 +9,8 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <nlohmann/json.hpp>
+
 #include <atomic>
 #include <chrono>
 #include <functional>
@@ -132,5 +134,29 @@ class HttpTestServer {
   std::mutex mutex_;
   std::vector<HttpRequest> requests_;
 };
+
+// An OpenAI chat completion answering `content` (a module's JSON reply) as its message.
+inline HttpReply chat_completion(const nlohmann::json& content) {
+  nlohmann::json j = {{"choices",
+                       {{{"index", 0},
+                         {"message", {{"role", "assistant"}, {"content", content.dump()}}},
+                         {"finish_reason", "stop"}}}}};
+  return {200, j.dump()};
+}
+
+// A chat request's body, parsed, and the module it asks for (its json_schema's name).
+inline nlohmann::json request_json(const HttpRequest& r) { return nlohmann::json::parse(r.body); }
+inline std::string requested_module(const HttpRequest& r) {
+  return request_json(r)["response_format"]["json_schema"]["name"].get<std::string>();
+}
+
+// The image URL a chat request's last message carries ("data:image/png;base64,..."), or "".
+inline std::string request_image_url(const HttpRequest& r) {
+  const nlohmann::json content = request_json(r)["messages"].back()["content"];
+  if (!content.is_array()) return "";
+  for (const auto& part : content)
+    if (part.value("type", "") == "image_url") return part["image_url"]["url"].get<std::string>();
+  return "";
+}
 
 }  // namespace sa::test

@@ -134,8 +134,10 @@ TEST_F(Generation, RootGuidanceReachesTheMoveTarget) {
     guided += error(run(move, seed)) / 3, free += error(run({}, seed)) / 3;
   std::printf("root end error (3 seeds): unguided %.3f m, guided %.3f m\n", free, guided);
   // This machine, the 600-step x0 fixture model: 1.081 m unguided, 0.109 m guided by
-  // projection (0.536 m with the gradient guidance).
-  EXPECT_LT(guided, 0.6 * free);
+  // projection (0.536 m with the gradient guidance, which this would not let pass): the
+  // guided end within a third of the 0.6 m move of its target.
+  EXPECT_LT(guided, 0.2);
+  EXPECT_LT(guided, 0.3 * free);
   EXPECT_EQ(run(move).rounds[0]["state"][0], "walk");
 }
 
@@ -160,16 +162,34 @@ TEST_F(Generation, SameSeedSameOutputBitForBit) {
   EXPECT_TRUE(differs);
 }
 
+// τ, the share of the denoising steps that are guided, changes what comes out: each scope
+// gives different motion, every one with guidance meets the gaze, and none (τ = 0) does not.
 TEST_F(Generation, EveryControlScopeRuns) {
   SignalSet gaze;
   gaze.signals.push_back({SignalType::kGaze, 0, 1.0, 3.0});
-  for (double tau : {1.0, 0.8, 0.5}) {
-    GeneratedDyad d = run(gaze, 5, tau);
+  std::vector<GeneratedDyad> runs;
+  for (double tau : {1.0, 0.8, 0.5, 0.0}) {
+    runs.push_back(run(gaze, 5, tau));
+    const GeneratedDyad& d = runs.back();
     EXPECT_EQ(d.motion[0].frames, 240) << tau;
     ASSERT_EQ(d.rounds[0]["constraints"].size(), 1u) << tau;
     EXPECT_EQ(d.rounds[0]["constraints"][0]["head_frames"], nlohmann::json::array({30, 120}))
         << tau;
+    std::printf("tau %.1f: A's gaze error on the gaze frames %.1f deg\n", tau,
+                gaze_error_deg(d, 30, 120));
   }
+  for (size_t i = 0; i < runs.size(); ++i)
+    for (size_t k = i + 1; k < runs.size(); ++k) {
+      double most = 0;
+      for (size_t r = 0; r < runs[i].motion[0].rotations.size(); ++r)
+        most = std::max(most, (runs[i].motion[0].rotations[r].coeffs() -
+                               runs[k].motion[0].rotations[r].coeffs())
+                                  .cwiseAbs()
+                                  .maxCoeff());
+      EXPECT_GT(most, 1e-3) << "scopes " << i << " and " << k << " gave the same motion";
+    }
+  for (size_t i = 0; i + 1 < runs.size(); ++i)
+    EXPECT_LT(gaze_error_deg(runs[i], 30, 120), 0.5 * gaze_error_deg(runs.back(), 30, 120)) << i;
 }
 
 TEST_F(Generation, CliWritesBvhSignalsRoundsAndVideo) {

@@ -84,7 +84,7 @@ int main(int argc, char** argv) {
   Eigen::MatrixXd kin(N, 3 * J);
   for (int i = 0; i < N; ++i) kin.row(i) = kinetic_features(pos[i % 64], 30).transpose();
   Eigen::VectorXd mean = kin.colwise().mean().transpose(), sd = Eigen::VectorXd::Ones(3 * J);
-  sink += div_k(kin, mean, sd)[0];
+  sink += div_kinetic(kin, mean, sd)[0];
   row("Div_k (kinetic features + all pairs)", seconds_since(t0));
   t0 = std::chrono::steady_clock::now();
   GaussianStats real, gen;

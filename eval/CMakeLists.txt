@@ -1,5 +1,6 @@
 add_library(sa_eval
   breakdown.cpp
+  clip_scores.cpp
   constraint_errors.cpp
   evaluate.cpp
   fgd.cpp

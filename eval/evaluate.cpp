@@ -23,11 +23,13 @@
 #include "data/motion/mirror.h"
 #include "data/motion/motion_ops.h"
 #include "eval/breakdown.h"
+#include "eval/clip_scores.h"
 #include "eval/constraint_errors.h"
 #include "eval/fgd.h"
 #include "eval/frechet.h"
 #include "eval/interaction.h"
 #include "eval/intervals.h"
+#include "eval/metric_names.h"
 #include "eval/metrics.h"
 #include "eval/metrics_markdown.h"
 
@@ -36,13 +38,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const char* kMetrics[] = {"fgd",   "beat_align", "fdd",   "dmss",
-                          "div_k", "foot_skate", "accel", "jerk"};
-// The metrics that are means of per-clip values (the others are distances between sets).
-const char* kClipMeans[] = {"beat_align", "foot_skate", "dmss", "div_k", "accel", "jerk"};
-
 struct Session {
   std::string id;
+  bool has[2] = {};  // which people have motion (Photoreal: the recorded person only)
   Motion motion[2];
   std::vector<double> onsets[2];      // seconds, each person's own track
   std::vector<uint8_t> talking[2];    // per frame, from the transcript (else voice activity)
@@ -72,16 +70,6 @@ InteractionInput interaction_input(const Session& s, const Motion& a, const Moti
   return in;
 }
 
-struct Clip {
-  std::string id;  // session:start
-  double beat_align = 0, foot_skate = 0, dmss = 0, accel = 0, jerk = 0;
-  Eigen::VectorXd kinetic[2];
-  Eigen::MatrixXd speeds[2];                      // [frames - 1, J] every joint's speed, m/s
-  Eigen::MatrixXd accel_norms[2], jerk_norms[2];  // eval/breakdown.h
-  int64_t start = 0;                              // the clip's first frame in its session
-  GaussianStats latents, distances;
-};
-
 double total_bone_length(const Skeleton& s) {
   double sum = 0;
   for (int j = 1; j < s.size(); ++j) sum += s.offsets[j].norm();
@@ -94,179 +82,6 @@ std::vector<double> onsets_of(const AudioTrack& track, const BeatAlignOptions& o
   std::vector<double> strength(f.rows());
   for (int64_t r = 0; r < f.rows(); ++r) strength[r] = f(r, f.cols() - 1);
   return audio_onsets(strength, 100.0, o);
-}
-
-// The clips of one session's (or one generated pair's) motion.
-std::vector<Clip> clips_of(const std::string& id, const Motion m[2],
-                           const std::vector<double> onsets[2], const Config& config,
-                           const JointSets& js, const FgdExtractor& fgd,
-                           const Eigen::Vector3d& forward) {
-  const EvalConfig& ec = config.eval;
-  const double fps = m[0].fps;
-  const int K = ec.clip_frames;
-  const int frames = std::min(m[0].frames, m[1].frames);
-  BeatAlignOptions bo;
-  bo.sigma_s = ec.beat_sigma_s;
-  FootSkateOptions fo{ec.contact_height_m, ec.contact_speed_mps};
-  std::vector<int> all_joints(m[0].joints());
-  for (int j = 0; j < m[0].joints(); ++j) all_joints[j] = j;
-  std::vector<Clip> out;
-  for (int s = 0; s + K <= frames; s += K) {
-    Clip c;
-    c.id = fmt::format("{}:{}", id, s);
-    c.start = s;
-    Positions p[2];
-    for (int q = 0; q < 2; ++q) {
-      Motion w = slice_motion(m[q], s, K);
-      p[q] = positions_of(w);
-      std::vector<double> on;
-      for (double t : onsets[q])
-        if (t >= s / fps && t < (s + K) / fps) on.push_back(t - s / fps);
-      c.beat_align += 0.5 * beat_align(motion_beats(p[q], js.upper, fps, bo), on, bo);
-      c.foot_skate += 0.5 * foot_skate(p[q], js.foot, fps, fo);
-      c.kinetic[q] = kinetic_features(p[q], fps);
-      c.accel += 0.5 * mean_acceleration(p[q], fps);
-      c.jerk += 0.5 * mean_jerk(p[q], fps);
-      c.speeds[q] = joint_speeds(p[q], all_joints) * fps;
-      c.accel_norms[q] = difference_norms(p[q], fps, 2);
-      c.jerk_norms[q] = difference_norms(p[q], fps, 3);
-      c.latents.add(fgd.encode(w, forward));
-    }
-    c.dmss = dmss(joint_speeds(p[0], js.upper), joint_speeds(p[1], js.upper),
-                  DmssOptions{ec.dmss_window, ec.dmss_max_lag});
-    c.distances.add(distance_matrices(p[0], p[1], js.key()));
-    out.push_back(std::move(c));
-  }
-  return out;
-}
-
-struct Reference {
-  GaussianStats latents, distances;
-  Eigen::VectorXd kinetic_mean, kinetic_std;
-};
-
-// A 95% interval for a distance between distributions, `value` on all N clips. A bootstrap
-// (resampling with replacement) repeats clips, which shrinks the fitted covariance's rank and
-// inflates the distance: its percentiles can miss the estimate altogether. Instead: `draws`
-// half-samples of floor(N / 2) clips without replacement; the spread of their distances about
-// their own mean, scaled by sqrt(m (N - 1) / (N (N - m))) (the variance of an m-of-N sample
-// mean without replacement against the N-sample's), is the estimate's; centred on the
-// estimate, the lower end clamped at 0 (a distance). Null below 4 clips.
-nlohmann::json half_sample_interval(double value, int N, int draws, std::mt19937_64& rng,
-                                    const std::function<double(const std::vector<int>&)>& fd) {
-  if (N < 4 || draws <= 0) return nullptr;
-  const int m = N / 2;
-  std::vector<int> all(N);
-  for (int i = 0; i < N; ++i) all[i] = i;
-  std::vector<double> v;
-  for (int b = 0; b < draws; ++b) {
-    std::shuffle(all.begin(), all.end(), rng);
-    v.push_back(fd(std::vector<int>(all.begin(), all.begin() + m)));
-  }
-  double mean = 0;
-  for (double x : v) mean += x / v.size();
-  const double scale = std::sqrt(double(m) * (N - 1) / (double(N) * (N - m)));
-  auto q = percentile_interval(v);
-  return {std::max(0.0, value + scale * (q[0].get<double>() - mean)),
-          value + scale * (q[1].get<double>() - mean)};
-}
-
-// Every metric of one system: value, per-clip values, 95% intervals.
-nlohmann::json score(const std::vector<Clip>& clips, const Reference& ref, const Config& config,
-                     const Skeleton& skeleton, const JointGroups& groups) {
-  const int N = static_cast<int>(clips.size());
-  std::map<std::string, std::vector<double>> per;
-  Eigen::MatrixXd kin(2 * N, ref.kinetic_mean.size());
-  GaussianStats lat, dist;
-  for (int i = 0; i < N; ++i) {
-    per["beat_align"].push_back(clips[i].beat_align);
-    per["foot_skate"].push_back(clips[i].foot_skate);
-    per["dmss"].push_back(clips[i].dmss);
-    per["accel"].push_back(clips[i].accel);
-    per["jerk"].push_back(clips[i].jerk);
-    kin.row(2 * i) = clips[i].kinetic[0].transpose();
-    kin.row(2 * i + 1) = clips[i].kinetic[1].transpose();
-    lat.add(clips[i].latents);
-    dist.add(clips[i].distances);
-  }
-  std::vector<double> dk = div_k(kin, ref.kinetic_mean, ref.kinetic_std);
-  for (int i = 0; i < N; ++i) per["div_k"].push_back(0.5 * (dk[2 * i] + dk[2 * i + 1]));
-  const double fgd = frechet_distance(ref.latents, lat),
-               fdd = frechet_distance(ref.distances, dist);
-  // Per clip for the distribution metrics: the change when the clip is left out,
-  // FD(all) - FD(all but the clip) (positive: the clip pulls the set away from the real one).
-  for (int i = 0; i < N && N > 1; ++i) {
-    GaussianStats l = lat, d = dist;
-    l.add(clips[i].latents, -1.0), d.add(clips[i].distances, -1.0);
-    per["fgd"].push_back(fgd - frechet_distance(ref.latents, l));
-    per["fdd"].push_back(fdd - frechet_distance(ref.distances, d));
-  }
-  // The clip means: a bootstrap over clips (fixed seed: reports reproduce).
-  std::mt19937_64 rng(static_cast<uint64_t>(config.eval.seed));
-  std::uniform_int_distribution<int> pick(0, std::max(0, N - 1));
-  std::map<std::string, std::vector<double>> boot;
-  for (int b = 0; b < config.eval.bootstrap && N > 0; ++b) {
-    std::vector<int> idx(N);
-    for (int& k : idx) k = pick(rng);
-    for (const char* m : kClipMeans) {
-      double s = 0;
-      for (int k : idx) s += per[m][k];
-      boot[m].push_back(s / N);
-    }
-  }
-  nlohmann::json j;
-  j["clips"] = N;
-  for (const char* m : kMetrics) {
-    double value = 0;
-    if (std::string(m) == "fgd")
-      value = fgd;
-    else if (std::string(m) == "fdd")
-      value = fdd;
-    else {
-      for (double v : per[m]) value += v;
-      value = N ? value / N : 0.0;
-    }
-    j[m] = {{"value", value}, {"ci95", percentile_interval(boot[m])}, {"per_clip", per[m]}};
-  }
-  // The distances: half-samples without replacement (eval/README.md "Clips, intervals"), of the
-  // latents (FGD) and of the distance matrices (FDD).
-  auto distance_interval = [&](double value, GaussianStats Clip::*set, const GaussianStats& real) {
-    return half_sample_interval(value, N, config.eval.bootstrap, rng,
-                                [&](const std::vector<int>& idx) {
-                                  GaussianStats g;
-                                  for (int k : idx) g.add(clips[k].*set);
-                                  return frechet_distance(real, g);
-                                });
-  };
-  j["fgd"]["ci95"] = distance_interval(fgd, &Clip::latents, ref.latents);
-  j["fdd"]["ci95"] = distance_interval(fdd, &Clip::distances, ref.distances);
-  // What FGD is made of: the squared distance of the means, and the generated latents' spread
-  // (covariance trace) against the real ones' (1: as spread; above: more varied or noisier).
-  if (N > 1) {
-    j["fgd"]["mean_term"] = (ref.latents.mean() - lat.mean()).squaredNorm();
-    j["fgd"]["spread_ratio"] = lat.covariance().trace() / ref.latents.covariance().trace();
-  }
-  // Each joint's median speed over every frame of every clip (both people): a rigid whole-body
-  // shimmer moves all joints alike, limb noise only the limbs.
-  nlohmann::json medians = nlohmann::json::object();
-  for (int jt = 0; jt < skeleton.size() && N > 0; ++jt) {
-    std::vector<double> v;
-    for (const Clip& c : clips)
-      for (const auto& s : c.speeds)
-        v.insert(v.end(), s.col(jt).data(), s.col(jt).data() + s.rows());
-    if (v.empty()) continue;
-    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-    medians[skeleton.names[jt]] = v[v.size() / 2];
-  }
-  j["joint_speed_median"] = medians;
-  std::vector<KinematicsSample> samples;
-  for (const Clip& c : clips)
-    for (int q = 0; q < 2; ++q) samples.push_back({&c.accel_norms[q], &c.jerk_norms[q], c.start});
-  j["kinematics"] = kinematics_breakdown(samples, groups, skeleton, config.infer.hop);
-  std::vector<std::string> ids;
-  for (const Clip& c : clips) ids.push_back(c.id);
-  j["clip_ids"] = ids;
-  return j;
 }
 
 }  // namespace
@@ -328,17 +143,28 @@ Report evaluate(const Config& config, const std::vector<std::string>& generated_
   std::vector<const SessionEntry*> entries;
   for (const SessionEntry& e : manifest.sessions) {
     if (!test.count(e.id)) continue;
-    if (e.people.size() != 2 || e.people[0].bvh.empty() || e.people[1].bvh.empty()) {
-      log::warn("evaluate: test session {} has no motion for both people; skipped", e.id);
+    if (e.people.size() != 2 || (e.people[0].bvh.empty() && e.people[1].bvh.empty())) {
+      log::warn("evaluate: test session {} has {}; skipped", e.id,
+                e.people.size() != 2 ? "one person's audio only" : "no motion");
       continue;
     }
     entries.push_back(&e);
   }
+  int one_person = 0;
+  for (const SessionEntry* e : entries)
+    one_person += e->people[0].bvh.empty() || e->people[1].bvh.empty();
+  if (one_person > 0)
+    log::info(
+        "evaluate: {} of {} test sessions have one person's motion: FGD, BeatAlign, Div_k, foot "
+        "skating, acceleration and jerk on that person; FDD, DMSS and the interaction metrics "
+        "on the sessions with both ({})",
+        one_person, entries.size(), one_person == int(entries.size()) ? "none: n/a" : "the rest");
   // Every generated file is there before any work starts.
   for (const std::string& dir : generated_dirs) {
     for (const SessionEntry* e : entries) {
-      for (const char* p : {"a", "b"}) {
-        std::string path = fmt::format("{}/{}/person_{}.bvh", dir, e->id, p);
+      for (int q = 0; q < 2; ++q) {
+        if (e->people[q].bvh.empty()) continue;  // no real motion to score it against
+        std::string path = fmt::format("{}/{}/person_{}.bvh", dir, e->id, q ? "b" : "a");
         if (!fs::is_regular_file(path))
           throw InputError(
               fmt::format("{}: missing (the test split holds session {})", path, e->id));
@@ -351,7 +177,8 @@ Report evaluate(const Config& config, const std::vector<std::string>& generated_
     Session s;
     s.id = e.id;
     for (int p = 0; p < 2; ++p) {
-      s.motion[p] = load_person_motion(config, manifest, e, p, rig).motion;
+      s.has[p] = !e.people[p].bvh.empty();
+      if (s.has[p]) s.motion[p] = load_person_motion(config, manifest, e, p, rig).motion;
       s.onsets[p] = onsets_of(e.people[p].track(), bo);
     }
     read_speech(s, e, fps);
@@ -359,26 +186,16 @@ Report evaluate(const Config& config, const std::vector<std::string>& generated_
   }
   Progress progress("evaluate", static_cast<int64_t>(sessions.size() * (1 + generated_dirs.size())),
                     "sessions");
+  const ClipContext ctx{config, js, fgd, forward};
   std::vector<Clip> real;
   for (const Session& s : sessions) {
-    auto c = clips_of(s.id, s.motion, s.onsets, config, js, fgd, forward);
+    auto c = clips_of(s.id, s.motion, s.has, s.onsets, ctx);
     real.insert(real.end(), std::make_move_iterator(c.begin()), std::make_move_iterator(c.end()));
     progress.advance(1, "real " + s.id);
   }
   if (real.empty())
     throw InputError("evaluate: the test sessions hold no full clip of eval.clip_frames frames");
-  Reference ref;
-  Eigen::MatrixXd kin(2 * real.size(), real[0].kinetic[0].size());
-  for (size_t i = 0; i < real.size(); ++i) {
-    ref.latents.add(real[i].latents), ref.distances.add(real[i].distances);
-    kin.row(2 * i) = real[i].kinetic[0].transpose(),
-                kin.row(2 * i + 1) = real[i].kinetic[1].transpose();
-  }
-  ref.kinetic_mean = kin.colwise().mean().transpose();
-  ref.kinetic_std =
-      ((kin.rowwise() - ref.kinetic_mean.transpose()).colwise().squaredNorm() / kin.rows())
-          .cwiseSqrt()
-          .transpose();
+  const Reference ref = reference_of(real);
   Report report;
   nlohmann::json& j = report.metrics;
   j["systems"] = nlohmann::json::array();
@@ -393,19 +210,24 @@ Report evaluate(const Config& config, const std::vector<std::string>& generated_
     const bool two = real.size() >= 4;
     r["fgd"]["ci95"] = r["fdd"]["ci95"] = nullptr;
     r["fgd"]["split_half"] = two ? nlohmann::json(frechet_distance(lat[0], lat[1])) : nullptr;
-    r["fdd"]["split_half"] = two ? nlohmann::json(frechet_distance(dist[0], dist[1])) : nullptr;
+    r["fdd"]["split_half"] = two && dist[0].n > 1 && dist[1].n > 1
+                                 ? nlohmann::json(frechet_distance(dist[0], dist[1]))
+                                 : nullptr;
   }
   {
     std::vector<InteractionClip> own, unrelated;
-    for (size_t i = 0; i < sessions.size(); ++i) {
-      const Session& si = sessions[i];
+    std::vector<const Session*> pairs;  // the sessions with both people's motion
+    for (const Session& s : sessions)
+      if (s.has[0] && s.has[1]) pairs.push_back(&s);
+    for (size_t i = 0; i < pairs.size(); ++i) {
+      const Session& si = *pairs[i];
       auto c = interaction_clips(interaction_input(si, si.motion[0], si.motion[1]), js, forward,
                                  ec.clip_frames);
       own.insert(own.end(), c.begin(), c.end());
-      if (sessions.size() < 2) continue;
+      if (pairs.size() < 2) continue;
       // A of this session with B of the next, B standing where this session's B stood, each with
       // their own speech; no events (nobody responded to anybody).
-      const Session& sj = sessions[(i + 1) % sessions.size()];
+      const Session& sj = *pairs[(i + 1) % pairs.size()];
       Motion b = sj.motion[1];
       place_like(b, si.motion[1], forward);
       InteractionInput pair = interaction_input(si, si.motion[0], b);
@@ -414,7 +236,9 @@ Report evaluate(const Config& config, const std::vector<std::string>& generated_
       c = interaction_clips(pair, js, forward, ec.clip_frames);
       unrelated.insert(unrelated.end(), c.begin(), c.end());
     }
-    r["interaction"] = interaction_score(own, ec.bootstrap, static_cast<uint64_t>(ec.seed));
+    r["interaction"] = pairs.empty()
+                           ? interaction_not_applicable()
+                           : interaction_score(own, ec.bootstrap, static_cast<uint64_t>(ec.seed));
     if (!unrelated.empty())
       r["interaction_unrelated"] =
           interaction_score(unrelated, ec.bootstrap, static_cast<uint64_t>(ec.seed));
@@ -444,9 +268,11 @@ Report evaluate(const Config& config, const std::vector<std::string>& generated_
         length_units.empty() ? "auto" : length_units[length_units.size() == 1 ? 0 : d];
     std::vector<Clip> clips;
     std::vector<InteractionClip> interaction;
+    bool any_pair = false;
     for (const Session& s : sessions) {
       Motion g[2];
       for (int p = 0; p < 2; ++p) {
+        if (!s.has[p]) continue;
         std::string path = fmt::format("{}/{}/person_{}.bvh", dir, s.id, p ? "b" : "a");
         Motion m = bvh_to_motion(read_bvh(path));
         check_same_skeleton(m.skeleton, path, rig.source, config.data.store, false);
@@ -454,7 +280,7 @@ Report evaluate(const Config& config, const std::vector<std::string>& generated_
         if (unit == "auto") {
           auto [name, metres] = infer_length_unit(m.skeleton, rig.source);
           scale = metres;
-          if (p == 0 && &s == &sessions.front())
+          if (&s == &sessions.front() && (p == 0 || !s.has[0]))
             log::info("evaluate: {}: lengths read in {} (its bones against the store's)", dir,
                       name);
         } else {
@@ -464,19 +290,24 @@ Report evaluate(const Config& config, const std::vector<std::string>& generated_
         if (std::abs(m.fps - fps) > 1e-9) m = resample(m, fps);
         g[p] = fold_motion(m, rig);
       }
-      if (from >= 0)
+      const bool pair = s.has[0] && s.has[1];
+      if (from >= 0 && pair)
         add_constraint_errors(errors, g, targets[from][&s - sessions.data()], js.head, forward);
-      auto c = clips_of(s.id, g, s.onsets, config, js, fgd, forward);
+      auto c = clips_of(s.id, g, s.has, s.onsets, ctx);
       clips.insert(clips.end(), std::make_move_iterator(c.begin()),
                    std::make_move_iterator(c.end()));
-      auto ic = interaction_clips(interaction_input(s, g[0], g[1]), js, forward, ec.clip_frames);
-      interaction.insert(interaction.end(), ic.begin(), ic.end());
+      if (pair) {
+        auto ic = interaction_clips(interaction_input(s, g[0], g[1]), js, forward, ec.clip_frames);
+        interaction.insert(interaction.end(), ic.begin(), ic.end());
+        any_pair = true;
+      }
       progress.advance(1, fs::path(dir).filename().string() + " " + s.id);
     }
     nlohmann::json sj = score(clips, ref, config, skeleton, groups);
     add_breakdown_ratios(sj["kinematics"], r["kinematics"]);
     sj["interaction"] =
-        interaction_score(interaction, ec.bootstrap, static_cast<uint64_t>(ec.seed));
+        any_pair ? interaction_score(interaction, ec.bootstrap, static_cast<uint64_t>(ec.seed))
+                 : interaction_not_applicable();
     if (from >= 0) {
       sj["constraints"] = errors.to_json();
       sj["constraints"]["targets_from"] = generated_dirs[from];

@@ -24,6 +24,7 @@ void GaussianStats::add(const Eigen::MatrixXd& samples) {
 }
 
 void GaussianStats::add(const GaussianStats& o, double weight) {
+  if (o.sum.size() == 0) return;  // nothing added to it yet
   if (sum.size() == 0) *this = GaussianStats(static_cast<int>(o.sum.size()));
   n += weight * o.n;
   sum += weight * o.sum;

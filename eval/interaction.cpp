@@ -277,8 +277,18 @@ void place_like(Motion& m, const Motion& ref, const Eigen::Vector3d& forward_loc
   transform_motion(m, heading(ref, 0, forward_local), Eigen::Vector3d(at.x(), 0, at.z()));
 }
 
+nlohmann::json interaction_not_applicable() {
+  const char* why = "needs both people's motion; no session of this system has it";
+  nlohmann::json j = interaction_score({}, 0, 0);
+  for (auto& [k, v] : j.items())
+    if (v.is_object() && v.contains("value")) v["not_applicable"] = why;
+  j["not_applicable"] = why;
+  return j;
+}
+
 std::string interaction_markdown(const nlohmann::json& metrics) {
   auto cell = [](const nlohmann::json& m, const char* f) {
+    if (m.contains("not_applicable")) return std::string("n/a");
     if (!m.contains("value") || !m["value"].is_number()) return std::string("–");
     std::string c = fmt::format(fmt::runtime(f), m["value"].get<double>());
     if (m["ci95"].is_array())

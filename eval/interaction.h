@@ -86,6 +86,10 @@ std::vector<InteractionClip> interaction_clips(const InteractionInput& in, const
 nlohmann::json interaction_score(const std::vector<InteractionClip>& clips, int draws,
                                  uint64_t seed);
 
+// The interaction metrics of a system without a session with both people's motion: every
+// value null, marked "not_applicable" with the reason.
+nlohmann::json interaction_not_applicable();
+
 // The starts of `person`'s (0 a, 1 b) nod events in a corpus events file
 // (data/dataset/synthetic.h); InputError naming the file for bad content.
 std::vector<double> read_nod_events(const std::string& path, int person);

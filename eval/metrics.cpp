@@ -1,5 +1,7 @@
 #include "eval/metrics.h"
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <cmath>
 
@@ -189,8 +191,25 @@ Eigen::VectorXd kinetic_features(const Positions& p, double fps) {
   return k;
 }
 
-std::vector<double> div_k(const Eigen::MatrixXd& features, const Eigen::VectorXd& mean,
-                          const Eigen::VectorXd& std) {
+double div_k(const Motion& clip) {
+  const int F = clip.frames, J = clip.joints();
+  if (F < 2 || J < 2) return 0.0;
+  double total = 0;
+  for (int j = 1; j < J; ++j) {
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero(), sq = Eigen::Vector3d::Zero();
+    for (int f = 0; f < F; ++f) {
+      const Eigen::AngleAxisd aa(clip.rot(f, j).normalized());
+      const Eigen::Vector3d v = aa.angle() * aa.axis();
+      sum += v, sq += v.cwiseProduct(v);
+    }
+    const Eigen::Vector3d mean = sum / F;
+    total += (sq / F - mean.cwiseProduct(mean)).cwiseMax(0.0).sum();  // population variance
+  }
+  return total / (3.0 * (J - 1));
+}
+
+std::vector<double> div_kinetic(const Eigen::MatrixXd& features, const Eigen::VectorXd& mean,
+                                const Eigen::VectorXd& std) {
   const int64_t N = features.rows();
   Eigen::MatrixXd z = features.rowwise() - mean.transpose();
   // A floor of a tenth of the mean column std: near-constant columns do not dominate.

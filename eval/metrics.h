@@ -64,12 +64,18 @@ double mean_jerk(const Positions& p, double fps);
 // Kinetic features of one clip: per joint, mean squared horizontal speed, mean squared vertical
 // speed (m^2/s^2) and mean acceleration magnitude (m/s^2): 3J values.
 Eigen::VectorXd kinetic_features(const Positions& p, double fps);
-// Div_k: the mean Euclidean distance between every pair of the rows of `features` [N, K],
-// after standardising each column by `mean` and `std` (the real clips' statistics, the std
-// floored at a tenth of its mean over columns); per row:
-// its mean distance to the others.
-std::vector<double> div_k(const Eigen::MatrixXd& features, const Eigen::VectorXd& mean,
-                          const Eigen::VectorXd& std);
+// Div_k as audio2photoreal computes it (its utils/eval.py `var_k`): the variance over time of
+// each pose parameter, averaged over the parameters. Here the parameters are the clip's local
+// joint rotations as rotation vectors (radians; every joint but the root, whose rotation is the
+// person's facing), so the value is in rad²: how far the pose wanders within the clip.
+double div_k(const Motion& clip);
+
+// Div_kinetic (this project's earlier Div_k): the mean Euclidean distance between every pair of
+// the rows of `features` [N, K] (kinetic_features), after standardising each column by `mean`
+// and `std` (the real clips' statistics, the std floored at a tenth of its mean over columns);
+// per row: its mean distance to the others. How different the clips are from each other.
+std::vector<double> div_kinetic(const Eigen::MatrixXd& features, const Eigen::VectorXd& mean,
+                                const Eigen::VectorXd& std);
 
 // FDD frame features: for every frame, the distances between each of person I's key joints and
 // each of person II's (|key|^2 values, metres).

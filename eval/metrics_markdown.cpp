@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "eval/interaction.h"
+#include "eval/metric_names.h"
 
 namespace sa::eval {
 namespace {
@@ -68,28 +69,36 @@ std::string breakdown_markdown(const nlohmann::json& metrics) {
 }  // namespace
 
 std::string metrics_markdown(const nlohmann::json& metrics) {
-  std::string md =
-      "# Evaluation\n\n| system | clips | FGD ↓ | BeatAlign ↑ | FDD ↓ | DMSS ↑ | Div_k | foot "
-      "skate (m/s) ↓ | accel (m/s²) | jerk (m/s³) |\n"
-      "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
+  std::string md = "# Evaluation\n\n| system | clips |";
+  for (const MetricName& m : kMotionMetrics) md += fmt::format(" {} |", m.title);
+  md += "\n| --- | --- |";
+  for (int i = 0; i < kMotionMetricCount; ++i) md += " --- |";
+  md += "\n";
   auto cell = [](const nlohmann::json& m) {
-    std::string c = m["ci95"].is_null()
-                        ? fmt::format("{:.3f}", m["value"].get<double>())
-                        : fmt::format("{:.3f} [{:.3f}, {:.3f}]", m["value"].get<double>(),
-                                      m["ci95"][0].get<double>(), m["ci95"][1].get<double>());
+    if (!m["value"].is_number()) return std::string(m.contains("not_applicable") ? "n/a" : "–");
+    std::string c = metric_number(m["value"].get<double>());
+    if (m["ci95"].is_array())
+      c += " [" + metric_number(m["ci95"][0].get<double>()) + ", " +
+           metric_number(m["ci95"][1].get<double>()) + "]";
     if (m.contains("ratio_to_real") && m["ratio_to_real"].is_number())
       c += fmt::format(" ({:.2f}× real)", m["ratio_to_real"].get<double>());
     if (m.contains("split_half") && m["split_half"].is_number())
       c += fmt::format(" (split-half {:.3f})", m["split_half"].get<double>());
     return c;
   };
+  bool not_applicable = false;
   for (const auto& s : metrics["systems"]) {
     md += fmt::format("| {} | {} |", s["name"].get<std::string>(), s["clips"].get<int>());
-    for (const char* m :
-         {"fgd", "beat_align", "fdd", "dmss", "div_k", "foot_skate", "accel", "jerk"})
-      md += " " + cell(s[m]) + " |";
+    for (const MetricName& m : kMotionMetrics) {
+      md += " " + cell(s[m.key]) + " |";
+      not_applicable = not_applicable || s[m.key].contains("not_applicable");
+    }
     md += "\n";
   }
+  if (not_applicable)
+    md +=
+        "\nn/a: the metric needs both people's motion, and the test split's sessions record "
+        "one person (Photoreal); the others are on that person.\n";
   md +=
       "\nValues with 95% intervals over clips (clip means: a bootstrap; FGD and FDD: "
       "half-samples\nwithout replacement, eval/README.md). The `real` row is the test split's own "

@@ -10,6 +10,7 @@
 #include "core/fs_util.h"
 #include "core/log.h"
 #include "data/motion/bvh.h"
+#include "eval/metric_names.h"
 #include "experiments/html_tables.h"
 #include "experiments/viewer_motion.h"
 
@@ -37,20 +38,25 @@ nlohmann::json load(const std::string& path) {
 }
 
 std::string metrics_table(const nlohmann::json& m) {
-  const char* keys[] = {"fgd", "beat_align", "fdd", "dmss", "div_k", "foot_skate", "accel", "jerk"};
-  std::string h =
-      "<table><tr><th>system</th><th>clips</th><th>FGD ↓</th><th>BeatAlign ↑</th><th>FDD ↓</th>"
-      "<th>DMSS ↑</th><th>Div<sub>k</sub></th><th>foot skate (m/s) ↓</th>"
-      "<th>accel (m/s²)</th><th>jerk (m/s³)</th></tr>";
+  std::string h = "<table><tr><th>system</th><th>clips</th>";
+  for (const eval::MetricName& k : eval::kMotionMetrics) h += "<th>" + esc(k.title) + "</th>";
+  h += "</tr>";
   for (const auto& s : m["systems"]) {
     h += fmt::format("<tr><td>{}</td><td>{}</td>", esc(s["name"].get<std::string>()),
                      s["clips"].get<int>());
-    for (const char* k : keys) {
-      const auto& v = s[k];
-      h += v["ci95"].is_array() ? fmt::format("<td>{:.3f}<br><small>[{:.3f}, {:.3f}]</small></td>",
-                                              v["value"].get<double>(), v["ci95"][0].get<double>(),
-                                              v["ci95"][1].get<double>())
-                                : fmt::format("<td>{:.3f}</td>", v["value"].get<double>());
+    for (const eval::MetricName& k : eval::kMotionMetrics) {
+      const auto& v = s[k.key];
+      if (!v.contains("value") || !v["value"].is_number()) {
+        h += v.contains("not_applicable")
+                 ? "<td title=\"" + esc(v["not_applicable"].get<std::string>()) + "\">n/a</td>"
+                 : std::string("<td>–</td>");
+        continue;
+      }
+      h += "<td>" + eval::metric_number(v["value"].get<double>());
+      if (v["ci95"].is_array())
+        h += "<br><small>[" + eval::metric_number(v["ci95"][0].get<double>()) + ", " +
+             eval::metric_number(v["ci95"][1].get<double>()) + "]</small>";
+      h += "</td>";
       if (v.contains("ratio_to_real") && v["ratio_to_real"].is_number())
         h.insert(h.size() - 5,
                  fmt::format("<br><small>{:.2f}× real</small>", v["ratio_to_real"].get<double>()));

@@ -23,6 +23,7 @@ std::string html_escape(const std::string& s) {
 
 std::string interaction_table_html(const nlohmann::json& m) {
   auto cell = [](const nlohmann::json& v, const char* f) {
+    if (v.is_object() && v.contains("not_applicable")) return std::string("n/a");
     if (!v.is_object() || !v.contains("value") || !v["value"].is_number()) return std::string("–");
     std::string c = fmt::format(fmt::runtime(f), v["value"].get<double>());
     if (v["ci95"].is_array())

@@ -8,6 +8,7 @@
 
 #include "core/fs_util.h"
 #include "core/log.h"
+#include "eval/metric_names.h"
 
 namespace sa::exp {
 namespace {
@@ -18,15 +19,17 @@ struct MetricInfo {
   const char* key;
   const char* title;
 };
-const MetricInfo kMetrics[] = {{"fgd", "FGD (lower)"},
-                               {"beat_align", "BeatAlign (higher)"},
-                               {"fdd", "FDD (lower)"},
-                               {"dmss", "DMSS (higher)"},
-                               {"div_k", "Div_k"},
-                               {"foot_skate", "foot skate m/s (lower)"},
-                               {"accel", "accel m/s2 (x real)"},
-                               {"jerk", "jerk m/s3 (x real)"}};
-constexpr int kMetricCount = sizeof(kMetrics) / sizeof(kMetrics[0]);
+// The motion metrics: their keys and plain titles (eval/metric_names.h).
+struct MotionMetric {
+  const char* key;
+  const char* title;
+};
+const std::vector<MotionMetric> kMetrics = [] {
+  std::vector<MotionMetric> v;
+  for (const eval::MetricName& m : eval::kMotionMetrics) v.push_back({m.key, m.plain});
+  return v;
+}();
+const int kMetricCount = static_cast<int>(kMetrics.size());
 
 // " (1.23x real)" when the metric carries its ratio to the real motion.
 std::string ratio(const nlohmann::json& m) {
@@ -40,7 +43,7 @@ std::string num(const nlohmann::json& v) {
 }
 
 void plot(const Sweep& s, const std::vector<nlohmann::json>& done, const std::string& path) {
-  const int W = 420, H = 260, cols = 4, rows = 2;
+  const int W = 420, H = 260, cols = 4, rows = (kMetricCount + cols - 1) / cols;
   cv::Mat img(rows * H, cols * W, CV_8UC3, cv::Scalar(255, 255, 255));
   bool numeric = s.axes.size() == 1;
   std::vector<double> xs;
@@ -66,7 +69,7 @@ void plot(const Sweep& s, const std::vector<nlohmann::json>& done, const std::st
         continue;
       }
       const auto& mm = d["metrics"].value(kMetrics[m].key, nlohmann::json::object());
-      if (!mm.contains("value")) {  // a run from before the metric existed
+      if (!mm.contains("value") || !mm["value"].is_number()) {  // older run, or n/a
         v.push_back(NAN), lo.push_back(NAN), hi.push_back(NAN);
         continue;
       }
@@ -114,6 +117,7 @@ void plot(const Sweep& s, const std::vector<nlohmann::json>& done, const std::st
 
 // "v [lo, hi]" with `digits` decimals, "v" without an interval, "–" without a value.
 std::string cell(const nlohmann::json& m, int digits) {
+  if (m.is_object() && m.contains("not_applicable")) return "n/a";
   if (!m.is_object() || !m.contains("value") || !m["value"].is_number()) return "–";
   std::string c = fmt::format("{:.{}f}", m["value"].get<double>(), digits);
   if (m.contains("ci95") && m["ci95"].is_array())
@@ -138,8 +142,8 @@ nlohmann::json paper_table(const Sweep& s, const std::vector<nlohmann::json>& do
       real = &d["real"];
       break;
     }
-  std::vector<std::string> header = {"system", "FGD ↓", "BeatAlign ↑", "FDD ↓",
-                                     "DMSS ↑", "Div_k", "accel ×real", "jerk ×real"};
+  std::vector<std::string> header = {"system", "FGD ↓",      "BeatAlign ↑", "FDD ↓",
+                                     "DMSS ↑", "Div_k rad²", "accel ×real", "jerk ×real"};
   for (const auto& m : kInteraction) header.push_back(m.title);
   header.insert(header.end(), {"gaze error °", "root error m"});
   nlohmann::json rows = nlohmann::json::array();
@@ -158,7 +162,7 @@ nlohmann::json paper_table(const Sweep& s, const std::vector<nlohmann::json>& do
       const auto m = field(metrics, k);
       r.push_back(m.is_object() && m.contains("split_half") && m["split_half"].is_number()
                       ? fmt::format("0 (split-half {:.3f})", m["split_half"].get<double>())
-                      : cell(m, 3));
+                      : cell(m, std::string(k) == "div_k" ? 4 : 3));
     }
     for (const char* k : {"accel", "jerk"})
       r.push_back(field(metrics, k).is_object() ? ratio_cell(metrics[k]) : std::string("–"));
@@ -279,14 +283,15 @@ void write_reports(const Sweep& s) {
     }
     for (const auto& m : kMetrics) {
       const auto& mm = done[i]["metrics"].value(m.key, nlohmann::json::object());
-      if (!mm.contains("value")) {
-        md += " |";
+      if (!mm.contains("value") || !mm["value"].is_number()) {
+        md += mm.contains("not_applicable") ? " n/a |" : " |";
         continue;
       }
-      md += mm["ci95"].is_array()
-                ? fmt::format(" {:.3f} [{:.3f}, {:.3f}]{} |", mm["value"].get<double>(),
-                              mm["ci95"][0].get<double>(), mm["ci95"][1].get<double>(), ratio(mm))
-                : fmt::format(" {:.3f}{} |", mm["value"].get<double>(), ratio(mm));
+      md += " " + eval::metric_number(mm["value"].get<double>());
+      if (mm["ci95"].is_array())
+        md += " [" + eval::metric_number(mm["ci95"][0].get<double>()) + ", " +
+              eval::metric_number(mm["ci95"][1].get<double>()) + "]";
+      md += ratio(mm) + " |";
     }
     if (s.judge) {
       const auto& j = done[i].value("judge", nlohmann::json::object());

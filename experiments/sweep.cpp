@@ -16,6 +16,7 @@
 #include "core/runtime.h"
 #include "data/dataset/clip_store.h"
 #include "data/dataset/manifest.h"
+#include "eval/metric_names.h"
 #include "experiments/report.h"
 
 namespace sa::exp {
@@ -127,9 +128,10 @@ std::string run_checkpoint(const Sweep& s, const SweepRun& r, const std::string&
 // A system's row of metrics.json as done.json keeps it: value, interval, ratio to real.
 nlohmann::json summary_metrics(const nlohmann::json& sys) {
   nlohmann::json m = nlohmann::json::object();
-  for (const char* k :
-       {"fgd", "beat_align", "fdd", "dmss", "div_k", "foot_skate", "accel", "jerk"}) {
+  for (const eval::MetricName& name : eval::kMotionMetrics) {
+    const char* k = name.key;
     m[k] = {{"value", sys[k]["value"]}, {"ci95", sys[k]["ci95"]}};
+    if (sys[k].contains("not_applicable")) m[k]["not_applicable"] = sys[k]["not_applicable"];
     if (sys[k].contains("ratio_to_real")) m[k]["ratio_to_real"] = sys[k]["ratio_to_real"];
     if (sys[k].contains("split_half")) m[k]["split_half"] = sys[k]["split_half"];
   }

@@ -6,6 +6,13 @@
 #                                parse, configure, direct, store and drive the CLI
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# A clone of the repository alone has no ../shared: the tests that read its real capture and
+# speech skip, each naming the file it lacks.
+if [ ! -d ../shared/fixtures ]; then
+  echo "tests: $(cd .. && pwd)/shared/fixtures is not here: the $(grep -rl 'shared_fixture(' tests \
+    --include='*_test.cpp' | xargs grep -c 'shared_fixture(' | awk -F: '{s += $2} END {print s}') \
+tests that read its real capture and speech skip, each naming the file it lacks"
+fi
 if [ "${1:-}" = "--sanitize" ]; then
   export BUILD_DIR="${SANITIZE_BUILD_DIR:-build-sanitize}" CC=clang CXX=clang++
   export BUILD_TYPE=Sanitize  # -O1, line tables, assertions on (CMakeLists.txt)
@@ -19,7 +26,7 @@ if [ "${1:-}" = "--sanitize" ]; then
   label=$(IFS='|'; echo "^(${suites[*]})\$")
   # The training runs inside those suites are left to the Release run (slow here, no parsing).
   ctest --test-dir "$BUILD_DIR" --output-on-failure -j "$(nproc)" -L "$label" \
-    -E "${SANITIZE_EXCLUDE:-Trains|Training|Quickstart|RanksPerturbedSystems}"
+    -E "${SANITIZE_EXCLUDE:-Trains|Training|Quickstart|RanksPerturbedSystems|PhotorealTree}"
   exit 0
 fi
 scripts/setup.sh

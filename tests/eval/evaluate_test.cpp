@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <filesystem>
 #include <random>
 
 #include "core/config.h"
@@ -137,6 +138,88 @@ TEST(Evaluate, RanksPerturbedSystemsAndWritesReports) {
     EXPECT_EQ(r.exit_code, 2) << bad;
     EXPECT_EQ(test::count_lines(r.output), 1) << r.output;
   }
+}
+
+// Photoreal records one person per scene (channel 0 of the stereo file; the partner is
+// channel 1, audio only): the whole path from a Photoreal tree to a metrics table, the
+// one-person metrics on the recorded person and "n/a" for the ones that need two.
+TEST(Evaluate, PhotorealTreeFromManifestToMetricsWithOnePersonPerSession) {
+  test::TempDir dir;
+  test::make_photoreal_tree(dir / "photoreal", 4);
+  auto r = test::run_shell(test::cli() + " dataset manifest --layout photoreal " +
+                           (dir / "photoreal") + " --out " + (dir / "m.yaml"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  Config c;
+  c.data.manifest = dir / "m.yaml";
+  c.data.store = dir / "store.h5";
+  c.data.val_fraction = 0, c.data.test_fraction = 0.25;
+  c.run.dir = dir / "run";
+  c.model.hidden = 32, c.model.blocks = 1, c.model.heads = 2, c.model.ff_mult = 2;
+  c.train.batch_size = 4, c.train.steps = 30, c.train.val_every = 0;
+  c.infer.ddim_steps = 4, c.infer.video = false;
+  c.eval.clip_frames = 60, c.eval.fgd_window = 30, c.eval.fgd_hop = 10;
+  c.eval.fgd_steps = 60, c.eval.fgd_latent = 8, c.eval.bootstrap = 50;
+  const std::string cfg = dir / "c.yaml";
+  test::write_text(cfg, dump_config(c));
+  for (const char* step : {" preprocess", " train-fgd", " train"}) {
+    r = test::run_shell(test::cli() + step + " --config " + cfg);
+    ASSERT_EQ(r.exit_code, 0) << step << "\n" << r.output;
+  }
+  r = test::run_shell(test::cli() + " generate --config " + cfg +
+                      " --split test --no-agent --out " + (dir / "gen"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  // The test scene's two people are its two channels.
+  std::vector<std::string> scenes;
+  for (const auto& e : std::filesystem::directory_iterator(dir / "gen"))
+    scenes.push_back(e.path().filename().string());
+  ASSERT_EQ(scenes.size(), 1u) << r.output;
+  auto sj =
+      nlohmann::json::parse(test::read_text((dir / "gen") + "/" + scenes[0] + "/signals.json"));
+  EXPECT_EQ(sj["audio"]["a"]["channel"], 0);
+  EXPECT_EQ(sj["audio"]["b"]["channel"], 1);
+  EXPECT_EQ(sj["audio"]["a"]["path"], sj["audio"]["b"]["path"]);
+  r = test::run_shell(test::cli() + " evaluate --config " + cfg + " --generated " + (dir / "gen") +
+                      " --out " + (dir / "eval"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("1 of 1 test sessions have one person's motion"), std::string::npos)
+      << r.output;
+  auto j = nlohmann::json::parse(test::read_text(dir / "eval/metrics.json"));
+  ASSERT_EQ(j["systems"].size(), 2u);
+  for (const auto& sys : j["systems"]) {
+    EXPECT_EQ(sys["clips"], 4) << sys["name"];  // 241 frames, one person: 4 clips of 60
+    for (const char* m :
+         {"fgd", "beat_align", "div_k", "div_kinetic", "foot_skate", "accel", "jerk"})
+      EXPECT_TRUE(sys[m]["value"].is_number()) << sys["name"] << " " << m;
+    for (const char* m : {"fdd", "dmss"}) {
+      EXPECT_TRUE(sys[m]["value"].is_null()) << sys["name"] << " " << m;
+      EXPECT_TRUE(sys[m].contains("not_applicable")) << sys["name"] << " " << m;
+    }
+    EXPECT_TRUE(sys["interaction"]["gaze_at_partner"]["value"].is_null());
+    EXPECT_TRUE(sys["interaction"].contains("not_applicable"));
+  }
+  EXPECT_GT(j["systems"][0]["div_k"]["value"].get<double>(), 0.0);  // the fixture moves
+  const std::string md = test::read_text(dir / "eval/metrics.md");
+  std::printf("%s\n", md.substr(0, md.find("\nValues")).c_str());
+  // The main table: the generated row has its FGD, n/a for FDD and DMSS, numbers after.
+  const size_t row = md.find("| gen | 4 |");
+  ASSERT_NE(row, std::string::npos) << md;
+  const std::string line = md.substr(row, md.find('\n', row) - row);
+  int bars = 0;
+  std::vector<std::string> cells;
+  std::string cur;
+  for (char ch : line) {
+    if (ch == '|') {
+      if (bars++ > 0) cells.push_back(cur);
+      cur.clear();
+    } else {
+      cur += ch;
+    }
+  }
+  ASSERT_EQ(cells.size(), 11u) << line;                      // system, clips, the 9 metrics
+  EXPECT_EQ(cells[4], " n/a ") << line;                      // FDD
+  EXPECT_EQ(cells[5], " n/a ") << line;                      // DMSS
+  EXPECT_NE(cells[2].find('['), std::string::npos) << line;  // FGD with its interval
+  EXPECT_NE(md.find("| gen | n/a | n/a | n/a | n/a | n/a | n/a |"), std::string::npos) << md;
 }
 
 }  // namespace

@@ -124,14 +124,42 @@ TEST(FootSkate, PlantedFootIsZeroSlidingFootItsSpeed) {
   EXPECT_DOUBLE_EQ(foot_skate(p, feet, fps), 0.0);
 }
 
-TEST(DivK, MeanPairwiseDistanceOfStandardisedFeatures) {
+// Div_k as audio2photoreal's var_k: the temporal variance of the pose parameters (here each
+// non-root joint's rotation vector), averaged over them.
+TEST(DivK, TemporalVarianceOfTheJointRotations) {
+  Motion m;
+  m.skeleton.names = {"Hips", "Arm", "Hand"};
+  m.skeleton.parents = {-1, 0, 1};
+  m.skeleton.offsets = {Eigen::Vector3d::Zero(), Eigen::Vector3d(0, 0.3, 0),
+                        Eigen::Vector3d(0, 0.3, 0)};
+  m.skeleton.end_sites.resize(3);
+  m.frames = 40;
+  m.root_positions.assign(40, Eigen::Vector3d::Zero());
+  const double a = 0.4;
+  for (int f = 0; f < 40; ++f) {
+    // The root turns a full half circle (its facing, not a pose parameter); the arm swings
+    // ±a about Z; the hand holds a fixed bend.
+    m.rotations.push_back(
+        Eigen::Quaterniond(Eigen::AngleAxisd(f * 0.08, Eigen::Vector3d::UnitY())));
+    m.rotations.push_back(
+        Eigen::Quaterniond(Eigen::AngleAxisd(f % 2 ? a : -a, Eigen::Vector3d::UnitZ())));
+    m.rotations.push_back(Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitX())));
+  }
+  // Arm: variance a² in its z component; every other component constant: the mean over the
+  // 2 joints' 6 components is a² / 6.
+  EXPECT_NEAR(div_k(m), a * a / 6, 1e-12);
+  for (int f = 0; f < 40; ++f) m.rot(f, 1) = Eigen::Quaterniond::Identity();
+  EXPECT_NEAR(div_k(m), 0.0, 1e-12);  // a held pose does not vary
+}
+
+TEST(DivKinetic, MeanPairwiseDistanceOfStandardisedFeatures) {
   Eigen::MatrixXd f(3, 2);
   f << 0, 0, 3, 0, 0, 4;
-  auto per = div_k(f, Eigen::Vector2d::Zero(), Eigen::Vector2d::Ones());
+  auto per = div_kinetic(f, Eigen::Vector2d::Zero(), Eigen::Vector2d::Ones());
   EXPECT_NEAR(per[0], (3 + 4) / 2.0, 1e-12);
   EXPECT_NEAR(per[1], (3 + 5) / 2.0, 1e-12);
   EXPECT_NEAR(per[2], (4 + 5) / 2.0, 1e-12);
-  auto scaled = div_k(2 * f, Eigen::Vector2d::Zero(), Eigen::Vector2d(2, 2));
+  auto scaled = div_kinetic(2 * f, Eigen::Vector2d::Zero(), Eigen::Vector2d(2, 2));
   EXPECT_NEAR(scaled[0], per[0], 1e-12);
   // Kinetic features: a joint moving at 1 m/s horizontally has mean squared speed 1.
   Positions p = Positions::Zero(31, 3);

@@ -84,7 +84,9 @@ TEST(Sweep, ResumesAfterAKillAndReproducesItsReport) {
       csv.substr(0, csv.find('\n')),
       "run,infer.tau,seed,clips,fgd,fgd_lo,fgd_hi,beat_align,beat_align_lo,beat_align_hi,fdd,fdd_"
       "lo,"
-      "fdd_hi,dmss,dmss_lo,dmss_hi,div_k,div_k_lo,div_k_hi,foot_skate,foot_skate_lo,foot_skate_hi,"
+      "fdd_hi,dmss,dmss_lo,dmss_hi,div_k,div_k_lo,div_k_hi,div_kinetic,div_kinetic_lo,div_kinetic_"
+      "hi,"
+      "foot_skate,foot_skate_lo,foot_skate_hi,"
       "accel,accel_lo,accel_hi,jerk,jerk_lo,jerk_hi,accel_ratio_to_real,jerk_ratio_to_real,"
       "gaze_at_partner,gaze_at_partner_lo,gaze_at_partner_hi,nod_rate_per_min,nod_rate_per_min_"
       "lo,nod_rate_per_min_hi,nods_while_listening,nods_while_listening_lo,nods_while_listening_"

@@ -96,6 +96,9 @@ struct TrainConfig {
   double weight_decay = 0.0;
   double grad_clip = 1.0;     // max gradient norm; 0 = off
   double cond_dropout = 0.2;  // each audio stream dropped independently (CFG)
+  // Both streams dropped together with this probability besides (CFG's unconditional pass
+  // drops both: with it, P(both) = b + (1 - b) cond_dropout²; 0.04 at b = 0).
+  double cond_dropout_both = 0.0;
   // With model.partner_condition: the partner's place dropped with this probability (the
   // model also learns to move without knowing it: the generator without a director).
   double partner_dropout = 0.2;

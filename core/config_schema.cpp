@@ -72,6 +72,7 @@ void visit(FieldVisitor& v, TrainConfig& c) {
   v.field("weight_decay", c.weight_decay, at_least(0));
   v.field("grad_clip", c.grad_clip, at_least(0));
   v.field("cond_dropout", c.cond_dropout, between(0, 1));
+  v.field("cond_dropout_both", c.cond_dropout_both, between(0, 1));
   v.field("partner_dropout", c.partner_dropout, between(0, 1));
   v.field("ema", c.ema, {0.0, 1.0, false, true});
   v.field("warmup_steps", c.warmup_steps, at_least(0));

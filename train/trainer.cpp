@@ -59,8 +59,10 @@ struct StepDraws {
   at::Tensor drop_place;                         // the partner's place (model.partner_condition)
 };
 
-// `p`: each audio stream's dropout; `q`: the partner place's.
-StepDraws draw(uint64_t seed, int64_t global, int64_t K, int64_t D, int T, double p, double q = 0) {
+// `p`: each audio stream's dropout; `q`: the partner place's; `both`: both streams together
+// (drawn last, so b = 0 draws what it always drew).
+StepDraws draw(uint64_t seed, int64_t global, int64_t K, int64_t D, int T, double p, double q = 0,
+               double both = 0) {
   at::Generator gen = at::detail::createCPUGenerator(seed);
   StepDraws d;
   d.t = torch::randint(T, {global}, gen, torch::kLong);
@@ -68,6 +70,11 @@ StepDraws draw(uint64_t seed, int64_t global, int64_t K, int64_t D, int T, doubl
   d.drop_self = torch::rand({global}, gen) < p;
   d.drop_partner = torch::rand({global}, gen) < p;
   d.drop_place = torch::rand({global}, gen) < q;
+  if (both > 0) {
+    const at::Tensor together = torch::rand({global}, gen) < both;
+    d.drop_self = d.drop_self | together;
+    d.drop_partner = d.drop_partner | together;
+  }
   return d;
 }
 
@@ -270,7 +277,8 @@ TrainResult train_model(const Config& cfg, const std::string& run_dir, const Tra
     std::vector<int64_t> all = sample_batch(train_idx, global, seed);
     std::vector<int64_t> mine(all.begin() + dist.rank() * B, all.begin() + (dist.rank() + 1) * B);
     StepDraws d = draw(seed, global, meta.clip_frames, meta.motion_dim, schedule.steps(),
-                       cfg.train.cond_dropout, cfg.train.partner_dropout);
+                       cfg.train.cond_dropout, cfg.train.partner_dropout,
+                       cfg.train.cond_dropout_both);
     auto slice = [&](const at::Tensor& x) { return x.narrow(0, dist.rank() * B, B); };
     StepDraws local{slice(d.t), slice(d.noise), slice(d.drop_self), slice(d.drop_partner),
                     slice(d.drop_place)};

@@ -276,9 +276,9 @@ TrainResult train_model(const Config& cfg, const std::string& run_dir, const Tra
     const uint64_t seed = step_seed(cfg.runtime.seed, step);
     std::vector<int64_t> all = sample_batch(train_idx, global, seed);
     std::vector<int64_t> mine(all.begin() + dist.rank() * B, all.begin() + (dist.rank() + 1) * B);
-    StepDraws d = draw(seed, global, meta.clip_frames, meta.motion_dim, schedule.steps(),
-                       cfg.train.cond_dropout, cfg.train.partner_dropout,
-                       cfg.train.cond_dropout_both);
+    StepDraws d =
+        draw(seed, global, meta.clip_frames, meta.motion_dim, schedule.steps(),
+             cfg.train.cond_dropout, cfg.train.partner_dropout, cfg.train.cond_dropout_both);
     auto slice = [&](const at::Tensor& x) { return x.narrow(0, dist.rank() * B, B); };
     StepDraws local{slice(d.t), slice(d.noise), slice(d.drop_self), slice(d.drop_partner),
                     slice(d.drop_place)};

@@ -6,6 +6,7 @@ add_library(sa_train
   losses.cpp
   lr_schedule.cpp
   normalisation.cpp
+  step_draws.cpp
   distributed.cpp
   fused_adamw.cpp
   trainer.cpp

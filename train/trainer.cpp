@@ -21,6 +21,7 @@
 #include "train/fused_adamw.h"
 #include "train/losses.h"
 #include "train/lr_schedule.h"
+#include "train/step_draws.h"
 #include "train/training_curve.h"
 
 namespace fs = std::filesystem;
@@ -53,30 +54,6 @@ std::string expected_audio_features(const Config& c) {
 }
 
 namespace {
-
-struct StepDraws {
-  at::Tensor t, noise, drop_self, drop_partner;  // for the whole global batch
-  at::Tensor drop_place;                         // the partner's place (model.partner_condition)
-};
-
-// `p`: each audio stream's dropout; `q`: the partner place's; `both`: both streams together
-// (drawn last, so b = 0 draws what it always drew).
-StepDraws draw(uint64_t seed, int64_t global, int64_t K, int64_t D, int T, double p, double q = 0,
-               double both = 0) {
-  at::Generator gen = at::detail::createCPUGenerator(seed);
-  StepDraws d;
-  d.t = torch::randint(T, {global}, gen, torch::kLong);
-  d.noise = torch::randn({global, K, D}, gen, torch::kFloat32);
-  d.drop_self = torch::rand({global}, gen) < p;
-  d.drop_partner = torch::rand({global}, gen) < p;
-  d.drop_place = torch::rand({global}, gen) < q;
-  if (both > 0) {
-    const at::Tensor together = torch::rand({global}, gen) < both;
-    d.drop_self = d.drop_self | together;
-    d.drop_partner = d.drop_partner | together;
-  }
-  return d;
-}
 
 // The diffusion loss of one batch (in the prediction's own target space, min-SNR weighted when
 // min_snr_gamma > 0) plus, with `aux`, the auxiliary losses on the implied clean motion.
@@ -157,8 +134,8 @@ double denoising_loss(Denoiser& model, const NoiseSchedule& schedule, Prediction
     std::vector<int64_t> idx;
     for (int i = 0; i < batch_size; ++i)
       idx.push_back(indices[(static_cast<size_t>(b) * batch_size + i) % indices.size()]);
-    StepDraws d = draw(step_seed(seed, 1'000'000'000 + b), batch_size, m.clip_frames, m.motion_dim,
-                       schedule.steps(), 0);
+    StepDraws d = draw_step(step_seed(seed, 1'000'000'000 + b), batch_size, m.clip_frames,
+                            m.motion_dim, schedule.steps(), DropoutRates{});
     total += batch_loss(model, schedule, prediction, data.batch(idx), d, device, false, 0, nullptr,
                         TrainConfig{})
                  .diffusion;
@@ -276,9 +253,9 @@ TrainResult train_model(const Config& cfg, const std::string& run_dir, const Tra
     const uint64_t seed = step_seed(cfg.runtime.seed, step);
     std::vector<int64_t> all = sample_batch(train_idx, global, seed);
     std::vector<int64_t> mine(all.begin() + dist.rank() * B, all.begin() + (dist.rank() + 1) * B);
-    StepDraws d =
-        draw(seed, global, meta.clip_frames, meta.motion_dim, schedule.steps(),
-             cfg.train.cond_dropout, cfg.train.partner_dropout, cfg.train.cond_dropout_both);
+    StepDraws d = draw_step(seed, global, meta.clip_frames, meta.motion_dim, schedule.steps(),
+                            DropoutRates{cfg.train.cond_dropout, cfg.train.partner_dropout,
+                                         cfg.train.cond_dropout_both});
     auto slice = [&](const at::Tensor& x) { return x.narrow(0, dist.rank() * B, B); };
     StepDraws local{slice(d.t), slice(d.noise), slice(d.drop_self), slice(d.drop_partner),
                     slice(d.drop_place)};

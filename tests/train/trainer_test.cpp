@@ -13,9 +13,27 @@
 #include "data/dataset/preprocess.h"
 #include "tests/data/dataset/dataset_fixtures.h"
 #include "train/checkpoint.h"
+#include "train/step_draws.h"
 
 namespace sa {
 namespace {
+
+// The dropout masks: each stream alone with p, both together with b besides, so both are
+// missing with b + (1 - b) p²; b = 0 draws exactly what the draws without it did.
+TEST(StepDraws, BothStreamsDroppedTogetherAtTheirRate) {
+  const int64_t N = 200000;
+  StepDraws plain = draw_step(7, N, 2, 3, 1000, DropoutRates{0.2, 0.2, 0.0});
+  StepDraws both = draw_step(7, N, 2, 3, 1000, DropoutRates{0.2, 0.2, 0.1});
+  auto share = [&](const at::Tensor& m) { return m.to(at::kDouble).mean().item<double>(); };
+  EXPECT_NEAR(share(plain.drop_self & plain.drop_partner), 0.04, 0.002);
+  EXPECT_NEAR(share(both.drop_self & both.drop_partner), 0.1 + 0.9 * 0.04, 0.003);
+  EXPECT_NEAR(share(both.drop_self), 0.1 + 0.9 * 0.2, 0.003);
+  // The same steps, noise and place draws: the extra rate only adds to the masks.
+  EXPECT_TRUE(at::equal(plain.t, both.t));
+  EXPECT_TRUE(at::equal(plain.noise, both.noise));
+  EXPECT_TRUE(at::equal(plain.drop_place, both.drop_place));
+  EXPECT_TRUE(at::equal(plain.drop_self & both.drop_self, plain.drop_self));
+}
 
 // A preprocessed fixture store (4 sessions: 32 train clips with mirroring, 8 val, 8 test)
 // and a small-model config writing into `dir`/run.

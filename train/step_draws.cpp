@@ -1,0 +1,24 @@
+#include "train/step_draws.h"
+
+#include <torch/torch.h>
+
+namespace sa {
+
+StepDraws draw_step(uint64_t seed, int64_t global, int64_t K, int64_t D, int T,
+                    const DropoutRates& rates) {
+  at::Generator gen = at::detail::createCPUGenerator(seed);
+  StepDraws d;
+  d.t = torch::randint(T, {global}, gen, torch::kLong);
+  d.noise = torch::randn({global, K, D}, gen, torch::kFloat32);
+  d.drop_self = torch::rand({global}, gen) < rates.stream;
+  d.drop_partner = torch::rand({global}, gen) < rates.stream;
+  d.drop_place = torch::rand({global}, gen) < rates.place;
+  if (rates.both > 0) {
+    const at::Tensor together = torch::rand({global}, gen) < rates.both;
+    d.drop_self = d.drop_self | together;
+    d.drop_partner = d.drop_partner | together;
+  }
+  return d;
+}
+
+}  // namespace sa

@@ -1,0 +1,28 @@
+// What one training step draws for its global batch, from the step's seed alone (so every
+// data-parallel rank draws the same and slices its part): diffusion steps, noise, and the
+// classifier-free-guidance dropouts.
+#pragma once
+
+#include <ATen/ATen.h>
+
+#include <cstdint>
+
+namespace sa {
+
+struct StepDraws {
+  at::Tensor t, noise, drop_self, drop_partner;  // for the whole global batch
+  at::Tensor drop_place;                         // the partner's place (model.partner_condition)
+};
+
+struct DropoutRates {
+  double stream = 0;  // each audio stream alone (train.cond_dropout)
+  double place = 0;   // the partner's place (train.partner_dropout)
+  double both = 0;    // both streams together besides (train.cond_dropout_both)
+};
+
+// [global] steps in [0, T), [global, K, D] noise, the dropout masks. `both` is drawn last, so a
+// rate of 0 draws exactly what the draws without it did.
+StepDraws draw_step(uint64_t seed, int64_t global, int64_t K, int64_t D, int T,
+                    const DropoutRates& rates);
+
+}  // namespace sa

@@ -21,6 +21,8 @@ train:
   warmup_steps: 100
   lr_schedule: cosine
   ema: 0.99                  # generation samples with the EMA weights
+  cond_dropout_both: 0.1     # both audio streams together (CFG's unconditional pass): same FGD
+                             # at CFG 1.75, the unguided sample's FGD 51 -> 29 (README)
   loss_velocity: 1.0         # frame differences of the normalised features
   loss_fk: 20.0              # joint positions (m^2)
   loss_fk_velocity: 1.0      # joint velocities ((m/s)^2): jerk 3.9x -> 2.5x real

@@ -91,3 +91,8 @@ sa_add_test_suite(test_experiments
   SOURCES experiments/sweep_test.cpp
   LIBS sa_eval sa_experiments)
 sa_use_torch_pch(test_experiments)
+
+# The layering (README "Map of the folders"): no folder includes one above it.
+add_test(NAME layering.check_layers
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/layering/check_layers_test.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(layering.check_layers PROPERTIES TIMEOUT 60 LABELS layering)

@@ -225,14 +225,12 @@ int cmd_generate(const Words& words) {
   const std::string split = args.get("split");
   ClipStore store(config.data.store);
   check_checkpoint_fits_store(meta, checkpoint, store.meta(), config.data.store);
-  std::set<std::string> wanted;
-  for (int64_t c = 0; c < store.size(); ++c)
-    if (store.splits()[c] == split) wanted.insert(store.sessions()[c]);
   Manifest manifest = read_manifest(config.data.manifest);
   const FeatureRig rig = store_rig(meta.store);
   int n = 0;
-  for (const SessionEntry& e : manifest.sessions) {
-    if (!wanted.count(e.id) || e.people.size() != 2) continue;
+  for (const SessionEntry* ep : split_sessions(manifest, store, split)) {
+    const SessionEntry& e = *ep;
+    if (e.people.size() != 2) continue;
     log::info("generate: session {} ({} split)", e.id, split);
     GenerateRequest req{e.people[0].track(),
                         e.people[1].track(),

@@ -82,7 +82,7 @@ struct DiffusionConfig {
   std::string schedule = "linear";  // linear | cosine
   double beta_start = 1e-4;
   double beta_end = 0.02;
-  // What the network predicts (model/objective.h): eps (the paper's noise), x0 (the clean
+  // What the network predicts (model/prediction.h): eps (the paper's noise), x0 (the clean
   // motion, as MDM and EDGE) or v (Salimans & Ho 2022: sqrt(abar) eps - sqrt(1 - abar) x0).
   std::string prediction = "eps";
 };

@@ -124,12 +124,11 @@ Report evaluate(const Config& config, const std::vector<std::string>& generated_
     throw ConfigError(config.source_file + ": data.manifest: required for evaluate");
   Manifest manifest = read_manifest(config.data.manifest);
   ClipStore store(config.data.store);
-  std::set<std::string> test;
-  for (int64_t c = 0; c < store.size(); ++c)
-    if (store.splits()[c] == "test") test.insert(store.sessions()[c]);
+  const std::vector<const SessionEntry*> test = split_sessions(manifest, store, "test");
   if (test.empty())
-    throw InputError(
-        fmt::format("{}: the store has no test split (data.test_fraction)", config.data.store));
+    throw InputError(fmt::format(
+        "{}: the store has no test split (data.test_fraction), or its sessions are not in {}",
+        config.data.store, config.data.manifest));
   const FeatureRig rig = store_rig(store.meta());
   Skeleton skeleton = rig.skeleton;
   const Eigen::Vector3d forward =
@@ -141,8 +140,8 @@ Report evaluate(const Config& config, const std::vector<std::string>& generated_
   BeatAlignOptions bo;
   bo.sigma_s = ec.beat_sigma_s;
   std::vector<const SessionEntry*> entries;
-  for (const SessionEntry& e : manifest.sessions) {
-    if (!test.count(e.id)) continue;
+  for (const SessionEntry* ep : test) {
+    const SessionEntry& e = *ep;
     if (e.people.size() != 2 || (e.people[0].bvh.empty() && e.people[1].bvh.empty())) {
       log::warn("evaluate: test session {} has {}; skipped", e.id,
                 e.people.size() != 2 ? "one person's audio only" : "no motion");

@@ -38,15 +38,10 @@ struct TestSession {
 
 std::vector<TestSession> test_sessions(const Config& config) {
   ClipStore store(config.data.store);
-  std::set<std::string> test;
-  for (int64_t c = 0; c < store.size(); ++c)
-    if (store.splits()[c] == "test") test.insert(store.sessions()[c]);
   Manifest m = read_manifest(config.data.manifest);
   std::vector<TestSession> out;
-  for (const SessionEntry& e : m.sessions) {
-    if (!test.count(e.id) || e.people.size() != 2) continue;
-    out.push_back({e.id});
-  }
+  for (const SessionEntry* e : split_sessions(m, store, "test"))
+    if (e->people.size() == 2) out.push_back({e->id});
   if (out.empty())
     throw InputError(
         fmt::format("{}: no two-person test sessions to sweep over", config.data.store));

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <set>
 
 #include "core/errors.h"
 #include "data/dataset/hdf5_file.h"
@@ -355,6 +356,17 @@ std::vector<float> ClipStore::partner_xz() const {
     impl_->file.fail(fmt::format("partner_xz holds {} values, but the store holds {} clips",
                                  v.size(), impl_->count));
   return v;
+}
+
+std::vector<const SessionEntry*> split_sessions(const Manifest& manifest, const ClipStore& store,
+                                                const std::string& split) {
+  std::set<std::string> in_split;
+  for (int64_t c = 0; c < store.size(); ++c)
+    if (store.splits()[c] == split) in_split.insert(store.sessions()[c]);
+  std::vector<const SessionEntry*> out;
+  for (const SessionEntry& e : manifest.sessions)
+    if (in_split.count(e.id)) out.push_back(&e);
+  return out;
 }
 
 }  // namespace sa

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "data/dataset/manifest.h"
 #include "data/motion/feature_rig.h"
 #include "data/motion/motion.h"
 
@@ -103,5 +104,9 @@ class ClipStore {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+// The manifest's sessions (in its order) whose clips `store` puts in `split` ("test", ...).
+std::vector<const SessionEntry*> split_sessions(const Manifest& manifest, const ClipStore& store,
+                                                const std::string& split);
 
 }  // namespace sa

@@ -39,10 +39,11 @@ inline const MetricName* find_metric(std::string_view key) {
 }
 
 // A metric's value as the tables print it: three decimals, four where it is below 0.1 (Div_k
-// in rad² is a few thousandths), scientific below 0.001.
+// in rad² is a few thousandths), scientific below 0.001, 0 below 1e-6 (the real row's FDD
+// against itself is 3e-10 of rounding).
 inline std::string metric_number(double v) {
   const double a = std::abs(v);
-  if (a == 0 || a >= 0.1) return fmt::format("{:.3f}", v);
+  if (a < 1e-6 || a >= 0.1) return fmt::format("{:.3f}", a < 1e-6 ? 0.0 : v);  // rounding noise
   if (a >= 0.001) return fmt::format("{:.4f}", v);
   return fmt::format("{:.2e}", v);
 }

@@ -50,6 +50,7 @@ endfunction()
 # The pipeline, each folder one library; a folder links only to those before it.
 add_subdirectory(core)
 add_subdirectory(data)
+add_subdirectory(scene)
 add_subdirectory(model)
 add_subdirectory(train)
 add_subdirectory(infer)

@@ -13,7 +13,7 @@ add_library(sa_agent
   rules_director.cpp
   signal_parser.cpp
   transcript.cpp)
-target_link_libraries(sa_agent PUBLIC sa_infer nlohmann_json::nlohmann_json
+target_link_libraries(sa_agent PUBLIC sa_scene sa_data nlohmann_json::nlohmann_json
   PRIVATE CURL::libcurl opencv_core opencv_imgproc opencv_imgcodecs)
 target_include_directories(sa_agent PRIVATE ${OpenCV_INCLUDE_DIRS})
 set_source_files_properties(prompts.cpp PROPERTIES

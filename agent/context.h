@@ -7,7 +7,7 @@
 #include <string>
 
 #include "agent/mapping.h"
-#include "infer/round_view.h"
+#include "scene/round_view.h"
 
 namespace sa::agent {
 

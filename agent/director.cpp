@@ -9,7 +9,7 @@
 #include "agent/rules_director.h"
 #include "core/log.h"
 #include "core/progress.h"
-#include "infer/world.h"
+#include "scene/world.h"
 
 namespace sa::agent {
 

@@ -13,8 +13,8 @@
 
 #include "agent/transcript.h"
 #include "core/config.h"
-#include "infer/round_view.h"
-#include "infer/signals.h"
+#include "scene/round_view.h"
+#include "scene/signals.h"
 
 namespace sa::agent {
 
@@ -76,7 +76,7 @@ struct RoundPlan {
 // `socialagent direct`: the Scene Designer, then the Dynamic Controller for every round of a
 // `duration_s` conversation without generating motion (the view of each round comes from the
 // planned placement, moved by the previous rounds' move signals, with the heads facing
-// forward). Returns the signals file (infer/signals.h format) with per-round records.
+// forward). Returns the signals file (scene/signals.h format) with per-round records.
 nlohmann::json direct_conversation(Director& director, const Transcript& transcript,
                                    double duration_s, const RoundPlan& plan,
                                    SignalSet* signals = nullptr);

@@ -17,7 +17,7 @@
 #include <string>
 #include <utility>
 
-#include "infer/signals.h"
+#include "scene/signals.h"
 
 namespace sa::agent {
 
@@ -67,7 +67,7 @@ double distance_for(DistanceClass c, double metres);
 // `to_left`: for L-shaped and side-by-side, B on A's left (else on A's right).
 std::pair<Clock, Clock> formation_clocks(Formation f, bool to_left = true);
 
-// A layout (infer/signals.h: theta = B seen from A, phi = A seen from B) from clock readings.
+// A layout (scene/signals.h: theta = B seen from A, phi = A seen from B) from clock readings.
 Layout layout_from_clocks(const Clock& b_from_a, const Clock& a_from_b, double distance_m);
 
 // A movement [angle clockwise from ahead in degrees, distance in cm] -> metres forward and left.

@@ -6,7 +6,7 @@
 #include <string>
 
 #include "data/motion/motion.h"
-#include "infer/world.h"
+#include "scene/world.h"
 
 namespace sa::agent {
 

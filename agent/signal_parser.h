@@ -1,5 +1,5 @@
 // The Control Signal Parser (paper "Interaction Guided Motion Generation"): module replies
-// (prompts/schemas/) -> typed signals for infer/ (infer/signals.h), with a note per decision.
+// (prompts/schemas/) -> typed signals for infer/ (scene/signals.h), with a note per decision.
 //   clock [hour, minute]  -> radians (agent/mapping.h); a turn is the change of the partner's
 //                            direction: turn = current - target, at most 90 degrees a round;
 //   movement [angle, cm]  -> metres forward and left in the person's frame, at most 0.4 m;
@@ -17,7 +17,7 @@
 
 #include "agent/director.h"
 #include "agent/transcript.h"
-#include "infer/round_view.h"
+#include "scene/round_view.h"
 
 namespace sa::agent {
 

@@ -10,7 +10,7 @@
 #include "core/errors.h"
 #include "data/motion/motion_ops.h"
 #include "eval/interaction.h"
-#include "infer/signals.h"
+#include "scene/signals.h"
 
 namespace sa::eval {
 

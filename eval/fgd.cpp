@@ -12,7 +12,6 @@
 #include "data/dataset/clip_store.h"
 #include "data/motion/mirror.h"
 #include "data/motion/motion_ops.h"
-#include "model/denoiser.h"
 
 namespace sa::eval {
 namespace {

@@ -7,7 +7,7 @@
 
 #include "agent/director.h"
 #include "agent/pose_image.h"
-#include "infer/world.h"
+#include "scene/world.h"
 
 namespace sa::eval {
 

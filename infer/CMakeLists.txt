@@ -4,10 +4,8 @@ add_library(sa_infer
   guidance.cpp
   projection.cpp
   sampler.cpp
-  signals.cpp
-  video.cpp
-  world.cpp)
-target_link_libraries(sa_infer PUBLIC sa_train nlohmann_json::nlohmann_json)
+  video.cpp)
+target_link_libraries(sa_infer PUBLIC sa_train sa_scene nlohmann_json::nlohmann_json)
 sa_use_torch_pch(sa_infer)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc)
 target_link_libraries(sa_infer PRIVATE opencv_core opencv_imgproc)

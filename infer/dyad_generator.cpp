@@ -14,8 +14,8 @@
 #include "infer/projection.h"
 #include "infer/root_decode.h"
 #include "infer/sampler.h"
-#include "infer/world.h"
 #include "model/condition_encoder.h"
+#include "scene/world.h"
 
 namespace sa {
 namespace {

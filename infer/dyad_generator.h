@@ -10,8 +10,8 @@
 
 #include "core/config.h"
 #include "data/motion/features.h"
-#include "infer/round_view.h"
-#include "infer/signals.h"
+#include "scene/round_view.h"
+#include "scene/signals.h"
 #include "train/checkpoint.h"
 
 namespace sa {

@@ -9,13 +9,14 @@ cd "$root"
 declare -A allowed=(
   [core]=""
   [data]="core"
+  [scene]="core data"
   [model]="core data"
   [train]="core data model"
-  [infer]="core data model train"
-  [agent]="core data infer"
-  [eval]="core data model train infer agent"
+  [infer]="core data scene model train"
+  [agent]="core data scene"
+  [eval]="core data scene model train agent"
   [experiments]="core data eval"
-  [bench]="core data model train infer agent eval experiments"
+  [bench]="core data scene model train infer agent eval experiments"
 )
 # Within data/: motion and audio are side by side, dataset above both.
 declare -A allowed_data=([motion]="" [audio]="" [dataset]="motion audio")
@@ -54,5 +55,5 @@ while IFS=: read -r file line text; do
   echo "$file:$line: includes app/: only app/ and the tests may"
   bad=1
 done < <(grep -rn --include='*.h' --include='*.cpp' '#include "app/' \
-  core data model train infer agent eval experiments bench 2>/dev/null || true)
+  core data scene model train infer agent eval experiments bench 2>/dev/null || true)
 exit $bad

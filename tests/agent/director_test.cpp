@@ -15,7 +15,7 @@
 #include "agent/signal_parser.h"
 #include "core/base64.h"
 #include "data/audio/audio_io.h"
-#include "infer/signals.h"
+#include "scene/signals.h"
 #include "tests/agent/http_test_server.h"
 #include "tests/data/motion/motion_fixtures.h"
 #include "tests/test_utils.h"

@@ -6,7 +6,7 @@
 #include <cmath>
 
 #include "agent/context.h"
-#include "infer/world.h"
+#include "scene/world.h"
 
 namespace sa::agent {
 namespace {

@@ -8,7 +8,7 @@
 #include "agent/pose_image.h"
 #include "agent/rules_director.h"
 #include "core/base64.h"
-#include "infer/world.h"
+#include "scene/world.h"
 #include "tests/agent/http_test_server.h"
 #include "tests/test_utils.h"
 

@@ -1,5 +1,5 @@
 // A signals file (`generate --signals`).
-#include "infer/signals.h"
+#include "scene/signals.h"
 #include "tests/fuzz/fuzz_util.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

@@ -14,7 +14,7 @@
 #include "data/dataset/preprocess.h"
 #include "data/motion/bvh.h"
 #include "infer/dyad_generator.h"
-#include "infer/world.h"
+#include "scene/world.h"
 #include "tests/agent/http_test_server.h"
 #include "tests/infer/fixture_model.h"
 

@@ -1,4 +1,4 @@
-#include "infer/world.h"
+#include "scene/world.h"
 
 #include <cmath>
 

@@ -1,4 +1,4 @@
-#include "infer/signals.h"
+#include "scene/signals.h"
 
 #include <cmath>
 

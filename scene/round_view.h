@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "data/motion/motion.h"
-#include "infer/signals.h"
-#include "infer/world.h"
+#include "scene/signals.h"
+#include "scene/world.h"
 
 namespace sa {
 

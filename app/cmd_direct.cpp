@@ -47,14 +47,7 @@ int cmd_direct(const Words& words) {
   for (const AudioTrack& a : {audio_a, audio_b}) {
     if (!a.empty()) duration = std::max(duration, read_audio(a).duration());
   }
-  if (args.has("duration")) {
-    char* end = nullptr;
-    const std::string text = args.get("duration");  // strtod's `end` points into it
-    duration = std::strtod(text.c_str(), &end);
-    if (*end != '\0' || !(duration > 0))
-      throw UsageError("direct: --duration: expected seconds > 0, got '" + args.get("duration") +
-                       "'");
-  }
+  if (args.has("duration")) duration = seconds_option(args, "duration", "direct");
   if (!(duration > 0)) throw InputError("direct: the conversation is empty (no words, no audio)");
   auto director = agent::make_director(config);
   agent::RoundPlan plan{double(config.data.clip_frames) / config.data.fps,

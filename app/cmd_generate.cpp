@@ -197,14 +197,7 @@ int cmd_generate(const Words& words) {
                        args.get("seed") + "'");
   }
   const bool no_agent = args.has("no-agent") || !config.agent.enabled;
-  double duration_s = 0;
-  if (args.has("duration")) {
-    char* end = nullptr;
-    const std::string text = args.get("duration");  // strtod's `end` points into it
-    duration_s = std::strtod(text.c_str(), &end);
-    if (text.empty() || *end != '\0' || !(duration_s > 0) || !std::isfinite(duration_s))
-      throw UsageError("generate: --duration: expected seconds > 0, got '" + text + "'");
-  }
+  const double duration_s = args.has("duration") ? seconds_option(args, "duration", "generate") : 0;
   if (args.has("trim") && args.has("duration"))
     throw UsageError("generate: --trim and --duration: give one");
   DyadGenerator generator = load_generator(checkpoint, config);

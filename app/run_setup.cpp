@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <cstdlib>
 
 #include "core/errors.h"
@@ -43,6 +44,15 @@ AudioTrack audio_track_option(const Args& args, const std::string& who, bool req
         fmt::format("--{}: expected a channel number (0 = the first), got '{}'", channel, text));
   t.channel = static_cast<int>(c);
   return t;
+}
+
+double seconds_option(const Args& args, const std::string& name, const std::string& command) {
+  const std::string text = args.get(name);  // strtod's `end` points into it
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end != '\0' || !(v > 0) || !std::isfinite(v))
+    throw UsageError(fmt::format("{}: --{}: expected seconds > 0, got '{}'", command, name, text));
+  return v;
 }
 
 }  // namespace sa::app

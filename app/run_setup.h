@@ -29,6 +29,9 @@ RunSetup start_run(const Args& args, const std::string& command_line);
 // that is not a non-negative integer, is a UsageError. `required`: --audio-<who> must be given.
 AudioTrack audio_track_option(const Args& args, const std::string& who, bool required);
 
+// --<name> as seconds > 0; a UsageError naming `command`, the option and the text otherwise.
+double seconds_option(const Args& args, const std::string& name, const std::string& command);
+
 // The command line as one string, for provenance.
 std::string join_command(const std::string& command, const Words& words);
 

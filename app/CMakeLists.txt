@@ -15,7 +15,7 @@ add_library(sa_app
   cmd_train.cpp
   commands.cpp
   run_setup.cpp)
-target_link_libraries(sa_app PUBLIC sa_app_light sa_infer sa_agent sa_eval sa_experiments
+target_link_libraries(sa_app PUBLIC sa_app_light sa_train sa_infer sa_agent sa_eval sa_experiments
   PRIVATE nlohmann_json::nlohmann_json)
 
 # socialagent-torch: every command; socialagent: the launcher users and tests run (app/launcher.cpp).

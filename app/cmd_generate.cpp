@@ -68,8 +68,9 @@ void fit_lengths(FeatureMatrix& fa, FeatureMatrix& fb, const AudioTrack& audio_a
 }
 
 // One conversation: the director (or a replayed direction), the rounds, the outputs.
-void generate_one(const Config& config, DyadGenerator& generator, const CheckpointMeta& meta,
-                  const std::string& checkpoint, const GenerateRequest& req) {
+void generate_one(const Config& config, DyadGenerator& generator, const std::string& checkpoint,
+                  const GenerateRequest& req) {
+  const CheckpointMeta& meta = generator.meta();
   const AudioTrack &audio_a = req.audio_a, &audio_b = req.audio_b;
   const std::string& out = req.out;
   const uint64_t seed = req.seed;
@@ -95,8 +96,7 @@ void generate_one(const Config& config, DyadGenerator& generator, const Checkpoi
       return director->direct_round(scene, view, transcript, record);
     };
   }
-  Config trained = parse_config_text(meta.config_yaml, checkpoint + " (config)");
-  AudioFeatureOptions ao = audio_feature_options(trained.audio, meta.store.fps);
+  AudioFeatureOptions ao = audio_feature_options(generator.trained_config().audio, meta.store.fps);
   FeatureMatrix fa = audio_features(audio_a.path, audio_a.channel, ao),
                 fb = audio_features(audio_b.path, audio_b.channel, ao);
   fit_lengths(fa, fb, audio_a, audio_b, ao.fps, req);
@@ -201,7 +201,7 @@ int cmd_generate(const Words& words) {
   if (args.has("trim") && args.has("duration"))
     throw UsageError("generate: --trim and --duration: give one");
   DyadGenerator generator = load_generator(checkpoint, config);
-  CheckpointMeta meta = read_checkpoint_meta(checkpoint);
+  const CheckpointMeta& meta = generator.meta();
   if (!args.has("split")) {
     GenerateRequest req{audio_track_option(args, "a", true),
                         audio_track_option(args, "b", true),
@@ -212,7 +212,7 @@ int cmd_generate(const Words& words) {
                         seed,
                         duration_s,
                         args.has("trim")};
-    generate_one(config, generator, meta, checkpoint, req);
+    generate_one(config, generator, checkpoint, req);
     return 0;
   }
   const std::string split = args.get("split");
@@ -240,7 +240,7 @@ int cmd_generate(const Words& words) {
       for (MotionState st : load_person_motion(config, manifest, e, p, rig).states)
         req.states.person[p].push_back(static_cast<int>(st));
     }
-    generate_one(config, generator, meta, checkpoint, req);
+    generate_one(config, generator, checkpoint, req);
     ++n;
   }
   if (n == 0)

@@ -9,5 +9,5 @@ add_library(sa_eval
   judge.cpp
   metrics.cpp
   metrics_markdown.cpp)
-target_link_libraries(sa_eval PUBLIC sa_agent sa_train nlohmann_json::nlohmann_json)
+target_link_libraries(sa_eval PUBLIC sa_agent sa_data nlohmann_json::nlohmann_json)
 sa_use_torch_pch(sa_eval)

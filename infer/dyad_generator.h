@@ -1,7 +1,8 @@
 // Round-by-round generation of both people (paper "Dual-person Gesture Generative Model"):
 // each round is a K-frame window for both, advancing by infer.hop frames; the overlap is
 // inpainted from the previous round, re-expressed in the new window's canonical frame; the
-// signals become per-round constraints; the windows' new frames join into world motions.
+// signals become per-round constraints (infer/round_constraints.h); the windows' new frames
+// join into world motions.
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -10,9 +11,11 @@
 
 #include "core/config.h"
 #include "data/motion/features.h"
+#include "infer/round_constraints.h"
+#include "model/checkpoint.h"
+#include "model/prediction.h"
 #include "scene/round_view.h"
 #include "scene/signals.h"
-#include "train/checkpoint.h"
 
 namespace sa {
 
@@ -32,8 +35,9 @@ struct StateTracks {
 
 class DyadGenerator {
  public:
-  // `config`: the infer and diffusion settings; meta: the checkpoint's skeleton and statistics.
-  DyadGenerator(Denoiser model, const CheckpointMeta& meta, const Config& config);
+  // `trained`: the checkpoint (its model and diffusion settings are the ones it was trained
+  // with); `config`: the infer settings and data.mirror_pairs.
+  DyadGenerator(TrainedModel trained, const Config& config);
 
   // audio_a, audio_b: [frames, A] features at the store's fps (person a's and b's own track).
   // `director`, when given, is asked at the start of every round for more signals (the
@@ -43,10 +47,30 @@ class DyadGenerator {
                          const RoundDirector& director = {}, const StateTracks& states = {});
 
   const Skeleton& skeleton() const { return skeleton_; }
+  const CheckpointMeta& meta() const { return meta_; }
+  // The checkpoint's own config (its audio features, model and diffusion settings).
+  const Config& trained_config() const { return trained_config_; }
 
  private:
+  RoundGeometry round_geometry(int round, int start, const Placement initial[2],
+                               const GeneratedDyad& out, int head_joint) const;
+  RoundView director_view(const RoundGeometry& g, int64_t frames, const Placement initial[2],
+                          const GeneratedDyad& out, int head_joint) const;
+  // The known first frames of each person in the round's canonical frame, normalised.
+  at::Tensor known_prefix(const RoundGeometry& g, const GeneratedDyad& out) const;
+  // Where each one's partner stands at the window's first frame, in the person's own frame
+  // [2, 3] (NaN rows: unknown to the model, without a layout).
+  at::Tensor partner_places(const RoundGeometry& g, const Placement initial[2],
+                            const GeneratedDyad& out, bool has_layout) const;
+  // Decodes the round's sampled x0 [2, K, D] and appends its new frames (up to `frames` in
+  // all) to the world motions.
+  void append_new_frames(const at::Tensor& x0, const RoundGeometry& g, int64_t frames,
+                         GeneratedDyad& out) const;
+
   Denoiser model_;
+  Diffusion diffusion_;
   CheckpointMeta meta_;
+  Config trained_config_;
   Config config_;
   Skeleton skeleton_;
   Eigen::Vector3d forward_;
@@ -55,7 +79,8 @@ class DyadGenerator {
   double head_height_ = 1.6;  // rest-pose head height above the root's ground projection
 };
 
-// Loads a checkpoint for generation; throws InputError naming it when it is missing.
+// Loads a checkpoint for generation (the EMA weights when infer.use_ema and it has them);
+// throws InputError naming it when it is missing or unreadable.
 DyadGenerator load_generator(const std::string& checkpoint, const Config& overrides);
 
 }  // namespace sa

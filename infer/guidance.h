@@ -14,38 +14,9 @@
 
 #include "core/config.h"
 #include "data/motion/motion.h"
+#include "infer/round_constraints.h"
 
 namespace sa {
-
-// The constraints on one person in one round, in the window's canonical frame, frames
-// counted from the window's first.
-struct RoundConstraints {
-  bool root = false;   // a position and facing target (a move signal)
-  int root_frame = 0;  // the target holds here; frames from root_from ease toward it
-  int root_from = 0;
-  Eigen::Vector2d root_start = Eigen::Vector2d::Zero();  // where the trajectory starts
-  double root_start_yaw = 0;
-  Eigen::Vector2d root_xz = Eigen::Vector2d::Zero();
-  double root_yaw = 0;
-  std::vector<int> head_frames;               // gaze and nod: target head directions
-  std::vector<Eigen::Vector3d> head_targets;  // unit vectors, canonical frame
-  std::vector<double> head_weights;           // per head frame in [0, 1] (easing); empty: 1
-  // Gaze: on these frames the head turns toward the partner's head as currently predicted;
-  // the partner's canonical frame maps into this one by partner_yaw and partner_shift.
-  std::vector<int> gaze_frames;
-  std::vector<double> gaze_weights;  // per gaze frame in [0, 1] (easing); empty: 1
-  // The gaze signal's frames [gaze_from, gaze_to) in this window (gaze_from < 0: it began in
-  // an earlier round) and its easing in frames: projection guidance's body turn follows them.
-  int gaze_from = 0, gaze_to = 0, gaze_ease = 0;
-  bool seated = false;  // the round's state is sit: a body turn turns the torso, not the legs
-  double partner_yaw = 0;
-  Eigen::Vector3d partner_shift = Eigen::Vector3d::Zero();
-  int imitate_from = -1, imitate_to = -1;  // frames copying the partner's upper body
-
-  // A root, head or gaze target (what trajectory guidance acts on).
-  bool trajectory() const { return root || !head_frames.empty() || !gaze_frames.empty(); }
-  bool any() const { return trajectory() || imitate_from >= 0; }
-};
 
 class Guidance {
  public:

@@ -88,18 +88,6 @@ std::vector<double> gaussian_smooth(const std::vector<double>& v, double sigma) 
   return out;
 }
 
-double constraint_weight(int f, int f0, int f1, int ease) {
-  if (ease <= 0) return f >= f0 && f < f1 ? 1.0 : 0.0;
-  auto smooth = [](double u) {
-    u = std::clamp(u, 0.0, 1.0);
-    return u * u * (3 - 2 * u);
-  };
-  if (f < f0 || f >= f1 + ease) return 0.0;
-  const double in = smooth(double(f - f0 + 1) / ease);
-  const double out = f < f1 ? 1.0 : 1.0 - smooth(double(f - f1 + 1) / ease);
-  return std::min(in, out);
-}
-
 Projection::Projection(const Skeleton& skeleton, int head, const Eigen::Vector3d& forward_local,
                        const InferConfig& config, double fps)
     : skeleton_(skeleton),

@@ -59,9 +59,4 @@ class Projection {
 // A Gaussian smoothing of v (sigma in samples; edges clamp); sigma <= 0 returns v.
 std::vector<double> gaussian_smooth(const std::vector<double>& v, double sigma);
 
-// The weight of frame f of a constraint over frames [f0, f1) eased in over `ease` frames after
-// f0 and out over `ease` frames after f1: smoothstep up, 1 inside, smoothstep down; 0 outside
-// [f0, f1 + ease). ease <= 0: 1 on [f0, f1), 0 elsewhere.
-double constraint_weight(int f, int f0, int f1, int ease);
-
 }  // namespace sa

@@ -1,5 +1,6 @@
 add_library(sa_model
   adaln_block.cpp
+  checkpoint.cpp
   condition_encoder.cpp
   denoiser.cpp
   cpu_kernels.cpp

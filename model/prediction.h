@@ -17,6 +17,15 @@ enum class Prediction { kEps, kX0, kV };
 Prediction parse_prediction(const std::string& name);
 const char* prediction_name(Prediction p);
 
+// The diffusion process of a model (diffusion.*): its noise schedule and what the network
+// predicts, the config's string turned into its enum here only.
+struct Diffusion {
+  explicit Diffusion(const DiffusionConfig& config)
+      : schedule(config), prediction(parse_prediction(config.prediction)) {}
+  NoiseSchedule schedule;
+  Prediction prediction;
+};
+
 // The network's training target. x0, noise: [B, K, D] normalised; t: [B] int64.
 at::Tensor prediction_target(const NoiseSchedule& schedule, Prediction p, const at::Tensor& x0,
                              const at::Tensor& noise, const at::Tensor& t);

@@ -12,9 +12,9 @@ declare -A allowed=(
   [scene]="core data"
   [model]="core data"
   [train]="core data model"
-  [infer]="core data scene model train"
+  [infer]="core data scene model"
   [agent]="core data scene"
-  [eval]="core data scene model train agent"
+  [eval]="core data scene agent"
   [experiments]="core data eval"
   [bench]="core data scene model train infer agent eval experiments"
 )

@@ -60,7 +60,7 @@ sa_use_torch_pch(test_train)
 # The generation suite's model trains once per ctest run (tests/infer/fixture_model.h).
 set(SA_FIXTURE_MODEL_DIR "${CMAKE_CURRENT_BINARY_DIR}/fixture_model")
 add_executable(make_fixture_model infer/fixture_model_main.cpp)
-target_link_libraries(make_fixture_model PRIVATE sa_infer)
+target_link_libraries(make_fixture_model PRIVATE sa_train sa_infer)
 sa_test_target(make_fixture_model)
 sa_use_torch_pch(make_fixture_model)
 add_test(NAME fixture.generation_model
@@ -70,8 +70,8 @@ set_tests_properties(fixture.generation_model PROPERTIES
   ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE")
 sa_add_test_suite(test_infer
   SOURCES infer/generation_test.cpp infer/guidance_test.cpp infer/root_decode_test.cpp
-          infer/projection_test.cpp
-  LIBS sa_infer
+          infer/projection_test.cpp infer/round_constraints_test.cpp
+  LIBS sa_train sa_infer
   PROPERTIES FIXTURES_REQUIRED generation_model)
 target_compile_definitions(test_infer PRIVATE SA_FIXTURE_MODEL_DIR="${SA_FIXTURE_MODEL_DIR}")
 sa_use_torch_pch(test_infer)
@@ -89,7 +89,7 @@ sa_use_torch_pch(test_eval)
 
 sa_add_test_suite(test_experiments
   SOURCES experiments/sweep_test.cpp
-  LIBS sa_eval sa_experiments)
+  LIBS sa_train sa_eval sa_experiments)
 sa_use_torch_pch(test_experiments)
 
 # The layering (README "Map of the folders"): no folder includes one above it.

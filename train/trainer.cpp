@@ -63,6 +63,11 @@ struct BatchLoss {
   std::map<std::string, double> aux;
 };
 
+struct StepLoss {
+  double loss = 0;  // the mean over the ranks
+  BatchLoss parts;  // this rank's
+};
+
 BatchLoss batch_loss(Denoiser& model, const NoiseSchedule& schedule, Prediction prediction,
                      const TrainBatch& b, const StepDraws& d, const at::Device& device, bool drop,
                      double min_snr_gamma, const AuxLossContext* aux, const TrainConfig& tc) {
@@ -146,14 +151,11 @@ double denoising_loss(Denoiser& model, const NoiseSchedule& schedule, Prediction
   return total / count;
 }
 
-TrainResult train_model(const Config& cfg, const std::string& run_dir, const TrainOptions& options,
-                        Distributed& dist) {
-  if (cfg.data.store.empty()) throw ConfigError(cfg.source_file + ": data.store: is required");
-  ClipDataset data(cfg.data.store, cfg.train.cache_mb, cfg.train.normalisation,
-                   cfg.train.std_floor);
-  const Prediction prediction = parse_prediction(cfg.diffusion.prediction);
-  const StoreMeta& meta = data.meta();
-  std::string expected = expected_audio_features(cfg);
+namespace {
+
+// The store's audio features and clip length against what the config asks.
+void check_store_fits_config(const Config& cfg, const StoreMeta& meta) {
+  const std::string expected = expected_audio_features(cfg);
   if (meta.audio_features != expected) {
     throw InputError(
         fmt::format("{}: holds audio features '{}', but the config asks for '{}' (audio.*)",
@@ -163,6 +165,169 @@ TrainResult train_model(const Config& cfg, const std::string& run_dir, const Tra
     throw ConfigError(fmt::format("{}: model.max_frames: {} is below the store's clip length {}",
                                   cfg.source_file, cfg.model.max_frames, meta.clip_frames));
   }
+}
+
+// The model, its optimiser and (train.ema > 0) its EMA copy, on the training device.
+struct TrainedWeights {
+  TrainedWeights(const DenoiserOptions& options, const TrainConfig& tc, const at::Device& device)
+      : model(options),
+        optimizer((model->to(device), model->parameters()),
+                  torch::optim::AdamWOptions(tc.lr).weight_decay(tc.weight_decay)) {
+    if (tc.ema <= 0) return;
+    ema.emplace(options);
+    (*ema)->to(device);
+    torch::NoGradGuard g;
+    auto src = model->parameters();
+    auto dst = (*ema)->parameters();
+    for (size_t i = 0; i < src.size(); ++i) dst[i].copy_(src[i]);
+  }
+  void update_ema(double decay) {
+    if (!ema) return;
+    torch::NoGradGuard g;
+    auto src = model->parameters();
+    auto dst = (*ema)->parameters();
+    for (size_t i = 0; i < src.size(); ++i) dst[i].mul_(decay).add_(src[i], 1 - decay);
+  }
+  Denoiser* ema_or_null() { return ema ? &*ema : nullptr; }
+
+  Denoiser model;
+  FusedAdamW optimizer;
+  std::optional<Denoiser> ema;
+};
+
+// What the auxiliary losses need (the skeleton, the normalisation, the feet), when any is on.
+std::optional<AuxLossContext> aux_context(const Config& cfg, const ClipDataset& data,
+                                          const at::Device& device) {
+  if (!any_aux_loss(cfg.train)) return std::nullopt;
+  AuxLossContext aux;
+  aux.skeleton = store_skeleton(data.meta());
+  aux.mean = data.mean().to(device);
+  aux.std = data.std().to(device);
+  aux.fps = data.meta().fps;
+  if (cfg.train.loss_foot > 0) {
+    JointSets js = joint_sets(aux.skeleton, cfg.data.mirror_pairs);
+    aux.foot[0] = js.foot[0], aux.foot[1] = js.foot[1];
+  }
+  return aux;
+}
+
+// One optimiser step on the global batch of step `step`: this rank's share forward and
+// backward, the gradients and the loss averaged over the ranks, clipped, applied, the EMA
+// updated. Returns the ranks' mean loss and this rank's parts of it.
+StepLoss train_step(TrainedWeights& w, const Diffusion& diffusion, const ClipDataset& data,
+                    const std::vector<int64_t>& train_idx, int64_t run_seed, int64_t step,
+                    double lr, Distributed& dist, const at::Device& device, bool amp,
+                    const AuxLossContext* aux, const TrainConfig& tc) {
+  const StoreMeta& meta = data.meta();
+  const int B = tc.batch_size, global = B * dist.world();
+  const uint64_t seed = step_seed(run_seed, step);
+  std::vector<int64_t> all = sample_batch(train_idx, global, seed);
+  std::vector<int64_t> mine(all.begin() + dist.rank() * B, all.begin() + (dist.rank() + 1) * B);
+  StepDraws d =
+      draw_step(seed, global, meta.clip_frames, meta.motion_dim, diffusion.schedule.steps(),
+                DropoutRates{tc.cond_dropout, tc.partner_dropout, tc.cond_dropout_both});
+  auto slice = [&](const at::Tensor& x) { return x.narrow(0, dist.rank() * B, B); };
+  StepDraws local{slice(d.t), slice(d.noise), slice(d.drop_self), slice(d.drop_partner),
+                  slice(d.drop_place)};
+  torch::manual_seed(seed);  // dropout inside the model
+  for (auto& group : w.optimizer.param_groups())
+    static_cast<torch::optim::AdamWOptions&>(group.options()).lr(lr);
+  if (amp) at::autocast::set_enabled(true);
+  StepLoss r{0, batch_loss(w.model, diffusion.schedule, diffusion.prediction, data.batch(mine),
+                           local, device, true, tc.min_snr_gamma, aux, tc)};
+  double value = r.parts.total.item<double>();
+  if (amp) {
+    at::autocast::set_enabled(false);
+    at::autocast::clear_cache();
+  }
+  w.optimizer.zero_grad();
+  r.parts.total.backward();
+  r.parts.total = at::Tensor();
+  std::vector<at::Tensor> grads;
+  for (auto& p : w.model->parameters()) {
+    if (!p.grad().defined()) p.mutable_grad() = torch::zeros_like(p);
+    grads.push_back(p.grad());
+  }
+  dist.average(grads);
+  auto mean_loss = torch::tensor(value);
+  dist.average({mean_loss});
+  r.loss = mean_loss.item<double>();
+  if (!std::isfinite(r.loss)) {
+    throw std::runtime_error(fmt::format(
+        "train: the loss is {} at step {}; lower train.lr or check the store", r.loss, step + 1));
+  }
+  if (tc.grad_clip > 0) torch::nn::utils::clip_grad_norm_(w.model->parameters(), tc.grad_clip);
+  w.optimizer.step();
+  w.update_ema(tc.ema);
+  return r;
+}
+
+// The checkpoint's meta for this run (its step set at each save).
+CheckpointMeta run_checkpoint_meta(const Config& cfg, const ClipDataset& data) {
+  const StoreMeta& meta = data.meta();
+  CheckpointMeta c{
+      0, meta.motion_dim, meta.audio_dim, dump_config(cfg), meta.audio_features, meta, {}, {}};
+  c.motion_mean.assign(data.mean().data_ptr<float>(),
+                       data.mean().data_ptr<float>() + data.mean().numel());
+  c.motion_std.assign(data.std().data_ptr<float>(),
+                      data.std().data_ptr<float>() + data.std().numel());
+  return c;
+}
+
+// --resume: the step of `last` (its weights, optimiser, EMA and RNG states restored), or 0.
+int64_t resume_step(const Config& cfg, const std::string& last, const StoreMeta& store,
+                    TrainedWeights& w) {
+  if (!fs::exists(last)) {
+    log::info("--resume: no checkpoint in {}; starting at step 0",
+              fs::path(last).parent_path().string());
+    return 0;
+  }
+  auto archive = open_checkpoint(last);
+  CheckpointMeta m = read_checkpoint_meta(archive, last);
+  check_checkpoint_fits_store(m, last, store, cfg.data.store);
+  restore_checkpoint(archive, last, w.model, &w.optimizer, w.ema_or_null());
+  log::info("resumed from {} at step {}", last, m.step);
+  return m.step;
+}
+
+// The logged means over the steps since the last metrics line.
+struct LogWindow {
+  void add(double loss, const BatchLoss& bl) {
+    total += loss;
+    diffusion += bl.diffusion;
+    for (const auto& [k, v] : bl.aux) aux[k] += v;
+    ++steps;
+  }
+  // The metrics line at `step`.
+  nlohmann::json line(int64_t step, double lr, int global_batch) {
+    const double secs =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    nlohmann::json j = {{"step", step},
+                        {"loss", total / steps},
+                        {"loss_diffusion", diffusion / steps},
+                        {"lr", lr},
+                        {"samples_per_s", secs > 0 ? steps * global_batch / secs : 0.0}};
+    for (const auto& [k, v] : aux) j["loss_" + k] = v / steps;
+    return j;
+  }
+  void reset() { *this = LogWindow{}; }
+
+  std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
+  int64_t steps = 0;
+  double total = 0, diffusion = 0;
+  std::map<std::string, double> aux;
+};
+
+}  // namespace
+
+TrainResult train_model(const Config& cfg, const std::string& run_dir, const TrainOptions& options,
+                        Distributed& dist) {
+  if (cfg.data.store.empty()) throw ConfigError(cfg.source_file + ": data.store: is required");
+  ClipDataset data(cfg.data.store, cfg.train.cache_mb, cfg.train.normalisation,
+                   cfg.train.std_floor);
+  const StoreMeta& meta = data.meta();
+  check_store_fits_config(cfg, meta);
+  const Diffusion diffusion(cfg.diffusion);
   const bool cuda = torch::cuda::is_available() && cfg.runtime.device != "cpu";
   const at::Device device =
       cuda ? at::Device(at::kCUDA, dist.rank() % std::max<int64_t>(1, torch::cuda::device_count()))
@@ -175,155 +340,58 @@ TrainResult train_model(const Config& cfg, const std::string& run_dir, const Tra
           ? (int64_t(cfg.train.epochs) * int64_t(train_idx.size()) + global - 1) / global
           : cfg.train.steps;
 
-  DenoiserOptions dopts{meta.motion_dim, meta.audio_dim, cfg.model};
   torch::manual_seed(static_cast<uint64_t>(cfg.runtime.seed));  // the initial weights
-  Denoiser model(dopts);
-  model->to(device);
-  FusedAdamW optimizer(
-      model->parameters(),
-      torch::optim::AdamWOptions(cfg.train.lr).weight_decay(cfg.train.weight_decay));
-  std::optional<Denoiser> ema;
-  if (cfg.train.ema > 0) {
-    ema.emplace(dopts);
-    (*ema)->to(device);
-    torch::NoGradGuard g;
-    auto src = model->parameters();
-    auto dst = (*ema)->parameters();
-    for (size_t i = 0; i < src.size(); ++i) dst[i].copy_(src[i]);
-  }
-  NoiseSchedule schedule(cfg.diffusion);
-  std::optional<AuxLossContext> aux;
-  if (any_aux_loss(cfg.train)) {
-    aux.emplace();
-    aux->skeleton = store_skeleton(meta);
-    aux->mean = data.mean().to(device);
-    aux->std = data.std().to(device);
-    aux->fps = meta.fps;
-    if (cfg.train.loss_foot > 0) {
-      JointSets js = joint_sets(aux->skeleton, cfg.data.mirror_pairs);
-      aux->foot[0] = js.foot[0], aux->foot[1] = js.foot[1];
-    }
-  }
+  TrainedWeights w(DenoiserOptions{meta.motion_dim, meta.audio_dim, cfg.model}, cfg.train, device);
+  const std::optional<AuxLossContext> aux = aux_context(cfg, data, device);
   const bool amp = cfg.train.amp && cuda;
   if (amp) at::autocast::set_autocast_gpu_dtype(at::kBFloat16);
   if (cfg.train.amp && !cuda)
     log::warn("train.amp: mixed precision needs a CUDA device; training in float32");
   const std::string ckpt_dir = run_dir + "/checkpoints", last = ckpt_dir + "/last.pt";
-  int64_t step = 0;
-  if (options.resume && fs::exists(last)) {
-    check_checkpoint_fits_store(read_checkpoint_meta(last), last, meta, cfg.data.store);
-    CheckpointMeta m = load_checkpoint(last, model, &optimizer, ema ? &*ema : nullptr);
-    step = m.step;
-    log::info("resumed from {} at step {}", last, step);
-  } else if (options.resume) {
-    log::info("--resume: no checkpoint in {}; starting at step 0", ckpt_dir);
-  }
+  int64_t step = options.resume ? resume_step(cfg, last, meta, w) : 0;
   std::vector<nlohmann::json> metrics = read_metrics(run_dir + "/metrics.jsonl", step);
   if (!options.resume) metrics.clear();
   log::info("training {} parameters for {} steps (batch {} x {} ranks) on {}; predicting {}{}",
-            parameter_count(*model), total_steps, B, dist.world(), cuda ? "cuda" : "cpu",
-            prediction_name(prediction), aux ? " with auxiliary losses" : "");
+            parameter_count(*w.model), total_steps, B, dist.world(), cuda ? "cuda" : "cpu",
+            prediction_name(diffusion.prediction), aux ? " with auxiliary losses" : "");
 
-  CheckpointMeta cmeta{
-      0, meta.motion_dim, meta.audio_dim, dump_config(cfg), meta.audio_features, meta, {}, {}};
-  cmeta.motion_mean.assign(data.mean().data_ptr<float>(),
-                           data.mean().data_ptr<float>() + data.mean().numel());
-  cmeta.motion_std.assign(data.std().data_ptr<float>(),
-                          data.std().data_ptr<float>() + data.std().numel());
+  CheckpointMeta cmeta = run_checkpoint_meta(cfg, data);
   auto checkpoint = [&](int64_t at_step) {
     if (!dist.main()) return;
     cmeta.step = at_step;
     std::string named = fmt::format("{}/step_{:06}.pt", ckpt_dir, at_step);
     // last.pt first: --resume reads it, and a kill between the two writes must not leave the
     // newest step only in the named file (the first checkpoint's kill left no last.pt at all).
-    save_checkpoint(last, cmeta, model, optimizer, ema ? &*ema : nullptr);
-    save_checkpoint(named, cmeta, model, optimizer, ema ? &*ema : nullptr);
+    save_checkpoint(last, cmeta, w.model, w.optimizer, w.ema_or_null());
+    save_checkpoint(named, cmeta, w.model, w.optimizer, w.ema_or_null());
     write_metrics_and_curve(run_dir, metrics);
   };
 
   TrainResult result;
-  model->train();
+  w.model->train();
   Progress progress("train", total_steps, "steps");
   progress.advance(step);
-  auto window_start = std::chrono::steady_clock::now();
-  int64_t window_steps = 0;
-  double window_loss = 0, window_diffusion = 0;
-  std::map<std::string, double> window_aux;
+  LogWindow window;
   for (; step < total_steps; ++step) {
-    const uint64_t seed = step_seed(cfg.runtime.seed, step);
-    std::vector<int64_t> all = sample_batch(train_idx, global, seed);
-    std::vector<int64_t> mine(all.begin() + dist.rank() * B, all.begin() + (dist.rank() + 1) * B);
-    StepDraws d = draw_step(seed, global, meta.clip_frames, meta.motion_dim, schedule.steps(),
-                            DropoutRates{cfg.train.cond_dropout, cfg.train.partner_dropout,
-                                         cfg.train.cond_dropout_both});
-    auto slice = [&](const at::Tensor& x) { return x.narrow(0, dist.rank() * B, B); };
-    StepDraws local{slice(d.t), slice(d.noise), slice(d.drop_self), slice(d.drop_partner),
-                    slice(d.drop_place)};
-    torch::manual_seed(seed);  // dropout inside the model
     const double lr = learning_rate(cfg.train, step, total_steps);
-    for (auto& group : optimizer.param_groups())
-      static_cast<torch::optim::AdamWOptions&>(group.options()).lr(lr);
-    if (amp) at::autocast::set_enabled(true);
-    BatchLoss bl = batch_loss(model, schedule, prediction, data.batch(mine), local, device, true,
-                              cfg.train.min_snr_gamma, aux ? &*aux : nullptr, cfg.train);
-    at::Tensor loss = bl.total;
-    double value = loss.item<double>();
-    if (amp) {
-      at::autocast::set_enabled(false);
-      at::autocast::clear_cache();
-    }
-    optimizer.zero_grad();
-    loss.backward();
-    std::vector<at::Tensor> grads;
-    for (auto& p : model->parameters()) {
-      if (!p.grad().defined()) p.mutable_grad() = torch::zeros_like(p);
-      grads.push_back(p.grad());
-    }
-    dist.average(grads);
-    auto mean_loss = torch::tensor(value);
-    dist.average({mean_loss});
-    value = mean_loss.item<double>();
-    if (!std::isfinite(value)) {
-      throw std::runtime_error(fmt::format(
-          "train: the loss is {} at step {}; lower train.lr or check the store", value, step + 1));
-    }
-    if (cfg.train.grad_clip > 0)
-      torch::nn::utils::clip_grad_norm_(model->parameters(), cfg.train.grad_clip);
-    optimizer.step();
-    if (ema) {
-      torch::NoGradGuard g;
-      auto src = model->parameters();
-      auto dst = (*ema)->parameters();
-      for (size_t i = 0; i < src.size(); ++i)
-        dst[i].mul_(cfg.train.ema).add_(src[i], 1 - cfg.train.ema);
-    }
-    window_loss += value;
-    window_diffusion += bl.diffusion;
-    for (const auto& [k, v] : bl.aux) window_aux[k] += v;
-    ++window_steps;
+    const StepLoss sl = train_step(w, diffusion, data, train_idx, cfg.runtime.seed, step, lr, dist,
+                                   device, amp, aux ? &*aux : nullptr, cfg.train);
+    const double value = sl.loss;
+    window.add(value, sl.parts);
     const int64_t done = step + 1;
     const bool last_step = done == total_steps;
     if (done % cfg.train.log_every == 0 || last_step) {
-      double secs =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - window_start).count();
-      nlohmann::json line = {{"step", done},
-                             {"loss", window_loss / window_steps},
-                             {"loss_diffusion", window_diffusion / window_steps},
-                             {"lr", lr},
-                             {"samples_per_s", secs > 0 ? window_steps * global / secs : 0.0}};
-      for (const auto& [k, v] : window_aux) line["loss_" + k] = v / window_steps;
+      nlohmann::json line = window.line(done, lr, global);
       if ((cfg.train.val_every > 0 && done % cfg.train.val_every == 0) || last_step) {
-        double v = denoising_loss(model, schedule, prediction, data, val_idx, B,
-                                  cfg.train.val_batches, cfg.runtime.seed, device);
+        double v = denoising_loss(w.model, diffusion.schedule, diffusion.prediction, data, val_idx,
+                                  B, cfg.train.val_batches, cfg.runtime.seed, device);
         if (v >= 0) line["val_loss"] = v, result.val_loss = v;
       }
       metrics.push_back(line);
       if (dist.main()) {
         std::ofstream(run_dir + "/metrics.jsonl", std::ios::app) << line.dump() << "\n";
       }
-      window_loss = 0, window_diffusion = 0, window_steps = 0;
-      window_aux.clear();
-      window_start = std::chrono::steady_clock::now();
+      window.reset();
     }
     result.final_loss = value;
     progress.advance(1, fmt::format("loss {:.4f}", value));

@@ -108,46 +108,56 @@ std::pair<std::string, double> infer_length_unit(const Skeleton& skeleton,
   return best;
 }
 
-Report evaluate(const Config& config, const std::vector<std::string>& generated_dirs,
-                const std::vector<std::string>& length_units) {
-  if (!length_units.empty() && length_units.size() != 1 &&
-      length_units.size() != generated_dirs.size()) {
+namespace {
+
+// What every step of evaluate shares: the test split's skeleton, joint sets, the FGD extractor.
+struct Scoring {
+  Scoring(const Config& c, const ClipStore& store)
+      : config(c),
+        rig(store_rig(store.meta())),
+        skeleton(rig.skeleton),
+        forward(skeleton_forward(skeleton, find_mirror_pairs(skeleton, c.data.mirror_pairs))),
+        js(joint_sets(skeleton, c.data.mirror_pairs)),
+        groups(joint_groups(skeleton, js)),
+        fgd(fgd_extractor_path(c)),
+        fps(c.data.fps),
+        clip{c, js, fgd, forward} {
+    beats.sigma_s = c.eval.beat_sigma_s;
+  }
+  const Config& config;
+  const FeatureRig rig;
+  const Skeleton skeleton;
+  const Eigen::Vector3d forward;
+  const JointSets js;
+  const JointGroups groups;
+  const FgdExtractor fgd;
+  const double fps;
+  BeatAlignOptions beats;
+  const ClipContext clip;
+};
+
+void check_length_units(const std::vector<std::string>& dirs,
+                        const std::vector<std::string>& units) {
+  if (!units.empty() && units.size() != 1 && units.size() != dirs.size()) {
     throw UsageError(fmt::format(
         "evaluate: {} --length-unit for {} --generated folders (give one, or one per folder)",
-        length_units.size(), generated_dirs.size()));
+        units.size(), dirs.size()));
   }
-  for (const auto& u : length_units) {
+  for (const auto& u : units) {
     if (u != "auto") metres_per_length_unit(u);  // names a unit
   }
-  const EvalConfig& ec = config.eval;
-  if (config.data.manifest.empty())
-    throw ConfigError(config.source_file + ": data.manifest: required for evaluate");
-  Manifest manifest = read_manifest(config.data.manifest);
-  ClipStore store(config.data.store);
-  const std::vector<const SessionEntry*> test = split_sessions(manifest, store, "test");
-  if (test.empty())
-    throw InputError(fmt::format(
-        "{}: the store has no test split (data.test_fraction), or its sessions are not in {}",
-        config.data.store, config.data.manifest));
-  const FeatureRig rig = store_rig(store.meta());
-  Skeleton skeleton = rig.skeleton;
-  const Eigen::Vector3d forward =
-      skeleton_forward(skeleton, find_mirror_pairs(skeleton, config.data.mirror_pairs));
-  const JointSets js = joint_sets(skeleton, config.data.mirror_pairs);
-  const JointGroups groups = joint_groups(skeleton, js);
-  const FgdExtractor fgd(fgd_extractor_path(config));
-  const double fps = config.data.fps;
-  BeatAlignOptions bo;
-  bo.sigma_s = ec.beat_sigma_s;
+}
+
+// The test sessions that can be scored (two people's audio, someone's motion), logged.
+std::vector<const SessionEntry*> scored_sessions(const std::vector<const SessionEntry*>& test) {
   std::vector<const SessionEntry*> entries;
-  for (const SessionEntry* ep : test) {
-    const SessionEntry& e = *ep;
-    if (e.people.size() != 2 || (e.people[0].bvh.empty() && e.people[1].bvh.empty())) {
-      log::warn("evaluate: test session {} has {}; skipped", e.id,
-                e.people.size() != 2 ? "one person's audio only" : "no motion");
+  for (const SessionEntry* e : test) {
+    if (e->people.size() != 2 || (e->people[0].bvh.empty() && e->people[1].bvh.empty())) {
+      log::warn("evaluate: test session {} has {}; skipped", e->id,
+                e->people.size() != 2 ? "one person's audio only" : "no motion");
       continue;
     }
-    entries.push_back(&e);
+    entries.push_back(e);
   }
   int one_person = 0;
   for (const SessionEntry* e : entries)
@@ -158,18 +168,31 @@ Report evaluate(const Config& config, const std::vector<std::string>& generated_
         "skating, acceleration and jerk on that person; FDD, DMSS and the interaction metrics "
         "on the sessions with both ({})",
         one_person, entries.size(), one_person == int(entries.size()) ? "none: n/a" : "the rest");
-  // Every generated file is there before any work starts.
-  for (const std::string& dir : generated_dirs) {
+  return entries;
+}
+
+std::string generated_bvh(const std::string& dir, const std::string& session, int person) {
+  return fmt::format("{}/{}/person_{}.bvh", dir, session, person ? "b" : "a");
+}
+
+// Every generated file is there before any work starts.
+void check_generated_files(const std::vector<std::string>& dirs,
+                           const std::vector<const SessionEntry*>& entries) {
+  for (const std::string& dir : dirs) {
     for (const SessionEntry* e : entries) {
       for (int q = 0; q < 2; ++q) {
         if (e->people[q].bvh.empty()) continue;  // no real motion to score it against
-        std::string path = fmt::format("{}/{}/person_{}.bvh", dir, e->id, q ? "b" : "a");
+        const std::string path = generated_bvh(dir, e->id, q);
         if (!fs::is_regular_file(path))
           throw InputError(
               fmt::format("{}: missing (the test split holds session {})", path, e->id));
       }
     }
   }
+}
+
+std::vector<Session> load_sessions(const Scoring& sc, const Manifest& manifest,
+                                   const std::vector<const SessionEntry*>& entries) {
   std::vector<Session> sessions;
   for (const SessionEntry* ep : entries) {
     const SessionEntry& e = *ep;
@@ -177,18 +200,208 @@ Report evaluate(const Config& config, const std::vector<std::string>& generated_
     s.id = e.id;
     for (int p = 0; p < 2; ++p) {
       s.has[p] = !e.people[p].bvh.empty();
-      if (s.has[p]) s.motion[p] = load_person_motion(config, manifest, e, p, rig).motion;
-      s.onsets[p] = onsets_of(e.people[p].track(), bo);
+      if (s.has[p]) s.motion[p] = load_person_motion(sc.config, manifest, e, p, sc.rig).motion;
+      s.onsets[p] = onsets_of(e.people[p].track(), sc.beats);
     }
-    read_speech(s, e, fps);
+    read_speech(s, e, sc.fps);
     sessions.push_back(std::move(s));
   }
+  return sessions;
+}
+
+// The real row: the test split's own scores; its FGD and FDD are 0 by definition (the set
+// against itself) and get no interval; what two real samples score instead is the split-half
+// noise floor (the clips of even index against those of odd index). The interaction metrics
+// also for unrelated pairs: A of each session with B of the next, B standing where this
+// session's B stood, each with their own speech and no events (nobody responded to anybody).
+nlohmann::json real_row(const Scoring& sc, const std::vector<Session>& sessions,
+                        const std::vector<Clip>& real, const Reference& ref) {
+  const EvalConfig& ec = sc.config.eval;
+  nlohmann::json r = score(real, ref, sc.config, sc.skeleton, sc.groups);
+  GaussianStats lat[2], dist[2];
+  for (size_t i = 0; i < real.size(); ++i)
+    lat[i % 2].add(real[i].latents), dist[i % 2].add(real[i].distances);
+  const bool two = real.size() >= 4;
+  r["fgd"]["ci95"] = r["fdd"]["ci95"] = nullptr;
+  r["fgd"]["split_half"] = two ? nlohmann::json(frechet_distance(lat[0], lat[1])) : nullptr;
+  r["fdd"]["split_half"] = two && dist[0].n > 1 && dist[1].n > 1
+                               ? nlohmann::json(frechet_distance(dist[0], dist[1]))
+                               : nullptr;
+  std::vector<InteractionClip> own, unrelated;
+  std::vector<const Session*> pairs;  // the sessions with both people's motion
+  for (const Session& s : sessions)
+    if (s.has[0] && s.has[1]) pairs.push_back(&s);
+  for (size_t i = 0; i < pairs.size(); ++i) {
+    const Session& si = *pairs[i];
+    auto c = interaction_clips(interaction_input(si, si.motion[0], si.motion[1]), sc.js, sc.forward,
+                               ec.clip_frames);
+    own.insert(own.end(), c.begin(), c.end());
+    if (pairs.size() < 2) continue;
+    const Session& sj = *pairs[(i + 1) % pairs.size()];
+    Motion b = sj.motion[1];
+    place_like(b, si.motion[1], sc.forward);
+    InteractionInput pair = interaction_input(si, si.motion[0], b);
+    pair.talking[1] = sj.talking[1];
+    pair.nod_events[0].clear(), pair.nod_events[1].clear();
+    c = interaction_clips(pair, sc.js, sc.forward, ec.clip_frames);
+    unrelated.insert(unrelated.end(), c.begin(), c.end());
+  }
+  r["interaction"] = pairs.empty()
+                         ? interaction_not_applicable()
+                         : interaction_score(own, ec.bootstrap, static_cast<uint64_t>(ec.seed));
+  if (!unrelated.empty())
+    r["interaction_unrelated"] =
+        interaction_score(unrelated, ec.bootstrap, static_cast<uint64_t>(ec.seed));
+  r["name"] = "real";
+  r["dir"] = sc.config.data.manifest;
+  return r;
+}
+
+// The director's targets per folder and session, and the first folder that has any (-1: none).
+struct Targets {
+  std::vector<std::vector<SessionTargets>> of;  // [folder][session]
+  int first = -1;
+  bool own(size_t d) const {
+    for (const auto& t : of[d])
+      if (!t.empty()) return true;
+    return false;
+  }
+};
+
+Targets read_targets(const std::vector<std::string>& dirs, const std::vector<Session>& sessions,
+                     double fps) {
+  Targets t;
+  t.of.resize(dirs.size());
+  for (size_t d = 0; d < dirs.size(); ++d) {
+    for (const Session& s : sessions)
+      t.of[d].push_back(read_session_targets(dirs[d] + "/" + s.id, fps));
+    if (t.first < 0 && t.own(d)) t.first = static_cast<int>(d);
+  }
+  return t;
+}
+
+// A generated person's motion as the store holds it: in metres (`unit`, or read from its bones
+// against the store's), at the store's frame rate, folded to the features' rig. The unit read
+// is logged as `dir`'s when `log_dir` is given.
+Motion read_generated(const Scoring& sc, const std::string& path, const std::string& unit,
+                      const std::string* log_dir) {
+  Motion m = bvh_to_motion(read_bvh(path));
+  check_same_skeleton(m.skeleton, path, sc.rig.source, sc.config.data.store, false);
+  double scale = 1.0;
+  if (unit == "auto") {
+    auto [name, metres] = infer_length_unit(m.skeleton, sc.rig.source);
+    scale = metres;
+    if (log_dir)
+      log::info("evaluate: {}: lengths read in {} (its bones against the store's)", *log_dir, name);
+  } else {
+    scale = metres_per_length_unit(unit);
+  }
+  if (scale != 1.0) scale_motion(m, scale);
+  if (std::abs(m.fps - sc.fps) > 1e-9) m = resample(m, sc.fps);
+  return fold_motion(m, sc.rig);
+}
+
+// One generated folder's row: its clips scored against the real ones, the constraint errors
+// against the director's targets (its own, else folder `targets_from`'s), the ratios to real.
+nlohmann::json system_row(const Scoring& sc, const std::string& dir, const std::string& unit,
+                          const std::vector<Session>& sessions, const Reference& ref,
+                          const nlohmann::json& real, const std::vector<SessionTargets>* targets,
+                          const std::string& targets_from, Progress& progress) {
+  const EvalConfig& ec = sc.config.eval;
+  ConstraintErrors errors;
+  std::vector<Clip> clips;
+  std::vector<InteractionClip> interaction;
+  bool any_pair = false;
+  for (const Session& s : sessions) {
+    Motion g[2];
+    for (int p = 0; p < 2; ++p) {
+      const bool first = &s == &sessions.front() && (p == 0 || !s.has[0]);
+      if (s.has[p])
+        g[p] = read_generated(sc, generated_bvh(dir, s.id, p), unit, first ? &dir : nullptr);
+    }
+    const bool pair = s.has[0] && s.has[1];
+    if (targets && pair)
+      add_constraint_errors(errors, g, (*targets)[&s - sessions.data()], sc.js.head, sc.forward);
+    auto c = clips_of(s.id, g, s.has, s.onsets, sc.clip);
+    clips.insert(clips.end(), std::make_move_iterator(c.begin()), std::make_move_iterator(c.end()));
+    if (pair) {
+      auto ic =
+          interaction_clips(interaction_input(s, g[0], g[1]), sc.js, sc.forward, ec.clip_frames);
+      interaction.insert(interaction.end(), ic.begin(), ic.end());
+      any_pair = true;
+    }
+    progress.advance(1, fs::path(dir).filename().string() + " " + s.id);
+  }
+  nlohmann::json sj = score(clips, ref, sc.config, sc.skeleton, sc.groups);
+  add_breakdown_ratios(sj["kinematics"], real["kinematics"]);
+  sj["interaction"] =
+      any_pair ? interaction_score(interaction, ec.bootstrap, static_cast<uint64_t>(ec.seed))
+               : interaction_not_applicable();
+  if (targets) {
+    sj["constraints"] = errors.to_json();
+    sj["constraints"]["targets_from"] = targets_from;
+  }
+  for (const char* k : {"accel", "jerk"}) {
+    const double real_value = real[k]["value"].get<double>();
+    sj[k]["ratio_to_real"] = real_value > 0
+                                 ? nlohmann::json(sj[k]["value"].get<double>() / real_value)
+                                 : nlohmann::json();
+  }
+  sj["name"] = fs::path(dir).lexically_normal().filename().string();
+  if (sj["name"] == "") sj["name"] = dir;
+  sj["dir"] = dir;
+  return sj;
+}
+
+nlohmann::json parameters_of(const Scoring& sc) {
+  const EvalConfig& ec = sc.config.eval;
+  const auto& fi = sc.fgd.info();
+  std::vector<std::string> fdd_joints;
+  for (int k : sc.js.key()) fdd_joints.push_back(sc.skeleton.names[k]);
+  return {{"fps", sc.fps},
+          {"clip_frames", ec.clip_frames},
+          {"fgd_extractor", fgd_extractor_path(sc.config)},
+          {"fgd_window", fi.window},
+          {"fgd_hop", fi.hop},
+          {"fgd_latent", fi.latent},
+          {"fgd_reconstruction_mse", fi.reconstruction_mse},
+          {"beat_sigma_s", ec.beat_sigma_s},
+          {"beat_smooth_s", sc.beats.smooth_s},
+          {"beat_min_separation_s", sc.beats.min_separation_s},
+          {"dmss_window", ec.dmss_window},
+          {"dmss_max_lag", ec.dmss_max_lag},
+          {"fdd_joints", fdd_joints},
+          {"upper_body_joints", static_cast<int>(sc.js.upper.size())},
+          {"contact_height_m", ec.contact_height_m},
+          {"contact_speed_mps", ec.contact_speed_mps},
+          {"bootstrap", ec.bootstrap},
+          {"seed", ec.seed}};
+}
+
+}  // namespace
+
+Report evaluate(const Config& config, const std::vector<std::string>& generated_dirs,
+                const std::vector<std::string>& length_units) {
+  check_length_units(generated_dirs, length_units);
+  if (config.data.manifest.empty())
+    throw ConfigError(config.source_file + ": data.manifest: required for evaluate");
+  Manifest manifest = read_manifest(config.data.manifest);
+  ClipStore store(config.data.store);
+  const std::vector<const SessionEntry*> test = split_sessions(manifest, store, "test");
+  if (test.empty())
+    throw InputError(fmt::format(
+        "{}: the store has no test split (data.test_fraction), or its sessions are not in {}",
+        config.data.store, config.data.manifest));
+  const Scoring sc(config, store);
+  const std::vector<const SessionEntry*> entries = scored_sessions(test);
+  check_generated_files(generated_dirs, entries);
+  const std::vector<Session> sessions = load_sessions(sc, manifest, entries);
+
   Progress progress("evaluate", static_cast<int64_t>(sessions.size() * (1 + generated_dirs.size())),
                     "sessions");
-  const ClipContext ctx{config, js, fgd, forward};
   std::vector<Clip> real;
   for (const Session& s : sessions) {
-    auto c = clips_of(s.id, s.motion, s.has, s.onsets, ctx);
+    auto c = clips_of(s.id, s.motion, s.has, s.onsets, sc.clip);
     real.insert(real.end(), std::make_move_iterator(c.begin()), std::make_move_iterator(c.end()));
     progress.advance(1, "real " + s.id);
   }
@@ -198,157 +411,22 @@ Report evaluate(const Config& config, const std::vector<std::string>& generated_
   Report report;
   nlohmann::json& j = report.metrics;
   j["systems"] = nlohmann::json::array();
-  nlohmann::json r = score(real, ref, config, skeleton, groups);
-  // The real row's FGD and FDD are 0 by definition (the set against itself) and get no
-  // interval; what two real samples score instead is the split-half noise floor: the clips
-  // of even index against those of odd index.
-  {
-    GaussianStats lat[2], dist[2];
-    for (size_t i = 0; i < real.size(); ++i)
-      lat[i % 2].add(real[i].latents), dist[i % 2].add(real[i].distances);
-    const bool two = real.size() >= 4;
-    r["fgd"]["ci95"] = r["fdd"]["ci95"] = nullptr;
-    r["fgd"]["split_half"] = two ? nlohmann::json(frechet_distance(lat[0], lat[1])) : nullptr;
-    r["fdd"]["split_half"] = two && dist[0].n > 1 && dist[1].n > 1
-                                 ? nlohmann::json(frechet_distance(dist[0], dist[1]))
-                                 : nullptr;
-  }
-  {
-    std::vector<InteractionClip> own, unrelated;
-    std::vector<const Session*> pairs;  // the sessions with both people's motion
-    for (const Session& s : sessions)
-      if (s.has[0] && s.has[1]) pairs.push_back(&s);
-    for (size_t i = 0; i < pairs.size(); ++i) {
-      const Session& si = *pairs[i];
-      auto c = interaction_clips(interaction_input(si, si.motion[0], si.motion[1]), js, forward,
-                                 ec.clip_frames);
-      own.insert(own.end(), c.begin(), c.end());
-      if (pairs.size() < 2) continue;
-      // A of this session with B of the next, B standing where this session's B stood, each with
-      // their own speech; no events (nobody responded to anybody).
-      const Session& sj = *pairs[(i + 1) % pairs.size()];
-      Motion b = sj.motion[1];
-      place_like(b, si.motion[1], forward);
-      InteractionInput pair = interaction_input(si, si.motion[0], b);
-      pair.talking[1] = sj.talking[1];
-      pair.nod_events[0].clear(), pair.nod_events[1].clear();
-      c = interaction_clips(pair, js, forward, ec.clip_frames);
-      unrelated.insert(unrelated.end(), c.begin(), c.end());
-    }
-    r["interaction"] = pairs.empty()
-                           ? interaction_not_applicable()
-                           : interaction_score(own, ec.bootstrap, static_cast<uint64_t>(ec.seed));
-    if (!unrelated.empty())
-      r["interaction_unrelated"] =
-          interaction_score(unrelated, ec.bootstrap, static_cast<uint64_t>(ec.seed));
-  }
-  r["name"] = "real";
-  r["dir"] = config.data.manifest;
+  const nlohmann::json r = real_row(sc, sessions, real, ref);
   j["systems"].push_back(r);
-  // The director's targets per session: each folder's own, else the first folder's that has
-  // some (the undirected generator scored against the directed run's targets).
-  std::vector<std::vector<SessionTargets>> targets(generated_dirs.size());
-  int targets_from = -1;
+  // The undirected generator is scored against the first directed folder's targets.
+  const Targets targets = read_targets(generated_dirs, sessions, sc.fps);
   for (size_t d = 0; d < generated_dirs.size(); ++d) {
-    bool any = false;
-    for (const Session& s : sessions) {
-      targets[d].push_back(read_session_targets(generated_dirs[d] + "/" + s.id, fps));
-      any = any || !targets[d].back().empty();
-    }
-    if (any && targets_from < 0) targets_from = static_cast<int>(d);
-  }
-  for (size_t d = 0; d < generated_dirs.size(); ++d) {
-    const std::string& dir = generated_dirs[d];
-    bool own = false;
-    for (const auto& t : targets[d]) own = own || !t.empty();
-    const int from = own ? static_cast<int>(d) : targets_from;
-    ConstraintErrors errors;
+    const int from = targets.own(d) ? static_cast<int>(d) : targets.first;
     const std::string unit =
         length_units.empty() ? "auto" : length_units[length_units.size() == 1 ? 0 : d];
-    std::vector<Clip> clips;
-    std::vector<InteractionClip> interaction;
-    bool any_pair = false;
-    for (const Session& s : sessions) {
-      Motion g[2];
-      for (int p = 0; p < 2; ++p) {
-        if (!s.has[p]) continue;
-        std::string path = fmt::format("{}/{}/person_{}.bvh", dir, s.id, p ? "b" : "a");
-        Motion m = bvh_to_motion(read_bvh(path));
-        check_same_skeleton(m.skeleton, path, rig.source, config.data.store, false);
-        double scale = 1.0;
-        if (unit == "auto") {
-          auto [name, metres] = infer_length_unit(m.skeleton, rig.source);
-          scale = metres;
-          if (&s == &sessions.front() && (p == 0 || !s.has[0]))
-            log::info("evaluate: {}: lengths read in {} (its bones against the store's)", dir,
-                      name);
-        } else {
-          scale = metres_per_length_unit(unit);
-        }
-        if (scale != 1.0) scale_motion(m, scale);
-        if (std::abs(m.fps - fps) > 1e-9) m = resample(m, fps);
-        g[p] = fold_motion(m, rig);
-      }
-      const bool pair = s.has[0] && s.has[1];
-      if (from >= 0 && pair)
-        add_constraint_errors(errors, g, targets[from][&s - sessions.data()], js.head, forward);
-      auto c = clips_of(s.id, g, s.has, s.onsets, ctx);
-      clips.insert(clips.end(), std::make_move_iterator(c.begin()),
-                   std::make_move_iterator(c.end()));
-      if (pair) {
-        auto ic = interaction_clips(interaction_input(s, g[0], g[1]), js, forward, ec.clip_frames);
-        interaction.insert(interaction.end(), ic.begin(), ic.end());
-        any_pair = true;
-      }
-      progress.advance(1, fs::path(dir).filename().string() + " " + s.id);
-    }
-    nlohmann::json sj = score(clips, ref, config, skeleton, groups);
-    add_breakdown_ratios(sj["kinematics"], r["kinematics"]);
-    sj["interaction"] =
-        any_pair ? interaction_score(interaction, ec.bootstrap, static_cast<uint64_t>(ec.seed))
-                 : interaction_not_applicable();
-    if (from >= 0) {
-      sj["constraints"] = errors.to_json();
-      sj["constraints"]["targets_from"] = generated_dirs[from];
-    }
-    for (const char* k : {"accel", "jerk"}) {
-      const double real_value = r[k]["value"].get<double>();
-      sj[k]["ratio_to_real"] = real_value > 0
-                                   ? nlohmann::json(sj[k]["value"].get<double>() / real_value)
-                                   : nlohmann::json();
-    }
-    sj["name"] = fs::path(dir).lexically_normal().filename().string();
-    if (sj["name"] == "") sj["name"] = dir;
-    sj["dir"] = dir;
-    j["systems"].push_back(sj);
+    j["systems"].push_back(system_row(sc, generated_dirs[d], unit, sessions, ref, r,
+                                      from >= 0 ? &targets.of[from] : nullptr,
+                                      from >= 0 ? generated_dirs[from] : "", progress));
   }
   std::vector<std::string> ids;
   for (const Session& s : sessions) ids.push_back(s.id);
   j["sessions"] = ids;
-  const auto& fi = fgd.info();
-  j["parameters"] = {{"fps", fps},
-                     {"clip_frames", ec.clip_frames},
-                     {"fgd_extractor", fgd_extractor_path(config)},
-                     {"fgd_window", fi.window},
-                     {"fgd_hop", fi.hop},
-                     {"fgd_latent", fi.latent},
-                     {"fgd_reconstruction_mse", fi.reconstruction_mse},
-                     {"beat_sigma_s", ec.beat_sigma_s},
-                     {"beat_smooth_s", bo.smooth_s},
-                     {"beat_min_separation_s", bo.min_separation_s},
-                     {"dmss_window", ec.dmss_window},
-                     {"dmss_max_lag", ec.dmss_max_lag},
-                     {"fdd_joints",
-                      [&] {
-                        std::vector<std::string> n;
-                        for (int k : js.key()) n.push_back(skeleton.names[k]);
-                        return n;
-                      }()},
-                     {"upper_body_joints", static_cast<int>(js.upper.size())},
-                     {"contact_height_m", ec.contact_height_m},
-                     {"contact_speed_mps", ec.contact_speed_mps},
-                     {"bootstrap", ec.bootstrap},
-                     {"seed", ec.seed}};
+  j["parameters"] = parameters_of(sc);
   report.markdown = metrics_markdown(j);
   return report;
 }

@@ -121,12 +121,16 @@ Reference reference_of(const std::vector<Clip>& real) {
   return ref;
 }
 
-nlohmann::json score(const std::vector<Clip>& clips, const Reference& ref, const Config& config,
-                     const Skeleton& skeleton, const JointGroups& groups) {
+namespace {
+
+using PerClip = std::map<std::string, std::vector<double>>;  // NaN: the clip has no value
+
+// The clip means' values per clip, Div_kinetic against the real clips' kinetic statistics
+// (each clip the mean of its people's).
+PerClip clip_values(const std::vector<Clip>& clips, const Reference& ref) {
   const int N = static_cast<int>(clips.size());
-  std::map<std::string, std::vector<double>> per;  // NaN: the clip has no value
-  std::vector<int> owner;                          // the clip of each kinetic row
-  GaussianStats lat, dist;
+  PerClip per;
+  std::vector<int> owner;  // the clip of each kinetic row
   for (int i = 0; i < N; ++i) {
     const Clip& c = clips[i];
     per["beat_align"].push_back(c.beat_align);
@@ -137,8 +141,6 @@ nlohmann::json score(const std::vector<Clip>& clips, const Reference& ref, const
     per["div_k"].push_back(c.div_k);
     for (int q = 0; q < 2; ++q)
       if (c.has[q]) owner.push_back(i);
-    lat.add(c.latents);
-    dist.add(c.distances);
   }
   Eigen::MatrixXd kin(owner.size(), ref.kinetic_mean.size());
   for (size_t r = 0, i = 0; i < clips.size(); ++i)
@@ -150,26 +152,41 @@ nlohmann::json score(const std::vector<Clip>& clips, const Reference& ref, const
   for (size_t r = 0; r < owner.size(); ++r)
     per["div_kinetic"][owner[r]] += dk[r], ++rows_of[owner[r]];
   for (int i = 0; i < N; ++i) per["div_kinetic"][i] /= std::max(1, rows_of[i]);
-  const bool two = dist.n > 0 && ref.distances.n > 0;
-  const double fgd = frechet_distance(ref.latents, lat),
-               fdd = two ? frechet_distance(ref.distances, dist) : NAN;
-  // Per clip for the distribution metrics: the change when the clip is left out,
-  // FD(all) - FD(all but the clip) (positive: the clip pulls the set away from the real one).
+  return per;
+}
+
+// The distances of the whole set and, per clip, the change when the clip is left out,
+// FD(all) - FD(all but the clip) (positive: the clip pulls the set away from the real one).
+struct Distances {
+  GaussianStats lat, dist;
+  bool two = false;  // FDD: clips with both people here and in the reference
+  double fgd = NAN, fdd = NAN;
+};
+
+Distances distances_of(const std::vector<Clip>& clips, const Reference& ref, PerClip& per) {
+  Distances d;
+  for (const Clip& c : clips) d.lat.add(c.latents), d.dist.add(c.distances);
+  d.two = d.dist.n > 0 && ref.distances.n > 0;
+  d.fgd = frechet_distance(ref.latents, d.lat);
+  d.fdd = d.two ? frechet_distance(ref.distances, d.dist) : NAN;
+  const int N = static_cast<int>(clips.size());
   for (int i = 0; i < N && N > 1; ++i) {
-    GaussianStats l = lat, d = dist;
+    GaussianStats l = d.lat, m = d.dist;
     l.add(clips[i].latents, -1.0);
-    per["fgd"].push_back(fgd - frechet_distance(ref.latents, l));
-    if (!two || !clips[i].dyadic()) {
+    per["fgd"].push_back(d.fgd - frechet_distance(ref.latents, l));
+    if (!d.two || !clips[i].dyadic()) {
       per["fdd"].push_back(NAN);
       continue;
     }
-    d.add(clips[i].distances, -1.0);
-    per["fdd"].push_back(fdd - frechet_distance(ref.distances, d));
+    m.add(clips[i].distances, -1.0);
+    per["fdd"].push_back(d.fdd - frechet_distance(ref.distances, m));
   }
-  // The clip means: a bootstrap over the clips that have a value (fixed seed: reports
-  // reproduce).
-  std::mt19937_64 rng(static_cast<uint64_t>(config.eval.seed));
-  std::map<std::string, std::vector<double>> boot;
+  return d;
+}
+
+// The clip means: a bootstrap over the clips that have a value.
+PerClip bootstrap_means(PerClip& per, int draws, std::mt19937_64& rng) {
+  PerClip boot;
   for (const MetricName& m : kMotionMetrics) {
     if (!m.clip_mean) continue;
     std::vector<double> have;
@@ -177,21 +194,24 @@ nlohmann::json score(const std::vector<Clip>& clips, const Reference& ref, const
       if (std::isfinite(v)) have.push_back(v);
     const int n = static_cast<int>(have.size());
     std::uniform_int_distribution<int> pick(0, std::max(0, n - 1));
-    for (int b = 0; b < config.eval.bootstrap && n > 0; ++b) {
+    for (int b = 0; b < draws && n > 0; ++b) {
       double sum = 0;
       for (int k = 0; k < n; ++k) sum += have[pick(rng)];
       boot[m.key].push_back(sum / n);
     }
   }
-  nlohmann::json j;
-  j["clips"] = N;
+  return boot;
+}
+
+// Every motion metric's value, interval and per-clip values.
+void add_metric_entries(nlohmann::json& j, PerClip& per, PerClip& boot, const Distances& d) {
   for (const MetricName& m : kMotionMetrics) {
     const std::string k = m.key;
     double value = NAN;
     if (k == "fgd") {
-      value = fgd;
+      value = d.fgd;
     } else if (k == "fdd") {
-      value = fdd;
+      value = d.fdd;
     } else {
       double sum = 0;
       int n = 0;
@@ -205,35 +225,44 @@ nlohmann::json score(const std::vector<Clip>& clips, const Reference& ref, const
         {"value", number_or_null(value)}, {"ci95", percentile_interval(boot[k])}, {"per_clip", pc}};
     if (m.dyadic && !std::isfinite(value)) j[k]["not_applicable"] = kNeedsTwo;
   }
-  // The distances: half-samples without replacement (eval/README.md "Clips, intervals"), of the
-  // latents (FGD) and of the distance matrices (FDD, over the clips with both people).
-  auto distance_interval = [&](double value, GaussianStats Clip::*set, const GaussianStats& real,
-                               const std::vector<int>& over) {
-    return half_sample_interval(value, static_cast<int>(over.size()), config.eval.bootstrap, rng,
+}
+
+// The distances' intervals: half-samples without replacement (eval/README.md "Clips,
+// intervals"), of the latents (FGD) and of the distance matrices (FDD, over the clips with
+// both people); and what FGD is made of: the squared distance of the means, and the generated
+// latents' spread (covariance trace) against the real ones' (1: as spread; above: more varied
+// or noisier).
+void add_distance_intervals(nlohmann::json& j, const std::vector<Clip>& clips, const Reference& ref,
+                            const Distances& d, int draws, std::mt19937_64& rng) {
+  auto interval = [&](double value, GaussianStats Clip::*set, const GaussianStats& real,
+                      const std::vector<int>& over) {
+    return half_sample_interval(value, static_cast<int>(over.size()), draws, rng,
                                 [&](const std::vector<int>& idx) {
                                   GaussianStats g;
                                   for (int k : idx) g.add(clips[over[k]].*set);
                                   return frechet_distance(real, g);
                                 });
   };
+  const int N = static_cast<int>(clips.size());
   std::vector<int> every(N), dyadic;
   for (int i = 0; i < N; ++i) {
     every[i] = i;
     if (clips[i].dyadic()) dyadic.push_back(i);
   }
-  j["fgd"]["ci95"] = distance_interval(fgd, &Clip::latents, ref.latents, every);
+  j["fgd"]["ci95"] = interval(d.fgd, &Clip::latents, ref.latents, every);
   j["fdd"]["ci95"] =
-      two ? distance_interval(fdd, &Clip::distances, ref.distances, dyadic) : nlohmann::json();
-  // What FGD is made of: the squared distance of the means, and the generated latents' spread
-  // (covariance trace) against the real ones' (1: as spread; above: more varied or noisier).
+      d.two ? interval(d.fdd, &Clip::distances, ref.distances, dyadic) : nlohmann::json();
   if (N > 1) {
-    j["fgd"]["mean_term"] = (ref.latents.mean() - lat.mean()).squaredNorm();
-    j["fgd"]["spread_ratio"] = lat.covariance().trace() / ref.latents.covariance().trace();
+    j["fgd"]["mean_term"] = (ref.latents.mean() - d.lat.mean()).squaredNorm();
+    j["fgd"]["spread_ratio"] = d.lat.covariance().trace() / ref.latents.covariance().trace();
   }
-  // Each joint's median speed over every frame of every clip (its people): a rigid whole-body
-  // shimmer moves all joints alike, limb noise only the limbs.
+}
+
+// Each joint's median speed over every frame of every clip (its people): a rigid whole-body
+// shimmer moves all joints alike, limb noise only the limbs.
+nlohmann::json joint_speed_medians(const std::vector<Clip>& clips, const Skeleton& skeleton) {
   nlohmann::json medians = nlohmann::json::object();
-  for (int jt = 0; jt < skeleton.size() && N > 0; ++jt) {
+  for (int jt = 0; jt < skeleton.size() && !clips.empty(); ++jt) {
     std::vector<double> v;
     for (const Clip& c : clips)
       for (int q = 0; q < 2; ++q)
@@ -244,7 +273,23 @@ nlohmann::json score(const std::vector<Clip>& clips, const Reference& ref, const
     std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
     medians[skeleton.names[jt]] = v[v.size() / 2];
   }
-  j["joint_speed_median"] = medians;
+  return medians;
+}
+
+}  // namespace
+
+nlohmann::json score(const std::vector<Clip>& clips, const Reference& ref, const Config& config,
+                     const Skeleton& skeleton, const JointGroups& groups) {
+  PerClip per = clip_values(clips, ref);
+  const Distances d = distances_of(clips, ref, per);
+  // One generator for every interval, fixed seed: reports reproduce.
+  std::mt19937_64 rng(static_cast<uint64_t>(config.eval.seed));
+  PerClip boot = bootstrap_means(per, config.eval.bootstrap, rng);
+  nlohmann::json j;
+  j["clips"] = static_cast<int>(clips.size());
+  add_metric_entries(j, per, boot, d);
+  add_distance_intervals(j, clips, ref, d, config.eval.bootstrap, rng);
+  j["joint_speed_median"] = joint_speed_medians(clips, skeleton);
   std::vector<KinematicsSample> samples;
   for (const Clip& c : clips)
     for (int q = 0; q < 2; ++q)

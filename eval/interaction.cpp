@@ -112,44 +112,53 @@ double correlation(const Eigen::VectorXd& a, int64_t from_a, const Eigen::Vector
   return d > 1e-12 ? (x * y).sum() / d : 0.0;
 }
 
-std::vector<InteractionClip> interaction_clips(const InteractionInput& in, const JointSets& js,
-                                               const Eigen::Vector3d& forward_local,
-                                               int clip_frames, const InteractionOptions& o) {
+namespace {
+
+// One person's per-frame curves: the head's horizontal angle to the partner's head and its
+// pitch (degrees), the nods found in the pitch (seconds), the upper body's speed.
+struct HeadCurves {
+  std::vector<double> angle, pitch, nods;
+  Eigen::VectorXd speed;
+};
+
+void head_curves(const InteractionInput& in, const JointSets& js,
+                 const Eigen::Vector3d& forward_local, int frames, const InteractionOptions& o,
+                 HeadCurves out[2]) {
   const double fps = in.motion[0]->fps;
-  const int frames = std::min(in.motion[0]->frames, in.motion[1]->frames);
-  const int K = clip_frames;
   std::vector<Eigen::Vector3d> pos[2];
   std::vector<Eigen::Quaterniond> rot[2];
   int J[2];
-  std::vector<double> angle[2], pitch[2], nods[2];
-  Eigen::VectorXd speed[2];
   for (int p = 0; p < 2; ++p) {
     pos[p] = world_positions(*in.motion[p]);
     rot[p] = world_rotations(*in.motion[p]);
     J[p] = in.motion[p]->joints();
   }
   for (int p = 0; p < 2; ++p) {
+    HeadCurves& c = out[p];
     for (int f = 0; f < frames; ++f) {
       const Eigen::Vector3d facing = rot[p][size_t(f) * J[p] + js.head] * forward_local;
       const Eigen::Vector3d to =
           joint_at(pos[1 - p], J[1 - p], f, js.head) - joint_at(pos[p], J[p], f, js.head);
-      angle[p].push_back(horizontal_angle(facing, to) * 180 / M_PI);
-      pitch[p].push_back(-std::asin(std::clamp(facing.normalized().y(), -1.0, 1.0)) * 180 / M_PI);
+      c.angle.push_back(horizontal_angle(facing, to) * 180 / M_PI);
+      c.pitch.push_back(-std::asin(std::clamp(facing.normalized().y(), -1.0, 1.0)) * 180 / M_PI);
     }
-    nods[p] = detect_nods(pitch[p], fps, o);
-    speed[p] = upper_body_speed(pos[p], J[p], frames, js, fps);
+    c.nods = detect_nods(c.pitch, fps, o);
+    c.speed = upper_body_speed(pos[p], J[p], frames, js, fps);
   }
-  auto talking = [&](int p, int f) {
-    return f >= 0 && f < static_cast<int>(in.talking[p].size()) && in.talking[p][f];
-  };
-  // Imitation: the session's lag, the one at which the clips' correlations are highest on
-  // average (either person leading).
+}
+
+// A clip's K - 1 speeds from frame s, B's shifted by `lag`, when B's lie in the session.
+bool lag_fits(const Eigen::VectorXd& speed, int s, int lag, int K) {
+  return s + lag >= 0 && s + lag + K - 1 <= speed.size();
+}
+
+// Imitation: the session's lag, the one at which the clips' correlations are highest on
+// average (either person leading); false when no clip has room for any lag.
+bool best_imitation_lag(const HeadCurves c[2], int frames, int K, double fps,
+                        const InteractionOptions& o, int& best_lag) {
   const int lag_lo = static_cast<int>(std::lround(o.imitation_min_lag_s * fps)),
             lag_hi = static_cast<int>(std::lround(o.imitation_max_lag_s * fps));
-  // A clip's K - 1 speeds from frame s, B's shifted by `lag`, when B's lie in the session.
-  const int64_t n_speed = speed[0].size();
-  auto fits = [&](int s, int lag) { return s + lag >= 0 && s + lag + K - 1 <= n_speed; };
-  int best_lag = 0;
+  best_lag = 0;
   double best = -2;
   for (int sign : {1, -1}) {
     for (int l = lag_lo; l <= lag_hi; ++l) {
@@ -157,53 +166,89 @@ std::vector<InteractionClip> interaction_clips(const InteractionInput& in, const
       double sum = 0;
       int count = 0;
       for (int s = 0; s + K <= frames; s += K) {
-        if (!fits(s, lag)) continue;
-        sum += correlation(speed[0], s, speed[1], s + lag, K - 1);
+        if (!lag_fits(c[0].speed, s, lag, K)) continue;
+        sum += correlation(c[0].speed, s, c[1].speed, s + lag, K - 1);
         ++count;
       }
       if (count && sum / count > best) best = sum / count, best_lag = lag;
     }
   }
+  return best > -2;
+}
+
+struct Talking {
+  const InteractionInput& in;
+  bool operator()(int p, int f) const {
+    return f >= 0 && f < static_cast<int>(in.talking[p].size()) && in.talking[p][f];
+  }
+};
+
+// Gaze on the clip's listening frames (the partner talks, this one does not).
+void score_gaze(InteractionClip& c, const HeadCurves h[2], const Talking& talking, int s, int K,
+                const InteractionOptions& o) {
+  int64_t listening = 0, hits = 0;
+  double angle_sum = 0;
+  for (int p = 0; p < 2; ++p) {
+    for (int f = s; f < s + K; ++f) {
+      if (!talking(1 - p, f) || talking(p, f)) continue;
+      ++listening;
+      hits += h[p].angle[f] <= o.gaze_within_deg;
+      angle_sum += h[p].angle[f];
+    }
+  }
+  if (listening) c.gaze = double(hits) / listening, c.gaze_angle = angle_sum / listening;
+}
+
+// The clip's nods: their rate, the share made while the partner talks, the corpus's events hit.
+void score_nods(InteractionClip& c, const HeadCurves h[2], const Talking& talking,
+                const std::vector<double> nod_events[2], int s, int K, double fps,
+                const InteractionOptions& o) {
+  int n_nods = 0, while_listening = 0, events = 0, matched = 0;
+  for (int p = 0; p < 2; ++p) {
+    for (double t : h[p].nods) {
+      if (t < s / fps || t >= (s + K) / fps) continue;
+      ++n_nods;
+      bool partner = false;
+      const int a = static_cast<int>(std::floor((t - o.nod_listen_before_s) * fps)),
+                b = static_cast<int>(std::ceil((t + o.nod_listen_after_s) * fps));
+      for (int f = a; f <= b && !partner; ++f) partner = talking(1 - p, f);
+      while_listening += partner;
+    }
+    for (double e : nod_events[p]) {
+      if (e < s / fps || e >= (s + K) / fps) continue;
+      ++events;
+      bool hit = false;
+      for (double t : h[p].nods) hit = hit || std::abs(t - e) <= o.nod_match_s;
+      matched += hit;
+    }
+  }
+  c.nod_rate = n_nods / 2.0 / (K / fps / 60.0);
+  if (n_nods) c.nods_listening = double(while_listening) / n_nods;
+  if (events) c.nod_recall = double(matched) / events;
+}
+
+}  // namespace
+
+std::vector<InteractionClip> interaction_clips(const InteractionInput& in, const JointSets& js,
+                                               const Eigen::Vector3d& forward_local,
+                                               int clip_frames, const InteractionOptions& o) {
+  const double fps = in.motion[0]->fps;
+  const int frames = std::min(in.motion[0]->frames, in.motion[1]->frames);
+  const int K = clip_frames;
+  HeadCurves h[2];
+  head_curves(in, js, forward_local, frames, o, h);
+  int lag = 0;
+  const bool has_lag = best_imitation_lag(h, frames, K, fps, o, lag);
+  const Talking talking{in};
   std::vector<InteractionClip> out;
   for (int s = 0; s + K <= frames; s += K) {
     InteractionClip c;
     c.id = in.id + ":" + std::to_string(s);
-    int64_t listening = 0, hits = 0;
-    double angle_sum = 0;
-    for (int p = 0; p < 2; ++p) {
-      for (int f = s; f < s + K; ++f) {
-        if (!talking(1 - p, f) || talking(p, f)) continue;
-        ++listening;
-        hits += angle[p][f] <= o.gaze_within_deg;
-        angle_sum += angle[p][f];
-      }
-    }
-    if (listening) c.gaze = double(hits) / listening, c.gaze_angle = angle_sum / listening;
-    int n_nods = 0, while_listening = 0, events = 0, matched = 0;
-    for (int p = 0; p < 2; ++p) {
-      for (double t : nods[p]) {
-        if (t < s / fps || t >= (s + K) / fps) continue;
-        ++n_nods;
-        bool partner = false;
-        const int a = static_cast<int>(std::floor((t - o.nod_listen_before_s) * fps)),
-                  b = static_cast<int>(std::ceil((t + o.nod_listen_after_s) * fps));
-        for (int f = a; f <= b && !partner; ++f) partner = talking(1 - p, f);
-        while_listening += partner;
-      }
-      for (double e : in.nod_events[p]) {
-        if (e < s / fps || e >= (s + K) / fps) continue;
-        ++events;
-        bool hit = false;
-        for (double t : nods[p]) hit = hit || std::abs(t - e) <= o.nod_match_s;
-        matched += hit;
-      }
-    }
-    c.nod_rate = n_nods / 2.0 / (K / fps / 60.0);
-    if (n_nods) c.nods_listening = double(while_listening) / n_nods;
-    if (events) c.nod_recall = double(matched) / events;
-    if (best > -2 && fits(s, best_lag)) {
-      c.imitation = correlation(speed[0], s, speed[1], s + best_lag, K - 1);
-      c.imitation_lag_s = best_lag / fps;
+    score_gaze(c, h, talking, s, K, o);
+    score_nods(c, h, talking, in.nod_events, s, K, fps, o);
+    if (has_lag && lag_fits(h[0].speed, s, lag, K)) {
+      c.imitation = correlation(h[0].speed, s, h[1].speed, s + lag, K - 1);
+      c.imitation_lag_s = lag / fps;
     }
     out.push_back(c);
   }

@@ -113,73 +113,171 @@ Projection::Projection(const Skeleton& skeleton, int head, const Eigen::Vector3d
   }
 }
 
+namespace {
+
+// The root: position and facing along the eased trajectory from root_from on.
+void move_root(Rows r, const RoundConstraints& c, int64_t K, int J, const Vec3& forward,
+               double sigma) {
+  std::vector<double> x(K), z(K), yaw(K);
+  for (int64_t k = 0; k < K; ++k) {
+    Vec3 pos = r.get(k, 3 * J);
+    x[k] = pos.x(), z[k] = pos.z();
+    yaw[k] = yaw_of(r.rotation(k, 0) * forward);
+  }
+  x = gaussian_smooth(x, sigma), z = gaussian_smooth(z, sigma);
+  yaw = gaussian_smooth(unwrap(yaw), sigma);
+  Eigen::Vector2d prev_edit = Eigen::Vector2d::Zero();
+  for (int64_t k = c.root_from; k < K; ++k) {
+    Eigen::Vector2d want;
+    double want_yaw = 0;
+    root_target(c, static_cast<int>(k), want, want_yaw);
+    const Eigen::Vector2d edit = want - Eigen::Vector2d(x[k], z[k]);
+    Vec3 pos = r.get(k, 3 * J), disp = r.get(k, 3 * J + 3);
+    pos.x() += edit.x(), pos.z() += edit.y();
+    disp.x() += edit.x() - prev_edit.x(), disp.z() += edit.y() - prev_edit.y();
+    r.set(k, 3 * J, pos);
+    r.set(k, 3 * J + 3, disp);
+    prev_edit = edit;
+    r.set_rotation(k, 0, yaw_matrix(wrap(want_yaw - yaw[k])) * r.rotation(k, 0));
+  }
+}
+
+// Per frame: the heading and the elevation the head should have, each with its weight. Gaze
+// sets both (toward the partner's head); a nod sets the elevation alone, so it nods wherever
+// the head faces.
+struct HeadTargets {
+  std::vector<double> w, w_pitch, yaw, pitch;
+};
+
+HeadTargets head_targets(const RoundConstraints& c, const Fk& fk, int64_t p, int64_t P, int64_t K,
+                         int head) {
+  HeadTargets t{std::vector<double>(K, 0.0), std::vector<double>(K, 0.0),
+                std::vector<double>(K, 0.0), std::vector<double>(K, 0.0)};
+  if (P == 2 && !c.gaze_frames.empty()) {
+    const Mat3 to_own = yaw_matrix(c.partner_yaw);
+    for (size_t i = 0; i < c.gaze_frames.size(); ++i) {
+      const int k = c.gaze_frames[i];
+      if (k < 0 || k >= K) continue;
+      Vec3 other = to_own * fk.X(1 - p, k, head) + c.partner_shift;
+      Vec3 d = other - fk.X(p, k, head);
+      if (d.norm() < 1e-6) continue;
+      t.yaw[k] = yaw_of(d), t.pitch[k] = elevation_of(d);
+      // Overlapping gaze signals: the strongest weight holds.
+      t.w[k] = t.w_pitch[k] = std::max(t.w[k], i < c.gaze_weights.size() ? c.gaze_weights[i] : 1.0);
+    }
+  }
+  for (size_t i = 0; i < c.head_frames.size(); ++i) {
+    const int k = c.head_frames[i];
+    if (k < 0 || k >= K) continue;
+    t.pitch[k] = elevation_of(c.head_targets[i]);
+    t.w_pitch[k] = std::max(t.w_pitch[k], i < c.head_weights.size() ? c.head_weights[i] : 1.0);
+  }
+  return t;
+}
+
+// The body's part of a gaze turn: eased in over twice the head's easing (the head leads, the
+// body follows; a seated person's torso as fast as the head) and held from the gaze's end on
+// (a listener who turned toward the speaker stays turned; the next rounds continue a turned
+// body, a seated torso relaxes back). `upper`: the upper body's part during the gaze (NaN
+// elsewhere). `yaw`: the head's smoothed heading.
+struct BodyTurn {
+  std::vector<double> body, upper;
+};
+
+BodyTurn body_turn(const RoundConstraints& c, const HeadTargets& t, const std::vector<double>& yaw,
+                   int64_t K, double turn_max) {
+  BodyTurn b{std::vector<double>(K, 0.0), std::vector<double>(K, std::nan(""))};
+  if (c.gaze_frames.empty() || c.gaze_to <= c.gaze_from) return b;
+  const int ease = std::max(1, (c.seated ? 1 : 2) * c.gaze_ease);
+  for (int64_t k = std::max<int64_t>(0, c.gaze_from); k < K; ++k) {
+    if (k >= c.gaze_to) {
+      b.body[k] = c.gaze_to >= 1 && c.gaze_to <= K ? b.body[c.gaze_to - 1] : 0.0;
+      continue;
+    }
+    if (t.w[k] <= 0) {  // between two gaze signals of the window: the turn holds
+      b.body[k] = k > 0 ? b.body[k - 1] : 0.0;
+      continue;
+    }
+    const double u = std::min(1.0, double(k - c.gaze_from + 1) / ease);
+    const double err = wrap(t.yaw[k] - yaw[k]);
+    const double upper = turn_max > 0 ? turn_max * std::tanh(err / turn_max) : err;
+    b.body[k] = u * u * (3 - 2 * u) * (err - upper);
+    b.upper[k] = upper;
+  }
+  return b;
+}
+
+// The chain that shares a head turn and how.
+struct TurnChain {
+  const std::vector<int>& joints;  // the root's child first, the head last
+  const std::vector<double>& yaw_share;
+  const std::vector<double>& pitch_share;
+  int head = 0;
+  int chain_parent = 0;  // the first joint's parent: the root
+  Vec3 forward;
+  double turn_max = 0;
+};
+
+// Frame k of person p turned by the body's part `body`, the upper body's part of the gaze
+// (`upper_gaze`, NaN: what is left, softly limited to turn_max) and the pitch `dpitch`.
+void turn_frame(Rows r, const Fk& fk, int64_t p, int64_t k, const TurnChain& chain, bool seated,
+                double body, double rest, double w, double upper_gaze, double dpitch) {
+  // The upper body's part: during a gaze, what the body's part leaves at full weight (up to
+  // turn_max); elsewhere (after the gaze, around the held body turn) the rest of the way,
+  // softly limited to turn_max.
+  const double upper = w * (!std::isnan(upper_gaze) ? upper_gaze
+                            : chain.turn_max > 0 ? chain.turn_max * std::tanh(rest / chain.turn_max)
+                                                 : rest);
+  const double dyaw = body + upper;
+  // The lateral axis of the head once turned: pitching about it raises the gaze.
+  Vec3 h = yaw_matrix(dyaw) * (fk.R(p, k, chain.head) * chain.forward);
+  h.y() = 0;
+  const bool pitch = h.norm() > 1e-6;
+  const Vec3 lateral = pitch ? h.normalized().cross(Vec3::UnitY()) : Vec3::UnitZ();
+  Mat3 parent_new = fk.R(p, k, chain.chain_parent);
+  if (body != 0 && !seated) {
+    // The root's parent is the canonical frame: its world rotation is its local one. (A
+    // seated person turns above the hips instead: the chain's first joint takes the body's
+    // part, the legs stay on the chair.)
+    const Mat3 root_world = yaw_matrix(body) * fk.R(p, k, 0);
+    r.set_rotation(k, 0, root_world);
+    parent_new = root_world;  // the chain starts at a child of the root
+  }
+  double yaw_sum = body, pitch_sum = 0;
+  for (size_t i = 0; i < chain.joints.size(); ++i) {
+    const int j = chain.joints[i];
+    yaw_sum += chain.yaw_share[i] * upper;
+    pitch_sum += pitch ? chain.pitch_share[i] * dpitch : 0.0;
+    Mat3 world = Eigen::AngleAxisd(pitch_sum, lateral).toRotationMatrix() * yaw_matrix(yaw_sum) *
+                 fk.R(p, k, j);
+    r.set_rotation(k, j, parent_new.transpose() * world);
+    parent_new = world;
+  }
+}
+
+}  // namespace
+
 at::Tensor Projection::apply(const at::Tensor& feats_in,
                              const std::vector<RoundConstraints>& cs) const {
   at::Tensor feats = feats_in.to(torch::kCPU, torch::kFloat32).contiguous().clone();
   const int64_t P = feats.size(0), K = feats.size(1), D = feats.size(2);
-  const int J = skeleton_.size();
+  const int64_t people = std::min<int64_t>(P, static_cast<int64_t>(cs.size()));
   auto rows = [&](int64_t p) { return Rows{feats[p].data_ptr<float>(), D}; };
-
-  // The root: position and facing along the eased trajectory.
-  for (int64_t p = 0; p < P && p < static_cast<int64_t>(cs.size()); ++p) {
-    const RoundConstraints& c = cs[p];
-    if (!c.root || c.root_from >= K) continue;
-    Rows r = rows(p);
-    std::vector<double> x(K), z(K), yaw(K);
-    for (int64_t k = 0; k < K; ++k) {
-      Vec3 pos = r.get(k, 3 * J);
-      x[k] = pos.x(), z[k] = pos.z();
-      yaw[k] = yaw_of(r.rotation(k, 0) * forward_);
-    }
-    x = gaussian_smooth(x, sigma_frames_), z = gaussian_smooth(z, sigma_frames_);
-    yaw = gaussian_smooth(unwrap(yaw), sigma_frames_);
-    Eigen::Vector2d prev_edit = Eigen::Vector2d::Zero();
-    for (int64_t k = c.root_from; k < K; ++k) {
-      Eigen::Vector2d want;
-      double want_yaw = 0;
-      root_target(c, static_cast<int>(k), want, want_yaw);
-      const Eigen::Vector2d edit = want - Eigen::Vector2d(x[k], z[k]);
-      Vec3 pos = r.get(k, 3 * J), disp = r.get(k, 3 * J + 3);
-      pos.x() += edit.x(), pos.z() += edit.y();
-      disp.x() += edit.x() - prev_edit.x(), disp.z() += edit.y() - prev_edit.y();
-      r.set(k, 3 * J, pos);
-      r.set(k, 3 * J + 3, disp);
-      prev_edit = edit;
-      r.set_rotation(k, 0, yaw_matrix(wrap(want_yaw - yaw[k])) * r.rotation(k, 0));
-    }
+  for (int64_t p = 0; p < people; ++p) {
+    if (cs[p].root && cs[p].root_from < K)
+      move_root(rows(p), cs[p], K, skeleton_.size(), forward_, sigma_frames_);
   }
-
-  // The head: a direction per frame (gaze: toward the partner's head; nods: given), weighted.
   bool any_head = false;
   for (const auto& c : cs) any_head = any_head || !c.head_frames.empty() || !c.gaze_frames.empty();
   if (!any_head || chain_.empty()) return feats.to(feats_in.device());
+  // The head: a direction per frame (gaze: toward the partner's head; nods: given), weighted.
   const Fk fk = run_fk(feats, skeleton_);
-  const int root_child_parent = skeleton_.parents[chain_.front()];  // the root, joint 0
-  for (int64_t p = 0; p < P && p < static_cast<int64_t>(cs.size()); ++p) {
+  const TurnChain chain{
+      chain_,   yaw_share_, pitch_share_, head_, skeleton_.parents[chain_.front()],
+      forward_, turn_max_};
+  for (int64_t p = 0; p < people; ++p) {
     const RoundConstraints& c = cs[p];
-    // Per frame: the heading and the elevation the head should have, each with its weight.
-    // Gaze sets both (toward the partner's head); a nod sets the elevation alone, so it nods
-    // wherever the head faces.
-    std::vector<double> w(K, 0.0), w_pitch(K, 0.0), yaw_target(K, 0.0), pitch_target(K, 0.0);
-    if (P == 2 && !c.gaze_frames.empty()) {
-      const Mat3 to_own = yaw_matrix(c.partner_yaw);
-      for (size_t i = 0; i < c.gaze_frames.size(); ++i) {
-        const int k = c.gaze_frames[i];
-        if (k < 0 || k >= K) continue;
-        Vec3 other = to_own * fk.X(1 - p, k, head_) + c.partner_shift;
-        Vec3 d = other - fk.X(p, k, head_);
-        if (d.norm() < 1e-6) continue;
-        yaw_target[k] = yaw_of(d), pitch_target[k] = elevation_of(d);
-        // Overlapping gaze signals: the strongest weight holds.
-        w[k] = w_pitch[k] = std::max(w[k], i < c.gaze_weights.size() ? c.gaze_weights[i] : 1.0);
-      }
-    }
-    for (size_t i = 0; i < c.head_frames.size(); ++i) {
-      const int k = c.head_frames[i];
-      if (k < 0 || k >= K) continue;
-      pitch_target[k] = elevation_of(c.head_targets[i]);
-      w_pitch[k] = std::max(w_pitch[k], i < c.head_weights.size() ? c.head_weights[i] : 1.0);
-    }
+    const HeadTargets t = head_targets(c, fk, p, P, K, head_);
     std::vector<double> yaw(K), elev(K);
     for (int64_t k = 0; k < K; ++k) {
       Vec3 d = fk.R(p, k, head_) * forward_;
@@ -187,65 +285,12 @@ at::Tensor Projection::apply(const at::Tensor& feats_in,
     }
     yaw = gaussian_smooth(unwrap(yaw), sigma_frames_);
     elev = gaussian_smooth(elev, sigma_frames_);
-    // The body's part of a gaze turn: eased in over twice the head's easing (the head leads,
-    // the body follows; a seated person's torso as fast as the head) and held from the gaze's
-    // end on (a listener who turned toward the speaker stays turned; the next rounds continue
-    // a turned body, a seated torso relaxes back).
-    std::vector<double> body(K, 0.0), upper_part(K, std::nan(""));
-    if (!c.gaze_frames.empty() && c.gaze_to > c.gaze_from) {
-      const int ease = std::max(1, (c.seated ? 1 : 2) * c.gaze_ease);
-      for (int64_t k = std::max<int64_t>(0, c.gaze_from); k < K; ++k) {
-        if (k >= c.gaze_to) {
-          body[k] = c.gaze_to >= 1 && c.gaze_to <= K ? body[c.gaze_to - 1] : 0.0;
-          continue;
-        }
-        if (w[k] <= 0) {  // between two gaze signals of the window: the turn holds
-          body[k] = k > 0 ? body[k - 1] : 0.0;
-          continue;
-        }
-        const double u = std::min(1.0, double(k - c.gaze_from + 1) / ease);
-        const double err = wrap(yaw_target[k] - yaw[k]);
-        const double upper = turn_max_ > 0 ? turn_max_ * std::tanh(err / turn_max_) : err;
-        body[k] = u * u * (3 - 2 * u) * (err - upper);
-        upper_part[k] = upper;
-      }
-    }
-    Rows r = rows(p);
+    const BodyTurn b = body_turn(c, t, yaw, K, turn_max_);
     for (int64_t k = 0; k < K; ++k) {
-      if (w[k] <= 0 && w_pitch[k] <= 0 && body[k] == 0) continue;
-      // The upper body's part: during a gaze, what the body's part leaves at full weight (up to
-      // turn_max_); elsewhere (after the gaze, around the held body turn) the rest of the way,
-      // softly limited to turn_max_.
-      const double rest = wrap(yaw_target[k] - yaw[k]) - body[k];
-      const double upper = w[k] * (!std::isnan(upper_part[k]) ? upper_part[k]
-                                   : turn_max_ > 0 ? turn_max_ * std::tanh(rest / turn_max_)
-                                                   : rest);
-      const double dyaw = body[k] + upper;
-      const double dpitch = w_pitch[k] * (pitch_target[k] - elev[k]);
-      // The lateral axis of the head once turned: pitching about it raises the gaze.
-      Vec3 h = yaw_matrix(dyaw) * (fk.R(p, k, head_) * forward_);
-      h.y() = 0;
-      const bool pitch = h.norm() > 1e-6;
-      const Vec3 lateral = pitch ? h.normalized().cross(Vec3::UnitY()) : Vec3::UnitZ();
-      Mat3 parent_new = fk.R(p, k, root_child_parent);
-      if (body[k] != 0 && !c.seated) {
-        // The root's parent is the canonical frame: its world rotation is its local one. (A
-        // seated person turns above the hips instead: the chain's first joint takes the body's
-        // part, the legs stay on the chair.)
-        const Mat3 root_world = yaw_matrix(body[k]) * fk.R(p, k, 0);
-        r.set_rotation(k, 0, root_world);
-        parent_new = root_world;  // the chain starts at a child of the root
-      }
-      double yaw_sum = body[k], pitch_sum = 0;
-      for (size_t i = 0; i < chain_.size(); ++i) {
-        const int j = chain_[i];
-        yaw_sum += yaw_share_[i] * upper;
-        pitch_sum += pitch ? pitch_share_[i] * dpitch : 0.0;
-        Mat3 world = Eigen::AngleAxisd(pitch_sum, lateral).toRotationMatrix() *
-                     yaw_matrix(yaw_sum) * fk.R(p, k, j);
-        r.set_rotation(k, j, parent_new.transpose() * world);
-        parent_new = world;
-      }
+      if (t.w[k] <= 0 && t.w_pitch[k] <= 0 && b.body[k] == 0) continue;
+      const double rest = wrap(t.yaw[k] - yaw[k]) - b.body[k];
+      turn_frame(rows(p), fk, p, k, chain, c.seated, b.body[k], rest, t.w[k], b.upper[k],
+                 t.w_pitch[k] * (t.pitch[k] - elev[k]));
     }
   }
   return feats.to(feats_in.device());

@@ -15,6 +15,69 @@ std::vector<int64_t> ddim_timesteps(int T, int steps) {
   return ts;
 }
 
+namespace {
+
+// The network's inputs for both classifier-free guidance passes: conditional first,
+// unconditional second (both audio streams replaced by the null embedding). The partner's
+// place conditions both passes: CFG mixes the audio only.
+struct CfgInputs {
+  CfgInputs(const RoundInput& in, const at::Device& device) : in(in) {
+    const int64_t P = in.audio_self.size(0);
+    auto keep = torch::zeros({P}, torch::kBool), drop = torch::ones({P}, torch::kBool);
+    drop_mask = torch::cat({keep, drop}).to(device);
+    audio_self = torch::cat({in.audio_self, in.audio_self});
+    audio_partner = torch::cat({in.audio_partner, in.audio_partner});
+    state = torch::cat({in.state, in.state});
+    if (in.partner.defined()) {
+      partner = in.partner.to(device);
+      partner_both = torch::cat({partner, partner});
+    }
+  }
+  // The network's output at x_t, mixed as scale * conditional + (1 - scale) * unconditional.
+  at::Tensor operator()(Denoiser& model, const at::Tensor& x, const at::Tensor& tv,
+                        double scale) const {
+    if (scale == 1.0)  // the conditional pass alone
+      return model(x, tv, in.audio_self, in.audio_partner, in.state, at::Tensor(), at::Tensor(),
+                   partner);
+    const int64_t P = x.size(0);
+    auto out_both = model(torch::cat({x, x}), torch::cat({tv, tv}), audio_self, audio_partner,
+                          state, drop_mask, drop_mask, partner_both);
+    return scale * out_both.narrow(0, 0, P) + (1 - scale) * out_both.narrow(0, P, P);
+  }
+
+  const RoundInput& in;
+  at::Tensor drop_mask, audio_self, audio_partner, state, partner, partner_both;
+};
+
+// Interaction guidance on the predicted x0 of step i (of `steps`, the first `guided_steps`
+// guided). `carry`: the accumulated edit (gradient guidance of x0 and v models).
+at::Tensor guide(at::Tensor x0, const Guidance& guidance, const InferConfig& config,
+                 const RoundInput& in, Prediction prediction, size_t i, size_t steps,
+                 int guided_steps, int64_t t, at::Tensor& carry) {
+  const bool guided = static_cast<int>(i) < guided_steps;
+  if (config.guidance == "project") {
+    // The edit reaches the next step through x_t; the last step's x0 is edited too, so the
+    // output meets the constraints whatever the network did with them.
+    if (guided || (guided_steps > 0 && i + 1 == steps)) x0 = guidance.project(x0, in.constraints);
+    if (t > config.imitation_cutoff) x0 = guidance.apply_imitation(x0, in.constraints);
+    return x0;
+  }
+  // An eps model carries an edit of x0 to the next step through x_t (its x0 is x_t minus the
+  // predicted noise); an x0 or v model predicts x0 afresh and, at high noise, all but ignores
+  // x_t. infer.guidance_carry adds the accumulated edit to later x0 predictions (all, or while
+  // guided) for those models.
+  const bool carry_all = config.guidance_carry == "all",
+             carry_guided = config.guidance_carry == "guided";
+  const at::Tensor predicted = x0;
+  if (carry.defined() && (carry_all || guided)) x0 = x0 + carry;
+  if (guided) x0 = guidance.apply_trajectory(x0, in.constraints);
+  if (t > config.imitation_cutoff) x0 = guidance.apply_imitation(x0, in.constraints);
+  if (prediction != Prediction::kEps && (carry_all || carry_guided)) carry = x0 - predicted;
+  return x0;
+}
+
+}  // namespace
+
 at::Tensor sample_round(Denoiser& model, const NoiseSchedule& schedule, Prediction prediction,
                         const Guidance* guidance, const InferConfig& config, const RoundInput& in,
                         at::Generator& gen, SamplerTiming* timing) {
@@ -30,15 +93,7 @@ at::Tensor sample_round(Denoiser& model, const NoiseSchedule& schedule, Predicti
   auto x = randn({P, K, D});
   const auto ts = ddim_timesteps(schedule.steps(), config.ddim_steps);
   const int guided_steps = static_cast<int>(config.tau * ts.size() + 1e-9);
-  // Conditional first, unconditional second (both audio streams replaced by the null embedding).
-  auto keep = torch::zeros({P}, torch::kBool), drop = torch::ones({P}, torch::kBool);
-  auto drop_mask = torch::cat({keep, drop}).to(device);
-  auto audio_self = torch::cat({in.audio_self, in.audio_self}),
-       audio_partner = torch::cat({in.audio_partner, in.audio_partner});
-  auto state = torch::cat({in.state, in.state});
-  // The partner's place conditions both passes: CFG mixes the audio only.
-  const at::Tensor partner = in.partner.defined() ? in.partner.to(device) : at::Tensor();
-  const at::Tensor partner_both = partner.defined() ? torch::cat({partner, partner}) : at::Tensor();
+  const CfgInputs network(in, device);
   at::Tensor x0, carry;
   // What the network sees of the known frames is clamped like x0: dimensions that are (near)
   // constant in the data have a tiny std, and the previous round's deviations there (a head
@@ -46,55 +101,23 @@ at::Tensor sample_round(Denoiser& model, const NoiseSchedule& schedule, Predicti
   // continues them, so the round starts where the last one ended.
   const at::Tensor prefix_in =
       L > 0 && config.clamp_x0 > 0 ? in.prefix.clamp(-config.clamp_x0, config.clamp_x0) : in.prefix;
-  const bool project = config.guidance == "project";
-  const bool carry_all = config.guidance_carry == "all",
-             carry_guided = config.guidance_carry == "guided";
   for (size_t i = 0; i < ts.size(); ++i) {
     auto start = Clock::now();
     const int64_t t = ts[i], t_prev = i + 1 < ts.size() ? ts[i + 1] : -1;
     auto tv = torch::full({P}, t, torch::kLong).to(device);
     if (L > 0) x.narrow(1, 0, L).copy_(schedule.q_sample(prefix_in, tv, randn({P, L, D})));
     auto net_start = Clock::now();
-    const double scale = t >= config.cfg_min_t ? config.cfg_scale : 1.0;
-    at::Tensor out;
-    if (scale == 1.0) {  // the conditional pass alone
-      out = model(x, tv, in.audio_self, in.audio_partner, in.state, at::Tensor(), at::Tensor(),
-                  partner);
-    } else {
-      auto out_both = model(torch::cat({x, x}), torch::cat({tv, tv}), audio_self, audio_partner,
-                            state, drop_mask, drop_mask, partner_both);
-      out = scale * out_both.narrow(0, 0, P) + (1 - scale) * out_both.narrow(0, P, P);
-    }
+    const at::Tensor out = network(model, x, tv, t >= config.cfg_min_t ? config.cfg_scale : 1.0);
     auto net_end = Clock::now();
     Denoised den = from_prediction(schedule, prediction, x, tv, out);
     x0 = den.x0;
-    const at::Tensor& eps = den.eps;
     if (config.clamp_x0 > 0) x0 = x0.clamp(-config.clamp_x0, config.clamp_x0);
-    if (guidance) {
-      const bool guided = static_cast<int>(i) < guided_steps;
-      if (project) {
-        // The edit reaches the next step through x_t; the last step's x0 is edited too, so the
-        // output meets the constraints whatever the network did with them.
-        if (guided || (guided_steps > 0 && i + 1 == ts.size()))
-          x0 = guidance->project(x0, in.constraints);
-      } else {
-        // An eps model carries an edit of x0 to the next step through x_t (its x0 is x_t minus
-        // the predicted noise); an x0 or v model predicts x0 afresh and, at high noise, all
-        // but ignores x_t. infer.guidance_carry adds the accumulated edit to later x0
-        // predictions (all, or while guided) for those models.
-        const at::Tensor predicted = x0;
-        if (carry.defined() && (carry_all || guided)) x0 = x0 + carry;
-        if (guided) x0 = guidance->apply_trajectory(x0, in.constraints);
-        if (t > config.imitation_cutoff) x0 = guidance->apply_imitation(x0, in.constraints);
-        if (prediction != Prediction::kEps && (carry_all || carry_guided)) carry = x0 - predicted;
-      }
-      if (project && t > config.imitation_cutoff)
-        x0 = guidance->apply_imitation(x0, in.constraints);
-    }
+    if (guidance)
+      x0 = guide(x0, *guidance, config, in, prediction, i, ts.size(), guided_steps, t, carry);
     if (L > 0) x0.narrow(1, 0, L).copy_(in.prefix);
     // The network's eps is kept: the edited x0 then moves x_{t-1} by sqrt(abar_{t-1}) dx0
     // (recomputing eps from the edited x0 would cancel most of the edit at high noise).
-    x = schedule.ddim_step(x0, eps, t, t_prev, config.eta,
+    x = schedule.ddim_step(x0, den.eps, t, t_prev, config.eta,
                            config.eta > 0 ? randn({P, K, D}) : at::Tensor());
     if (timing) {
       double net = std::chrono::duration<double>(net_end - net_start).count();

@@ -196,6 +196,39 @@ std::string mix_audio(const VideoOptions& o, const std::string& dir) {
   return path;
 }
 
+// The camera: at three-quarters, on one side of the line between the two (the same side for
+// the whole clip), aimed at their midpoint, far enough to frame their widest separation; the
+// midpoint and the line are smoothed over 2 s.
+struct CameraPath {
+  std::vector<Vec3> mid, line;  // per frame, on the floor
+  double distance = 3.8, fov = 40;
+  Camera at(int f, int width, int height) const {
+    Vec3 across = line[f].norm() > 1e-6 ? line[f].normalized() : Vec3::UnitX();
+    Vec3 side(-across.z(), 0, across.x());
+    Vec3 eye = mid[f] + distance * (0.82 * side + 0.38 * across);
+    eye.y() = 1.7 + 0.12 * distance;
+    return Camera(eye, mid[f] + Vec3(0, 0.7, 0), fov, width, height);
+  }
+};
+
+CameraPath camera_path(const std::vector<Vec3> pos[2], const int J[2], int frames, double fps) {
+  CameraPath c;
+  c.mid.resize(frames), c.line.resize(frames);
+  double widest = 0.5;
+  for (int f = 0; f < frames; ++f) {
+    Vec3 ra = pos[0][f * J[0]], rb = pos[1][f * J[1]];
+    c.mid[f] = 0.5 * (ra + rb);
+    c.mid[f].y() = 0;
+    c.line[f] = Vec3(rb.x() - ra.x(), 0, rb.z() - ra.z());
+    widest = std::max(widest, c.line[f].norm());
+  }
+  const int half_window = static_cast<int>(fps);
+  c.mid = smooth(c.mid, half_window);
+  c.line = smooth(c.line, half_window);
+  c.distance = std::max(3.8, 1.3 * widest + 2.6);
+  return c;
+}
+
 }  // namespace
 
 void render_dyad_video(const std::string& path, const Motion& a, const Motion& b,
@@ -215,22 +248,7 @@ void render_dyad_video(const std::string& path, const Motion& a, const Motion& b
     d.y() = 0;
     return HeadPose{pos[p][at], d.norm() > 1e-6 ? d.normalized() : Vec3::UnitX()};
   };
-  // The camera: at three-quarters, on one side of the line between the two (the same side for
-  // the whole clip), aimed at their midpoint, far enough to frame their widest separation;
-  // the midpoint and the line are smoothed over 2 s.
-  std::vector<Vec3> mid(frames), line(frames);
-  double widest = 0.5;
-  for (int f = 0; f < frames; ++f) {
-    Vec3 ra = pos[0][f * J[0]], rb = pos[1][f * J[1]];
-    mid[f] = 0.5 * (ra + rb);
-    mid[f].y() = 0;
-    line[f] = Vec3(rb.x() - ra.x(), 0, rb.z() - ra.z());
-    widest = std::max(widest, line[f].norm());
-  }
-  const int half_window = static_cast<int>(a.fps);
-  mid = smooth(mid, half_window);
-  line = smooth(line, half_window);
-  const double fov = 40, distance = std::max(3.8, 1.3 * widest + 2.6);
+  const CameraPath camera = camera_path(pos, J, frames, a.fps);
   const Skeleton skeletons[2] = {a.skeleton, b.skeleton};
   cv::Mat img(o.height, o.width, CV_8UC3);
   const cv::Rect inset(o.width - 250, o.height - 200, 240, 190);
@@ -248,13 +266,10 @@ void render_dyad_video(const std::string& path, const Motion& a, const Motion& b
     FILE* pipe = popen(cmd.c_str(), "w");
     if (!pipe) throw InputError("video: cannot start ffmpeg");
     for (int f = 0; f < frames; ++f) {
-      Vec3 across = line[f].norm() > 1e-6 ? line[f].normalized() : Vec3::UnitX();
-      Vec3 side(-across.z(), 0, across.x());
-      Vec3 eye = mid[f] + distance * (0.82 * side + 0.38 * across);
-      eye.y() = 1.7 + 0.12 * distance;
-      Camera cam(eye, mid[f] + Vec3(0, 0.7, 0), fov, o.width, o.height);
+      const Vec3& mid = camera.mid[f];
+      const Camera cam = camera.at(f, o.width, o.height);
       img.setTo(cv::Scalar(242, 244, 244));
-      draw_floor(img, cam, mid[f]);
+      draw_floor(img, cam, mid);
       std::vector<Vec3> now[2];
       for (int p = 0; p < 2; ++p)
         now[p].assign(pos[p].begin() + f * J[p], pos[p].begin() + (f + 1) * J[p]);
@@ -265,7 +280,7 @@ void render_dyad_video(const std::string& path, const Motion& a, const Motion& b
       const HeadPose heads[2] = {head_pose(0, f), head_pose(1, f)};
       for (int p : order)
         draw_body(img, cam, now[p], m[p]->skeleton, heads[p], head[p], kColour[p]);
-      draw_top(img, inset, now, skeletons, heads, mid[f], cam);
+      draw_top(img, inset, now, skeletons, heads, mid, cam);
       cv::putText(img, fmt::format("{:.2f} s", f / a.fps), {14, 30}, cv::FONT_HERSHEY_SIMPLEX, 0.8,
                   cv::Scalar(40, 40, 40), 2, cv::LINE_AA);
       cv::putText(img, "A", {14, 62}, cv::FONT_HERSHEY_SIMPLEX, 0.8, kColour[0], 2, cv::LINE_AA);

@@ -167,6 +167,21 @@ void check_store_fits_config(const Config& cfg, const StoreMeta& meta) {
   }
 }
 
+// Each rank's CUDA device when there is one (runtime.device not cpu), else the CPU.
+at::Device training_device(const Config& cfg, const Distributed& dist) {
+  if (!torch::cuda::is_available() || cfg.runtime.device == "cpu") return at::Device(at::kCPU);
+  return at::Device(at::kCUDA, dist.rank() % std::max<int64_t>(1, torch::cuda::device_count()));
+}
+
+// train.amp: bfloat16 autocast on CUDA; on the CPU a warning and float32.
+bool mixed_precision(const TrainConfig& tc, bool cuda) {
+  if (tc.amp && !cuda)
+    log::warn("train.amp: mixed precision needs a CUDA device; training in float32");
+  if (!tc.amp || !cuda) return false;
+  at::autocast::set_autocast_gpu_dtype(at::kBFloat16);
+  return true;
+}
+
 // The model, its optimiser and (train.ema > 0) its EMA copy, on the training device.
 struct TrainedWeights {
   TrainedWeights(const DenoiserOptions& options, const TrainConfig& tc, const at::Device& device)
@@ -328,13 +343,12 @@ TrainResult train_model(const Config& cfg, const std::string& run_dir, const Tra
   const StoreMeta& meta = data.meta();
   check_store_fits_config(cfg, meta);
   const Diffusion diffusion(cfg.diffusion);
-  const bool cuda = torch::cuda::is_available() && cfg.runtime.device != "cpu";
-  const at::Device device =
-      cuda ? at::Device(at::kCUDA, dist.rank() % std::max<int64_t>(1, torch::cuda::device_count()))
-           : at::Device(at::kCPU);
+  const at::Device device = training_device(cfg, dist);
+  const bool cuda = device.is_cuda();
   std::vector<int64_t> train_idx = data.indices("train"), val_idx = data.indices("val");
   if (train_idx.empty()) throw InputError(cfg.data.store + ": no clips in the train split");
   const int B = cfg.train.batch_size, global = B * dist.world();
+  // train.epochs > 0: that many passes over the train split, else train.steps.
   const int64_t total_steps =
       cfg.train.epochs > 0
           ? (int64_t(cfg.train.epochs) * int64_t(train_idx.size()) + global - 1) / global
@@ -343,10 +357,7 @@ TrainResult train_model(const Config& cfg, const std::string& run_dir, const Tra
   torch::manual_seed(static_cast<uint64_t>(cfg.runtime.seed));  // the initial weights
   TrainedWeights w(DenoiserOptions{meta.motion_dim, meta.audio_dim, cfg.model}, cfg.train, device);
   const std::optional<AuxLossContext> aux = aux_context(cfg, data, device);
-  const bool amp = cfg.train.amp && cuda;
-  if (amp) at::autocast::set_autocast_gpu_dtype(at::kBFloat16);
-  if (cfg.train.amp && !cuda)
-    log::warn("train.amp: mixed precision needs a CUDA device; training in float32");
+  const bool amp = mixed_precision(cfg.train, cuda);
   const std::string ckpt_dir = run_dir + "/checkpoints", last = ckpt_dir + "/last.pt";
   int64_t step = options.resume ? resume_step(cfg, last, meta, w) : 0;
   std::vector<nlohmann::json> metrics = read_metrics(run_dir + "/metrics.jsonl", step);

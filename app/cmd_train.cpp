@@ -16,7 +16,8 @@ int cmd_train(const Words& words) {
   Args args(words, specs, {}, "train");
   if (args.help()) {
     std::fputs(("Trains the dual-person diffusion model from a config. Data parallel when started\n"
-                "with RANK, WORLD_SIZE, MASTER_ADDR and MASTER_PORT set (see the README).\n" +
+                "with RANK, WORLD_SIZE, MASTER_ADDR and MASTER_PORT set (docs/training.md: several\n"
+                "processes or machines).\n" +
                 args.usage())
                    .c_str(),
                stdout);

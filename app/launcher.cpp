@@ -2,11 +2,11 @@
 // socialagent-torch, the same commands linked with LibTorch, beside it in the same folder.
 //
 // - `bvh info` runs here: loading LibTorch alone takes about 1 s, longer than parsing a 60 MB
-//   BVH file (README "Benchmarks").
+//   BVH file (docs/performance.md "Benchmarks").
 // - Before the hand-over it sets OMP_WAIT_POLICY=PASSIVE unless the environment already says
 //   otherwise: OpenMP threads that spin while they wait made `generate` 27x slower beside one
 //   other LibTorch job on two cores (0.27 -> 7.2 s a round); passive waits keep it at 0.48 s
-//   there and cost 0.27 -> 0.33 s alone (README "Threads"). libgomp reads the variable once,
+//   there and cost 0.27 -> 0.33 s alone (docs/performance.md "Threads"). libgomp reads the variable once,
 //   while it loads, which is why it is set before LibTorch's process starts.
 #include <limits.h>
 #include <stdlib.h>

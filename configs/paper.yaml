@@ -1,7 +1,7 @@
 # The paper's settings (sections "Settings" and appendix "Model Architecture"), as written:
 # the noise (eps) objective of section "Full-body Motion Diffusion Model", 200 DDIM steps and
 # CFG 2. Kept so the paper's model can be reproduced; at a small budget eps-prediction samples
-# noise (the README's "Objectives" table), and configs/paper_x0.yaml is the same model with the
+# noise (docs/training.md, "Objectives"), and configs/paper_x0.yaml is the same model with the
 # objective that learns.
 base: base.yaml
 run:

@@ -1,5 +1,5 @@
 # A small configuration for CPU work and tests: the same code, smaller sizes, and the objective
-# that learns at a CPU budget (README "Objectives": measured on the quickstart's corpus, each
+# that learns at a CPU budget (docs/training.md "Objectives": measured on the quickstart's corpus, each
 # choice against the one before it, generated/real mean joint acceleration and jerk through
 # forward kinematics, FGD).
 base: base.yaml
@@ -11,7 +11,7 @@ model:
   heads: 4
   ff_mult: 2
   output_kernel: 5           # the output over 5 frames: upper-body jerk 7.0x/9.0x -> 5.3x/6.4x real
-  partner_condition: true    # where the partner stands: heads turn toward them (README "Interaction")
+  partner_condition: true    # where the partner stands: heads turn toward them (docs/generation.md)
 diffusion:
   prediction: x0             # eps at this budget samples noise: 308x real acceleration
 train:
@@ -22,7 +22,7 @@ train:
   lr_schedule: cosine
   ema: 0.99                  # generation samples with the EMA weights
   cond_dropout_both: 0.1     # both audio streams together (CFG's unconditional pass): same FGD
-                             # at CFG 1.75, the unguided sample's FGD 51 -> 29 (README)
+                             # at CFG 1.75, the unguided sample's FGD 51 -> 29 (docs/training.md)
   loss_velocity: 1.0         # frame differences of the normalised features
   loss_fk: 20.0              # joint positions (m^2)
   loss_fk_velocity: 1.0      # joint velocities ((m/s)^2): jerk 3.9x -> 2.5x real
@@ -35,7 +35,7 @@ train:
   val_every: 50
 infer:
   ddim_steps: 20             # 20 and 50 steps measure alike for x0; 200 is the paper's
-  cfg_scale: 1.75            # FGD 5.0 -> 4.5 against 2 (4 seeds; README "Objectives")
+  cfg_scale: 1.75            # FGD 5.0 -> 4.5 against 2 (4 seeds; docs/training.md "Objectives")
   cfg_min_t: 300             # CFG only at t >= 300: jerk 3.9x -> 3.1x at the same FGD
   root_decode: blend
   # A gaze turn up to 60° in the chest, neck and head, the body (feet) only beyond: the corpus's

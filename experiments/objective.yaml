@@ -1,4 +1,4 @@
-# The objective at one training budget (README "Objectives"): what the network predicts, the
+# The objective at one training budget (docs/training.md "Objectives"): what the network predicts, the
 # auxiliary losses on its clean motion, EMA weights, and at sampling the CFG scale and the
 # DDIM step count. Runs that differ only in sampling share one model; each training variant
 # (prediction x losses x EMA: 12) trains its own under runs/sweeps/objective/models/ at the

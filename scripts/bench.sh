@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Builds and runs every benchmark; each prints a table (Google Benchmark). Run it alone: two
-# LibTorch processes on these cores slow each other down many times over (README "Threads").
+# LibTorch processes on these cores slow each other down many times over (docs/performance.md "Threads").
 #   scripts/bench.sh [--json DIR] [--twin] [BENCHMARK ARGS...]
 #   --json DIR  each benchmark's figures as DIR/<bench>.json (Google Benchmark's JSON format;
 #               DIR/twin.json with --twin), the tables still printed

@@ -42,8 +42,7 @@ mkdir -p "$OUT/test"
 ln -sfn ../paper_table/runs/system=generator__seed=0/generated "$OUT/test/generator"
 ln -sfn ../paper_table/runs/system=director__seed=0/generated "$OUT/test/directed"
 "$BIN" evaluate --config "$CFG" --generated "$OUT/test/generator" --generated "$OUT/test/directed" \
-  --out "$OUT/eval"
-cat "$OUT/eval/metrics.md" | sed -n '3,7p'
+  --out "$OUT/eval"   # prints the table (metrics.md's first)
 step 9 "the report"
 "$BIN" report --generated "$OUT/generated" --metrics "$OUT/eval/metrics.json" \
   --curve "$OUT/training_curve.png" --transcript "$OUT/demo/s00_words.json" \

@@ -19,7 +19,7 @@ function(sa_add_test_suite name)
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main)
   sa_test_target(${name})
   # ctest -j2 runs two LibTorch processes on the cores: OpenMP threads that spin while they wait
-  # made a neighbour 27x slower (README "Threads"); passive waiting shares the cores, and one
+  # made a neighbour 27x slower (docs/performance.md "Threads"); passive waiting shares the cores, and one
   # thread per test keeps each process to its share. (Two properties: a list value does not
   # survive gtest_discover_tests.) A test that needs threads sets them itself.
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60

@@ -41,7 +41,8 @@ void get(const nlohmann::json& j, const char* key, T& out, const std::string& fi
 WavLMConfig read_wavlm_config(const std::string& dir) {
   std::string file = dir + "/config.json";
   if (!std::filesystem::is_regular_file(file)) {
-    throw InputError(fmt::format("{}: no config.json (docs/data.md, "Audio features": WavLM weights)", dir));
+    throw InputError(
+        fmt::format("{}: no config.json (docs/data.md, audio features: WavLM weights)", dir));
   }
   nlohmann::json j = parse_json(file);
   WavLMConfig c;

@@ -6,8 +6,8 @@
 // - Before the hand-over it sets OMP_WAIT_POLICY=PASSIVE unless the environment already says
 //   otherwise: OpenMP threads that spin while they wait made `generate` 27x slower beside one
 //   other LibTorch job on two cores (0.27 -> 7.2 s a round); passive waits keep it at 0.48 s
-//   there and cost 0.27 -> 0.33 s alone (docs/performance.md "Threads"). libgomp reads the variable once,
-//   while it loads, which is why it is set before LibTorch's process starts.
+//   there and cost 0.27 -> 0.33 s alone (docs/performance.md "Threads"). libgomp reads the variable
+//   once, while it loads, which is why it is set before LibTorch's process starts.
 #include <limits.h>
 #include <stdlib.h>
 #include <unistd.h>

@@ -59,16 +59,6 @@ Fk run_fk(const at::Tensor& feats, const Skeleton& s) {
   return {r.rotations.contiguous(), r.positions.contiguous()};
 }
 
-// The root's target at each frame from root_from on (held after root_frame): position and yaw
-// eased from the start with a smoothstep, as the gradient guidance's loss.
-void root_target(const RoundConstraints& c, int k, Eigen::Vector2d& xz, double& yaw) {
-  const int n = c.root_frame - c.root_from + 1;
-  const double u = n > 1 ? std::clamp(double(k - c.root_from) / (n - 1), 0.0, 1.0) : 1.0;
-  const double e = u * u * (3 - 2 * u);
-  xz = (1 - e) * c.root_start + e * c.root_xz;
-  yaw = (1 - e) * c.root_start_yaw + e * c.root_yaw;
-}
-
 }  // namespace
 
 std::vector<double> gaussian_smooth(const std::vector<double>& v, double sigma) {
@@ -115,30 +105,30 @@ Projection::Projection(const Skeleton& skeleton, int head, const Eigen::Vector3d
 
 namespace {
 
-// The root: position and facing along the eased trajectory from root_from on.
-void move_root(Rows r, const RoundConstraints& c, int64_t K, int J, const Vec3& forward,
-               double sigma) {
-  std::vector<double> x(K), z(K), yaw(K);
-  for (int64_t k = 0; k < K; ++k) {
-    Vec3 pos = r.get(k, 3 * J);
-    x[k] = pos.x(), z[k] = pos.z();
-    yaw[k] = yaw_of(r.rotation(k, 0) * forward);
-  }
-  x = gaussian_smooth(x, sigma), z = gaussian_smooth(z, sigma);
-  yaw = gaussian_smooth(unwrap(yaw), sigma);
+// The root: the model's own path and facing, plus a correction that reaches the move's target
+// at root_frame, eased in with a smoothstep from zero at the last known frame (root_from - 1),
+// so the round leaves the known motion at its own velocity. (Replacing the path by one from
+// the last known position to the target stalled a walking person there: the first new frame
+// put back on the last known one, the root's jerk 37-40x its median at that join.)
+void move_root(Rows r, const RoundConstraints& c, int64_t K, int J, const Vec3& forward) {
+  // The correction is smooth by construction: the target is measured against the frame itself.
+  const int64_t end = std::clamp<int64_t>(c.root_frame, c.root_from, K - 1);
+  const Vec3 at_end = r.get(end, 3 * J);
+  const Eigen::Vector2d miss = c.root_xz - Eigen::Vector2d(at_end.x(), at_end.z());
+  const double miss_yaw = wrap(c.root_yaw - yaw_of(r.rotation(end, 0) * forward));
+  const double span = static_cast<double>(end - c.root_from + 1);
   Eigen::Vector2d prev_edit = Eigen::Vector2d::Zero();
   for (int64_t k = c.root_from; k < K; ++k) {
-    Eigen::Vector2d want;
-    double want_yaw = 0;
-    root_target(c, static_cast<int>(k), want, want_yaw);
-    const Eigen::Vector2d edit = want - Eigen::Vector2d(x[k], z[k]);
+    const double u = std::clamp((k - c.root_from + 1) / span, 0.0, 1.0);
+    const double e = u * u * (3 - 2 * u);
+    const Eigen::Vector2d edit = e * miss;
     Vec3 pos = r.get(k, 3 * J), disp = r.get(k, 3 * J + 3);
     pos.x() += edit.x(), pos.z() += edit.y();
     disp.x() += edit.x() - prev_edit.x(), disp.z() += edit.y() - prev_edit.y();
     r.set(k, 3 * J, pos);
     r.set(k, 3 * J + 3, disp);
     prev_edit = edit;
-    r.set_rotation(k, 0, yaw_matrix(wrap(want_yaw - yaw[k])) * r.rotation(k, 0));
+    r.set_rotation(k, 0, yaw_matrix(e * miss_yaw) * r.rotation(k, 0));
   }
 }
 
@@ -264,8 +254,7 @@ at::Tensor Projection::apply(const at::Tensor& feats_in,
   const int64_t people = std::min<int64_t>(P, static_cast<int64_t>(cs.size()));
   auto rows = [&](int64_t p) { return Rows{feats[p].data_ptr<float>(), D}; };
   for (int64_t p = 0; p < people; ++p) {
-    if (cs[p].root && cs[p].root_from < K)
-      move_root(rows(p), cs[p], K, skeleton_.size(), forward_, sigma_frames_);
+    if (cs[p].root && cs[p].root_from < K) move_root(rows(p), cs[p], K, skeleton_.size(), forward_);
   }
   bool any_head = false;
   for (const auto& c : cs) any_head = any_head || !c.head_frames.empty() || !c.gaze_frames.empty();

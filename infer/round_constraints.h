@@ -22,7 +22,9 @@ struct RoundConstraints {
   bool root = false;   // a position and facing target (a move signal)
   int root_frame = 0;  // the target holds here; frames from root_from ease toward it
   int root_from = 0;
-  Eigen::Vector2d root_start = Eigen::Vector2d::Zero();  // where the trajectory starts
+  // Where the person stands at the last known frame: the start of gradient guidance's path
+  // (projection keeps the model's own path and eases in a correction toward the target).
+  Eigen::Vector2d root_start = Eigen::Vector2d::Zero();
   double root_start_yaw = 0;
   Eigen::Vector2d root_xz = Eigen::Vector2d::Zero();
   double root_yaw = 0;

@@ -126,6 +126,39 @@ TEST(Projection, RootFollowsItsTrajectoryInBothChannels) {
   EXPECT_TRUE(torch::equal(y[0], x[0]));
 }
 
+// A move given to a walking person keeps their speed across the round's first new frame: the
+// correction toward the target starts at zero in value and slope (a path from the last known
+// position to the target instead stalled the first new frame on the last known one).
+TEST(Projection, AMoveLeavesTheKnownFramesAtTheirVelocity) {
+  Fixture fx;
+  InferConfig ic;
+  Projection proj(fx.skeleton, fx.skeleton.find("Head"), fx.forward, ic, 30.0);
+  auto x = fx.feats();
+  const int J = fx.skeleton.size(), K = static_cast<int>(x.size(1)), from = 20;
+  const double v = 0.04;  // m a frame along +x: 1.2 m/s
+  for (int k = 0; k < K; ++k) {
+    x[1][k][3 * J] = v * k;
+    x[1][k][3 * J + 2] = 0.0;
+    x[1][k][3 * J + 3] = k ? v : 0.0;
+    x[1][k][3 * J + 5] = 0.0;
+  }
+  std::vector<RoundConstraints> cs(2);
+  RoundConstraints& c = cs[1];
+  c.root = true, c.root_from = from, c.root_frame = K - 1;
+  c.root_start = Eigen::Vector2d(v * (from - 1), 0);  // the last known frame, as generate gives
+  c.root_xz = Eigen::Vector2d(v * (K - 1) + 0.3, 0.2);
+  auto y = proj.apply(x, cs);
+  auto root_x = [&](int k) { return y[1][k][3 * J].item<double>(); };
+  // The target is reached, and the speed across the join is the walk's.
+  EXPECT_NEAR(root_x(K - 1), c.root_xz.x(), 0.02);
+  EXPECT_NEAR(y[1][K - 1][3 * J + 2].item<double>(), 0.2, 0.02);
+  for (int k = from; k <= from + 1; ++k) EXPECT_NEAR(root_x(k) - root_x(k - 1), v, 0.1 * v) << k;
+  EXPECT_NEAR(y[1][from][3 * J + 3].item<double>(), v, 0.1 * v);
+  // The correction's acceleration at the join is a small part of the speed (smoothstep, 130
+  // frames: 6 * 0.36 m / 130^2 at most).
+  EXPECT_LT(std::abs(root_x(from + 1) - 2 * root_x(from) + root_x(from - 1)), 2e-4);
+}
+
 TEST(Projection, ConstraintWeightsEaseInAndOut) {
   EXPECT_DOUBLE_EQ(constraint_weight(9, 10, 20, 0), 0.0);
   EXPECT_DOUBLE_EQ(constraint_weight(10, 10, 20, 0), 1.0);

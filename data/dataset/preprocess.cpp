@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <map>
 #include <random>
 
 #include "core/errors.h"
@@ -227,10 +228,14 @@ class Preprocessor {
     RigSurvey survey;
     Skeleton first;
     std::string first_file;
+    std::map<long, int> rates;  // the files' own frame rates (milli-fps) and how many have each
+    int files = 0;
     for (const auto& session : manifest_.sessions) {
       for (const auto& person : session.people) {
         if (person.bvh.empty()) continue;
-        Motion m = load_source_motion(cfg_, manifest_, person);
+        double fps = 0;
+        Motion m = load_source_motion(cfg_, manifest_, person, &fps);
+        ++rates[std::lround(fps * 1000)], ++files;
         if (first_file.empty())
           first = m.skeleton, first_file = person.bvh;
         else
@@ -239,6 +244,11 @@ class Preprocessor {
       }
     }
     if (first_file.empty()) throw InputError(manifest_.path + ": no person with motion");
+    for (const auto& [milli, n] : rates) {
+      if (std::abs(milli / 1000.0 - cfg_.data.fps) > 1e-3)
+        log::info("preprocess: {} of {} BVH files at {:g} fps, resampled to data.fps {}", n, files,
+                  milli / 1000.0, cfg_.data.fps);
+    }
     std::string why;
     rig_ = make_feature_rig(first, survey, cfg_.data.root_joint,
                             cfg_.source_file + ": data.root_joint", &why);

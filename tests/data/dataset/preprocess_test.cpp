@@ -126,6 +126,15 @@ TEST(Preprocess, InteractTreeWithStatesToStore) {
   EXPECT_EQ(states[149], 1);  // clip 0, frame 149 = 4.97 s
   nlohmann::json h5 = check_with_h5py(c.data.store);
   if (!h5.is_null()) EXPECT_EQ(h5["states"], nlohmann::json::array({0, 1}));
+  // Through the CLI, the resampling is said once for the dataset.
+  test::write_text(dir / "c.yaml", "run: {dir: " + (dir / "run") + "}\ndata:\n  manifest: " +
+                                       (dir / "interact.yaml") + "\n  store: " + (dir / "i.h5") +
+                                       "\n  val_fraction: 0\n  test_fraction: 0\n");
+  r = test::run_shell(test::cli() + " preprocess --config " + (dir / "c.yaml"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("preprocess: 6 of 6 BVH files at 60 fps, resampled to data.fps 30"),
+            std::string::npos)
+      << r.output;
 }
 
 TEST(Preprocess, PhotorealTreeToStoreThroughTheCli) {

@@ -5,7 +5,6 @@
 
 #include <cmath>
 
-#include "core/errors.h"
 #include "core/log.h"
 #include "core/progress.h"
 #include "data/motion/mirror.h"

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <set>
 
 #include "agent/director.h"
@@ -18,6 +19,7 @@
 #include "data/dataset/clip_store.h"
 #include "data/dataset/manifest.h"
 #include "data/dataset/preprocess.h"
+#include "data/motion/motion_ops.h"
 #include "infer/dyad_generator.h"
 #include "infer/video.h"
 
@@ -30,9 +32,10 @@ struct GenerateRequest {
   std::string transcript, signals, out;
   bool no_agent = false;
   uint64_t seed = 0;
-  double duration_s = 0;  // > 0: generate this long (--duration)
-  bool trim = false;      // cut both tracks to the shorter one (--trim)
-  StateTracks states;     // a test session's own states (--split), else empty
+  double duration_s = 0;         // > 0: generate this long (--duration)
+  bool trim = false;             // cut both tracks to the shorter one (--trim)
+  StateTracks states;            // a test session's own states (--split), else empty
+  std::optional<Layout> layout;  // a test session's own placement (--split --no-agent)
 };
 
 // The tracks' lengths as asked: --duration cuts both to that length, --trim both to the
@@ -80,6 +83,9 @@ void generate_one(const Config& config, DyadGenerator& generator, const std::str
   agent::Transcript transcript;
   if (!req.signals.empty()) {
     signals = read_signals(req.signals);
+  } else if (req.no_agent && req.layout) {
+    signals.has_layout = true;
+    signals.layout = *req.layout;
   } else if (!req.no_agent) {
     transcript = agent::obtain_transcript(config.agent, req.transcript, audio_a, audio_b,
                                           run_dir(config) + "/llm_cache");
@@ -235,10 +241,27 @@ int cmd_generate(const Words& words) {
     // The session's own motion states condition the model, as its audio does, so a sitting
     // or walking test session is generated sitting or walking (--set infer.data_states=false:
     // the director's postures instead).
-    for (int p = 0; p < 2 && config.infer.data_states; ++p) {
+    const bool with_layout = no_agent && req.signals.empty() && config.infer.data_layout;
+    TopView first[2];
+    int placed = 0;
+    for (int p = 0; p < 2 && (config.infer.data_states || with_layout); ++p) {
       if (e.people[p].bvh.empty()) continue;
-      for (MotionState st : load_person_motion(config, manifest, e, p, rig).states)
-        req.states.person[p].push_back(static_cast<int>(st));
+      const PersonMotion person = load_person_motion(config, manifest, e, p, rig);
+      if (config.infer.data_states)
+        for (MotionState st : person.states) req.states.person[p].push_back(static_cast<int>(st));
+      if (person.motion.frames == 0) continue;
+      const Eigen::Vector3d& root = person.motion.root_positions[0];
+      first[p] = {root.x(), -root.z(), heading(person.motion, 0, generator.forward())};
+      ++placed;
+    }
+    // Without a director the two stand as the session's people stood (infer.data_layout).
+    if (with_layout && placed == 2) {
+      const RelativePlacement r = relative_placement(first[0], first[1]);
+      req.layout = Layout{r.theta * 180 / M_PI, r.phi * 180 / M_PI, r.distance};
+      log::info(
+          "generate: session {}: placed as its people stood (theta {:.0f}°, phi {:.0f}°, "
+          "{:.2f} m; infer.data_layout)",
+          e.id, req.layout->theta_deg, req.layout->phi_deg, req.layout->distance_m);
     }
     generate_one(config, generator, checkpoint, req);
     ++n;

@@ -35,7 +35,8 @@ train:
   val_every: 50
 infer:
   ddim_steps: 20             # 20 and 50 steps measure alike for x0; 200 is the paper's
-  cfg_scale: 1.75            # FGD 5.0 -> 4.5 against 2 (4 seeds; docs/training.md "Objectives")
+  cfg_scale: 1.5             # against 1.75: directed FGD 4.29 -> 3.98, the generator's 5.2 -> 4.7
+                             # (seeds 0-1; docs/generation.md, "Upper-body shimmer")
   cfg_min_t: 300             # CFG only at t >= 300: jerk 3.9x -> 3.1x at the same FGD
   root_decode: blend
   # A gaze turn up to 60° in the chest, neck and head, the body (feet) only beyond: the corpus's

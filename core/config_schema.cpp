@@ -123,6 +123,7 @@ void visit(FieldVisitor& v, InferConfig& c) {
   v.field("imitation_cutoff", c.imitation_cutoff, at_least(0));
   v.field("state", c.state, {"stand", "walk", "sit"});
   v.field("data_states", c.data_states);
+  v.field("data_layout", c.data_layout);
   v.field("distance", c.distance, positive());
   v.field("theta_deg", c.theta_deg, between(-360, 360));
   v.field("phi_deg", c.phi_deg, between(-360, 360));

@@ -47,6 +47,8 @@ class DyadGenerator {
                          const RoundDirector& director = {}, const StateTracks& states = {});
 
   const Skeleton& skeleton() const { return skeleton_; }
+  // The body's facing in the root's rest frame (data/motion/motion_ops.h skeleton_forward).
+  const Eigen::Vector3d& forward() const { return forward_; }
   const CheckpointMeta& meta() const { return meta_; }
   // The checkpoint's own config (its audio features, model and diffusion settings).
   const Config& trained_config() const { return trained_config_; }

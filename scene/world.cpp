@@ -24,6 +24,19 @@ TopView place_partner(const TopView& first, double theta, double phi, double dis
   return t;
 }
 
+namespace {
+double wrap_angle(double a) { return std::atan2(std::sin(a), std::cos(a)); }
+}  // namespace
+
+RelativePlacement relative_placement(const TopView& first, const TopView& second) {
+  RelativePlacement r;
+  const double du = second.u - first.u, dv = second.v - first.v;
+  r.distance = std::hypot(du, dv);
+  r.theta = r.distance > 0 ? wrap_angle(std::atan2(dv, du) - first.alpha) : 0.0;
+  r.phi = wrap_angle(first.alpha + r.theta + M_PI - second.alpha);
+  return r;
+}
+
 Placement placement_of(const TopView& t) {
   Placement p;
   p.yaw = t.alpha;

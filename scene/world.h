@@ -29,4 +29,11 @@ TopView place_partner(const TopView& first, double theta, double phi, double dis
 
 Placement placement_of(const TopView& t);
 
+// place_partner's inverse: the theta, phi (radians, wrapped to (-pi, pi]) and distance that put
+// `second` where it stands from `first`.
+struct RelativePlacement {
+  double theta = 0, phi = 0, distance = 0;
+};
+RelativePlacement relative_placement(const TopView& first, const TopView& second);
+
 }  // namespace sa

@@ -34,6 +34,7 @@ sa_add_test_suite(test_core
   LIBS sa_core)
 sa_add_test_suite(test_app
   SOURCES app/cli_test.cpp app/cli_args_test.cpp app/hostile_input_test.cpp
+          app/generate_split_test.cpp
   LIBS sa_app)
 sa_add_test_suite(test_data
   SOURCES data/motion/rotations_test.cpp data/motion/bvh_parser_test.cpp

@@ -497,6 +497,18 @@ TEST(World, PartnerPlacementEquation) {
   EXPECT_NEAR(c.u, 1 + 2 * std::cos(M_PI), 1e-12);
   EXPECT_NEAR(c.v, 2 + 2 * std::sin(M_PI), 1e-12);
   EXPECT_NEAR(c.alpha, M_PI / 2 + M_PI / 2 + M_PI - M_PI / 2, 1e-12);
+  // relative_placement undoes it, angles wrapped to (-180°, 180°].
+  RelativePlacement r = relative_placement({1, 2, M_PI / 2}, c);
+  EXPECT_NEAR(r.theta, M_PI / 2, 1e-12);
+  EXPECT_NEAR(r.phi, M_PI / 2, 1e-12);
+  EXPECT_NEAR(r.distance, 2.0, 1e-12);
+  r = relative_placement(a, b);
+  EXPECT_NEAR(r.theta, 0, 1e-12);
+  EXPECT_NEAR(r.phi, 0, 1e-12);
+  r = relative_placement({0, 0, 0}, {0, -1.5, 0});  // on A's right, facing the same way
+  EXPECT_NEAR(r.theta, -M_PI / 2, 1e-12);
+  EXPECT_NEAR(r.phi, M_PI / 2, 1e-12);
+  EXPECT_NEAR(r.distance, 1.5, 1e-12);
   Placement p = placement_of({1, 2, M_PI / 2});
   Eigen::Vector3d facing = p.to_world(Eigen::Vector3d(1, 0, 0)) - p.shift;  // canonical +X
   EXPECT_NEAR(facing.x(), 0, 1e-12);

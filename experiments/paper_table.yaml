@@ -1,5 +1,6 @@
 # The paper's comparison (its main table and the τ ablation) for the quickstart's model: the
-# generator without an agent, the Scene Designer only (w/o DCA), the full director (the offline
+# generator without an agent (placed as each test session's people stood, infer.data_layout), the
+# Scene Designer only (w/o DCA), the full director (the offline
 # rules; τ = 80%, the default), the full director through the OpenAI-compatible path (scripted
 # replies from scripts/llm_server.py on 127.0.0.1:18734, experiments/llm_director_replies.json),
 # and τ = 100% and 50%. Every run generates the test split as `generate --split test` does and

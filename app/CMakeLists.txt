@@ -10,13 +10,16 @@ add_library(sa_app
   cmd_data.cpp
   cmd_direct.cpp
   cmd_eval.cpp
+  cmd_export.cpp
   cmd_sweep.cpp
   cmd_generate.cpp
+  cmd_retarget.cpp
   cmd_train.cpp
   commands.cpp
+  retarget_file.cpp
   run_setup.cpp)
 target_link_libraries(sa_app PUBLIC sa_app_light sa_train sa_infer sa_agent sa_eval sa_experiments
-  PRIVATE nlohmann_json::nlohmann_json)
+  sa_retarget sa_export PRIVATE nlohmann_json::nlohmann_json yaml-cpp)
 
 # socialagent-torch: every command; socialagent: the launcher users and tests run (app/launcher.cpp).
 add_executable(socialagent-torch main.cpp)

@@ -31,6 +31,7 @@ int bvh_info(const Words& words) {
   j["fps"] = bvh.fps();
   j["duration_s"] = bvh.frames / bvh.fps();
   j["channels"] = bvh.channel_count;
+  j["rotation_order"] = euler_order_name(bvh_rotation_order(bvh));
   const Skeleton skeleton = bvh_skeleton(bvh);               // a pass over the frames, no rotations
   j["translated_joints"] = nlohmann::ordered_json::array();  // moving position channels
   for (int k : skeleton.translated) j["translated_joints"].push_back(skeleton.names[k]);

@@ -11,6 +11,7 @@
 #include "agent/director.h"
 #include "app/cli_args.h"
 #include "app/commands.h"
+#include "app/retarget_file.h"
 #include "app/run_setup.h"
 #include "core/errors.h"
 #include "core/fs_util.h"
@@ -19,6 +20,7 @@
 #include "data/dataset/clip_store.h"
 #include "data/dataset/manifest.h"
 #include "data/dataset/preprocess.h"
+#include "data/export/gltf_export.h"
 #include "data/motion/motion_ops.h"
 #include "infer/dyad_generator.h"
 #include "infer/video.h"
@@ -36,6 +38,8 @@ struct GenerateRequest {
   bool trim = false;             // cut both tracks to the shorter one (--trim)
   StateTracks states;            // a test session's own states (--split), else empty
   std::optional<Layout> layout;  // a test session's own placement (--split --no-agent)
+  std::string retarget;          // --retarget TARGET.bvh: each person on that skeleton too
+  bool glb = false;              // --glb: both people as conversation.glb too
 };
 
 // The tracks' lengths as asked: --duration cuts both to that length, --trim both to the
@@ -117,11 +121,20 @@ void generate_one(const Config& config, DyadGenerator& generator, const std::str
   std::filesystem::create_directories(out);
   // On the source's hierarchy: the joints above the features' root, every joint's channels.
   const FeatureRig rig = store_rig(meta.store);
+  std::vector<GltfPerson> people;
   for (int p = 0; p < 2; ++p) {
-    write_bvh(fmt::format("{}/person_{}.bvh", out, p ? "b" : "a"),
-              motion_to_bvh(unfold_motion(dyad.motion[p], rig),
-                            parse_euler_order(meta.store.rotation_order)));
+    const std::string path = fmt::format("{}/person_{}.bvh", out, p ? "b" : "a");
+    const Motion motion = unfold_motion(dyad.motion[p], rig);
+    if (req.glb) people.push_back({p ? "person_b" : "person_a", motion});
+    write_bvh(path, motion_to_bvh(motion, parse_euler_order(meta.store.rotation_order)));
+    if (!req.retarget.empty()) {
+      const RetargetedFile r = retarget_onto(motion, path, req.retarget, {});
+      write_bvh(fmt::format("{}/person_{}.{}.bvh", out, p ? "b" : "a",
+                            std::filesystem::path(req.retarget).stem().string()),
+                motion_to_bvh(r.motion, r.order));
+    }
   }
+  if (req.glb) write_glb(out + "/conversation.glb", people);  // the store's motion is in metres
   Layout layout{config.infer.theta_deg, config.infer.phi_deg, config.infer.distance};
   if (signals.has_layout) layout = signals.layout;
   nlohmann::json sj = signals_to_json(dyad.signals, layout);
@@ -167,6 +180,9 @@ int cmd_generate(const Words& words) {
                 {"transcript", true, false, "word-level transcript JSON (for the director)"},
                 {"signals", true, false, "replay a signals file instead of calling the director"},
                 {"no-agent", false, false, "generate without the director's signals"},
+                {"glb", false, false, "also write both people as conversation.glb (glTF 2.0)"},
+                {"retarget", true, false,
+                 "also write each person on this BVH's skeleton (person_a.<name>.bvh)"},
                 {"seed", true, false, "the sampling seed (default runtime.seed)"},
                 {"duration", true, false,
                  "seconds to generate (the tracks' first S seconds; default: the longer track)"},
@@ -208,6 +224,10 @@ int cmd_generate(const Words& words) {
     throw UsageError("generate: --trim and --duration: give one");
   DyadGenerator generator = load_generator(checkpoint, config);
   const CheckpointMeta& meta = generator.meta();
+  const std::string retarget = args.get("retarget", "");
+  if (!retarget.empty())  // a target without a humanoid fails here, before any generation
+    plan_retarget(store_rig(meta.store).source, checkpoint, read_retarget_target(retarget),
+                  retarget);
   if (!args.has("split")) {
     GenerateRequest req{audio_track_option(args, "a", true),
                         audio_track_option(args, "b", true),
@@ -218,6 +238,8 @@ int cmd_generate(const Words& words) {
                         seed,
                         duration_s,
                         args.has("trim")};
+    req.retarget = retarget;
+    req.glb = args.has("glb");
     generate_one(config, generator, checkpoint, req);
     return 0;
   }
@@ -238,6 +260,8 @@ int cmd_generate(const Words& words) {
                         out + "/" + e.id,
                         no_agent,
                         seed};
+    req.retarget = retarget;
+    req.glb = args.has("glb");
     // The session's own motion states condition the model, as its audio does, so a sitting
     // or walking test session is generated sitting or walking (--set infer.data_states=false:
     // the director's postures instead).

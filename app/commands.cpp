@@ -6,6 +6,10 @@ const std::vector<Command>& commands() {
   static const std::vector<Command> list = {
       {"config", "print the resolved config (bases merged, --set applied)", cmd_config},
       {"bvh", "inspect (info) or resample/mirror (convert) a BVH file", cmd_bvh},
+      {"retarget", "put a motion on another humanoid skeleton (Mixamo, Unreal, your own rig)",
+       cmd_retarget},
+      {"export", "write BVH motions as one glTF 2.0 scene (.glb) for Blender, Unity, Unreal, web",
+       cmd_export},
       {"audio", "compute one audio file's features (mel or WavLM) at 30 fps", cmd_audio},
       {"dataset", "write a manifest (photoreal | interact release) or a synthetic corpus",
        cmd_dataset},

@@ -29,6 +29,8 @@ int cmd_sweep(const Words& args);
 int cmd_report(const Words& args);
 int cmd_audio(const Words& args);
 int cmd_bvh(const Words& args);
+int cmd_retarget(const Words& args);
+int cmd_export(const Words& args);
 int cmd_dataset(const Words& args);
 int cmd_preprocess(const Words& args);
 

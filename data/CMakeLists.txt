@@ -7,10 +7,23 @@ pkg_check_modules(SOXR REQUIRED IMPORTED_TARGET soxr)
 add_library(sa_motion_io
   motion/bvh_parser.cpp
   motion/bvh_writer.cpp
+  motion/joint_names.cpp
   motion/mirror.cpp
   motion/motion.cpp
   motion/rotations.cpp)
 target_link_libraries(sa_motion_io PUBLIC sa_files Eigen3::Eigen fmt::fmt)
+
+# Retargeting onto other humanoid skeletons, without LibTorch.
+add_library(sa_retarget
+  retarget/humanoid.cpp
+  retarget/retarget.cpp)
+target_link_libraries(sa_retarget PUBLIC sa_motion_io PRIVATE fmt::fmt)
+
+# glTF 2.0 export with tinygltf (Debian's libtinygltf-dev), without LibTorch.
+find_package(TinyGLTF CONFIG REQUIRED)
+add_library(sa_export export/gltf_export.cpp)
+target_link_libraries(sa_export PUBLIC sa_motion_io PRIVATE TinyGLTF::TinyGLTF
+  nlohmann_json::nlohmann_json)
 
 add_library(sa_data
   motion/feature_rig.cpp

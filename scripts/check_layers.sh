@@ -18,8 +18,8 @@ declare -A allowed=(
   [experiments]="core data eval"
   [bench]="core data scene model train infer agent eval experiments"
 )
-# Within data/: motion and audio are side by side, dataset above both.
-declare -A allowed_data=([motion]="" [audio]="" [dataset]="motion audio")
+# Within data/: motion and audio are side by side, dataset above both, retarget and export on motion.
+declare -A allowed_data=([motion]="" [audio]="" [dataset]="motion audio" [retarget]="motion" [export]="motion")
 bad=0
 for folder in "${!allowed[@]}"; do
   [ -d "$folder" ] || continue

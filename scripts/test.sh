@@ -17,7 +17,7 @@ if [ "${1:-}" = "--sanitize" ]; then
   export BUILD_DIR="${SANITIZE_BUILD_DIR:-build-sanitize}" CC=clang CXX=clang++
   export BUILD_TYPE=Sanitize  # -O1, line tables, assertions on (CMakeLists.txt)
   export SA_CMAKE_ARGS="-DSA_SANITIZE=address,undefined -DSA_FUZZ=ON -DSA_BUILD_BENCH=OFF"
-  suites=(test_core test_app test_data test_agent test_eval)
+  suites=(test_core test_app test_data test_character test_agent test_eval)
   scripts/setup.sh "${suites[@]}" socialagent fuzzers
   # Leaks inside LibTorch and OpenMP's thread pool are theirs (tests/sanitize/lsan.supp).
   export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:detect_odr_violation=0${ASAN_OPTIONS:+:$ASAN_OPTIONS}"

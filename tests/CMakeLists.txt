@@ -47,6 +47,11 @@ sa_add_test_suite(test_data
   LIBS sa_data sa_train nlohmann_json::nlohmann_json)
 sa_use_torch_pch(test_data)
 
+# Your own character: retargeting and glTF export (no LibTorch).
+sa_add_test_suite(test_character
+  SOURCES data/retarget/retarget_test.cpp data/export/gltf_export_test.cpp
+  LIBS sa_retarget sa_export nlohmann_json::nlohmann_json)
+
 sa_add_test_suite(test_model
   SOURCES model/noise_schedule_test.cpp model/denoiser_test.cpp model/prediction_test.cpp
           model/cpu_kernels_test.cpp

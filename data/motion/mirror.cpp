@@ -6,61 +6,17 @@
 #include <cctype>
 
 #include "core/errors.h"
+#include "data/motion/joint_names.h"
 
 namespace sa {
 namespace {
 
-struct Token {
-  size_t begin = 0, size = 0;
-};
-
 bool is_upper(char c) { return std::isupper(static_cast<unsigned char>(c)) != 0; }
-bool is_lower(char c) { return std::islower(static_cast<unsigned char>(c)) != 0; }
-bool is_digit(char c) { return std::isdigit(static_cast<unsigned char>(c)) != 0; }
-
-// Splits a joint name into words: at `_ . : -` and spaces, between a lower-case letter and an
-// upper-case one ("LeftHand"), before the last capital of a run that starts a word ("LArm" ->
-// L, Arm) and at digit boundaries ("Bip01", "Index1").
-std::vector<Token> name_tokens(const std::string& s) {
-  std::vector<Token> out;
-  auto separator = [](char c) {
-    return c == '_' || c == '.' || c == ':' || c == '-' || c == ' ' || c == '|';
-  };
-  size_t begin = std::string::npos;
-  for (size_t i = 0; i <= s.size(); ++i) {
-    const bool end = i == s.size() || separator(s[i]);
-    bool boundary = false;
-    if (!end && begin != std::string::npos && i > begin) {
-      const char a = s[i - 1], b = s[i];
-      boundary = (is_lower(a) && is_upper(b)) || (is_digit(a) != is_digit(b)) ||
-                 (is_upper(a) && is_upper(b) && i + 1 < s.size() && is_lower(s[i + 1]));
-    }
-    if ((end || boundary) && begin != std::string::npos) {
-      out.push_back({begin, i - begin});
-      begin = std::string::npos;
-    }
-    if (!end && begin == std::string::npos) begin = i;
-  }
-  return out;
-}
-
-std::string lower(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
-
-// +1 for a left word (l, left in any case), -1 for a right one, 0 otherwise.
-int side_of(const std::string& word) {
-  const std::string w = lower(word);
-  if (w == "l" || w == "left") return 1;
-  if (w == "r" || w == "right") return -1;
-  return 0;
-}
 
 // The word for the other side, in the same case pattern ("Left" -> "Right", "l" -> "r").
 std::string other_side(const std::string& word) {
-  std::string to =
-      side_of(word) > 0 ? (word.size() == 1 ? "r" : "right") : (word.size() == 1 ? "l" : "left");
+  std::string to = side_of_word(word) > 0 ? (word.size() == 1 ? "r" : "right")
+                                          : (word.size() == 1 ? "l" : "left");
   const bool all_upper = std::all_of(word.begin(), word.end(), is_upper);
   for (size_t i = 0; i < to.size(); ++i) {
     if (all_upper || (i == 0 && is_upper(word[0])))
@@ -72,9 +28,9 @@ std::string other_side(const std::string& word) {
 // Each reading of `name` with one side word swapped: (its side, the other side's name).
 std::vector<std::pair<int, std::string>> swapped_names(const std::string& name) {
   std::vector<std::pair<int, std::string>> out;
-  for (const Token& t : name_tokens(name)) {
+  for (const NameWord& t : name_word_spans(name)) {
     const std::string word = name.substr(t.begin, t.size);
-    if (const int side = side_of(word); side != 0) {
+    if (const int side = side_of_word(word); side != 0) {
       out.emplace_back(side,
                        name.substr(0, t.begin) + other_side(word) + name.substr(t.begin + t.size));
     }

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <set>
 
+#include "tests/data/motion/motion_fixtures.h"
 #include "tests/test_utils.h"
 
 namespace sa {
@@ -89,6 +90,26 @@ TEST(GenerateSplit, WithoutADirectorThePeopleStandAsTheSessionsPeopleStood) {
     EXPECT_DOUBLE_EQ(layout["phi_deg"].get<double>(), 0);
     EXPECT_DOUBLE_EQ(layout["distance_m"].get<double>(), 1.0);
   }
+  // --glb and --retarget: both people as one glTF scene, and each on a Talking With Hands rig.
+  test::write_text(dir / "twh.bvh", test::make_twh_like_bvh_text(2, 120));
+  r = test::run_shell(test::cli() + " generate --config " + cfg +
+                      " --split test --no-agent --glb --retarget " + (dir / "twh.bvh") + " --out " +
+                      (dir / "char"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const auto& e : fs::directory_iterator(dir / "char")) {
+    EXPECT_EQ(test::read_text(e.path().string() + "/conversation.glb").substr(0, 4), "glTF");
+    for (const char* p : {"a", "b"}) {
+      const std::string on_twh = e.path().string() + "/person_" + p + ".twh.bvh";
+      ASSERT_TRUE(fs::exists(on_twh)) << on_twh;
+      EXPECT_NE(test::read_text(on_twh).find("JOINT b_l_forearm"), std::string::npos);
+    }
+  }
+  // A target without a humanoid fails before anything is generated.
+  r = test::run_shell(test::cli() + " generate --config " + cfg +
+                      " --split test --no-agent --retarget " + (dir / "clips.h5") + " --out " +
+                      (dir / "none"));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "none"));
 }
 
 }  // namespace

@@ -28,35 +28,14 @@ const browser = await puppeteer.launch({
          '--autoplay-policy=no-user-gesture-required', '--window-size=1280,2000'],
 });
 // In the page: the largest distance (m) and rotation difference (rad) between a viewer joint
-// and the same joint of THREE.BVHLoader's reading of the BVH text, at a few times. BVHLoader
-// adds position channels to the OFFSET where BVH readers (Blender, this project) replace it:
-// taken back out here.
+// and the same joint of THREE.BVHLoader's reading of the BVH text (bvh_reference.js), at a few
+// times.
 function bvhAgreement(texts) {
   let worst = 0, turn = 0;
   const a = new THREE.Vector3(), b = new THREE.Vector3();
   const qa = new THREE.Quaternion(), qb = new THREE.Quaternion();
   texts.forEach((text, i) => {
-    const bvh = new THREE.BVHLoader().parse(text);
-    const positioned = new Set();
-    let joint = null;
-    for (const line of text.slice(0, text.indexOf('MOTION')).split('\n')) {
-      const w = line.trim().split(/\s+/);
-      if (w[0] === 'ROOT' || w[0] === 'JOINT') joint = w.slice(1).join(' ');
-      else if (w[0] === 'CHANNELS' && /position/.test(line)) positioned.add(joint);
-    }
-    for (const track of bvh.clip.tracks) {
-      const m = /^\.bones\[(.+)\]\.position$/.exec(track.name);
-      const bone = m && positioned.has(m[1]) && bvh.skeleton.getBoneByName(m[1]);
-      if (!bone) continue;
-      const v = track.values;
-      for (let k = 0; k + 2 < v.length; k += 3)
-        v[k] -= bone.position.x, v[k + 1] -= bone.position.y, v[k + 2] -= bone.position.z;
-    }
-    const holder = new THREE.Group();
-    holder.add(bvh.skeleton.bones[0]);
-    holder.skeleton = bvh.skeleton;
-    const mixer = new THREE.AnimationMixer(holder);
-    mixer.clipAction(bvh.clip).play();
+    const {bvh, holder, mixer} = window.bvhReference(text);
     const p = window.viewer.people[i];
     holder.scale.copy(p.holder.scale);
     const fps = p.fps, last = p.frames - 1;
@@ -153,6 +132,7 @@ try {
   if (generated) {
     await page.addScriptTag({path: path.join(here,
         '../../experiments/viewer/node_modules/three/examples/js/loaders/BVHLoader.js')});
+    await page.addScriptTag({path: path.join(here, 'bvh_reference.js')});
     const texts = ['a', 'b'].map((w) => fs.readFileSync(path.join(generated, `person_${w}.bvh`),
                                                         'utf8'));
     const e = await page.evaluate(bvhAgreement, texts);

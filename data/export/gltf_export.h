@@ -1,0 +1,24 @@
+// glTF 2.0 binary (.glb) of one or more people's motion, written with tinygltf (Debian's
+// libtinygltf-dev): each skeleton a node hierarchy under a node named for its person (the
+// joints' names kept, an end site as a child node "<joint>_end"), one animation with every
+// joint's rotation, the root's translation and any moving translation, at the frame times; the
+// people at their places in one scene. Blender, Unity, Unreal and three.js's GLTFLoader read it.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "data/motion/motion.h"
+
+namespace sa {
+
+struct GltfPerson {
+  std::string name;  // the person's node, e.g. "person_a"
+  Motion motion;
+};
+
+// Writes `path` atomically. `scale` turns the motion's unit into metres (glTF's), e.g. 0.01 for
+// centimetres.
+void write_glb(const std::string& path, const std::vector<GltfPerson>& people, double scale = 1.0);
+
+}  // namespace sa

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <cstdlib>
+
 #include "core/errors.h"
 
 namespace sa::app {
@@ -80,6 +82,16 @@ std::string Args::usage() const {
     line += fmt::format("  {:<24} {}{}\n", flag, s.help, s.repeatable ? " (repeatable)" : "");
   }
   return line;
+}
+
+double rate_option(const Args& args, const std::string& name, const std::string& command) {
+  char* end = nullptr;
+  const std::string text = args.get(name);  // strtod's `end` points into it
+  const double fps = std::strtod(text.c_str(), &end);
+  if (*end != '\0' || !(fps > 0) || fps > 1000)
+    throw UsageError(
+        fmt::format("{}: --{}: expected a rate in (0, 1000], got '{}'", command, name, text));
+  return fps;
 }
 
 std::vector<OptionSpec> config_options() {

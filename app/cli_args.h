@@ -41,6 +41,9 @@ class Args {
   bool help_ = false;
 };
 
+// A frame rate option's value in (0, 1000]; UsageError naming `command` and the option otherwise.
+double rate_option(const Args& args, const std::string& name, const std::string& command);
+
 // The options every config-driven command takes: --config FILE and --set key=value.
 std::vector<OptionSpec> config_options();
 

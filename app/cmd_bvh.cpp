@@ -26,16 +26,7 @@ int bvh_convert(const Words& words) {
     return std::fputs(("Resamples and/or mirrors a BVH file.\n" + args.usage()).c_str(), stdout), 0;
   Bvh bvh = read_bvh(args.positionals()[0]);
   Motion m = bvh_to_motion(bvh);
-  if (args.has("fps")) {
-    char* end = nullptr;
-    const std::string text = args.get("fps");  // strtod's `end` points into it
-    double fps = std::strtod(text.c_str(), &end);
-    if (*end != '\0' || !(fps > 0) || fps > 1000) {
-      throw UsageError(fmt::format("bvh convert: --fps: expected a rate in (0, 1000], got '{}'",
-                                   args.get("fps")));
-    }
-    m = resample(m, fps);
-  }
+  if (args.has("fps")) m = resample(m, rate_option(args, "fps", "bvh convert"));
   if (args.has("mirror")) {
     std::map<std::string, std::string> extra;
     for (const auto& p : args.all("mirror-pair")) {

@@ -38,8 +38,13 @@ struct GenerateRequest {
   bool trim = false;             // cut both tracks to the shorter one (--trim)
   StateTracks states;            // a test session's own states (--split), else empty
   std::optional<Layout> layout;  // a test session's own placement (--split --no-agent)
-  std::string retarget;          // --retarget TARGET.bvh: each person on that skeleton too
   bool glb = false;              // --glb: both people as conversation.glb too
+};
+
+// --retarget TARGET.bvh: the target read and planned once, for every person and session.
+struct RetargetJob {
+  RetargetTarget target;
+  RetargetPlan plan;
 };
 
 // The tracks' lengths as asked: --duration cuts both to that length, --trim both to the
@@ -76,7 +81,7 @@ void fit_lengths(FeatureMatrix& fa, FeatureMatrix& fb, const AudioTrack& audio_a
 
 // One conversation: the director (or a replayed direction), the rounds, the outputs.
 void generate_one(const Config& config, DyadGenerator& generator, const std::string& checkpoint,
-                  const GenerateRequest& req) {
+                  const GenerateRequest& req, const RetargetJob* retarget) {
   const CheckpointMeta& meta = generator.meta();
   const AudioTrack &audio_a = req.audio_a, &audio_b = req.audio_b;
   const std::string& out = req.out;
@@ -127,12 +132,11 @@ void generate_one(const Config& config, DyadGenerator& generator, const std::str
     const Motion motion = unfold_motion(dyad.motion[p], rig);
     if (req.glb) people.push_back({p ? "person_b" : "person_a", motion});
     write_bvh(path, motion_to_bvh(motion, parse_euler_order(meta.store.rotation_order)));
-    if (!req.retarget.empty()) {
-      const RetargetedFile r = retarget_onto(motion, path, req.retarget, {});
+    if (retarget)
       write_bvh(fmt::format("{}/person_{}.{}.bvh", out, p ? "b" : "a",
-                            std::filesystem::path(req.retarget).stem().string()),
-                motion_to_bvh(r.motion, r.order));
-    }
+                            std::filesystem::path(retarget->target.path).stem().string()),
+                motion_to_bvh(sa::retarget(motion, retarget->target.skeleton, retarget->plan),
+                              retarget->target.order));
   }
   if (req.glb) write_glb(out + "/conversation.glb", people);  // the store's motion is in metres
   Layout layout{config.infer.theta_deg, config.infer.phi_deg, config.infer.distance};
@@ -224,10 +228,13 @@ int cmd_generate(const Words& words) {
     throw UsageError("generate: --trim and --duration: give one");
   DyadGenerator generator = load_generator(checkpoint, config);
   const CheckpointMeta& meta = generator.meta();
-  const std::string retarget = args.get("retarget", "");
-  if (!retarget.empty())  // a target without a humanoid fails here, before any generation
-    plan_retarget(store_rig(meta.store).source, checkpoint, read_retarget_target(retarget),
-                  retarget);
+  std::optional<RetargetJob> retarget;
+  if (args.has("retarget")) {  // a target without a humanoid fails here, before any generation
+    RetargetTarget t = read_retarget_target(args.get("retarget"));
+    RetargetPlan plan = plan_retarget(store_rig(meta.store).source, checkpoint, t.skeleton, t.path);
+    retarget = RetargetJob{std::move(t), std::move(plan)};
+  }
+  const RetargetJob* job = retarget ? &*retarget : nullptr;
   if (!args.has("split")) {
     GenerateRequest req{audio_track_option(args, "a", true),
                         audio_track_option(args, "b", true),
@@ -238,9 +245,8 @@ int cmd_generate(const Words& words) {
                         seed,
                         duration_s,
                         args.has("trim")};
-    req.retarget = retarget;
     req.glb = args.has("glb");
-    generate_one(config, generator, checkpoint, req);
+    generate_one(config, generator, checkpoint, req, job);
     return 0;
   }
   const std::string split = args.get("split");
@@ -260,7 +266,6 @@ int cmd_generate(const Words& words) {
                         out + "/" + e.id,
                         no_agent,
                         seed};
-    req.retarget = retarget;
     req.glb = args.has("glb");
     // The session's own motion states condition the model, as its audio does, so a sitting
     // or walking test session is generated sitting or walking (--set infer.data_states=false:
@@ -287,7 +292,7 @@ int cmd_generate(const Words& words) {
           "{:.2f} m; infer.data_layout)",
           e.id, req.layout->theta_deg, req.layout->phi_deg, req.layout->distance_m);
     }
-    generate_one(config, generator, checkpoint, req);
+    generate_one(config, generator, checkpoint, req, job);
     ++n;
   }
   if (n == 0)

@@ -12,7 +12,6 @@
 #include "app/retarget_file.h"
 #include "core/errors.h"
 #include "data/motion/bvh.h"
-#include "data/motion/motion_ops.h"
 
 namespace sa::app {
 namespace {
@@ -58,15 +57,6 @@ RetargetOptions read_map(const std::string& path) {
   return o;
 }
 
-double fps_option(const Args& args) {
-  char* end = nullptr;
-  const std::string text = args.get("fps");
-  const double fps = std::strtod(text.c_str(), &end);
-  if (*end != '\0' || !(fps > 0) || fps > 1000)
-    throw UsageError(fmt::format("retarget: --fps: expected a rate in (0, 1000], got '{}'", text));
-  return fps;
-}
-
 }  // namespace
 
 int cmd_retarget(const Words& words) {
@@ -89,7 +79,7 @@ int cmd_retarget(const Words& words) {
     throw UsageError("retarget: --out: required (or --print-map alone)");
   RetargetOptions options = args.has("map") ? read_map(args.get("map")) : RetargetOptions{};
   options.foot_ik = args.has("foot-ik");
-  const double fps = args.has("fps") ? fps_option(args) : 0;
+  const double fps = args.has("fps") ? rate_option(args, "fps", "retarget") : 0;
   const RetargetedFile r = retarget_file(in, to, options, fps);
   if (args.has("print-map")) std::fputs(r.map.c_str(), stdout), std::fflush(stdout);
   if (args.has("out")) {

@@ -19,23 +19,20 @@ Bvh read_existing(const std::string& path) {
 
 }  // namespace
 
-Skeleton read_retarget_target(const std::string& path) { return bvh_skeleton(read_existing(path)); }
-
-RetargetedFile retarget_onto(const Motion& source, const std::string& source_name,
-                             const std::string& target, const RetargetOptions& options,
-                             double fps) {
-  const Bvh t = read_existing(target);
-  const Skeleton ts = bvh_skeleton(t);
-  const RetargetPlan plan = plan_retarget(source.skeleton, source_name, ts, target, options);
-  RetargetedFile r{retarget(source, ts, plan), bvh_rotation_order(t),
-                   describe_retarget(plan, source.skeleton, ts)};
-  if (fps > 0) r.motion = resample(r.motion, fps);
-  return r;
+RetargetTarget read_retarget_target(const std::string& path) {
+  const Bvh t = read_existing(path);
+  return {path, bvh_skeleton(t), bvh_rotation_order(t)};
 }
 
 RetargetedFile retarget_file(const std::string& motion, const std::string& target,
                              const RetargetOptions& options, double fps) {
-  return retarget_onto(bvh_to_motion(read_existing(motion)), motion, target, options, fps);
+  const Motion source = bvh_to_motion(read_existing(motion));
+  const RetargetTarget t = read_retarget_target(target);
+  const RetargetPlan plan = plan_retarget(source.skeleton, motion, t.skeleton, target, options);
+  RetargetedFile r{retarget(source, t.skeleton, plan), t.order,
+                   describe_retarget(plan, source.skeleton, t.skeleton)};
+  if (fps > 0) r.motion = resample(r.motion, fps);
+  return r;
 }
 
 }  // namespace sa::app

@@ -104,11 +104,17 @@ TEST(GenerateSplit, WithoutADirectorThePeopleStandAsTheSessionsPeopleStood) {
       EXPECT_NE(test::read_text(on_twh).find("JOINT b_l_forearm"), std::string::npos);
     }
   }
-  // A target without a humanoid fails before anything is generated.
+  // A target without a humanoid (a three-joint chain) fails before anything is generated.
+  test::write_text(dir / "chain.bvh",
+                   "HIERARCHY\nROOT a\n{\n\tOFFSET 0 1 0\n\tCHANNELS 3 Zrotation Xrotation "
+                   "Yrotation\n\tJOINT b\n\t{\n\t\tOFFSET 0 1 0\n\t\tCHANNELS 3 Zrotation "
+                   "Xrotation Yrotation\n\t\tEnd Site\n\t\t{\n\t\t\tOFFSET 0 1 0\n\t\t}"
+                   "\n\t}\n}\nMOTION\nFrames: 1\nFrame Time: 0.0333333\n0 0 0 0 0 0\n");
   r = test::run_shell(test::cli() + " generate --config " + cfg +
-                      " --split test --no-agent --retarget " + (dir / "clips.h5") + " --out " +
+                      " --split test --no-agent --retarget " + (dir / "chain.bvh") + " --out " +
                       (dir / "none"));
   EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("chain.bvh: no humanoid found"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(dir / "none"));
 }
 

@@ -53,6 +53,7 @@ int cmd_report(const Words& words) {
              {"paper-table", true, false, "a sweep's paper_table.json"},
              {"transcript", true, false, "the conversation's word-level transcript"},
              {"title", true, false, "the page title"},
+             {"glb", true, false, "a .glb the 3D viewer shows instead of the generated BVH pair"},
              {"out", true, false, "the HTML file to write"}},
             {}, "report");
   if (args.help()) {
@@ -70,6 +71,7 @@ int cmd_report(const Words& words) {
   in.paper_table = args.get("paper-table", "");
   in.transcript = args.get("transcript", "");
   in.title = args.get("title", in.title);
+  in.glb = args.get("glb", "");
   const std::string out = args.require("out");
   exp::write_html_report(out, in);
   std::printf("report: %s\n", out.c_str());

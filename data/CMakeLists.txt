@@ -2,14 +2,16 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile)
 pkg_check_modules(SOXR REQUIRED IMPORTED_TARGET soxr)
 
-# BVH in and out, Motion, rotations and mirroring, without LibTorch (the launcher's `bvh info`
-# and everything else through sa_data).
+# BVH in and out, Motion, rotations, mirroring, the named joints and the body's facing, without
+# LibTorch (the launcher's `bvh info`, retarget, export and everything else through sa_data).
 add_library(sa_motion_io
   motion/bvh_parser.cpp
   motion/bvh_writer.cpp
   motion/joint_names.cpp
+  motion/joint_sets.cpp
   motion/mirror.cpp
   motion/motion.cpp
+  motion/motion_ops.cpp
   motion/rotations.cpp)
 target_link_libraries(sa_motion_io PUBLIC sa_files Eigen3::Eigen fmt::fmt)
 
@@ -29,8 +31,6 @@ add_library(sa_data
   motion/feature_rig.cpp
   motion/features.cpp
   motion/fk_torch.cpp
-  motion/joint_sets.cpp
-  motion/motion_ops.cpp
   motion/motion_state.cpp
   audio/audio_features.cpp
   audio/audio_io.cpp

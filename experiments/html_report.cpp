@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "core/base64.h"
 #include "core/errors.h"
 #include "core/fs_util.h"
 #include "core/log.h"
@@ -249,29 +250,45 @@ std::string viewer_dir(const HtmlReportInputs& in) {
 // Returns "" and sets `why` when it cannot be made.
 std::string viewer(const HtmlReportInputs& in, std::string& why) {
   const std::string dir = viewer_dir(in), three = dir + "/node_modules/three";
-  const std::string files[] = {three + "/build/three.min.js",
-                               three + "/examples/js/controls/OrbitControls.js",
-                               dir + "/viewer.js"};
+  const std::string files[] = {
+      three + "/build/three.min.js", three + "/examples/js/controls/OrbitControls.js",
+      three + "/examples/js/loaders/GLTFLoader.js", dir + "/people.js", dir + "/viewer.js"};
   for (const auto& f : files) {
     if (!fs::is_regular_file(f)) {
       why = f + " is missing (scripts/setup.sh installs three.js with npm)";
       return "";
     }
   }
-  for (const char* p : {"/person_a.bvh", "/person_b.bvh"}) {
-    if (!fs::is_regular_file(in.generated + p)) {
-      why = in.generated + p + " is missing";
-      return "";
+  if (in.glb.empty()) {
+    for (const char* p : {"/person_a.bvh", "/person_b.bvh"}) {
+      if (!fs::is_regular_file(in.generated + p)) {
+        why = in.generated + p + " is missing";
+        return "";
+      }
     }
   }
   std::string h = fmt::format(
       "<h2>The motion in 3D</h2><div id='viewer'><canvas id='view3d' width='960' "
       "height='540'></canvas><div class='controls'><button id='viewer-play'>play</button> "
       "<input id='viewer-scrub' type='range' min='0' max='1' step='0.01' value='0'> "
-      "<span id='viewer-time'></span></div><p id='viewer-status' class=note>Drag to orbit, "
-      "scroll to zoom; the video's speech is the clock. Person A orange, person B blue. "
-      "Viewer: three.js {} (MIT), inlined.</p></div>",
+      "<span id='viewer-time'></span> <label><input id='viewer-gaze' type='checkbox' checked> "
+      "gaze rays</label> · <label>open a .glb: <input id='viewer-glb' type='file' "
+      "accept='.glb,.gltf'></label></div><p id='viewer-status' class=note>Drag to orbit, "
+      "scroll to zoom; the video's speech is the clock. Person A orange, person B blue; each "
+      "head's nose and gaze ray point where it faces. {}Viewer: three.js {} (MIT), inlined.</p>"
+      "</div>",
+      in.glb.empty() ? "" : "Showing " + esc(fs::path(in.glb).filename().string()) + ". ",
       kThreeVersion);
+  if (!in.glb.empty()) {
+    // The .glb itself, base64 (the viewer reads it with GLTFLoader, as any glTF file).
+    if (!fs::is_regular_file(in.glb))
+      throw InputError("report: --glb " + in.glb + ": no such file");
+    h += fmt::format("<script type='application/octet-stream' id='motion-glb' data-name='{}'>",
+                     esc(fs::path(in.glb).filename().string())) +
+         base64(read_file(in.glb)) + "</script>";
+    for (const auto& f : files) h += "<script>\n" + inline_safe(read_file(f)) + "\n</script>";
+    return h;
+  }
   // The motion as rotations ready to draw (experiments/viewer_motion.h), not BVH text: parsing
   // two 2-minute BVH files in the browser took 2.9 s of the viewer's 4.2 s to its first frame.
   for (const char* who : {"a", "b"}) {

@@ -8,6 +8,9 @@
 #include <vector>
 
 #include "core/base64.h"
+#include "data/motion/joint_sets.h"
+#include "data/motion/mirror.h"
+#include "data/motion/motion_ops.h"
 
 namespace sa::exp {
 namespace {
@@ -69,10 +72,13 @@ nlohmann::json viewer_motion(const Motion& m) {
       lo = std::min(lo, p.y()), hi = std::max(hi, p.y());
     top = hi - lo;
   }
+  const Eigen::Vector3d forward = skeleton_forward(m.skeleton, find_mirror_pairs(m.skeleton));
   return {{"fps", m.fps},
           {"frames", m.frames},
           {"scale", top > 10 ? 0.01 : 1.0},
           {"joints", joints},
+          {"head", index[head_joint(m.skeleton)]},
+          {"forward", {forward.x(), forward.y(), forward.z()}},
           {"rotations", packed(rotations)},
           {"root", packed(root)},
           {"translated", m.skeleton.translated},

@@ -237,7 +237,7 @@ void render_dyad_video(const std::string& path, const Motion& a, const Motion& b
   std::vector<Vec3> pos[2] = {world_positions(a), world_positions(b)};
   const int frames = std::min(a.frames, b.frames);
   const int J[2] = {a.joints(), b.joints()};
-  const int head[2] = {joint_sets(a.skeleton).head, joint_sets(b.skeleton).head};
+  const int head[2] = {sa::head_joint(a.skeleton), sa::head_joint(b.skeleton)};
   std::vector<Eigen::Quaterniond> rot[2] = {world_rotations(a), world_rotations(b)};
   Vec3 forward[2];
   for (int p = 0; p < 2; ++p)

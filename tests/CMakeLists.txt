@@ -94,7 +94,7 @@ sa_add_test_suite(test_eval
 sa_use_torch_pch(test_eval)
 
 sa_add_test_suite(test_experiments
-  SOURCES experiments/sweep_test.cpp
+  SOURCES experiments/sweep_test.cpp experiments/viewer_motion_test.cpp
   LIBS sa_train sa_eval sa_experiments)
 sa_use_torch_pch(test_experiments)
 

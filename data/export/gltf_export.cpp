@@ -7,6 +7,9 @@
 
 #include "core/errors.h"
 #include "core/fs_util.h"
+#include "data/motion/joint_sets.h"
+#include "data/motion/mirror.h"
+#include "data/motion/motion_ops.h"
 
 namespace sa {
 namespace {
@@ -63,6 +66,14 @@ int add_person(tinygltf::Model& m, tinygltf::Animation& anim, const GltfPerson& 
   const int J = s.size(), F = mo.frames;
   tinygltf::Node top;
   top.name = person.name;
+  // Where the head faces (read by the report's viewer; other readers keep extras as custom
+  // properties): the head's world rotation times `forward`, made horizontal.
+  const Eigen::Vector3d forward = skeleton_forward(s, find_mirror_pairs(s));
+  tinygltf::Value::Object extras;
+  extras["head"] = tinygltf::Value(s.names[head_joint(s)]);
+  extras["forward"] = tinygltf::Value(tinygltf::Value::Array{
+      tinygltf::Value(forward.x()), tinygltf::Value(forward.y()), tinygltf::Value(forward.z())});
+  top.extras = tinygltf::Value(extras);
   const int top_index = static_cast<int>(m.nodes.size());
   m.nodes.push_back(top);
   const int first = static_cast<int>(m.nodes.size());

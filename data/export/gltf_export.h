@@ -3,6 +3,8 @@
 // joints' names kept, an end site as a child node "<joint>_end"), one animation with every
 // joint's rotation, the root's translation and any moving translation, at the frame times; the
 // people at their places in one scene. Blender, Unity, Unreal and three.js's GLTFLoader read it.
+// Each person's node has extras {"head": the head joint's name, "forward": [x, y, z] the body's
+// forward at rest}: the head's world rotation times `forward`, made horizontal, is its facing.
 #pragma once
 
 #include <string>

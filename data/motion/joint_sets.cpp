@@ -24,19 +24,20 @@ bool has_any(const std::string& name, std::initializer_list<const char*> words) 
 
 }  // namespace
 
-JointSets joint_sets(const Skeleton& s, const std::map<std::string, std::string>& extra) {
-  JointSets js;
+int head_joint(const Skeleton& s) {
+  for (int j = 0; j < s.size(); ++j)
+    if (has_any(s.names[j], {"head"}) && !has_any(s.names[j], {"end", "top"})) return j;
   auto rest = rest_positions(s);
-  js.head = static_cast<int>(
+  return static_cast<int>(
       std::max_element(rest.begin(), rest.end(),
                        [](const auto& a, const auto& b) { return a.y() < b.y(); }) -
       rest.begin());
-  for (int j = 0; j < s.size(); ++j) {
-    if (has_any(s.names[j], {"head"}) && !has_any(s.names[j], {"end", "top"})) {
-      js.head = j;
-      break;
-    }
-  }
+}
+
+JointSets joint_sets(const Skeleton& s, const std::map<std::string, std::string>& extra) {
+  JointSets js;
+  auto rest = rest_positions(s);
+  js.head = head_joint(s);
   auto pairs = find_mirror_pairs(s, extra);
   auto pick = [&](std::initializer_list<const char*> want, int* out) {
     for (auto [l, r] : pairs) {

@@ -24,6 +24,9 @@ struct JointSets {
   std::vector<int> key() const { return {root, head, hand[0], hand[1], foot[0], foot[1]}; }
 };
 
+// The head by the rule above (any skeleton has one).
+int head_joint(const Skeleton& skeleton);
+
 // Throws InputError naming the skeleton's joints when hands or feet cannot be found.
 JointSets joint_sets(const Skeleton& skeleton,
                      const std::map<std::string, std::string>& mirror_pairs = {});

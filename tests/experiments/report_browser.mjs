@@ -3,8 +3,10 @@
 // ready with both people drawn (pixels of both colours in its canvas), the video playing with
 // audio and video, the timeline cursor moving; with the run's folder, that the viewer's joints
 // stand where three.js's own BVHLoader puts them (an independent reading of person_a.bvh and
-// person_b.bvh). Prints one JSON line; exit 1 on a failure.
-//   node tests/experiments/report_browser.mjs REPORT.html [SCREENSHOT.png [GENERATED_DIR]]
+// person_b.bvh), and that each head's nose points where BVHLoader's head faces; with a .glb,
+// that the viewer's "open a .glb" shows it and its joints stand there too. Prints one JSON
+// line; exit 1 on a failure.
+//   node tests/experiments/report_browser.mjs REPORT.html [SCREENSHOT.png [GENERATED_DIR [OPEN.glb]]]
 import {createRequire} from 'node:module';
 import fs from 'node:fs';
 import path from 'node:path';
@@ -14,7 +16,7 @@ const here = path.dirname(fileURLToPath(import.meta.url));
 const require = createRequire(path.join(here, '../../experiments/viewer/package.json'));
 const puppeteer = require('puppeteer-core');
 
-const [report, shot, generated] = process.argv.slice(2);
+const [report, shot, generated, open] = process.argv.slice(2);
 const browser = await puppeteer.launch({
   executablePath: process.env.CHROMIUM || '/usr/bin/chromium',
   headless: true,
@@ -31,8 +33,8 @@ const browser = await puppeteer.launch({
 // and the same joint of THREE.BVHLoader's reading of the BVH text (bvh_reference.js), at a few
 // times.
 function bvhAgreement(texts) {
-  let worst = 0, turn = 0;
-  const a = new THREE.Vector3(), b = new THREE.Vector3();
+  let worst = 0, turn = 0, nose = 0;
+  const a = new THREE.Vector3(), b = new THREE.Vector3(), fw = new THREE.Vector3();
   const qa = new THREE.Quaternion(), qb = new THREE.Quaternion();
   texts.forEach((text, i) => {
     const {bvh, holder, mixer} = window.bvhReference(text);
@@ -42,8 +44,12 @@ function bvhAgreement(texts) {
     for (const f of [0, 1, Math.floor(last / 3), last - 1]) {
       mixer.setTime(f / fps);
       holder.updateMatrixWorld(true);
-      p.setFrame(f, 0);
-      p.holder.updateMatrixWorld(true);
+      p.pose(f / fps);
+      // The nose: along BVHLoader's head rotation times the body's rest forward, horizontal.
+      const head = bvh.skeleton.getBoneByName(p.head.name);
+      fw.fromArray(p.forward).applyQuaternion(head.getWorldQuaternion(qa)).setY(0).normalize();
+      const n = p.nose.getWorldPosition(new THREE.Vector3()).sub(head.getWorldPosition(a)).setY(0);
+      nose = Math.max(nose, n.normalize().angleTo(fw));
       for (const bone of bvh.skeleton.bones) {
         const mine = p.bones.find((x) => x.name === bone.name);
         if (!mine) continue;  // End Sites: named differently
@@ -54,7 +60,7 @@ function bvhAgreement(texts) {
       }
     }
   });
-  return {m: worst, rad: turn};
+  return {m: worst, rad: turn, nose_rad: nose, source: window.viewerState.source};
 }
 
 const problems = [];
@@ -135,10 +141,28 @@ try {
     await page.addScriptTag({path: path.join(here, 'bvh_reference.js')});
     const texts = ['a', 'b'].map((w) => fs.readFileSync(path.join(generated, `person_${w}.bvh`),
                                                         'utf8'));
+    const check = (e, what) => {
+      if (!(e.m < 1e-3 && e.rad < 1e-3))
+        problems.push(`${what}: viewer joints differ from BVHLoader's by ${e.m} m, ${e.rad} rad`);
+      if (!(e.nose_rad < 1e-3)) problems.push(`${what}: a nose is ${e.nose_rad} rad off the head's facing`);
+    };
     const e = await page.evaluate(bvhAgreement, texts);
-    Object.assign(result, {pose_error_m: e.m, rotation_error_rad: e.rad});
-    if (!(e.m < 1e-3 && e.rad < 1e-3))
-      problems.push(`viewer joints differ from BVHLoader's by ${e.m} m, ${e.rad} rad`);
+    Object.assign(result, {pose_error_m: e.m, rotation_error_rad: e.rad, nose_error_rad: e.nose_rad,
+                           source: e.source});
+    check(e, e.source);
+    if (open) {  // the viewer's "open a .glb", as a reader picks the file
+      const input = await page.$('#viewer-glb');
+      await input.uploadFile(path.resolve(open));
+      await page.waitForFunction((name) => window.viewerState.source === 'file:' + name ||
+                                            window.viewerState.file_error,
+                                 {timeout: 30000}, path.basename(open));
+      const o = await page.evaluate(bvhAgreement, texts);
+      o.error = await page.evaluate(() => window.viewerState.file_error);
+      o.people = await page.evaluate(() => window.viewerState.people);
+      result.opened = o;
+      if (o.error) problems.push('open a .glb: ' + o.error);
+      else check(o, o.source);
+    }
   }
   if (shot) {
     const el = await page.$('#viewer');

@@ -431,8 +431,10 @@ TEST_F(Generation, OpenAiBackendThroughTheCliExitsZero) {
 // The report a reader opens: generated with video, then loaded in headless Chromium
 // (tests/experiments/report_browser.mjs): no console error, the 3D viewer drawing both people,
 // the video with audio and video tracks, no overlapping word labels, the viewer's joints where
-// three.js's own BVHLoader puts them (under 1 mm, 1 mrad). SA_REPORT_DIR=DIR keeps
-// the run (report.html, gen_report/, viewer.png) there.
+// three.js's own BVHLoader puts them (under 1 mm, 1 mrad) and each nose along BVHLoader's head
+// facing; the run's conversation.glb opened with the viewer's "open a .glb" and a report made
+// with `--glb`, both standing there too. SA_REPORT_DIR=DIR keeps the run (report.html,
+// report_glb.html, gen_report/, viewer.png) there.
 TEST_F(Generation, ReportOpensInHeadlessChromiumWithBothPeopleDrawn) {
   const std::string viewer = std::string(SA_SOURCE_DIR) + "/experiments/viewer/node_modules";
   if (!std::filesystem::exists("/usr/bin/chromium") ||
@@ -457,14 +459,15 @@ TEST_F(Generation, ReportOpensInHeadlessChromiumWithBothPeopleDrawn) {
   std::string out = dir + "/gen_report";
   auto r = test::run_shell(test::cli() + " generate --config " + cfg + " --audio-a " +
                            (*data_ + "/s00_a.wav") + " --audio-b " + (*data_ + "/s00_b.wav") +
-                           " --transcript " + words + " --seed 3 --out " + out);
+                           " --transcript " + words + " --seed 3 --glb --out " + out);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   r = test::run_shell(test::cli() + " report --generated " + out + " --transcript " + words +
                       " --out " + dir + "/report.html");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  r = test::run_shell("node " + std::string(SA_SOURCE_DIR) +
-                      "/tests/experiments/report_browser.mjs " + dir + "/report.html " + dir +
-                      "/viewer.png " + out);
+  const std::string browser =
+      "node " + std::string(SA_SOURCE_DIR) + "/tests/experiments/report_browser.mjs ";
+  r = test::run_shell(browser + dir + "/report.html " + dir + "/viewer.png " + out + " " + out +
+                      "/conversation.glb");
   std::printf("%s\n", r.output.c_str());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   auto j = nlohmann::json::parse(r.output.substr(r.output.find("{\"load_s\"")));
@@ -475,6 +478,30 @@ TEST_F(Generation, ReportOpensInHeadlessChromiumWithBothPeopleDrawn) {
   EXPECT_EQ(j["labels"]["overlaps"], 0);
   EXPECT_LT(j["pose_error_m"].get<double>(), 1e-3);
   EXPECT_LT(j["rotation_error_rad"].get<double>(), 1e-3);
+  EXPECT_LT(j["nose_error_rad"].get<double>(), 1e-3);
+  EXPECT_EQ(j["source"], "inline");
+  EXPECT_EQ(j["opened"]["source"], "file:conversation.glb");
+  EXPECT_EQ(j["opened"]["people"], 2);
+  EXPECT_LT(j["opened"]["m"].get<double>(), 1e-3);
+  // The same .glb inlined by `report --glb`: the viewer's people come from it.
+  r = test::run_shell(test::cli() + " report --generated " + out + " --glb " + out +
+                      "/conversation.glb --out " + dir + "/report_glb.html");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  r = test::run_shell(browser + dir + "/report_glb.html " + dir + "/viewer_glb.png " + out);
+  std::printf("%s\n", r.output.c_str());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  j = nlohmann::json::parse(r.output.substr(r.output.find("{\"load_s\"")));
+  EXPECT_EQ(j["source"], "glb:conversation.glb");
+  EXPECT_EQ(j["people"], 2);
+  EXPECT_LT(j["pose_error_m"].get<double>(), 1e-3);
+  EXPECT_LT(j["nose_error_rad"].get<double>(), 1e-3);
+  // A --glb that is not there: one line, exit 2, no page.
+  r = test::run_shell(test::cli() + " report --generated " + out + " --glb " + dir +
+                      "/missing.glb --out " + dir + "/report_missing.html");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_EQ(test::count_lines(r.output), 1) << r.output;
+  EXPECT_NE(r.output.find("missing.glb"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/report_missing.html"));
 }
 
 TEST(GenerateCli, WithoutACheckpointSaysSoInOneLine) {

@@ -46,6 +46,9 @@ TEST(GltfExport, TwoPeopleOpenInThreeJsWhereTheirBvhPutsThem) {
   EXPECT_EQ(j["scenes"][0]["nodes"].size(), 2u);
   EXPECT_EQ(j["nodes"][0]["name"], "s01_a");
   EXPECT_EQ(j["nodes"][1]["name"], m.skeleton.names[0]);  // the joints' names kept
+  // Where the head faces: the rig's left arm is at +X, so its forward is left × up = +Z.
+  EXPECT_EQ(j["nodes"][0]["extras"]["head"], "Head");
+  EXPECT_EQ(j["nodes"][0]["extras"]["forward"], nlohmann::json({0.0, 0.0, 1.0}));
   ASSERT_EQ(j["animations"].size(), 1u);
   // Per person: a rotation for every joint, the root's translation and each moving one's.
   EXPECT_EQ(j["animations"][0]["channels"].size(), 2 * (m.joints() + 1 + m.translated_count()));

@@ -46,7 +46,8 @@ int cmd_export(const Words& words) {
                    f.c_str(), rest[0].y());
   }
   write_glb(out, people, scale);
-  std::fprintf(stderr, "wrote %s: %zu people\n", out.c_str(), people.size());
+  std::fprintf(stderr, "wrote %s: %zu %s\n", out.c_str(), people.size(),
+               people.size() == 1 ? "person" : "people");
   return 0;
 }
 

@@ -190,8 +190,14 @@
   // The glTF bytes (an ArrayBuffer) parsed by GLTFLoader; resolves to the gltf.
   function parseGltf(buffer) {
     if (!THREE.GLTFLoader) return Promise.reject(new Error('GLTFLoader did not load'));
-    return new Promise((ok, fail) => new THREE.GLTFLoader().parse(
-        buffer, '', ok, (e) => fail(new Error('not a glTF file: ' + (e.message || e)))));
+    return new Promise((ok, fail) => {
+      const bad = (e) => fail(new Error('not a glTF file: ' + (e.message || e)));
+      try {
+        new THREE.GLTFLoader().parse(buffer, '', ok, bad);  // throws on text that is not JSON
+      } catch (e) {
+        bad(e);
+      }
+    });
   }
 
   window.ViewerPeople = {fromInline, fromGltf, draw, parseGltf, bytes};

@@ -126,6 +126,8 @@ struct TrainConfig {
   int val_batches = 8;
   bool amp = false;     // bf16 autocast on CUDA
   int cache_mb = 4096;  // load the store into memory when it is smaller than this
+  // TensorBoard event files in <run>/tb beside metrics.jsonl (train/tensorboard/event_writer.h).
+  bool tensorboard = true;
 };
 
 // Generation (paper "Settings" and "Interaction Guided Motion Generation": 200 DDIM steps,

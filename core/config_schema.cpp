@@ -93,6 +93,7 @@ void visit(FieldVisitor& v, TrainConfig& c) {
   v.field("val_batches", c.val_batches, at_least(1));
   v.field("amp", c.amp);
   v.field("cache_mb", c.cache_mb, at_least(0));
+  v.field("tensorboard", c.tensorboard);
 }
 
 void visit(FieldVisitor& v, InferConfig& c) {

@@ -13,8 +13,9 @@ PACKAGES=(
   clang libclang-rt-14-dev llvm
   libtorch-dev libgloo-dev libopenblas0-openmp libeigen3-dev libhdf5-dev libyaml-cpp-dev nlohmann-json3-dev
   libfmt-dev libcurl4-openssl-dev libopencv-dev libsndfile1-dev libsoxr-dev libtinygltf-dev
+  libprotobuf-dev protobuf-compiler
   googletest libgtest-dev libgmock-dev libbenchmark-dev
-  espeak-ng ffmpeg python3 python3-numpy python3-h5py python3-torchaudio
+  espeak-ng ffmpeg python3 python3-numpy python3-h5py python3-torchaudio python3-protobuf
   chromium
 )
 # Node and npm for the report's viewer (three.js) and its browser test: Debian's, unless a node

@@ -60,7 +60,8 @@ sa_use_torch_pch(test_model)
 
 sa_add_test_suite(test_train
   SOURCES train/trainer_test.cpp train/losses_test.cpp train/fused_adamw_test.cpp
-  LIBS sa_train nlohmann_json::nlohmann_json)
+          train/tensorboard_test.cpp
+  LIBS sa_train sa_tensorboard nlohmann_json::nlohmann_json)
 sa_use_torch_pch(test_train)
 
 # The generation suite's model trains once per ctest run (tests/infer/fixture_model.h).

@@ -13,7 +13,7 @@ add_library(sa_train
   training_curve.cpp)
 target_link_libraries(sa_train
   PUBLIC sa_model
-  PRIVATE opencv_core opencv_imgproc opencv_imgcodecs nlohmann_json::nlohmann_json)
+  PRIVATE sa_tensorboard opencv_core opencv_imgproc opencv_imgcodecs nlohmann_json::nlohmann_json)
 target_include_directories(sa_train PRIVATE ${OpenCV_INCLUDE_DIRS})
 sa_use_torch_pch(sa_train)
 
@@ -32,3 +32,16 @@ endif()
 # never negative). Without the shared precompiled header: clang refuses a PCH built with errno.
 set_source_files_properties(fused_adamw.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno"
                             SKIP_PRECOMPILE_HEADERS ON)
+
+# TensorBoard event files (protobuf: Debian's libprotobuf-dev and protobuf-compiler; Debian's
+# LibTorch links the same libprotobuf).
+find_package(Protobuf REQUIRED)
+add_library(sa_tensorboard tensorboard/crc32c.cpp tensorboard/event_writer.cpp)
+protobuf_generate(TARGET sa_tensorboard LANGUAGE cpp
+                  PROTOS ${CMAKE_CURRENT_SOURCE_DIR}/tensorboard/event.proto
+                  PROTOC_OUT_DIR ${PROJECT_BINARY_DIR}/generated/train)
+target_include_directories(sa_tensorboard
+  PUBLIC ${PROJECT_SOURCE_DIR}
+  PRIVATE ${PROJECT_BINARY_DIR}/generated ${PROJECT_BINARY_DIR}/generated/train
+          ${Protobuf_INCLUDE_DIRS})
+target_link_libraries(sa_tensorboard PUBLIC sa_core PRIVATE protobuf::libprotobuf fmt::fmt)

@@ -22,6 +22,7 @@
 #include "train/losses.h"
 #include "train/lr_schedule.h"
 #include "train/step_draws.h"
+#include "train/tensorboard/event_writer.h"
 #include "train/training_curve.h"
 
 namespace fs = std::filesystem;
@@ -306,6 +307,26 @@ int64_t resume_step(const Config& cfg, const std::string& last, const StoreMeta&
 }
 
 // The logged means over the steps since the last metrics line.
+// A metrics line as a TensorBoard event: every number but the step and the time a scalar.
+void log_event(tensorboard::EventWriter& tb, const nlohmann::json& line) {
+  std::vector<std::pair<std::string, double>> values;
+  for (const auto& [k, v] : line.items())
+    if (k != "step" && k != "wall_time" && v.is_number()) values.emplace_back(k, v.get<double>());
+  tb.scalars(line["step"].get<int64_t>(), line.value("wall_time", tensorboard::wall_time_now()),
+             values);
+}
+
+// The resolved config as Markdown (a code block: four spaces before each line).
+std::string config_markdown(const Config& cfg) {
+  std::string out, text = dump_config(cfg);
+  for (size_t at = 0; at < text.size();) {
+    const size_t end = std::min(text.find('\n', at), text.size());
+    out += "    " + text.substr(at, end - at) + "\n";
+    at = end + 1;
+  }
+  return out;
+}
+
 struct LogWindow {
   void add(double loss, const BatchLoss& bl) {
     total += loss;
@@ -318,6 +339,7 @@ struct LogWindow {
     const double secs =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     nlohmann::json j = {{"step", step},
+                        {"wall_time", tensorboard::wall_time_now()},
                         {"loss", total / steps},
                         {"loss_diffusion", diffusion / steps},
                         {"lr", lr},
@@ -362,6 +384,16 @@ TrainResult train_model(const Config& cfg, const std::string& run_dir, const Tra
   int64_t step = options.resume ? resume_step(cfg, last, meta, w) : 0;
   std::vector<nlohmann::json> metrics = read_metrics(run_dir + "/metrics.jsonl", step);
   if (!options.resume) metrics.clear();
+  // TensorBoard: the log written again, whole, from the lines kept (a resumed run redoes the rest).
+  std::optional<tensorboard::EventWriter> tb;
+  if (cfg.train.tensorboard && dist.main()) {
+    tb.emplace(run_dir + "/tb");
+    tb->text(0, tensorboard::wall_time_now(), "config", config_markdown(cfg));
+    for (const auto& line : metrics) log_event(*tb, line);
+    log::info("TensorBoard events: {}{} (tensorboard --logdir {})", tb->path(),
+              tb->removed() ? fmt::format(", replacing {} earlier file(s)", tb->removed()) : "",
+              run_dir + "/tb");
+  }
   log::info("training {} parameters for {} steps (batch {} x {} ranks) on {}; predicting {}{}",
             parameter_count(*w.model), total_steps, B, dist.world(), cuda ? "cuda" : "cpu",
             prediction_name(diffusion.prediction), aux ? " with auxiliary losses" : "");
@@ -401,6 +433,7 @@ TrainResult train_model(const Config& cfg, const std::string& run_dir, const Tra
       metrics.push_back(line);
       if (dist.main()) {
         std::ofstream(run_dir + "/metrics.jsonl", std::ios::app) << line.dump() << "\n";
+        if (tb) log_event(*tb, line);
       }
       window.reset();
     }

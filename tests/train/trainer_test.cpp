@@ -127,6 +127,70 @@ TEST(Trainer, LossFallsAndHeldOutErrorBeatsTheUntrainedModel) {
               last, before, after);
 }
 
+// The run's tb/ read back by an independent reader (tests/train/read_tensorboard.py): every
+// metrics.jsonl scalar with its step, its value as float32 and its time, nothing else, and the
+// resolved config as text; a resumed run leaves one log holding each step once.
+TEST(Trainer, TensorBoardHoldsEveryMetricsScalar) {
+  if (test::run_shell("protoc --version && /usr/bin/python3 -c 'import google.protobuf'")
+          .exit_code != 0)
+    GTEST_SKIP() << "no protoc or python3-protobuf (scripts/setup.sh installs them)";
+  test::TempDir dir;
+  Config c = fixture_config(dir);
+  c.train.steps = 40;
+  c.train.val_every = 20;
+  c.train.checkpoint_every = 20;
+  c.train.loss_fk = 0.1;  // a loss_<name> column
+  c.runtime.threads = 1;
+  auto read = [&] {
+    auto r = test::run_shell("/usr/bin/python3 " + std::string(SA_SOURCE_DIR) +
+                             "/tests/train/read_tensorboard.py " + c.run.dir + "/tb " +
+                             std::string(SA_SOURCE_DIR) + "/train/tensorboard/event.proto");
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    return nlohmann::json::parse(r.output.substr(r.output.find('{')));
+  };
+  auto check = [&](const nlohmann::json& tb) {
+    std::ifstream in(c.run.dir + "/metrics.jsonl");
+    std::map<std::string, nlohmann::json> want;
+    int lines = 0;
+    for (std::string l; std::getline(in, l); ++lines) {
+      const auto j = nlohmann::json::parse(l);
+      for (const auto& [k, v] : j.items()) {
+        if (k == "step" || k == "wall_time") continue;
+        want[k].push_back({j["step"], static_cast<double>(v.get<float>()), j["wall_time"]});
+      }
+    }
+    EXPECT_EQ(tb["files"], 1);
+    for (const char* k : {"loss", "loss_diffusion", "loss_fk", "lr", "samples_per_s", "val_loss"})
+      EXPECT_TRUE(want.count(k)) << k;
+    EXPECT_EQ(tb["scalars"].size(), want.size());
+    for (const auto& [k, rows] : want) EXPECT_EQ(tb["scalars"][k], rows) << k;
+    EXPECT_EQ(tb["plugins"]["config"], "text");
+    EXPECT_NE(tb["texts"]["config"].get<std::string>().find("    tensorboard: true"),
+              std::string::npos);
+    return lines;
+  };
+  const std::string cfg = write_config(dir, c, "tb.yaml");
+  auto r = test::run_shell(test::cli() + " train --config " + cfg);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("TensorBoard events: " + c.run.dir + "/tb/events.out.tfevents."),
+            std::string::npos)
+      << r.output;
+  EXPECT_EQ(check(read()), 4);
+  // Resumed to 60 steps: the log written again, once.
+  r = test::run_shell(test::cli() + " train --config " + cfg + " --set train.steps=60 --resume");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("replacing 1 earlier file(s)"), std::string::npos) << r.output;
+  const nlohmann::json tb = read();
+  EXPECT_EQ(check(tb), 6);
+  EXPECT_EQ(tb["scalars"]["loss"].size(), 6u);
+  // train.tensorboard: false writes none.
+  std::filesystem::remove_all(c.run.dir);
+  r = test::run_shell(test::cli() + " train --config " + cfg +
+                      " --set train.tensorboard=false --set train.steps=10");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(c.run.dir + "/tb"));
+}
+
 TEST(Trainer, RefusesAStoreWithOtherAudioFeatures) {
   test::TempDir dir;
   Config c = fixture_config(dir);

@@ -56,6 +56,9 @@ int cmd_evaluate(const Words& words) {
                              {"length-unit", true, true,
                               "the BVH length unit: m, cm, mm, inch or auto (default; one for "
                               "all folders or one per --generated, in order)"},
+                             {"genea", false, false,
+                              "also GENEA's numerical evaluation (average acceleration and jerk "
+                              "in cm at 30 fps, histograms, Hellinger distances)"},
                              {"out", true, false, "the report folder"}});
   Args args(words, specs, {}, "evaluate");
   if (help_requested(args, "Scores generated conversations against the test split's real ones.\n"))
@@ -65,7 +68,7 @@ int cmd_evaluate(const Words& words) {
   const std::string out = args.require("out");
   std::vector<std::string> dirs = args.all("generated");
   if (dirs.empty()) throw UsageError("evaluate: give at least one --generated DIR");
-  eval::Report report = eval::evaluate(config, dirs, args.all("length-unit"));
+  eval::Report report = eval::evaluate(config, dirs, args.all("length-unit"), args.has("genea"));
   eval::write_report(out, report);
   std::fputs(report.markdown.substr(0, report.markdown.find("\nValues")).c_str(), stdout);
   log::info("wrote {}/metrics.json and {}/metrics.md", out, out);

@@ -239,6 +239,10 @@ struct EvalConfig {
   int64_t seed = 0;                // the bootstrap's seed
   double contact_height_m = 0.05;  // foot skating: contact below this above the clip's lowest
   double contact_speed_mps = 0.5;  // and vertical speed below this
+  // `evaluate --genea` (eval/genea.h): the histograms' bin width (cm/s, cm/s²; GENEA's
+  // published tables use 0.05) and last edge.
+  double genea_bin_width = 0.05;
+  double genea_bin_max = 49;
 };
 
 struct Config {

@@ -179,6 +179,8 @@ void visit(FieldVisitor& v, EvalConfig& c) {
   v.field("seed", c.seed);
   v.field("contact_height_m", c.contact_height_m, positive());
   v.field("contact_speed_mps", c.contact_speed_mps, positive());
+  v.field("genea_bin_width", c.genea_bin_width, positive());
+  v.field("genea_bin_max", c.genea_bin_max, positive());
 }
 
 template <typename Section>

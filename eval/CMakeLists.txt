@@ -5,6 +5,7 @@ add_library(sa_eval
   evaluate.cpp
   fgd.cpp
   frechet.cpp
+  genea.cpp
   interaction.cpp
   judge.cpp
   metrics.cpp

@@ -27,6 +27,7 @@
 #include "eval/constraint_errors.h"
 #include "eval/fgd.h"
 #include "eval/frechet.h"
+#include "eval/genea.h"
 #include "eval/interaction.h"
 #include "eval/intervals.h"
 #include "eval/metric_names.h"
@@ -280,11 +281,11 @@ Targets read_targets(const std::vector<std::string>& dirs, const std::vector<Ses
   return t;
 }
 
-// A generated person's motion as the store holds it: in metres (`unit`, or read from its bones
-// against the store's), at the store's frame rate, folded to the features' rig. The unit read
-// is logged as `dir`'s when `log_dir` is given.
-Motion read_generated(const Scoring& sc, const std::string& path, const std::string& unit,
-                      const std::string* log_dir) {
+// A generated person's file in metres (`unit`, or read from its bones against the store's) at
+// its own rate; the unit read is logged as `dir`'s when `log_dir` is given.
+// The file as read, in metres at its own rate (GENEA's figures start from it).
+Motion read_generated_file(const Scoring& sc, const std::string& path, const std::string& unit,
+                           const std::string* log_dir) {
   Motion m = bvh_to_motion(read_bvh(path));
   check_same_skeleton(m.skeleton, path, sc.rig.source, sc.config.data.store, false);
   double scale = 1.0;
@@ -297,6 +298,12 @@ Motion read_generated(const Scoring& sc, const std::string& path, const std::str
     scale = metres_per_length_unit(unit);
   }
   if (scale != 1.0) scale_motion(m, scale);
+  return m;
+}
+
+// A generated person's motion as the store holds it: read_generated_file's, at the store's
+// frame rate, folded to the features' rig.
+Motion stored_form(const Scoring& sc, Motion m) {
   if (std::abs(m.fps - sc.fps) > 1e-9) m = resample(m, sc.fps);
   return fold_motion(m, sc.rig);
 }
@@ -306,7 +313,8 @@ Motion read_generated(const Scoring& sc, const std::string& path, const std::str
 nlohmann::json system_row(const Scoring& sc, const std::string& dir, const std::string& unit,
                           const std::vector<Session>& sessions, const Reference& ref,
                           const nlohmann::json& real, const std::vector<SessionTargets>* targets,
-                          const std::string& targets_from, Progress& progress) {
+                          const std::string& targets_from, Progress& progress,
+                          std::vector<GeneaSequence>* genea) {
   const EvalConfig& ec = sc.config.eval;
   ConstraintErrors errors;
   std::vector<Clip> clips;
@@ -316,8 +324,10 @@ nlohmann::json system_row(const Scoring& sc, const std::string& dir, const std::
     Motion g[2];
     for (int p = 0; p < 2; ++p) {
       const bool first = &s == &sessions.front() && (p == 0 || !s.has[0]);
-      if (s.has[p])
-        g[p] = read_generated(sc, generated_bvh(dir, s.id, p), unit, first ? &dir : nullptr);
+      if (!s.has[p]) continue;
+      g[p] = read_generated_file(sc, generated_bvh(dir, s.id, p), unit, first ? &dir : nullptr);
+      if (genea) genea->push_back(genea_sequence(g[p]));
+      g[p] = stored_form(sc, std::move(g[p]));
     }
     const bool pair = s.has[0] && s.has[1];
     if (targets && pair)
@@ -378,10 +388,77 @@ nlohmann::json parameters_of(const Scoring& sc) {
           {"seed", ec.seed}};
 }
 
+// The real motion as GENEA reads it: each test file whole, in metres, at its own rate.
+std::vector<GeneaSequence> real_genea_sequences(const Manifest& manifest,
+                                                const std::vector<const SessionEntry*>& entries) {
+  std::vector<GeneaSequence> out;
+  for (const SessionEntry* e : entries) {
+    for (const PersonEntry& p : e->people) {
+      if (p.bvh.empty()) continue;
+      Motion m = bvh_to_motion(read_bvh(p.bvh));
+      scale_motion(m, manifest.metres_per_unit());
+      out.push_back(genea_sequence(m));
+    }
+  }
+  return out;
+}
+
+// metrics.json's "genea": each system's figures (eval/genea.h), the Hellinger distances of its
+// histograms to the real row's (the first).
+nlohmann::json genea_section(const Scoring& sc, const nlohmann::json& systems,
+                             const std::vector<std::vector<GeneaSequence>>& sequences) {
+  GeneaOptions o;
+  o.bin_width = sc.config.eval.genea_bin_width;
+  o.bin_max = sc.config.eval.genea_bin_max;
+  const std::vector<int> hips = genea_fixed_hips(sc.rig.source);
+  std::vector<std::string> hip_names;
+  for (int j : hips) hip_names.push_back(sc.rig.source.names[j]);
+  nlohmann::json out = {{"parameters",
+                         {{"fps", 30},
+                          {"unit", "cm"},
+                          {"bin_width", o.bin_width},
+                          {"bin_max", o.bin_max},
+                          {"histograms_leave_out", hip_names}}},
+                        {"systems", nlohmann::json::array()}};
+  nlohmann::json real;
+  for (size_t d = 0; d < sequences.size(); ++d) {
+    nlohmann::json f = genea_figures(sequences[d], hips, o);
+    if (d == 0) {
+      real = f;
+      // What two real samples score: the files of even index against those of odd index.
+      std::vector<GeneaSequence> half[2];
+      for (size_t i = 0; i < sequences[0].size(); ++i) half[i % 2].push_back(sequences[0][i]);
+      for (int order : {1, 2}) {
+        const std::string key =
+            std::string("split_half_hellinger_") + (order == 1 ? "velocity" : "acceleration");
+        f[key] = half[1].empty()
+                     ? nlohmann::json()
+                     : nlohmann::json(hellinger_distance(genea_histogram(half[0], order, hips, o),
+                                                         genea_histogram(half[1], order, hips, o)));
+      }
+    }
+    for (const char* h : {"velocity", "acceleration"}) {
+      const std::string key = std::string(h) + "_histogram";
+      const auto mine = f[key].get<std::vector<double>>();
+      const auto theirs = real[key].get<std::vector<double>>();
+      // No value within the bins (all past the last edge): no distribution to compare.
+      auto none = [](const std::vector<double>& v) {
+        return std::all_of(v.begin(), v.end(), [](double c) { return c == 0; });
+      };
+      f[std::string("hellinger_") + h] = none(mine) || none(theirs)
+                                             ? nlohmann::json()
+                                             : nlohmann::json(hellinger_distance(mine, theirs));
+    }
+    f["name"] = systems[d]["name"];
+    out["systems"].push_back(f);
+  }
+  return out;
+}
+
 }  // namespace
 
 Report evaluate(const Config& config, const std::vector<std::string>& generated_dirs,
-                const std::vector<std::string>& length_units) {
+                const std::vector<std::string>& length_units, bool genea) {
   check_length_units(generated_dirs, length_units);
   if (config.data.manifest.empty())
     throw ConfigError(config.source_file + ": data.manifest: required for evaluate");
@@ -415,14 +492,18 @@ Report evaluate(const Config& config, const std::vector<std::string>& generated_
   j["systems"].push_back(r);
   // The undirected generator is scored against the first directed folder's targets.
   const Targets targets = read_targets(generated_dirs, sessions, sc.fps);
+  std::vector<std::vector<GeneaSequence>> genea_sequences(genea ? generated_dirs.size() + 1 : 0);
+  if (genea) genea_sequences[0] = real_genea_sequences(manifest, entries);
   for (size_t d = 0; d < generated_dirs.size(); ++d) {
     const int from = targets.own(d) ? static_cast<int>(d) : targets.first;
     const std::string unit =
         length_units.empty() ? "auto" : length_units[length_units.size() == 1 ? 0 : d];
     j["systems"].push_back(system_row(sc, generated_dirs[d], unit, sessions, ref, r,
                                       from >= 0 ? &targets.of[from] : nullptr,
-                                      from >= 0 ? generated_dirs[from] : "", progress));
+                                      from >= 0 ? generated_dirs[from] : "", progress,
+                                      genea ? &genea_sequences[d + 1] : nullptr));
   }
+  if (genea) j["genea"] = genea_section(sc, j["systems"], genea_sequences);
   std::vector<std::string> ids;
   for (const Session& s : sessions) ids.push_back(s.id);
   j["sessions"] = ids;

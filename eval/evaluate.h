@@ -26,8 +26,10 @@ struct Report {
 // (the unit whose scale makes the files' bone lengths the store's, logged). Each folder's BVH
 // are read in that unit at their own frame rate, on the store's hierarchy (InputError naming
 // the file and the store otherwise).
+// `genea`: also GENEA's numerical evaluation (eval/genea.h) of the test files and each
+// folder's, as metrics.json's "genea" and a table in metrics.md.
 Report evaluate(const Config& config, const std::vector<std::string>& generated_dirs,
-                const std::vector<std::string>& length_units = {});
+                const std::vector<std::string>& length_units = {}, bool genea = false);
 
 // Metres per unit of a length unit name (m, cm, mm, inch); InputError for anything else.
 double metres_per_length_unit(const std::string& unit);

@@ -1,6 +1,7 @@
 #include "eval/metrics_markdown.h"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "eval/interaction.h"
 #include "eval/metric_names.h"
@@ -66,6 +67,42 @@ std::string breakdown_markdown(const nlohmann::json& metrics) {
   return md + "\n";
 }
 
+// GENEA's numerical evaluation (eval/genea.h), when evaluate ran with --genea.
+std::string genea_markdown(const nlohmann::json& metrics) {
+  if (!metrics.contains("genea")) return "";
+  const auto& g = metrics["genea"];
+  const auto& p = g["parameters"];
+  std::string md = fmt::format(
+      "## GENEA's numerical evaluation\n\nAs the genea_numerical_evaluations scripts compute "
+      "it (eval/README.md): joint positions in cm at 30 fps, one sequence per file; average "
+      "acceleration and jerk as mean ± standard deviation over sequences; histograms of the "
+      "velocity and acceleration norms in bins of {} up to {} (the fixed hips, {}, left out) "
+      "and their Hellinger distance to the real motion's (for the real row: its files of even "
+      "index against those of odd index, what two real samples score).\n\n| system | sequences | "
+      "acceleration cm/s² | jerk cm/s³ | Hellinger velocity | Hellinger acceleration | past "
+      "the last bin (velocity, acceleration) |\n| --- | --- | --- | --- | --- | --- | --- |\n",
+      p["bin_width"].get<double>(), p["bin_max"].get<double>(),
+      fmt::join(p["histograms_leave_out"].get<std::vector<std::string>>(), ", "));
+  auto distance = [](const nlohmann::json& s, const std::string& h) {
+    const std::string split = "split_half_hellinger_" + h;
+    if (s.contains(split))
+      return s[split].is_number() ? fmt::format("(split-half {:.4f})", s[split].get<double>())
+                                  : std::string("–");
+    const auto& v = s["hellinger_" + h];
+    return v.is_number() ? fmt::format("{:.4f}", v.get<double>()) : std::string("–");
+  };
+  for (const auto& s : g["systems"])
+    md += fmt::format(
+        "| {} | {} | {:.2f} ± {:.2f} | {:.1f} ± {:.1f} | {} | {} | {:.1f}%, "
+        "{:.1f}% |\n",
+        s["name"].get<std::string>(), s["sequences"].get<int>(),
+        s["acceleration"]["mean"].get<double>(), s["acceleration"]["std"].get<double>(),
+        s["jerk"]["mean"].get<double>(), s["jerk"]["std"].get<double>(), distance(s, "velocity"),
+        distance(s, "acceleration"), 100 * s["beyond_last_bin"]["velocity"].get<double>(),
+        100 * s["beyond_last_bin"]["acceleration"].get<double>());
+  return md + "\n";
+}
+
 }  // namespace
 
 std::string metrics_markdown(const nlohmann::json& metrics) {
@@ -107,6 +144,7 @@ std::string metrics_markdown(const nlohmann::json& metrics) {
       "system's ratio to real.\n\n";
   md += breakdown_markdown(metrics);
   md += interaction_markdown(metrics);
+  md += genea_markdown(metrics);
   md += "## Parameters\n\n";
   for (const auto& [k, v] : metrics["parameters"].items())
     md += fmt::format("- `{}`: {}\n", k, v.dump());

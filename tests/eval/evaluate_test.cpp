@@ -1,6 +1,7 @@
 // train-fgd and evaluate end to end on a small dataset: copies of the real test sessions
 // score near the real row; perturbed copies score worse, FGD and FDD growing with the
 // perturbation.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -131,6 +132,113 @@ TEST(Evaluate, RanksPerturbedSystemsAndWritesReports) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   auto wrong = nlohmann::json::parse(test::read_text(dir / "r3/metrics.json"));
   EXPECT_GT(wrong["systems"][1]["fgd"]["value"].get<double>(), 10 * fgd_last);
+  // GENEA's numerical evaluation (eval/genea.h) beside it: a byte-for-byte copy of the real
+  // files, the noisier copies, and motion whose figures are known in closed form.
+  const std::string id = j["sessions"][0].get<std::string>();
+  for (const char* p : {"a", "b"}) {
+    std::filesystem::create_directories(dir / ("copy/" + id));
+    std::filesystem::copy_file(dir / ("data/" + id + "_" + p + ".bvh"),
+                               dir / ("copy/" + id + "/person_" + p + ".bvh"));
+  }
+  // On the dataset's skeleton (cm, 60 fps), every rotation zero, so every joint moves as the
+  // root: A's root x = k f² cm (f the frame), at 30 fps (every other frame) a second difference of
+  // 8k cm a frame, a constant 8k × 30² cm/s², and no jerk; B's root on a circle of R = 10 cm at 1
+  // Hz across the y-z plane, whose 2nd and 3rd differences at 30 fps have the norms 4R sin²(π/30)
+  // and 8R sin³(π/30) on every frame.
+  const std::string real_a = test::read_text(dir / ("data/" + id + "_a.bvh"));
+  const Bvh shape = read_bvh(dir / ("data/" + id + "_a.bvh"));
+  const std::string hierarchy = real_a.substr(0, real_a.find("MOTION"));
+  // k with ten decimals: k f² is written exactly, and no velocity falls on a bin edge.
+  const double R = 10, w = 2 * M_PI, k = 0.0123456789, acc_a = 8 * k * 900;
+  for (const char* p : {"a", "b"}) {
+    std::string text = hierarchy + fmt::format("MOTION\nFrames: {}\nFrame Time: {:.10f}\n",
+                                               shape.frames, 1.0 / 60);
+    for (int f = 0; f < shape.frames; ++f) {
+      const double t = f / 60.0;
+      text += p[0] == 'a' ? fmt::format("{:.10f} 100 0", k * f * f)
+                          : fmt::format("0 {:.10f} {:.10f}", 100 + R * std::cos(w * t),
+                                        R * std::sin(w * t));
+      for (int c = 3; c < shape.channel_count; ++c) text += " 0";
+      text += "\n";
+    }
+    test::write_text(dir / ("hand/" + id + "/person_" + p + ".bvh"), text);
+  }
+  r = test::run_shell(test::cli() + " evaluate --genea --config " + cfg + " --generated " +
+                      (dir / "copy") + " --generated " + (dir / "sys1") + " --generated " +
+                      (dir / "sys2") + " --generated " + (dir / "hand") + " --out " +
+                      (dir / "genea"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  auto g = nlohmann::json::parse(test::read_text(dir / "genea/metrics.json"))["genea"];
+  ASSERT_EQ(g["systems"].size(), 5u);
+  for (const auto& sys : g["systems"])
+    std::printf("GENEA %s: Hellinger velocity %s, acceleration %s\n",
+                sys["name"].get<std::string>().c_str(), sys["hellinger_velocity"].dump().c_str(),
+                sys["hellinger_acceleration"].dump().c_str());
+  EXPECT_EQ(g["parameters"]["histograms_leave_out"], nlohmann::json({"Hips"}));
+  const auto& real_g = g["systems"][0];
+  const auto& copy_g = g["systems"][1];
+  EXPECT_EQ(copy_g["acceleration"], real_g["acceleration"]);
+  EXPECT_EQ(copy_g["jerk"], real_g["jerk"]);
+  EXPECT_LT(copy_g["hellinger_velocity"].get<double>(), 1e-7);
+  EXPECT_LT(copy_g["hellinger_acceleration"].get<double>(), 1e-7);
+  // 3° of noise, then 10° (whose accelerations all lie past GENEA's last edge of 49 cm/s²).
+  for (const char* h : {"hellinger_velocity", "hellinger_acceleration"})
+    EXPECT_GT(g["systems"][2][h].get<double>(), 1e-3) << h;
+  EXPECT_GT(g["systems"][3]["hellinger_velocity"].get<double>(),
+            g["systems"][2]["hellinger_velocity"].get<double>());
+  EXPECT_TRUE(g["systems"][3]["hellinger_acceleration"].is_null());
+  EXPECT_DOUBLE_EQ(g["systems"][3]["beyond_last_bin"]["acceleration"].get<double>(), 1.0);
+  const double s = std::sin(M_PI / 30), acc_b = 900 * 4 * R * s * s,
+               jerk_b = 27000 * 8 * R * s * s * s;
+  const auto& hand = g["systems"][4];
+  EXPECT_EQ(hand["sequences"], 2);
+  EXPECT_NEAR(hand["acceleration"]["per_sequence"][0].get<double>(), acc_a, acc_a * 1e-6);
+  EXPECT_NEAR(hand["acceleration"]["per_sequence"][1].get<double>(), acc_b, acc_b * 1e-6);
+  EXPECT_NEAR(hand["jerk"]["per_sequence"][0].get<double>(), 0, 1e-6);
+  EXPECT_NEAR(hand["jerk"]["per_sequence"][1].get<double>(), jerk_b, jerk_b * 1e-6);
+  EXPECT_NEAR(hand["acceleration"]["mean"].get<double>(), (acc_a + acc_b) / 2, acc_b * 1e-6);
+  EXPECT_NEAR(hand["acceleration"]["std"].get<double>(), std::abs(acc_a - acc_b) / 2, acc_b * 1e-6);
+  // Every acceleration is past the last edge (49 cm/s²): no histogram to compare.
+  EXPECT_TRUE(hand["hellinger_acceleration"].is_null());
+  EXPECT_NEAR(hand["jerk"]["mean"].get<double>(), jerk_b / 2, jerk_b * 1e-6);
+  EXPECT_NEAR(hand["jerk"]["std"].get<double>(), jerk_b / 2, jerk_b * 1e-6);
+  std::printf("GENEA hand system: acceleration %.6f (closed form %.6f), jerk %.6f (%.6f)\n",
+              hand["acceleration"]["per_sequence"][1].get<double>(), acc_b,
+              hand["jerk"]["per_sequence"][1].get<double>(), jerk_b);
+  EXPECT_NE(test::read_text(dir / "genea/metrics.md").find("## GENEA's numerical evaluation"),
+            std::string::npos);
+  // The same figures from GENEA's definitions written again in NumPy on an independent reading
+  // of the files (tests/eval/genea_reference.py): the real files, the noisy copy, the hand-made.
+  if (test::run_shell("/usr/bin/python3 -c 'import numpy'").exit_code == 0) {
+    auto files = [&](const std::string& a, const std::string& b) { return a + "," + b; };
+    const std::string real_files =
+        files(dir / ("data/" + id + "_a.bvh"), dir / ("data/" + id + "_b.bvh"));
+    r = test::run_shell(
+        "/usr/bin/python3 " + std::string(SA_SOURCE_DIR) +
+        "/tests/eval/genea_reference.py --unit-m 0.01 --skip 1 --width 0.05 real:" + real_files +
+        " sys1:" +
+        files(dir / ("sys1/" + id + "/person_a.bvh"), dir / ("sys1/" + id + "/person_b.bvh")) +
+        " hand:" +
+        files(dir / ("hand/" + id + "/person_a.bvh"), dir / ("hand/" + id + "/person_b.bvh")));
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    const auto ref = nlohmann::json::parse(r.output.substr(r.output.find('[')));
+    const int mine[] = {0, 2, 4};
+    for (int k = 0; k < 3; ++k) {
+      const auto &a = ref[k], &b = g["systems"][mine[k]];
+      for (const char* m : {"acceleration", "jerk"})
+        for (const char* f : {"mean", "std"})
+          EXPECT_NEAR(a[m][f].get<double>(), b[m][f].get<double>(),
+                      1e-9 * std::max(1.0, std::abs(a[m][f].get<double>())))
+              << a["name"] << " " << m << " " << f;
+      for (const char* h : {"hellinger_velocity", "hellinger_acceleration"}) {
+        EXPECT_EQ(a[h].is_null(), b[h].is_null()) << a["name"] << " " << h;
+        if (!a[h].is_null())
+          EXPECT_NEAR(a[h].get<double>(), b[h].get<double>(), 1e-9) << a["name"] << " " << h;
+      }
+    }
+  } else {
+    std::printf("no numpy for /usr/bin/python3: the GENEA reference comparison did not run\n");
+  }
   // Units that do not name one, or do not match the folders, are one line.
   for (const char* bad : {" --length-unit furlong", " --length-unit cm --length-unit m"}) {
     r = test::run_shell(test::cli() + " evaluate --config " + cfg + " --generated " +

@@ -1,4 +1,4 @@
-// Known answers for the Fréchet distance and the per-clip metrics.
+// Known answers for the Fréchet distance, the per-clip metrics and GENEA's pieces.
 #include "eval/metrics.h"
 
 #include <gtest/gtest.h>
@@ -7,10 +7,12 @@
 #include <Eigen/Geometry>
 
 #include <cmath>
+#include <numeric>
 #include <random>
 
 #include "data/motion/joint_sets.h"
 #include "eval/frechet.h"
+#include "eval/genea.h"
 #include "tests/data/motion/motion_fixtures.h"
 
 namespace sa::eval {
@@ -220,6 +222,44 @@ TEST(Kinematics, AccelerationAndJerkOfKnownTrajectories) {
   Positions still = Positions::Constant(10, 6, 0.3);
   EXPECT_EQ(mean_acceleration(still, fps), 0);
   EXPECT_EQ(mean_jerk(quad.topRows(3), fps), 0);
+}
+
+}  // namespace
+}  // namespace sa::eval
+
+namespace sa::eval {
+namespace {
+
+// GENEA's pieces on known answers (eval/genea.h); the whole path is Evaluate.RanksPerturbed...
+TEST(Genea, HistogramEdgesHellingerAndTheFixedHips) {
+  // One sequence, joint 0 left out, joint 1 moving 0.5, then 2, then 1.6167 cm a frame: 15, 60
+  // (past the last edge, 49) and 48.5 cm/s at 30 fps.
+  GeneaSequence s;
+  s.frames = 4, s.joints = 2;
+  const double x[] = {0, 0.5, 2.5, 2.5 + 48.5 / 30};
+  for (int f = 0; f < 4; ++f) {
+    s.positions.push_back(Eigen::Vector3d(100.0 * f, 0, 0));  // joint 0: 3000 cm/s, skipped
+    s.positions.push_back(Eigen::Vector3d(x[f], 0, 0));
+  }
+  GeneaOptions o;
+  o.bin_width = 1, o.bin_max = 49;
+  int64_t beyond = -1;
+  const std::vector<double> h = genea_histogram({s}, 1, {0}, o, &beyond);
+  ASSERT_EQ(h.size(), 49u);
+  EXPECT_EQ(h[15], 1);  // 15 sits on an edge: the bin it opens
+  EXPECT_EQ(h[48], 1);
+  EXPECT_EQ(beyond, 1);
+  EXPECT_EQ(std::accumulate(h.begin(), h.end(), 0.0), 2);
+  // The averages: joint 0's second difference 0, joint 1's |1.5| and |48.5/30 - 2| cm a frame.
+  EXPECT_NEAR(genea_average(s, 2), (0 + (1.5 + std::abs(48.5 / 30 - 2)) / 2 * 900) / 2, 1e-9);
+  EXPECT_DOUBLE_EQ(hellinger_distance({1, 1}, {2, 2}), 0);
+  EXPECT_DOUBLE_EQ(hellinger_distance({1, 0}, {0, 1}), 1);
+  EXPECT_NEAR(hellinger_distance({1, 3}, {3, 1}), std::sqrt(1 - 2 * std::sqrt(0.75 * 0.25)), 1e-12);
+  // The Talking With Hands rig's root chain body_world -> b_root branches into spine and legs.
+  Skeleton twh;
+  twh.names = {"body_world", "b_root", "b_spine0", "b_l_upleg", "b_r_upleg"};
+  twh.parents = {-1, 0, 1, 1, 1};
+  EXPECT_EQ(genea_fixed_hips(twh), std::vector<int>({0, 1}));
 }
 
 }  // namespace

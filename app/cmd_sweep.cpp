@@ -6,6 +6,7 @@
 #include "core/config.h"
 #include "core/errors.h"
 #include "experiments/html_report.h"
+#include "experiments/runs_report.h"
 #include "experiments/sweep.h"
 
 namespace sa::app {
@@ -54,14 +55,26 @@ int cmd_report(const Words& words) {
              {"transcript", true, false, "the conversation's word-level transcript"},
              {"title", true, false, "the page title"},
              {"glb", true, false, "a .glb the 3D viewer shows instead of the generated BVH pair"},
+             {"runs", true, true,
+              "training run folders to compare instead (their curves on one figure, their final "
+              "figures and differing config keys in a table)"},
              {"out", true, false, "the HTML file to write"}},
             {}, "report");
   if (args.help()) {
     std::fputs(
-        ("Writes a one-page HTML report: video, director timeline, metrics, training curve.\n" +
+        ("Writes a one-page HTML report: video, director timeline, metrics, training curve; or,\n"
+         "with --runs, several training runs side by side.\n" +
          args.usage())
             .c_str(),
         stdout);
+    return 0;
+  }
+  if (args.has("runs")) {
+    const std::string out = args.require("out");
+    const std::string table =
+        exp::write_runs_report(out, args.all("runs"), args.get("title", "Training runs"));
+    std::fputs(table.c_str(), stdout);
+    std::printf("report: %s\n", out.c_str());
     return 0;
   }
   exp::HtmlReportInputs in;

@@ -3,6 +3,7 @@ add_library(sa_experiments
   html_report.cpp
   html_tables.cpp
   report.cpp
+  runs_report.cpp
   sweep.cpp
   viewer_motion.cpp)
 target_link_libraries(sa_experiments PUBLIC sa_core sa_data nlohmann_json::nlohmann_json

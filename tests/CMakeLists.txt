@@ -96,6 +96,7 @@ sa_use_torch_pch(test_eval)
 
 sa_add_test_suite(test_experiments
   SOURCES experiments/sweep_test.cpp experiments/viewer_motion_test.cpp
+          experiments/runs_report_test.cpp
   LIBS sa_train sa_eval sa_experiments)
 sa_use_torch_pch(test_experiments)
 

@@ -11,6 +11,7 @@ add_library(sa_app
   cmd_direct.cpp
   cmd_eval.cpp
   cmd_export.cpp
+  cmd_stream.cpp
   cmd_sweep.cpp
   cmd_generate.cpp
   cmd_retarget.cpp

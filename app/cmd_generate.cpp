@@ -206,22 +206,8 @@ int cmd_generate(const Words& words) {
   Config config = config_from_args(args);
   apply_runtime(config.runtime);
   const std::string out = args.require("out");
-  std::string checkpoint = args.get("checkpoint", config.infer.checkpoint);
-  if (checkpoint.empty()) checkpoint = run_dir(config) + "/checkpoints/last.pt";
-  if (!std::filesystem::is_regular_file(checkpoint)) {
-    throw InputError(
-        fmt::format("{}: no trained checkpoint; run 'socialagent train --config {}' first",
-                    checkpoint, config.source_file));
-  }
-  uint64_t seed = static_cast<uint64_t>(config.runtime.seed);
-  if (args.has("seed")) {
-    char* end = nullptr;
-    const std::string text = args.get("seed");  // strtoull's `end` points into it
-    seed = std::strtoull(text.c_str(), &end, 10);
-    if (*end != '\0')
-      throw UsageError("generate: --seed: expected a non-negative integer, got '" +
-                       args.get("seed") + "'");
-  }
+  const std::string checkpoint = trained_checkpoint(args, config);
+  const uint64_t seed = seed_option(args, config, "generate");
   const bool no_agent = args.has("no-agent") || !config.agent.enabled;
   const double duration_s = args.has("duration") ? seconds_option(args, "duration", "generate") : 0;
   if (args.has("trim") && args.has("duration"))

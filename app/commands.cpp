@@ -18,6 +18,8 @@ const std::vector<Command>& commands() {
       {"direct", "run the Social Agent director over a conversation (a signals file)", cmd_direct},
       {"generate", "generate both people's motion for a conversation (BVH, signals, video)",
        cmd_generate},
+      {"stream", "both people's motion as their audio arrives (JSON lines; BVH at the end)",
+       cmd_stream},
       {"train-fgd", "train the FGD feature extractor on the store's real clips", cmd_train_fgd},
       {"evaluate", "metrics of generated conversations against the test split (metrics.json/md)",
        cmd_evaluate},

@@ -27,6 +27,7 @@ int cmd_constraints(const Words& args);
 int cmd_judge(const Words& args);
 int cmd_sweep(const Words& args);
 int cmd_report(const Words& args);
+int cmd_stream(const Words& args);
 int cmd_audio(const Words& args);
 int cmd_bvh(const Words& args);
 int cmd_retarget(const Words& args);

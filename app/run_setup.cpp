@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 
 #include "core/errors.h"
 #include "core/log.h"
@@ -44,6 +45,27 @@ AudioTrack audio_track_option(const Args& args, const std::string& who, bool req
         fmt::format("--{}: expected a channel number (0 = the first), got '{}'", channel, text));
   t.channel = static_cast<int>(c);
   return t;
+}
+
+std::string trained_checkpoint(const Args& args, const Config& config) {
+  std::string checkpoint = args.get("checkpoint", config.infer.checkpoint);
+  if (checkpoint.empty()) checkpoint = run_dir(config) + "/checkpoints/last.pt";
+  if (!std::filesystem::is_regular_file(checkpoint))
+    throw InputError(
+        fmt::format("{}: no trained checkpoint; run 'socialagent train --config {}' first",
+                    checkpoint, config.source_file));
+  return checkpoint;
+}
+
+uint64_t seed_option(const Args& args, const Config& config, const std::string& command) {
+  if (!args.has("seed")) return static_cast<uint64_t>(config.runtime.seed);
+  const std::string text = args.get("seed");  // strtoull's `end` points into it
+  char* end = nullptr;
+  const uint64_t seed = std::strtoull(text.c_str(), &end, 10);
+  if (text.empty() || *end != '\0' || text[0] == '-')
+    throw UsageError(
+        fmt::format("{}: --seed: expected a non-negative integer, got '{}'", command, text));
+  return seed;
 }
 
 double seconds_option(const Args& args, const std::string& name, const std::string& command) {

@@ -32,6 +32,13 @@ AudioTrack audio_track_option(const Args& args, const std::string& who, bool req
 // --<name> as seconds > 0; a UsageError naming `command`, the option and the text otherwise.
 double seconds_option(const Args& args, const std::string& name, const std::string& command);
 
+// --checkpoint, else infer.checkpoint, else <run.dir>/checkpoints/last.pt; an InputError saying
+// to train first when the file is not there.
+std::string trained_checkpoint(const Args& args, const Config& config);
+
+// --seed as a non-negative integer (else runtime.seed); a UsageError naming `command` otherwise.
+uint64_t seed_option(const Args& args, const Config& config, const std::string& command);
+
 // The command line as one string, for provenance.
 std::string join_command(const std::string& command, const Words& words);
 

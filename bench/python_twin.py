@@ -6,7 +6,11 @@ epsilon loss) of the small configuration at batch 16 and the paper's at batch 2,
 "faster than the same model in Python" (scripts/bench.sh --python runs both, one after the
 other). Needs Python's torch (Debian: /usr/bin/python3 with python3-torch).
 
-    /usr/bin/python3 bench/python_twin.py [--threads N] [--min-time S] [--json]
+Two ways to write the attention: `--attention matmul` (default) spells it out (q k^T, softmax,
+times v), as the C++ model computes it; `--attention mha` uses nn.MultiheadAttention, as most
+PyTorch users write it (in eval without grad it takes PyTorch's fused inference path).
+
+    /usr/bin/python3 bench/python_twin.py [--threads N] [--min-time S] [--attention A] [--json]
 """
 import argparse
 import json
@@ -37,12 +41,16 @@ def zero(linear):
 class Block(nn.Module):
     """AdaLN-Zero transformer block (model/adaln_block.cpp)."""
 
-    def __init__(self, hidden, heads, ff_mult):
+    def __init__(self, hidden, heads, ff_mult, attention="matmul"):
         super().__init__()
         self.heads = heads
         self.norm1, self.norm2 = layer_norm(hidden), layer_norm(hidden)
-        self.qkv = nn.Linear(hidden, 3 * hidden)
-        self.attn_out = nn.Linear(hidden, hidden)
+        if attention == "mha":  # the same projections: in_proj [3h, h] and out_proj [h, h]
+            self.mha = nn.MultiheadAttention(hidden, heads, batch_first=True)
+        else:
+            self.mha = None
+            self.qkv = nn.Linear(hidden, 3 * hidden)
+            self.attn_out = nn.Linear(hidden, hidden)
         self.ff_in = nn.Linear(hidden, ff_mult * hidden)
         self.ff_out = nn.Linear(ff_mult * hidden, hidden)
         self.modulation = zero(nn.Linear(hidden, 6 * hidden))
@@ -50,10 +58,13 @@ class Block(nn.Module):
     def forward(self, x, c):
         shift1, scale1, gate1, shift2, scale2, gate2 = self.modulation(c).chunk(6, -1)
         b, k, h = x.shape
-        qkv = self.qkv(self.norm1(x) * (1 + scale1) + shift1)
-        q, key, v = qkv.view(b, k, 3, self.heads, h // self.heads).permute(2, 0, 3, 1, 4)
-        att = torch.softmax(q @ key.transpose(-1, -2) / math.sqrt(h // self.heads), -1)
-        y = x + gate1 * self.attn_out((att @ v).transpose(1, 2).reshape(b, k, h))
+        m = self.norm1(x) * (1 + scale1) + shift1
+        if self.mha is not None:
+            y = x + gate1 * self.mha(m, m, m, need_weights=False)[0]
+        else:
+            q, key, v = self.qkv(m).view(b, k, 3, self.heads, h // self.heads).permute(2, 0, 3, 1, 4)
+            att = torch.softmax(q @ key.transpose(-1, -2) / math.sqrt(h // self.heads), -1)
+            y = x + gate1 * self.attn_out((att @ v).transpose(1, 2).reshape(b, k, h))
         f = self.ff_out(F.gelu(self.ff_in(self.norm2(y) * (1 + scale2) + shift2),
                                approximate="tanh"))
         return y + gate2 * f
@@ -84,13 +95,14 @@ class Condition(nn.Module):
 class Denoiser(nn.Module):
     """Temporal CNN (two Conv1d, kernel 3), AdaLN-Zero blocks, zero-initialised output."""
 
-    def __init__(self, hidden, blocks, heads, ff_mult):
+    def __init__(self, hidden, blocks, heads, ff_mult, attention="matmul"):
         super().__init__()
         self.cnn1 = nn.Conv1d(MOTION_DIM, hidden, 3, padding=1)
         self.cnn2 = nn.Conv1d(hidden, hidden, 3, padding=1)
         self.position = nn.Parameter(torch.randn(FRAMES, hidden) * 0.02)
         self.condition = Condition(AUDIO_DIM, hidden)
-        self.blocks = nn.ModuleList(Block(hidden, heads, ff_mult) for _ in range(blocks))
+        self.blocks = nn.ModuleList(Block(hidden, heads, ff_mult, attention)
+                                    for _ in range(blocks))
         self.final_norm = layer_norm(hidden)
         self.final_modulation = zero(nn.Linear(hidden, 2 * hidden))
         self.final_out = zero(nn.Linear(hidden, MOTION_DIM))
@@ -116,9 +128,9 @@ def timed(step, min_time):
     return (time.perf_counter() - start) / n
 
 
-def measure(config, batch, min_time):
+def measure(config, batch, min_time, attention):
     torch.manual_seed(0)
-    model = Denoiser(**config)
+    model = Denoiser(**config, attention=attention)
     x0 = torch.randn(batch, FRAMES, MOTION_DIM)
     a, p = torch.randn(batch, FRAMES, AUDIO_DIM), torch.randn(batch, FRAMES, AUDIO_DIM)
     s = torch.zeros(batch, FRAMES, dtype=torch.long)
@@ -154,21 +166,25 @@ def main():
                         len(os.sched_getaffinity(0)))
     parser.add_argument("--min-time", type=float, default=2.0,
                         help="seconds per figure (paper size: 1.5 times as long)")
+    parser.add_argument("--attention", choices=["matmul", "mha"], default="matmul",
+                        help="spelled out (as the C++ model) or nn.MultiheadAttention")
     parser.add_argument("--json", action="store_true", help="one JSON object instead of a table")
     args = parser.parse_args()
     torch.set_num_threads(args.threads)
     rows = []
     for name, config, batch, min_time in (("small", SMALL, 16, args.min_time),
                                           ("paper", PAPER, 2, 1.5 * args.min_time)):
-        forward_s, step_s = measure(config, batch, min_time)
+        forward_s, step_s = measure(config, batch, min_time, args.attention)
         rows.append({"config": name, "batch": batch, "forward_ms": forward_s * 1e3,
                      "train_step_ms": step_s * 1e3})
     result = {"torch": torch.__version__, "threads": torch.get_num_threads(), "frames": FRAMES,
+              "attention": args.attention,
               "motion_dim": MOTION_DIM, "audio_dim": AUDIO_DIM, "rows": rows}
     if args.json:
         print(json.dumps(result))
         return
-    print(f"Python PyTorch {result['torch']}, {result['threads']} threads, {FRAMES} frames")
+    print(f"Python PyTorch {result['torch']}, {result['threads']} threads, {FRAMES} frames, "
+          f"attention {args.attention}")
     print(f"{'config':8} {'batch':>5} {'forward ms':>11} {'train step ms':>14}")
     for r in rows:
         print(f"{r['config']:8} {r['batch']:5d} {r['forward_ms']:11.1f} {r['train_step_ms']:14.1f}")

@@ -245,6 +245,14 @@ struct EvalConfig {
   double genea_bin_max = 49;
 };
 
+// `socialagent stream` (infer/live.h): the new frames per round, the longest hop it falls back
+// to when rounds fall behind, the audio before the window the features are computed over.
+struct StreamConfig {
+  double hop_s = 1.0;
+  double max_hop_s = 2.0;
+  double margin_s = 1.0;
+};
+
 struct Config {
   RunConfig run;
   RuntimeConfig runtime;
@@ -256,6 +264,7 @@ struct Config {
   InferConfig infer;
   AgentConfig agent;
   EvalConfig eval;
+  StreamConfig stream;
 
   std::string source_file;  // the top config file it was loaded from
 };

@@ -183,6 +183,12 @@ void visit(FieldVisitor& v, EvalConfig& c) {
   v.field("genea_bin_max", c.genea_bin_max, positive());
 }
 
+void visit(FieldVisitor& v, StreamConfig& c) {
+  v.field("hop_s", c.hop_s, positive());
+  v.field("max_hop_s", c.max_hop_s, positive());
+  v.field("margin_s", c.margin_s, at_least(0));
+}
+
 template <typename Section>
 void section(FieldVisitor& v, const char* key, Section& s) {
   v.section(key, [&s](FieldVisitor& inner) { visit(inner, s); });
@@ -201,6 +207,7 @@ void visit_config(FieldVisitor& v, Config& config) {
   section(v, "infer", config.infer);
   section(v, "agent", config.agent);
   section(v, "eval", config.eval);
+  section(v, "stream", config.stream);
 }
 
 void validate_config(const Config& c) {

@@ -92,6 +92,7 @@ std::string training_key(Config c) {
   c.infer = InferConfig{};
   c.agent = AgentConfig{};
   c.eval = EvalConfig{};
+  c.stream = StreamConfig{};
   return sha256_hex(dump_config(c)).substr(0, 16);
 }
 

@@ -1,5 +1,6 @@
 add_library(sa_infer
   dyad_generator.cpp
+  live.cpp
   round_constraints.cpp
   root_decode.cpp
   guidance.cpp

@@ -90,13 +90,15 @@ DyadGenerator::DyadGenerator(TrainedModel trained, const Config& config)
   model_->eval();
 }
 
-RoundGeometry DyadGenerator::round_geometry(int round, int start, const Placement initial[2],
-                                            const GeneratedDyad& out, int head_joint) const {
+RoundGeometry DyadGenerator::round_geometry(int round, const RoundSpan& span,
+                                            const Placement initial[2], const GeneratedDyad& out,
+                                            int head_joint) const {
   RoundGeometry g;
   g.round = round;
+  const int start = span.start;
   g.start = start;
   g.frames = meta_.store.clip_frames;
-  g.first_new = round == 0 ? 0 : g.frames - config_.infer.hop;
+  g.first_new = span.first_new;
   g.fps = meta_.store.fps;
   const int last = start + g.first_new - 1;  // the last known frame
   for (int p = 0; p < 2; ++p) {
@@ -208,83 +210,104 @@ void DyadGenerator::append_new_frames(const at::Tensor& x0, const RoundGeometry&
   }
 }
 
-GeneratedDyad DyadGenerator::generate(const FeatureMatrix& audio_a, const FeatureMatrix& audio_b,
-                                      const SignalSet& given, uint64_t seed,
-                                      const RoundDirector& director, const StateTracks& tracks) {
-  SignalSet signals = given;  // the director's signals join round by round
+DyadRun DyadGenerator::begin(const SignalSet& given, uint64_t seed,
+                             const FeatureMatrix& audio_a) const {
   const InferConfig& ic = config_.infer;
-  const int K = meta_.store.clip_frames, hop = ic.hop, J = skeleton_.size(), D = meta_.motion_dim;
-  const double fps = meta_.store.fps;
-  const int64_t N = std::max(audio_a.rows(), audio_b.rows());
-  const int rounds = N <= K ? 1 : 1 + static_cast<int>((N - K + hop - 1) / hop);
-  const FeatureMatrix* audio[2] = {&audio_a, &audio_b};
-  const Eigen::RowVectorXf silence = quietest_frame(audio_a);
-  Guidance guidance(skeleton_, mean_, std_, forward_, ic, fps);
-  at::Generator gen = at::detail::createCPUGenerator(seed);
-
+  const int J = skeleton_.size(), D = meta_.motion_dim;
+  DyadRun run;
+  run.signals = given;  // the director's signals join round by round
+  run.silence = quietest_frame(audio_a);
+  run.guidance.emplace(skeleton_, mean_, std_, forward_, ic, meta_.store.fps);
+  run.gen = at::detail::createCPUGenerator(seed);
   Layout layout{ic.theta_deg, ic.phi_deg, ic.distance};
-  if (signals.has_layout) layout = signals.layout;
+  if (run.signals.has_layout) layout = run.signals.layout;
   const TopView a{0, 0, 0};
   const TopView b = place_partner(a, layout.theta_deg * M_PI / 180, layout.phi_deg * M_PI / 180,
                                   layout.distance_m);
-  const Placement initial[2] = {placement_of(a), placement_of(b)};
-
-  GeneratedDyad out;
-  out.rounds = nlohmann::json::array();
+  run.initial[0] = placement_of(a);
+  run.initial[1] = placement_of(b);
+  run.out.rounds = nlohmann::json::array();
   for (int p = 0; p < 2; ++p) {
-    out.motion[p].skeleton = skeleton_;
-    out.motion[p].fps = fps;
+    run.out.motion[p].skeleton = skeleton_;
+    run.out.motion[p].fps = meta_.store.fps;
   }
   // Columns the join continues in position alone: the root's height and its change, the
   // translated joints.
-  std::vector<int64_t> position_only_join = {3 * J + 1, 3 * J + 4};
-  for (int64_t col = 3 * J + 6; col < D; ++col) position_only_join.push_back(col);
+  run.position_only_join = {3 * J + 1, 3 * J + 4};
+  for (int64_t col = 3 * J + 6; col < D; ++col) run.position_only_join.push_back(col);
+  return run;
+}
+
+bool DyadGenerator::run_round(DyadRun& run, const RoundSpan& span, const FeatureMatrix& audio_a,
+                              const FeatureMatrix& audio_b, const RoundDirector& director,
+                              const StateTracks& tracks) {
+  const InferConfig& ic = config_.infer;
+  const int K = meta_.store.clip_frames;
+  const FeatureMatrix* audio[2] = {&audio_a, &audio_b};
+  Guidance& guidance = *run.guidance;
+  GeneratedDyad& out = run.out;
+  const RoundGeometry g = round_geometry(run.round, span, run.initial, out, guidance.head_joint());
+  nlohmann::json agent_record;
+  if (director) {
+    const RoundView view =
+        director_view(g, span.keep_until, run.initial, out, guidance.head_joint());
+    for (const Signal& s : director(view, agent_record)) run.signals.signals.push_back(s);
+  }
+  RoundDirection d = signals_to_constraints(run.signals, g, ic);
+
+  RoundInput in;
+  std::vector<at::Tensor> as, ap, st;
+  for (int p = 0; p < 2; ++p) {
+    as.push_back(window(*audio[p], g.start, K, run.silence));
+    ap.push_back(window(*audio[1 - p], g.start, K, run.silence));
+    const bool moved = d.state[p] == 1 && d.constraints[p].root;
+    st.push_back(state_track(d.state[p], tracks.person[p], moved, g));
+    d.constraints[p].seated = d.state[p] == 2;
+  }
+  in.constraints = d.constraints;
+  in.smooth_dims = upper_rotation_dims_;
+  in.position_only_join = run.position_only_join;
+  in.fps = meta_.store.fps;
+  in.audio_self = torch::stack(as);
+  in.audio_partner = torch::stack(ap);
+  in.state = torch::stack(st);
+  if (g.first_new > 0) in.prefix = known_prefix(g, out);
+  if (model_->options().model.partner_condition)
+    in.partner = partner_places(g, run.initial, out, run.signals.has_layout);
+
+  const bool guided = in.constraints[0].any() || in.constraints[1].any();
+  SamplerTiming timing;
+  const at::Tensor x0 = sample_round(model_, diffusion_.schedule, diffusion_.prediction,
+                                     guided ? &guidance : nullptr, ic, in, run.gen, &timing);
+  append_new_frames(x0, g, span.keep_until, out);
+
+  out.network_s += timing.network_s;
+  out.other_s += timing.other_s;
+  out.rounds.push_back(round_record(g, span.keep_until, d, std::move(agent_record), timing));
+  ++run.round;
+  return guided;
+}
+
+GeneratedDyad DyadGenerator::generate(const FeatureMatrix& audio_a, const FeatureMatrix& audio_b,
+                                      const SignalSet& given, uint64_t seed,
+                                      const RoundDirector& director, const StateTracks& tracks) {
+  const int K = meta_.store.clip_frames, hop = config_.infer.hop;
+  const int64_t N = std::max(audio_a.rows(), audio_b.rows());
+  const int rounds = N <= K ? 1 : 1 + static_cast<int>((N - K + hop - 1) / hop);
+  DyadRun run = begin(given, seed, audio_a);
   Progress progress("generate", rounds, "rounds");
   for (int r = 0; r < rounds; ++r) {
-    const RoundGeometry g = round_geometry(r, r * hop, initial, out, guidance.head_joint());
-    nlohmann::json agent_record;
-    if (director) {
-      const RoundView view = director_view(g, N, initial, out, guidance.head_joint());
-      for (const Signal& s : director(view, agent_record)) signals.signals.push_back(s);
-    }
-    RoundDirection d = signals_to_constraints(signals, g, ic);
-
-    RoundInput in;
-    std::vector<at::Tensor> as, ap, st;
-    for (int p = 0; p < 2; ++p) {
-      as.push_back(window(*audio[p], g.start, K, silence));
-      ap.push_back(window(*audio[1 - p], g.start, K, silence));
-      const bool moved = d.state[p] == 1 && d.constraints[p].root;
-      st.push_back(state_track(d.state[p], tracks.person[p], moved, g));
-      d.constraints[p].seated = d.state[p] == 2;
-    }
-    in.constraints = d.constraints;
-    in.smooth_dims = upper_rotation_dims_;
-    in.position_only_join = position_only_join;
-    in.fps = fps;
-    in.audio_self = torch::stack(as);
-    in.audio_partner = torch::stack(ap);
-    in.state = torch::stack(st);
-    if (r > 0) in.prefix = known_prefix(g, out);
-    if (model_->options().model.partner_condition)
-      in.partner = partner_places(g, initial, out, signals.has_layout);
-
-    const bool guided = in.constraints[0].any() || in.constraints[1].any();
-    SamplerTiming timing;
-    const at::Tensor x0 = sample_round(model_, diffusion_.schedule, diffusion_.prediction,
-                                       guided ? &guidance : nullptr, ic, in, gen, &timing);
-    append_new_frames(x0, g, N, out);
-
-    out.network_s += timing.network_s;
-    out.other_s += timing.other_s;
-    out.rounds.push_back(round_record(g, N, d, std::move(agent_record), timing));
+    const RoundSpan span{r * hop, r == 0 ? 0 : K - hop, N};
+    const bool guided = run_round(run, span, audio_a, audio_b, director, tracks);
     progress.advance(
         1,
-        fmt::format("frames {}-{}{}", g.start + g.first_new, std::min<int64_t>(g.start + K, N),
-                    guided ? fmt::format(", {} constraint(s)", d.constraints_record.size()) : ""));
+        fmt::format(
+            "frames {}-{}{}", span.start + span.first_new, std::min<int64_t>(span.start + K, N),
+            guided ? fmt::format(", {} constraint(s)", run.out.rounds.back()["constraints"].size())
+                   : ""));
   }
-  out.signals = signals;
-  return out;
+  run.out.signals = run.signals;
+  return std::move(run.out);
 }
 
 DyadGenerator load_generator(const std::string& checkpoint, const Config& overrides) {

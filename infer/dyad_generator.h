@@ -7,10 +7,12 @@
 
 #include <nlohmann/json.hpp>
 
+#include <optional>
 #include <string>
 
 #include "core/config.h"
 #include "data/motion/features.h"
+#include "infer/guidance.h"
 #include "infer/round_constraints.h"
 #include "model/checkpoint.h"
 #include "model/prediction.h"
@@ -33,6 +35,25 @@ struct StateTracks {
   std::vector<int> person[2];
 };
 
+// What a conversation keeps between its rounds (DyadGenerator::begin, run_round).
+struct DyadRun {
+  SignalSet signals;  // the given ones and the director's so far
+  GeneratedDyad out;
+  Placement initial[2];
+  std::optional<Guidance> guidance;
+  at::Generator gen;
+  Eigen::RowVectorXf silence;  // the audio that pads past the end
+  std::vector<int64_t> position_only_join;
+  int round = 0;
+};
+
+// One round: the window [start, start + K) with its frames before start + first_new known
+// (the inpainted prefix), the new frames kept up to conversation frame `keep_until`.
+struct RoundSpan {
+  int start = 0, first_new = 0;
+  int64_t keep_until = 0;
+};
+
 class DyadGenerator {
  public:
   // `trained`: the checkpoint (its model and diffusion settings are the ones it was trained
@@ -46,6 +67,15 @@ class DyadGenerator {
                          const SignalSet& signals, uint64_t seed,
                          const RoundDirector& director = {}, const StateTracks& states = {});
 
+  // The same as named steps, for callers that feed the audio as it comes (socialagent stream):
+  // the run before its first round (`audio_a` gives the silence that pads windows past the
+  // audio), then one round at a time; the audio rows are those known so far.
+  DyadRun begin(const SignalSet& signals, uint64_t seed, const FeatureMatrix& audio_a) const;
+  // Returns whether the round was guided; appends the round's record to run.out.rounds.
+  bool run_round(DyadRun& run, const RoundSpan& span, const FeatureMatrix& audio_a,
+                 const FeatureMatrix& audio_b, const RoundDirector& director = {},
+                 const StateTracks& states = {});
+
   const Skeleton& skeleton() const { return skeleton_; }
   // The body's facing in the root's rest frame (data/motion/motion_ops.h skeleton_forward).
   const Eigen::Vector3d& forward() const { return forward_; }
@@ -54,7 +84,7 @@ class DyadGenerator {
   const Config& trained_config() const { return trained_config_; }
 
  private:
-  RoundGeometry round_geometry(int round, int start, const Placement initial[2],
+  RoundGeometry round_geometry(int round, const RoundSpan& span, const Placement initial[2],
                                const GeneratedDyad& out, int head_joint) const;
   RoundView director_view(const RoundGeometry& g, int64_t frames, const Placement initial[2],
                           const GeneratedDyad& out, int head_joint) const;

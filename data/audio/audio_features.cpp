@@ -91,21 +91,25 @@ FeatureMatrix audio_features(const std::string& path, int channel, const AudioFe
     log::debug("audio features of {} from the cache", path);
     return out;
   }
-  Audio audio = read_audio(path, channel);
+  out = audio_features(read_audio(path, channel), o);
+  if (!cached.empty()) store_cached(cached, out);
+  return out;
+}
+
+FeatureMatrix audio_features(const Audio& audio, const AudioFeatureOptions& o) {
   if (o.kind == "wavlm") {
     WavLMFeatureOptions w;
     w.layer = o.wavlm_layer;
-    out = wavlm_features(cached_wavlm(o.wavlm_dir), resample_audio(audio, 16000), o.fps, w);
-  } else if (o.kind == "mel") {
+    return wavlm_features(cached_wavlm(o.wavlm_dir), resample_audio(audio, 16000), o.fps, w);
+  }
+  if (o.kind == "mel") {
     MelOptions mel;
     mel.sample_rate = o.sample_rate;
     mel.f_max = o.sample_rate / 2.0;
-    out = mel_features(resample_audio(audio, o.sample_rate), o.fps, mel);
-  } else {
-    audio_feature_dim(o);  // throws for an unknown kind
+    return mel_features(resample_audio(audio, o.sample_rate), o.fps, mel);
   }
-  if (!cached.empty()) store_cached(cached, out);
-  return out;
+  audio_feature_dim(o);  // throws for an unknown kind
+  return {};
 }
 
 }  // namespace sa

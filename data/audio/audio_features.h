@@ -5,6 +5,7 @@
 #include <string>
 
 #include "core/config.h"
+#include "data/audio/audio_io.h"
 #include "data/feature_matrix.h"
 
 namespace sa {
@@ -23,6 +24,9 @@ AudioFeatureOptions audio_feature_options(const AudioConfig& audio, double fps);
 
 // [round(duration * fps), A] features of `path` (channel -1 = mixdown).
 FeatureMatrix audio_features(const std::string& path, int channel, const AudioFeatureOptions& o);
+
+// The same of samples in memory (no cache), e.g. the audio a live stream has received so far.
+FeatureMatrix audio_features(const Audio& audio, const AudioFeatureOptions& o);
 
 // The feature width A for these options.
 int audio_feature_dim(const AudioFeatureOptions& o);

@@ -127,20 +127,26 @@ TEST(Trainer, LossFallsAndHeldOutErrorBeatsTheUntrainedModel) {
               last, before, after);
 }
 
-// The run's tb/ read back by an independent reader (tests/train/read_tensorboard.py): every
-// metrics.jsonl scalar with its step, its value as float32 and its time, nothing else, and the
-// resolved config as text; a resumed run leaves one log holding each step once.
+// A quickstart run's tb/ (configs/quickstart.yaml: its model, its five auxiliary losses, its
+// logging; on the fixture's small corpus, 40 steps) read back by an independent reader
+// (tests/train/read_tensorboard.py): every metrics.jsonl scalar with its step, its value as
+// float32 and its time, nothing else, and the resolved config as text; a resumed run leaves one
+// log holding each step once.
 TEST(Trainer, TensorBoardHoldsEveryMetricsScalar) {
   if (test::run_shell("protoc --version && /usr/bin/python3 -c 'import google.protobuf'")
           .exit_code != 0)
     GTEST_SKIP() << "no protoc or python3-protobuf (scripts/setup.sh installs them)";
   test::TempDir dir;
-  Config c = fixture_config(dir);
+  Config c = load_config(std::string(SA_SOURCE_DIR) + "/configs/quickstart.yaml");
+  c.data.manifest = test::make_generic_dataset(dir / "data", 4);
+  c.data.store = dir / "store.h5";
+  c.data.val_fraction = c.data.test_fraction = 0.25;
+  c.run.dir = dir / "run";
   c.train.steps = 40;
   c.train.val_every = 20;
   c.train.checkpoint_every = 20;
-  c.train.loss_fk = 0.1;  // a loss_<name> column
   c.runtime.threads = 1;
+  preprocess(c);
   auto read = [&] {
     auto r = test::run_shell("/usr/bin/python3 " + std::string(SA_SOURCE_DIR) +
                              "/tests/train/read_tensorboard.py " + c.run.dir + "/tb " +
@@ -160,7 +166,8 @@ TEST(Trainer, TensorBoardHoldsEveryMetricsScalar) {
       }
     }
     EXPECT_EQ(tb["files"], 1);
-    for (const char* k : {"loss", "loss_diffusion", "loss_fk", "lr", "samples_per_s", "val_loss"})
+    for (const char* k : {"loss", "loss_diffusion", "loss_velocity", "loss_fk", "loss_fk_velocity",
+                          "loss_foot", "loss_root_consistency", "lr", "samples_per_s", "val_loss"})
       EXPECT_TRUE(want.count(k)) << k;
     EXPECT_EQ(tb["scalars"].size(), want.size());
     for (const auto& [k, rows] : want) EXPECT_EQ(tb["scalars"][k], rows) << k;

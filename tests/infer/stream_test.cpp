@@ -1,5 +1,6 @@
 // `socialagent stream` (infer/live.h) through the CLI on the generation suite's model: two 20-s
-// tracks at real-time pace; the JSON lines read as they come, with their arrival times.
+// tracks at real-time pace (a 0.5-s hop); the JSON lines read as they come, with their arrival
+// times; then the same audio streamed at the default hop against `generate`.
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -50,7 +51,7 @@ TEST(Stream, FramesArriveWhileTheAudioPlaysAndTheBvhIsWhatWasSent) {
   Config s = c;
   s.infer.ddim_steps = 20;
   s.infer.state = "walk";  // the fixture's clips all walk
-  s.stream.hop_s = 1.0;
+  s.stream.hop_s = 0.5;    // answering fast; the smoothness check below streams at 1 s
   s.runtime.threads = 1;
   const std::string cfg = dir / "stream.yaml";
   test::write_text(cfg, dump_config(s));
@@ -118,15 +119,20 @@ TEST(Stream, FramesArriveWhileTheAudioPlaysAndTheBvhIsWhatWasSent) {
     EXPECT_LT(root, 1e-5) << p;
     EXPECT_LT(rot, 1e-5) << p;
   }
-  // About as smooth as the same audio generated offline (after the first second): within 1.5x
-  // on this 600-step fixture model, whose own jerk is 40x real (1.18x and 1.33x measured); the
-  // quickstart's model streams within 1.1x (docs/generation.md "Live").
-  auto r = test::run_shell(test::cli() + " generate --config " + cfg + " --audio-a " + a +
-                           " --audio-b " + b + " --no-agent --seed 3 --out " + (dir / "offline"));
+  // About as smooth as the same audio generated offline (after the first second), streamed at
+  // the default 1-s hop as fast as it goes: within 1.5x on this 600-step fixture model, whose own
+  // jerk is 40x real (1.18x and 1.33x measured); the quickstart's model streams within 1.1x
+  // (docs/generation.md "Live").
+  auto r = test::run_shell(test::cli() + " stream --config " + cfg + " --audio-a " + a +
+                           " --audio-b " + b + " --set stream.hop_s=1 --seed 3 --out " +
+                           (dir / "fast") + " > /dev/null");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  r = test::run_shell(test::cli() + " generate --config " + cfg + " --audio-a " + a +
+                      " --audio-b " + b + " --no-agent --seed 3 --out " + (dir / "offline"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   for (const char* p : {"a", "b"}) {
     const double live =
-        mean_jerk(bvh_to_motion(read_bvh(dir / (std::string("live/person_") + p + ".bvh"))), 30);
+        mean_jerk(bvh_to_motion(read_bvh(dir / (std::string("fast/person_") + p + ".bvh"))), 30);
     const double offline =
         mean_jerk(bvh_to_motion(read_bvh(dir / (std::string("offline/person_") + p + ".bvh"))), 30);
     std::printf("person %s: jerk live %.2f, offline %.2f m/s^3 (%.2fx)\n", p, live, offline,

@@ -1,6 +1,8 @@
 // The schema of the config files: every key, its type and its allowed values.
 #include "core/config.h"
 
+#include <fmt/format.h>
+
 #include <string>
 
 #include "core/errors.h"
@@ -220,6 +222,15 @@ void validate_config(const Config& c) {
     fail("infer.hop: " + std::to_string(c.infer.hop) + " exceeds data.clip_frames " +
          std::to_string(c.data.clip_frames));
   }
+  // A live round's new frames must leave a known prefix in the window (infer/live.h).
+  const double window_s = c.data.clip_frames / c.data.fps;
+  for (const auto& [key, v] : {std::pair<const char*, double>{"stream.hop_s", c.stream.hop_s},
+                               {"stream.max_hop_s", c.stream.max_hop_s}})
+    if (v >= window_s)
+      fail(
+          fmt::format("{}: {} s is not shorter than the model's window (data.clip_frames / "
+                      "data.fps = {} s)",
+                      key, v, window_s));
   if (c.eval.dmss_max_lag >= c.eval.dmss_window)
     fail("eval.dmss_max_lag: " + std::to_string(c.eval.dmss_max_lag) +
          " must be below eval.dmss_window " + std::to_string(c.eval.dmss_window));

@@ -153,6 +153,14 @@ TEST(ConfigLoader, RulesAcrossKeys) {
               load_config(dir / "d.yaml");
             }).find("model.max_frames: 100 is below data.clip_frames 150"),
             std::string::npos);
+  // A live round must leave a known prefix in the 150-frame window (5 s at 30 fps).
+  write_text(dir / "e.yaml", "stream: {hop_s: 5}\n");
+  EXPECT_NE(error_of([&] {
+              load_config(dir / "e.yaml");
+            }).find("stream.hop_s: 5 s is not shorter than the model's window"),
+            std::string::npos);
+  write_text(dir / "f.yaml", "stream: {hop_s: 0.5, max_hop_s: 4.9}\n");
+  EXPECT_EQ(load_config(dir / "f.yaml").stream.max_hop_s, 4.9);
 }
 
 TEST(ConfigLoader, MissingFileSyntaxErrorAndCycle) {

@@ -115,8 +115,8 @@ int cmd_stream(const Words& words) {
     std::fflush(stdout);
   }
   g_interrupted = false;
-  auto previous = std::signal(SIGINT, on_interrupt);
-  std::signal(SIGTERM, on_interrupt);
+  const auto previous_int = std::signal(SIGINT, on_interrupt);
+  const auto previous_term = std::signal(SIGTERM, on_interrupt);
   const auto sink = [&](int64_t first, int64_t count, const GeneratedDyad& d,
                         const std::vector<double>& arrived, double now) {
     std::string lines;
@@ -130,8 +130,8 @@ int cmd_stream(const Words& words) {
             lo.realtime ? ", at real-time pace" : "");
   LiveResult r =
       run_live(generator, a, b, ao, SignalSet{}, lo, sink, [] { return g_interrupted.load(); });
-  std::signal(SIGINT, previous);
-  std::signal(SIGTERM, SIG_DFL);
+  std::signal(SIGINT, previous_int);
+  std::signal(SIGTERM, previous_term);
 
   // What was sent, whole, as generate writes it.
   std::filesystem::create_directories(out);

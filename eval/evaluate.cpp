@@ -282,8 +282,8 @@ Targets read_targets(const std::vector<std::string>& dirs, const std::vector<Ses
 }
 
 // A generated person's file in metres (`unit`, or read from its bones against the store's) at
-// its own rate; the unit read is logged as `dir`'s when `log_dir` is given.
-// The file as read, in metres at its own rate (GENEA's figures start from it).
+// its own rate, as read (GENEA's figures start from it); the unit read is logged as `dir`'s
+// when `log_dir` is given.
 Motion read_generated_file(const Scoring& sc, const std::string& path, const std::string& unit,
                            const std::string* log_dir) {
   Motion m = bvh_to_motion(read_bvh(path));

@@ -267,6 +267,7 @@ std::string viewer(const HtmlReportInputs& in, std::string& why) {
       }
     }
   }
+  const std::string glb_name = esc(fs::path(in.glb).filename().string());
   std::string h = fmt::format(
       "<h2>The motion in 3D</h2><div id='viewer'><canvas id='view3d' width='960' "
       "height='540'></canvas><div class='controls'><button id='viewer-play'>play</button> "
@@ -277,28 +278,27 @@ std::string viewer(const HtmlReportInputs& in, std::string& why) {
       "scroll to zoom; the video's speech is the clock. Person A orange, person B blue; each "
       "head's nose and gaze ray point where it faces. {}Viewer: three.js {} (MIT), inlined.</p>"
       "</div>",
-      in.glb.empty() ? "" : "Showing " + esc(fs::path(in.glb).filename().string()) + ". ",
-      kThreeVersion);
+      in.glb.empty() ? "" : "Showing " + glb_name + ". ", kThreeVersion);
   if (!in.glb.empty()) {
     // The .glb itself, base64 (the viewer reads it with GLTFLoader, as any glTF file).
     if (!fs::is_regular_file(in.glb))
       throw InputError("report: --glb " + in.glb + ": no such file");
     h += fmt::format("<script type='application/octet-stream' id='motion-glb' data-name='{}'>",
-                     esc(fs::path(in.glb).filename().string())) +
+                     glb_name) +
          base64(read_file(in.glb)) + "</script>";
-    for (const auto& f : files) h += "<script>\n" + inline_safe(read_file(f)) + "\n</script>";
-    return h;
-  }
-  // The motion as rotations ready to draw (experiments/viewer_motion.h), not BVH text: parsing
-  // two 2-minute BVH files in the browser took 2.9 s of the viewer's 4.2 s to its first frame.
-  for (const char* who : {"a", "b"}) {
-    const std::string bvh = fmt::format("{}/person_{}.bvh", in.generated, who);
-    try {
-      h += fmt::format("<script type='application/json' id='motion-{}'>", who) +
-           inline_safe(viewer_motion(bvh_to_motion(read_bvh(bvh))).dump()) + "</script>";
-    } catch (const InputError& e) {
-      why = e.what();
-      return "";
+  } else {
+    // The motion as rotations ready to draw (experiments/viewer_motion.h), not BVH text:
+    // parsing two 2-minute BVH files in the browser took 2.9 s of the viewer's 4.2 s to its
+    // first frame.
+    for (const char* who : {"a", "b"}) {
+      const std::string bvh = fmt::format("{}/person_{}.bvh", in.generated, who);
+      try {
+        h += fmt::format("<script type='application/json' id='motion-{}'>", who) +
+             inline_safe(viewer_motion(bvh_to_motion(read_bvh(bvh))).dump()) + "</script>";
+      } catch (const InputError& e) {
+        why = e.what();
+        return "";
+      }
     }
   }
   for (const auto& f : files) h += "<script>\n" + inline_safe(read_file(f)) + "\n</script>";

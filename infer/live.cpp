@@ -25,9 +25,18 @@ FeatureMatrix live_features(const Audio& audio, int64_t from_frame, int64_t fram
                             const AudioFeatureOptions& o) {
   const MelOptions mel;
   const double per_frame = audio.sample_rate / o.fps;  // samples a frame
-  // Back to a frame that starts on a whole mel hop, so the segment's rows are the prefix's.
-  int64_t s0 = std::max<int64_t>(0, from_frame);
-  while (s0 > 0 && std::fmod(s0 * per_frame, mel.hop_length) > 1e-6) --s0;
+  // Back, by up to a second, to a frame that starts on a whole mel hop, so the segment's rows
+  // are the prefix's (every third frame at 30 fps and 16 kHz). A rate where none does keeps
+  // `from_frame`: its rows then differ from the prefix's by the interpolation, not by the cost.
+  auto on_hop = [&](int64_t f) {
+    const double at = f * per_frame;
+    const int64_t sample = std::llround(at);
+    return std::abs(at - sample) < 1e-6 && sample % mel.hop_length == 0;
+  };
+  const int64_t wanted = std::max<int64_t>(0, from_frame);
+  int64_t s0 = wanted;
+  while (s0 > 0 && wanted - s0 < std::llround(o.fps) && !on_hop(s0)) --s0;
+  if (!on_hop(s0)) s0 = wanted;
   const auto begin = static_cast<size_t>(std::llround(s0 * per_frame));
   const auto end =
       std::min(audio.samples.size(), static_cast<size_t>(std::llround(frames * per_frame)));

@@ -306,7 +306,6 @@ int64_t resume_step(const Config& cfg, const std::string& last, const StoreMeta&
   return m.step;
 }
 
-// The logged means over the steps since the last metrics line.
 // A metrics line as a TensorBoard event: every number but the step and the time a scalar.
 void log_event(tensorboard::EventWriter& tb, const nlohmann::json& line) {
   std::vector<std::pair<std::string, double>> values;
@@ -327,6 +326,7 @@ std::string config_markdown(const Config& cfg) {
   return out;
 }
 
+// The logged means over the steps since the last metrics line.
 struct LogWindow {
   void add(double loss, const BatchLoss& bl) {
     total += loss;

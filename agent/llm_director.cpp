@@ -73,8 +73,8 @@ std::string LlmDirector::visual_description(const RoundView& view, const std::st
   if (!config_.agent.visual_descriptor || !view.motion[0] || !view.motion[1]) return "";
   LlmRequest req = prompts_.request("visual_descriptor", {{"previous_motion", context}});
   req.deadline = deadline;
-  req.messages.back().image_png =
-      render_pose_png(*view.motion[0], *view.motion[1], view.last_frame);
+  req.messages.back().image_png = render_pose_png(
+      *view.motion[0], *view.motion[1], static_cast<int>(view.last_frame - view.motion_first));
   req.model = config_.agent.vision_model;
   LlmResult r = client_->ask(req);
   record["visual_descriptor"] = reply_or_null(r);

@@ -12,6 +12,8 @@ add_library(sa_app
   cmd_eval.cpp
   cmd_export.cpp
   cmd_stream.cpp
+  live_server.cpp
+  stream_recorder.cpp
   cmd_sweep.cpp
   cmd_generate.cpp
   cmd_retarget.cpp

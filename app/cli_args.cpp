@@ -94,6 +94,18 @@ double rate_option(const Args& args, const std::string& name, const std::string&
   return fps;
 }
 
+int int_option(const Args& args, const std::string& name, const std::string& command, int lo,
+               int hi, int fallback) {
+  if (!args.has(name)) return fallback;
+  const std::string text = args.get(name);
+  char* end = nullptr;
+  const long v = std::strtol(text.c_str(), &end, 10);
+  if (text.empty() || *end != '\0' || v < lo || v > hi)
+    throw UsageError(fmt::format("{}: --{}: expected an integer in [{}, {}], got '{}'", command,
+                                 name, lo, hi, text));
+  return static_cast<int>(v);
+}
+
 std::vector<OptionSpec> config_options() {
   return {{"config", true, false, "YAML config file (with base: inheritance)"},
           {"set", true, true, "override a config key, e.g. --set train.lr=2e-4"}};

@@ -44,6 +44,11 @@ class Args {
 // A frame rate option's value in (0, 1000]; UsageError naming `command` and the option otherwise.
 double rate_option(const Args& args, const std::string& name, const std::string& command);
 
+// An integer option's value in [lo, hi] (`fallback` when absent); UsageError naming `command`,
+// the option and the text otherwise.
+int int_option(const Args& args, const std::string& name, const std::string& command, int lo,
+               int hi, int fallback);
+
 // The options every config-driven command takes: --config FILE and --set key=value.
 std::vector<OptionSpec> config_options();
 

@@ -1,23 +1,29 @@
-// `socialagent stream --config FILE --audio-a A.wav --audio-b B.wav [--realtime] --out DIR`:
-// both people's motion as their audio arrives (infer/live.h), one JSON line per frame on stdout
-// as it is made; at the end of the input or on Ctrl-C, the BVH pair, signals.json, rounds.jsonl
-// and stream.json (latency, real-time factor, rounds behind) in DIR.
+// `socialagent stream --config FILE (--audio-a A.wav --audio-b B.wav [--realtime] |
+// --pcm-a PATH --pcm-b PATH [--rate HZ]) --out DIR [--serve PORT]`: both people's motion as
+// their audio arrives (infer/live.h), one JSON line per frame on stdout as it is made (and, with
+// --serve, as Server-Sent Events to a live page on 127.0.0.1); at the end of the input or on
+// Ctrl-C, the BVH pair, signals.json, rounds.jsonl and stream.json (latency, real-time factor,
+// rounds behind) in DIR.
+#include <fcntl.h>
 #include <fmt/format.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
 #include <csignal>
 #include <cstdio>
-#include <filesystem>
+#include <memory>
 
 #include "app/cli_args.h"
 #include "app/commands.h"
+#include "app/live_server.h"
 #include "app/run_setup.h"
+#include "app/stream_recorder.h"
 #include "core/errors.h"
 #include "core/fs_util.h"
 #include "core/log.h"
 #include "data/dataset/preprocess.h"
-#include "data/motion/bvh.h"
+#include "experiments/viewer_motion.h"
 #include "infer/live.h"
 
 namespace sa::app {
@@ -35,30 +41,24 @@ double percentile(std::vector<double> v, double q) {
   return i + 1 < v.size() ? v[i] + (at - i) * (v[i + 1] - v[i]) : v[i];
 }
 
-// One frame of both people as a JSON line: the root position and each joint's local rotation
-// (x, y, z, w) on the training skeleton, in the store's units.
-std::string frame_line(const GeneratedDyad& d, int64_t f, double fps, double latency) {
-  nlohmann::json j = {{"frame", f}, {"time_s", f / fps}, {"latency_s", latency}};
-  for (int p = 0; p < 2; ++p) {
-    const Motion& m = d.motion[p];
-    const Eigen::Vector3d& r = m.root_positions[f];
-    nlohmann::json rot = nlohmann::json::array();
-    for (int k = 0; k < m.joints(); ++k) {
-      const Eigen::Quaterniond& q = m.rot(static_cast<int>(f), k);
-      rot.push_back({q.x(), q.y(), q.z(), q.w()});
-    }
-    nlohmann::json person = {{"root", {r.x(), r.y(), r.z()}}, {"rotations", rot}};
-    if (m.translated_count() > 0) {
-      nlohmann::json t = nlohmann::json::array();
-      for (int k = 0; k < m.translated_count(); ++k) {
-        const Eigen::Vector3d& v = m.translation(static_cast<int>(f), k);
-        t.push_back({v.x(), v.y(), v.z()});
-      }
-      person["translations"] = t;
-    }
-    j[p ? "b" : "a"] = person;
-  }
-  return j.dump() + "\n";
+// A PCM input: "-" is standard input; else a file or named pipe, opened without blocking on a
+// FIFO's writer (the reader waits for data, not for open()).
+int open_pcm(const std::string& path, const std::string& flag) {
+  if (path == "-") return STDIN_FILENO;
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK);
+  if (fd < 0) throw InputError(fmt::format("--{} {}: cannot open", flag, path));
+  return fd;
+}
+
+// What the viewer needs of a person's skeleton to draw the frame lines (viewer_motion's keys
+// without its per-frame arrays).
+nlohmann::json viewer_skeleton(const Skeleton& skeleton, double fps) {
+  Motion m;
+  m.skeleton = skeleton;
+  m.fps = fps;
+  nlohmann::json v = exp::viewer_motion(m);
+  for (const char* k : {"rotations", "root", "translations", "frames"}) v.erase(k);
+  return v;
 }
 
 }  // namespace
@@ -73,6 +73,14 @@ int cmd_stream(const Words& words) {
        {"channel-b", true, false, "the channel of --audio-b that is person B's"},
        {"realtime", false, false,
         "release the files' audio at real-time pace, as a live input would arrive"},
+       {"pcm-a", true, false,
+        "person A's live audio: 16-bit little-endian mono PCM from a named pipe, file or - "
+        "(standard input)"},
+       {"pcm-b", true, false, "person B's live audio, as --pcm-a"},
+       {"rate", true, false, "the sample rate of --pcm-a and --pcm-b (default 16000)"},
+       {"serve", true, false,
+        "also send the frames as Server-Sent Events on 127.0.0.1:PORT (0: any free port), "
+        "with a live page at /"},
        {"seed", true, false, "the sampling seed (default runtime.seed)"},
        {"checkpoint", true, false, "default <run.dir>/checkpoints/last.pt"},
        {"out", true, false, "the folder for the BVH pair, signals and rounds at the end"}});
@@ -88,11 +96,28 @@ int cmd_stream(const Words& words) {
   Config config = config_from_args(args);
   apply_runtime(config.runtime);
   const std::string out = args.require("out");
+  const bool pcm = args.has("pcm-a") || args.has("pcm-b");
+  if (pcm && (args.has("audio-a") || args.has("audio-b")))
+    throw UsageError("stream: give --pcm-a/--pcm-b or --audio-a/--audio-b, not both");
+  if (pcm && !(args.has("pcm-a") && args.has("pcm-b")))
+    throw UsageError(fmt::format("stream: --{} is missing (a live stream takes both people's PCM)",
+                                 args.has("pcm-a") ? "pcm-b" : "pcm-a"));
+  if (pcm && args.get("pcm-a") == "-" && args.get("pcm-b") == "-")
+    throw UsageError("stream: --pcm-a and --pcm-b cannot both be standard input (-)");
+  if (!pcm && args.has("rate")) throw UsageError("stream: --rate is for --pcm-a/--pcm-b");
+  const int rate = int_option(args, "rate", "stream", 8000, 192000, 16000);
   const std::string checkpoint = trained_checkpoint(args, config);
   const uint64_t seed = seed_option(args, config, "stream");
-  const AudioTrack ta = audio_track_option(args, "a", true),
-                   tb = audio_track_option(args, "b", true);
-  const Audio a = read_audio(ta), b = read_audio(tb);
+  AudioTrack ta, tb;
+  Audio a, b;
+  if (!pcm) {
+    ta = audio_track_option(args, "a", true);
+    tb = audio_track_option(args, "b", true);
+    a = read_audio(ta);
+    b = read_audio(tb);
+  }
+  const int pcm_fd[2] = {pcm ? open_pcm(args.get("pcm-a"), "pcm-a") : -1,
+                         pcm ? open_pcm(args.get("pcm-b"), "pcm-b") : -1};
   DyadGenerator generator = load_generator(checkpoint, config);
   const CheckpointMeta& meta = generator.meta();
   const double fps = meta.store.fps;
@@ -102,66 +127,92 @@ int cmd_stream(const Words& words) {
   lo.hop_s = config.stream.hop_s;
   lo.max_hop_s = config.stream.max_hop_s;
   lo.margin_s = config.stream.margin_s;
-  lo.realtime = args.has("realtime");
+  lo.realtime = pcm || args.has("realtime");
   lo.seed = seed;
-  {  // the header line: what every frame line holds
-    nlohmann::json h = {{"stream",
-                         {{"fps", fps},
-                          {"joints", generator.skeleton().names},
-                          {"people", {"a", "b"}},
-                          {"hop_s", lo.hop_s},
-                          {"realtime", lo.realtime}}}};
-    std::fputs((h.dump() + "\n").c_str(), stdout);
-    std::fflush(stdout);
+  const nlohmann::json header = {{"stream",
+                                  {{"fps", fps},
+                                   {"joints", generator.skeleton().names},
+                                   {"people", {"a", "b"}},
+                                   {"hop_s", lo.hop_s},
+                                   {"realtime", lo.realtime},
+                                   {"skeleton", viewer_skeleton(generator.skeleton(), fps)}}}};
+  std::unique_ptr<LiveServer> server;
+  if (args.has("serve")) {
+    server = std::make_unique<LiveServer>(int_option(args, "serve", "stream", 0, 65535, 0),
+                                          header.dump());
+    log::info("stream: the live page is at http://127.0.0.1:{}/ (events at /events)",
+              server->port());
   }
+  std::fputs((header.dump() + "\n").c_str(), stdout);
+  std::fflush(stdout);
+
+  // The audio's producers start with the clock: files from their first sample, pipes as soon as
+  // their writer sends.
+  LiveAudio audio(pcm ? rate : ao.sample_rate);
+  if (pcm) {
+    audio.read_pcm(0, pcm_fd[0], args.get("pcm-a"));
+    audio.read_pcm(1, pcm_fd[1], args.get("pcm-b"));
+    log::info("stream: 16-bit PCM at {} Hz from {} and {}, hop {:.2f} s", rate, args.get("pcm-a"),
+              args.get("pcm-b"), lo.hop_s);
+  } else {
+    log::info("stream: {} and {} ({:.1f} s), hop {:.2f} s{}", ta.name(), tb.name(),
+              std::max(a.duration(), b.duration()), lo.hop_s,
+              lo.realtime ? ", at real-time pace" : "");
+    audio.play(0, resample_audio(a, ao.sample_rate), lo.realtime);
+    audio.play(1, resample_audio(b, ao.sample_rate), lo.realtime);
+  }
+
+  StreamRecorder recorder(out, store_rig(meta.store), meta.store.rotation_order);
   g_interrupted = false;
   const auto previous_int = std::signal(SIGINT, on_interrupt);
   const auto previous_term = std::signal(SIGTERM, on_interrupt);
-  const auto sink = [&](int64_t first, int64_t count, const GeneratedDyad& d,
-                        const std::vector<double>& arrived, double now) {
+  LiveSink sink;
+  sink.frames = [&](int64_t first, int64_t count, const GeneratedDyad& d,
+                    const std::vector<double>& arrived, double now) {
     std::string lines;
-    for (int64_t k = 0; k < count; ++k)
-      lines += frame_line(d, first + k, fps, lo.realtime ? now - arrived[k] : 0.0);
+    for (int64_t k = 0; k < count; ++k) {
+      const std::string line =
+          frame_json(d, first + k, fps, lo.realtime ? now - arrived[k] : 0.0).dump();
+      lines += line + "\n";
+      if (server) server->publish(line);
+    }
     std::fputs(lines.c_str(), stdout);
     std::fflush(stdout);
+    recorder.add_frames(d, first, count);
   };
-  log::info("stream: {} and {} ({:.1f} s), hop {:.2f} s{}", ta.name(), tb.name(),
-            std::max(a.duration(), b.duration()), lo.hop_s,
-            lo.realtime ? ", at real-time pace" : "");
-  LiveResult r =
-      run_live(generator, a, b, ao, SignalSet{}, lo, sink, [] { return g_interrupted.load(); });
+  sink.round = [&](nlohmann::json round) { recorder.add_round(round); };
+  LiveResult r = run_live(generator, audio, ao, SignalSet{}, lo, sink, {},
+                          [] { return g_interrupted.load(); });
   std::signal(SIGINT, previous_int);
   std::signal(SIGTERM, previous_term);
+  if (const std::string e = audio.error(); !e.empty()) log::warn("stream: {}", e);
 
   // What was sent, whole, as generate writes it.
-  std::filesystem::create_directories(out);
-  const FeatureRig rig = store_rig(meta.store);
-  for (int p = 0; p < 2; ++p)
-    write_bvh(fmt::format("{}/person_{}.bvh", out, p ? "b" : "a"),
-              motion_to_bvh(unfold_motion(r.dyad.motion[p], rig),
-                            parse_euler_order(meta.store.rotation_order)));
-  std::string round_log;
-  for (const auto& round : r.dyad.rounds) round_log += round.dump() + "\n";
-  write_file_atomic(out + "/rounds.jsonl", round_log);
+  const int64_t frames = recorder.finish();
   nlohmann::json sj = signals_to_json(
       r.dyad.signals, Layout{config.infer.theta_deg, config.infer.phi_deg, config.infer.distance});
   sj["agent"] = {{"backend", "none"}};
   sj["checkpoint"] = checkpoint;
   sj["seed"] = seed;
   write_file_atomic(out + "/signals.json", sj.dump(2) + "\n");
-  const int64_t frames = r.dyad.motion[0].frames;
   const double seconds = frames / fps;
-  nlohmann::json stats = {
-      {"frames", frames},         {"seconds", seconds},
-      {"rounds", r.rounds},       {"late_rounds", r.late_rounds},
-      {"hop_s", lo.hop_s},        {"final_hop_s", r.final_hop_s},
-      {"compute_s", r.compute_s}, {"real_time_factor", seconds > 0 ? r.compute_s / seconds : 0.0},
-      {"realtime", lo.realtime},  {"stopped", r.stopped}};
+  nlohmann::json stats = {{"frames", frames},
+                          {"seconds", seconds},
+                          {"rounds", r.rounds},
+                          {"late_rounds", r.late_rounds},
+                          {"hop_s", lo.hop_s},
+                          {"final_hop_s", r.final_hop_s},
+                          {"compute_s", r.compute_s},
+                          {"real_time_factor", seconds > 0 ? r.compute_s / seconds : 0.0},
+                          {"realtime", lo.realtime},
+                          {"stopped", r.stopped},
+                          {"input", pcm ? "pcm" : "files"}};
   if (lo.realtime)
     stats["latency_s"] = {{"p50", percentile(r.latency_s, 0.5)},
                           {"p95", percentile(r.latency_s, 0.95)},
                           {"max", percentile(r.latency_s, 1.0)}};
   write_file_atomic(out + "/stream.json", stats.dump(2) + "\n");
+  if (server) server->finish(stats.dump());
   log::info("stream: {} frames ({:.1f} s){} in {} rounds, real-time factor {:.2f}{}; wrote {}",
             frames, seconds, r.stopped ? ", stopped" : "", r.rounds,
             stats["real_time_factor"].get<double>(),

@@ -34,6 +34,7 @@ add_library(sa_data
   motion/motion_state.cpp
   audio/audio_features.cpp
   audio/audio_io.cpp
+  audio/live_audio.cpp
   audio/mel_features.cpp
   audio/safetensors.cpp
   audio/wavlm/attention.cpp
@@ -54,7 +55,7 @@ add_library(sa_data
   dataset/synthetic_motion.cpp)
 target_link_libraries(sa_data
   PUBLIC sa_motion_io sa_core Eigen3::Eigen
-  PRIVATE yaml-cpp nlohmann_json::nlohmann_json PkgConfig::SNDFILE PkgConfig::SOXR)
+  PRIVATE yaml-cpp nlohmann_json::nlohmann_json PkgConfig::SNDFILE PkgConfig::SOXR Threads::Threads)
 target_include_directories(sa_data PUBLIC ${HDF5_INCLUDE_DIRS})
 target_link_libraries(sa_data PUBLIC ${HDF5_C_LIBRARIES})
 sa_use_torch_pch(sa_data)

@@ -5,6 +5,8 @@ add_library(sa_experiments
   report.cpp
   runs_report.cpp
   sweep.cpp
+  live_page.cpp
+  viewer_assets.cpp
   viewer_motion.cpp)
 target_link_libraries(sa_experiments PUBLIC sa_core sa_data nlohmann_json::nlohmann_json
   PRIVATE yaml-cpp opencv_core opencv_imgproc opencv_imgcodecs)

@@ -13,6 +13,7 @@
 #include "data/motion/bvh.h"
 #include "eval/metric_names.h"
 #include "experiments/html_tables.h"
+#include "experiments/viewer_assets.h"
 #include "experiments/viewer_motion.h"
 
 #ifndef SA_SOURCE_DIR
@@ -233,32 +234,12 @@ constexpr const char* kLoadVideo =
     "if (!document.getElementById('view3d')) window.addEventListener('load', loadVideo);"
     "</script>";
 
-// "</script" inside an inlined script or text block would end it early.
-std::string inline_safe(std::string text) {
-  for (size_t at = 0; (at = text.find("</", at)) != std::string::npos; at += 3)
-    text.replace(at, 2, "<\\/");
-  return text;
-}
-
-std::string viewer_dir(const HtmlReportInputs& in) {
-  if (!in.viewer_dir.empty()) return in.viewer_dir;
-  if (const char* env = std::getenv("SA_VIEWER_DIR"); env && *env) return env;
-  return std::string(SA_SOURCE_DIR) + "/experiments/viewer";
-}
-
 // The 3D viewer: a canvas, its controls, three.js and the viewer script, the two people's motion.
 // Returns "" and sets `why` when it cannot be made.
 std::string viewer(const HtmlReportInputs& in, std::string& why) {
-  const std::string dir = viewer_dir(in), three = dir + "/node_modules/three";
-  const std::string files[] = {
-      three + "/build/three.min.js", three + "/examples/js/controls/OrbitControls.js",
-      three + "/examples/js/loaders/GLTFLoader.js", dir + "/people.js", dir + "/viewer.js"};
-  for (const auto& f : files) {
-    if (!fs::is_regular_file(f)) {
-      why = f + " is missing (scripts/setup.sh installs three.js with npm)";
-      return "";
-    }
-  }
+  const std::string scripts =
+      viewer_scripts(viewer_dir(in.viewer_dir), {"people.js", "viewer.js"}, why);
+  if (scripts.empty()) return "";
   if (in.glb.empty()) {
     for (const char* p : {"/person_a.bvh", "/person_b.bvh"}) {
       if (!fs::is_regular_file(in.generated + p)) {
@@ -301,8 +282,7 @@ std::string viewer(const HtmlReportInputs& in, std::string& why) {
       }
     }
   }
-  for (const auto& f : files) h += "<script>\n" + inline_safe(read_file(f)) + "\n</script>";
-  return h;
+  return h + scripts;
 }
 
 }  // namespace

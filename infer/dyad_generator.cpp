@@ -3,7 +3,9 @@
 #include <fmt/format.h>
 #include <torch/torch.h>
 
+#include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "core/log.h"
 #include "core/progress.h"
@@ -65,7 +67,29 @@ nlohmann::json round_record(const RoundGeometry& g, int64_t frames, const RoundD
           {"other_s", timing.other_s}};
 }
 
+// Frame `f` of the conversation in out.motion (frames before out.first_frame are gone).
+int local(const GeneratedDyad& out, int64_t f) {
+  if (f < out.first_frame)
+    throw std::logic_error(
+        fmt::format("frame {} was dropped (the motion kept starts at {})", f, out.first_frame));
+  return static_cast<int>(f - out.first_frame);
+}
+
 }  // namespace
+
+void drop_sent_frames(GeneratedDyad& out, int64_t keep_from) {
+  const int drop =
+      static_cast<int>(std::clamp<int64_t>(keep_from - out.first_frame, 0, out.motion[0].frames));
+  if (drop == 0) return;
+  for (Motion& m : out.motion) {
+    const ptrdiff_t J = m.joints(), T = m.translated_count();
+    m.rotations.erase(m.rotations.begin(), m.rotations.begin() + drop * J);
+    m.root_positions.erase(m.root_positions.begin(), m.root_positions.begin() + drop);
+    m.translations.erase(m.translations.begin(), m.translations.begin() + drop * T);
+    m.frames -= drop;
+  }
+  out.first_frame += drop;
+}
 
 DyadGenerator::DyadGenerator(TrainedModel trained, const Config& config)
     : model_(std::move(trained.model)),
@@ -110,14 +134,14 @@ RoundGeometry DyadGenerator::round_geometry(int round, const RoundSpan& span,
       continue;
     }
     const Motion& world = out.motion[p];
+    const int s = local(out, start), l = local(out, last);
     Placement& place = g.place[p];
-    place.yaw = heading(world, start, forward_);
-    place.shift =
-        Eigen::Vector3d(world.root_positions[start].x(), 0, world.root_positions[start].z());
-    g.head_world[p] = world_positions(slice_motion(world, last, 1))[head_joint];
-    const Eigen::Vector3d root = place.to_canonical(world.root_positions[last]);
+    place.yaw = heading(world, s, forward_);
+    place.shift = Eigen::Vector3d(world.root_positions[s].x(), 0, world.root_positions[s].z());
+    g.head_world[p] = world_positions(slice_motion(world, l, 1))[head_joint];
+    const Eigen::Vector3d root = place.to_canonical(world.root_positions[l]);
     g.root_canonical[p] = Eigen::Vector2d(root.x(), root.z());
-    g.heading_canonical[p] = heading(world, last, forward_) - place.yaw;
+    g.heading_canonical[p] = heading(world, l, forward_) - place.yaw;
   }
   return g;
 }
@@ -138,7 +162,7 @@ RoundView DyadGenerator::director_view(const RoundGeometry& g, int64_t frames,
       pv.head_alpha = pv.body.alpha;
     } else {
       const Motion& world = out.motion[p];
-      const int f = view.last_frame;
+      const int f = local(out, view.last_frame);
       pv.body = TopView{world.root_positions[f].x(), -world.root_positions[f].z(),
                         heading(world, f, forward_)};
       Motion last = slice_motion(world, f, 1);
@@ -146,6 +170,7 @@ RoundView DyadGenerator::director_view(const RoundGeometry& g, int64_t frames,
       pv.head_alpha = std::atan2(-d.z(), d.x());
       pv.head_height = world_positions(last)[head_joint].y();
       view.motion[p] = &out.motion[p];
+      view.motion_first = out.first_frame;
     }
   }
   return view;
@@ -157,11 +182,12 @@ at::Tensor DyadGenerator::known_prefix(const RoundGeometry& g, const GeneratedDy
   for (int p = 0; p < 2; ++p) {
     const Motion& world = out.motion[p];
     const Placement& place = g.place[p];
-    Motion known = slice_motion(world, g.start, L);
+    const int s = local(out, g.start);
+    Motion known = slice_motion(world, s, L);
     transform_motion(known, 0, -place.shift);
     transform_motion(known, -place.yaw, Eigen::Vector3d::Zero());
-    Eigen::Vector3d prev = place.to_canonical(world.root_positions[g.start - 1]);
-    prev.y() = world.root_positions[g.start - 1].y();
+    Eigen::Vector3d prev = place.to_canonical(world.root_positions[s - 1]);
+    prev.y() = world.root_positions[s - 1].y();
     FeatureMatrix f = motion_to_features(known, prev);
     auto t = torch::from_blob(f.data(), {L, D}, torch::kFloat32).clone();
     // As it is: the sampler clamps what the network sees of it, the join continues it.
@@ -179,7 +205,7 @@ at::Tensor DyadGenerator::partner_places(const RoundGeometry& g, const Placement
       continue;
     }
     const Eigen::Vector3d other =
-        g.round == 0 ? initial[1 - p].shift : out.motion[1 - p].root_positions[g.start];
+        g.round == 0 ? initial[1 - p].shift : out.motion[1 - p].root_positions[local(out, g.start)];
     const Eigen::Vector3d c = g.place[p].to_canonical(other);
     const auto f = partner_position_features(c.x(), c.z());
     pp.insert(pp.end(), f.begin(), f.end());
@@ -200,6 +226,11 @@ void DyadGenerator::append_new_frames(const at::Tensor& x0, const RoundGeometry&
     transform_motion(m, g.place[p].yaw, g.place[p].shift);
     Motion& world = out.motion[p];
     const int keep_until = static_cast<int>(std::min<int64_t>(K, frames - g.start));
+    if (out.first_frame + world.frames != g.start + g.first_new)
+      throw std::logic_error(
+          fmt::format("round {}: its new frames start at {}, the motion so "
+                      "far ends at {}",
+                      g.round, g.start + g.first_new, out.first_frame + world.frames));
     for (int k = g.first_new; k < keep_until; ++k) {
       for (int j = 0; j < J; ++j) world.rotations.push_back(m.rot(k, j));
       world.root_positions.push_back(m.root_positions[k]);
@@ -258,8 +289,8 @@ bool DyadGenerator::run_round(DyadRun& run, const RoundSpan& span, const Feature
   RoundInput in;
   std::vector<at::Tensor> as, ap, st;
   for (int p = 0; p < 2; ++p) {
-    as.push_back(window(*audio[p], g.start, K, run.silence));
-    ap.push_back(window(*audio[1 - p], g.start, K, run.silence));
+    as.push_back(window(*audio[p], g.start - span.audio_first, K, run.silence));
+    ap.push_back(window(*audio[1 - p], g.start - span.audio_first, K, run.silence));
     const bool moved = d.state[p] == 1 && d.constraints[p].root;
     st.push_back(state_track(d.state[p], tracks.person[p], moved, g));
     d.constraints[p].seated = d.state[p] == 2;

@@ -25,6 +25,9 @@ struct GeneratedDyad {
   Motion motion[2];       // world placement, the training skeleton, at the store's fps
   nlohmann::json rounds;  // per round: window, signals, constraints, state, agent, timing
   SignalSet signals;      // the given signals and the director's, as applied
+  // The conversation frame of motion[p]'s first frame: 0, unless a stream has handed the
+  // earlier frames off (drop_sent_frames) to keep its memory flat.
+  int64_t first_frame = 0;
   double network_s = 0, other_s = 0;
 };
 
@@ -52,7 +55,12 @@ struct DyadRun {
 struct RoundSpan {
   int start = 0, first_new = 0;
   int64_t keep_until = 0;
+  int64_t audio_first = 0;  // the conversation frame of the audio features' first row
 };
+
+// Drops each person's frames before conversation frame `keep_from` (those a stream has already
+// written out); the rounds go on from the frames kept, which must include the next window's.
+void drop_sent_frames(GeneratedDyad& out, int64_t keep_from);
 
 class DyadGenerator {
  public:

@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <thread>
 
 #include "core/log.h"
 #include "data/audio/mel_features.h"
@@ -21,10 +20,10 @@ double seconds_since(Clock::time_point t0) {
 
 }  // namespace
 
-FeatureMatrix live_features(const Audio& audio, int64_t from_frame, int64_t frames,
-                            const AudioFeatureOptions& o) {
+LiveFeatures live_features(const LiveAudio& audio, int person, int64_t from_frame, int64_t frames,
+                           const AudioFeatureOptions& o) {
   const MelOptions mel;
-  const double per_frame = audio.sample_rate / o.fps;  // samples a frame
+  const double per_frame = audio.sample_rate() / o.fps;  // samples a frame
   // Back, by up to a second, to a frame that starts on a whole mel hop, so the segment's rows
   // are the prefix's (every third frame at 30 fps and 16 kHz). A rate where none does keeps
   // `from_frame`: its rows then differ from the prefix's by the interpolation, not by the cost.
@@ -33,35 +32,33 @@ FeatureMatrix live_features(const Audio& audio, int64_t from_frame, int64_t fram
     const int64_t sample = std::llround(at);
     return std::abs(at - sample) < 1e-6 && sample % mel.hop_length == 0;
   };
-  const int64_t wanted = std::max<int64_t>(0, from_frame);
+  const int64_t wanted = std::clamp<int64_t>(from_frame, 0, frames);
   int64_t s0 = wanted;
   while (s0 > 0 && wanted - s0 < std::llround(o.fps) && !on_hop(s0)) --s0;
   if (!on_hop(s0)) s0 = wanted;
-  const auto begin = static_cast<size_t>(std::llround(s0 * per_frame));
-  const auto end =
-      std::min(audio.samples.size(), static_cast<size_t>(std::llround(frames * per_frame)));
-  Audio segment;
-  segment.sample_rate = audio.sample_rate;
-  if (end > begin)
-    segment.samples.assign(audio.samples.begin() + begin, audio.samples.begin() + end);
-  const FeatureMatrix f = audio_features(segment, o);
-  FeatureMatrix out = FeatureMatrix::Zero(frames, audio_feature_dim(o));
-  for (int64_t r = 0; r < f.rows() && s0 + r < frames; ++r) out.row(s0 + r) = f.row(r);
+  const FeatureMatrix f = audio_features(
+      audio.segment(person, static_cast<int64_t>(std::llround(s0 * per_frame)),
+                    std::min<int64_t>(audio.held(), std::llround(frames * per_frame))),
+      o);
+  LiveFeatures out;
+  out.first = s0;
+  out.rows = FeatureMatrix::Zero(frames - s0, audio_feature_dim(o));
+  const int64_t n = std::min<int64_t>(f.rows(), frames - s0);
+  out.rows.topRows(n) = f.topRows(n);
   return out;
 }
 
-LiveResult run_live(DyadGenerator& generator, const Audio& a_in, const Audio& b_in,
-                    const AudioFeatureOptions& features, const SignalSet& signals,
-                    const LiveOptions& options, const LiveSink& sink,
-                    const std::function<bool()>& stop) {
-  const Audio a = resample_audio(a_in, features.sample_rate);
-  const Audio b = resample_audio(b_in, features.sample_rate);
+LiveResult run_live(DyadGenerator& generator, LiveAudio& audio, const AudioFeatureOptions& features,
+                    const SignalSet& signals, const LiveOptions& options, const LiveSink& sink,
+                    const RoundDirector& director, const std::function<bool()>& stop) {
   const double fps = generator.meta().store.fps;
+  const double per_frame = audio.sample_rate() / fps;
   const int K = generator.meta().store.clip_frames;
-  const int64_t total = aligned_frames(std::max(a.duration(), b.duration()), fps);
   const int margin = static_cast<int>(std::lround(options.margin_s * fps));
   int hop = std::max(1, static_cast<int>(std::lround(options.hop_s * fps)));
   const int max_hop = std::max(hop, static_cast<int>(std::lround(options.max_hop_s * fps)));
+  // The audio for frame f has arrived with sample end_sample(f) - 1.
+  auto end_sample = [&](int64_t f) { return static_cast<int64_t>(std::ceil((f + 1) * per_frame)); };
   // The silence that pads the window past the newest audio: the features of a second of zeros.
   Audio quiet;
   quiet.sample_rate = features.sample_rate;
@@ -69,49 +66,65 @@ LiveResult run_live(DyadGenerator& generator, const Audio& a_in, const Audio& b_
   DyadRun run = generator.begin(signals, options.seed, audio_features(quiet, features));
 
   LiveResult result;
-  const Clock::time_point t0 = Clock::now();
   int64_t sent = 0;
-  while (sent < total) {
+  for (;;) {
     if (stop && stop()) {
       result.stopped = true;
       break;
     }
-    const int64_t need = std::min<int64_t>(total, sent + hop);
-    // The audio for frame f has arrived at (f + 1) / fps.
-    if (options.realtime)
-      std::this_thread::sleep_until(t0 + std::chrono::duration_cast<Clock::duration>(
-                                             std::chrono::duration<double>(need / fps)));
+    int64_t need = sent + hop;
+    const int64_t held = audio.wait_for(end_sample(need - 1), stop);
+    if (held < end_sample(need - 1)) {
+      if (!audio.ended()) {  // stopped while waiting
+        result.stopped = true;
+        break;
+      }
+      need = std::min<int64_t>(need, aligned_frames(double(held) / audio.sample_rate(), fps));
+      if (need <= sent) break;
+    }
     const Clock::time_point round_start = Clock::now();
     const int start = static_cast<int>(std::max<int64_t>(0, need - K));
-    const FeatureMatrix fa = live_features(a, start - margin, need, features);
-    const FeatureMatrix fb = live_features(b, start - margin, need, features);
-    const RoundSpan span{start, static_cast<int>(sent - start), need};
-    generator.run_round(run, span, fa, fb);
-    result.compute_s += seconds_since(round_start);
+    const LiveFeatures fa = live_features(audio, 0, start - margin, need, features);
+    const LiveFeatures fb = live_features(audio, 1, fa.first, need, features);
+    const RoundSpan span{start, static_cast<int>(sent - start), need, fa.first};
+    generator.run_round(run, span, fa.rows, fb.rows, director);
+    result.compute_s += std::chrono::duration<double>(Clock::now() - round_start).count();
     ++result.rounds;
-    std::vector<double> arrived(need - sent);
+    std::vector<double> arrived(need - sent, 0.0);
+    const double written = audio.clock_s();
     for (int64_t f = sent; f < need; ++f)
-      arrived[f - sent] = options.realtime ? (f + 1) / fps : 0.0;
-    if (sink) sink(sent, need - sent, run.out, arrived, options.realtime ? seconds_since(t0) : 0);
-    const double written = seconds_since(t0);
-    for (double t : arrived) result.latency_s.push_back(written - t);
+      if (options.realtime) arrived[f - sent] = audio.arrived_s(end_sample(f) - 1);
+    if (sink.frames)
+      sink.frames(sent, need - sent, run.out, arrived, options.realtime ? written : 0);
+    if (options.realtime)
+      for (double t : arrived) result.latency_s.push_back(written - t);
+    if (sink.round) {
+      for (auto& r : run.out.rounds) sink.round(std::move(r));
+      run.out.rounds = nlohmann::json::array();
+    }
     sent = need;
+    // What no later round reads: frames before its window, audio before its features' margin.
+    drop_sent_frames(run.out, sent - K);
+    audio.release_before(
+        std::max<int64_t>(0, static_cast<int64_t>((sent - K - margin - 2 * fps) * per_frame)));
     // Behind: the next round's audio is already there. Longer rounds cost less per frame.
-    if (options.realtime && sent < total && written > (sent + hop) / fps) {
+    if (options.realtime && !audio.ended() && audio.held() >= end_sample(sent + hop - 1)) {
       ++result.late_rounds;
+      const double behind = written - arrived.back();
       if (hop < max_hop) {
         const int longer = std::min(max_hop, hop + std::max(1, hop / 2));
         log::warn(
             "stream: round {} ended {:.2f} s after its audio, behind the next one's; hop "
             "{:.2f} -> {:.2f} s",
-            result.rounds, written - sent / fps, hop / fps, longer / fps);
+            result.rounds, behind, hop / fps, longer / fps);
         hop = longer;
       } else {
         log::warn("stream: round {} ended {:.2f} s after its audio at the longest hop ({:.2f} s)",
-                  result.rounds, written - sent / fps, hop / fps);
+                  result.rounds, behind, hop / fps);
       }
     }
   }
+  result.frames = sent;
   result.final_hop_s = hop / fps;
   run.out.signals = run.signals;
   result.dyad = std::move(run.out);

@@ -27,7 +27,8 @@ struct RoundView {
   PersonView person[2];
   // The world motion generated so far (nullptr when directing without generating).
   const Motion* motion[2] = {nullptr, nullptr};
-  int last_frame = -1;  // the frame the view describes (-1: the planned initial layout)
+  int last_frame = -1;       // the frame the view describes (-1: the planned initial layout)
+  int64_t motion_first = 0;  // the conversation frame of motion[p]'s first frame
 };
 
 // Called at the start of every round; returns the round's signals (absolute times) and may

@@ -48,6 +48,10 @@ Bvh read_bvh(const std::string& path);
 
 // BVH text that Blender and MotionBuilder import (tabs, 6 decimals).
 std::string format_bvh(const Bvh& bvh);
+// Its two parts, for a writer that appends frames as they come (socialagent stream): the
+// hierarchy and MOTION lines for `frames` frames, and the frame lines alone.
+std::string format_bvh_header(const Bvh& bvh, int64_t frames);
+std::string format_bvh_frames(const Bvh& bvh);
 // Writes atomically (temporary file + rename).
 void write_bvh(const std::string& path, const Bvh& bvh);
 

@@ -35,12 +35,18 @@ void write_joint(fmt::memory_buffer& out, const Bvh& bvh, int index, int depth) 
 
 }  // namespace
 
-std::string format_bvh(const Bvh& bvh) {
+std::string format_bvh_header(const Bvh& bvh, int64_t frames) {
   fmt::memory_buffer out;
   auto it = std::back_inserter(out);
   fmt::format_to(it, "HIERARCHY\n");
   if (!bvh.joints.empty()) write_joint(out, bvh, 0, 0);
-  fmt::format_to(it, "MOTION\nFrames: {}\nFrame Time: {:.8f}\n", bvh.frames, bvh.frame_time);
+  fmt::format_to(it, "MOTION\nFrames: {}\nFrame Time: {:.8f}\n", frames, bvh.frame_time);
+  return fmt::to_string(out);
+}
+
+std::string format_bvh_frames(const Bvh& bvh) {
+  fmt::memory_buffer out;
+  auto it = std::back_inserter(out);
   for (int f = 0; f < bvh.frames; ++f) {
     const double* v = bvh.frame(f);
     for (int c = 0; c < bvh.channel_count; ++c) {
@@ -49,6 +55,10 @@ std::string format_bvh(const Bvh& bvh) {
     out.push_back('\n');
   }
   return fmt::to_string(out);
+}
+
+std::string format_bvh(const Bvh& bvh) {
+  return format_bvh_header(bvh, bvh.frames) + format_bvh_frames(bvh);
 }
 
 void write_bvh(const std::string& path, const Bvh& bvh) {

@@ -1,12 +1,13 @@
 // The people the report's 3D viewer draws (experiments/viewer/viewer.js), from either source:
 //   - the report's inline motion blocks (experiments/viewer_motion.h: rotations per joint and
-//     frame, converted from the BVH in C++), or
+//     frame, converted from the BVH in C++),
+//   - the frame lines `socialagent stream --serve` sends (experiments/viewer/live.js), or
 //   - a glTF 2.0 scene (.glb) as `socialagent export` and `generate --glb` write it, read with
 //     three.js's GLTFLoader: every top node of the scene a person, its animation's tracks
 //     sampled with three.js's own interpolants (rotations slerped, positions blended).
 // Each person is drawn the same way: bones as cylinders, the head a sphere with a nose pointing
 // where the head faces, a gaze ray on the floor's plane, a contact mark under the body.
-// Classic script: defines window.ViewerPeople, read by viewer.js.
+// Classic script: defines window.ViewerPeople, read by viewer.js and live.js.
 (function () {
   'use strict';
 
@@ -20,9 +21,10 @@
   const quaternions = (text) => Float32Array.from(new Int16Array(bytes(text)),
                                                   (v) => v / QUATERNION_SCALE);
 
-  // One person of the inline blocks: {bones, root, holder, head, forward, setFrame, frames, fps}.
-  function fromInline(data) {
-    const F = data.frames, joints = data.joints;
+  // The bones of a viewer skeleton (experiments/viewer_motion.h: joints with End Sites,
+  // "scale"), the rotated joints' order and the group that holds them.
+  function skeleton(data) {
+    const joints = data.joints;
     const bones = joints.map((j) => {
       const bone = new THREE.Bone();
       bone.name = j.name;
@@ -31,34 +33,68 @@
     });
     joints.forEach((j, i) => { if (j.parent >= 0) bones[j.parent].add(bones[i]); });
     const rotated = joints.map((j, i) => i).filter((i) => !joints[i].end);  // rotations' order
-    const rotations = quaternions(data.rotations), rootPath = floats(data.root);
-    const translations = floats(data.translations);
-    const J = rotated.length, T = data.translated.length;
-    if (rotations.length !== F * J * 4 || rootPath.length !== F * 3 ||
-        translations.length !== F * T * 3)
-      throw new Error('motion arrays do not match ' + F + ' frames of ' + J + ' joints');
-    const root = bones[0];
     const holder = new THREE.Group();
-    holder.add(root);
+    holder.add(bones[0]);
     holder.scale.setScalar(data.scale);
-    // The pose at frame f + w (0 <= w < 1): rotations slerped, positions blended.
-    const q = [0, 0, 0, 0];
-    function setFrame(f, w) {
+    const head = data.head !== undefined ? bones[data.head] : findHead(bones);
+    return {bones, rotated, root: bones[0], holder, head};
+  }
+
+  // The pose at frame f + w (0 <= w < 1) of F frames in flat arrays (typed or not): rotations
+  // slerped, positions blended.
+  function poser(s, translated, rotations, rootPath, translations) {
+    const q = [0, 0, 0, 0], J = s.rotated.length, T = translated.length;
+    const lerp = (v, a, b, out, w) => out.set(v[a] + w * (v[b] - v[a]),
+                                              v[a + 1] + w * (v[b + 1] - v[a + 1]),
+                                              v[a + 2] + w * (v[b + 2] - v[a + 2]));
+    return function (f, w, F) {
       const g = Math.min(f + 1, F - 1);
       for (let k = 0; k < J; ++k) {
         THREE.Quaternion.slerpFlat(q, 0, rotations, (f * J + k) * 4, rotations, (g * J + k) * 4, w);
-        bones[rotated[k]].quaternion.fromArray(q).normalize();
+        s.bones[s.rotated[k]].quaternion.fromArray(q).normalize();
       }
-      const lerp = (v, a, b, out) => out.set(v[a] + w * (v[b] - v[a]),
-                                             v[a + 1] + w * (v[b + 1] - v[a + 1]),
-                                             v[a + 2] + w * (v[b + 2] - v[a + 2]));
-      lerp(rootPath, f * 3, g * 3, root.position);
+      lerp(rootPath, f * 3, g * 3, s.root.position, w);
       for (let k = 0; k < T; ++k)
         lerp(translations, (f * T + k) * 3, (g * T + k) * 3,
-             bones[rotated[data.translated[k]]].position);
-    }
-    const head = data.head !== undefined ? bones[data.head] : findHead(bones);
-    return {bones, root, holder, head, forward: data.forward, setFrame, frames: F, fps: data.fps};
+             s.bones[s.rotated[translated[k]]].position, w);
+    };
+  }
+
+  // One person of the inline blocks: {bones, root, holder, head, forward, setFrame, frames, fps}.
+  function fromInline(data) {
+    const F = data.frames, s = skeleton(data);
+    const rotations = quaternions(data.rotations), rootPath = floats(data.root);
+    const translations = floats(data.translations);
+    const J = s.rotated.length, T = data.translated.length;
+    if (rotations.length !== F * J * 4 || rootPath.length !== F * 3 ||
+        translations.length !== F * T * 3)
+      throw new Error('motion arrays do not match ' + F + ' frames of ' + J + ' joints');
+    const pose = poser(s, data.translated, rotations, rootPath, translations);
+    return {bones: s.bones, root: s.root, holder: s.holder, head: s.head, forward: data.forward,
+            setFrame: (f, w) => pose(f, w, F), frames: F, fps: data.fps};
+  }
+
+  // A person that grows as `socialagent stream` sends frames: `skel` is its header's
+  // "skeleton"; push(frame.a or frame.b) appends one frame line's person ({root, rotations
+  // [[x, y, z, w]], translations}).
+  function fromLive(skel) {
+    const s = skeleton(skel), translated = skel.translated || [];
+    const rotations = [], rootPath = [], translations = [];
+    const pose = poser(s, translated, rotations, rootPath, translations);
+    const p = {bones: s.bones, root: s.root, holder: s.holder, head: s.head, forward: skel.forward,
+               frames: 0, fps: skel.fps};
+    p.setFrame = (f, w) => { if (p.frames > 0) pose(f, w, p.frames); };
+    p.push = function (person) {
+      if (person.rotations.length !== s.rotated.length)
+        throw new Error('a frame of ' + person.rotations.length + ' joints, the skeleton has ' +
+                        s.rotated.length);
+      for (const q of person.rotations) rotations.push(q[0], q[1], q[2], q[3]);
+      rootPath.push(person.root[0], person.root[1], person.root[2]);
+      p.lastRoot = person.root;
+      for (const t of person.translations || []) translations.push(t[0], t[1], t[2]);
+      ++p.frames;
+    };
+    return p;
   }
 
   function findHead(bones) {
@@ -187,6 +223,25 @@
     return p;
   }
 
+  // The scene both pages draw in: a WebGL renderer on `canvas`, light, a floor grid, a camera
+  // with orbit controls.
+  function stage(canvas) {
+    const renderer = new THREE.WebGLRenderer({canvas, antialias: true, preserveDrawingBuffer: true});
+    renderer.setPixelRatio(1);
+    const scene = new THREE.Scene();
+    scene.background = new THREE.Color(0xf4f4f2);
+    scene.add(new THREE.HemisphereLight(0xffffff, 0x888880, 0.75));
+    const sun = new THREE.DirectionalLight(0xffffff, 0.6);
+    sun.position.set(3, 8, 4);
+    // No shadow map: its extra pass and shaders cost 0.6 s of the first frame in software GL;
+    // each person's contact mark on the floor shows where they stand.
+    scene.add(sun, new THREE.GridHelper(40, 80, 0xbbbbbb, 0xdddddd));
+    const camera = new THREE.PerspectiveCamera(40, canvas.width / canvas.height, 0.05, 200);
+    const controls = new THREE.OrbitControls(camera, canvas);
+    controls.enableDamping = true;
+    return {renderer, scene, camera, controls};
+  }
+
   // The glTF bytes (an ArrayBuffer) parsed by GLTFLoader; resolves to the gltf.
   function parseGltf(buffer) {
     if (!THREE.GLTFLoader) return Promise.reject(new Error('GLTFLoader did not load'));
@@ -200,5 +255,5 @@
     });
   }
 
-  window.ViewerPeople = {fromInline, fromGltf, draw, parseGltf, bytes};
+  window.ViewerPeople = {fromInline, fromLive, fromGltf, draw, stage, parseGltf, bytes};
 })();

@@ -28,21 +28,8 @@ async function startViewer() {
     return;
   }
 
-  const renderer = new THREE.WebGLRenderer({canvas, antialias: true, preserveDrawingBuffer: true});
-  renderer.setPixelRatio(1);
+  const {renderer, scene, camera, controls} = window.ViewerPeople.stage(canvas);
   state.gl_ms = performance.now() - t0;
-  const scene = new THREE.Scene();
-  scene.background = new THREE.Color(0xf4f4f2);
-  scene.add(new THREE.HemisphereLight(0xffffff, 0x888880, 0.75));
-  const sun = new THREE.DirectionalLight(0xffffff, 0.6);
-  sun.position.set(3, 8, 4);
-  // No shadow map: its extra pass and shaders cost 0.6 s of the first frame in software GL;
-  // each person's contact mark on the floor shows where they stand.
-  scene.add(sun, new THREE.GridHelper(40, 80, 0xbbbbbb, 0xdddddd));
-
-  const camera = new THREE.PerspectiveCamera(40, canvas.width / canvas.height, 0.05, 200);
-  const controls = new THREE.OrbitControls(camera, canvas);
-  controls.enableDamping = true;
 
   // The people (experiments/viewer/people.js): from the report's .glb block when it has one,
   // else from its inline motion blocks; "open a .glb" replaces them with a file's.

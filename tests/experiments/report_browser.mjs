@@ -8,6 +8,7 @@
 // line; exit 1 on a failure.
 //   node tests/experiments/report_browser.mjs REPORT.html [SCREENSHOT.png [GENERATED_DIR [OPEN.glb]]]
 import {createRequire} from 'node:module';
+import {colourPixels} from './canvas_colours.mjs';
 import fs from 'node:fs';
 import path from 'node:path';
 import {fileURLToPath, pathToFileURL} from 'node:url';
@@ -104,21 +105,7 @@ try {
   result.cursor_x = await page.evaluate(() =>
     Number(document.getElementById('timeline-cursor')?.getAttribute('x1')));
   // Both people: count orange-ish and blue-ish pixels in the canvas.
-  result.pixels = await page.evaluate(() => {
-    const c = document.getElementById('view3d');
-    const copy = document.createElement('canvas');
-    copy.width = c.width, copy.height = c.height;
-    const g = copy.getContext('2d');
-    g.drawImage(c, 0, 0);
-    const d = g.getImageData(0, 0, c.width, c.height).data;
-    let a = 0, b = 0;
-    for (let i = 0; i < d.length; i += 4) {
-      const [r, gr, bl] = [d[i], d[i + 1], d[i + 2]];
-      if (r > gr + 50 && r > bl + 70) ++a;
-      else if (bl > r + 60 && bl > gr + 20) ++b;
-    }
-    return {a, b};
-  });
+  result.pixels = await page.evaluate(colourPixels);
   if (!(result.pixels.a > 200)) problems.push('person A (orange) not drawn: ' + result.pixels.a);
   if (!(result.pixels.b > 200)) problems.push('person B (blue) not drawn: ' + result.pixels.b);
   // Timeline word labels: none overlaps another (boxes as the browser lays them out).

@@ -4,9 +4,16 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
+#include <thread>
 
 #include "data/audio/audio_features.h"
 #include "data/motion/bvh.h"
@@ -41,6 +48,19 @@ double mean_jerk(const Motion& m, int from) {
   return n ? sum / n * m.fps * m.fps * m.fps : 0;
 }
 
+// The fixture model's config for streaming: 20 DDIM steps, walking (the fixture's clips all
+// walk), one thread, hop `hop_s`; written to DIR/stream.yaml, whose path it returns.
+std::string stream_config(const test::TempDir& dir, const Config& c, double hop_s) {
+  Config s = c;
+  s.infer.ddim_steps = 20;
+  s.infer.state = "walk";
+  s.stream.hop_s = hop_s;
+  s.runtime.threads = 1;
+  const std::string cfg = dir / "stream.yaml";
+  test::write_text(cfg, dump_config(s));
+  return cfg;
+}
+
 TEST(Stream, FramesArriveWhileTheAudioPlaysAndTheBvhIsWhatWasSent) {
   test::TempDir dir;
   const Config c = test::fixture_model(dir / "model");
@@ -48,13 +68,8 @@ TEST(Stream, FramesArriveWhileTheAudioPlaysAndTheBvhIsWhatWasSent) {
   const std::string a = dir / "a.wav", b = dir / "b.wav";
   write_long_track(data + "/s00_a.wav", a, 20);
   write_long_track(data + "/s00_b.wav", b, 20);
-  Config s = c;
-  s.infer.ddim_steps = 20;
-  s.infer.state = "walk";  // the fixture's clips all walk
-  s.stream.hop_s = 0.5;    // answering fast; the smoothness check below streams at 1 s
-  s.runtime.threads = 1;
-  const std::string cfg = dir / "stream.yaml";
-  test::write_text(cfg, dump_config(s));
+  // Answering fast at a 0.5-s hop; the smoothness check below streams at 1 s.
+  const std::string cfg = stream_config(dir, c, 0.5);
 
   const auto t0 = std::chrono::steady_clock::now();
   FILE* pipe =
@@ -153,12 +168,128 @@ TEST(Stream, WindowFeaturesEqualThePrefixs) {
   Audio prefix = a;
   prefix.samples.resize(frames * 16000 / 30 + 1);
   const FeatureMatrix whole = audio_features(prefix, o);
-  const FeatureMatrix live = live_features(a, from - 30, frames, o);
-  ASSERT_EQ(live.rows(), frames);
+  LiveAudio audio(16000);
+  audio.push(0, a.samples.data(), a.samples.size());
+  audio.end(0);
+  audio.end(1);
+  // What a stream has let go of stays gone; the features need only a second before the window.
+  audio.release_before((from - 60) * 16000 / 30);
+  const LiveFeatures live = live_features(audio, 0, from - 30, frames, o);
+  EXPECT_LE(live.first, from - 30);
+  EXPECT_GE(live.first, from - 60);
+  ASSERT_EQ(live.rows.rows(), frames - live.first);
   float worst = 0;
   for (int64_t r = from; r < frames; ++r)
-    worst = std::max(worst, (live.row(r) - whole.row(r)).cwiseAbs().maxCoeff());
+    worst = std::max(worst, (live.rows.row(r - live.first) - whole.row(r)).cwiseAbs().maxCoeff());
   EXPECT_LT(worst, 1e-4);
+  EXPECT_THROW(live_features(audio, 0, 0, frames, o), std::logic_error);
+}
+
+// Live input as a user pipes it: 16-bit PCM written to two named pipes at real-time pace (the
+// writers connect after the stream has started), the stream ending when both writers close.
+TEST(Stream, PcmFromNamedPipesAtTheirOwnPace) {
+  test::TempDir dir;
+  const Config c = test::fixture_model(dir / "model");
+  const std::string data = std::filesystem::path(c.data.manifest).parent_path().string();
+  const std::string cfg = stream_config(dir, c, 0.5);
+  const std::string fa = dir / "a.pcm", fb = dir / "b.pcm";
+  ASSERT_EQ(::mkfifo(fa.c_str(), 0600), 0);
+  ASSERT_EQ(::mkfifo(fb.c_str(), 0600), 0);
+  // One line, exit 2, for half a live input.
+  auto bad = test::run_shell(test::cli() + " stream --config " + cfg + " --pcm-a " + fa +
+                             " --out " + (dir / "bad"));
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.output.find("--pcm-b is missing"), std::string::npos) << bad.output;
+  EXPECT_FALSE(std::filesystem::exists(dir / "bad/person_a.bvh"));
+
+  FILE* pipe =
+      popen((test::cli() + " stream --config " + cfg + " --pcm-a " + fa + " --pcm-b " + fb +
+             " --rate 16000 --seed 3 --out " + (dir / "live") + " 2>" + (dir / "stream.log"))
+                .c_str(),
+            "r");
+  ASSERT_NE(pipe, nullptr);
+  // The writers: 6 s of each track in 50-ms writes at their pace.
+  std::vector<std::thread> writers;
+  for (const auto& [wav, fifo] : {std::pair{data + "/s00_a.wav", fa}, {data + "/s00_b.wav", fb}}) {
+    writers.emplace_back([wav = wav, fifo = fifo] {
+      const Audio a = resample_audio(read_audio(wav), 16000);
+      std::vector<int16_t> pcm(static_cast<size_t>(6 * 16000));
+      for (size_t i = 0; i < pcm.size(); ++i)
+        pcm[i] = static_cast<int16_t>(std::lround(32767 * a.samples[i % a.samples.size()]));
+      const int fd = ::open(fifo.c_str(), O_WRONLY);  // waits for the stream to open it
+      const auto t0 = std::chrono::steady_clock::now();
+      for (size_t i = 0; i < pcm.size(); i += 800) {
+        std::this_thread::sleep_until(t0 + std::chrono::milliseconds(i / 16));
+        const size_t n = std::min<size_t>(800, pcm.size() - i);
+        if (::write(fd, pcm.data() + i, n * 2) != static_cast<ssize_t>(n * 2)) break;
+      }
+      ::close(fd);
+    });
+  }
+  int lines = 0;
+  char buf[1 << 16];
+  while (fgets(buf, sizeof buf, pipe)) lines += std::strchr(buf, '\n') != nullptr;
+  for (auto& w : writers) w.join();
+  ASSERT_EQ(pclose(pipe), 0) << test::read_text(dir / "stream.log");
+  const auto stats = nlohmann::json::parse(test::read_text(dir / "live/stream.json"));
+  std::printf("pcm stream: %s\n", stats.dump().c_str());
+  EXPECT_EQ(stats["frames"], 180);  // 6 s at 30 fps
+  EXPECT_EQ(lines, 181);            // the header and every frame
+  EXPECT_EQ(stats["input"], "pcm");
+  EXPECT_LT(stats["latency_s"]["p95"].get<double>(), 1.5);
+  for (const char* p : {"a", "b"})
+    EXPECT_EQ(bvh_to_motion(read_bvh(dir / (std::string("live/person_") + p + ".bvh"))).frames,
+              180);
+  // Nothing of the spool is left beside the results.
+  for (const auto& e : std::filesystem::directory_iterator(dir / "live"))
+    EXPECT_NE(e.path().filename().string()[0], '.') << e.path();
+}
+
+// The live page a watcher opens: `--serve 0` while two 12-s files play at real-time pace, the
+// page in headless Chromium (tests/experiments/live_browser.mjs) receiving and drawing frames.
+TEST(Stream, LivePageReceivesFramesFromServe) {
+  const std::string viewer = std::string(SA_SOURCE_DIR) + "/experiments/viewer/node_modules";
+  if (!std::filesystem::exists("/usr/bin/chromium") ||
+      !std::filesystem::exists(viewer + "/puppeteer-core") ||
+      test::run_shell("node --version").exit_code != 0)
+    GTEST_SKIP() << "no chromium, node or experiments/viewer/node_modules (scripts/setup.sh "
+                    "installs them): the live page's test did not run";
+  test::TempDir dir;
+  const Config c = test::fixture_model(dir / "model");
+  const std::string data = std::filesystem::path(c.data.manifest).parent_path().string();
+  const std::string a = dir / "a.wav", b = dir / "b.wav";
+  write_long_track(data + "/s00_a.wav", a, 12);
+  write_long_track(data + "/s00_b.wav", b, 12);
+  const std::string cfg = stream_config(dir, c, 0.5);
+  const std::string log = dir / "stream.log";
+  auto r =
+      test::run_shell(test::cli() + " stream --config " + cfg + " --audio-a " + a + " --audio-b " +
+                      b + " --realtime --serve 0 --seed 3 --out " + (dir / "live") + " > " +
+                      (dir / "lines.jsonl") + " 2> " + log + " & echo $! > " + (dir / "pid"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  // The address it logs.
+  std::string url;
+  for (int i = 0; i < 300 && url.empty(); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    const std::string text = std::filesystem::exists(log) ? test::read_text(log) : "";
+    const size_t at = text.find("http://127.0.0.1:");
+    if (at != std::string::npos) url = text.substr(at, text.find('/', at + 17) - at + 1);
+  }
+  ASSERT_FALSE(url.empty()) << test::read_text(log);
+  r = test::run_shell("node " + std::string(SA_SOURCE_DIR) +
+                      "/tests/experiments/live_browser.mjs " + url + " " + (dir / "live.png"));
+  std::printf("%s\n", r.output.c_str());
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  auto j = nlohmann::json::parse(r.output.substr(r.output.find('{')));
+  EXPECT_GT(j["frames_later"].get<int>(), j["frames_then"].get<int>());
+  EXPECT_GT(j["pixels"]["a"].get<int>(), 200);
+  EXPECT_GT(j["pixels"]["b"].get<int>(), 200);
+  // The stream ends by itself with its files.
+  for (int i = 0; i < 400 && !std::filesystem::exists(dir / "live/stream.json"); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  ASSERT_TRUE(std::filesystem::exists(dir / "live/stream.json")) << test::read_text(log);
+  test::run_shell("kill $(cat " + (dir / "pid") + ") 2>/dev/null; sleep 0.2");
+  EXPECT_EQ(nlohmann::json::parse(test::read_text(dir / "live/stream.json"))["frames"], 360);
 }
 
 }  // namespace

@@ -6,6 +6,7 @@ add_library(sa_agent
   http.cpp
   json_schema.cpp
   llm_client.cpp
+  live_director.cpp
   llm_director.cpp
   mapping.cpp
   pose_image.cpp

@@ -45,13 +45,20 @@ std::vector<std::pair<double, double>> speech_segments(const Audio& audio) {
     for (int k = 0; k < hop; ++k) e += audio.samples[i + k] * audio.samples[i + k];
     db.push_back(10 * std::log10(e / hop + 1e-12));
   }
+  return speech_segments_from_levels(db, double(hop) / audio.sample_rate);
+}
+
+}  // namespace
+
+std::vector<std::pair<double, double>> speech_segments_from_levels(const std::vector<double>& db,
+                                                                   double dt) {
   std::vector<std::pair<double, double>> segs;
   if (db.empty()) return segs;
   std::vector<double> sorted = db;
-  std::sort(sorted.begin(), sorted.end());
-  const double loud = sorted[sorted.size() * 95 / 100];
+  auto at = sorted.begin() + static_cast<ptrdiff_t>(sorted.size() * 95 / 100);
+  std::nth_element(sorted.begin(), at, sorted.end());
+  const double loud = *at;
   const double threshold = std::max(loud - 30.0, -70.0);
-  const double dt = double(hop) / audio.sample_rate;
   for (size_t i = 0; i < db.size(); ++i) {
     if (db[i] < threshold) continue;
     double t0 = i * dt, t1 = (i + 1) * dt;
@@ -65,8 +72,6 @@ std::vector<std::pair<double, double>> speech_segments(const Audio& audio) {
              segs.end());
   return segs;
 }
-
-}  // namespace
 
 double Transcript::duration() const {
   double d = 0;

@@ -52,6 +52,10 @@ std::string normalise_word(const std::string& word);
 // threshold 30 dB below the track's loud frames' level, gaps under 0.3 s merged, segments
 // under 0.2 s dropped).
 Transcript voice_activity_transcript(const AudioTrack& audio_a, const AudioTrack& audio_b);
+// The same rule on one track's 20-ms frame levels (dB; `dt` seconds a frame): its segments
+// (start, end) in seconds.
+std::vector<std::pair<double, double>> speech_segments_from_levels(const std::vector<double>& db,
+                                                                   double dt);
 
 // Both tracks through {agent.asr_base_url}/audio/transcriptions (multipart, agent.asr_model,
 // timestamp_granularities[]=word), cached under `cache_dir` by the audio's SHA-256; throws

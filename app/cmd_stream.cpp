@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <memory>
 
+#include "agent/live_director.h"
 #include "app/cli_args.h"
 #include "app/commands.h"
 #include "app/live_server.h"
@@ -50,6 +51,16 @@ int open_pcm(const std::string& path, const std::string& flag) {
   return fd;
 }
 
+// The process's resident memory now (MB), from /proc/self/statm; 0 where there is none.
+double resident_mb() {
+  std::FILE* f = std::fopen("/proc/self/statm", "r");
+  if (!f) return 0;
+  long pages = 0, resident = 0;
+  const int n = std::fscanf(f, "%ld %ld", &pages, &resident);
+  std::fclose(f);
+  return n == 2 ? resident * (sysconf(_SC_PAGESIZE) / 1048576.0) : 0;
+}
+
 // What the viewer needs of a person's skeleton to draw the frame lines (viewer_motion's keys
 // without its per-frame arrays).
 nlohmann::json viewer_skeleton(const Skeleton& skeleton, double fps) {
@@ -81,6 +92,9 @@ int cmd_stream(const Words& words) {
        {"serve", true, false,
         "also send the frames as Server-Sent Events on 127.0.0.1:PORT (0: any free port), "
         "with a live page at /"},
+       {"no-agent", false, false,
+        "no director (by default the rules director, or agent.backend's LLM off the critical "
+        "path, directs the rounds from who speaks when)"},
        {"seed", true, false, "the sampling seed (default runtime.seed)"},
        {"checkpoint", true, false, "default <run.dir>/checkpoints/last.pt"},
        {"out", true, false, "the folder for the BVH pair, signals and rounds at the end"}});
@@ -127,6 +141,8 @@ int cmd_stream(const Words& words) {
   lo.hop_s = config.stream.hop_s;
   lo.max_hop_s = config.stream.max_hop_s;
   lo.margin_s = config.stream.margin_s;
+  lo.ddim_steps = config.stream.ddim_steps;
+  lo.min_ddim_steps = config.stream.min_ddim_steps;
   lo.realtime = pcm || args.has("realtime");
   lo.seed = seed;
   const nlohmann::json header = {{"stream",
@@ -162,13 +178,41 @@ int cmd_stream(const Words& words) {
     audio.play(1, resample_audio(b, ao.sample_rate), lo.realtime);
   }
 
+  // The director hears what has arrived: voice activity of both tracks, fed at each round.
+  std::unique_ptr<agent::LiveDirector> director;
+  SignalSet given;
+  if (!args.has("no-agent")) {
+    director = std::make_unique<agent::LiveDirector>(
+        agent::make_director(config), agent::resolved_backend(config.agent) != "rules");
+    given.has_layout = true;
+    given.layout = director->scene().layout;
+    given.posture[0] = director->scene().posture[0];
+    given.posture[1] = director->scene().posture[1];
+  }
+  agent::LiveVoiceActivity heard(audio.sample_rate());
+  int64_t heard_until = 0;
+  RoundDirector hook;
+  if (director) {
+    hook = [&](const RoundView& view, nlohmann::json& record) {
+      const int64_t held = audio.held();
+      for (int p = 0; p < 2; ++p) heard.feed(p, audio.segment(p, heard_until, held).samples);
+      heard_until = held;
+      return director->direct(view, heard.transcript(), record);
+    };
+  }
+
   StreamRecorder recorder(out, store_rig(meta.store), meta.store.rotation_order);
   g_interrupted = false;
   const auto previous_int = std::signal(SIGINT, on_interrupt);
   const auto previous_term = std::signal(SIGTERM, on_interrupt);
+  // Memory after the first minute of motion, and how far it grows after that.
+  double rss_minute = 0, rss_peak = 0;
   LiveSink sink;
   sink.frames = [&](int64_t first, int64_t count, const GeneratedDyad& d,
                     const std::vector<double>& arrived, double now) {
+    const double rss = resident_mb();
+    if (rss_minute == 0 && first + count >= 60 * fps) rss_minute = rss;
+    if (rss_minute > 0) rss_peak = std::max(rss_peak, rss);
     std::string lines;
     for (int64_t k = 0; k < count; ++k) {
       const std::string line =
@@ -181,8 +225,8 @@ int cmd_stream(const Words& words) {
     recorder.add_frames(d, first, count);
   };
   sink.round = [&](nlohmann::json round) { recorder.add_round(round); };
-  LiveResult r = run_live(generator, audio, ao, SignalSet{}, lo, sink, {},
-                          [] { return g_interrupted.load(); });
+  LiveResult r =
+      run_live(generator, audio, ao, given, lo, sink, hook, [] { return g_interrupted.load(); });
   std::signal(SIGINT, previous_int);
   std::signal(SIGTERM, previous_term);
   if (const std::string e = audio.error(); !e.empty()) log::warn("stream: {}", e);
@@ -191,22 +235,38 @@ int cmd_stream(const Words& words) {
   const int64_t frames = recorder.finish();
   nlohmann::json sj = signals_to_json(
       r.dyad.signals, Layout{config.infer.theta_deg, config.infer.phi_deg, config.infer.distance});
-  sj["agent"] = {{"backend", "none"}};
+  if (director) {
+    sj["agent"] = {{"backend", agent::resolved_backend(config.agent)},
+                   {"input", "voice activity of the audio received so far"},
+                   {"requests", director->requests()},
+                   {"applied", director->applied()},
+                   {"summary", director->summary()}};
+    sj["scene"] = {{"formation", director->scene().formation},
+                   {"distance_class", director->scene().distance_class},
+                   {"modules", director->scene().record}};
+  } else {
+    sj["agent"] = {{"backend", "none"}};
+  }
   sj["checkpoint"] = checkpoint;
   sj["seed"] = seed;
   write_file_atomic(out + "/signals.json", sj.dump(2) + "\n");
   const double seconds = frames / fps;
-  nlohmann::json stats = {{"frames", frames},
-                          {"seconds", seconds},
-                          {"rounds", r.rounds},
-                          {"late_rounds", r.late_rounds},
-                          {"hop_s", lo.hop_s},
-                          {"final_hop_s", r.final_hop_s},
-                          {"compute_s", r.compute_s},
-                          {"real_time_factor", seconds > 0 ? r.compute_s / seconds : 0.0},
-                          {"realtime", lo.realtime},
-                          {"stopped", r.stopped},
-                          {"input", pcm ? "pcm" : "files"}};
+  nlohmann::json stats = {
+      {"frames", frames},
+      {"seconds", seconds},
+      {"rounds", r.rounds},
+      {"late_rounds", r.late_rounds},
+      {"hop_s", lo.hop_s},
+      {"final_hop_s", r.final_hop_s},
+      {"ddim_steps", lo.ddim_steps > 0 ? lo.ddim_steps : generator.infer().ddim_steps},
+      {"final_ddim_steps", r.final_ddim_steps},
+      {"compute_s", r.compute_s},
+      {"real_time_factor", seconds > 0 ? r.compute_s / seconds : 0.0},
+      {"realtime", lo.realtime},
+      {"stopped", r.stopped},
+      {"input", pcm ? "pcm" : "files"}};
+  stats["memory_mb"] = {
+      {"after_first_minute", rss_minute}, {"peak_after_it", rss_peak}, {"end", resident_mb()}};
   if (lo.realtime)
     stats["latency_s"] = {{"p50", percentile(r.latency_s, 0.5)},
                           {"p95", percentile(r.latency_s, 0.95)},

@@ -8,6 +8,11 @@
 //   other LibTorch job on two cores (0.27 -> 7.2 s a round); passive waits keep it at 0.48 s
 //   there and cost 0.27 -> 0.33 s alone (docs/performance.md "Threads"). libgomp reads the variable
 //   once, while it loads, which is why it is set before LibTorch's process starts.
+// - `stream` instead waits with short spins (GOMP_SPINCOUNT=20000, a few tens of microseconds,
+//   then sleep), unless the environment says how to wait: its rounds run in bursts between
+//   idle gaps, and there a fully passive wait doubled the network's time (0.148 s a round as
+//   fast as it goes, 0.285 s at real-time pace; 0.224 s with the short spins), while between
+//   rounds the threads still sleep (docs/performance.md "Threads").
 #include <limits.h>
 #include <stdlib.h>
 #include <unistd.h>
@@ -47,7 +52,11 @@ int main(int argc, char** argv) {
       return 1;
     }
   }
-  setenv("OMP_WAIT_POLICY", "PASSIVE", /*overwrite=*/0);
+  const bool stream = argc >= 2 && std::strcmp(argv[1], "stream") == 0;
+  if (stream && !getenv("OMP_WAIT_POLICY") && !getenv("GOMP_SPINCOUNT"))
+    setenv("GOMP_SPINCOUNT", "20000", 1);
+  else
+    setenv("OMP_WAIT_POLICY", "PASSIVE", /*overwrite=*/0);
   const std::string torch_cli = own_folder(argv[0]) + "socialagent-torch";
   execv(torch_cli.c_str(), argv);
   std::fprintf(stderr, "internal error: cannot start %s: %s\n", torch_cli.c_str(),

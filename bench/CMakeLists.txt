@@ -19,3 +19,7 @@ sa_use_torch_pch(eval_bench)
 add_executable(objective_bench objective_bench.cpp)
 target_link_libraries(objective_bench PRIVATE sa_train)
 sa_use_torch_pch(objective_bench)
+
+add_executable(stream_bench stream_bench.cpp)
+target_link_libraries(stream_bench PRIVATE sa_infer)
+sa_use_torch_pch(stream_bench)

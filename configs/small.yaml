@@ -44,3 +44,8 @@ infer:
   # seated, twisted the spine 60-100° against a model that turns its head itself: FGD 3644 -> 5.8.
   head_turn_max_deg: 60
   output_smooth_s: 0.04      # upper-body low-pass after the join: torso/arms jerk 5.3x/6.4x -> 2.95x/2.99x real
+stream:
+  # Live rounds at 8 DDIM steps: over 5 min streamed from the quickstart's model (hop 0.7 s),
+  # acceleration 1.04x/1.14x and jerk 1.07x/1.12x the same audio's offline 20-step `generate`,
+  # with a round 0.15 s instead of 0.29 s at 20 steps (docs/generation.md, "Live").
+  ddim_steps: 8

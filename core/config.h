@@ -248,9 +248,13 @@ struct EvalConfig {
 // `socialagent stream` (infer/live.h): the new frames per round, the longest hop it falls back
 // to when rounds fall behind, the audio before the window the features are computed over.
 struct StreamConfig {
-  double hop_s = 1.0;
-  double max_hop_s = 2.0;
-  double margin_s = 1.0;
+  double hop_s = 0.7;      // new frames per round (infer/live.h)
+  double max_hop_s = 2.0;  // the falling-back hop's limit
+  double margin_s = 1.0;   // audio before the window the features are computed over
+  // DDIM steps a live round takes (0: infer.ddim_steps), and the fewest a falling-back stream
+  // goes down to before it lengthens the hop.
+  int ddim_steps = 0;
+  int min_ddim_steps = 4;
 };
 
 struct Config {

@@ -189,6 +189,8 @@ void visit(FieldVisitor& v, StreamConfig& c) {
   v.field("hop_s", c.hop_s, positive());
   v.field("max_hop_s", c.max_hop_s, positive());
   v.field("margin_s", c.margin_s, at_least(0));
+  v.field("ddim_steps", c.ddim_steps, between(0, 100000));
+  v.field("min_ddim_steps", c.min_ddim_steps, between(1, 100000));
 }
 
 template <typename Section>

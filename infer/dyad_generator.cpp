@@ -308,8 +308,10 @@ bool DyadGenerator::run_round(DyadRun& run, const RoundSpan& span, const Feature
 
   const bool guided = in.constraints[0].any() || in.constraints[1].any();
   SamplerTiming timing;
+  InferConfig steps = ic;
+  if (run.ddim_steps > 0) steps.ddim_steps = run.ddim_steps;
   const at::Tensor x0 = sample_round(model_, diffusion_.schedule, diffusion_.prediction,
-                                     guided ? &guidance : nullptr, ic, in, run.gen, &timing);
+                                     guided ? &guidance : nullptr, steps, in, run.gen, &timing);
   append_new_frames(x0, g, span.keep_until, out);
 
   out.network_s += timing.network_s;

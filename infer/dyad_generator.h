@@ -48,6 +48,7 @@ struct DyadRun {
   Eigen::RowVectorXf silence;  // the audio that pads past the end
   std::vector<int64_t> position_only_join;
   int round = 0;
+  int ddim_steps = 0;  // the rounds' DDIM steps (0: infer.ddim_steps); a stream's, as it falls back
 };
 
 // One round: the window [start, start + K) with its frames before start + first_new known
@@ -88,6 +89,8 @@ class DyadGenerator {
   // The body's facing in the root's rest frame (data/motion/motion_ops.h skeleton_forward).
   const Eigen::Vector3d& forward() const { return forward_; }
   const CheckpointMeta& meta() const { return meta_; }
+  // The infer settings it samples with (the config it was made with).
+  const InferConfig& infer() const { return config_.infer; }
   // The checkpoint's own config (its audio features, model and diffusion settings).
   const Config& trained_config() const { return trained_config_; }
 

@@ -64,6 +64,8 @@ LiveResult run_live(DyadGenerator& generator, LiveAudio& audio, const AudioFeatu
   quiet.sample_rate = features.sample_rate;
   quiet.samples.assign(features.sample_rate, 0.0f);
   DyadRun run = generator.begin(signals, options.seed, audio_features(quiet, features));
+  run.ddim_steps = options.ddim_steps > 0 ? options.ddim_steps : generator.infer().ddim_steps;
+  const int min_steps = std::min(run.ddim_steps, std::max(1, options.min_ddim_steps));
 
   LiveResult result;
   int64_t sent = 0;
@@ -88,6 +90,8 @@ LiveResult run_live(DyadGenerator& generator, LiveAudio& audio, const AudioFeatu
     const LiveFeatures fb = live_features(audio, 1, fa.first, need, features);
     const RoundSpan span{start, static_cast<int>(sent - start), need, fa.first};
     generator.run_round(run, span, fa.rows, fb.rows, director);
+    run.out.rounds.back()["ddim_steps"] = run.ddim_steps;
+    run.out.rounds.back()["hop_s"] = hop / fps;
     result.compute_s += std::chrono::duration<double>(Clock::now() - round_start).count();
     ++result.rounds;
     std::vector<double> arrived(need - sent, 0.0);
@@ -107,11 +111,19 @@ LiveResult run_live(DyadGenerator& generator, LiveAudio& audio, const AudioFeatu
     drop_sent_frames(run.out, sent - K);
     audio.release_before(
         std::max<int64_t>(0, static_cast<int64_t>((sent - K - margin - 2 * fps) * per_frame)));
-    // Behind: the next round's audio is already there. Longer rounds cost less per frame.
+    // Behind: the next round's audio is already there. Fewer DDIM steps first (a round costs
+    // about as many network passes), then longer rounds (they cost less per frame).
     if (options.realtime && !audio.ended() && audio.held() >= end_sample(sent + hop - 1)) {
       ++result.late_rounds;
       const double behind = written - arrived.back();
-      if (hop < max_hop) {
+      if (run.ddim_steps > min_steps) {
+        const int fewer = std::max(min_steps, run.ddim_steps * 2 / 3);
+        log::warn(
+            "stream: round {} ended {:.2f} s after its audio, behind the next one's; DDIM steps "
+            "{} -> {}",
+            result.rounds, behind, run.ddim_steps, fewer);
+        run.ddim_steps = fewer;
+      } else if (hop < max_hop) {
         const int longer = std::min(max_hop, hop + std::max(1, hop / 2));
         log::warn(
             "stream: round {} ended {:.2f} s after its audio, behind the next one's; hop "
@@ -126,6 +138,7 @@ LiveResult run_live(DyadGenerator& generator, LiveAudio& audio, const AudioFeatu
   }
   result.frames = sent;
   result.final_hop_s = hop / fps;
+  result.final_ddim_steps = run.ddim_steps;
   run.out.signals = run.signals;
   result.dyad = std::move(run.out);
   return result;

@@ -23,6 +23,9 @@ struct LiveOptions {
   bool realtime = true;    // latency is measured (the audio arrives at its own pace)
   double margin_s = 1.0;   // audio before the window the features are computed over
   double max_hop_s = 2.0;  // the falling-back hop's limit when rounds fall behind
+  // A round's DDIM steps (0: infer.ddim_steps); rounds that fall behind take fewer, down to
+  // min_ddim_steps, before the hop grows.
+  int ddim_steps = 0, min_ddim_steps = 4;
   uint64_t seed = 0;
 };
 
@@ -45,6 +48,7 @@ struct LiveResult {
   double compute_s = 0;           // the rounds' own time
   int rounds = 0, late_rounds = 0;
   double final_hop_s = 0;
+  int final_ddim_steps = 0;
   bool stopped = false;  // by `stop` before the audio ended
 };
 

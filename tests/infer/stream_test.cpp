@@ -134,12 +134,13 @@ TEST(Stream, FramesArriveWhileTheAudioPlaysAndTheBvhIsWhatWasSent) {
     EXPECT_LT(root, 1e-5) << p;
     EXPECT_LT(rot, 1e-5) << p;
   }
-  // About as smooth as the same audio generated offline (after the first second), streamed at
-  // the default 1-s hop as fast as it goes: within 1.5x on this 600-step fixture model, whose own
-  // jerk is 40x real (1.18x and 1.33x measured); the quickstart's model streams within 1.1x
-  // (docs/generation.md "Live").
+  // About as smooth as the same audio generated offline (after the first second), streamed at a
+  // 1-s hop as fast as it goes, both without a director: within 1.5x on this 600-step fixture
+  // model, whose own jerk is 40x real (1.18x-1.36x measured; at 8 DDIM steps it is 5x: the
+  // fixture takes infer.ddim_steps, 20); the quickstart's model streams within 1.15x at
+  // small.yaml's 8 steps and a 0.7-s hop (docs/generation.md "Live").
   auto r = test::run_shell(test::cli() + " stream --config " + cfg + " --audio-a " + a +
-                           " --audio-b " + b + " --set stream.hop_s=1 --seed 3 --out " +
+                           " --audio-b " + b + " --set stream.hop_s=1 --no-agent --seed 3 --out " +
                            (dir / "fast") + " > /dev/null");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   r = test::run_shell(test::cli() + " generate --config " + cfg + " --audio-a " + a +
@@ -290,6 +291,34 @@ TEST(Stream, LivePageReceivesFramesFromServe) {
   ASSERT_TRUE(std::filesystem::exists(dir / "live/stream.json")) << test::read_text(log);
   test::run_shell("kill $(cat " + (dir / "pid") + ") 2>/dev/null; sleep 0.2");
   EXPECT_EQ(nlohmann::json::parse(test::read_text(dir / "live/stream.json"))["frames"], 360);
+}
+
+// A long conversation holds what a minute's does: three minutes streamed as fast as it goes,
+// the process's resident memory after the first minute and at its peak after that (stream.json
+// "memory_mb"), every frame and round in the files (frames and rounds go to disk as they come,
+// the audio no later round reads is let go of).
+TEST(Stream, MemoryStaysFlatAfterTheFirstMinute) {
+  test::TempDir dir;
+  const Config c = test::fixture_model(dir / "model");
+  const std::string data = std::filesystem::path(c.data.manifest).parent_path().string();
+  const std::string a = dir / "a.wav", b = dir / "b.wav";
+  write_long_track(data + "/s00_a.wav", a, 180);
+  write_long_track(data + "/s00_b.wav", b, 180);
+  const std::string cfg = stream_config(dir, c, 0.7);
+  auto r =
+      test::run_shell(test::cli() + " stream --config " + cfg + " --audio-a " + a + " --audio-b " +
+                      b + " --seed 3 --out " + (dir / "long") + " > /dev/null");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto stats = nlohmann::json::parse(test::read_text(dir / "long/stream.json"));
+  std::printf("3-min stream: %s\n", stats.dump().c_str());
+  EXPECT_EQ(stats["frames"], 5400);
+  const double minute = stats["memory_mb"]["after_first_minute"].get<double>();
+  const double peak = stats["memory_mb"]["peak_after_it"].get<double>();
+  EXPECT_GT(minute, 0);
+  EXPECT_LT(peak, 1.1 * minute) << minute << " MB after a minute, " << peak << " MB later";
+  EXPECT_EQ(bvh_to_motion(read_bvh(dir / "long/person_b.bvh")).frames, 5400);
+  const std::string rounds = test::read_text(dir / "long/rounds.jsonl");
+  EXPECT_EQ(std::count(rounds.begin(), rounds.end(), '\n'), stats["rounds"].get<int>());
 }
 
 }  // namespace

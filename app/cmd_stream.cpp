@@ -174,8 +174,11 @@ int cmd_stream(const Words& words) {
     log::info("stream: {} and {} ({:.1f} s), hop {:.2f} s{}", ta.name(), tb.name(),
               std::max(a.duration(), b.duration()), lo.hop_s,
               lo.realtime ? ", at real-time pace" : "");
+    // The players hold the recordings at the features' rate; the read copies are let go of.
     audio.play(0, resample_audio(a, ao.sample_rate), lo.realtime);
     audio.play(1, resample_audio(b, ao.sample_rate), lo.realtime);
+    a = Audio{};
+    b = Audio{};
   }
 
   // The director hears what has arrived: voice activity of both tracks, fed at each round.

@@ -66,6 +66,8 @@ LiveResult run_live(DyadGenerator& generator, LiveAudio& audio, const AudioFeatu
   DyadRun run = generator.begin(signals, options.seed, audio_features(quiet, features));
   run.ddim_steps = options.ddim_steps > 0 ? options.ddim_steps : generator.infer().ddim_steps;
   const int min_steps = std::min(run.ddim_steps, std::max(1, options.min_ddim_steps));
+  const int base_hop = hop, base_steps = run.ddim_steps;
+  int easy_rounds = 0;  // rounds in a row with time to spare, while fallen back
 
   LiveResult result;
   int64_t sent = 0;
@@ -92,7 +94,8 @@ LiveResult run_live(DyadGenerator& generator, LiveAudio& audio, const AudioFeatu
     generator.run_round(run, span, fa.rows, fb.rows, director);
     run.out.rounds.back()["ddim_steps"] = run.ddim_steps;
     run.out.rounds.back()["hop_s"] = hop / fps;
-    result.compute_s += std::chrono::duration<double>(Clock::now() - round_start).count();
+    const double round_s = std::chrono::duration<double>(Clock::now() - round_start).count();
+    result.compute_s += round_s;
     ++result.rounds;
     std::vector<double> arrived(need - sent, 0.0);
     const double written = audio.clock_s();
@@ -133,6 +136,25 @@ LiveResult run_live(DyadGenerator& generator, LiveAudio& audio, const AudioFeatu
       } else {
         log::warn("stream: round {} ended {:.2f} s after its audio at the longest hop ({:.2f} s)",
                   result.rounds, behind, hop / fps);
+      }
+      easy_rounds = 0;
+    } else if (options.realtime && (hop > base_hop || run.ddim_steps < base_steps)) {
+      // Caught up: after 10 rounds in a row that took under half their hop, one step back
+      // toward the configured setting (the hop first, then the steps), and it says so.
+      easy_rounds = round_s < 0.5 * hop / fps ? easy_rounds + 1 : 0;
+      if (easy_rounds >= 10) {
+        easy_rounds = 0;
+        if (hop > base_hop) {
+          const int shorter = std::max(base_hop, hop * 2 / 3);
+          log::info("stream: caught up (10 rounds under half their hop); hop {:.2f} -> {:.2f} s",
+                    hop / fps, shorter / fps);
+          hop = shorter;
+        } else {
+          const int more = std::min(base_steps, run.ddim_steps * 3 / 2 + 1);
+          log::info("stream: caught up (10 rounds under half their hop); DDIM steps {} -> {}",
+                    run.ddim_steps, more);
+          run.ddim_steps = more;
+        }
       }
     }
   }

@@ -24,7 +24,7 @@ struct LiveOptions {
   double margin_s = 1.0;   // audio before the window the features are computed over
   double max_hop_s = 2.0;  // the falling-back hop's limit when rounds fall behind
   // A round's DDIM steps (0: infer.ddim_steps); rounds that fall behind take fewer, down to
-  // min_ddim_steps, before the hop grows.
+  // min_ddim_steps, before the hop grows; ten rounds in a row under half their hop step back.
   int ddim_steps = 0, min_ddim_steps = 4;
   uint64_t seed = 0;
 };

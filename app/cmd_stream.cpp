@@ -34,14 +34,6 @@ std::atomic<bool> g_interrupted{false};
 
 extern "C" void on_interrupt(int) { g_interrupted = true; }
 
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  const double at = q * (v.size() - 1);
-  const size_t i = static_cast<size_t>(at);
-  return i + 1 < v.size() ? v[i] + (at - i) * (v[i + 1] - v[i]) : v[i];
-}
-
 // A PCM input: "-" is standard input; else a file or named pipe, opened without blocking on a
 // FIFO's writer (the reader waits for data, not for open()).
 int open_pcm(const std::string& path, const std::string& flag) {
@@ -271,9 +263,9 @@ int cmd_stream(const Words& words) {
   stats["memory_mb"] = {
       {"after_first_minute", rss_minute}, {"peak_after_it", rss_peak}, {"end", resident_mb()}};
   if (lo.realtime)
-    stats["latency_s"] = {{"p50", percentile(r.latency_s, 0.5)},
-                          {"p95", percentile(r.latency_s, 0.95)},
-                          {"max", percentile(r.latency_s, 1.0)}};
+    stats["latency_s"] = {{"p50", latency_quantile(r, 0.5)},
+                          {"p95", latency_quantile(r, 0.95)},
+                          {"max", latency_quantile(r, 1.0)}};
   write_file_atomic(out + "/stream.json", stats.dump(2) + "\n");
   if (server) server->finish(stats.dump());
   log::info("stream: {} frames ({:.1f} s){} in {} rounds, real-time factor {:.2f}{}; wrote {}",

@@ -36,12 +36,6 @@ double cpu_seconds() {
   return u.ru_utime.tv_sec + u.ru_stime.tv_sec + 1e-6 * (u.ru_utime.tv_usec + u.ru_stime.tv_usec);
 }
 
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  return v[static_cast<size_t>(q * (v.size() - 1) + 0.5)];
-}
-
 int usage() {
   std::fputs(
       "usage: stream_bench --config CFG [--audio-a A.wav --audio-b B.wav] [--seconds S] "
@@ -123,9 +117,9 @@ int run(int argc, char** argv) {
     std::printf(
         "| %.2f s | %d%s | %d | %d | %.2f | %.2f s | %.2f s | %.2f s | %.0f%% | %.3f |\n", hop,
         steps, r.final_ddim_steps != steps ? fmt::format(" -> {}", r.final_ddim_steps).c_str() : "",
-        r.rounds, r.late_rounds, motion > 0 ? r.compute_s / motion : 0.0,
-        percentile(r.latency_s, 0.5), percentile(r.latency_s, 0.95), percentile(r.latency_s, 1.0),
-        100 * cpu / wall / cores, r.rounds ? r.compute_s / r.rounds : 0.0);
+        r.rounds, r.late_rounds, motion > 0 ? r.compute_s / motion : 0.0, latency_quantile(r, 0.5),
+        latency_quantile(r, 0.95), latency_quantile(r, 1.0), 100 * cpu / wall / cores,
+        r.rounds ? r.compute_s / r.rounds : 0.0);
     std::fflush(stdout);
   }
   return 0;

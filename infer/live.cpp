@@ -48,6 +48,15 @@ LiveFeatures live_features(const LiveAudio& audio, int person, int64_t from_fram
   return out;
 }
 
+double latency_quantile(const LiveResult& result, double q) {
+  std::vector<double> v = result.latency_s;
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const double at = q * (v.size() - 1);
+  const size_t i = static_cast<size_t>(at);
+  return i + 1 < v.size() ? v[i] + (at - i) * (v[i + 1] - v[i]) : v[i];
+}
+
 LiveResult run_live(DyadGenerator& generator, LiveAudio& audio, const AudioFeatureOptions& features,
                     const SignalSet& signals, const LiveOptions& options, const LiveSink& sink,
                     const RoundDirector& director, const std::function<bool()>& stop) {

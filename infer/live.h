@@ -52,6 +52,9 @@ struct LiveResult {
   bool stopped = false;  // by `stop` before the audio ended
 };
 
+// The q-quantile (0..1, linearly interpolated) of the frames' latency; 0 without frames.
+double latency_quantile(const LiveResult& result, double q);
+
 // Streams `audio` (its producers started by the caller) through `generator` until both tracks
 // end or `stop`, polled while waiting, says so (Ctrl-C). `director`, when given, is asked at
 // the start of every round, as in `generate`.

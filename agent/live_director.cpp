@@ -62,9 +62,18 @@ std::vector<Signal> LiveDirector::direct(const RoundView& view, const Transcript
   if (pending_.valid() && pending_.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
     Answer a = pending_.get();
     out = std::move(a.signals);
+    // Meant from the asking round's frames, which are sent by now: each signal starts at the
+    // first frame still to come and keeps its length (a late look, not none).
+    double moved = 0;
+    for (Signal& s : out) {
+      if (s.start_s >= view.start_s) continue;
+      moved = std::max(moved, view.start_s - s.start_s);
+      s.start_s = view.start_s;
+    }
     record = std::move(a.record);
     record["asked_in_round"] = a.asked_round;
     record["applied_in_round"] = view.round;
+    record["signals_delayed_s"] = moved;
     ++applied_;
   }
   if (!pending_.valid()) {

@@ -8,7 +8,9 @@
 //     at once, inside the round; an LLM director is asked off the critical path: its request
 //     runs on its own thread on a copy of the round's view (without the motion), and the
 //     signals it returns apply from the first round after they arrive (the record says which
-//     round asked and which applied). The rounds never wait for it.
+//     round asked and which applied); a signal that would have started in frames already sent
+//     starts at the round's first new frame instead, its length kept (`signals_delayed_s`).
+//     The rounds never wait for it.
 #pragma once
 
 #include <future>

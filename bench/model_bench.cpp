@@ -1,6 +1,7 @@
 // Denoiser throughput: one forward's time and training samples/s at the small and the paper
 // configuration, with achieved GFLOP/s next to a large matmul's (the machine's ceiling)
-// measured in the same run. Run: build/bench/model_bench
+// measured in the same run. Run: build/bench/model_bench (SA_PROFILE=trace.json: a Chrome trace of
+// five training steps; SA_PROFILE_FORWARD=trace.json: of five forwards)
 #include <benchmark/benchmark.h>
 #include <torch/csrc/autograd/profiler_legacy.h>
 #include <torch/torch.h>
@@ -48,6 +49,10 @@ void run_forward(benchmark::State& state, const ModelConfig& m, int64_t batch) {
   auto a = torch::randn({batch, kFrames, kAudioDim}), p = torch::randn({batch, kFrames, kAudioDim});
   auto s = torch::zeros({batch, kFrames}, torch::kLong);
   for (int i = 0; i < 2; ++i) d(x, t, a, p, s);  // warm-up, as bench/python_twin.py
+  if (const char* trace = std::getenv("SA_PROFILE_FORWARD")) {
+    torch::autograd::profiler::RecordProfile guard(trace);
+    for (int i = 0; i < 5; ++i) d(x, t, a, p, s);
+  }
   for (auto _ : state) benchmark::DoNotOptimize(d(x, t, a, p, s));
   state.counters["GFLOP/s"] =
       benchmark::Counter(denoiser_forward_flops(o, batch, kFrames) * 1e-9 * state.iterations(),

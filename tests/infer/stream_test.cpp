@@ -13,11 +13,15 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <map>
+#include <mutex>
+#include <sstream>
 #include <thread>
 
 #include "data/audio/audio_features.h"
 #include "data/motion/bvh.h"
 #include "infer/live.h"
+#include "tests/agent/http_test_server.h"
 #include "tests/infer/fixture_model.h"
 #include "tests/test_utils.h"
 
@@ -291,6 +295,111 @@ TEST(Stream, LivePageReceivesFramesFromServe) {
   ASSERT_TRUE(std::filesystem::exists(dir / "live/stream.json")) << test::read_text(log);
   test::run_shell("kill $(cat " + (dir / "pid") + ") 2>/dev/null; sleep 0.2");
   EXPECT_EQ(nlohmann::json::parse(test::read_text(dir / "live/stream.json"))["frames"], 360);
+}
+
+// An LLM director while streaming, through the CLI against an OpenAI-compatible server on
+// 127.0.0.1 that takes 0.4 s a request (a dynamic round asks four modules: 1.6 s an answer,
+// three 0.5-s rounds): the rounds never wait for it (latency as without it), its answers apply
+// rounds after they were asked, and its look at the partner starts at the applying round's
+// first new frame, not in frames already sent.
+TEST(Stream, LlmDirectorAnswersOffTheCriticalPath) {
+  test::TempDir dir;
+  const Config c = test::fixture_model(dir / "model");
+  const std::string data = std::filesystem::path(c.data.manifest).parent_path().string();
+  const std::string a = dir / "a.wav", b = dir / "b.wav";
+  write_long_track(data + "/s00_a.wav", a, 20);
+  write_long_track(data + "/s00_b.wav", b, 20);
+  const nlohmann::json replies = nlohmann::json::parse(R"({
+    "dialogue_analyzer": {"scenario":"a chat","relationship":"friends","closeness":"friendly",
+      "power":"equal","formality":"informal","emotion":{"a":"calm","b":"calm"},
+      "character":{"a":"warm","b":"warm"}},
+    "spatial_planner": {"reasoning":"","formation":"vis_a_vis","b_from_a":"front",
+      "a_from_b":"front","b_clock":[12,0],"a_clock":[12,0],"distance_class":"social",
+      "distance_cm":120,"posture_a":"stand","posture_b":"stand"},
+    "spatial_predictor": {"reasoning":"","formation":"vis_a_vis",
+      "a":{"adjust":false,"partner_direction":"front","partner_clock":[12,0],"move":[0,0]},
+      "b":{"adjust":false,"partner_direction":"front","partner_clock":[12,0],"move":[0,0]}},
+    "gesture_sync": {"reasoning":"","synchrony":"none","initiator":"none","responder":"none",
+      "trigger":""},
+    "gaze_predictor": {"reasoning":"","a":{"action":"none","duration":"short","trigger":""},
+      "b":{"action":"look_at_partner","duration":"medium","trigger":"<speech>"}},
+    "decision_integrator": {"reasoning":"","a":{"spatial":true,"gesture":true,"gaze":true},
+      "b":{"spatial":true,"gesture":true,"gaze":true}}})");
+  std::mutex mu;
+  std::map<std::string, int> asked;
+  test::HttpTestServer server([&](const test::HttpRequest& req) {
+    const std::string module =
+        nlohmann::json::parse(req.body)["response_format"]["json_schema"]["name"];
+    {
+      std::lock_guard<std::mutex> lock(mu);
+      ++asked[module];
+    }
+    nlohmann::json j = {
+        {"choices",
+         {{{"index", 0},
+           {"message", {{"role", "assistant"}, {"content", replies.at(module).dump()}}},
+           {"finish_reason", "stop"}}}},
+        {"usage", {{"prompt_tokens", 40}, {"completion_tokens", 12}}}};
+    test::HttpReply r{200, j.dump()};
+    const bool scene = module == "dialogue_analyzer" || module == "spatial_planner";
+    r.delay_s = scene ? 0.0 : 0.4;
+    return r;
+  });
+  Config s = c;
+  s.infer.ddim_steps = 20;
+  s.infer.state = "walk";
+  s.stream.hop_s = 0.5;
+  s.runtime.threads = 1;
+  s.agent.backend = "openai";
+  s.agent.base_url = server.url() + "/v1";
+  s.agent.cache = false;
+  const std::string cfg = dir / "llm.yaml";
+  test::write_text(cfg, dump_config(s));
+  auto r =
+      test::run_shell(test::cli() + " stream --config " + cfg + " --audio-a " + a + " --audio-b " +
+                      b + " --realtime --seed 3 --out " + (dir / "live") + " > /dev/null");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto stats = nlohmann::json::parse(test::read_text(dir / "live/stream.json"));
+  std::printf("llm stream: %s\n", stats.dump().c_str());
+  EXPECT_EQ(stats["frames"], 600);
+  EXPECT_EQ(stats["late_rounds"], 0);
+  EXPECT_LT(stats["latency_s"]["p95"].get<double>(), 1.5);
+  EXPECT_EQ(asked["dialogue_analyzer"], 1);
+  EXPECT_GE(asked["gaze_predictor"], 5);
+  const auto sj = nlohmann::json::parse(test::read_text(dir / "live/signals.json"));
+  EXPECT_EQ(sj["agent"]["backend"], "openai");
+  EXPECT_GE(sj["agent"]["applied"].get<int>(), 4);
+  EXPECT_LE(sj["agent"]["applied"].get<int>(), sj["agent"]["requests"].get<int>());
+  // Each answer applied at least two rounds after its request; b's look starts at that
+  // round's first new frame.
+  std::vector<double> applied_at;
+  std::vector<int> gaps;
+  std::istringstream rounds(test::read_text(dir / "live/rounds.jsonl"));
+  for (std::string line; std::getline(rounds, line);) {
+    const auto j = nlohmann::json::parse(line);
+    if (!j["agent"].contains("applied_in_round")) continue;
+    EXPECT_EQ(j["agent"]["applied_in_round"], j["round"]);
+    EXPECT_GE(j["round"].get<int>() - j["agent"]["asked_in_round"].get<int>(), 2) << line;
+    EXPECT_GT(j["agent"]["signals_delayed_s"].get<double>(), 0.5) << line;
+    applied_at.push_back(j["new_frames"][0].get<double>() / 30.0);
+    gaps.push_back(j["round"].get<int>() - j["agent"]["asked_in_round"].get<int>());
+  }
+  std::printf("llm director: %d requests, %zu answers applied, rounds from request to use:",
+              sj["agent"]["requests"].get<int>(), applied_at.size());
+  for (int g : gaps) std::printf(" %d", g);
+  std::printf("\n");
+  EXPECT_EQ(applied_at.size(), sj["agent"]["applied"].get<size_t>());
+  int looks = 0;
+  for (const auto& g : sj["signals"]) {
+    if (g["type"] != "gaze") continue;
+    EXPECT_EQ(g["person"], "b");
+    const double start = g["start_s"].get<double>();
+    EXPECT_TRUE(std::any_of(applied_at.begin(), applied_at.end(), [&](double t) {
+      return std::abs(t - start) < 1e-6;
+    })) << g.dump();
+    ++looks;
+  }
+  EXPECT_EQ(looks, static_cast<int>(applied_at.size()));
 }
 
 // A long conversation holds what a minute's does: three minutes streamed as fast as it goes,

@@ -140,7 +140,8 @@ struct InferConfig {
   bool use_ema = true;    // sample with the checkpoint's EMA weights when it has them
   // The root trajectory from the features' root position and displacement (infer/root_decode.h):
   // position (the absolute channel), velocity (integrate the displacement from the window's
-  // first frame), blend (least squares of both, position weighted by root_blend).
+  // first frame), blend (least squares of both, position weighted by root_blend), drift (the
+  // displacement integrated, eased once a round onto the absolute channel's end).
   std::string root_decode = "position";
   double root_blend = 0.05;
   double cfg_scale = 2.0;  // lambda * cond + (1 - lambda) * uncond

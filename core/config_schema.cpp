@@ -104,7 +104,7 @@ void visit(FieldVisitor& v, InferConfig& c) {
   v.field("eta", c.eta, between(0, 1));
   v.field("clamp_x0", c.clamp_x0, at_least(0));
   v.field("use_ema", c.use_ema);
-  v.field("root_decode", c.root_decode, {"position", "velocity", "blend"});
+  v.field("root_decode", c.root_decode, {"position", "velocity", "blend", "drift"});
   v.field("root_blend", c.root_blend, positive());
   v.field("cfg_scale", c.cfg_scale, between(0, 100));
   v.field("cfg_min_t", c.cfg_min_t, at_least(0));

@@ -6,6 +6,8 @@
 namespace sa {
 namespace {
 
+constexpr int kDriftTail = 15;  // drift: the last frames whose mean offset the path reaches
+
 // Solves the tridiagonal system (lower a, diagonal b, upper c) x = d in place of d.
 void thomas(std::vector<double> a, std::vector<double> b, std::vector<double> c,
             std::vector<double>& d) {
@@ -30,6 +32,28 @@ void decode_root(FeatureMatrix& f, int joints, const std::string& mode, double b
     const int anchor = known > 0 ? std::min(known, K) - 1 : 0;
     for (int k = anchor + 1; k < K; ++k)
       for (int a = 0; a < 3; ++a) f(k, P + a) = f(k - 1, P + a) + f(k, V + a);
+    return;
+  }
+  if (mode == "drift") {
+    // The displacement integrated from the anchor, plus one correction per axis toward the
+    // absolute channel: its mean offset over the window's last frames, eased in over all the
+    // new frames (a smootherstep from the anchor: zero value, slope and curvature there).
+    const int anchor = known > 0 ? std::min(known, K) - 1 : 0;
+    if (anchor + 1 >= K) return;
+    const int tail = std::min(kDriftTail, K - anchor - 1);
+    for (int a = 0; a < 3; ++a) {
+      std::vector<double> path(K, 0);
+      for (int k = 0; k <= anchor; ++k) path[k] = f(k, P + a);
+      for (int k = anchor + 1; k < K; ++k) path[k] = path[k - 1] + f(k, V + a);
+      double offset = 0;
+      for (int k = K - tail; k < K; ++k) offset += f(k, P + a) - path[k];
+      offset /= tail;
+      const int span = K - 1 - anchor;
+      for (int k = anchor + 1; k < K; ++k) {
+        const double u = double(k - anchor) / span, s = u * u * u * (10 + u * (6 * u - 15));
+        f(k, P + a) = static_cast<float>(path[k] + s * offset);
+      }
+    }
     return;
   }
   if (mode != "blend")

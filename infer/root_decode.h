@@ -13,7 +13,13 @@
 //             the solution's difference to the displacement integrated from the last known
 //             frame eases in over `ease` frames (a smootherstep: zero value, slope and
 //             curvature there), so the path leaves the known one at the displacement's
-//             velocity and acceleration.
+//             velocity and acceleration;
+//   drift     the displacement integrated from the anchor (as velocity), plus one correction
+//             per axis: the absolute channel's mean offset from that path over the window's
+//             last 15 frames, eased in over all the new frames by a smootherstep from the
+//             anchor. The path ends each window where the absolute channel puts it (no drift
+//             over rounds) and bends to get there once a round, over seconds, where blend
+//             follows the absolute channel's wiggles of a few frames.
 #pragma once
 
 #include <string>

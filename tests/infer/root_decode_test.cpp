@@ -34,7 +34,7 @@ double mean_accel(const FeatureMatrix& f) {
 }
 
 TEST(RootDecode, ConsistentFeaturesDecodeToThemselves) {
-  for (const char* mode : {"position", "velocity", "blend"}) {
+  for (const char* mode : {"position", "velocity", "blend", "drift"}) {
     FeatureMatrix f = walk(), g = f;
     decode_root(g, kJ, mode, 0.05, 0);
     EXPECT_LT((g - f).cwiseAbs().maxCoeff(), 1e-5) << mode;
@@ -91,6 +91,43 @@ TEST(RootDecode, BlendLeavesKnownFramesAtTheDisplacementsVelocity) {
   for (int k = 90; k < kK; ++k) EXPECT_NEAR(eased(k, kP + 2), sharp(k, kP + 2), 1e-6) << k;
   // The known frames are kept.
   for (int k = 0; k < 75; ++k) EXPECT_NEAR(eased(k, kP + 2), f(k, kP + 2), 1e-3) << k;
+}
+
+TEST(RootDecode, DriftEndsOnTheAbsoluteChannelAndBendsOnceARound) {
+  // The absolute channel of the new frames 5 cm off the path in z with 1 cm of frame-to-frame
+  // noise, the displacement consistent with the known walk.
+  FeatureMatrix f = walk();
+  std::mt19937 rng(2);
+  std::normal_distribution<float> n(0, 0.01f);
+  for (int k = 75; k < kK; ++k) f(k, kP + 2) += 0.05f + n(rng);
+  FeatureMatrix d = f;
+  decode_root(d, kJ, "drift", 0.05, 75);
+  const FeatureMatrix clean = walk();
+  // Known frames kept; the first new frame moves by the displacement (the correction starts
+  // with zero value, slope and curvature: 10 / 75^3 of it at the first frame).
+  for (int k = 0; k < 75; ++k) EXPECT_EQ(d(k, kP + 2), f(k, kP + 2)) << k;
+  EXPECT_NEAR(d(75, kP + 2) - d(74, kP + 2), clean(75, kP + 2) - clean(74, kP + 2), 1e-5);
+  EXPECT_NEAR(d(75, kP) - d(74, kP), 0.02, 1e-5);
+  // The last frame: the path plus the absolute channel's mean offset over the last 15 frames
+  // (5 cm, within the noise's mean over 15 frames: 3 sigma = 0.8 cm).
+  EXPECT_NEAR(d(kK - 1, kP + 2) - clean(kK - 1, kP + 2), 0.05, 0.008);
+  // One smooth bend: the correction's acceleration stays under 5.77 x 5.8 cm / 74^2 a frame^2
+  // (the smootherstep's peak); the blend follows the channel's noise.
+  double worst = 0;
+  for (int k = 76; k + 1 < kK; ++k) {
+    auto acc = [&](const FeatureMatrix& g) {
+      return g(k + 1, kP + 2) - 2 * g(k, kP + 2) + g(k - 1, kP + 2);
+    };
+    worst = std::max(worst, std::abs(double(acc(d) - acc(clean))));
+  }
+  EXPECT_LT(worst, 5.77 * 0.058 / (74.0 * 74.0));
+  FeatureMatrix b = f;
+  decode_root(b, kJ, "blend", 0.05, 75, 15);
+  // Mean acceleration over the clean path's (m/frame^2, this test: drift 1.4e-5, blend 1.6e-4).
+  const double c = mean_accel(clean);
+  std::printf("excess root accel (m/frame^2): drift %.2g, blend %.2g\n", mean_accel(d) - c,
+              mean_accel(b) - c);
+  EXPECT_GT(mean_accel(b) - c, 5 * (mean_accel(d) - c));
 }
 
 }  // namespace

@@ -8,6 +8,12 @@ namespace {
 
 constexpr int kDriftTail = 15;  // drift: the last frames whose mean offset the path reaches
 
+// 0 at u = 0 and 1 at u >= 1, with zero slope and curvature at both ends.
+double smootherstep(double u) {
+  u = std::min(1.0, u);
+  return u * u * u * (10 + u * (6 * u - 15));
+}
+
 // Solves the tridiagonal system (lower a, diagonal b, upper c) x = d in place of d.
 void thomas(std::vector<double> a, std::vector<double> b, std::vector<double> c,
             std::vector<double>& d) {
@@ -28,8 +34,9 @@ void decode_root(FeatureMatrix& f, int joints, const std::string& mode, double b
   if (mode == "position") return;
   const int K = static_cast<int>(f.rows()), P = 3 * joints, V = P + 3;
   if (K == 0) return;
+  // The frame the integrated displacement starts from: the last known one, else the first.
+  const int anchor = known > 0 ? std::min(known, K) - 1 : 0;
   if (mode == "velocity") {
-    const int anchor = known > 0 ? std::min(known, K) - 1 : 0;
     for (int k = anchor + 1; k < K; ++k)
       for (int a = 0; a < 3; ++a) f(k, P + a) = f(k - 1, P + a) + f(k, V + a);
     return;
@@ -38,7 +45,6 @@ void decode_root(FeatureMatrix& f, int joints, const std::string& mode, double b
     // The displacement integrated from the anchor, plus one correction per axis toward the
     // absolute channel: its mean offset over the window's last frames, eased in over all the
     // new frames (a smootherstep from the anchor: zero value, slope and curvature there).
-    const int anchor = known > 0 ? std::min(known, K) - 1 : 0;
     if (anchor + 1 >= K) return;
     const int tail = std::min(kDriftTail, K - anchor - 1);
     for (int a = 0; a < 3; ++a) {
@@ -50,8 +56,8 @@ void decode_root(FeatureMatrix& f, int joints, const std::string& mode, double b
       offset /= tail;
       const int span = K - 1 - anchor;
       for (int k = anchor + 1; k < K; ++k) {
-        const double u = double(k - anchor) / span, s = u * u * u * (10 + u * (6 * u - 15));
-        f(k, P + a) = static_cast<float>(path[k] + s * offset);
+        f(k, P + a) =
+            static_cast<float>(path[k] + smootherstep(double(k - anchor) / span) * offset);
       }
     }
     return;
@@ -82,9 +88,7 @@ void decode_root(FeatureMatrix& f, int joints, const std::string& mode, double b
       double path = f(known - 1, P + a);
       for (int k = known; k < K; ++k) {
         path += f(k, V + a);
-        const double u = std::min(1.0, double(k - known + 1) / ease),
-                     s = u * u * u * (10 + u * (6 * u - 15));
-        rhs[k] = path + s * (rhs[k] - path);
+        rhs[k] = path + smootherstep(double(k - known + 1) / ease) * (rhs[k] - path);
       }
     }
     for (int k = 0; k < K; ++k) f(k, P + a) = static_cast<float>(rhs[k]);

@@ -148,12 +148,13 @@ at::Tensor Guidance::apply_trajectory(const at::Tensor& x0_in,
   return x0;
 }
 
-at::Tensor Guidance::project(const at::Tensor& x0, const std::vector<RoundConstraints>& cs) const {
+at::Tensor Guidance::project(const at::Tensor& x0, const std::vector<RoundConstraints>& cs,
+                             int known) const {
   bool any = false;
   for (const auto& c : cs) any = any || c.trajectory();
   if (!any) return x0;
   auto mean = mean_.to(x0.device()), std = std_.to(x0.device());
-  auto feats = projection_->apply(x0 * std + mean, cs);
+  auto feats = projection_->apply(x0 * std + mean, cs, known);
   return (feats.to(x0.device()) - mean) / std;
 }
 

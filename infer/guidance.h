@@ -31,7 +31,9 @@ class Guidance {
   at::Tensor apply_trajectory(const at::Tensor& x0, const std::vector<RoundConstraints>& c) const;
   // x0 [P, K, D] normalised -> x0 with the constraints met by the posture edit of
   // infer/projection.h (the same constraints, no loss).
-  at::Tensor project(const at::Tensor& x0, const std::vector<RoundConstraints>& c) const;
+  // known: the window's first frames that are given (the inpainted prefix).
+  at::Tensor project(const at::Tensor& x0, const std::vector<RoundConstraints>& c,
+                     int known = 0) const;
   // Replaces each imitator's upper-body rotations on its imitation frames by its partner's.
   at::Tensor apply_imitation(const at::Tensor& x0, const std::vector<RoundConstraints>& c) const;
 

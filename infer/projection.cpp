@@ -6,6 +6,7 @@
 
 #include "data/motion/fk_torch.h"
 #include "data/motion/rotations.h"
+#include "infer/root_decode.h"
 
 namespace sa {
 namespace {
@@ -54,6 +55,21 @@ struct Fk {
   }
 };
 
+// Projection::apply's passes over a gaze: at most this many, until no gaze target moves by
+// more than kGazeSettled (radians) from one pass to the next.
+constexpr int kGazePasses = 6;
+constexpr double kGazeSettled = 0.5 * M_PI / 180;
+
+// The next move of a gaze target angle toward its fixed point (the target seen from the heads
+// its edit turns), from this pass's residual r and the last one's: the targets settle linearly
+// (each pass leaves a steady share q of the last one's move, two thirds when the heads are half
+// a metre apart), so the move is r / (1 - q), q estimated as r / r_prev, the step at most 5 r.
+double secant_step(double r, double r_prev) {
+  if (std::abs(r_prev) < 1e-9) return r;
+  const double q = std::clamp(r / r_prev, -0.8, 0.8);
+  return r / (1 - q);
+}
+
 Fk run_fk(const at::Tensor& feats, const Skeleton& s) {
   FkResult r = forward_kinematics(feats, s);
   return {r.rotations.contiguous(), r.positions.contiguous()};
@@ -84,6 +100,9 @@ Projection::Projection(const Skeleton& skeleton, int head, const Eigen::Vector3d
       head_(head),
       forward_(forward_local),
       sigma_frames_(config.guidance_smooth_s * fps),
+      root_decode_(config.root_decode),
+      root_blend_(config.root_blend),
+      join_frames_(config.join_frames),
       turn_max_(config.head_turn_max_deg * M_PI / 180) {
   for (int j = head; j > 0; j = skeleton.parents[j]) chain_.insert(chain_.begin(), j);
   const int n = static_cast<int>(chain_.size());
@@ -139,8 +158,12 @@ struct HeadTargets {
   std::vector<double> w, w_pitch, yaw, pitch;
 };
 
-HeadTargets head_targets(const RoundConstraints& c, const Fk& fk, int64_t p, int64_t P, int64_t K,
-                         int head) {
+HeadTargets head_targets(const RoundConstraints& c, const Fk& fk, const at::Tensor& root_shift,
+                         int64_t p, int64_t P, int64_t K, int head) {
+  auto shift = root_shift.accessor<float, 3>();
+  auto head_at = [&](int64_t q, int64_t k) -> Vec3 {
+    return fk.X(q, k, head) + Vec3(shift[q][k][0], shift[q][k][1], shift[q][k][2]);
+  };
   HeadTargets t{std::vector<double>(K, 0.0), std::vector<double>(K, 0.0),
                 std::vector<double>(K, 0.0), std::vector<double>(K, 0.0)};
   if (P == 2 && !c.gaze_frames.empty()) {
@@ -148,8 +171,8 @@ HeadTargets head_targets(const RoundConstraints& c, const Fk& fk, int64_t p, int
     for (size_t i = 0; i < c.gaze_frames.size(); ++i) {
       const int k = c.gaze_frames[i];
       if (k < 0 || k >= K) continue;
-      Vec3 other = to_own * fk.X(1 - p, k, head) + c.partner_shift;
-      Vec3 d = other - fk.X(p, k, head);
+      Vec3 other = to_own * head_at(1 - p, k) + c.partner_shift;
+      Vec3 d = other - head_at(p, k);
       if (d.norm() < 1e-6) continue;
       t.yaw[k] = yaw_of(d), t.pitch[k] = elevation_of(d);
       // Overlapping gaze signals: the strongest weight holds.
@@ -247,8 +270,22 @@ void turn_frame(Rows r, const Fk& fk, int64_t p, int64_t k, const TurnChain& cha
 
 }  // namespace
 
-at::Tensor Projection::apply(const at::Tensor& feats_in,
-                             const std::vector<RoundConstraints>& cs) const {
+at::Tensor Projection::decoded_root_shift(const at::Tensor& feats, int known) const {
+  const int64_t P = feats.size(0), K = feats.size(1), D = feats.size(2), J = skeleton_.size();
+  at::Tensor shift = torch::zeros({P, K, 3}, torch::kFloat32);
+  for (int64_t p = 0; p < P; ++p) {
+    const float* in = feats[p].data_ptr<float>();
+    FeatureMatrix f = Eigen::Map<const FeatureMatrix>(in, K, D);
+    decode_root(f, static_cast<int>(J), root_decode_, root_blend_, known, join_frames_);
+    float* s = shift[p].data_ptr<float>();
+    for (int64_t k = 0; k < K; ++k)
+      for (int a = 0; a < 3; ++a) s[3 * k + a] = f(k, 3 * J + a) - in[k * D + 3 * J + a];
+  }
+  return shift;
+}
+
+at::Tensor Projection::apply(const at::Tensor& feats_in, const std::vector<RoundConstraints>& cs,
+                             int known) const {
   at::Tensor feats = feats_in.to(torch::kCPU, torch::kFloat32).contiguous().clone();
   const int64_t P = feats.size(0), K = feats.size(1), D = feats.size(2);
   const int64_t people = std::min<int64_t>(P, static_cast<int64_t>(cs.size()));
@@ -261,28 +298,80 @@ at::Tensor Projection::apply(const at::Tensor& feats_in,
   if (!any_head || chain_.empty()) return feats.to(feats_in.device());
   // The head: a direction per frame (gaze: toward the partner's head; nods: given), weighted.
   const Fk fk = run_fk(feats, skeleton_);
+  // The heads where the output will put them: the root as infer.root_decode decodes it.
+  const at::Tensor root_shift = decoded_root_shift(feats, known);
   const TurnChain chain{
       chain_,   yaw_share_, pitch_share_, head_, skeleton_.parents[chain_.front()],
       forward_, turn_max_};
+  bool any_gaze = false;
+  for (const auto& c : cs) any_gaze = any_gaze || !c.gaze_frames.empty();
+  // Each head's heading and elevation now, smoothed: what the edit turns from.
+  std::vector<std::vector<double>> yaw(people), elev(people);
   for (int64_t p = 0; p < people; ++p) {
-    const RoundConstraints& c = cs[p];
-    const HeadTargets t = head_targets(c, fk, p, P, K, head_);
-    std::vector<double> yaw(K), elev(K);
+    yaw[p].resize(K), elev[p].resize(K);
     for (int64_t k = 0; k < K; ++k) {
       Vec3 d = fk.R(p, k, head_) * forward_;
-      yaw[k] = yaw_of(d), elev[k] = elevation_of(d);
+      yaw[p][k] = yaw_of(d), elev[p][k] = elevation_of(d);
     }
-    yaw = gaussian_smooth(unwrap(yaw), sigma_frames_);
-    elev = gaussian_smooth(elev, sigma_frames_);
-    const BodyTurn b = body_turn(c, t, yaw, K, turn_max_);
-    for (int64_t k = 0; k < K; ++k) {
-      if (t.w[k] <= 0 && t.w_pitch[k] <= 0 && b.body[k] == 0) continue;
-      const double rest = wrap(t.yaw[k] - yaw[k]) - b.body[k];
-      turn_frame(rows(p), fk, p, k, chain, c.seated, b.body[k], rest, t.w[k], b.upper[k],
-                 t.w_pitch[k] * (t.pitch[k] - elev[k]));
-    }
+    yaw[p] = gaussian_smooth(unwrap(yaw[p]), sigma_frames_);
+    elev[p] = gaussian_smooth(elev[p], sigma_frames_);
   }
-  return feats.to(feats_in.device());
+  std::vector<HeadTargets> targets;
+  for (int64_t p = 0; p < people; ++p)
+    targets.push_back(head_targets(cs[p], fk, root_shift, p, P, K, head_));
+  // A gaze aims from where the heads are once turned: a body turned about the hips swings a
+  // head that leans ahead of them (a walking person's, by tens of centimetres) and the
+  // partner's head moves with the partner's own turn. So the edit is made again from the same
+  // features with the targets seen from the turned heads, until they settle.
+  at::Tensor out;
+  std::vector<HeadTargets> residual(people);  // the last pass's target moves
+  at::Tensor best;                            // the edit whose targets moved least, and by how much
+  double best_change = INFINITY;
+  for (int pass = 0;; ++pass) {
+    out = feats.clone();
+    for (int64_t p = 0; p < people; ++p) {
+      const RoundConstraints& c = cs[p];
+      const HeadTargets& t = targets[p];
+      const BodyTurn b = body_turn(c, t, yaw[p], K, turn_max_);
+      for (int64_t k = 0; k < K; ++k) {
+        if (t.w[k] <= 0 && t.w_pitch[k] <= 0 && b.body[k] == 0) continue;
+        const double rest = wrap(t.yaw[k] - yaw[p][k]) - b.body[k];
+        turn_frame(Rows{out[p].data_ptr<float>(), D}, fk, p, k, chain, c.seated, b.body[k], rest,
+                   t.w[k], b.upper[k], t.w_pitch[k] * (t.pitch[k] - elev[p][k]));
+      }
+    }
+    if (!any_gaze || pass + 1 >= kGazePasses) break;
+    const Fk turned = run_fk(out, skeleton_);
+    double change = 0;
+    for (int64_t p = 0; p < people; ++p) {
+      HeadTargets next = targets[p];
+      const HeadTargets seen = head_targets(cs[p], turned, root_shift, p, P, K, head_);
+      for (int64_t k = 0; k < K; ++k) {
+        if (seen.w[k] <= 0) continue;
+        const double ry = wrap(seen.yaw[k] - targets[p].yaw[k]),
+                     rp = seen.pitch[k] - targets[p].pitch[k];
+        change = std::max({change, std::abs(ry), std::abs(rp)});
+        if (pass != 1) {
+          next.yaw[k] = seen.yaw[k], next.pitch[k] = seen.pitch[k];
+        } else {
+          next.yaw[k] = targets[p].yaw[k] + secant_step(ry, residual[p].yaw[k]);
+          next.pitch[k] = targets[p].pitch[k] + secant_step(rp, residual[p].pitch[k]);
+        }
+      }
+      residual[p] = seen;
+      for (int64_t k = 0; k < K; ++k) {
+        residual[p].yaw[k] = wrap(seen.yaw[k] - targets[p].yaw[k]);
+        residual[p].pitch[k] = seen.pitch[k] - targets[p].pitch[k];
+      }
+      targets[p] = std::move(next);
+    }
+    if (change < best_change) best_change = change, best = out;
+    if (change < kGazeSettled) break;
+  }
+  // Where the targets do not settle (a partner straight behind, the turn flipping between
+  // left and right), the pass whose targets moved least.
+  if (best.defined()) out = best;
+  return out.to(feats_in.device());
 }
 
 }  // namespace sa

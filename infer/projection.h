@@ -19,11 +19,18 @@
 //         about the world vertical through it, so the head's heading changes by exactly the
 //         sum; then a pitch shared by the head and the joint below it about the head's lateral
 //         axis.
+//         A gaze aims from where the output puts both heads: the root as infer.root_decode
+//         decodes it, and each head once turned (a body turned about the hips swings a head that
+//         leans ahead of them by tens of centimetres). The edit is made again from the same
+//         features with the targets seen from the turned heads until no target moves by more
+//         than 0.5 degrees (a secant step on the second pass; at most 6 passes, else the one
+//         whose targets moved least).
 #pragma once
 
 #include <ATen/core/Tensor.h>
 #include <Eigen/Core>
 
+#include <string>
 #include <vector>
 
 #include "core/config.h"
@@ -39,7 +46,9 @@ class Projection {
              const InferConfig& config, double fps);
 
   // feats: [P, K, D] de-normalised features (any device); returns the edited features.
-  at::Tensor apply(const at::Tensor& feats, const std::vector<RoundConstraints>& c) const;
+  // known: the window's first frames that are given (the root decodes from the last of them).
+  at::Tensor apply(const at::Tensor& feats, const std::vector<RoundConstraints>& c,
+                   int known = 0) const;
 
   // The chain that shares a head turn (root's child first, the head last) and each joint's
   // share of the yaw and of the pitch (each sums to 1).
@@ -51,7 +60,14 @@ class Projection {
   Skeleton skeleton_;
   int head_;
   Eigen::Vector3d forward_;
-  double sigma_frames_, turn_max_;
+  // Per person [P, K, 3]: the decoded root (infer.root_decode) minus the absolute channel.
+  at::Tensor decoded_root_shift(const at::Tensor& feats, int known) const;
+
+  double sigma_frames_;
+  std::string root_decode_;
+  double root_blend_;
+  int join_frames_;
+  double turn_max_;
   std::vector<int> chain_;
   std::vector<double> yaw_share_, pitch_share_;
 };

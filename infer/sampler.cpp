@@ -58,7 +58,10 @@ at::Tensor guide(at::Tensor x0, const Guidance& guidance, const InferConfig& con
   if (config.guidance == "project") {
     // The edit reaches the next step through x_t; the last step's x0 is edited too, so the
     // output meets the constraints whatever the network did with them.
-    if (guided || (guided_steps > 0 && i + 1 == steps)) x0 = guidance.project(x0, in.constraints);
+    if (guided || (guided_steps > 0 && i + 1 == steps)) {
+      const int known = in.prefix.defined() ? static_cast<int>(in.prefix.size(1)) : 0;
+      x0 = guidance.project(x0, in.constraints, known);
+    }
     if (t > config.imitation_cutoff) x0 = guidance.apply_imitation(x0, in.constraints);
     return x0;
   }

@@ -113,9 +113,10 @@ TEST_F(Generation, GazeGuidanceTurnsTheHeadTowardThePartner) {
         free += gaze_error_deg(run({}, seed), 30, 120) / 3;
   std::printf("gaze error over the interval (3 seeds): unguided %.1f deg, guided %.1f deg\n", free,
               guided);
-  // This machine, the 600-step x0 fixture model: 121.3 deg unguided, 28.0 deg guided by
-  // projection (the 3D angle over the whole interval, the body's 0.8 s turn-in included; 12.7
-  // deg with the gradient guidance).
+  // This machine, the 600-step x0 fixture model: 121.2 deg unguided, 19.2 deg guided by
+  // projection (the 3D angle over the whole interval, the body's 0.8 s turn-in included, about 1
+  // deg after it; 27.9 deg before the gaze aimed from the turned heads; 12.7 deg with the
+  // gradient guidance).
   EXPECT_LT(guided, 0.25 * free);
 }
 

@@ -8,6 +8,7 @@
 #include <torch/torch.h>
 
 #include <cmath>
+#include <functional>
 
 #include "data/motion/fk_torch.h"
 #include "infer/sampler.h"
@@ -26,6 +27,33 @@ double yaw_of(const at::Tensor& v) {  // v [3]
 
 at::Tensor forward_t(const Eigen::Vector3d& f) {
   return torch::tensor({float(f.x()), float(f.y()), float(f.z())});
+}
+
+// Joint j's world position, person p, frame f.
+Eigen::Vector3d position(const FkResult& fk, int p, int f, int j) {
+  auto v = fk.positions[p][f][j];
+  return Eigen::Vector3d(v[0].item<double>(), v[1].item<double>(), v[2].item<double>());
+}
+
+// The largest horizontal angle (degrees) on frames [from, to) between A's head's facing and
+// the direction from A's head (as `own` places it) to B's head moved by `shift`.
+double worst_gaze_miss(const FkResult& after, int head, const at::Tensor& fwd,
+                       const Eigen::Vector3d& shift, int from, int to,
+                       const std::function<Eigen::Vector3d(int)>& own) {
+  double worst = 0;
+  for (int f = from; f < to; ++f) {
+    const Eigen::Vector3d to_b = position(after, 1, f, head) + shift - own(f);
+    auto d = torch::matmul(after.rotations[0][f][head], fwd);
+    const double miss = yaw_of(d) - std::atan2(-to_b.z(), to_b.x());
+    worst = std::max(worst, std::abs(std::remainder(miss, 2 * M_PI)));
+  }
+  return worst * 180 / M_PI;
+}
+
+// A gaze on frames [from, to), no easing.
+void gaze_on(RoundConstraints& c, int from, int to) {
+  c.gaze_from = from, c.gaze_to = to, c.gaze_ease = 0;
+  for (int f = from; f < to; ++f) c.gaze_frames.push_back(f);
 }
 
 TEST(Projection, GazeTurnReachesTheTargetSharedAlongTheChain) {
@@ -55,14 +83,9 @@ TEST(Projection, GazeTurnReachesTheTargetSharedAlongTheChain) {
   // faces at frame 60 (from A's head, B's is then in that direction within 0.6 degrees), on
   // frames 30-89.
   const double want = turn(before, head, 60) - M_PI / 2;
-  auto head_at = [&](int p, int f) {
-    auto v = before.positions[p][f][head];
-    return Eigen::Vector3d(v[0].item<double>(), v[1].item<double>(), v[2].item<double>());
-  };
-  cs[0].partner_shift =
-      head_at(0, 60) - head_at(1, 60) + 100 * Eigen::Vector3d(std::cos(want), 0, -std::sin(want));
-  cs[0].gaze_from = 30, cs[0].gaze_to = 90, cs[0].gaze_ease = 0;
-  for (int f = 30; f < 90; ++f) cs[0].gaze_frames.push_back(f);
+  cs[0].partner_shift = position(before, 0, 60, head) - position(before, 1, 60, head) +
+                        100 * Eigen::Vector3d(std::cos(want), 0, -std::sin(want));
+  gaze_on(cs[0], 30, 90);
   auto y = proj.apply(x, cs);
   FkResult after = forward_kinematics(y, fx.skeleton);
   double worst = 0, elevation = 0;
@@ -96,6 +119,68 @@ TEST(Projection, GazeTurnReachesTheTargetSharedAlongTheChain) {
     EXPECT_NEAR(std::remainder(turn(after, 0, f) - turn(before, 0, f), 2 * M_PI), held, 1e-3) << f;
     EXPECT_TRUE(torch::allclose(y[0][f].slice(0, 3), x[0][f].slice(0, 3))) << f;
   }
+}
+
+// A partner close behind: the body's turn swings the head about the hips, so a target taken
+// from where the head was before the turn misses. The edit aims from the turned heads.
+TEST(Projection, GazeAimsFromTheTurnedHead) {
+  Fixture fx;
+  InferConfig ic;
+  const int head = fx.skeleton.find("Head");
+  Projection proj(fx.skeleton, head, fx.forward, ic, 30.0);
+  auto x = fx.feats();
+  auto fwd = forward_t(fx.forward);
+  FkResult before = forward_kinematics(x, fx.skeleton);
+  // B's head 0.7 m from A's, level, 150 degrees to the right of where A's head faces at
+  // frame 60, on frames 30-89: the turn is mostly the body's.
+  const double want = yaw_of(torch::matmul(before.rotations[0][60][head], fwd)) - 150 * M_PI / 180;
+  std::vector<RoundConstraints> cs(2);
+  cs[0].partner_shift = position(before, 0, 60, head) - position(before, 1, 60, head) +
+                        0.7 * Eigen::Vector3d(std::cos(want), 0, -std::sin(want));
+  gaze_on(cs[0], 30, 90);
+  auto y = proj.apply(x, cs);
+  FkResult after = forward_kinematics(y, fx.skeleton);
+  const double worst = worst_gaze_miss(after, head, fwd, cs[0].partner_shift, 30, 90,
+                                       [&](int f) { return position(after, 0, f, head); });
+  double swing = 0;
+  for (int f = 30; f < 90; ++f)
+    swing = std::max(swing, (position(after, 0, f, head) - position(before, 0, f, head)).norm());
+  std::printf("the head swung by up to %.3f m; gaze off the partner by at most %.2f deg\n", swing,
+              worst);
+  EXPECT_GT(swing, 0.05);  // the case this is about: the turn moves the head
+  // The clip's own frame-to-frame motion is what is left, as in the test above.
+  EXPECT_LT(worst, 4.0);
+}
+
+// The heads are where the output puts them: the root as infer.root_decode decodes it. Here
+// the displacement channel says A stands still while the absolute channel walks; decoded by
+// velocity, A's gaze reaches B from where A stands.
+TEST(Projection, GazeAimsFromTheDecodedRoot) {
+  Fixture fx;
+  InferConfig ic;
+  ic.root_decode = "velocity";
+  const int head = fx.skeleton.find("Head"), J = fx.skeleton.size();
+  Projection proj(fx.skeleton, head, fx.forward, ic, 30.0);
+  auto x = fx.feats();
+  x[0].narrow(1, 3 * J + 3, 3).zero_();  // A's displacement: none
+  x[0].narrow(1, 3 * J, 1).add_(torch::arange(x.size(1)).to(torch::kFloat32).view({-1, 1}) * 0.02);
+  auto fwd = forward_t(fx.forward);
+  FkResult before = forward_kinematics(x, fx.skeleton);
+  // B's head 1.5 m to the left of A's at frame 0, level; gaze on frames 30-89 (A's absolute
+  // channel has walked 0.6-1.8 m along +X by then).
+  std::vector<RoundConstraints> cs(2);
+  cs[0].partner_shift =
+      position(before, 0, 0, head) - position(before, 1, 0, head) + Eigen::Vector3d(0, 0, -1.5);
+  gaze_on(cs[0], 30, 90);
+  auto y = proj.apply(x, cs);
+  FkResult after = forward_kinematics(y, fx.skeleton);
+  // A's root decoded: the frame-0 position held.
+  const Eigen::Vector3d still = position(after, 0, 0, 0);
+  const double worst = worst_gaze_miss(after, head, fwd, cs[0].partner_shift, 30, 90, [&](int f) {
+    return Eigen::Vector3d(position(after, 0, f, head) - position(after, 0, f, 0) + still);
+  });
+  std::printf("gaze off the partner, seen from the decoded root: at most %.2f deg\n", worst);
+  EXPECT_LT(worst, 4.0);
 }
 
 TEST(Projection, RootFollowsItsTrajectoryInBothChannels) {

@@ -38,9 +38,8 @@ infer:
   cfg_scale: 1.5             # against 1.75: directed FGD 4.29 -> 3.98, the generator's 5.2 -> 4.7
                              # (seeds 0-1; docs/generation.md, "Upper-body shimmer")
   cfg_min_t: 300             # CFG only at t >= 300: jerk 3.9x -> 3.1x at the same FGD
-  root_decode: blend         # drift: the hips' acceleration 1.68x -> 1.33x real, all joints' 1.23x ->
-                             # 1.19x, FGD alike; not the default: a walking gaze target is missed
-                             # by 33 deg against 28 (docs/generation.md, "The root's acceleration")
+  root_decode: drift         # against blend: the hips' acceleration 1.68x -> 1.33x real, all joints'
+                             # 1.23x -> 1.18x, FGD alike (docs/generation.md, "The root's acceleration")
   # A gaze turn up to 60° in the chest, neck and head, the body (feet) only beyond: the corpus's
   # listeners turn the upper body up to 76°. At 10° (base.yaml) the guidance turned the body and,
   # seated, twisted the spine 60-100° against a model that turns its head itself: FGD 3644 -> 5.8.

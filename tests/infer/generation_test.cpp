@@ -113,10 +113,10 @@ TEST_F(Generation, GazeGuidanceTurnsTheHeadTowardThePartner) {
         free += gaze_error_deg(run({}, seed), 30, 120) / 3;
   std::printf("gaze error over the interval (3 seeds): unguided %.1f deg, guided %.1f deg\n", free,
               guided);
-  // This machine, the 600-step x0 fixture model: 121.2 deg unguided, 19.2 deg guided by
-  // projection (the 3D angle over the whole interval, the body's 0.8 s turn-in included, about 1
-  // deg after it; 27.9 deg before the gaze aimed from the turned heads; 12.7 deg with the
-  // gradient guidance).
+  // This machine, the 600-step x0 fixture model, root_decode drift: 121.6 deg unguided, 18.7
+  // deg guided by projection (the 3D angle over the whole interval, the body's 0.8 s turn-in
+  // included, about 1 deg after it; blend 19.2; before the gaze aimed from the turned heads
+  // and the decoded root, drift 33.4 and blend 27.9; 12.7 deg with the gradient guidance).
   EXPECT_LT(guided, 0.25 * free);
 }
 
@@ -134,9 +134,9 @@ TEST_F(Generation, RootGuidanceReachesTheMoveTarget) {
   for (uint64_t seed : {1, 2, 3})
     guided += error(run(move, seed)) / 3, free += error(run({}, seed)) / 3;
   std::printf("root end error (3 seeds): unguided %.3f m, guided %.3f m\n", free, guided);
-  // This machine, the 600-step x0 fixture model: 1.081 m unguided, 0.109 m guided by
-  // projection (0.536 m with the gradient guidance, which this would not let pass): the
-  // guided end within a third of the 0.6 m move of its target.
+  // This machine, the 600-step x0 fixture model, root_decode drift: 1.224 m unguided, 0.138 m
+  // guided by projection (blend: 1.081 and 0.114; 0.536 m with the gradient guidance, which
+  // this would not let pass): the guided end within a third of the 0.6 m move of its target.
   EXPECT_LT(guided, 0.2);
   EXPECT_LT(guided, 0.3 * free);
   EXPECT_EQ(run(move).rounds[0]["state"][0], "walk");
@@ -263,7 +263,11 @@ TEST_F(Generation, CliWritesBvhSignalsRoundsAndVideo) {
   auto e = nlohmann::json::parse(ce.output.substr(ce.output.find('{')))[out];
   EXPECT_EQ(e["gaze"]["frames"], 45);
   EXPECT_TRUE(e["gaze"]["angle_deg_a"].is_null());
-  EXPECT_LT(e["gaze"]["angle_deg_b"].get<double>(), 30.0);
+  // B's gaze lands: the median frame within 10 deg of A's head (drift 2.9, blend 6.4 on this
+  // machine); the mean counts the turn-in from where B faced at 0.5 s, 133 deg away with drift
+  // (the mean 33.9), 80 with blend (18.3).
+  EXPECT_LT(e["gaze"]["angle_deg_median"].get<double>(), 10.0);
+  EXPECT_LT(e["gaze"]["angle_deg_b"].get<double>(), 45.0);
   EXPECT_EQ(e["root"]["moves"], 1);
   EXPECT_LT(e["root"]["position_error_m"].get<double>(), 0.1);
 }

@@ -268,6 +268,51 @@ void turn_frame(Rows r, const Fk& fk, int64_t p, int64_t k, const TurnChain& cha
   }
 }
 
+// The features with every person's head turned toward `targets` (each person's smoothed
+// heading `yaw` and elevation `elev` now: what the turn starts from).
+at::Tensor turn_heads(const at::Tensor& feats, const Fk& fk,
+                      const std::vector<RoundConstraints>& cs,
+                      const std::vector<HeadTargets>& targets,
+                      const std::vector<std::vector<double>>& yaw,
+                      const std::vector<std::vector<double>>& elev, const TurnChain& chain,
+                      double turn_max) {
+  at::Tensor out = feats.clone();
+  const int64_t K = feats.size(1), D = feats.size(2);
+  for (size_t p = 0; p < targets.size(); ++p) {
+    const RoundConstraints& c = cs[p];
+    const HeadTargets& t = targets[p];
+    const BodyTurn b = body_turn(c, t, yaw[p], K, turn_max);
+    for (int64_t k = 0; k < K; ++k) {
+      if (t.w[k] <= 0 && t.w_pitch[k] <= 0 && b.body[k] == 0) continue;
+      const double rest = wrap(t.yaw[k] - yaw[p][k]) - b.body[k];
+      turn_frame(Rows{out[p].data_ptr<float>(), D}, fk, p, k, chain, c.seated, b.body[k], rest,
+                 t.w[k], b.upper[k], t.w_pitch[k] * (t.pitch[k] - elev[p][k]));
+    }
+  }
+  return out;
+}
+
+// One pass's update of a person's gaze targets `t` toward the ones `seen` from the heads they
+// turned: taken as seen, but on the second pass a secant step. `moved`: the last pass's moves
+// in, this pass's out. Returns the largest move (radians).
+double settle_targets(HeadTargets& t, const HeadTargets& seen, HeadTargets& moved, int pass) {
+  const size_t K = t.yaw.size();
+  moved.yaw.resize(K), moved.pitch.resize(K);
+  double largest = 0;
+  for (size_t k = 0; k < K; ++k) {
+    if (seen.w[k] <= 0) continue;
+    const double ry = wrap(seen.yaw[k] - t.yaw[k]), rp = seen.pitch[k] - t.pitch[k];
+    largest = std::max({largest, std::abs(ry), std::abs(rp)});
+    if (pass == 1) {
+      t.yaw[k] += secant_step(ry, moved.yaw[k]), t.pitch[k] += secant_step(rp, moved.pitch[k]);
+    } else {
+      t.yaw[k] = seen.yaw[k], t.pitch[k] = seen.pitch[k];
+    }
+    moved.yaw[k] = ry, moved.pitch[k] = rp;
+  }
+  return largest;
+}
+
 }  // namespace
 
 at::Tensor Projection::decoded_root_shift(const at::Tensor& feats, int known) const {
@@ -324,46 +369,17 @@ at::Tensor Projection::apply(const at::Tensor& feats_in, const std::vector<Round
   // partner's head moves with the partner's own turn. So the edit is made again from the same
   // features with the targets seen from the turned heads, until they settle.
   at::Tensor out;
-  std::vector<HeadTargets> residual(people);  // the last pass's target moves
-  at::Tensor best;                            // the edit whose targets moved least, and by how much
+  std::vector<HeadTargets> moved(people);  // each person's target moves on the last pass
+  at::Tensor best;                         // the edit whose targets moved least, and by how much
   double best_change = INFINITY;
   for (int pass = 0;; ++pass) {
-    out = feats.clone();
-    for (int64_t p = 0; p < people; ++p) {
-      const RoundConstraints& c = cs[p];
-      const HeadTargets& t = targets[p];
-      const BodyTurn b = body_turn(c, t, yaw[p], K, turn_max_);
-      for (int64_t k = 0; k < K; ++k) {
-        if (t.w[k] <= 0 && t.w_pitch[k] <= 0 && b.body[k] == 0) continue;
-        const double rest = wrap(t.yaw[k] - yaw[p][k]) - b.body[k];
-        turn_frame(Rows{out[p].data_ptr<float>(), D}, fk, p, k, chain, c.seated, b.body[k], rest,
-                   t.w[k], b.upper[k], t.w_pitch[k] * (t.pitch[k] - elev[p][k]));
-      }
-    }
+    out = turn_heads(feats, fk, cs, targets, yaw, elev, chain, turn_max_);
     if (!any_gaze || pass + 1 >= kGazePasses) break;
     const Fk turned = run_fk(out, skeleton_);
     double change = 0;
     for (int64_t p = 0; p < people; ++p) {
-      HeadTargets next = targets[p];
       const HeadTargets seen = head_targets(cs[p], turned, root_shift, p, P, K, head_);
-      for (int64_t k = 0; k < K; ++k) {
-        if (seen.w[k] <= 0) continue;
-        const double ry = wrap(seen.yaw[k] - targets[p].yaw[k]),
-                     rp = seen.pitch[k] - targets[p].pitch[k];
-        change = std::max({change, std::abs(ry), std::abs(rp)});
-        if (pass != 1) {
-          next.yaw[k] = seen.yaw[k], next.pitch[k] = seen.pitch[k];
-        } else {
-          next.yaw[k] = targets[p].yaw[k] + secant_step(ry, residual[p].yaw[k]);
-          next.pitch[k] = targets[p].pitch[k] + secant_step(rp, residual[p].pitch[k]);
-        }
-      }
-      residual[p] = seen;
-      for (int64_t k = 0; k < K; ++k) {
-        residual[p].yaw[k] = wrap(seen.yaw[k] - targets[p].yaw[k]);
-        residual[p].pitch[k] = seen.pitch[k] - targets[p].pitch[k];
-      }
-      targets[p] = std::move(next);
+      change = std::max(change, settle_targets(targets[p], seen, moved[p], pass));
     }
     if (change < best_change) best_change = change, best = out;
     if (change < kGazeSettled) break;

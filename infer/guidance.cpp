@@ -56,12 +56,14 @@ at::Tensor Guidance::head_directions(const at::Tensor& x0) const {
   return torch::matmul(head_rot, forward_.to(x0.device()));  // [P, K, 3]
 }
 
-at::Tensor Guidance::loss(const at::Tensor& x0, const std::vector<RoundConstraints>& cs) const {
+at::Tensor Guidance::loss(const at::Tensor& x0, const std::vector<RoundConstraints>& cs,
+                          int known) const {
   const int64_t J = skeleton_.size();
   auto feats = x0 * std_.to(x0.device()) + mean_.to(x0.device());
   FkResult fk = forward_kinematics(feats, skeleton_);
   auto fwd = forward_.to(x0.device());
   auto total = torch::zeros({}, x0.options());
+  at::Tensor root_shift;  // [P, K, 3] the decoded root minus the absolute channel, once needed
   for (size_t p = 0; p < cs.size(); ++p) {
     const RoundConstraints& c = cs[p];
     if (c.root) {
@@ -113,9 +115,16 @@ at::Tensor Guidance::loss(const at::Tensor& x0, const std::vector<RoundConstrain
       auto frames = torch::tensor(std::vector<int64_t>(c.gaze_frames.begin(), c.gaze_frames.end()),
                                   torch::kLong)
                         .to(x0.device());
-      // Where both heads are now, the partner's brought into this person's frame (no gradient).
-      auto own = fk.positions[p].select(1, head_).index_select(0, frames).detach();        // [F, 3]
-      auto other = fk.positions[1 - p].select(1, head_).index_select(0, frames).detach();  // [F, 3]
+      // Where both heads are now, on the decoded root (as the output places them), the
+      // partner's brought into this person's frame (no gradient).
+      if (!root_shift.defined())
+        root_shift =
+            projection_->decoded_root_shift(feats.detach().to(torch::kCPU).contiguous(), known)
+                .to(x0.device());
+      auto head_at = [&](int64_t q) {
+        return (fk.positions[q].select(1, head_) + root_shift[q]).index_select(0, frames).detach();
+      };
+      auto own = head_at(p), other = head_at(1 - p);  // [F, 3]
       const double cy = std::cos(c.partner_yaw), sy = std::sin(c.partner_yaw);
       auto rot =
           torch::tensor({cy, 0.0, sy, 0.0, 1.0, 0.0, -sy, 0.0, cy}, x0.options()).view({3, 3});
@@ -133,7 +142,7 @@ at::Tensor Guidance::loss(const at::Tensor& x0, const std::vector<RoundConstrain
 }
 
 at::Tensor Guidance::apply_trajectory(const at::Tensor& x0_in,
-                                      const std::vector<RoundConstraints>& cs) const {
+                                      const std::vector<RoundConstraints>& cs, int known) const {
   bool any = false;
   for (const auto& c : cs) any = any || c.trajectory();
   if (!any) return x0_in;
@@ -141,7 +150,7 @@ at::Tensor Guidance::apply_trajectory(const at::Tensor& x0_in,
   for (int u = 0; u < config_.guidance_updates; ++u) {
     torch::AutoGradMode grad(true);
     auto x = x0.clone().set_requires_grad(true);
-    auto l = loss(x, cs);
+    auto l = loss(x, cs, known);
     auto g = torch::autograd::grad({l}, {x})[0];
     x0 = (x0 - g).detach();
   }

@@ -27,11 +27,12 @@ class Guidance {
   Guidance(Guidance&&) noexcept;
 
   // x0: [P, K, D] normalised predicted clean motions of the P people -> x0 after
-  // config.guidance_updates gradient steps on the trajectory losses.
-  at::Tensor apply_trajectory(const at::Tensor& x0, const std::vector<RoundConstraints>& c) const;
+  // config.guidance_updates gradient steps on the trajectory losses. known: the window's first
+  // frames that are given (the inpainted prefix; a gaze aims from the root decoded after them).
+  at::Tensor apply_trajectory(const at::Tensor& x0, const std::vector<RoundConstraints>& c,
+                              int known = 0) const;
   // x0 [P, K, D] normalised -> x0 with the constraints met by the posture edit of
-  // infer/projection.h (the same constraints, no loss).
-  // known: the window's first frames that are given (the inpainted prefix).
+  // infer/projection.h (the same constraints, no loss); known as for apply_trajectory.
   at::Tensor project(const at::Tensor& x0, const std::vector<RoundConstraints>& c,
                      int known = 0) const;
   // Replaces each imitator's upper-body rotations on its imitation frames by its partner's.
@@ -43,7 +44,7 @@ class Guidance {
   int head_joint() const { return head_; }
 
  private:
-  at::Tensor loss(const at::Tensor& x0, const std::vector<RoundConstraints>& c) const;
+  at::Tensor loss(const at::Tensor& x0, const std::vector<RoundConstraints>& c, int known) const;
 
   Skeleton skeleton_;
   at::Tensor mean_, std_, forward_;

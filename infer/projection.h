@@ -56,13 +56,14 @@ class Projection {
   const std::vector<double>& yaw_shares() const { return yaw_share_; }
   const std::vector<double>& pitch_shares() const { return pitch_share_; }
 
+  // feats [P, K, D] de-normalised (CPU float, contiguous) -> per person [P, K, 3] the root as
+  // infer.root_decode decodes it (after the `known` given frames) minus the absolute channel.
+  at::Tensor decoded_root_shift(const at::Tensor& feats, int known) const;
+
  private:
   Skeleton skeleton_;
   int head_;
   Eigen::Vector3d forward_;
-  // Per person [P, K, 3]: the decoded root (infer.root_decode) minus the absolute channel.
-  at::Tensor decoded_root_shift(const at::Tensor& feats, int known) const;
-
   double sigma_frames_;
   std::string root_decode_;
   double root_blend_;

@@ -55,13 +55,12 @@ at::Tensor guide(at::Tensor x0, const Guidance& guidance, const InferConfig& con
                  const RoundInput& in, Prediction prediction, size_t i, size_t steps,
                  int guided_steps, int64_t t, at::Tensor& carry) {
   const bool guided = static_cast<int>(i) < guided_steps;
+  const int known = in.prefix.defined() ? static_cast<int>(in.prefix.size(1)) : 0;
   if (config.guidance == "project") {
     // The edit reaches the next step through x_t; the last step's x0 is edited too, so the
     // output meets the constraints whatever the network did with them.
-    if (guided || (guided_steps > 0 && i + 1 == steps)) {
-      const int known = in.prefix.defined() ? static_cast<int>(in.prefix.size(1)) : 0;
+    if (guided || (guided_steps > 0 && i + 1 == steps))
       x0 = guidance.project(x0, in.constraints, known);
-    }
     if (t > config.imitation_cutoff) x0 = guidance.apply_imitation(x0, in.constraints);
     return x0;
   }
@@ -73,7 +72,7 @@ at::Tensor guide(at::Tensor x0, const Guidance& guidance, const InferConfig& con
              carry_guided = config.guidance_carry == "guided";
   const at::Tensor predicted = x0;
   if (carry.defined() && (carry_all || guided)) x0 = x0 + carry;
-  if (guided) x0 = guidance.apply_trajectory(x0, in.constraints);
+  if (guided) x0 = guidance.apply_trajectory(x0, in.constraints, known);
   if (t > config.imitation_cutoff) x0 = guidance.apply_imitation(x0, in.constraints);
   if (prediction != Prediction::kEps && (carry_all || carry_guided)) carry = x0 - predicted;
   return x0;

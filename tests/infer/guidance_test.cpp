@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
+#include "data/motion/fk_torch.h"
 #include "tests/infer/clip_fixture.h"
 
 namespace sa {
@@ -42,6 +43,55 @@ TEST(Guidance, GradientStepsReduceHeadAndRootErrors) {
   EXPECT_LT(root_error(y), 0.5 * root0) << root0;
   // Frames without constraints keep their values for the head's own rotation.
   EXPECT_TRUE(torch::allclose(y[0].slice(0, 0, 30), x[0].slice(0, 0, 30)));
+}
+
+// A gaze aims from where the output puts the head: on the root as infer.root_decode decodes
+// it. A's displacement channel stands still while its absolute channel walks along +X (0.6-1.8 m
+// on the gaze frames); decoded by velocity, A stays where it started, B 1.5 m to its left there.
+TEST(Guidance, GradientGazeAimsFromTheDecodedRoot) {
+  Fixture fx;
+  InferConfig ic;
+  ic.root_decode = "velocity";
+  Guidance g(fx.skeleton, fx.data->mean(), fx.data->std(), fx.forward, ic, 30.0);
+  const int J = fx.skeleton.size(), head = g.head_joint();
+  auto feats = fx.data->batch({0, 1}).motion * fx.data->std() + fx.data->mean();
+  feats[0].narrow(1, 3 * J + 3, 3).zero_();
+  feats[0]
+      .narrow(1, 3 * J, 1)
+      .add_(torch::arange(feats.size(1)).to(torch::kFloat32).view({-1, 1}) * 0.02);
+  auto x = (feats - fx.data->mean()) / fx.data->std();
+  FkResult before = forward_kinematics(feats, fx.skeleton);
+  auto pos = [](const FkResult& fk, int p, int f, int j) {
+    auto v = fk.positions[p][f][j];
+    return Eigen::Vector3d(v[0].item<double>(), v[1].item<double>(), v[2].item<double>());
+  };
+  std::vector<RoundConstraints> cs(2);
+  cs[0].partner_shift =
+      pos(before, 0, 0, head) - pos(before, 1, 0, head) + Eigen::Vector3d(0, 0, -1.5);
+  for (int f = 30; f < 90; ++f) cs[0].gaze_frames.push_back(f);
+  // The mean horizontal angle on the gaze frames between A's head and B's, seen from A's head
+  // on the decoded root (the frame-0 position held).
+  auto miss = [&](const at::Tensor& x0) {
+    FkResult fk = forward_kinematics(x0 * fx.data->std() + fx.data->mean(), fx.skeleton);
+    auto dirs = g.head_directions(x0)[0];
+    double sum = 0;
+    for (int f = 30; f < 90; ++f) {
+      const Eigen::Vector3d own = pos(fk, 0, f, head) - pos(fk, 0, f, 0) + pos(fk, 0, 0, 0);
+      const Eigen::Vector3d to_b = pos(fk, 1, f, head) + cs[0].partner_shift - own;
+      auto d = dirs[f];
+      const double a =
+          std::atan2(-d[2].item<double>(), d[0].item<double>()) - std::atan2(-to_b.z(), to_b.x());
+      sum += std::abs(std::remainder(a, 2 * M_PI));
+    }
+    return sum / 60 * 180 / M_PI;
+  };
+  auto y = x;
+  for (int i = 0; i < 10; ++i) y = g.apply_trajectory(y, cs);
+  std::printf("gaze off the partner from the decoded root: %.3f deg before, %.3f after\n", miss(x),
+              miss(y));
+  // This machine: 35.4 deg before, 0.27 after one step, 0.000 after ten; aimed from the
+  // absolute channel (as before stop 40), 49.6 after ten.
+  EXPECT_LT(miss(y), 1.0);
 }
 
 TEST(Guidance, ImitationCopiesThePartnersUpperBodyOnItsFrames) {

@@ -57,7 +57,7 @@ struct Fk {
 
 // Projection::apply's passes over a gaze: at most this many, until no gaze target moves by
 // more than kGazeSettled (radians) from one pass to the next.
-constexpr int kGazePasses = 6;
+constexpr int kGazePasses = 5;
 constexpr double kGazeSettled = 0.5 * M_PI / 180;
 
 // The next move of a gaze target angle toward its fixed point (the target seen from the heads
@@ -372,9 +372,9 @@ at::Tensor Projection::apply(const at::Tensor& feats_in, const std::vector<Round
   std::vector<HeadTargets> moved(people);  // each person's target moves on the last pass
   at::Tensor best;                         // the edit whose targets moved least, and by how much
   double best_change = INFINITY;
-  for (int pass = 0;; ++pass) {
+  for (int pass = 0; pass < kGazePasses; ++pass) {
     out = turn_heads(feats, fk, cs, targets, yaw, elev, chain, turn_max_);
-    if (!any_gaze || pass + 1 >= kGazePasses) break;
+    if (!any_gaze) break;
     const Fk turned = run_fk(out, skeleton_);
     double change = 0;
     for (int64_t p = 0; p < people; ++p) {

@@ -23,7 +23,7 @@
 //         decodes it, and each head once turned (a body turned about the hips swings a head that
 //         leans ahead of them by tens of centimetres). The edit is made again from the same
 //         features with the targets seen from the turned heads until no target moves by more
-//         than 0.5 degrees (a secant step on the second pass; at most 6 passes, else the one
+//         than 0.5 degrees (a secant step on the second pass; at most 5 passes, else the one
 //         whose targets moved least).
 #pragma once
 

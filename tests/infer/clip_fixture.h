@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "data/dataset/preprocess.h"
+#include "data/motion/fk_torch.h"
 #include "data/motion/mirror.h"
 #include "data/motion/motion_ops.h"
 #include "tests/data/dataset/dataset_fixtures.h"
@@ -28,5 +29,11 @@ struct ClipFixture {
     forward = skeleton_forward(skeleton, find_mirror_pairs(skeleton));
   }
 };
+
+// Joint j's world position in an FK result: person p, frame f.
+inline Eigen::Vector3d joint_position(const FkResult& fk, int p, int f, int j) {
+  auto v = fk.positions[p][f][j];
+  return Eigen::Vector3d(v[0].item<double>(), v[1].item<double>(), v[2].item<double>());
+}
 
 }  // namespace sa::test

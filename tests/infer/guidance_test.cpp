@@ -5,7 +5,6 @@
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
-#include "data/motion/fk_torch.h"
 #include "tests/infer/clip_fixture.h"
 
 namespace sa {
@@ -61,10 +60,7 @@ TEST(Guidance, GradientGazeAimsFromTheDecodedRoot) {
       .add_(torch::arange(feats.size(1)).to(torch::kFloat32).view({-1, 1}) * 0.02);
   auto x = (feats - fx.data->mean()) / fx.data->std();
   FkResult before = forward_kinematics(feats, fx.skeleton);
-  auto pos = [](const FkResult& fk, int p, int f, int j) {
-    auto v = fk.positions[p][f][j];
-    return Eigen::Vector3d(v[0].item<double>(), v[1].item<double>(), v[2].item<double>());
-  };
+  const auto pos = test::joint_position;
   std::vector<RoundConstraints> cs(2);
   cs[0].partner_shift =
       pos(before, 0, 0, head) - pos(before, 1, 0, head) + Eigen::Vector3d(0, 0, -1.5);

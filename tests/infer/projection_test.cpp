@@ -29,12 +29,6 @@ at::Tensor forward_t(const Eigen::Vector3d& f) {
   return torch::tensor({float(f.x()), float(f.y()), float(f.z())});
 }
 
-// Joint j's world position, person p, frame f.
-Eigen::Vector3d position(const FkResult& fk, int p, int f, int j) {
-  auto v = fk.positions[p][f][j];
-  return Eigen::Vector3d(v[0].item<double>(), v[1].item<double>(), v[2].item<double>());
-}
-
 // The largest horizontal angle (degrees) on frames [from, to) between A's head's facing and
 // the direction from A's head (as `own` places it) to B's head moved by `shift`.
 double worst_gaze_miss(const FkResult& after, int head, const at::Tensor& fwd,
@@ -42,7 +36,7 @@ double worst_gaze_miss(const FkResult& after, int head, const at::Tensor& fwd,
                        const std::function<Eigen::Vector3d(int)>& own) {
   double worst = 0;
   for (int f = from; f < to; ++f) {
-    const Eigen::Vector3d to_b = position(after, 1, f, head) + shift - own(f);
+    const Eigen::Vector3d to_b = test::joint_position(after, 1, f, head) + shift - own(f);
     auto d = torch::matmul(after.rotations[0][f][head], fwd);
     const double miss = yaw_of(d) - std::atan2(-to_b.z(), to_b.x());
     worst = std::max(worst, std::abs(std::remainder(miss, 2 * M_PI)));
@@ -83,7 +77,8 @@ TEST(Projection, GazeTurnReachesTheTargetSharedAlongTheChain) {
   // faces at frame 60 (from A's head, B's is then in that direction within 0.6 degrees), on
   // frames 30-89.
   const double want = turn(before, head, 60) - M_PI / 2;
-  cs[0].partner_shift = position(before, 0, 60, head) - position(before, 1, 60, head) +
+  cs[0].partner_shift = test::joint_position(before, 0, 60, head) -
+                        test::joint_position(before, 1, 60, head) +
                         100 * Eigen::Vector3d(std::cos(want), 0, -std::sin(want));
   gaze_on(cs[0], 30, 90);
   auto y = proj.apply(x, cs);
@@ -135,16 +130,20 @@ TEST(Projection, GazeAimsFromTheTurnedHead) {
   // frame 60, on frames 30-89: the turn is mostly the body's.
   const double want = yaw_of(torch::matmul(before.rotations[0][60][head], fwd)) - 150 * M_PI / 180;
   std::vector<RoundConstraints> cs(2);
-  cs[0].partner_shift = position(before, 0, 60, head) - position(before, 1, 60, head) +
+  cs[0].partner_shift = test::joint_position(before, 0, 60, head) -
+                        test::joint_position(before, 1, 60, head) +
                         0.7 * Eigen::Vector3d(std::cos(want), 0, -std::sin(want));
   gaze_on(cs[0], 30, 90);
   auto y = proj.apply(x, cs);
   FkResult after = forward_kinematics(y, fx.skeleton);
-  const double worst = worst_gaze_miss(after, head, fwd, cs[0].partner_shift, 30, 90,
-                                       [&](int f) { return position(after, 0, f, head); });
+  const double worst = worst_gaze_miss(after, head, fwd, cs[0].partner_shift, 30, 90, [&](int f) {
+    return test::joint_position(after, 0, f, head);
+  });
   double swing = 0;
   for (int f = 30; f < 90; ++f)
-    swing = std::max(swing, (position(after, 0, f, head) - position(before, 0, f, head)).norm());
+    swing = std::max(
+        swing, (test::joint_position(after, 0, f, head) - test::joint_position(before, 0, f, head))
+                   .norm());
   std::printf("the head swung by up to %.3f m; gaze off the partner by at most %.2f deg\n", swing,
               worst);
   EXPECT_GT(swing, 0.05);  // the case this is about: the turn moves the head
@@ -169,15 +168,16 @@ TEST(Projection, GazeAimsFromTheDecodedRoot) {
   // B's head 1.5 m to the left of A's at frame 0, level; gaze on frames 30-89 (A's absolute
   // channel has walked 0.6-1.8 m along +X by then).
   std::vector<RoundConstraints> cs(2);
-  cs[0].partner_shift =
-      position(before, 0, 0, head) - position(before, 1, 0, head) + Eigen::Vector3d(0, 0, -1.5);
+  cs[0].partner_shift = test::joint_position(before, 0, 0, head) -
+                        test::joint_position(before, 1, 0, head) + Eigen::Vector3d(0, 0, -1.5);
   gaze_on(cs[0], 30, 90);
   auto y = proj.apply(x, cs);
   FkResult after = forward_kinematics(y, fx.skeleton);
   // A's root decoded: the frame-0 position held.
-  const Eigen::Vector3d still = position(after, 0, 0, 0);
+  const Eigen::Vector3d still = test::joint_position(after, 0, 0, 0);
   const double worst = worst_gaze_miss(after, head, fwd, cs[0].partner_shift, 30, 90, [&](int f) {
-    return Eigen::Vector3d(position(after, 0, f, head) - position(after, 0, f, 0) + still);
+    return Eigen::Vector3d(test::joint_position(after, 0, f, head) -
+                           test::joint_position(after, 0, f, 0) + still);
   });
   std::printf("gaze off the partner, seen from the decoded root: at most %.2f deg\n", worst);
   EXPECT_LT(worst, 4.0);

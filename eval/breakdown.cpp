@@ -101,8 +101,9 @@ std::vector<double> PhaseProfile::means() const {
 nlohmann::json kinematics_breakdown(const std::vector<KinematicsSample>& samples,
                                     const JointGroups& groups, const Skeleton& skeleton, int hop) {
   const int J = skeleton.size();
-  Eigen::VectorXd accel = Eigen::VectorXd::Zero(J), jerk = Eigen::VectorXd::Zero(J);
-  int64_t na = 0, nj = 0;
+  Eigen::VectorXd speed = Eigen::VectorXd::Zero(J), accel = Eigen::VectorXd::Zero(J),
+                  jerk = Eigen::VectorXd::Zero(J);
+  int64_t nv = 0, na = 0, nj = 0;
   PhaseProfile phase(hop);
   std::vector<PhaseProfile> group_phase(groups.names.size(), PhaseProfile(hop));
   for (const auto& s : samples) {
@@ -115,6 +116,8 @@ nlohmann::json kinematics_breakdown(const std::vector<KinematicsSample>& samples
         group_phase[g].add(cols, s.start);
       }
     }
+    if (s.speed && s.speed->cols() == J && s.speed->rows() > 0)
+      speed += s.speed->colwise().sum().transpose(), nv += s.speed->rows();
     if (s.accel->cols() == J && s.accel->rows() > 0)
       accel += s.accel->colwise().sum().transpose(), na += s.accel->rows();
     if (s.jerk->cols() == J && s.jerk->rows() > 0) {
@@ -122,6 +125,7 @@ nlohmann::json kinematics_breakdown(const std::vector<KinematicsSample>& samples
       phase.add(*s.jerk, s.start);
     }
   }
+  if (nv) speed /= double(nv);
   if (na) accel /= double(na);
   if (nj) jerk /= double(nj);
   nlohmann::json out;
@@ -129,11 +133,13 @@ nlohmann::json kinematics_breakdown(const std::vector<KinematicsSample>& samples
   for (size_t g = 0; g < groups.names.size(); ++g) {
     const auto& js = groups.joints[g];
     if (js.empty()) continue;
-    double a = 0, k = 0;
+    double v = 0, a = 0, k = 0;
     std::vector<std::string> names;
-    for (int j : js) a += accel[j], k += jerk[j], names.push_back(skeleton.names[j]);
-    by_group[groups.names[g]] = {
-        {"accel", a / js.size()}, {"jerk", k / js.size()}, {"joints", names}};
+    for (int j : js) v += speed[j], a += accel[j], k += jerk[j], names.push_back(skeleton.names[j]);
+    by_group[groups.names[g]] = {{"speed", v / js.size()},
+                                 {"accel", a / js.size()},
+                                 {"jerk", k / js.size()},
+                                 {"joints", names}};
     if (hop > 0) {
       const nlohmann::json ph = phase_summary(group_phase[g].means());
       by_group[groups.names[g]]["jerk_phase_max_over_median"] = ph["max_over_median"];
@@ -142,8 +148,12 @@ nlohmann::json kinematics_breakdown(const std::vector<KinematicsSample>& samples
     }
   }
   out["by_group"] = by_group;
-  nlohmann::json pa = nlohmann::json::object(), pj = nlohmann::json::object();
-  for (int j = 0; j < J; ++j) pa[skeleton.names[j]] = accel[j], pj[skeleton.names[j]] = jerk[j];
+  nlohmann::json pv = nlohmann::json::object(), pa = nlohmann::json::object(),
+                 pj = nlohmann::json::object();
+  for (int j = 0; j < J; ++j)
+    pv[skeleton.names[j]] = speed[j], pa[skeleton.names[j]] = accel[j],
+    pj[skeleton.names[j]] = jerk[j];
+  out["speed_per_joint"] = pv;
   out["accel_per_joint"] = pa;
   out["jerk_per_joint"] = pj;
   if (hop > 0) {
@@ -160,8 +170,9 @@ void add_breakdown_ratios(nlohmann::json& system, const nlohmann::json& real) {
   };
   for (auto& [g, v] : system["by_group"].items()) {
     if (!real["by_group"].contains(g)) continue;
-    for (const char* k : {"accel", "jerk"})
-      v[std::string(k) + "_ratio_to_real"] = ratio(v[k], real["by_group"][g][k]);
+    for (const char* k : {"speed", "accel", "jerk"})
+      if (v.contains(k) && real["by_group"][g].contains(k))
+        v[std::string(k) + "_ratio_to_real"] = ratio(v[k], real["by_group"][g][k]);
   }
   nlohmann::json r = nlohmann::json::object();
   for (auto& [n, v] : system["jerk_per_joint"].items())

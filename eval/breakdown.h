@@ -42,12 +42,14 @@ struct PhaseProfile {
 
 // One person's clip for the breakdown: its per-frame difference norms and where it starts.
 struct KinematicsSample {
+  const Eigen::MatrixXd* speed;  // [F - 1, J], m/s
   const Eigen::MatrixXd* accel;  // [F - 2, J]
   const Eigen::MatrixXd* jerk;   // [F - 3, J]
   int64_t start;                 // the clip's first frame in its session
 };
 
-// {"by_group": {group: {"accel", "jerk", "joints"}}, "accel_per_joint": {name: value},
+// {"by_group": {group: {"speed", "accel", "jerk", "joints"}}, "speed_per_joint",
+//  "accel_per_joint": {name: value},
 //  "jerk_per_joint": {...}, "jerk_by_phase": {"hop", "values", "median", "max", "max_phase",
 //  "max_over_median", "boundary_over_median"}}: means over every frame of every sample.
 nlohmann::json kinematics_breakdown(const std::vector<KinematicsSample>& samples,

@@ -88,6 +88,7 @@ std::vector<Clip> clips_of(const std::string& id, const Motion m[2], const bool 
       c.jerk += w * mean_jerk(p[q], fps);
       c.div_k += w * div_k(clip);
       c.speeds[q] = joint_speeds(p[q], all_joints) * fps;
+      c.speed += w * (c.speeds[q].size() ? c.speeds[q].mean() : 0.0);
       c.accel_norms[q] = difference_norms(p[q], fps, 2);
       c.jerk_norms[q] = difference_norms(p[q], fps, 3);
       c.latents.add(ctx.fgd.encode(clip, ctx.forward));
@@ -136,6 +137,7 @@ PerClip clip_values(const std::vector<Clip>& clips, const Reference& ref) {
     per["beat_align"].push_back(c.beat_align);
     per["foot_skate"].push_back(c.foot_skate);
     per["dmss"].push_back(c.dmss);
+    per["speed"].push_back(c.speed);
     per["accel"].push_back(c.accel);
     per["jerk"].push_back(c.jerk);
     per["div_k"].push_back(c.div_k);
@@ -184,11 +186,14 @@ Distances distances_of(const std::vector<Clip>& clips, const Reference& ref, Per
   return d;
 }
 
-// The clip means: a bootstrap over the clips that have a value.
-PerClip bootstrap_means(PerClip& per, int draws, std::mt19937_64& rng) {
+// The clip means: a bootstrap over the clips that have a value, each metric's from its own
+// generator seeded alike (as the interaction metrics'): a metric added or removed leaves every
+// other interval as it was.
+PerClip bootstrap_means(PerClip& per, int draws, uint64_t seed) {
   PerClip boot;
   for (const MetricName& m : kMotionMetrics) {
     if (!m.clip_mean) continue;
+    std::mt19937_64 rng(seed);
     std::vector<double> have;
     for (double v : per[m.key])
       if (std::isfinite(v)) have.push_back(v);
@@ -233,9 +238,10 @@ void add_metric_entries(nlohmann::json& j, PerClip& per, PerClip& boot, const Di
 // latents' spread (covariance trace) against the real ones' (1: as spread; above: more varied
 // or noisier).
 void add_distance_intervals(nlohmann::json& j, const std::vector<Clip>& clips, const Reference& ref,
-                            const Distances& d, int draws, std::mt19937_64& rng) {
+                            const Distances& d, int draws, uint64_t seed) {
   auto interval = [&](double value, GaussianStats Clip::*set, const GaussianStats& real,
                       const std::vector<int>& over) {
+    std::mt19937_64 rng(seed);
     return half_sample_interval(value, static_cast<int>(over.size()), draws, rng,
                                 [&](const std::vector<int>& idx) {
                                   GaussianStats g;
@@ -282,18 +288,18 @@ nlohmann::json score(const std::vector<Clip>& clips, const Reference& ref, const
                      const Skeleton& skeleton, const JointGroups& groups) {
   PerClip per = clip_values(clips, ref);
   const Distances d = distances_of(clips, ref, per);
-  // One generator for every interval, fixed seed: reports reproduce.
-  std::mt19937_64 rng(static_cast<uint64_t>(config.eval.seed));
-  PerClip boot = bootstrap_means(per, config.eval.bootstrap, rng);
+  // A fixed seed for every interval: reports reproduce.
+  const auto seed = static_cast<uint64_t>(config.eval.seed);
+  PerClip boot = bootstrap_means(per, config.eval.bootstrap, seed);
   nlohmann::json j;
   j["clips"] = static_cast<int>(clips.size());
   add_metric_entries(j, per, boot, d);
-  add_distance_intervals(j, clips, ref, d, config.eval.bootstrap, rng);
+  add_distance_intervals(j, clips, ref, d, config.eval.bootstrap, seed);
   j["joint_speed_median"] = joint_speed_medians(clips, skeleton);
   std::vector<KinematicsSample> samples;
   for (const Clip& c : clips)
     for (int q = 0; q < 2; ++q)
-      if (c.has[q]) samples.push_back({&c.accel_norms[q], &c.jerk_norms[q], c.start});
+      if (c.has[q]) samples.push_back({&c.speeds[q], &c.accel_norms[q], &c.jerk_norms[q], c.start});
   j["kinematics"] = kinematics_breakdown(samples, groups, skeleton, config.infer.hop);
   std::vector<std::string> ids;
   for (const Clip& c : clips) ids.push_back(c.id);

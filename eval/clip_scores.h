@@ -24,7 +24,7 @@ struct Clip {
   bool has[2] = {};   // which people have motion
   int64_t start = 0;  // the clip's first frame in its session
   // Means over the people with motion; dmss NaN unless both have it.
-  double beat_align = 0, foot_skate = 0, accel = 0, jerk = 0, div_k = 0, dmss = NAN;
+  double beat_align = 0, foot_skate = 0, speed = 0, accel = 0, jerk = 0, div_k = 0, dmss = NAN;
   Eigen::VectorXd kinetic[2];
   Eigen::MatrixXd speeds[2];                      // [frames - 1, J] every joint's speed, m/s
   Eigen::MatrixXd accel_norms[2], jerk_norms[2];  // eval/breakdown.h

@@ -351,7 +351,9 @@ nlohmann::json system_row(const Scoring& sc, const std::string& dir, const std::
     sj["constraints"] = errors.to_json();
     sj["constraints"]["targets_from"] = targets_from;
   }
-  for (const char* k : {"accel", "jerk"}) {
+  for (const MetricName& m : kMotionMetrics) {
+    if (!m.vs_real) continue;
+    const char* k = m.key;
     const double real_value = real[k]["value"].get<double>();
     sj[k]["ratio_to_real"] = real_value > 0
                                  ? nlohmann::json(sj[k]["value"].get<double>() / real_value)

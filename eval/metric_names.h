@@ -12,11 +12,12 @@
 namespace sa::eval {
 
 struct MetricName {
-  const char* key;    // metrics.json, report.csv
-  const char* title;  // metrics.md and the HTML report (arrow: the better direction)
-  const char* plain;  // ASCII, for the sweep's plot and report.md
-  bool dyadic;        // needs both people's motion
-  bool clip_mean;     // a mean of per-clip values (else a distance between sets)
+  const char* key;       // metrics.json, report.csv
+  const char* title;     // metrics.md and the HTML report (arrow: the better direction)
+  const char* plain;     // ASCII, for the sweep's plot and report.md
+  bool dyadic;           // needs both people's motion
+  bool clip_mean;        // a mean of per-clip values (else a distance between sets)
+  bool vs_real = false;  // reported with its ratio to the real row's (`ratio_to_real`)
 };
 
 inline constexpr MetricName kMotionMetrics[] = {
@@ -27,8 +28,9 @@ inline constexpr MetricName kMotionMetrics[] = {
     {"div_k", "Div_k (rad²)", "Div_k rad2", false, true},
     {"div_kinetic", "Div_kinetic", "Div_kinetic", false, true},
     {"foot_skate", "foot skate (m/s) ↓", "foot skate m/s (lower)", false, true},
-    {"accel", "accel (m/s²)", "accel m/s2 (x real)", false, true},
-    {"jerk", "jerk (m/s³)", "jerk m/s3 (x real)", false, true}};
+    {"speed", "speed (m/s)", "speed m/s (x real)", false, true, true},
+    {"accel", "accel (m/s²)", "accel m/s2 (x real)", false, true, true},
+    {"jerk", "jerk (m/s³)", "jerk m/s3 (x real)", false, true, true}};
 
 inline constexpr int kMotionMetricCount = sizeof(kMotionMetrics) / sizeof(kMotionMetrics[0]);
 

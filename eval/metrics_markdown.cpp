@@ -44,6 +44,30 @@ std::string breakdown_markdown(const nlohmann::json& metrics) {
     }
     md += "\n";
   }
+  md +=
+      "\nMean joint speed and acceleration per group (m/s, m/s²), × real in brackets: damped "
+      "motion is slow, shimmer adds acceleration and jerk without speed.\n\n| system | speed "
+      "torso_head | arms | hands | legs_feet | accel torso_head | arms | hands | legs_feet |\n| "
+      "--- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
+  for (const auto& s : metrics["systems"]) {
+    if (!s.contains("kinematics")) continue;
+    const auto& k = s["kinematics"];
+    md += "| " + s["name"].get<std::string>() + " |";
+    for (const char* q : {"speed", "accel"}) {
+      for (const char* g : {"torso_head", "arms", "hands", "legs_feet"}) {
+        if (!k["by_group"].contains(g) || !k["by_group"][g].contains(q)) {
+          md += " – |";
+          continue;
+        }
+        const auto& v = k["by_group"][g];
+        md += " " + num(v[q], "{:.3f}");
+        const std::string r = std::string(q) + "_ratio_to_real";
+        if (v.contains(r)) md += " (" + num(v[r], "{:.2f}") + "×)";
+        md += " |";
+      }
+    }
+    md += "\n";
+  }
   bool any = false;
   for (const auto& s : metrics["systems"]) any = any || s.contains("constraints");
   if (!any) return md + "\n";
@@ -139,9 +163,9 @@ std::string metrics_markdown(const nlohmann::json& metrics) {
   md +=
       "\nValues with 95% intervals over clips (clip means: a bootstrap; FGD and FDD: "
       "half-samples\nwithout replacement, eval/README.md). The `real` row is the test split's own "
-      "motion (FGD and FDD\nagainst itself are 0, with the split-half noise floor). Acceleration "
-      "and jerk\nare means over all joints and frames through forward kinematics, with each "
-      "system's ratio to real.\n\n";
+      "motion (FGD and FDD\nagainst itself are 0, with the split-half noise floor). Speed, "
+      "acceleration and jerk\nare means over all joints and frames through forward kinematics, "
+      "with each system's ratio to real.\n\n";
   md += breakdown_markdown(metrics);
   md += interaction_markdown(metrics);
   md += genea_markdown(metrics);

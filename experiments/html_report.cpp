@@ -115,6 +115,30 @@ std::string breakdown_tables(const nlohmann::json& m) {
        "position; the join's is the largest of the phases spanning a round's join (the last two "
        "and the first) over the median (the data's own peaks, a walk's steps, can sit at any "
        "phase).</p>";
+  h += "<table><tr><th>system</th><th>speed torso/head</th><th>arms</th><th>hands</th>"
+       "<th>legs/feet</th><th>accel torso/head</th><th>arms</th><th>hands</th>"
+       "<th>legs/feet</th></tr>";
+  for (const auto& s : m["systems"]) {
+    if (!s.contains("kinematics")) continue;
+    const auto& k = s["kinematics"];
+    h += "<tr><td>" + esc(s["name"].get<std::string>()) + "</td>";
+    for (const char* q : {"speed", "accel"}) {
+      for (const char* g : groups) {
+        if (!k["by_group"].contains(g) || !k["by_group"][g].contains(q)) {
+          h += "<td>–</td>";
+          continue;
+        }
+        const auto& v = k["by_group"][g];
+        const std::string r = std::string(q) + "_ratio_to_real";
+        h += "<td>" + num(v[q], "{:.3f}");
+        if (v.contains(r)) h += "<br><small>" + num(v[r], "{:.2f}") + "× real</small>";
+        h += "</td>";
+      }
+    }
+    h += "</tr>";
+  }
+  h += "</table><p class=note>Mean joint speed (m/s) and acceleration (m/s²) per joint group: "
+       "damped motion is slower than real; shimmer adds acceleration and jerk, not speed.</p>";
   bool any = false;
   for (const auto& s : m["systems"]) any = any || s.contains("constraints");
   if (!any) return h;

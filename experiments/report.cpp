@@ -222,7 +222,8 @@ void write_reports(const Sweep& s) {
   for (const auto& a : s.axes) csv += "," + a;
   csv += ",seed,clips";
   for (const auto& m : kMetrics) csv += fmt::format(",{0},{0}_lo,{0}_hi", m.key);
-  csv += ",accel_ratio_to_real,jerk_ratio_to_real";
+  for (const eval::MetricName& m : eval::kMotionMetrics)
+    if (m.vs_real) csv += fmt::format(",{}_ratio_to_real", m.key);
   for (const auto& m : kInteraction) csv += fmt::format(",{0},{0}_lo,{0}_hi", m.key);
   if (s.judge) csv += ",layout_plausibility,behaviour_appropriateness";
   csv += "\n";
@@ -245,10 +246,11 @@ void write_reports(const Sweep& s) {
              (ci.is_array() ? num(ci[0]) + "," + num(ci[1]) : ",");
     };
     for (const auto& m : kMetrics) csv += value_ci("metrics", m.key);
-    for (const char* k : {"accel", "jerk"})
-      csv += "," + num(done[i]["metrics"]
-                           .value(k, nlohmann::json::object())
-                           .value("ratio_to_real", nlohmann::json()));
+    for (const eval::MetricName& m : eval::kMotionMetrics)
+      if (m.vs_real)
+        csv += "," + num(done[i]["metrics"]
+                             .value(m.key, nlohmann::json::object())
+                             .value("ratio_to_real", nlohmann::json()));
     for (const auto& m : kInteraction) csv += value_ci("interaction", m.key);
     if (s.judge) {
       const auto& j = done[i].value("judge", nlohmann::json::object());

@@ -76,7 +76,7 @@ TEST(Breakdown, TheJoinsFigureSeesTheJoinNotTheDatasOwnPeaks) {
     if (phase == 7) jerk.row(f).setConstant(5);
     if (phase == 19) jerk.row(f).setConstant(2);
   }
-  const nlohmann::json k = kinematics_breakdown({{&accel, &jerk, 0}}, g, s, 20);
+  const nlohmann::json k = kinematics_breakdown({{nullptr, &accel, &jerk, 0}}, g, s, 20);
   const auto& ph = k["jerk_by_phase"];
   EXPECT_EQ(ph["max_phase"], 7);
   EXPECT_NEAR(ph["max_over_median"].get<double>(), 5.0, 1e-12);
@@ -85,10 +85,33 @@ TEST(Breakdown, TheJoinsFigureSeesTheJoinNotTheDatasOwnPeaks) {
   // Without a join peak the figure is 1: phases 18, 19 and 0 as the median.
   for (int f = 0; f < rows; ++f)
     if ((f + 1) % 20 == 19) jerk.row(f).setConstant(1);
-  EXPECT_NEAR(
-      kinematics_breakdown({{&accel, &jerk, 0}}, g, s, 20)["jerk_by_phase"]["boundary_over_median"]
-          .get<double>(),
-      1.0, 1e-12);
+  EXPECT_NEAR(kinematics_breakdown({{nullptr, &accel, &jerk, 0}}, g, s,
+                                   20)["jerk_by_phase"]["boundary_over_median"]
+                  .get<double>(),
+              1.0, 1e-12);
+}
+
+TEST(Breakdown, SpeedPerGroupWithItsRatioToReal) {
+  // Real: every joint 1 m/s. Generated: the arms at 0.5 m/s (damped), the rest at 2: the groups
+  // and their ratios say so, the per-joint figures too.
+  const Skeleton s = synthetic_skeleton();
+  const JointGroups g = joint_groups(s, joint_sets(s));
+  const int J = s.size(), rows = 40;
+  const Eigen::MatrixXd ones = Eigen::MatrixXd::Ones(rows, J);
+  Eigen::MatrixXd speed = 2 * ones;
+  for (int j : g.joints[1]) speed.col(j).setConstant(0.5);
+  const nlohmann::json real = kinematics_breakdown({{&ones, &ones, &ones, 0}}, g, s, 20);
+  nlohmann::json gen = kinematics_breakdown({{&speed, &ones, &ones, 0}}, g, s, 20);
+  add_breakdown_ratios(gen, real);
+  EXPECT_NEAR(real["by_group"]["arms"]["speed"].get<double>(), 1.0, 1e-12);
+  EXPECT_NEAR(gen["by_group"]["arms"]["speed"].get<double>(), 0.5, 1e-12);
+  EXPECT_NEAR(gen["by_group"]["arms"]["speed_ratio_to_real"].get<double>(), 0.5, 1e-12);
+  EXPECT_NEAR(gen["by_group"]["torso_head"]["speed_ratio_to_real"].get<double>(), 2.0, 1e-12);
+  EXPECT_NEAR(gen["by_group"]["arms"]["accel_ratio_to_real"].get<double>(), 1.0, 1e-12);
+  EXPECT_NEAR(gen["speed_per_joint"][s.names[g.joints[1][0]]].get<double>(), 0.5, 1e-12);
+  // Without speeds (a caller that has none) the groups carry no speed and no ratio of it.
+  nlohmann::json none = kinematics_breakdown({{nullptr, &ones, &ones, 0}}, g, s, 20);
+  EXPECT_NEAR(none["by_group"]["arms"]["speed"].get<double>(), 0.0, 1e-12);
 }
 
 // Two people of the synthetic skeleton 1 m apart on X, both facing +Z at rest.

@@ -15,6 +15,7 @@
 #include "data/motion/bvh.h"
 #include "data/motion/motion_ops.h"
 #include "eval/fgd.h"
+#include "eval/metric_names.h"
 #include "tests/data/dataset/dataset_fixtures.h"
 #include "tests/test_utils.h"
 
@@ -202,6 +203,25 @@ TEST(Evaluate, RanksPerturbedSystemsAndWritesReports) {
   EXPECT_TRUE(hand["hellinger_acceleration"].is_null());
   EXPECT_NEAR(hand["jerk"]["mean"].get<double>(), jerk_b / 2, jerk_b * 1e-6);
   EXPECT_NEAR(hand["jerk"]["std"].get<double>(), jerk_b / 2, jerk_b * 1e-6);
+  // The same motion's mean joint speed (m/s, every joint moving as the root): per 30 fps frame
+  // A moves k (8g + 4) cm from frame g, so over a clip starting at s of K frames its mean is
+  // k (8 (s + (K - 2) / 2) + 4) × 0.3 m/s; B moves along the chord 2R sin(π/30) cm a frame.
+  const auto ms = nlohmann::json::parse(test::read_text(dir / "genea/metrics.json"));
+  const auto& hand_m = ms["systems"][4];
+  const int K = ms["parameters"]["clip_frames"].get<int>();
+  const double speed_b = 2 * R * s * 0.3;
+  ASSERT_GT(hand_m["clip_ids"].size(), 0u);
+  for (size_t c = 0; c < hand_m["clip_ids"].size(); ++c) {
+    const std::string cid = hand_m["clip_ids"][c].get<std::string>();
+    const int start = std::stoi(cid.substr(cid.rfind(':') + 1));
+    const double speed_a = k * (8 * (start + (K - 2) / 2.0) + 4) * 0.3;
+    EXPECT_NEAR(hand_m["speed"]["per_clip"][c].get<double>(), (speed_a + speed_b) / 2, 1e-6) << cid;
+  }
+  const double real_speed = ms["systems"][0]["speed"]["value"].get<double>();
+  EXPECT_NEAR(hand_m["speed"]["ratio_to_real"].get<double>(),
+              hand_m["speed"]["value"].get<double>() / real_speed, 1e-9);
+  EXPECT_NEAR(hand_m["kinematics"]["by_group"]["arms"]["speed"].get<double>(),
+              hand_m["speed"]["value"].get<double>(), 1e-6);  // every joint as the root
   std::printf("GENEA hand system: acceleration %.6f (closed form %.6f), jerk %.6f (%.6f)\n",
               hand["acceleration"]["per_sequence"][1].get<double>(), acc_b,
               hand["jerk"]["per_sequence"][1].get<double>(), jerk_b);
@@ -296,7 +316,7 @@ TEST(Evaluate, PhotorealTreeFromManifestToMetricsWithOnePersonPerSession) {
   for (const auto& sys : j["systems"]) {
     EXPECT_EQ(sys["clips"], 4) << sys["name"];  // 241 frames, one person: 4 clips of 60
     for (const char* m :
-         {"fgd", "beat_align", "div_k", "div_kinetic", "foot_skate", "accel", "jerk"})
+         {"fgd", "beat_align", "div_k", "div_kinetic", "foot_skate", "speed", "accel", "jerk"})
       EXPECT_TRUE(sys[m]["value"].is_number()) << sys["name"] << " " << m;
     for (const char* m : {"fdd", "dmss"}) {
       EXPECT_TRUE(sys[m]["value"].is_null()) << sys["name"] << " " << m;
@@ -323,10 +343,11 @@ TEST(Evaluate, PhotorealTreeFromManifestToMetricsWithOnePersonPerSession) {
       cur += ch;
     }
   }
-  ASSERT_EQ(cells.size(), 11u) << line;                      // system, clips, the 9 metrics
-  EXPECT_EQ(cells[4], " n/a ") << line;                      // FDD
-  EXPECT_EQ(cells[5], " n/a ") << line;                      // DMSS
-  EXPECT_NE(cells[2].find('['), std::string::npos) << line;  // FGD with its interval
+  ASSERT_EQ(cells.size(), 2u + kMotionMetricCount) << line;       // system, clips, the metrics
+  EXPECT_EQ(cells[4], " n/a ") << line;                           // FDD
+  EXPECT_EQ(cells[5], " n/a ") << line;                           // DMSS
+  EXPECT_NE(cells[2].find('['), std::string::npos) << line;       // FGD with its interval
+  EXPECT_NE(cells[9].find("× real"), std::string::npos) << line;  // speed, against real
   EXPECT_NE(md.find("| gen | n/a | n/a | n/a | n/a | n/a | n/a |"), std::string::npos) << md;
 }
 

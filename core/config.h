@@ -167,6 +167,11 @@ struct InferConfig {
   double head_turn_max_deg = 10.0;
   double head_turn_share = 0.55;
   double neck_turn_share = 0.35;
+  // The head's facing that gaze and nods steer, in the head's own frame: "data", the body's rest
+  // forward seen from the head of the model's mean pose (the checkpoint's feature mean; a rig
+  // whose head bone is tilted at rest looks level on it, as its data does); "rest", the body's
+  // rest forward itself.
+  std::string head_axis = "data";
   int guidance_updates = 2;  // gradient updates per guided step
   // A Gaussian low-pass (sigma in seconds) over the upper body's rotations of each round's new
   // frames, the last step after the join (infer/sampler.h smooth_frames); 0 = off.

@@ -118,6 +118,7 @@ void visit(FieldVisitor& v, InferConfig& c) {
   v.field("head_turn_max_deg", c.head_turn_max_deg, between(0, 360));
   v.field("head_turn_share", c.head_turn_share, between(0, 1));
   v.field("neck_turn_share", c.neck_turn_share, between(0, 1));
+  v.field("head_axis", c.head_axis, {"data", "rest"});
   v.field("guidance_updates", c.guidance_updates, between(0, 100));
   v.field("output_smooth_s", c.output_smooth_s, between(0, 10));
   v.field("alpha_root_position", c.alpha_root_position, at_least(0));

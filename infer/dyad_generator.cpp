@@ -343,10 +343,32 @@ GeneratedDyad DyadGenerator::generate(const FeatureMatrix& audio_a, const Featur
   return std::move(run.out);
 }
 
+Eigen::Vector3d DyadGenerator::head_axis() const {
+  return Guidance(skeleton_, mean_, std_, forward_, config_.infer, meta_.store.fps).head_axis();
+}
+
+void DyadGenerator::log_head_axis() const {
+  const InferConfig& ic = config_.infer;
+  const Guidance g(skeleton_, mean_, std_, forward_, ic, meta_.store.fps);
+  const Eigen::Vector3d a = g.head_axis(), f = forward_.normalized();
+  // The axis against the rest forward, in the head's frame: raised by, and turned about the
+  // vertical by (a head whose mean pose looks down has its axis raised as much).
+  const double raised =
+      std::asin(std::clamp(a.y(), -1.0, 1.0)) - std::asin(std::clamp(f.y(), -1.0, 1.0));
+  const double turned =
+      std::remainder(std::atan2(a.x(), a.z()) - std::atan2(f.x(), f.z()), 2 * M_PI);
+  log::info(
+      "gaze and nods steer {}'s facing: the body's rest forward raised {:.1f}° and turned "
+      "{:.1f}° in the head's frame (infer.head_axis {})",
+      skeleton_.names[g.head_joint()], raised * 180 / M_PI, turned * 180 / M_PI, ic.head_axis);
+}
+
 DyadGenerator load_generator(const std::string& checkpoint, const Config& overrides) {
   TrainedModel trained = load_trained_model(checkpoint, overrides.infer.use_ema);
   log::info("sampling with the {} weights of {}", trained.ema ? "EMA" : "trained", checkpoint);
-  return DyadGenerator(std::move(trained), overrides);
+  DyadGenerator g(std::move(trained), overrides);
+  g.log_head_axis();
+  return g;
 }
 
 }  // namespace sa

@@ -40,7 +40,16 @@ Guidance::Guidance(const Skeleton& skeleton, const at::Tensor& mean, const at::T
       if (rest[j].y() > rest[head_].y()) head_ = j;
     }
   }
-  projection_ = std::make_unique<Projection>(skeleton, head_, forward_local, config, fps);
+  // The head's facing in its own frame: on the model's mean pose (infer.head_axis).
+  Eigen::Vector3d axis = forward_local;
+  if (config.head_axis == "data" && mean.defined() && mean.numel() >= 3 * skeleton.size()) {
+    at::Tensor m = mean.to(torch::kCPU, torch::kFloat32).contiguous();
+    axis = neutral_head_axis(
+        skeleton, head_, std::vector<float>(m.data_ptr<float>(), m.data_ptr<float>() + m.numel()),
+        forward_local);
+  }
+  head_axis_ = torch::tensor({axis.x(), axis.y(), axis.z()}, torch::kFloat32);
+  projection_ = std::make_unique<Projection>(skeleton, head_, forward_local, config, fps, axis);
   // The upper body: every non-root joint above the root in the rest pose.
   for (int j = 1; j < skeleton.size(); ++j) {
     if (rest[j].y() > rest[0].y()) {
@@ -49,11 +58,16 @@ Guidance::Guidance(const Skeleton& skeleton, const at::Tensor& mean, const at::T
   }
 }
 
+Eigen::Vector3d Guidance::head_axis() const {
+  return Eigen::Vector3d(head_axis_[0].item<double>(), head_axis_[1].item<double>(),
+                         head_axis_[2].item<double>());
+}
+
 at::Tensor Guidance::head_directions(const at::Tensor& x0) const {
   auto feats = x0 * std_.to(x0.device()) + mean_.to(x0.device());
   FkResult fk = forward_kinematics(feats, skeleton_);
-  auto head_rot = fk.rotations.select(2, head_);             // [P, K, 3, 3]
-  return torch::matmul(head_rot, forward_.to(x0.device()));  // [P, K, 3]
+  auto head_rot = fk.rotations.select(2, head_);               // [P, K, 3, 3]
+  return torch::matmul(head_rot, head_axis_.to(x0.device()));  // [P, K, 3]
 }
 
 at::Tensor Guidance::loss(const at::Tensor& x0, const std::vector<RoundConstraints>& cs,
@@ -61,7 +75,7 @@ at::Tensor Guidance::loss(const at::Tensor& x0, const std::vector<RoundConstrain
   const int64_t J = skeleton_.size();
   auto feats = x0 * std_.to(x0.device()) + mean_.to(x0.device());
   FkResult fk = forward_kinematics(feats, skeleton_);
-  auto fwd = forward_.to(x0.device());
+  auto fwd = forward_.to(x0.device()), axis = head_axis_.to(x0.device());
   auto total = torch::zeros({}, x0.options());
   at::Tensor root_shift;  // [P, K, 3] the decoded root minus the absolute channel, once needed
   for (size_t p = 0; p < cs.size(); ++p) {
@@ -107,7 +121,7 @@ at::Tensor Guidance::loss(const at::Tensor& x0, const std::vector<RoundConstrain
                                   torch::kLong)
                         .to(x0.device());
       auto dirs =
-          torch::matmul(fk.rotations[p].select(1, head_).index_select(0, frames), fwd);  // [F, 3]
+          torch::matmul(fk.rotations[p].select(1, head_).index_select(0, frames), axis);  // [F, 3]
       total = total + config_.alpha_head * weighted_mean((dirs - target).pow(2).sum(1),
                                                          c.head_weights, x0.options());
     }
@@ -133,7 +147,7 @@ at::Tensor Guidance::loss(const at::Tensor& x0, const std::vector<RoundConstrain
       auto target =
           torch::nn::functional::normalize(torch::matmul(other, rot.t()) + shift - own,
                                            torch::nn::functional::NormalizeFuncOptions().dim(1));
-      auto dirs = torch::matmul(fk.rotations[p].select(1, head_).index_select(0, frames), fwd);
+      auto dirs = torch::matmul(fk.rotations[p].select(1, head_).index_select(0, frames), axis);
       total = total + config_.alpha_head * weighted_mean((dirs - target).pow(2).sum(1),
                                                          c.gaze_weights, x0.options());
     }

@@ -40,14 +40,15 @@ class Guidance {
 
   // Head forward directions [P, K, 3] of (de-normalised) x0, canonical frame.
   at::Tensor head_directions(const at::Tensor& x0) const;
-  // The joint whose direction gaze and nodding steer.
+  // The joint whose direction gaze and nodding steer, and the facing they steer in its frame.
   int head_joint() const { return head_; }
+  Eigen::Vector3d head_axis() const;
 
  private:
   at::Tensor loss(const at::Tensor& x0, const std::vector<RoundConstraints>& c, int known) const;
 
   Skeleton skeleton_;
-  at::Tensor mean_, std_, forward_;
+  at::Tensor mean_, std_, forward_, head_axis_;  // head_axis_: the head's facing, its own frame
   InferConfig config_;
   int head_ = 0;
   std::vector<int64_t> upper_body_dims_;  // feature columns of the upper body's rotations

@@ -2,9 +2,11 @@
 
 #include <torch/torch.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "data/motion/fk_torch.h"
+#include "data/motion/joint_names.h"
 #include "data/motion/rotations.h"
 #include "infer/root_decode.h"
 
@@ -22,6 +24,22 @@ double wrap(double a) { return std::remainder(a, 2 * M_PI); }
 std::vector<double> unwrap(std::vector<double> v) {
   for (size_t i = 1; i < v.size(); ++i) v[i] = v[i - 1] + wrap(v[i] - v[i - 1]);
   return v;
+}
+
+// Which joints of a head chain (root's child first, the head last) are the neck: those whose
+// name has the word "neck" (data/motion/joint_names.h: Neck, neck_01, b_neck0, Bip01 Neck);
+// with none so named, on a chain of three or more, the joint below the head. The chain's first
+// joint (the one above the hips) is the spine's, and the head is neither.
+std::vector<bool> neck_joints(const Skeleton& s, const std::vector<int>& chain) {
+  const int n = static_cast<int>(chain.size());
+  std::vector<bool> neck(n, false);
+  bool named = false;
+  for (int i = 0; i + 1 < n; ++i) {
+    for (const std::string& w : name_words(s.names[chain[i]]))
+      if (w == "neck") neck[i] = named = true;
+  }
+  if (!named && n >= 3) neck[n - 2] = true;
+  return neck;
 }
 
 // Reads and writes one person's features [K, D] (CPU float, contiguous).
@@ -94,27 +112,51 @@ std::vector<double> gaussian_smooth(const std::vector<double>& v, double sigma) 
   return out;
 }
 
+Vec3 neutral_head_axis(const Skeleton& skeleton, int head, const std::vector<float>& mean,
+                       const Vec3& forward_local) {
+  if (head <= 0 || head >= skeleton.size() || mean.size() < size_t(3 * skeleton.size()))
+    return forward_local.normalized();
+  Mat3 chain = Mat3::Identity();  // the head's rotation relative to the root, root-most first
+  std::vector<int> joints;
+  for (int j = head; j > 0; j = skeleton.parents[j]) joints.insert(joints.begin(), j);
+  for (int j : joints)
+    chain = chain * expmap_to_matrix(Vec3(mean[3 * j], mean[3 * j + 1], mean[3 * j + 2]));
+  return (chain.transpose() * forward_local).normalized();
+}
+
 Projection::Projection(const Skeleton& skeleton, int head, const Eigen::Vector3d& forward_local,
-                       const InferConfig& config, double fps)
+                       const InferConfig& config, double fps,
+                       const std::optional<Eigen::Vector3d>& head_axis)
     : skeleton_(skeleton),
       head_(head),
       forward_(forward_local),
+      head_axis_(head_axis.value_or(forward_local)),
       sigma_frames_(config.guidance_smooth_s * fps),
       root_decode_(config.root_decode),
       root_blend_(config.root_blend),
       join_frames_(config.join_frames),
       turn_max_(config.head_turn_max_deg * M_PI / 180) {
   for (int j = head; j > 0; j = skeleton.parents[j]) chain_.insert(chain_.begin(), j);
+  const std::vector<bool> neck = neck_joints(skeleton, chain_);
   const int n = static_cast<int>(chain_.size());
+  const int necks = static_cast<int>(std::count(neck.begin(), neck.end(), true));
+  const int spines = n - 1 - necks;
   yaw_share_.assign(n, 0.0);
   pitch_share_.assign(n, 0.0);
   if (n == 0) return;
-  // From the head down: the head's share, the neck's (the joint below it), the rest split.
-  yaw_share_[n - 1] = config.head_turn_share;
-  pitch_share_[n - 1] = 0.6;
-  if (n >= 2) yaw_share_[n - 2] = config.neck_turn_share, pitch_share_[n - 2] = 0.4;
+  // The head's share; the neck's over its joints (a rig without one has its head carry the
+  // neck's turn, as a retargeted motion's head does); the spine's the rest; a nod's pitch by the
+  // head and the neck, never the spine.
   const double rest = std::max(0.0, 1.0 - config.head_turn_share - config.neck_turn_share);
-  for (int i = 0; i + 2 < n; ++i) yaw_share_[i] = rest / (n - 2);
+  yaw_share_[n - 1] = config.head_turn_share + (necks ? 0.0 : config.neck_turn_share);
+  pitch_share_[n - 1] = necks ? 0.6 : 1.0;
+  for (int i = 0; i + 1 < n; ++i) {
+    if (neck[i]) {
+      yaw_share_[i] = config.neck_turn_share / necks, pitch_share_[i] = 0.4 / necks;
+    } else {
+      yaw_share_[i] = rest / spines;
+    }
+  }
   for (auto* shares : {&yaw_share_, &pitch_share_}) {
     double sum = 0;
     for (double s : *shares) sum += s;
@@ -227,7 +269,7 @@ struct TurnChain {
   const std::vector<double>& pitch_share;
   int head = 0;
   int chain_parent = 0;  // the first joint's parent: the root
-  Vec3 forward;
+  Vec3 forward;          // the head's facing in its own frame
   double turn_max = 0;
 };
 
@@ -346,8 +388,8 @@ at::Tensor Projection::apply(const at::Tensor& feats_in, const std::vector<Round
   // The heads where the output will put them: the root as infer.root_decode decodes it.
   const at::Tensor root_shift = decoded_root_shift(feats, known);
   const TurnChain chain{
-      chain_,   yaw_share_, pitch_share_, head_, skeleton_.parents[chain_.front()],
-      forward_, turn_max_};
+      chain_,     yaw_share_, pitch_share_, head_, skeleton_.parents[chain_.front()],
+      head_axis_, turn_max_};
   bool any_gaze = false;
   for (const auto& c : cs) any_gaze = any_gaze || !c.gaze_frames.empty();
   // Each head's heading and elevation now, smoothed: what the edit turns from.
@@ -355,7 +397,7 @@ at::Tensor Projection::apply(const at::Tensor& feats_in, const std::vector<Round
   for (int64_t p = 0; p < people; ++p) {
     yaw[p].resize(K), elev[p].resize(K);
     for (int64_t k = 0; k < K; ++k) {
-      Vec3 d = fk.R(p, k, head_) * forward_;
+      Vec3 d = fk.R(p, k, head_) * head_axis_;
       yaw[p][k] = yaw_of(d), elev[p][k] = elevation_of(d);
     }
     yaw[p] = gaussian_smooth(unwrap(yaw[p]), sigma_frames_);

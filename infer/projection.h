@@ -13,12 +13,13 @@
 //         and a yaw about the vertical composed onto the root's rotation;
 //   head  a turn toward the target split as people make one: up to about
 //         infer.head_turn_max_deg by the upper body, shared along the chain from the root's
-//         child to the head (InferConfig head/neck shares, the spine joints the rest), and the
+//         child to the head (InferConfig head/neck shares, the spine joints the rest; the neck
+//         the joints so named, a rig without one its head taking the neck's share), and the
 //         remainder by turning the whole body (the root; a seated person's torso, from the
 //         chain's first joint, so the legs stay) about the vertical; each joint turned
 //         about the world vertical through it, so the head's heading changes by exactly the
-//         sum; then a pitch shared by the head and the joint below it about the head's lateral
-//         axis.
+//         sum; then a pitch shared by the head (0.6) and the neck (0.4; all of it by the head
+//         on a rig without a neck) about the head's lateral axis.
 //         A gaze aims from where the output puts both heads: the root as infer.root_decode
 //         decodes it, and each head once turned (a body turned about the hips swings a head that
 //         leans ahead of them by tens of centimetres). The edit is made again from the same
@@ -30,6 +31,7 @@
 #include <ATen/core/Tensor.h>
 #include <Eigen/Core>
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -41,9 +43,11 @@ namespace sa {
 
 class Projection {
  public:
-  // forward_local: the body's facing in its rest frame; head: the joint gaze and nods steer.
+  // forward_local: the body's facing in its rest frame; head: the joint gaze and nods steer;
+  // head_axis: the head's facing in its own frame (neutral_head_axis; default forward_local).
   Projection(const Skeleton& skeleton, int head, const Eigen::Vector3d& forward_local,
-             const InferConfig& config, double fps);
+             const InferConfig& config, double fps,
+             const std::optional<Eigen::Vector3d>& head_axis = std::nullopt);
 
   // feats: [P, K, D] de-normalised features (any device); returns the edited features.
   // known: the window's first frames that are given (the root decodes from the last of them).
@@ -63,7 +67,7 @@ class Projection {
  private:
   Skeleton skeleton_;
   int head_;
-  Eigen::Vector3d forward_;
+  Eigen::Vector3d forward_, head_axis_;
   double sigma_frames_;
   std::string root_decode_;
   double root_blend_;
@@ -72,6 +76,16 @@ class Projection {
   std::vector<int> chain_;
   std::vector<double> yaw_share_, pitch_share_;
 };
+
+// The head's facing in its own frame on the mean pose of `mean` ([D] de-normalised feature
+// means, the checkpoint's): the body's rest forward `forward_local` seen from the head when
+// every joint from the root's child to the head holds its mean rotation, R_chain^T forward.
+// Where the data's heads look level, a rig whose head bone is tilted at rest has its facing
+// tilted as much (the quickstart's rig: 0.6 degrees; the PyMO walk rig under a retargeted
+// corpus: 8 degrees down). Unit length; forward_local when the mean is too short.
+Eigen::Vector3d neutral_head_axis(const Skeleton& skeleton, int head,
+                                  const std::vector<float>& mean,
+                                  const Eigen::Vector3d& forward_local);
 
 // A Gaussian smoothing of v (sigma in samples; edges clamp); sigma <= 0 returns v.
 std::vector<double> gaussian_smooth(const std::vector<double>& v, double sigma);

@@ -57,16 +57,17 @@ Config* Generation::config_ = nullptr;
 FeatureMatrix* Generation::audio_a_ = nullptr;
 FeatureMatrix* Generation::audio_b_ = nullptr;
 
-// Mean angle (degrees) between A's head direction and the direction to B's head, frames [f0, f1).
-double gaze_error_deg(const GeneratedDyad& d, int f0, int f1) {
+// Mean angle (degrees) between A's head direction (`axis` in the head's frame: the fixture
+// faces +Z at rest) and the direction to B's head, frames [f0, f1).
+double gaze_error_deg(const GeneratedDyad& d, int f0, int f1,
+                      const Eigen::Vector3d& axis = Eigen::Vector3d::UnitZ()) {
   int head = d.motion[0].skeleton.find("Head");
   auto pa = world_positions(d.motion[0]), pb = world_positions(d.motion[1]);
   auto ra = world_rotations(d.motion[0]);
   const int J = d.motion[0].joints();
   double total = 0;
   for (int f = f0; f < f1; ++f) {
-    Eigen::Vector3d dir =
-        ra[f * J + head] * Eigen::Vector3d::UnitZ();  // the fixture faces +Z at rest
+    Eigen::Vector3d dir = ra[f * J + head] * axis;
     Eigen::Vector3d to_b = (pb[f * J + head] - pa[f * J + head]).normalized();
     total += std::acos(std::clamp(dir.normalized().dot(to_b), -1.0, 1.0)) * 180 / M_PI;
   }
@@ -107,16 +108,28 @@ TEST_F(Generation, RoundsJoinWithoutSeams) {
 TEST_F(Generation, GazeGuidanceTurnsTheHeadTowardThePartner) {
   SignalSet gaze;
   gaze.signals.push_back({SignalType::kGaze, 0, 1.0, 3.0});
-  double guided = 0, free = 0;
-  for (uint64_t seed : {1, 2, 3})
-    guided += gaze_error_deg(run(gaze, seed), 30, 120) / 3,
-        free += gaze_error_deg(run({}, seed), 30, 120) / 3;
+  // Measured along the facing the guidance steers (infer.head_axis data: the fixture's mean
+  // pose), as `evaluate` and a viewer would read the head the data looks along.
+  const Eigen::Vector3d axis =
+      load_generator(config_->run.dir + "/checkpoints/last.pt", *config_).head_axis();
+  std::printf("head axis %.1f deg from the rest forward\n",
+              std::acos(std::clamp(axis.normalized().z(), -1.0, 1.0)) * 180 / M_PI);
+  double guided = 0, free = 0, guided_rest = 0;
+  for (uint64_t seed : {1, 2, 3}) {
+    const GeneratedDyad g = run(gaze, seed);
+    guided += gaze_error_deg(g, 30, 120, axis) / 3,
+        free += gaze_error_deg(run({}, seed), 30, 120, axis) / 3;
+    guided_rest += gaze_error_deg(g, 30, 120) / 3;
+  }
+  std::printf("guided, measured along the rest forward: %.1f deg\n", guided_rest);
   std::printf("gaze error over the interval (3 seeds): unguided %.1f deg, guided %.1f deg\n", free,
               guided);
-  // This machine, the 600-step x0 fixture model, root_decode drift: 121.6 deg unguided, 18.7
-  // deg guided by projection (the 3D angle over the whole interval, the body's 0.8 s turn-in
-  // included, about 1 deg after it; blend 19.2; before the gaze aimed from the turned heads
-  // and the decoded root, drift 33.4 and blend 27.9; 12.7 deg with the gradient guidance).
+  // This machine, the 600-step x0 fixture model, root_decode drift: 123.4 deg unguided, 19.0
+  // deg guided by projection along the head axis, 4.0 deg above the rest forward (21.4 along
+  // the rest forward; with infer.head_axis rest, 18.9; the 3D angle over the whole interval,
+  // the body's 0.8 s turn-in included, about 1 deg after it; before the gaze aimed from the
+  // turned heads and the decoded root, drift 33.4 and blend 27.9; 12.7 deg with the gradient
+  // guidance).
   EXPECT_LT(guided, 0.25 * free);
 }
 

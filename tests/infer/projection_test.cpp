@@ -10,6 +10,7 @@
 #include <cmath>
 #include <functional>
 
+#include "data/dataset/synthetic.h"
 #include "data/motion/fk_torch.h"
 #include "infer/sampler.h"
 #include "tests/infer/clip_fixture.h"
@@ -50,6 +51,31 @@ void gaze_on(RoundConstraints& c, int from, int to) {
   for (int f = from; f < to; ++f) c.gaze_frames.push_back(f);
 }
 
+TEST(Projection, TurnSharesFollowTheChainsNeckByName) {
+  // The synthetic rig's chain Spine, Spine1, Neck, Head: the spine joints split what the head
+  // and the neck leave, the neck nods with the head. A rig whose joints are not named as a neck
+  // (j1, j2, j3, head) reads the joint below the head as one.
+  InferConfig ic;
+  const Skeleton syn = synthetic_skeleton();
+  Projection p(syn, syn.find("Head"), Eigen::Vector3d::UnitZ(), ic, 30.0);
+  ASSERT_EQ(p.chain().size(), 4u);
+  EXPECT_EQ(syn.names[p.chain()[2]], "Neck");
+  const double rest = 1 - ic.head_turn_share - ic.neck_turn_share;
+  const std::vector<double> yaw = {rest / 2, rest / 2, ic.neck_turn_share, ic.head_turn_share},
+                            pitch = {0, 0, 0.4, 0.6};
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_NEAR(p.yaw_shares()[i], yaw[i], 1e-12) << i;
+    EXPECT_NEAR(p.pitch_shares()[i], pitch[i], 1e-12) << i;
+  }
+  Skeleton plain = syn;
+  for (int i = 0; i < 3; ++i) plain.names[p.chain()[i]] = "j" + std::to_string(i + 1);
+  Projection q(plain, plain.find("Head"), Eigen::Vector3d::UnitZ(), ic, 30.0);
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_NEAR(q.yaw_shares()[i], yaw[i], 1e-12) << i;
+    EXPECT_NEAR(q.pitch_shares()[i], pitch[i], 1e-12) << i;
+  }
+}
+
 TEST(Projection, GazeTurnReachesTheTargetSharedAlongTheChain) {
   Fixture fx;
   InferConfig ic;
@@ -61,10 +87,13 @@ TEST(Projection, GazeTurnReachesTheTargetSharedAlongTheChain) {
   double sum = 0;
   for (double s : proj.yaw_shares()) sum += s;
   EXPECT_NEAR(sum, 1.0, 1e-12);
-  // This skeleton's chain is Spine, Head: the head's and the neck's shares, renormalised.
+  // This skeleton's chain is Spine, Head, no neck: the head takes the neck's share too (its
+  // rotation carries the neck's), the spine the rest; a nod is the head's alone.
   ASSERT_EQ(proj.chain().size(), 2u);
-  EXPECT_DOUBLE_EQ(proj.yaw_shares().back(),
-                   ic.head_turn_share / (ic.head_turn_share + ic.neck_turn_share));
+  EXPECT_NEAR(proj.yaw_shares().back(), ic.head_turn_share + ic.neck_turn_share, 1e-12);
+  EXPECT_NEAR(proj.yaw_shares().front(), 1 - ic.head_turn_share - ic.neck_turn_share, 1e-12);
+  EXPECT_NEAR(proj.pitch_shares().back(), 1.0, 1e-12);
+  EXPECT_NEAR(proj.pitch_shares().front(), 0.0, 1e-12);
 
   auto x = fx.feats();
   auto fwd = forward_t(fx.forward);
@@ -114,6 +143,70 @@ TEST(Projection, GazeTurnReachesTheTargetSharedAlongTheChain) {
     EXPECT_NEAR(std::remainder(turn(after, 0, f) - turn(before, 0, f), 2 * M_PI), held, 1e-3) << f;
     EXPECT_TRUE(torch::allclose(y[0][f].slice(0, 3), x[0][f].slice(0, 3))) << f;
   }
+}
+
+TEST(Projection, NeutralHeadAxisIsTheRestForwardSeenFromTheMeanHead) {
+  // Known answer: the synthetic rig, every mean rotation zero but Spine's (0, 0.1, 0) and the
+  // Head's (0.2, 0, 0): the axis is (R_spine R_head)^T forward.
+  const Skeleton syn = synthetic_skeleton();
+  const int head = syn.find("Head"), spine = syn.find("Spine");
+  std::vector<float> mean(3 * syn.size() + 6, 0.0f);
+  mean[3 * spine + 1] = 0.1f, mean[3 * head] = 0.2f;
+  const Eigen::Vector3d f(0, 0, 1);
+  const Eigen::Matrix3d chain =
+      Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitY()).toRotationMatrix() *
+      Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  const Eigen::Vector3d want = chain.transpose() * f;
+  EXPECT_LT((neutral_head_axis(syn, head, mean, f) - want).norm(), 1e-6);
+  // Too short a mean, or no head: the forward itself.
+  EXPECT_LT((neutral_head_axis(syn, head, {}, f) - f).norm(), 1e-12);
+
+  // A rig whose head is tilted 8 degrees down in its data (as the PyMO walk rig's is under a
+  // retargeted corpus), nodding 3 degrees about it while the body turns all the way round: the
+  // mean pose's axis reads the heads as level, the rest forward as 8 degrees down.
+  const int K = 240, D = 3 * syn.size() + 6;
+  at::Tensor feats = torch::zeros({1, K, D});
+  for (int k = 0; k < K; ++k) {
+    const double yaw = 2 * M_PI * k / K, nod = 3 * M_PI / 180 * std::sin(0.4 * k);
+    feats[0][k][1] = yaw;                          // the root, about the vertical
+    feats[0][k][3 * head] = 8 * M_PI / 180 + nod;  // about +X: the +Z forward tips down
+    feats[0][k][3 * syn.size() + 1] = 0.9;         // the root's height
+  }
+  const at::Tensor m = feats[0].mean(0).contiguous();
+  const Eigen::Vector3d axis = neutral_head_axis(
+      syn, head, std::vector<float>(m.data_ptr<float>(), m.data_ptr<float>() + m.numel()), f);
+  FkResult fk = forward_kinematics(feats, syn);
+  auto mean_elevation = [&](const Eigen::Vector3d& a) {
+    auto d = torch::matmul(fk.rotations.select(2, head), forward_t(a));  // [1, K, 3]
+    return torch::asin(d.select(2, 1).clamp(-1, 1)).mean().item<double>() * 180 / M_PI;
+  };
+  EXPECT_NEAR(mean_elevation(f), -8.0, 0.3);
+  EXPECT_NEAR(mean_elevation(axis), 0.0, 0.3);
+
+  // A gaze at a level target levels the axis, not the rest forward: the head's rest forward
+  // ends as far above level as the axis is tilted below it (on the fixture clip's own motion).
+  Fixture fx;
+  const int h = fx.skeleton.find("Head");
+  InferConfig ic;
+  const Eigen::Vector3d tilted =
+      Eigen::AngleAxisd(-10 * M_PI / 180, fx.forward.cross(Eigen::Vector3d::UnitY()).normalized()) *
+      fx.forward;  // 10 degrees below the forward
+  ASSERT_LT(tilted.y(), 0);
+  Projection proj(fx.skeleton, h, fx.forward, ic, 30.0, tilted);
+  auto x = fx.feats();
+  FkResult before = forward_kinematics(x, fx.skeleton);
+  std::vector<RoundConstraints> cs(2);
+  const Eigen::Vector3d a60 = test::joint_position(before, 0, 60, h),
+                        b60 = test::joint_position(before, 1, 60, h);
+  cs[0].partner_shift = a60 - b60 + Eigen::Vector3d(0, 0, 100);  // B's head 100 m ahead, level
+  gaze_on(cs[0], 30, 90);
+  FkResult after = forward_kinematics(proj.apply(x, cs), fx.skeleton);
+  auto elevation_at = [&](const Eigen::Vector3d& a, int f) {
+    auto d = torch::matmul(after.rotations[0][f][h], forward_t(a));
+    return std::asin(d[1].item<double>()) * 180 / M_PI;
+  };
+  EXPECT_LT(std::abs(elevation_at(tilted, 60)), 4.0);
+  EXPECT_NEAR(elevation_at(fx.forward, 60), 10.0, 4.0);
 }
 
 // A partner close behind: the body's turn swings the head about the hips, so a target taken

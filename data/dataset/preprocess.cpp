@@ -118,6 +118,15 @@ PersonMotion load_person_motion(const Config& cfg, const Manifest& manifest,
   const std::string& states = !person.states.empty() ? person.states : session.states;
   t.states = !states.empty() ? read_states_csv(states, source_fps, t.motion.frames, cfg.data.fps)
                              : derive_states(t.motion, {cfg.data.walk_speed, cfg.data.sit_height});
+  if (!states.empty()) {
+    const StatesAgreement a = states_agreement(t.motion, t.states);
+    if (a.suspect)
+      log::warn(
+          "{}: the root moves {:.2f} m/s on its {} 'stand' frames and {:.2f} m/s on its {} "
+          "'walk' frames: are its frames at {}'s rate ({:g} fps)?",
+          states, a.stand_speed, a.stand_frames, a.walk_speed, a.walk_frames, person.bvh,
+          source_fps);
+  }
   return t;
 }
 

@@ -92,4 +92,21 @@ std::vector<MotionState> read_states_csv(const std::string& path, double source_
   return out;
 }
 
+StatesAgreement states_agreement(const Motion& m, const std::vector<MotionState>& states) {
+  StatesAgreement a;
+  const int n = std::min<int>(m.frames, static_cast<int>(states.size()));
+  for (int f = 1; f < n; ++f) {
+    Eigen::Vector3d d = m.root_positions[f] - m.root_positions[f - 1];
+    d.y() = 0;
+    const double v = d.norm() * m.fps;
+    if (states[f] == MotionState::kWalk) a.walk_speed += v, ++a.walk_frames;
+    if (states[f] == MotionState::kStand) a.stand_speed += v, ++a.stand_frames;
+  }
+  if (a.walk_frames) a.walk_speed /= a.walk_frames;
+  if (a.stand_frames) a.stand_speed /= a.stand_frames;
+  a.suspect =
+      a.walk_frames >= m.fps && a.stand_frames >= m.fps && a.stand_speed >= 0.5 * a.walk_speed;
+  return a;
+}
+
 }  // namespace sa

@@ -25,6 +25,18 @@ struct StateThresholds {
 // Per-frame states of a motion in metres.
 std::vector<MotionState> derive_states(const Motion& motion, const StateThresholds& t = {});
 
+// Whether annotated states agree with the motion they annotate: the root's mean horizontal
+// speed (m/s) on the `walk` frames and on the `stand` frames. A file whose frames are at another
+// rate than the motion's (a 30 fps annotation beside 60 fps BVH) labels moving frames `stand`
+// and still ones `walk`: the two speeds come out alike. `suspect` when both have at least a
+// second of frames and the standing ones move at half the walking speed or more.
+struct StatesAgreement {
+  double walk_speed = 0, stand_speed = 0;  // m/s
+  int walk_frames = 0, stand_frames = 0;
+  bool suspect = false;
+};
+StatesAgreement states_agreement(const Motion& motion, const std::vector<MotionState>& states);
+
 // Reads a states CSV: a header `frame,state`, then rows `frame,state` (source frames at
 // `source_fps`); each row's state holds until the next row. Returns the state of each of
 // `frames` frames at `fps`. Throws InputError naming file:line and the bad value.

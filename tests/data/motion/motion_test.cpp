@@ -228,5 +228,32 @@ TEST(MotionState, ReadsRunLengthCsvAtAnyRate) {
   }
 }
 
+TEST(MotionState, AStatesFileAtAnotherRateIsSuspect) {
+  // Walking 1 m/s for 2 s, still for 2 s, twice (30 fps). Its states file: right, then written
+  // at 30 fps but read as 60 fps (every row at half its time).
+  Motion m = test::make_motion("ZXY", 240, 30);
+  double x = 0;
+  for (int f = 0; f < m.frames; ++f) {
+    if (f > 0 && (f / 60) % 2 == 0) x += 1.0 / 30;  // frames 1-59 and 120-179 move
+    m.root_positions[f] = Eigen::Vector3d(x, 0.9, 0);
+  }
+  test::TempDir dir;
+  test::write_text(dir / "s.csv", "frame,state\n0,walk\n60,stand\n120,walk\n180,stand\n");
+  const StatesAgreement right = states_agreement(m, read_states_csv(dir / "s.csv", 30, 240, 30));
+  EXPECT_NEAR(right.walk_speed, 1.0, 1e-9);  // frames 1-59 and 120-179
+  EXPECT_NEAR(right.stand_speed, 0.0, 1e-9);
+  EXPECT_EQ(right.walk_frames, 119);
+  EXPECT_FALSE(right.suspect);
+  // Read at 60 fps: walk on frames 0-29 and 60-89 (29 of their 59 moving), stand on the rest
+  // (90 of 180 moving).
+  const StatesAgreement wrong = states_agreement(m, read_states_csv(dir / "s.csv", 60, 240, 30));
+  EXPECT_NEAR(wrong.walk_speed, 29.0 / 59, 1e-9);
+  EXPECT_NEAR(wrong.stand_speed, 90.0 / 180, 1e-9);
+  EXPECT_TRUE(wrong.suspect);
+  // Too little of either state says nothing.
+  test::write_text(dir / "w.csv", "frame,state\n0,walk\n220,stand\n");
+  EXPECT_FALSE(states_agreement(m, read_states_csv(dir / "w.csv", 30, 240, 30)).suspect);
+}
+
 }  // namespace
 }  // namespace sa

@@ -118,15 +118,8 @@ PersonMotion load_person_motion(const Config& cfg, const Manifest& manifest,
   const std::string& states = !person.states.empty() ? person.states : session.states;
   t.states = !states.empty() ? read_states_csv(states, source_fps, t.motion.frames, cfg.data.fps)
                              : derive_states(t.motion, {cfg.data.walk_speed, cfg.data.sit_height});
-  if (!states.empty()) {
-    const StatesAgreement a = states_agreement(t.motion, t.states);
-    if (a.suspect)
-      log::warn(
-          "{}: the root moves {:.2f} m/s on its {} 'stand' frames and {:.2f} m/s on its {} "
-          "'walk' frames: are its frames at {}'s rate ({:g} fps)?",
-          states, a.stand_speed, a.stand_frames, a.walk_speed, a.walk_frames, person.bvh,
-          source_fps);
-  }
+  t.states_file = states;
+  t.source_fps = source_fps;
   return t;
 }
 
@@ -278,9 +271,20 @@ class Preprocessor {
                                            1000 * RigSurvey::kTranslatesM, jitter));
   }
 
-  PersonTrack load_motion(const SessionEntry& session, size_t i) const {
+  // `check_states`: warn when a states file does not fit its motion (once per person: the
+  // store's own pass, not the stratification's or the partner's).
+  PersonTrack load_motion(const SessionEntry& session, size_t i, bool check_states = false) const {
     PersonTrack t;
     PersonMotion pm = load_person_motion(cfg_, manifest_, session, i, rig_);
+    const StatesAgreement a = check_states && !pm.states_file.empty()
+                                  ? states_agreement(pm.motion, pm.states)
+                                  : StatesAgreement{};
+    if (a.suspect)
+      log::warn(
+          "{}: the root moves {:.2f} m/s on its {} 'stand' frames and {:.2f} m/s on its {} "
+          "'walk' frames: are its frames at {}'s rate ({:g} fps)?",
+          pm.states_file, a.stand_speed, a.stand_frames, a.walk_speed, a.walk_frames,
+          session.people[i].bvh, pm.source_fps);
     t.motion = std::move(pm.motion);
     t.states = std::move(pm.states);
     return t;
@@ -289,7 +293,7 @@ class Preprocessor {
   PersonTrack load_track(const SessionEntry& session, size_t i,
                          const std::vector<FeatureMatrix>& audio) {
     const PersonEntry& person = session.people[i];
-    PersonTrack t = load_motion(session, i);
+    PersonTrack t = load_motion(session, i, true);
     t.audio_self = audio[i];
     const int A = static_cast<int>(audio[i].cols());
     if (session.people.size() == 2) {

@@ -42,6 +42,8 @@ std::map<std::string, std::string> manifest_splits(const Manifest& m);
 struct PersonMotion {
   Motion motion;                    // at data.fps, in metres
   std::vector<MotionState> states;  // per frame: the states file, or derived from the motion
+  std::string states_file;          // the file they came from ("" when derived)
+  double source_fps = 0;            // the BVH's own rate (the states file's frames are at it)
 };
 
 // A person's BVH as read (Blender's reading), scaled to metres by the manifest's unit and

@@ -6,7 +6,7 @@
 # figures set against the quickstart's say what the skeleton and the frame rate change
 # (docs/evaluation.md "Another skeleton"). Needs the quickstart's corpus (scripts/quickstart.sh,
 # step 1, or `socialagent dataset synthetic --out runs/quickstart/corpus --sessions 12 --seconds
-# 60 --seed 0`) and a build; about 10 minutes here, most of it training.
+# 60 --seed 0`) and a build; 511 s on the AVX-512 machine, most of it training.
 #   scripts/other_rig.sh RIG.bvh [--unit m|cm|mm|inch] [--fps N] [--out DIR] [--set KEY=VALUE]...
 #   --unit  the rig's length unit (default cm); the retargeted root keeps the rig's scale, so a
 #           wrong unit makes people of the wrong size

@@ -26,6 +26,13 @@ std::vector<double> unwrap(std::vector<double> v) {
   return v;
 }
 
+// The joints from the root's child to `head`, root-most first.
+std::vector<int> head_chain(const Skeleton& s, int head) {
+  std::vector<int> chain;
+  for (int j = head; j > 0; j = s.parents[j]) chain.insert(chain.begin(), j);
+  return chain;
+}
+
 // Which joints of a head chain (root's child first, the head last) are the neck: those whose
 // name has the word "neck" (data/motion/joint_names.h: Neck, neck_01, b_neck0, Bip01 Neck);
 // with none so named, on a chain of three or more, the joint below the head. The chain's first
@@ -116,10 +123,8 @@ Vec3 neutral_head_axis(const Skeleton& skeleton, int head, const std::vector<flo
                        const Vec3& forward_local) {
   if (head <= 0 || head >= skeleton.size() || mean.size() < size_t(3 * skeleton.size()))
     return forward_local.normalized();
-  Mat3 chain = Mat3::Identity();  // the head's rotation relative to the root, root-most first
-  std::vector<int> joints;
-  for (int j = head; j > 0; j = skeleton.parents[j]) joints.insert(joints.begin(), j);
-  for (int j : joints)
+  Mat3 chain = Mat3::Identity();  // the head's rotation relative to the root
+  for (int j : head_chain(skeleton, head))
     chain = chain * expmap_to_matrix(Vec3(mean[3 * j], mean[3 * j + 1], mean[3 * j + 2]));
   return (chain.transpose() * forward_local).normalized();
 }
@@ -136,7 +141,7 @@ Projection::Projection(const Skeleton& skeleton, int head, const Eigen::Vector3d
       root_blend_(config.root_blend),
       join_frames_(config.join_frames),
       turn_max_(config.head_turn_max_deg * M_PI / 180) {
-  for (int j = head; j > 0; j = skeleton.parents[j]) chain_.insert(chain_.begin(), j);
+  chain_ = head_chain(skeleton, head);
   const std::vector<bool> neck = neck_joints(skeleton, chain_);
   const int n = static_cast<int>(chain_.size());
   const int necks = static_cast<int>(std::count(neck.begin(), neck.end(), true));

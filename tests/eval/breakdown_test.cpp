@@ -109,7 +109,7 @@ TEST(Breakdown, SpeedPerGroupWithItsRatioToReal) {
   EXPECT_NEAR(gen["by_group"]["torso_head"]["speed_ratio_to_real"].get<double>(), 2.0, 1e-12);
   EXPECT_NEAR(gen["by_group"]["arms"]["accel_ratio_to_real"].get<double>(), 1.0, 1e-12);
   EXPECT_NEAR(gen["speed_per_joint"][s.names[g.joints[1][0]]].get<double>(), 0.5, 1e-12);
-  // Without speeds (a caller that has none) the groups carry no speed and no ratio of it.
+  // Without speeds (a caller that has none) every group's speed is 0.
   nlohmann::json none = kinematics_breakdown({{nullptr, &ones, &ones, 0}}, g, s, 20);
   EXPECT_NEAR(none["by_group"]["arms"]["speed"].get<double>(), 0.0, 1e-12);
 }

@@ -163,18 +163,90 @@ nlohmann::json kinematics_breakdown(const std::vector<KinematicsSample>& samples
   return out;
 }
 
-void add_breakdown_ratios(nlohmann::json& system, const nlohmann::json& real) {
-  auto ratio = [](const nlohmann::json& a, const nlohmann::json& b) {
-    return b.get<double>() > 0 ? nlohmann::json(a.get<double>() / b.get<double>())
-                               : nlohmann::json();
+nlohmann::json session_breakdown(const std::vector<KinematicsSample>& samples,
+                                 const std::vector<std::string>& sessions,
+                                 const JointGroups& groups, const Skeleton& skeleton) {
+  nlohmann::json out = nlohmann::json::object();
+  std::vector<std::string> order;
+  for (const std::string& s : sessions)
+    if (std::find(order.begin(), order.end(), s) == order.end()) order.push_back(s);
+  for (const std::string& id : order) {
+    std::vector<KinematicsSample> own;
+    for (size_t i = 0; i < samples.size() && i < sessions.size(); ++i)
+      if (sessions[i] == id) own.push_back(samples[i]);
+    nlohmann::json k = kinematics_breakdown(own, groups, skeleton, 0);
+    nlohmann::json row = {{"person_clips", static_cast<int>(own.size())}};
+    // Every sample has every joint, so the mean over joints of their means is the mean over
+    // every frame and joint.
+    for (const char* q : {"speed", "accel", "jerk"}) {
+      double sum = 0;
+      for (const auto& [n, v] : k[std::string(q) + "_per_joint"].items()) sum += v.get<double>();
+      row[q] = skeleton.size() ? sum / skeleton.size() : 0.0;
+    }
+    for (auto& [g, v] : k["by_group"].items()) v.erase("joints");
+    row["by_group"] = k["by_group"];
+    out[id] = row;
+  }
+  return out;
+}
+
+std::vector<SessionRow> session_rows(const nlohmann::json& metrics) {
+  auto sessions_of = [](const nlohmann::json& s) -> const nlohmann::json* {
+    return s.contains("kinematics") && s["kinematics"].contains("by_session")
+               ? &s["kinematics"]["by_session"]
+               : nullptr;
   };
-  for (auto& [g, v] : system["by_group"].items()) {
-    if (!real["by_group"].contains(g)) continue;
+  const nlohmann::json* order = nullptr;
+  for (const auto& s : metrics["systems"])
+    if ((order = sessions_of(s))) break;
+  std::vector<SessionRow> rows;
+  if (!order) return rows;
+  for (const auto& [id, unused] : order->items())
+    for (const auto& s : metrics["systems"])
+      if (const nlohmann::json* own = sessions_of(s); own && own->contains(id))
+        rows.push_back({id, s["name"].get<std::string>(), &(*own)[id]});
+  return rows;
+}
+
+namespace {
+
+// a over b; null where the real value b is still (below kStill): a synthetic corpus's seated
+// legs move 1e-13 m/s³, and a ratio to rounding error says nothing.
+nlohmann::json ratio(const nlohmann::json& a, const nlohmann::json& b) {
+  return b.get<double>() >= kStill ? nlohmann::json(a.get<double>() / b.get<double>())
+                                   : nlohmann::json();
+}
+
+// "<q>_ratio_to_real" beside speed, accel and jerk of each group of `by_group`.
+void add_group_ratios(nlohmann::json& by_group, const nlohmann::json& real) {
+  for (auto& [g, v] : by_group.items()) {
+    if (!real.contains(g)) continue;
     for (const char* k : {"speed", "accel", "jerk"})
-      if (v.contains(k) && real["by_group"][g].contains(k))
-        v[std::string(k) + "_ratio_to_real"] = ratio(v[k], real["by_group"][g][k]);
+      if (v.contains(k) && real[g].contains(k))
+        v[std::string(k) + "_ratio_to_real"] = ratio(v[k], real[g][k]);
+  }
+}
+
+}  // namespace
+
+void add_breakdown_ratios(nlohmann::json& system, const nlohmann::json& real) {
+  add_group_ratios(system["by_group"], real["by_group"]);
+  if (system.contains("by_session") && real.contains("by_session")) {
+    nlohmann::json worst;
+    for (auto& [id, v] : system["by_session"].items()) {
+      if (!real["by_session"].contains(id)) continue;
+      const auto& r = real["by_session"][id];
+      for (const char* k : {"speed", "accel", "jerk"})
+        v[std::string(k) + "_ratio_to_real"] = ratio(v[k], r[k]);
+      add_group_ratios(v["by_group"], r["by_group"]);
+      const auto& j = v["jerk_ratio_to_real"];
+      if (j.is_number() && (worst.is_null() || j.get<double>() > worst["value"].get<double>()))
+        worst = {{"session", id}, {"value", j}};
+    }
+    system["by_session_jerk_ratio_max"] = worst;
   }
   nlohmann::json r = nlohmann::json::object();
+  if (!system.contains("jerk_per_joint") || !real.contains("jerk_per_joint")) return;
   for (auto& [n, v] : system["jerk_per_joint"].items())
     if (real["jerk_per_joint"].contains(n)) r[n] = ratio(v, real["jerk_per_joint"][n]);
   system["jerk_per_joint_ratio_to_real"] = r;

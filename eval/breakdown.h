@@ -55,8 +55,31 @@ struct KinematicsSample {
 nlohmann::json kinematics_breakdown(const std::vector<KinematicsSample>& samples,
                                     const JointGroups& groups, const Skeleton& skeleton, int hop);
 
+// Per session (sessions[i] is samples[i]'s): {session: {"person_clips", "speed", "accel",
+// "jerk", "by_group": {group: {"speed", "accel", "jerk"}}}}, each the mean over every frame and
+// joint of that session's samples. A pooled mean is the moving sessions' (a walk's jerk is ten
+// times a seated talk's), so a still session's jitter shows only here.
+nlohmann::json session_breakdown(const std::vector<KinematicsSample>& samples,
+                                 const std::vector<std::string>& sessions,
+                                 const JointGroups& groups, const Skeleton& skeleton);
+
+// The rows of a per-session table of a metrics.json: for each session of the first system that
+// has them (the real row), in its order, each system that has that session, with its
+// by_session entry.
+struct SessionRow {
+  std::string session, system;
+  const nlohmann::json* figures;
+};
+std::vector<SessionRow> session_rows(const nlohmann::json& metrics);
+
+// Below this (m/s, m/s², m/s³: a micrometre a second) a real value is still: its ratios are
+// null (metrics.md: "real still").
+inline constexpr double kStill = 1e-6;
+
 // Adds "ratio_to_real" beside each group's and joint's values of `system` (a breakdown) from
-// `real`'s.
+// `real`'s (null where the real one is still, kStill); per session too ("by_session", against the
+// same session's real motion), with the largest session jerk ratio as "by_session_jerk_ratio_max":
+// {"session", "value"}.
 void add_breakdown_ratios(nlohmann::json& system, const nlohmann::json& real);
 
 }  // namespace sa::eval

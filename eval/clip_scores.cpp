@@ -297,10 +297,15 @@ nlohmann::json score(const std::vector<Clip>& clips, const Reference& ref, const
   add_distance_intervals(j, clips, ref, d, config.eval.bootstrap, seed);
   j["joint_speed_median"] = joint_speed_medians(clips, skeleton);
   std::vector<KinematicsSample> samples;
+  std::vector<std::string> sessions;
   for (const Clip& c : clips)
     for (int q = 0; q < 2; ++q)
-      if (c.has[q]) samples.push_back({&c.speeds[q], &c.accel_norms[q], &c.jerk_norms[q], c.start});
+      if (c.has[q]) {
+        samples.push_back({&c.speeds[q], &c.accel_norms[q], &c.jerk_norms[q], c.start});
+        sessions.push_back(c.id.substr(0, c.id.rfind(':')));
+      }
   j["kinematics"] = kinematics_breakdown(samples, groups, skeleton, config.infer.hop);
+  j["kinematics"]["by_session"] = session_breakdown(samples, sessions, groups, skeleton);
   std::vector<std::string> ids;
   for (const Clip& c : clips) ids.push_back(c.id);
   j["clip_ids"] = ids;

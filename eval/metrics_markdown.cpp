@@ -3,11 +3,69 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include "eval/breakdown.h"
 #include "eval/interaction.h"
 #include "eval/metric_names.h"
 
 namespace sa::eval {
 namespace {
+
+std::string number_or_dash(const nlohmann::json& v, const char* f) {
+  return v.is_number() ? fmt::format(fmt::runtime(f), v.get<double>()) : std::string("–");
+}
+
+// A value with its "× real" in brackets when `ratio` is a number, "(real still)" when it is
+// null beside a moving value (breakdown.h, kStill).
+std::string with_ratio(const nlohmann::json& v, const nlohmann::json& ratio, const char* f) {
+  std::string c = number_or_dash(v, f);
+  if (ratio.is_number())
+    c += " (" + number_or_dash(ratio, "{:.2f}") + "×)";
+  else if (ratio.is_null() && v.is_number() && v.get<double>() >= kStill)
+    c += " (real still)";
+  return c;
+}
+
+// Per test session (the real row's order): each system's speed, acceleration and jerk against
+// that session's real motion, and its jerk per joint group.
+std::string session_markdown(const nlohmann::json& metrics) {
+  const std::vector<SessionRow> rows = session_rows(metrics);
+  if (rows.empty()) return "";
+  std::string md =
+      "\n## Kinematics by session\n\nEach test session's mean joint speed (m/s), acceleration "
+      "(m/s²) and jerk (m/s³), and its jerk per joint group, × the same session's real motion in "
+      "brackets. The pooled figures above are the moving sessions' (a walk's jerk is ten times "
+      "a seated talk's): a still session's jitter shows here.\n\n| session | system | person "
+      "clips | speed | accel | jerk | jerk torso_head | arms | hands | legs_feet |\n| --- | --- | "
+      "--- | --- | --- | --- | --- | --- | --- | --- |\n";
+  // The real row has no ratios: "" prints nothing.
+  auto r = [](const nlohmann::json& v, const std::string& k) {
+    return v.contains(k + "_ratio_to_real") ? v[k + "_ratio_to_real"] : nlohmann::json("");
+  };
+  for (const SessionRow& row : rows) {
+    const auto& v = *row.figures;
+    md += fmt::format("| {} | {} | {} | {} | {} | {} |", row.session, row.system,
+                      v["person_clips"].get<int>(), with_ratio(v["speed"], r(v, "speed"), "{:.3f}"),
+                      with_ratio(v["accel"], r(v, "accel"), "{:.3f}"),
+                      with_ratio(v["jerk"], r(v, "jerk"), "{:.2f}"));
+    for (const char* g : {"torso_head", "arms", "hands", "legs_feet"})
+      md += v["by_group"].contains(g)
+                ? " " +
+                      with_ratio(v["by_group"][g]["jerk"], r(v["by_group"][g], "jerk"), "{:.2f}") +
+                      " |"
+                : std::string(" – |");
+    md += "\n";
+  }
+  std::string worst;
+  for (const auto& s : metrics["systems"])
+    if (s.contains("kinematics") && s["kinematics"].contains("by_session_jerk_ratio_max") &&
+        s["kinematics"]["by_session_jerk_ratio_max"].is_object())
+      worst +=
+          fmt::format("{}{} {:.2f}× ({})", worst.empty() ? "" : ", ", s["name"].get<std::string>(),
+                      s["kinematics"]["by_session_jerk_ratio_max"]["value"].get<double>(),
+                      s["kinematics"]["by_session_jerk_ratio_max"]["session"].get<std::string>());
+  if (!worst.empty()) md += "\nThe largest session jerk × real: " + worst + ".\n";
+  return md;
+}
 
 // The joint-group, hop-phase and constraint tables.
 std::string breakdown_markdown(const nlohmann::json& metrics) {
@@ -68,6 +126,7 @@ std::string breakdown_markdown(const nlohmann::json& metrics) {
     }
     md += "\n";
   }
+  md += session_markdown(metrics);
   bool any = false;
   for (const auto& s : metrics["systems"]) any = any || s.contains("constraints");
   if (!any) return md + "\n";

@@ -358,7 +358,8 @@ void write_html_report(const std::string& out, const HtmlReportInputs& in) {
        timeline(signals, words) + "</div>" + decisions_table(signals);
   if (!in.metrics.empty()) {
     const nlohmann::json m = load(in.metrics);
-    h += "<h2>Metrics</h2>" + metrics_table(m) + breakdown_tables(m) + interaction_table_html(m);
+    h += "<h2>Metrics</h2>" + metrics_table(m) + breakdown_tables(m) + session_table_html(m) +
+         interaction_table_html(m);
   }
   if (!in.paper_table.empty()) {
     h += "<h2>The paper's comparison</h2>" + paper_table_html(load(in.paper_table));

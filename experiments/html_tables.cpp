@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include "eval/breakdown.h"
+
 namespace sa::exp {
 
 std::string html_escape(const std::string& s) {
@@ -19,6 +21,39 @@ std::string html_escape(const std::string& s) {
       o += c;
   }
   return o;
+}
+
+std::string session_table_html(const nlohmann::json& m) {
+  auto num = [](const nlohmann::json& v, const char* f) {
+    return v.is_number() ? fmt::format(fmt::runtime(f), v.get<double>()) : std::string("–");
+  };
+  auto cell = [&](const nlohmann::json& v, const std::string& k, const char* f) {
+    std::string c = "<td>" + num(v[k], f);
+    if (v.contains(k + "_ratio_to_real"))
+      c += v[k + "_ratio_to_real"].is_number()
+               ? "<br><small>" + num(v[k + "_ratio_to_real"], "{:.2f}") + "× real</small>"
+               : std::string("<br><small>real still</small>");
+    return c + "</td>";
+  };
+  const std::vector<eval::SessionRow> rows = eval::session_rows(m);
+  if (rows.empty()) return "";
+  std::string h =
+      "<table><tr><th>session</th><th>system</th><th>speed</th><th>accel</th><th>jerk</th>"
+      "<th>jerk torso/head</th><th>arms</th><th>hands</th><th>legs/feet</th></tr>";
+  for (const eval::SessionRow& row : rows) {
+    const auto& v = *row.figures;
+    h += "<tr><td>" + html_escape(row.session) + "</td><td>" + html_escape(row.system) + "</td>" +
+         cell(v, "speed", "{:.3f}") + cell(v, "accel", "{:.3f}") + cell(v, "jerk", "{:.2f}");
+    for (const char* g : {"torso_head", "arms", "hands", "legs_feet"})
+      h += v["by_group"].contains(g) ? cell(v["by_group"][g], "jerk", "{:.2f}")
+                                     : std::string("<td>–</td>");
+    h += "</tr>";
+  }
+  return h +
+         "</table><p class=note>Per test session: mean joint speed (m/s), acceleration (m/s²) "
+         "and jerk (m/s³), and the jerk per joint group, against the same session's real "
+         "motion. The pooled figures are the moving sessions'; a still session's jitter shows "
+         "here.</p>";
 }
 
 std::string interaction_table_html(const nlohmann::json& m) {

@@ -224,6 +224,7 @@ void write_reports(const Sweep& s) {
   for (const auto& m : kMetrics) csv += fmt::format(",{0},{0}_lo,{0}_hi", m.key);
   for (const eval::MetricName& m : eval::kMotionMetrics)
     if (m.vs_real) csv += fmt::format(",{}_ratio_to_real", m.key);
+  csv += ",jerk_ratio_worst_session,worst_session";
   for (const auto& m : kInteraction) csv += fmt::format(",{0},{0}_lo,{0}_hi", m.key);
   if (s.judge) csv += ",layout_plausibility,behaviour_appropriateness";
   csv += "\n";
@@ -251,6 +252,9 @@ void write_reports(const Sweep& s) {
         csv += "," + num(done[i]["metrics"]
                              .value(m.key, nlohmann::json::object())
                              .value("ratio_to_real", nlohmann::json()));
+    const nlohmann::json worst = done[i].value("jerk_ratio_worst_session", nlohmann::json());
+    csv += worst.is_object() ? "," + num(worst["value"]) + "," + worst["session"].get<std::string>()
+                             : std::string(",,");
     for (const auto& m : kInteraction) csv += value_ci("interaction", m.key);
     if (s.judge) {
       const auto& j = done[i].value("judge", nlohmann::json::object());

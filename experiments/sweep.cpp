@@ -215,6 +215,8 @@ bool execute_run(const Sweep& s, const SweepRun& r, const std::vector<TestSessio
   done["clips"] = sys["clips"];
   done["interaction"] = summary_interaction(sys.value("interaction", nlohmann::json()));
   if (sys.contains("constraints")) done["constraints"] = sys["constraints"];
+  if (sys.contains("kinematics") && sys["kinematics"].contains("by_session_jerk_ratio_max"))
+    done["jerk_ratio_worst_session"] = sys["kinematics"]["by_session_jerk_ratio_max"];
   // The real motion's rows, the same in every run: the report's reference lines.
   const auto& real = metrics["systems"][0];
   done["real"] = {{"metrics", summary_metrics(real)},

@@ -114,6 +114,54 @@ TEST(Breakdown, SpeedPerGroupWithItsRatioToReal) {
   EXPECT_NEAR(none["by_group"]["arms"]["speed"].get<double>(), 0.0, 1e-12);
 }
 
+TEST(Breakdown, PerSessionFiguresSeeTheStillSessionThePoolHides) {
+  // Real: a walking session (every joint's jerk 40) and a still one (1). Generated: the walk as
+  // real, the still one's legs at 10 (jitter): pooled, the jerk ratio is 1.1 (46.2 / 41); per
+  // session the still one reads 1 + 9 x (legs' share of the joints), its legs 10x.
+  const Skeleton s = synthetic_skeleton();
+  const JointGroups g = joint_groups(s, joint_sets(s));
+  const int J = s.size(), rows = 30;
+  const Eigen::MatrixXd ones = Eigen::MatrixXd::Ones(rows, J), walk = 40 * ones;
+  Eigen::MatrixXd jitter = ones;
+  for (int j : g.joints[3]) jitter.col(j).setConstant(10);
+  const std::vector<std::string> ids = {"walk", "still", "still"};
+  nlohmann::json real = {
+      {"by_group", kinematics_breakdown({{&ones, &ones, &walk, 0}}, g, s, 0)["by_group"]}};
+  real["by_session"] = session_breakdown(
+      {{&ones, &ones, &walk, 0}, {&ones, &ones, &ones, 0}, {&ones, &ones, &ones, 150}}, ids, g, s);
+  nlohmann::json gen = {{"by_group", real["by_group"]}};
+  gen["by_session"] = session_breakdown(
+      {{&ones, &ones, &walk, 0}, {&ones, &ones, &jitter, 0}, {&ones, &ones, &jitter, 150}}, ids, g,
+      s);
+  add_breakdown_ratios(gen, real);
+  const double legs = double(g.joints[3].size()) / J;
+  EXPECT_EQ(real["by_session"]["still"]["person_clips"], 2);
+  EXPECT_NEAR(real["by_session"]["walk"]["jerk"].get<double>(), 40.0, 1e-12);
+  EXPECT_NEAR(real["by_session"]["still"]["jerk"].get<double>(), 1.0, 1e-12);
+  EXPECT_NEAR(gen["by_session"]["walk"]["jerk_ratio_to_real"].get<double>(), 1.0, 1e-12);
+  EXPECT_NEAR(gen["by_session"]["still"]["jerk_ratio_to_real"].get<double>(), 1 + 9 * legs, 1e-12);
+  EXPECT_NEAR(gen["by_session"]["still"]["speed_ratio_to_real"].get<double>(), 1.0, 1e-12);
+  EXPECT_NEAR(
+      gen["by_session"]["still"]["by_group"]["legs_feet"]["jerk_ratio_to_real"].get<double>(), 10.0,
+      1e-12);
+  EXPECT_NEAR(gen["by_session"]["still"]["by_group"]["arms"]["jerk_ratio_to_real"].get<double>(),
+              1.0, 1e-12);
+  EXPECT_FALSE(gen["by_session"]["still"]["by_group"]["arms"].contains("joints"));
+  // Still real legs (the synthetic corpus's seated ones: 1e-13 m/s³): no ratio, not 1e13.
+  Eigen::MatrixXd seated = ones;
+  for (int j : g.joints[3]) seated.col(j).setConstant(1e-13);
+  nlohmann::json seated_real = {{"by_group", real["by_group"]}};
+  seated_real["by_session"] = session_breakdown({{&ones, &ones, &seated, 0}}, {"still"}, g, s);
+  nlohmann::json seated_gen = {{"by_group", real["by_group"]}};
+  seated_gen["by_session"] = session_breakdown({{&ones, &ones, &jitter, 0}}, {"still"}, g, s);
+  add_breakdown_ratios(seated_gen, seated_real);
+  EXPECT_TRUE(
+      seated_gen["by_session"]["still"]["by_group"]["legs_feet"]["jerk_ratio_to_real"].is_null());
+  EXPECT_GT(seated_gen["by_session"]["still"]["jerk_ratio_to_real"].get<double>(), 1.0);
+  EXPECT_EQ(gen["by_session_jerk_ratio_max"]["session"], "still");
+  EXPECT_NEAR(gen["by_session_jerk_ratio_max"]["value"].get<double>(), 1 + 9 * legs, 1e-12);
+}
+
 // Two people of the synthetic skeleton 1 m apart on X, both facing +Z at rest.
 Motion standing(const Skeleton& s, double x, double head_yaw_deg, int frames) {
   Motion m;

@@ -217,6 +217,23 @@ TEST(Evaluate, RanksPerturbedSystemsAndWritesReports) {
     const double speed_a = k * (8 * (start + (K - 2) / 2.0) + 4) * 0.3;
     EXPECT_NEAR(hand_m["speed"]["per_clip"][c].get<double>(), (speed_a + speed_b) / 2, 1e-6) << cid;
   }
+  // One session: its by_session speed is the mean of the same closed forms over its clips.
+  double session_speed = 0;
+  for (size_t c = 0; c < hand_m["clip_ids"].size(); ++c) {
+    const std::string cid = hand_m["clip_ids"][c].get<std::string>();
+    const int start = std::stoi(cid.substr(cid.rfind(':') + 1));
+    session_speed += (k * (8 * (start + (K - 2) / 2.0) + 4) * 0.3 + speed_b) / 2;
+  }
+  session_speed /= hand_m["clip_ids"].size();
+  const auto& by_session = hand_m["kinematics"]["by_session"];
+  ASSERT_EQ(by_session.size(), 1u) << by_session.dump();
+  EXPECT_NEAR(by_session[id]["speed"].get<double>(), session_speed, 1e-6);
+  EXPECT_EQ(by_session[id]["person_clips"].get<size_t>(), 2 * hand_m["clip_ids"].size());
+  EXPECT_NEAR(
+      by_session[id]["speed_ratio_to_real"].get<double>(),
+      session_speed / ms["systems"][0]["kinematics"]["by_session"][id]["speed"].get<double>(),
+      1e-6);
+  EXPECT_EQ(hand_m["kinematics"]["by_session_jerk_ratio_max"]["session"], id);
   const double real_speed = ms["systems"][0]["speed"]["value"].get<double>();
   EXPECT_NEAR(hand_m["speed"]["ratio_to_real"].get<double>(),
               hand_m["speed"]["value"].get<double>() / real_speed, 1e-9);
@@ -226,6 +243,8 @@ TEST(Evaluate, RanksPerturbedSystemsAndWritesReports) {
               hand["acceleration"]["per_sequence"][1].get<double>(), acc_b,
               hand["jerk"]["per_sequence"][1].get<double>(), jerk_b);
   EXPECT_NE(test::read_text(dir / "genea/metrics.md").find("## GENEA's numerical evaluation"),
+            std::string::npos);
+  EXPECT_NE(test::read_text(dir / "genea/metrics.md").find("| " + id + " | hand | "),
             std::string::npos);
   // The same figures from GENEA's definitions written again in NumPy on an independent reading
   // of the files (tests/eval/genea_reference.py): the real files, the noisy copy, the hand-made.

@@ -88,7 +88,7 @@ TEST(Sweep, ResumesAfterAKillAndReproducesItsReport) {
       "hi,"
       "foot_skate,foot_skate_lo,foot_skate_hi,speed,speed_lo,speed_hi,"
       "accel,accel_lo,accel_hi,jerk,jerk_lo,jerk_hi,speed_ratio_to_real,accel_ratio_to_real,"
-      "jerk_ratio_to_real,"
+      "jerk_ratio_to_real,jerk_ratio_worst_session,worst_session,"
       "gaze_at_partner,gaze_at_partner_lo,gaze_at_partner_hi,nod_rate_per_min,nod_rate_per_min_"
       "lo,nod_rate_per_min_hi,nods_while_listening,nods_while_listening_lo,nods_while_listening_"
       "hi,nod_recall,nod_recall_lo,nod_recall_hi,imitation,imitation_lo,imitation_hi");

@@ -45,6 +45,9 @@ infer:
   # seated, twisted the spine 60-100° against a model that turns its head itself: FGD 3644 -> 5.8.
   head_turn_max_deg: 60
   output_smooth_s: 0.04      # upper-body low-pass after the join: torso/arms jerk 5.3x/6.4x -> 2.95x/2.99x real
+  still_smooth_s: 0.15       # still joints low-passed (below 5 deg/s): the still sessions' jerk 4.2x -> 2.0x real
+  still_speed_deg_s: 5
+  still_joints: all
 stream:
   # Live rounds at 8 DDIM steps: over 5 min streamed from the quickstart's model (hop 0.7 s),
   # acceleration 1.04x/1.14x and jerk 1.07x/1.12x the same audio's offline 20-step `generate`,

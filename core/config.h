@@ -176,6 +176,12 @@ struct InferConfig {
   // A Gaussian low-pass (sigma in seconds) over the upper body's rotations of each round's new
   // frames, the last step after the join (infer/sampler.h smooth_frames); 0 = off.
   double output_smooth_s = 0.0;
+  // A low-pass of the joints that are still (infer/sampler.h, smooth_still): its width (s; 0
+  // off), the speed (degrees/s) at which a joint's weight is half, and which joints: legs (below
+  // the root at rest) or all (every joint but the root).
+  double still_smooth_s = 0.0;
+  double still_speed_deg_s = 10.0;
+  std::string still_joints = "legs";
   double alpha_root_position = 0.1;
   double alpha_root_rotation = 20.0;
   double alpha_head = 100.0;

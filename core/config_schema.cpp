@@ -121,6 +121,9 @@ void visit(FieldVisitor& v, InferConfig& c) {
   v.field("head_axis", c.head_axis, {"data", "rest"});
   v.field("guidance_updates", c.guidance_updates, between(0, 100));
   v.field("output_smooth_s", c.output_smooth_s, between(0, 10));
+  v.field("still_smooth_s", c.still_smooth_s, between(0, 10));
+  v.field("still_speed_deg_s", c.still_speed_deg_s, between(0, 1e4));
+  v.field("still_joints", c.still_joints, {"legs", "all"});
   v.field("alpha_root_position", c.alpha_root_position, at_least(0));
   v.field("alpha_root_rotation", c.alpha_root_rotation, at_least(0));
   v.field("alpha_head", c.alpha_head, at_least(0));

@@ -111,6 +111,14 @@ DyadGenerator::DyadGenerator(TrainedModel trained, const Config& config)
   for (int j = 1; j < skeleton_.size(); ++j)
     if (rest[j].y() > rest[0].y() + 0.05)
       for (int k = 0; k < 3; ++k) upper_rotation_dims_.push_back(3 * j + k);
+  // infer.still_smooth_s: the legs' rotation columns (or every joint's but the root's), with
+  // their std (the normalisation's units in radians).
+  for (int j = 1; j < skeleton_.size(); ++j)
+    if (config.infer.still_joints == "all" || rest[j].y() <= rest[0].y() + 0.05)
+      for (int k = 0; k < 3; ++k) {
+        still_dims_.push_back(3 * j + k);
+        still_scale_.push_back(meta_.motion_std[3 * j + k]);
+      }
   model_->eval();
 }
 
@@ -297,6 +305,8 @@ bool DyadGenerator::run_round(DyadRun& run, const RoundSpan& span, const Feature
   }
   in.constraints = d.constraints;
   in.smooth_dims = upper_rotation_dims_;
+  in.still_dims = still_dims_;
+  in.still_scale = still_scale_;
   in.position_only_join = run.position_only_join;
   in.fps = meta_.store.fps;
   in.audio_self = torch::stack(as);

@@ -123,6 +123,8 @@ class DyadGenerator {
   Eigen::Vector3d forward_;
   at::Tensor mean_, std_;
   std::vector<int64_t> upper_rotation_dims_;
+  std::vector<int64_t> still_dims_;  // infer.still_smooth_s's columns and their std
+  std::vector<double> still_scale_;
   double head_height_ = 1.6;  // rest-pose head height above the root's ground projection
 };
 

@@ -135,17 +135,21 @@ at::Tensor sample_round(Denoiser& model, const NoiseSchedule& schedule, Predicti
     blend_join(x0, L, config.join_frames, in.position_only_join);
   if (config.output_smooth_s > 0 && !in.smooth_dims.empty())
     smooth_frames(x0, in.smooth_dims, config.output_smooth_s * in.fps, L);
+  if (config.still_smooth_s > 0 && !in.still_dims.empty())
+    smooth_still(x0, in.still_dims, in.still_scale, config.still_smooth_s * in.fps,
+                 config.still_speed_deg_s * M_PI / 180 / in.fps, L);
   return x0;
 }
 
-void smooth_frames(at::Tensor& x0, const std::vector<int64_t>& dims, double sigma, int64_t from) {
+namespace {
+
+// The columns `idx` of x0 [P, K, D] low-passed over frames: [P, K, d].
+at::Tensor lowpass_columns(const at::Tensor& x0, const at::Tensor& idx, double sigma) {
   const int64_t K = x0.size(1);
-  if (sigma <= 0 || dims.empty() || from >= K) return;
   const int64_t r = std::max<int64_t>(1, static_cast<int64_t>(std::ceil(3 * sigma)));
   auto k = torch::arange(-r, r + 1, torch::kFloat32);
   auto kernel = torch::exp(-0.5 * k * k / (sigma * sigma));
   kernel = (kernel / kernel.sum()).to(x0.device()).view({1, 1, -1});
-  auto idx = torch::tensor(dims, torch::kLong).to(x0.device());
   auto cols = x0.index_select(2, idx).permute({0, 2, 1}).contiguous();  // [P, d, K]
   const int64_t P = cols.size(0), d = cols.size(1);
   // Padded by point reflection about the end frames (2 x_end - x_(end -+ i)): a straight line
@@ -162,8 +166,58 @@ void smooth_frames(at::Tensor& x0, const std::vector<int64_t>& dims, double sigm
   if (rr < r)
     padded = torch::nn::functional::pad(
         padded, torch::nn::functional::PadFuncOptions({r - rr, r - rr}).mode(torch::kReplicate));
-  auto smooth = torch::conv1d(padded, kernel).view({P, d, K}).permute({0, 2, 1});  // [P, K, d]
+  return torch::conv1d(padded, kernel).view({P, d, K}).permute({0, 2, 1});
+}
+
+}  // namespace
+
+void smooth_frames(at::Tensor& x0, const std::vector<int64_t>& dims, double sigma, int64_t from) {
+  const int64_t K = x0.size(1);
+  if (sigma <= 0 || dims.empty() || from >= K) return;
+  auto idx = torch::tensor(dims, torch::kLong).to(x0.device());
+  auto smooth = lowpass_columns(x0, idx, sigma);
   x0.narrow(1, from, K - from).index_copy_(2, idx, smooth.narrow(1, from, K - from).contiguous());
+}
+
+void smooth_still(at::Tensor& x0, const std::vector<int64_t>& dims,
+                  const std::vector<double>& scale, double sigma, double still_speed,
+                  int64_t from) {
+  const int64_t K = x0.size(1), d = static_cast<int64_t>(dims.size());
+  if (sigma <= 0 || still_speed <= 0 || d < 3 || d % 3 || scale.size() != dims.size() ||
+      from >= K || K < 3)
+    return;
+  auto idx = torch::tensor(dims, torch::kLong).to(x0.device());
+  auto raw = x0.index_select(2, idx);             // [P, K, d]
+  auto smooth = lowpass_columns(x0, idx, sigma);  // [P, K, d]
+  auto s = torch::tensor(std::vector<float>(scale.begin(), scale.end())).to(x0.device());
+  // The rate of change (radians a frame): central differences, one-sided at the ends.
+  auto y = smooth * s;
+  auto rate = torch::cat(
+      {y.narrow(1, 1, 1) - y.narrow(1, 0, 1), (y.narrow(1, 2, K - 2) - y.narrow(1, 0, K - 2)) / 2,
+       y.narrow(1, K - 1, 1) - y.narrow(1, K - 2, 1)},
+      1);
+  const int64_t P = x0.size(0), joints = d / 3;
+  auto speed = rate.view({P, K, joints, 3}).norm(2, 3);  // [P, K, joints]
+  // Its envelope over twice the width: within a gait cycle the speed passes through zero at
+  // every turn of a swing, and a weight that followed it would switch the low-pass on and off
+  // there (the walk's leg jerk 103 -> 132 m/s³ at 0.25 s).
+  speed = lowpass_columns(speed, torch::arange(joints, torch::kLong).to(x0.device()), 2 * sigma);
+  auto w = 1 / (1 + (speed / still_speed).pow(4));
+  w = w.unsqueeze(3).expand({P, K, joints, 3}).reshape({P, K, d});
+  // After known frames the correction eases in from zero (a smootherstep over the filter's
+  // reach, 3 sigma): the new frames leave the known ones at the join's position and velocity
+  // (blend_join); a correction at full weight from the first new frame measured the join's
+  // jerk 1.3x (legs) to 6x (upper body) over the median.
+  if (from > 0) {
+    const int64_t n = std::min<int64_t>(K - from, std::max<int64_t>(1, std::llround(3 * sigma)));
+    auto u = torch::arange(1, n + 1, torch::kFloat32).to(x0.device()) / double(n);
+    auto ease = torch::ones({K}, torch::kFloat32).to(x0.device());
+    ease.narrow(0, 0, from).zero_();
+    ease.narrow(0, from, n).copy_(u * u * u * (u * (u * 6 - 15) + 10));
+    w = w * ease.view({1, K, 1});
+  }
+  auto out = raw + w * (smooth - raw);
+  x0.narrow(1, from, K - from).index_copy_(2, idx, out.narrow(1, from, K - from).contiguous());
 }
 
 void blend_join(at::Tensor& x0, int64_t known, int frames,

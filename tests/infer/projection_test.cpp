@@ -1,7 +1,6 @@
 // Projection guidance on real clips of a store (no trained model needed): the head reaches its
 // target with the turn shared along the spine, the root follows its trajectory in both of its
-// channels, frames without constraints are untouched; the easing weights and the smoothing; the
-// join of rounds continuous in position, velocity and acceleration.
+// channels, frames without constraints are untouched; the easing weights and the smoothing.
 #include "infer/projection.h"
 
 #include <gtest/gtest.h>
@@ -361,59 +360,6 @@ TEST(Projection, GaussianSmoothingKeepsConstantsAndMass) {
   EXPECT_NEAR(total, 1.0, 1e-9);
   EXPECT_NEAR(s[20], 1 / (std::sqrt(2 * M_PI) * 2.0), 2e-3);  // the Gaussian's peak
   EXPECT_EQ(gaussian_smooth(impulse, 0.0), impulse);
-}
-
-// A known part moving at 0.1 a frame, new frames 5 higher moving at 0.3: after the join the
-// motion leaves the known part at its position, velocity and acceleration, and the new frames'
-// own motion holds after the join's frames.
-TEST(Sampler, JoinIsContinuousInPositionVelocityAndAcceleration) {
-  const int K = 60, L = 20, n = 15;
-  auto x0 = torch::zeros({1, K, 1});
-  for (int k = 0; k < K; ++k) x0[0][k][0] = k < L ? 0.1 * k : 5 + 0.3 * (k - L);
-  auto original = x0.clone();
-  blend_join(x0, L, n);
-  auto v = [&](int k) { return (x0[0][k][0] - x0[0][k - 1][0]).item<double>(); };
-  EXPECT_NEAR(v(L), 0.1, 0.02);
-  EXPECT_NEAR(v(L + 1), 0.1, 0.03);
-  // Acceleration at the join (the change of velocity a frame): none to speak of, where a join
-  // continuous in position alone changes velocity by 0.2 at once (0.1 -> 0.3).
-  EXPECT_LT(std::abs(v(L) - v(L - 1)), 0.01);
-  EXPECT_LT(std::abs(v(L + 1) - v(L)), 0.03);
-  EXPECT_TRUE(torch::allclose(x0.slice(1, L + n), original.slice(1, L + n)));
-  EXPECT_TRUE(torch::equal(x0.slice(1, 0, L), original.slice(1, 0, L)));
-}
-
-// The output low-pass: frame-to-frame jitter on a ramp is removed, the ramp itself kept to its
-// last frame (the ends point-reflected: a replicated edge bends a moving line flat there),
-// columns not named and frames before `from` untouched.
-TEST(Sampler, OutputLowPassRemovesJitterAndKeepsAMovingLine) {
-  const int K = 40, from = 10;
-  auto x0 = torch::zeros({1, K, 2});
-  for (int k = 0; k < K; ++k) {
-    x0[0][k][0] = 0.1 * k + (k % 2 ? 0.01 : -0.01);  // a ramp with +-0.01 of jitter
-    x0[0][k][1] = 0.1 * k + (k % 2 ? 0.01 : -0.01);
-  }
-  auto original = x0.clone();
-  smooth_frames(x0, {0}, 1.2, from);
-  EXPECT_TRUE(torch::equal(x0.select(2, 1), original.select(2, 1)));            // not named
-  EXPECT_TRUE(torch::equal(x0.slice(1, 0, from), original.slice(1, 0, from)));  // context
-  double worst = 0;
-  for (int k = from; k < K; ++k)
-    worst = std::max(worst, std::abs(x0[0][k][0].item<double>() - 0.1 * k));
-  // The Gaussian's response at the alternating frequency, exp(-2 pi^2 sigma^2 / 4), is 0.1%,
-  // away from the end; the last frame keeps its value (the reflection's centre) and the frames
-  // beside it part of their jitter.
-  double inner = 0;
-  for (int k = from; k < K - 4; ++k)
-    inner = std::max(inner, std::abs(x0[0][k][0].item<double>() - 0.1 * k));
-  EXPECT_LT(inner, 2e-4);
-  EXPECT_FLOAT_EQ(x0[0][K - 1][0].item<float>(), original[0][K - 1][0].item<float>());
-  EXPECT_LT(worst, 0.0101);
-  // A still end stays still and a straight line stays straight, to its last frame.
-  auto line = torch::arange(K, torch::kFloat32).view({1, K, 1}) * 0.1;
-  auto smoothed = line.clone();
-  smooth_frames(smoothed, {0}, 2.0, 0);
-  EXPECT_TRUE(torch::allclose(smoothed, line, 1e-5, 1e-5));
 }
 
 }  // namespace

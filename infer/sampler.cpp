@@ -217,6 +217,9 @@ void smooth_still(at::Tensor& x0, const std::vector<int64_t>& dims,
     w = w * ease.view({1, K, 1});
   }
   auto out = raw + w * (smooth - raw);
+  // A non-finite value upstream stays where it is: the low-pass and its envelope would spread
+  // it over the joint's whole window.
+  out = torch::where(torch::isfinite(out), out, raw);
   x0.narrow(1, from, K - from).index_copy_(2, idx, out.narrow(1, from, K - from).contiguous());
 }
 

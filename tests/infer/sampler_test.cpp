@@ -94,6 +94,11 @@ TEST(Sampler, StillJointsLoseTheirWobbleAndMovingOnesKeepTheirMotion) {
   EXPECT_LT(moving_change, 1e-4);
   // The first new frame: the ease's first weight ((1/n)^3 (...) ~ 1e-3) times the correction.
   EXPECT_NEAR(x0[0][from][0].item<double>(), original[0][from][0].item<double>(), 1e-4);
+  // A non-finite value (upstream) stays on its frame, not spread over the joint's window.
+  auto bad = original.clone();
+  bad[0][100][0] = NAN;
+  smooth_still(bad, {0, 1, 2, 3, 4, 5}, std::vector<double>(6, 0.1), sigma, still, from);
+  EXPECT_EQ(torch::isnan(bad).sum().item<int64_t>(), 1);
   // Columns not named are untouched; nothing at all without a width or a speed.
   auto y = original.clone();
   smooth_still(y, {0, 1, 2}, std::vector<double>(3, 0.1), 0, still, from);

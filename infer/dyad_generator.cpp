@@ -9,6 +9,7 @@
 
 #include "core/log.h"
 #include "core/progress.h"
+#include "data/motion/joint_sets.h"
 #include "data/motion/mirror.h"
 #include "data/motion/motion_ops.h"
 #include "data/motion/motion_state.h"
@@ -111,10 +112,22 @@ DyadGenerator::DyadGenerator(TrainedModel trained, const Config& config)
   for (int j = 1; j < skeleton_.size(); ++j)
     if (rest[j].y() > rest[0].y() + 0.05)
       for (int k = 0; k < 3; ++k) upper_rotation_dims_.push_back(3 * j + k);
-  // infer.still_smooth_s: the legs' rotation columns (or every joint's but the root's), with
-  // their std (the normalisation's units in radians).
+  // infer.still_smooth_s: the legs' rotation columns (or every joint's but the root's, the
+  // neck's and the head's: their small nods are the data's, 1.8 nods a minute left of 4.2 when
+  // low-passed), with their std (the normalisation's units in radians).
+  const int head = head_joint(skeleton_);
+  std::vector<bool> talking(skeleton_.size(), false);  // the head, below it, the neck above it
+  for (int j = 0; j < skeleton_.size(); ++j) {
+    const int p = skeleton_.parents[j];
+    talking[j] = j == head || (p >= 0 && talking[p]);
+  }
+  for (int j = skeleton_.parents[head]; j > 0; j = skeleton_.parents[j]) {
+    std::string n = skeleton_.names[j];
+    std::transform(n.begin(), n.end(), n.begin(), ::tolower);
+    if (n.find("neck") != std::string::npos) talking[j] = true;
+  }
   for (int j = 1; j < skeleton_.size(); ++j)
-    if (config.infer.still_joints == "all" || rest[j].y() <= rest[0].y() + 0.05)
+    if ((config.infer.still_joints == "all" && !talking[j]) || rest[j].y() <= rest[0].y() + 0.05)
       for (int k = 0; k < 3; ++k) {
         still_dims_.push_back(3 * j + k);
         still_scale_.push_back(meta_.motion_std[3 * j + k]);

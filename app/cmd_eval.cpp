@@ -13,7 +13,9 @@
 #include "core/errors.h"
 #include "core/fs_util.h"
 #include "core/log.h"
+#include "data/dataset/clip_store.h"
 #include "data/motion/bvh.h"
+#include "data/motion/head_axis.h"
 #include "data/motion/joint_sets.h"
 #include "data/motion/mirror.h"
 #include "data/motion/motion_ops.h"
@@ -81,7 +83,11 @@ int cmd_constraints(const Words& words) {
        "a generate output (person_a.bvh, person_b.bvh, signals.json, rounds.jsonl)"},
       {"targets", true, false,
        "score against this output's targets instead of each folder's own (e.g. the directed "
-       "run's, for an undirected one)"}};
+       "run's, for an undirected one)"},
+      {"config", true, false,
+       "read the head's facing as evaluate does, on the mean pose of this config's data.store "
+       "(default: the body's rest forward)"},
+      {"set", true, false, "override a config key of --config (repeatable)"}};
   Args args(words, specs, {}, "constraints");
   if (help_requested(args,
                      "Prints, as JSON, each generated conversation's gaze angle on its gaze "
@@ -103,8 +109,14 @@ int cmd_constraints(const Words& words) {
                       from));
     const Eigen::Vector3d forward =
         skeleton_forward(m[0].skeleton, find_mirror_pairs(m[0].skeleton));
+    const int head = joint_sets(m[0].skeleton).head;
+    std::optional<Eigen::Vector3d> axis;
+    if (args.has("config")) {
+      const Config c = load_config(args.get("config"), args.all("set"));
+      axis = neutral_head_axis(m[0].skeleton, head, ClipStore(c.data.store).motion_mean(), forward);
+    }
     eval::ConstraintErrors e;
-    eval::add_constraint_errors(e, m, t, joint_sets(m[0].skeleton).head, forward);
+    eval::add_constraint_errors(e, m, t, head, forward, axis);
     out[dir] = e.to_json();
     out[dir]["targets_from"] = from;
   }

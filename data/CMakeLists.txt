@@ -8,6 +8,7 @@ add_library(sa_motion_io
   motion/bvh_parser.cpp
   motion/bvh_writer.cpp
   motion/joint_names.cpp
+  motion/head_axis.cpp
   motion/joint_sets.cpp
   motion/mirror.cpp
   motion/motion.cpp

@@ -52,7 +52,9 @@ SessionTargets read_session_targets(const std::string& dir, double fps) {
 }
 
 void add_constraint_errors(ConstraintErrors& e, const Motion m[2], const SessionTargets& t,
-                           int head, const Eigen::Vector3d& forward_local) {
+                           int head, const Eigen::Vector3d& forward_local,
+                           const std::optional<Eigen::Vector3d>& head_axis) {
+  const Eigen::Vector3d axis = head_axis.value_or(forward_local);
   const int frames = std::min(m[0].frames, m[1].frames);
   bool any_gaze = !t.gaze[0].empty() || !t.gaze[1].empty();
   std::vector<Eigen::Vector3d> pos[2];
@@ -66,7 +68,7 @@ void add_constraint_errors(ConstraintErrors& e, const Motion m[2], const Session
       for (int f = std::max(0, from); f < std::min(to, frames); ++f) {
         const Eigen::Vector3d own = pos[p][size_t(f) * J[p] + head];
         const Eigen::Vector3d other = pos[1 - p][size_t(f) * J[1 - p] + head];
-        const Eigen::Vector3d facing = rot[p][size_t(f) * J[p] + head] * forward_local;
+        const Eigen::Vector3d facing = rot[p][size_t(f) * J[p] + head] * axis;
         const double deg = horizontal_angle(facing, other - own) * 180 / M_PI;
         e.gaze_frames[p] += 1;
         e.gaze_deg_sum[p] += deg;

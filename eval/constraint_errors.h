@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -40,9 +41,11 @@ struct ConstraintErrors {
 };
 
 // Adds one session: m[2] the two people's world motion; head the gaze joint; forward_local the
-// body's facing in its rest frame. The gaze angle is horizontal: between the head's forward and
-// the direction to the partner's head, both projected on the floor.
+// body's facing in its rest frame (the root's heading); head_axis the head's facing in its own
+// frame (data/motion/head_axis.h; default forward_local). The gaze angle is horizontal: between
+// the head's facing and the direction to the partner's head, both projected on the floor.
 void add_constraint_errors(ConstraintErrors& e, const Motion m[2], const SessionTargets& t,
-                           int head, const Eigen::Vector3d& forward_local);
+                           int head, const Eigen::Vector3d& forward_local,
+                           const std::optional<Eigen::Vector3d>& head_axis = std::nullopt);
 
 }  // namespace sa::eval

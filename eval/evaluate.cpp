@@ -20,6 +20,7 @@
 #include "data/dataset/manifest.h"
 #include "data/dataset/preprocess.h"
 #include "data/motion/bvh.h"
+#include "data/motion/head_axis.h"
 #include "data/motion/mirror.h"
 #include "data/motion/motion_ops.h"
 #include "eval/breakdown.h"
@@ -119,6 +120,7 @@ struct Scoring {
         skeleton(rig.skeleton),
         forward(skeleton_forward(skeleton, find_mirror_pairs(skeleton, c.data.mirror_pairs))),
         js(joint_sets(skeleton, c.data.mirror_pairs)),
+        head_axis(neutral_head_axis(skeleton, js.head, store.motion_mean(), forward)),
         groups(joint_groups(skeleton, js)),
         fgd(fgd_extractor_path(c)),
         fps(c.data.fps),
@@ -130,6 +132,9 @@ struct Scoring {
   const Skeleton skeleton;
   const Eigen::Vector3d forward;
   const JointSets js;
+  // The head's facing in its own frame on the train split's mean pose, as the director steers
+  // it (data/motion/head_axis.h): the gaze angle, gaze at the partner and nods read it.
+  const Eigen::Vector3d head_axis;
   const JointGroups groups;
   const FgdExtractor fgd;
   const double fps;
@@ -234,8 +239,8 @@ nlohmann::json real_row(const Scoring& sc, const std::vector<Session>& sessions,
     if (s.has[0] && s.has[1]) pairs.push_back(&s);
   for (size_t i = 0; i < pairs.size(); ++i) {
     const Session& si = *pairs[i];
-    auto c = interaction_clips(interaction_input(si, si.motion[0], si.motion[1]), sc.js, sc.forward,
-                               ec.clip_frames);
+    auto c = interaction_clips(interaction_input(si, si.motion[0], si.motion[1]), sc.js,
+                               sc.head_axis, ec.clip_frames);
     own.insert(own.end(), c.begin(), c.end());
     if (pairs.size() < 2) continue;
     const Session& sj = *pairs[(i + 1) % pairs.size()];
@@ -244,7 +249,7 @@ nlohmann::json real_row(const Scoring& sc, const std::vector<Session>& sessions,
     InteractionInput pair = interaction_input(si, si.motion[0], b);
     pair.talking[1] = sj.talking[1];
     pair.nod_events[0].clear(), pair.nod_events[1].clear();
-    c = interaction_clips(pair, sc.js, sc.forward, ec.clip_frames);
+    c = interaction_clips(pair, sc.js, sc.head_axis, ec.clip_frames);
     unrelated.insert(unrelated.end(), c.begin(), c.end());
   }
   r["interaction"] = pairs.empty()
@@ -331,12 +336,13 @@ nlohmann::json system_row(const Scoring& sc, const std::string& dir, const std::
     }
     const bool pair = s.has[0] && s.has[1];
     if (targets && pair)
-      add_constraint_errors(errors, g, (*targets)[&s - sessions.data()], sc.js.head, sc.forward);
+      add_constraint_errors(errors, g, (*targets)[&s - sessions.data()], sc.js.head, sc.forward,
+                            sc.head_axis);
     auto c = clips_of(s.id, g, s.has, s.onsets, sc.clip);
     clips.insert(clips.end(), std::make_move_iterator(c.begin()), std::make_move_iterator(c.end()));
     if (pair) {
       auto ic =
-          interaction_clips(interaction_input(s, g[0], g[1]), sc.js, sc.forward, ec.clip_frames);
+          interaction_clips(interaction_input(s, g[0], g[1]), sc.js, sc.head_axis, ec.clip_frames);
       interaction.insert(interaction.end(), ic.begin(), ic.end());
       any_pair = true;
     }
@@ -384,6 +390,7 @@ nlohmann::json parameters_of(const Scoring& sc) {
           {"dmss_max_lag", ec.dmss_max_lag},
           {"fdd_joints", fdd_joints},
           {"upper_body_joints", static_cast<int>(sc.js.upper.size())},
+          {"head_axis", {sc.head_axis.x(), sc.head_axis.y(), sc.head_axis.z()}},
           {"contact_height_m", ec.contact_height_m},
           {"contact_speed_mps", ec.contact_speed_mps},
           {"bootstrap", ec.bootstrap},

@@ -75,11 +75,12 @@ struct InteractionClip {
   double imitation_lag_s = NAN;  // the session's lag (+: B follows A)
 };
 
-// The clips of one session. `head` the gaze joint, `forward_local` the body's facing in its
-// rest frame, `upper` the upper-body joints, `root` the root joint.
+// The clips of one session. `head_facing` the head's facing in its own frame (the body's rest
+// forward, or evaluate's head axis of the mean pose, data/motion/head_axis.h); from `js` the
+// gaze joint (head), the upper-body joints and the root.
 std::vector<InteractionClip> interaction_clips(const InteractionInput& in, const JointSets& js,
-                                               const Eigen::Vector3d& forward_local,
-                                               int clip_frames, const InteractionOptions& o = {});
+                                               const Eigen::Vector3d& head_facing, int clip_frames,
+                                               const InteractionOptions& o = {});
 
 // A system's values: each the mean of its clips' values (those that have one), with a
 // bootstrap 95% interval over clips (`draws`, `seed`) and the per-clip values.

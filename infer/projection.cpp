@@ -26,13 +26,6 @@ std::vector<double> unwrap(std::vector<double> v) {
   return v;
 }
 
-// The joints from the root's child to `head`, root-most first.
-std::vector<int> head_chain(const Skeleton& s, int head) {
-  std::vector<int> chain;
-  for (int j = head; j > 0; j = s.parents[j]) chain.insert(chain.begin(), j);
-  return chain;
-}
-
 // Which joints of a head chain (root's child first, the head last) are the neck: those whose
 // name has the word "neck" (data/motion/joint_names.h: Neck, neck_01, b_neck0, Bip01 Neck);
 // with none so named, on a chain of three or more, the joint below the head. The chain's first
@@ -117,16 +110,6 @@ std::vector<double> gaussian_smooth(const std::vector<double>& v, double sigma) 
     out[f] = sum / wsum;
   }
   return out;
-}
-
-Vec3 neutral_head_axis(const Skeleton& skeleton, int head, const std::vector<float>& mean,
-                       const Vec3& forward_local) {
-  if (head <= 0 || head >= skeleton.size() || mean.size() < size_t(3 * skeleton.size()))
-    return forward_local.normalized();
-  Mat3 chain = Mat3::Identity();  // the head's rotation relative to the root
-  for (int j : head_chain(skeleton, head))
-    chain = chain * expmap_to_matrix(Vec3(mean[3 * j], mean[3 * j + 1], mean[3 * j + 2]));
-  return (chain.transpose() * forward_local).normalized();
 }
 
 Projection::Projection(const Skeleton& skeleton, int head, const Eigen::Vector3d& forward_local,

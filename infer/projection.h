@@ -36,6 +36,7 @@
 #include <vector>
 
 #include "core/config.h"
+#include "data/motion/head_axis.h"
 #include "data/motion/motion.h"
 #include "infer/guidance.h"
 
@@ -76,16 +77,6 @@ class Projection {
   std::vector<int> chain_;
   std::vector<double> yaw_share_, pitch_share_;
 };
-
-// The head's facing in its own frame on the mean pose of `mean` ([D] de-normalised feature
-// means, the checkpoint's): the body's rest forward `forward_local` seen from the head when
-// every joint from the root's child to the head holds its mean rotation, R_chain^T forward.
-// Where the data's heads look level, a rig whose head bone is tilted at rest has its facing
-// tilted as much (the quickstart's rig: 0.6 degrees; the PyMO walk rig under a retargeted
-// corpus: 8 degrees down). Unit length; forward_local when the mean is too short.
-Eigen::Vector3d neutral_head_axis(const Skeleton& skeleton, int head,
-                                  const std::vector<float>& mean,
-                                  const Eigen::Vector3d& forward_local);
 
 // A Gaussian smoothing of v (sigma in samples; edges clamp); sigma <= 0 returns v.
 std::vector<double> gaussian_smooth(const std::vector<double>& v, double sigma);

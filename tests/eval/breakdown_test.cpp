@@ -202,6 +202,17 @@ TEST(ConstraintErrors, GazeAngleAndRootErrorOfKnownPoses) {
   EXPECT_EQ(j["root"]["moves"], 1);
   EXPECT_NEAR(j["root"]["position_error_m"].get<double>(), 0.5, 1e-9);  // (0.3, 0.4)
   EXPECT_NEAR(j["root"]["yaw_error_deg"].get<double>(), 0.2 * 180 / M_PI, 1e-6);
+  // The head's facing along an axis turned 30 degrees in the head's frame (a rig whose head bone
+  // is yawed in its data, data/motion/head_axis.h): A now faces B, B 30 degrees off; the root's
+  // error (the body's heading, forward_local) is unchanged.
+  const Eigen::Vector3d turned =
+      Eigen::AngleAxisd(-30 * M_PI / 180, Eigen::Vector3d::UnitY()) * forward;
+  ConstraintErrors along;
+  add_constraint_errors(along, m, t, s.find("Head"), forward, turned);
+  auto k = along.to_json();
+  EXPECT_NEAR(k["gaze"]["angle_deg_a"].get<double>(), 0.0, 1e-6);
+  EXPECT_NEAR(k["gaze"]["angle_deg_b"].get<double>(), 30.0, 1e-6);
+  EXPECT_EQ(k["root"], j["root"]);
 }
 
 }  // namespace

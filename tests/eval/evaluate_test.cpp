@@ -217,6 +217,11 @@ TEST(Evaluate, RanksPerturbedSystemsAndWritesReports) {
     const double speed_a = k * (8 * (start + (K - 2) / 2.0) + 4) * 0.3;
     EXPECT_NEAR(hand_m["speed"]["per_clip"][c].get<double>(), (speed_a + speed_b) / 2, 1e-6) << cid;
   }
+  // The head's facing evaluate reads: the store's mean pose's head axis, a unit vector.
+  const auto& axis = ms["parameters"]["head_axis"];
+  ASSERT_EQ(axis.size(), 3u);
+  EXPECT_NEAR(std::hypot(axis[0].get<double>(), axis[1].get<double>(), axis[2].get<double>()), 1.0,
+              1e-9);
   // One session: its by_session speed is the mean of the same closed forms over its clips.
   double session_speed = 0;
   for (size_t c = 0; c < hand_m["clip_ids"].size(); ++c) {

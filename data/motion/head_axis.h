@@ -1,0 +1,26 @@
+// The head's facing in its own frame, as the director steers it (infer/projection.h) and
+// `evaluate` reads it (eval/interaction.h, eval/constraint_errors.h): one definition for both.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <vector>
+
+#include "data/motion/motion.h"
+
+namespace sa {
+
+// The joints from the root's child to `head`, root-most first.
+std::vector<int> head_chain(const Skeleton& skeleton, int head);
+
+// The head's facing in its own frame on the mean pose of `mean` ([D] de-normalised feature
+// means: a checkpoint's or a store's): the body's rest forward `forward_local` seen from the
+// head when every joint from the root's child to the head holds its mean rotation,
+// R_chain^T forward. Where the data's heads look level, a rig whose head bone is tilted at rest
+// has its facing tilted as much (the quickstart's rig: 0.6 degrees; the PyMO walk rig under a
+// retargeted corpus: 8 degrees down). Unit length; forward_local when the mean is too short.
+Eigen::Vector3d neutral_head_axis(const Skeleton& skeleton, int head,
+                                  const std::vector<float>& mean,
+                                  const Eigen::Vector3d& forward_local);
+
+}  // namespace sa

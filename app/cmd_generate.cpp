@@ -164,7 +164,7 @@ void generate_one(const Config& config, DyadGenerator& generator, const std::str
   write_file_atomic(out + "/rounds.jsonl", round_log);
   if (config.infer.video) {
     render_dyad_video(out + "/video.mp4", dyad.motion[0], dyad.motion[1],
-                      VideoOptions{1280, 720, audio_a, audio_b});
+                      VideoOptions{1280, 720, audio_a, audio_b, generator.head_axis()});
   }
   double seconds = dyad.motion[0].frames / dyad.motion[0].fps;
   log::info("wrote {}: {} frames ({:.1f} s) per person; network {:.1f} s, other {:.1f} s", out,

@@ -241,7 +241,8 @@ void render_dyad_video(const std::string& path, const Motion& a, const Motion& b
   std::vector<Eigen::Quaterniond> rot[2] = {world_rotations(a), world_rotations(b)};
   Vec3 forward[2];
   for (int p = 0; p < 2; ++p)
-    forward[p] = skeleton_forward(m[p]->skeleton, find_mirror_pairs(m[p]->skeleton));
+    forward[p] =
+        o.head_axis.value_or(skeleton_forward(m[p]->skeleton, find_mirror_pairs(m[p]->skeleton)));
   auto head_pose = [&](int p, int f) {
     const size_t at = static_cast<size_t>(f) * J[p] + head[p];
     Vec3 d = rot[p][at] * forward[p];

@@ -5,6 +5,9 @@
 // muxed by ffmpeg.
 #pragma once
 
+#include <Eigen/Core>
+
+#include <optional>
 #include <string>
 
 #include "data/audio/audio_io.h"
@@ -15,6 +18,9 @@ namespace sa {
 struct VideoOptions {
   int width = 1280, height = 720;
   AudioTrack audio_a, audio_b;  // mixed into the sound track when given
+  // The head's facing in its own frame that the nose and the gaze ray are drawn along (the
+  // generator's head axis, data/motion/head_axis.h); unset: the body's rest forward.
+  std::optional<Eigen::Vector3d> head_axis;
 };
 
 // Writes `path` (an .mp4) atomically; throws InputError when ffmpeg fails or is missing.

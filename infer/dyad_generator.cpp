@@ -9,6 +9,7 @@
 
 #include "core/log.h"
 #include "core/progress.h"
+#include "data/motion/head_axis.h"
 #include "data/motion/joint_sets.h"
 #include "data/motion/mirror.h"
 #include "data/motion/motion_ops.h"
@@ -121,11 +122,10 @@ DyadGenerator::DyadGenerator(TrainedModel trained, const Config& config)
     const int p = skeleton_.parents[j];
     talking[j] = j == head || (p >= 0 && talking[p]);
   }
-  for (int j = skeleton_.parents[head]; j > 0; j = skeleton_.parents[j]) {
-    std::string n = skeleton_.names[j];
-    std::transform(n.begin(), n.end(), n.begin(), ::tolower);
-    if (n.find("neck") != std::string::npos) talking[j] = true;
-  }
+  const std::vector<int> chain = head_chain(skeleton_, head);
+  const std::vector<bool> neck = neck_joints(skeleton_, chain);
+  for (size_t i = 0; i < chain.size(); ++i)
+    if (neck[i]) talking[chain[i]] = true;
   for (int j = 1; j < skeleton_.size(); ++j)
     if ((config.infer.still_joints == "all" && !talking[j]) || rest[j].y() <= rest[0].y() + 0.05)
       for (int k = 0; k < 3; ++k) {

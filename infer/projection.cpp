@@ -6,7 +6,6 @@
 #include <cmath>
 
 #include "data/motion/fk_torch.h"
-#include "data/motion/joint_names.h"
 #include "data/motion/rotations.h"
 #include "infer/root_decode.h"
 
@@ -24,22 +23,6 @@ double wrap(double a) { return std::remainder(a, 2 * M_PI); }
 std::vector<double> unwrap(std::vector<double> v) {
   for (size_t i = 1; i < v.size(); ++i) v[i] = v[i - 1] + wrap(v[i] - v[i - 1]);
   return v;
-}
-
-// Which joints of a head chain (root's child first, the head last) are the neck: those whose
-// name has the word "neck" (data/motion/joint_names.h: Neck, neck_01, b_neck0, Bip01 Neck);
-// with none so named, on a chain of three or more, the joint below the head. The chain's first
-// joint (the one above the hips) is the spine's, and the head is neither.
-std::vector<bool> neck_joints(const Skeleton& s, const std::vector<int>& chain) {
-  const int n = static_cast<int>(chain.size());
-  std::vector<bool> neck(n, false);
-  bool named = false;
-  for (int i = 0; i + 1 < n; ++i) {
-    for (const std::string& w : name_words(s.names[chain[i]]))
-      if (w == "neck") neck[i] = named = true;
-  }
-  if (!named && n >= 3) neck[n - 2] = true;
-  return neck;
 }
 
 // Reads and writes one person's features [K, D] (CPU float, contiguous).

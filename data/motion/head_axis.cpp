@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 
+#include "data/motion/joint_names.h"
 #include "data/motion/rotations.h"
 
 namespace sa {
@@ -10,6 +11,18 @@ std::vector<int> head_chain(const Skeleton& s, int head) {
   std::vector<int> chain;
   for (int j = head; j > 0; j = s.parents[j]) chain.insert(chain.begin(), j);
   return chain;
+}
+
+std::vector<bool> neck_joints(const Skeleton& s, const std::vector<int>& chain) {
+  const int n = static_cast<int>(chain.size());
+  std::vector<bool> neck(n, false);
+  bool named = false;
+  for (int i = 0; i + 1 < n; ++i) {
+    for (const std::string& w : name_words(s.names[chain[i]]))
+      if (w == "neck") neck[i] = named = true;
+  }
+  if (!named && n >= 3) neck[n - 2] = true;
+  return neck;
 }
 
 Eigen::Vector3d neutral_head_axis(const Skeleton& skeleton, int head,

@@ -1,5 +1,6 @@
-// The head's facing in its own frame, as the director steers it (infer/projection.h) and
-// `evaluate` reads it (eval/interaction.h, eval/constraint_errors.h): one definition for both.
+// The head and its neck, and the head's facing in its own frame, as the director steers it
+// (infer/projection.h) and `evaluate` reads it (eval/interaction.h, eval/constraint_errors.h): one
+// definition for both.
 #pragma once
 
 #include <Eigen/Core>
@@ -12,6 +13,12 @@ namespace sa {
 
 // The joints from the root's child to `head`, root-most first.
 std::vector<int> head_chain(const Skeleton& skeleton, int head);
+
+// Which joints of a head chain (root's child first, the head last) are the neck: those whose
+// name has the word "neck" (data/motion/joint_names.h: Neck, neck_01, b_neck0, Bip01 Neck);
+// with none so named, on a chain of three or more, the joint below the head. The chain's first
+// joint (the one above the hips) is the spine's, and the head is neither.
+std::vector<bool> neck_joints(const Skeleton& skeleton, const std::vector<int>& chain);
 
 // The head's facing in its own frame on the mean pose of `mean` ([D] de-normalised feature
 // means: a checkpoint's or a store's): the body's rest forward `forward_local` seen from the

@@ -76,7 +76,7 @@ void StreamRecorder::add_frames(const GeneratedDyad& d, int64_t first, int64_t c
   for (int p = 0; p < 2; ++p) {
     const Motion slice =
         slice_motion(d.motion[p], static_cast<int>(first - d.first_frame), static_cast<int>(count));
-    const Bvh bvh = motion_to_bvh(unfold_motion(slice, rig_), order);
+    const Bvh bvh = motion_to_bvh(unfold_motion(slice, rig_), order, &angles_[p]);
     if (header_[p].empty()) header_[p] = format_bvh_header(bvh, 0);
     put(frames_[p], format_bvh_frames(bvh), frames_path_[p]);
   }

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "data/motion/feature_rig.h"
 #include "infer/dyad_generator.h"
@@ -39,6 +40,8 @@ class StreamRecorder {
   std::string frames_path_[2], rounds_path_;
   std::FILE* frames_[2] = {nullptr, nullptr};
   std::FILE* rounds_ = nullptr;
+  // Each person's joints' last written angles: the next round's frames continue from them.
+  std::vector<Eigen::Vector3d> angles_[2];
   std::string header_[2];  // from the first frames (the hierarchy does not change)
   int64_t written_ = 0;
 };

@@ -124,7 +124,7 @@ EulerOrder bvh_rotation_order(const Bvh& bvh) {
   return parse_euler_order("ZXY");
 }
 
-Bvh motion_to_bvh(const Motion& m, const EulerOrder& order) {
+Bvh motion_to_bvh(const Motion& m, const EulerOrder& order, std::vector<Eigen::Vector3d>* angles) {
   Bvh bvh;
   const int J = m.joints();
   const BvhChannel rot[3] = {static_cast<BvhChannel>(3 + order[0]),
@@ -150,6 +150,14 @@ Bvh motion_to_bvh(const Motion& m, const EulerOrder& order) {
   bvh.frame_time = 1.0 / m.fps;
   bvh.values.resize(static_cast<size_t>(m.frames) * count);
   constexpr double kRad = 180.0 / M_PI;
+  // Each joint's angles the nearest to its previous frame's (matrix_to_euler_near): curves
+  // without whole-turn wraps or 180-degree flips, as an Euler filter leaves them, for the tools
+  // that interpolate the channels themselves. The first frame continues from `angles` where
+  // given, else has the principal angles (matrix_to_euler): a motion that never wraps or flips
+  // is written as it always was.
+  std::vector<Eigen::Vector3d> prev(J, Eigen::Vector3d::Zero());
+  std::vector<char> started(J, 0);
+  if (angles && angles->size() == static_cast<size_t>(J)) prev = *angles, started.assign(J, 1);
   for (int f = 0; f < m.frames; ++f) {
     double* v = bvh.values.data() + static_cast<size_t>(f) * count;
     for (int j = 0; j < J; ++j) {
@@ -159,10 +167,15 @@ Bvh motion_to_bvh(const Motion& m, const EulerOrder& order) {
                                                   : m.skeleton.offsets[j];
         *v++ = p.x(), *v++ = p.y(), *v++ = p.z();
       }
-      Eigen::Vector3d e = matrix_to_euler(m.rot(f, j).toRotationMatrix(), order) * kRad;
+      const Eigen::Matrix3d rot = m.rot(f, j).toRotationMatrix();
+      const Eigen::Vector3d r =
+          started[j] ? matrix_to_euler_near(rot, order, prev[j]) : matrix_to_euler(rot, order);
+      if (r.allFinite()) prev[j] = r, started[j] = 1;  // a non-finite frame stays on its frame
+      const Eigen::Vector3d e = r * kRad;
       *v++ = e[0], *v++ = e[1], *v++ = e[2];
     }
   }
+  if (angles) *angles = prev;
   return bvh;
 }
 

@@ -74,8 +74,12 @@ Skeleton bvh_skeleton(const Bvh& bvh);
 
 // A BVH with 6 channels (position then rotation) on the root and on every joint that has
 // position channels or moving translations, and 3 rotation channels on every other joint, all
-// in `order`.
-Bvh motion_to_bvh(const Motion& motion, const EulerOrder& order);
+// in `order`; each joint's angles continue from its previous frame's (no whole-turn wraps or
+// 180-degree flips: rotations.h matrix_to_euler_near). `angles`, where given: each joint's
+// angles (radians) the first frame continues from (empty: the principal angles), replaced by the
+// last frame's — a BVH written in pieces (the stream's rounds) reads as one written whole.
+Bvh motion_to_bvh(const Motion& motion, const EulerOrder& order,
+                  std::vector<Eigen::Vector3d>* angles = nullptr);
 
 // The rotation order of a BVH's root (the first joint with three rotation channels), "ZXY"
 // when none has them; used to keep the source's order when writing.

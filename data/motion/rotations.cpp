@@ -1,6 +1,8 @@
 #include "data/motion/rotations.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace sa {
@@ -50,6 +52,46 @@ Eigen::Vector3d matrix_to_euler(const Eigen::Matrix3d& m, const EulerOrder& orde
     c = 0.0;
   }
   return {a, b, c};
+}
+
+namespace {
+
+// `x` moved by whole turns to within pi of `near`.
+double nearest_turn(double x, double near) {
+  return x + 2 * M_PI * std::round((near - x) / (2 * M_PI));
+}
+
+}  // namespace
+
+Eigen::Vector3d matrix_to_euler_near(const Eigen::Matrix3d& m, const EulerOrder& order,
+                                     const Eigen::Vector3d& near) {
+  const Eigen::Vector3d e = matrix_to_euler(m, order);
+  const int i = order[0], j = order[1], k = order[2];
+  const double s = ((j - i + 3) % 3 == 1) ? 1.0 : -1.0;
+  if (std::abs(std::clamp(s * m(i, k), -1.0, 1.0)) >= 1.0 - 1e-12) {
+    // Gimbal lock: keep the first angle, the middle one as solved; the last is what is left,
+    // the rotation about axis k of (Ri(a) Rj(b))^T m.
+    const double a = near[0];
+    const double b = nearest_turn(e[1], near[1]);
+    const Eigen::Matrix3d rest = (Eigen::AngleAxisd(a, Eigen::Vector3d::Unit(i)) *
+                                  Eigen::AngleAxisd(b, Eigen::Vector3d::Unit(j)))
+                                     .toRotationMatrix()
+                                     .transpose() *
+                                 m;
+    // A rotation about k by c: rest(k1, k2) = -sin c, rest(k2, k1) = sin c for (k, k1, k2) cyclic.
+    const int k1 = (k + 1) % 3, k2 = (k + 2) % 3;
+    const double c = std::atan2(rest(k2, k1) - rest(k1, k2), rest(k1, k1) + rest(k2, k2));
+    return {a, b, nearest_turn(c, near[2])};
+  }
+  Eigen::Vector3d best = e;  // a non-finite rotation: its angles as they are
+  double best_d = std::numeric_limits<double>::infinity();
+  for (const Eigen::Vector3d& cand : {e, Eigen::Vector3d(e[0] + M_PI, M_PI - e[1], e[2] + M_PI)}) {
+    Eigen::Vector3d v;
+    for (int n = 0; n < 3; ++n) v[n] = nearest_turn(cand[n], near[n]);
+    const double d = (v - near).squaredNorm();
+    if (d < best_d) best_d = d, best = v;
+  }
+  return best;
 }
 
 Eigen::Quaterniond quat_exp(const Eigen::Vector3d& v, double eps) {

@@ -20,6 +20,15 @@ std::string euler_order_name(const EulerOrder& order);
 Eigen::Matrix3d euler_to_matrix(const Eigen::Vector3d& angles, const EulerOrder& order);
 // The angles with the middle one in [-pi/2, pi/2]; at gimbal lock the last angle is 0.
 Eigen::Vector3d matrix_to_euler(const Eigen::Matrix3d& m, const EulerOrder& order);
+// The angles of `m` nearest `near` (the previous frame's, for curves without jumps): of the two
+// solutions, (a, b, c) and (a + pi, pi - b, c + pi), each angle moved by whole turns to lie
+// within pi of `near`'s, the one with the smaller squared distance. At gimbal lock, where only a
+// sum or difference of the first and last angles is defined, the first stays at `near`'s. What
+// an animation tool's Euler filter does: the rotation is the same, the channels need not turn
+// a whole turn or jump by 180 degrees where the rotation moves a little (a seated thigh at 90
+// degrees of pitch in ZXY order crossing the lock).
+Eigen::Vector3d matrix_to_euler_near(const Eigen::Matrix3d& m, const EulerOrder& order,
+                                     const Eigen::Vector3d& near);
 
 // Exponential map (axis * angle, |v| = angle) -> unit quaternion. See Grassia, "Practical
 // parameterization of rotations using the exponential map" (1998).

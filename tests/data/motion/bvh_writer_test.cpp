@@ -5,6 +5,7 @@
 
 #include "data/motion/bvh.h"
 #include "data/motion/motion.h"
+#include "data/motion/rotations.h"
 #include "tests/data/motion/motion_fixtures.h"
 #include "tests/test_utils.h"
 
@@ -44,6 +45,64 @@ TEST(BvhWriter, RealCaptureRoundTrip) {
   write_bvh(dir / "out.bvh", motion_to_bvh(m, bvh_rotation_order(bvh)));
   Motion back = bvh_to_motion(read_bvh(dir / "out.bvh"));
   EXPECT_LT(test::max_position_error(m, back), 1e-4);
+}
+
+// The largest change of any rotation channel between consecutive frames, degrees.
+double max_channel_step(const Bvh& bvh) {
+  double worst = 0;
+  for (const BvhJoint& j : bvh.joints)
+    for (size_t c = 0; c < j.channels.size(); ++c) {
+      if (static_cast<int>(j.channels[c]) < 3) continue;  // positions
+      for (int f = 1; f < bvh.frames; ++f)
+        worst = std::max(worst, std::abs(bvh.frame(f)[j.first_channel + c] -
+                                         bvh.frame(f - 1)[j.first_channel + c]));
+    }
+  return worst;
+}
+
+// A body turning about Y by 6 degrees a frame (past 180 twice) while a thigh pitches forward
+// across 90 degrees and back (ZXY's gimbal lock, where the principal angles flip the Z and Y
+// channels by 180 degrees): the written channels move as the rotations do, at most 6 degrees a
+// frame, with every joint where it was; written in two pieces that continue (the stream's
+// rounds), the same channels.
+TEST(BvhWriter, ChannelsContinueThroughWholeTurnsAndTheGimbalLock) {
+  Motion m = test::make_motion("ZXY", 120, 30);
+  const int thigh = 7;  // LeftUpLeg
+  for (int f = 0; f < m.frames; ++f) {
+    m.rot(f, 0) =
+        Eigen::Quaterniond(Eigen::AngleAxisd(6.0 * f * M_PI / 180, Eigen::Vector3d::UnitY()));
+    const double pitch = (88 + 4 * std::sin(f * 0.3)) * M_PI / 180;  // 84..92 degrees
+    m.rot(f, thigh) = Eigen::AngleAxisd(0.2 * std::sin(f * 0.1), Eigen::Vector3d::UnitZ()) *
+                      Eigen::AngleAxisd(-pitch, Eigen::Vector3d::UnitX()) *
+                      Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitY());
+  }
+  const EulerOrder zxy = parse_euler_order("ZXY");
+  const Bvh whole = motion_to_bvh(m, zxy);
+  EXPECT_LT(max_channel_step(whole), 6.0 + 1e-6);
+  // Frame 119: the root has turned 714 degrees and says so.
+  EXPECT_NEAR(whole.frame(119)[5], 714, 1e-6);  // the root: Xpos Ypos Zpos Zrot Xrot Yrot
+  const Motion back = bvh_to_motion(parse_bvh(format_bvh(whole)));
+  EXPECT_LT(test::max_position_error(m, back), 1e-4);
+  // The principal angles, as written before: 180-degree jumps.
+  Bvh principal = whole;
+  for (int f = 0; f < m.frames; ++f)
+    for (int j = 0; j < m.joints(); ++j) {
+      const Eigen::Vector3d e = matrix_to_euler(m.rot(f, j).toRotationMatrix(), zxy) * 180 / M_PI;
+      for (int c = 0; c < 3; ++c)
+        principal.values[static_cast<size_t>(f) * whole.channel_count +
+                         whole.joints[j].first_channel + whole.joints[j].channels.size() - 3 + c] =
+            e[c];
+    }
+  EXPECT_GT(max_channel_step(principal), 170);
+  // In two pieces, continued: the same values.
+  std::vector<Eigen::Vector3d> angles;
+  const Bvh first = motion_to_bvh(slice_motion(m, 0, 50), zxy, &angles);
+  const Bvh second = motion_to_bvh(slice_motion(m, 50, 70), zxy, &angles);
+  for (int f = 0; f < 70; ++f)
+    for (int c = 0; c < whole.channel_count; ++c)
+      ASSERT_NEAR(second.frame(f)[c], whole.frame(50 + f)[c], 1e-9) << f << " " << c;
+  for (int c = 0; c < whole.channel_count; ++c)
+    EXPECT_NEAR(first.frame(49)[c], whole.frame(49)[c], 1e-9) << c;
 }
 
 double max_distance(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b) {

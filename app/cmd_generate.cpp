@@ -130,7 +130,7 @@ void generate_one(const Config& config, DyadGenerator& generator, const std::str
   for (int p = 0; p < 2; ++p) {
     const std::string path = fmt::format("{}/person_{}.bvh", out, p ? "b" : "a");
     const Motion motion = unfold_motion(dyad.motion[p], rig);
-    if (req.glb) people.push_back({p ? "person_b" : "person_a", motion});
+    if (req.glb) people.push_back({p ? "person_b" : "person_a", motion, generator.head_axis()});
     write_bvh(path, motion_to_bvh(motion, parse_euler_order(meta.store.rotation_order)));
     if (retarget)
       write_bvh(fmt::format("{}/person_{}.{}.bvh", out, p ? "b" : "a",
@@ -158,6 +158,8 @@ void generate_one(const Config& config, DyadGenerator& generator, const std::str
                  {"b", {{"path", audio_b.path}, {"channel", audio_b.channel}}}};
   sj["checkpoint"] = checkpoint;
   sj["seed"] = seed;
+  const Eigen::Vector3d axis = generator.head_axis().normalized();
+  sj["head_axis"] = {axis.x(), axis.y(), axis.z()};  // the report's viewer draws the head along it
   write_file_atomic(out + "/signals.json", sj.dump(2) + "\n");
   std::string round_log;
   for (const auto& r : dyad.rounds) round_log += r.dump() + "\n";

@@ -55,11 +55,12 @@ double resident_mb() {
 
 // What the viewer needs of a person's skeleton to draw the frame lines (viewer_motion's keys
 // without its per-frame arrays).
-nlohmann::json viewer_skeleton(const Skeleton& skeleton, double fps) {
+nlohmann::json viewer_skeleton(const Skeleton& skeleton, double fps,
+                               const Eigen::Vector3d& head_axis) {
   Motion m;
   m.skeleton = skeleton;
   m.fps = fps;
-  nlohmann::json v = exp::viewer_motion(m);
+  nlohmann::json v = exp::viewer_motion(m, head_axis);
   for (const char* k : {"rotations", "root", "translations", "frames"}) v.erase(k);
   return v;
 }
@@ -137,13 +138,14 @@ int cmd_stream(const Words& words) {
   lo.min_ddim_steps = config.stream.min_ddim_steps;
   lo.realtime = pcm || args.has("realtime");
   lo.seed = seed;
-  const nlohmann::json header = {{"stream",
-                                  {{"fps", fps},
-                                   {"joints", generator.skeleton().names},
-                                   {"people", {"a", "b"}},
-                                   {"hop_s", lo.hop_s},
-                                   {"realtime", lo.realtime},
-                                   {"skeleton", viewer_skeleton(generator.skeleton(), fps)}}}};
+  const nlohmann::json header = {
+      {"stream",
+       {{"fps", fps},
+        {"joints", generator.skeleton().names},
+        {"people", {"a", "b"}},
+        {"hop_s", lo.hop_s},
+        {"realtime", lo.realtime},
+        {"skeleton", viewer_skeleton(generator.skeleton(), fps, generator.head_axis())}}}};
   std::unique_ptr<LiveServer> server;
   if (args.has("serve")) {
     server = std::make_unique<LiveServer>(int_option(args, "serve", "stream", 0, 65535, 0),
@@ -244,6 +246,8 @@ int cmd_stream(const Words& words) {
   }
   sj["checkpoint"] = checkpoint;
   sj["seed"] = seed;
+  const Eigen::Vector3d axis = generator.head_axis().normalized();
+  sj["head_axis"] = {axis.x(), axis.y(), axis.z()};
   write_file_atomic(out + "/signals.json", sj.dump(2) + "\n");
   const double seconds = frames / fps;
   nlohmann::json stats = {

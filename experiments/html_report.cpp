@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "core/base64.h"
 #include "core/errors.h"
@@ -260,7 +261,23 @@ constexpr const char* kLoadVideo =
 
 // The 3D viewer: a canvas, its controls, three.js and the viewer script, the two people's motion.
 // Returns "" and sets `why` when it cannot be made.
-std::string viewer(const HtmlReportInputs& in, std::string& why) {
+// The head's facing in its own frame that the generator steered (signals.json "head_axis",
+// written by `generate` and `stream`); none in an older output: the viewer's rest forward.
+std::optional<Eigen::Vector3d> signals_head_axis(const nlohmann::json& signals,
+                                                 const std::string& path) {
+  const auto it = signals.find("head_axis");
+  if (it == signals.end()) return std::nullopt;
+  if (!it->is_array() || it->size() != 3 || !(*it)[0].is_number() || !(*it)[1].is_number() ||
+      !(*it)[2].is_number())
+    throw InputError(fmt::format("{}: head_axis must be [x, y, z], not {}", path, it->dump()));
+  const Eigen::Vector3d a((*it)[0].get<double>(), (*it)[1].get<double>(), (*it)[2].get<double>());
+  if (!(a.norm() > 1e-9) || !a.allFinite())
+    throw InputError(fmt::format("{}: head_axis {} is not a direction", path, it->dump()));
+  return a;
+}
+
+std::string viewer(const HtmlReportInputs& in, const std::optional<Eigen::Vector3d>& head_axis,
+                   std::string& why) {
   const std::string scripts =
       viewer_scripts(viewer_dir(in.viewer_dir), {"people.js", "viewer.js"}, why);
   if (scripts.empty()) return "";
@@ -299,7 +316,8 @@ std::string viewer(const HtmlReportInputs& in, std::string& why) {
       const std::string bvh = fmt::format("{}/person_{}.bvh", in.generated, who);
       try {
         h += fmt::format("<script type='application/json' id='motion-{}'>", who) +
-             inline_safe(viewer_motion(bvh_to_motion(read_bvh(bvh))).dump()) + "</script>";
+             inline_safe(viewer_motion(bvh_to_motion(read_bvh(bvh)), head_axis).dump()) +
+             "</script>";
       } catch (const InputError& e) {
         why = e.what();
         return "";
@@ -344,7 +362,8 @@ void write_html_report(const std::string& out, const HtmlReportInputs& in) {
          "the two speech tracks mixed.</p>";
   }
   // The viewer's canvas under the video, its scripts at the end (they wire up the timeline).
-  std::string why, view = viewer(in, why), scripts;
+  std::string why, scripts,
+      view = viewer(in, signals_head_axis(signals, in.generated + "/signals.json"), why);
   if (view.empty()) {
     log::warn("report: no 3D viewer: {}", why);
     h += "<p class=note>No 3D viewer: " + esc(why) + ".</p>";

@@ -26,7 +26,7 @@ std::string packed(const std::vector<T>& v) {
 
 }  // namespace
 
-nlohmann::json viewer_motion(const Motion& m) {
+nlohmann::json viewer_motion(const Motion& m, const std::optional<Eigen::Vector3d>& head_axis) {
   const int J = m.joints(), T = m.translated_count();
   nlohmann::json joints = nlohmann::json::array();
   std::vector<int> index(J);  // joint -> its index in `joints` (End Sites are interleaved)
@@ -72,7 +72,9 @@ nlohmann::json viewer_motion(const Motion& m) {
       lo = std::min(lo, p.y()), hi = std::max(hi, p.y());
     top = hi - lo;
   }
-  const Eigen::Vector3d forward = skeleton_forward(m.skeleton, find_mirror_pairs(m.skeleton));
+  const Eigen::Vector3d forward = head_axis
+                                      ? head_axis->normalized()
+                                      : skeleton_forward(m.skeleton, find_mirror_pairs(m.skeleton));
   return {{"fps", m.fps},
           {"frames", m.frames},
           {"scale", top > 10 ? 0.01 : 1.0},

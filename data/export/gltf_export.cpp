@@ -68,7 +68,8 @@ int add_person(tinygltf::Model& m, tinygltf::Animation& anim, const GltfPerson& 
   top.name = person.name;
   // Where the head faces (read by the report's viewer; other readers keep extras as custom
   // properties): the head's world rotation times `forward`, made horizontal.
-  const Eigen::Vector3d forward = skeleton_forward(s, find_mirror_pairs(s));
+  const Eigen::Vector3d forward =
+      person.head_axis ? person.head_axis->normalized() : skeleton_forward(s, find_mirror_pairs(s));
   tinygltf::Value::Object extras;
   extras["head"] = tinygltf::Value(s.names[head_joint(s)]);
   extras["forward"] = tinygltf::Value(tinygltf::Value::Array{

@@ -32,8 +32,9 @@ const browser = await puppeteer.launch({
 });
 // In the page: the largest distance (m) and rotation difference (rad) between a viewer joint
 // and the same joint of THREE.BVHLoader's reading of the BVH text (bvh_reference.js), at a few
-// times.
-function bvhAgreement(texts) {
+// times. `axis`: the head's facing in its own frame that the generator steered (signals.json
+// "head_axis"), the nose's expected direction; null: the person's own forward.
+function bvhAgreement(texts, axis) {
   let worst = 0, turn = 0, nose = 0;
   const a = new THREE.Vector3(), b = new THREE.Vector3(), fw = new THREE.Vector3();
   const qa = new THREE.Quaternion(), qb = new THREE.Quaternion();
@@ -46,9 +47,9 @@ function bvhAgreement(texts) {
       mixer.setTime(f / fps);
       holder.updateMatrixWorld(true);
       p.pose(f / fps);
-      // The nose: along BVHLoader's head rotation times the body's rest forward, horizontal.
+      // The nose: along BVHLoader's head rotation times the head's axis, horizontal.
       const head = bvh.skeleton.getBoneByName(p.head.name);
-      fw.fromArray(p.forward).applyQuaternion(head.getWorldQuaternion(qa)).setY(0).normalize();
+      fw.fromArray(axis || p.forward).applyQuaternion(head.getWorldQuaternion(qa)).setY(0).normalize();
       const n = p.nose.getWorldPosition(new THREE.Vector3()).sub(head.getWorldPosition(a)).setY(0);
       nose = Math.max(nose, n.normalize().angleTo(fw));
       for (const bone of bvh.skeleton.bones) {
@@ -133,7 +134,11 @@ try {
         problems.push(`${what}: viewer joints differ from BVHLoader's by ${e.m} m, ${e.rad} rad`);
       if (!(e.nose_rad < 1e-3)) problems.push(`${what}: a nose is ${e.nose_rad} rad off the head's facing`);
     };
-    const e = await page.evaluate(bvhAgreement, texts);
+    // The head's axis that generate wrote: the nose must follow it, not the rest forward.
+    const signals = JSON.parse(fs.readFileSync(path.join(generated, 'signals.json'), 'utf8'));
+    const axis = signals.head_axis || null;
+    result.head_axis = axis;
+    const e = await page.evaluate(bvhAgreement, texts, axis);
     Object.assign(result, {pose_error_m: e.m, rotation_error_rad: e.rad, nose_error_rad: e.nose_rad,
                            source: e.source});
     check(e, e.source);
@@ -143,7 +148,7 @@ try {
       await page.waitForFunction((name) => window.viewerState.source === 'file:' + name ||
                                             window.viewerState.file_error,
                                  {timeout: 30000}, path.basename(open));
-      const o = await page.evaluate(bvhAgreement, texts);
+      const o = await page.evaluate(bvhAgreement, texts, axis);
       o.error = await page.evaluate(() => window.viewerState.file_error);
       o.people = await page.evaluate(() => window.viewerState.people);
       result.opened = o;

@@ -3,6 +3,8 @@
 // BVHLoader, is tests/experiments/report_browser.mjs).
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "experiments/viewer_motion.h"
 
 namespace sa::exp {
@@ -34,6 +36,14 @@ TEST(ViewerMotion, TellsWhichJointIsTheHeadAndWhereTheBodyFacesAtRest) {
   EXPECT_NEAR(j["forward"][0].get<double>(), 1, 1e-12);
   EXPECT_NEAR(j["forward"][1].get<double>(), 0, 1e-12);
   EXPECT_NEAR(j["forward"][2].get<double>(), 0, 1e-12);
+}
+
+TEST(ViewerMotion, DrawsTheHeadAlongTheAxisItIsGiven) {
+  // The generator's head axis (data/motion/head_axis.h), unit length, replaces the rest forward.
+  nlohmann::json j = viewer_motion(rig({1, 0, 0}), Eigen::Vector3d(0, -1, 1));
+  EXPECT_NEAR(j["forward"][0].get<double>(), 0, 1e-12);
+  EXPECT_NEAR(j["forward"][1].get<double>(), -std::sqrt(0.5), 1e-12);
+  EXPECT_NEAR(j["forward"][2].get<double>(), std::sqrt(0.5), 1e-12);
 }
 
 }  // namespace

@@ -482,6 +482,25 @@ TEST_F(Generation, ReportOpensInHeadlessChromiumWithBothPeopleDrawn) {
   r = test::run_shell(test::cli() + " report --generated " + out + " --transcript " + words +
                       " --out " + dir + "/report.html");
   ASSERT_EQ(r.exit_code, 0) << r.output;
+  {
+    // The viewer draws each head along the axis the generator steered (signals.json), as the
+    // video does, not along the rest forward.
+    const auto signals = nlohmann::json::parse(test::read_text(out + "/signals.json"));
+    ASSERT_TRUE(signals.contains("head_axis")) << signals.dump();
+    const std::string page = test::read_text(dir + "/report.html");
+    const std::string tag = "<script type='application/json' id='motion-a'>";
+    const size_t at = page.find(tag);
+    ASSERT_NE(at, std::string::npos);
+    const size_t from = at + tag.size();
+    const auto inline_a =
+        nlohmann::json::parse(page.substr(from, page.find("</script>", from) - from));
+    for (int i = 0; i < 3; ++i)
+      EXPECT_NEAR(inline_a["forward"][i].get<double>(), signals["head_axis"][i].get<double>(),
+                  1e-12);
+    // The fixture model's axis is raised from the rest forward (level): the test can tell them
+    // apart (1 degree is 17 mrad; the noses are checked within 1 mrad).
+    EXPECT_GT(std::asin(signals["head_axis"][1].get<double>()), M_PI / 180) << signals["head_axis"];
+  }
   const std::string browser =
       "node " + std::string(SA_SOURCE_DIR) + "/tests/experiments/report_browser.mjs ";
   r = test::run_shell(browser + dir + "/report.html " + dir + "/viewer.png " + out + " " + out +

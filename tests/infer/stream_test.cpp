@@ -85,6 +85,7 @@ TEST(Stream, FramesArriveWhileTheAudioPlaysAndTheBvhIsWhatWasSent) {
   std::vector<nlohmann::json> frames;
   std::vector<double> at;  // seconds after the header line
   double header = -1;
+  nlohmann::json forward;  // the header's skeleton's head facing
   char buf[1 << 16];
   std::string line;
   while (fgets(buf, sizeof buf, pipe)) {
@@ -96,6 +97,7 @@ TEST(Stream, FramesArriveWhileTheAudioPlaysAndTheBvhIsWhatWasSent) {
     if (j.contains("stream")) {
       header = now;
       EXPECT_EQ(j["stream"]["fps"], 30.0);
+      forward = j["stream"]["skeleton"]["forward"];
       continue;
     }
     frames.push_back(j);
@@ -103,6 +105,11 @@ TEST(Stream, FramesArriveWhileTheAudioPlaysAndTheBvhIsWhatWasSent) {
   }
   ASSERT_EQ(pclose(pipe), 0) << test::read_text(dir / "stream.log");
   ASSERT_GE(header, 0);
+  // The live viewer draws each head along the axis the generator steers, signals.json's.
+  const auto axis =
+      nlohmann::json::parse(test::read_text(dir / "live/signals.json")).at("head_axis");
+  for (int k = 0; k < 3; ++k)
+    EXPECT_NEAR(forward.at(k).get<double>(), axis.at(k).get<double>(), 1e-12) << forward;
   ASSERT_EQ(frames.size(), 600u);
   // Every frame once, in order, none sent again.
   for (size_t f = 0; f < frames.size(); ++f) ASSERT_EQ(frames[f]["frame"], f);

@@ -124,6 +124,19 @@ std::pair<Clock, Clock> formation_clocks(Formation f, bool to_left) {
   return {{12, 0}, {12, 0}};
 }
 
+Formation formation_of(const Layout& layout) {
+  const double theta = std::abs(std::remainder(layout.theta_deg, 360.0));
+  if (theta < 22.5) return Formation::kVisAVis;
+  if (theta < 67.5) return Formation::kLShaped;
+  return Formation::kSideBySide;
+}
+
+DistanceClass distance_class_of(double metres) {
+  if (metres < distance_range(DistanceClass::kSocial).first) return DistanceClass::kInterpersonal;
+  if (metres <= distance_range(DistanceClass::kSocial).second) return DistanceClass::kSocial;
+  return DistanceClass::kPublic;
+}
+
 Layout layout_from_clocks(const Clock& b_from_a, const Clock& a_from_b, double distance_m) {
   Layout l;
   l.theta_deg = clock_to_radians(b_from_a) * 180 / M_PI;

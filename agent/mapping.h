@@ -67,6 +67,14 @@ double distance_for(DistanceClass c, double metres);
 // `to_left`: for L-shaped and side-by-side, B on A's left (else on A's right).
 std::pair<Clock, Clock> formation_clocks(Formation f, bool to_left = true);
 
+// The formation a layout is nearest: by where B is seen from A, vis-a-vis within 22.5 degrees
+// of ahead, L-shaped to 67.5, side by side beyond (a capture's own placement, read as the
+// Scene Designer would have named it).
+Formation formation_of(const Layout& layout);
+// The distance class whose range holds `metres` (the nearer range outside them all; social
+// where two ranges meet).
+DistanceClass distance_class_of(double metres);
+
 // A layout (scene/signals.h: theta = B seen from A, phi = A seen from B) from clock readings.
 Layout layout_from_clocks(const Clock& b_from_a, const Clock& a_from_b, double distance_m);
 

@@ -9,6 +9,7 @@
 #include <set>
 
 #include "agent/director.h"
+#include "agent/mapping.h"
 #include "app/cli_args.h"
 #include "app/commands.h"
 #include "app/retarget_file.h"
@@ -34,11 +35,13 @@ struct GenerateRequest {
   std::string transcript, signals, out;
   bool no_agent = false;
   uint64_t seed = 0;
-  double duration_s = 0;         // > 0: generate this long (--duration)
-  bool trim = false;             // cut both tracks to the shorter one (--trim)
-  StateTracks states;            // a test session's own states (--split), else empty
-  std::optional<Layout> layout;  // a test session's own placement (--split --no-agent)
-  bool glb = false;              // --glb: both people as conversation.glb too
+  double duration_s = 0;  // > 0: generate this long (--duration)
+  bool trim = false;      // cut both tracks to the shorter one (--trim)
+  StateTracks states;     // a test session's own states (--split), else empty
+  // A test session's own placement (--split, infer.data_layout): without a director, or for a
+  // director without its Scene Designer (agent.scene_designer=false).
+  std::optional<Layout> layout;
+  bool glb = false;  // --glb: both people as conversation.glb too
 };
 
 // --retarget TARGET.bvh: the target read and planned once, for every person and session.
@@ -100,6 +103,17 @@ void generate_one(const Config& config, DyadGenerator& generator, const std::str
                                           run_dir(config) + "/llm_cache");
     director = agent::make_director(config);
     scene = director->design_scene(transcript);
+    // No Scene Designer on a test session: the people stand as the capture's did, and the
+    // Dynamic Controller directs them there (the paper's modules measured apart: a formation
+    // the capture did not have moves FGD by itself, docs/evaluation.md).
+    if (req.layout && !config.agent.scene_designer) {
+      // ... and the formation and distance class the Dynamic Controller keeps are theirs: the
+      // default vis-a-vis would turn a side-by-side pair to face each other, round after round.
+      scene.layout = *req.layout;
+      scene.formation = agent::formation_name(agent::formation_of(scene.layout));
+      scene.distance_class =
+          agent::distance_class_name(agent::distance_class_of(scene.layout.distance_m));
+    }
     signals.has_layout = true;
     signals.layout = scene.layout;
     signals.posture[0] = scene.posture[0];
@@ -258,7 +272,8 @@ int cmd_generate(const Words& words) {
     // The session's own motion states condition the model, as its audio does, so a sitting
     // or walking test session is generated sitting or walking (--set infer.data_states=false:
     // the director's postures instead).
-    const bool with_layout = no_agent && req.signals.empty() && config.infer.data_layout;
+    const bool with_layout = (no_agent || !config.agent.scene_designer) && req.signals.empty() &&
+                             config.infer.data_layout;
     TopView first[2];
     int placed = 0;
     for (int p = 0; p < 2 && (config.infer.data_states || with_layout); ++p) {
@@ -271,7 +286,8 @@ int cmd_generate(const Words& words) {
       first[p] = {root.x(), -root.z(), heading(person.motion, 0, generator.forward())};
       ++placed;
     }
-    // Without a director the two stand as the session's people stood (infer.data_layout).
+    // Without a director, or a director without its Scene Designer, the two stand as the
+    // session's people stood (infer.data_layout).
     if (with_layout && placed == 2) {
       const RelativePlacement r = relative_placement(first[0], first[1]);
       req.layout = Layout{r.theta * 180 / M_PI, r.phi * 180 / M_PI, r.distance};

@@ -188,8 +188,9 @@ struct InferConfig {
   int imitation_cutoff = 200;   // similarity replacement while t > this (of diffusion.steps)
   std::string state = "stand";  // the motion state of rounds without a move (stand | walk | sit)
   bool data_states = true;  // generate --split: condition on each session's own per-frame states
-  // generate --split without a director (--no-agent): the two placed as the session's people
-  // stood at its first frame, and the model told where the partner is.
+  // generate --split without a director (--no-agent) or without its Scene Designer
+  // (agent.scene_designer=false): the two placed as the session's people stood at its first
+  // frame, and the model told where the partner is.
   bool data_layout = true;
   double distance = 1.0;   // initial distance (m) and layout when no director places them
   double theta_deg = 0.0;  // B's direction seen from A, relative to A's facing

@@ -104,6 +104,25 @@ TEST(Mapping, FormationsGiveTheAppendixPlacement) {
   EXPECT_NEAR(g.alpha, (30 + 20 + 180 + 10) * kDeg, 1e-12);
 }
 
+TEST(Mapping, ALayoutReadsAsItsNearestFormationAndDistanceClass) {
+  // Each formation's own layout, on either side, reads back as that formation.
+  for (Formation f : {Formation::kVisAVis, Formation::kLShaped, Formation::kSideBySide})
+    for (bool left : {true, false}) {
+      auto [b, a] = formation_clocks(f, left);
+      EXPECT_EQ(formation_of(layout_from_clocks(b, a, 1.0)), f) << formation_name(f) << left;
+    }
+  // Captured placements: 20 degrees off ahead is still face to face, 30 is L-shaped, 70 side
+  // by side; theta wraps (340 = -20).
+  EXPECT_EQ(formation_of(Layout{20, 0, 1}), Formation::kVisAVis);
+  EXPECT_EQ(formation_of(Layout{340, 0, 1}), Formation::kVisAVis);
+  EXPECT_EQ(formation_of(Layout{-30, 30, 1}), Formation::kLShaped);
+  EXPECT_EQ(formation_of(Layout{70, -70, 1}), Formation::kSideBySide);
+  EXPECT_EQ(distance_class_of(0.6), DistanceClass::kInterpersonal);
+  EXPECT_EQ(distance_class_of(0.7), DistanceClass::kSocial);
+  EXPECT_EQ(distance_class_of(1.2), DistanceClass::kSocial);
+  EXPECT_EQ(distance_class_of(1.5), DistanceClass::kPublic);
+}
+
 TEST(Context, DescribesClockDirectionsDistanceAndHeads) {
   RoundView view;
   view.start_s = 5.0;

@@ -1,6 +1,7 @@
-// `generate --split test` without a director: the two people stand as the session's own people
-// stood at its first frame (infer.data_layout), checked against the synthetic corpus's own record
-// of where it put them (<session>_events.json), and the configured layout when switched off.
+// `generate --split test` without a director, or with one whose Scene Designer is off: the two
+// people stand as the session's own people stood at its first frame (infer.data_layout), checked
+// against the synthetic corpus's own record of where it put them (<session>_events.json), and the
+// configured layout when switched off.
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -76,6 +77,29 @@ TEST(GenerateSplit, WithoutADirectorThePeopleStandAsTheSessionsPeopleStood) {
   }
   EXPECT_EQ(sessions, 2);
   EXPECT_EQ(thetas.size(), 2u);  // two formations: the check is not one layout twice
+  // A director without its Scene Designer: the same placements (the rules' formation would be
+  // its own), directed there.
+  r = test::run_shell(test::cli() + " generate --config " + cfg +
+                      " --split test --set agent.scene_designer=false --out " + (dir / "nsd"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const auto& e : fs::directory_iterator(dir / "nsd")) {
+    const std::string id = e.path().filename().string();
+    const auto sj = nlohmann::json::parse(test::read_text(e.path().string() + "/signals.json"));
+    const Expected want = expected_layout(
+        nlohmann::json::parse(test::read_text((dir / "syn/") + id + "_events.json"))["people"]);
+    EXPECT_NEAR(wrap_deg(sj["layout"]["theta_deg"].get<double>() - want.theta_deg), 0, 2.0) << id;
+    EXPECT_NEAR(wrap_deg(sj["layout"]["phi_deg"].get<double>() - want.phi_deg), 0, 2.0) << id;
+    EXPECT_NEAR(sj["layout"]["distance_m"].get<double>(), want.distance_m, 0.03) << id;
+    EXPECT_EQ(sj["agent"]["backend"], "rules") << id;  // directed, not the generator alone
+    // The formation the Dynamic Controller keeps is the capture's, not the default vis-a-vis.
+    const double theta = std::abs(want.theta_deg);
+    EXPECT_EQ(sj["scene"]["formation"], theta < 22.5   ? "vis_a_vis"
+                                        : theta < 67.5 ? "l_shaped"
+                                                       : "side_by_side")
+        << id;
+    EXPECT_NE(r.output.find("session " + id + ": placed as its people stood"), std::string::npos)
+        << r.output;
+  }
   // Switched off: the configured layout (infer.theta_deg, phi_deg, distance).
   r = test::run_shell(test::cli() + " generate --config " + cfg +
                       " --split test --no-agent --set infer.data_layout=false --set "

@@ -539,6 +539,18 @@ TEST_F(Generation, ReportOpensInHeadlessChromiumWithBothPeopleDrawn) {
   EXPECT_EQ(test::count_lines(r.output), 1) << r.output;
   EXPECT_NE(r.output.find("missing.glb"), std::string::npos) << r.output;
   EXPECT_FALSE(std::filesystem::exists(dir + "/report_missing.html"));
+  // A signals.json whose head_axis is not a direction: one line naming the file and the key.
+  std::filesystem::copy(out, dir + "/bad_axis", std::filesystem::copy_options::recursive);
+  auto bad = nlohmann::json::parse(test::read_text(dir + "/bad_axis/signals.json"));
+  bad["head_axis"] = {0, "up", 1};
+  test::write_text(dir + "/bad_axis/signals.json", bad.dump());
+  r = test::run_shell(test::cli() + " report --generated " + dir + "/bad_axis --out " + dir +
+                      "/report_bad.html");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_EQ(test::count_lines(r.output), 1) << r.output;
+  EXPECT_NE(r.output.find("signals.json: head_axis must be [x, y, z]"), std::string::npos)
+      << r.output;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/report_bad.html"));
 }
 
 TEST(GenerateCli, WithoutACheckpointSaysSoInOneLine) {

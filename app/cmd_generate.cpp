@@ -106,9 +106,9 @@ void generate_one(const Config& config, DyadGenerator& generator, const std::str
     // No Scene Designer on a test session: the people stand as the capture's did, and the
     // Dynamic Controller directs them there (the paper's modules measured apart: a formation
     // the capture did not have moves FGD by itself, docs/evaluation.md).
+    // Their formation and distance class too: the default vis-a-vis would have the Dynamic
+    // Controller turn a side-by-side pair to face each other, round after round.
     if (req.layout && !config.agent.scene_designer) {
-      // ... and the formation and distance class the Dynamic Controller keeps are theirs: the
-      // default vis-a-vis would turn a side-by-side pair to face each other, round after round.
       scene.layout = *req.layout;
       scene.formation = agent::formation_name(agent::formation_of(scene.layout));
       scene.distance_class =
@@ -141,10 +141,12 @@ void generate_one(const Config& config, DyadGenerator& generator, const std::str
   // On the source's hierarchy: the joints above the features' root, every joint's channels.
   const FeatureRig rig = store_rig(meta.store);
   std::vector<GltfPerson> people;
+  // The head's facing gaze steered: drawn by the video and the glTF, read by the report.
+  const Eigen::Vector3d axis = generator.head_axis();
   for (int p = 0; p < 2; ++p) {
     const std::string path = fmt::format("{}/person_{}.bvh", out, p ? "b" : "a");
     const Motion motion = unfold_motion(dyad.motion[p], rig);
-    if (req.glb) people.push_back({p ? "person_b" : "person_a", motion, generator.head_axis()});
+    if (req.glb) people.push_back({p ? "person_b" : "person_a", motion, axis});
     write_bvh(path, motion_to_bvh(motion, parse_euler_order(meta.store.rotation_order)));
     if (retarget)
       write_bvh(fmt::format("{}/person_{}.{}.bvh", out, p ? "b" : "a",
@@ -172,15 +174,14 @@ void generate_one(const Config& config, DyadGenerator& generator, const std::str
                  {"b", {{"path", audio_b.path}, {"channel", audio_b.channel}}}};
   sj["checkpoint"] = checkpoint;
   sj["seed"] = seed;
-  const Eigen::Vector3d axis = generator.head_axis().normalized();
-  sj["head_axis"] = {axis.x(), axis.y(), axis.z()};  // the report's viewer draws the head along it
+  sj["head_axis"] = {axis.x(), axis.y(), axis.z()};
   write_file_atomic(out + "/signals.json", sj.dump(2) + "\n");
   std::string round_log;
   for (const auto& r : dyad.rounds) round_log += r.dump() + "\n";
   write_file_atomic(out + "/rounds.jsonl", round_log);
   if (config.infer.video) {
     render_dyad_video(out + "/video.mp4", dyad.motion[0], dyad.motion[1],
-                      VideoOptions{1280, 720, audio_a, audio_b, generator.head_axis()});
+                      VideoOptions{1280, 720, audio_a, audio_b, axis});
   }
   double seconds = dyad.motion[0].frames / dyad.motion[0].fps;
   log::info("wrote {}: {} frames ({:.1f} s) per person; network {:.1f} s, other {:.1f} s", out,

@@ -138,6 +138,7 @@ int cmd_stream(const Words& words) {
   lo.min_ddim_steps = config.stream.min_ddim_steps;
   lo.realtime = pcm || args.has("realtime");
   lo.seed = seed;
+  const Eigen::Vector3d head_axis = generator.head_axis();  // the viewer's and signals.json's
   const nlohmann::json header = {
       {"stream",
        {{"fps", fps},
@@ -145,7 +146,7 @@ int cmd_stream(const Words& words) {
         {"people", {"a", "b"}},
         {"hop_s", lo.hop_s},
         {"realtime", lo.realtime},
-        {"skeleton", viewer_skeleton(generator.skeleton(), fps, generator.head_axis())}}}};
+        {"skeleton", viewer_skeleton(generator.skeleton(), fps, head_axis)}}}};
   std::unique_ptr<LiveServer> server;
   if (args.has("serve")) {
     server = std::make_unique<LiveServer>(int_option(args, "serve", "stream", 0, 65535, 0),
@@ -246,8 +247,7 @@ int cmd_stream(const Words& words) {
   }
   sj["checkpoint"] = checkpoint;
   sj["seed"] = seed;
-  const Eigen::Vector3d axis = generator.head_axis().normalized();
-  sj["head_axis"] = {axis.x(), axis.y(), axis.z()};
+  sj["head_axis"] = {head_axis.x(), head_axis.y(), head_axis.z()};
   write_file_atomic(out + "/signals.json", sj.dump(2) + "\n");
   const double seconds = frames / fps;
   nlohmann::json stats = {

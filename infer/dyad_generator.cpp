@@ -367,7 +367,9 @@ GeneratedDyad DyadGenerator::generate(const FeatureMatrix& audio_a, const Featur
 }
 
 Eigen::Vector3d DyadGenerator::head_axis() const {
-  return Guidance(skeleton_, mean_, std_, forward_, config_.infer, meta_.store.fps).head_axis();
+  return Guidance(skeleton_, mean_, std_, forward_, config_.infer, meta_.store.fps)
+      .head_axis()
+      .normalized();  // unit in double (the guidance holds it in float)
 }
 
 void DyadGenerator::log_head_axis() const {

@@ -36,15 +36,35 @@ Eigen::Matrix3d euler_to_matrix(const Eigen::Vector3d& angles, const EulerOrder&
   return m;
 }
 
-// For R = Ri(a) Rj(b) Rk(c) with s = +1 for cyclic (i, j, k) and -1 otherwise:
-// sin b = s R(i,k); a = atan2(-s R(j,k), R(k,k)); c = atan2(-s R(i,j), R(i,i)).
+namespace {
+
+// For R = Ri(a) Rj(b) Rk(c): s = +1 for cyclic (i, j, k) and -1 otherwise.
+double order_sign(const EulerOrder& order) {
+  return ((order[1] - order[0] + 3) % 3 == 1) ? 1.0 : -1.0;
+}
+
+// sin b of the middle angle, and whether b is at +-90 degrees (gimbal lock).
+double sin_middle(const Eigen::Matrix3d& m, const EulerOrder& order) {
+  return std::clamp(order_sign(order) * m(order[0], order[2]), -1.0, 1.0);
+}
+bool at_gimbal_lock(double sin_b) { return std::abs(sin_b) >= 1.0 - 1e-12; }
+
+// `x` moved by whole turns to within pi of `near`.
+double nearest_turn(double x, double near) {
+  return x + 2 * M_PI * std::round((near - x) / (2 * M_PI));
+}
+
+}  // namespace
+
+// For R = Ri(a) Rj(b) Rk(c): sin b = s R(i,k); a = atan2(-s R(j,k), R(k,k));
+// c = atan2(-s R(i,j), R(i,i)).
 Eigen::Vector3d matrix_to_euler(const Eigen::Matrix3d& m, const EulerOrder& order) {
   const int i = order[0], j = order[1], k = order[2];
-  const double s = ((j - i + 3) % 3 == 1) ? 1.0 : -1.0;
-  double sb = std::clamp(s * m(i, k), -1.0, 1.0);
+  const double s = order_sign(order);
+  const double sb = sin_middle(m, order);
   double b = std::asin(sb);
   double a, c;
-  if (std::abs(sb) < 1.0 - 1e-12) {
+  if (!at_gimbal_lock(sb)) {
     a = std::atan2(-s * m(j, k), m(k, k));
     c = std::atan2(-s * m(i, j), m(i, i));
   } else {
@@ -54,21 +74,11 @@ Eigen::Vector3d matrix_to_euler(const Eigen::Matrix3d& m, const EulerOrder& orde
   return {a, b, c};
 }
 
-namespace {
-
-// `x` moved by whole turns to within pi of `near`.
-double nearest_turn(double x, double near) {
-  return x + 2 * M_PI * std::round((near - x) / (2 * M_PI));
-}
-
-}  // namespace
-
 Eigen::Vector3d matrix_to_euler_near(const Eigen::Matrix3d& m, const EulerOrder& order,
                                      const Eigen::Vector3d& near) {
   const Eigen::Vector3d e = matrix_to_euler(m, order);
   const int i = order[0], j = order[1], k = order[2];
-  const double s = ((j - i + 3) % 3 == 1) ? 1.0 : -1.0;
-  if (std::abs(std::clamp(s * m(i, k), -1.0, 1.0)) >= 1.0 - 1e-12) {
+  if (at_gimbal_lock(sin_middle(m, order))) {
     // Gimbal lock: keep the first angle, the middle one as solved; the last is what is left,
     // the rotation about axis k of (Ri(a) Rj(b))^T m.
     const double a = near[0];

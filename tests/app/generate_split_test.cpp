@@ -85,18 +85,16 @@ TEST(GenerateSplit, WithoutADirectorThePeopleStandAsTheSessionsPeopleStood) {
   for (const auto& e : fs::directory_iterator(dir / "nsd")) {
     const std::string id = e.path().filename().string();
     const auto sj = nlohmann::json::parse(test::read_text(e.path().string() + "/signals.json"));
-    const Expected want = expected_layout(
-        nlohmann::json::parse(test::read_text((dir / "syn/") + id + "_events.json"))["people"]);
+    const auto record =
+        nlohmann::json::parse(test::read_text((dir / "syn/") + id + "_events.json"));
+    const Expected want = expected_layout(record["people"]);
     EXPECT_NEAR(wrap_deg(sj["layout"]["theta_deg"].get<double>() - want.theta_deg), 0, 2.0) << id;
     EXPECT_NEAR(wrap_deg(sj["layout"]["phi_deg"].get<double>() - want.phi_deg), 0, 2.0) << id;
     EXPECT_NEAR(sj["layout"]["distance_m"].get<double>(), want.distance_m, 0.03) << id;
     EXPECT_EQ(sj["agent"]["backend"], "rules") << id;  // directed, not the generator alone
-    // The formation the Dynamic Controller keeps is the capture's, not the default vis-a-vis.
-    const double theta = std::abs(want.theta_deg);
-    EXPECT_EQ(sj["scene"]["formation"], theta < 22.5   ? "vis_a_vis"
-                                        : theta < 67.5 ? "l_shaped"
-                                                       : "side_by_side")
-        << id;
+    // The formation the Dynamic Controller keeps is the one the corpus placed them in, not the
+    // default vis-a-vis.
+    EXPECT_EQ(sj["scene"]["formation"], record["formation"]) << id;
     EXPECT_NE(r.output.find("session " + id + ": placed as its people stood"), std::string::npos)
         << r.output;
   }

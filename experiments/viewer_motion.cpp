@@ -8,9 +8,8 @@
 #include <vector>
 
 #include "core/base64.h"
+#include "data/motion/head_axis.h"
 #include "data/motion/joint_sets.h"
-#include "data/motion/mirror.h"
-#include "data/motion/motion_ops.h"
 
 namespace sa::exp {
 namespace {
@@ -72,9 +71,7 @@ nlohmann::json viewer_motion(const Motion& m, const std::optional<Eigen::Vector3
       lo = std::min(lo, p.y()), hi = std::max(hi, p.y());
     top = hi - lo;
   }
-  const Eigen::Vector3d forward = head_axis
-                                      ? head_axis->normalized()
-                                      : skeleton_forward(m.skeleton, find_mirror_pairs(m.skeleton));
+  const Eigen::Vector3d forward = drawn_head_axis(m.skeleton, head_axis);
   return {{"fps", m.fps},
           {"frames", m.frames},
           {"scale", top > 10 ? 0.01 : 1.0},

@@ -11,9 +11,8 @@
 #include "core/errors.h"
 #include "core/fs_util.h"
 #include "data/audio/audio_io.h"
+#include "data/motion/head_axis.h"
 #include "data/motion/joint_sets.h"
-#include "data/motion/mirror.h"
-#include "data/motion/motion_ops.h"
 
 namespace sa {
 namespace {
@@ -240,9 +239,7 @@ void render_dyad_video(const std::string& path, const Motion& a, const Motion& b
   const int head[2] = {sa::head_joint(a.skeleton), sa::head_joint(b.skeleton)};
   std::vector<Eigen::Quaterniond> rot[2] = {world_rotations(a), world_rotations(b)};
   Vec3 forward[2];
-  for (int p = 0; p < 2; ++p)
-    forward[p] =
-        o.head_axis.value_or(skeleton_forward(m[p]->skeleton, find_mirror_pairs(m[p]->skeleton)));
+  for (int p = 0; p < 2; ++p) forward[p] = drawn_head_axis(m[p]->skeleton, o.head_axis);
   auto head_pose = [&](int p, int f) {
     const size_t at = static_cast<size_t>(f) * J[p] + head[p];
     Vec3 d = rot[p][at] * forward[p];

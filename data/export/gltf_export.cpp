@@ -7,9 +7,8 @@
 
 #include "core/errors.h"
 #include "core/fs_util.h"
+#include "data/motion/head_axis.h"
 #include "data/motion/joint_sets.h"
-#include "data/motion/mirror.h"
-#include "data/motion/motion_ops.h"
 
 namespace sa {
 namespace {
@@ -68,8 +67,7 @@ int add_person(tinygltf::Model& m, tinygltf::Animation& anim, const GltfPerson& 
   top.name = person.name;
   // Where the head faces (read by the report's viewer; other readers keep extras as custom
   // properties): the head's world rotation times `forward`, made horizontal.
-  const Eigen::Vector3d forward =
-      person.head_axis ? person.head_axis->normalized() : skeleton_forward(s, find_mirror_pairs(s));
+  const Eigen::Vector3d forward = drawn_head_axis(s, person.head_axis);
   tinygltf::Value::Object extras;
   extras["head"] = tinygltf::Value(s.names[head_joint(s)]);
   extras["forward"] = tinygltf::Value(tinygltf::Value::Array{

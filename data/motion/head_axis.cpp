@@ -3,6 +3,8 @@
 #include <Eigen/Geometry>
 
 #include "data/motion/joint_names.h"
+#include "data/motion/mirror.h"
+#include "data/motion/motion_ops.h"
 #include "data/motion/rotations.h"
 
 namespace sa {
@@ -35,6 +37,11 @@ Eigen::Vector3d neutral_head_axis(const Skeleton& skeleton, int head,
     chain =
         chain * expmap_to_matrix(Eigen::Vector3d(mean[3 * j], mean[3 * j + 1], mean[3 * j + 2]));
   return (chain.transpose() * forward_local).normalized();
+}
+
+Eigen::Vector3d drawn_head_axis(const Skeleton& skeleton,
+                                const std::optional<Eigen::Vector3d>& given) {
+  return given ? given->normalized() : skeleton_forward(skeleton, find_mirror_pairs(skeleton));
 }
 
 }  // namespace sa

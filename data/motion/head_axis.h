@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 
+#include <optional>
 #include <vector>
 
 #include "data/motion/motion.h"
@@ -29,5 +30,11 @@ std::vector<bool> neck_joints(const Skeleton& skeleton, const std::vector<int>& 
 Eigen::Vector3d neutral_head_axis(const Skeleton& skeleton, int head,
                                   const std::vector<float>& mean,
                                   const Eigen::Vector3d& forward_local);
+
+// The head's facing in its own frame that a drawing shows (the video's, the viewer's and the
+// glTF's nose and gaze ray): `given` (the generator's head axis) made unit where set, else the
+// body's rest forward (motion_ops.h skeleton_forward).
+Eigen::Vector3d drawn_head_axis(const Skeleton& skeleton,
+                                const std::optional<Eigen::Vector3d>& given);
 
 }  // namespace sa

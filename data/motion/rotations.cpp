@@ -77,19 +77,14 @@ Eigen::Vector3d matrix_to_euler(const Eigen::Matrix3d& m, const EulerOrder& orde
 Eigen::Vector3d matrix_to_euler_near(const Eigen::Matrix3d& m, const EulerOrder& order,
                                      const Eigen::Vector3d& near) {
   const Eigen::Vector3d e = matrix_to_euler(m, order);
-  const int i = order[0], j = order[1], k = order[2];
   if (at_gimbal_lock(sin_middle(m, order))) {
     // Gimbal lock: keep the first angle, the middle one as solved; the last is what is left,
     // the rotation about axis k of (Ri(a) Rj(b))^T m.
     const double a = near[0];
     const double b = nearest_turn(e[1], near[1]);
-    const Eigen::Matrix3d rest = (Eigen::AngleAxisd(a, Eigen::Vector3d::Unit(i)) *
-                                  Eigen::AngleAxisd(b, Eigen::Vector3d::Unit(j)))
-                                     .toRotationMatrix()
-                                     .transpose() *
-                                 m;
+    const Eigen::Matrix3d rest = euler_to_matrix({a, b, 0}, order).transpose() * m;
     // A rotation about k by c: rest(k1, k2) = -sin c, rest(k2, k1) = sin c for (k, k1, k2) cyclic.
-    const int k1 = (k + 1) % 3, k2 = (k + 2) % 3;
+    const int k = order[2], k1 = (k + 1) % 3, k2 = (k + 2) % 3;
     const double c = std::atan2(rest(k2, k1) - rest(k1, k2), rest(k1, k1) + rest(k2, k2));
     return {a, b, nearest_turn(c, near[2])};
   }

@@ -60,6 +60,43 @@ double wrap_deg(double d) { return std::remainder(d, 360.0); }
 constexpr double kTalkGap = 0.6;    // s: one speaker's words closer than this are one stretch
 constexpr double kGazeHoldS = 0.3;  // s: a listener's gaze outlasts the talk by this
 
+// Nods at phrase ends: a speaker's word followed by at least kPauseS of their silence ends a
+// phrase, when the phrase (words less than kPauseS apart) lasted kPhraseMinS; the listener nods
+// kNodDelayS after it (backchannels come a few hundred milliseconds into a pause), at most one
+// nod every kNodSpacingS.
+constexpr double kPauseS = 0.2;
+constexpr double kPhraseMinS = 0.6;
+constexpr double kNodDelayS = 0.2;
+constexpr double kNodSpacingS = 1.0;
+
+struct PhraseEnd {
+  int speaker;
+  double end_s;
+};
+
+// The phrase ends of both speakers in `words` (sorted by start): a word whose speaker's next
+// word starts kPauseS or more after it (or never comes), ending a phrase of kPhraseMinS or more.
+std::vector<PhraseEnd> phrase_ends(const std::vector<Word>& words) {
+  std::vector<PhraseEnd> out;
+  double phrase_from[2] = {-1, -1}, last_end[2] = {-1e9, -1e9};
+  auto close = [&](int p) {
+    if (phrase_from[p] >= 0 && last_end[p] - phrase_from[p] >= kPhraseMinS)
+      out.push_back({p, last_end[p]});
+  };
+  for (const Word& w : words) {
+    const int p = w.speaker;
+    if (w.start - last_end[p] >= kPauseS) {
+      close(p);
+      phrase_from[p] = w.start;
+    }
+    last_end[p] = std::max(last_end[p], w.end);
+  }
+  close(0), close(1);
+  std::sort(out.begin(), out.end(),
+            [](const PhraseEnd& a, const PhraseEnd& b) { return a.end_s < b.end_s; });
+  return out;
+}
+
 struct Stretch {
   double from, to;
   std::string first_word;
@@ -155,6 +192,9 @@ std::vector<Signal> RulesDirector::direct_round(const SceneDesign& scene, const 
   const std::vector<Word> words = t.between(view.start_s, view.end_s);
   const std::string& closeness = scene.context.closeness;
   const bool close = closeness == "intimate" || closeness == "friendly";
+  // Meshing: nods where the partner's phrase ends (a pause invites feedback).
+  if (ac.gesture_predictor && closeness != "hostile" && ac.nod_cue != "words")
+    pause_nods(view, t, out, notes);
   if (talk_a + talk_b > 0.1) {
     const int speaker = talk_a >= talk_b ? 0 : 1, listener = 1 - speaker;
     record["speaker"] = speaker ? "b" : "a";
@@ -176,14 +216,16 @@ std::vector<Signal> RulesDirector::direct_round(const SceneDesign& scene, const 
                          {"until_s", to}});
       }
     }
-    // Meshing: nods on the speaker's affirming or salient words, or the listener's backchannel.
-    if (ac.gesture_predictor && closeness != "hostile") {
+    // Meshing with the word lists (agent.nod_cue words or both): a nod on the speaker's
+    // affirming or salient words or the listener's backchannel, one a round.
+    if (ac.gesture_predictor && closeness != "hostile" && ac.nod_cue != "pause") {
       const Word* cue = first_in(words, speaker, kNodWords);
       if (!cue) cue = first_in(words, listener, kBackchannels);
       if (cue) {
         out.push_back({SignalType::kNod, listener, cue->start, kNodSeconds});
         notes.push_back({{"rule", "listener nods"}, {"word", cue->word}});
-      } else if (t.from_voice_activity && first && (speaker ? talk_b : talk_a) > 1.5) {
+      } else if (ac.nod_cue == "words" && t.from_voice_activity && first &&
+                 (speaker ? talk_b : talk_a) > 1.5) {
         // Without words: a nod where the speaker's segment ends (a pause invites feedback).
         double end = 0;
         for (const Word& w : words)
@@ -192,6 +234,8 @@ std::vector<Signal> RulesDirector::direct_round(const SceneDesign& scene, const 
             {SignalType::kNod, listener, std::min(end, view.end_s - kNodSeconds), kNodSeconds});
         notes.push_back({{"rule", "listener nods at the speaker's pause"}});
       }
+    }
+    if (ac.gesture_predictor && closeness != "hostile") {
       // Matching: close partners mirror an emphatic speaker, at most every other round.
       const Word* emphatic = first_in(words, speaker, kEmphasis);
       if (close && emphatic && view.round - last_imitation_round_ >= 2 &&
@@ -238,6 +282,21 @@ std::vector<Signal> RulesDirector::direct_round(const SceneDesign& scene, const 
   }
   record["rules"] = notes;
   return out;
+}
+
+void RulesDirector::pause_nods(const RoundView& view, const Transcript& t, std::vector<Signal>& out,
+                               nlohmann::json& notes) {
+  for (const PhraseEnd& e : phrase_ends(t.words)) {
+    const double at = e.end_s + kNodDelayS;
+    if (at < view.start_s || at >= view.end_s) continue;
+    const int nodder = 1 - e.speaker;
+    if (!nod_times_[nodder].empty() && at - nod_times_[nodder].back() < kNodSpacingS) continue;
+    out.push_back({SignalType::kNod, nodder, at, kNodSeconds});
+    nod_times_[nodder].push_back(at);
+    notes.push_back({{"rule", "listener nods at the partner's phrase end"},
+                     {"person", nodder ? "b" : "a"},
+                     {"phrase_end_s", e.end_s}});
+  }
 }
 
 nlohmann::json RulesDirector::summary() const {

@@ -96,7 +96,18 @@ int dataset_synthetic(const Words& words) {
             {{"out", true, false, "the corpus folder (manifest.yaml, BVH, WAV, states, words)"},
              {"sessions", true, false, "number of conversations (default 4)"},
              {"seconds", true, false, "seconds per conversation (default 60)"},
-             {"seed", true, false, "the random seed (default 0)"}},
+             {"seed", true, false, "the random seed (default 0)"},
+             {"listener-cue", true, false,
+              "what the listener nods at: word (affirming and backchannel words, some line ends; "
+              "default) or pause (the speaker's phrase ends, no backchannel words)"},
+             {"nod-delay-s", true, false, "pause: a nod this long after the phrase (default 0.25)"},
+             {"nod-probability", true, false, "pause: the share of phrase ends nodded at (1)"},
+             {"nod-deg", true, false, "a nod's pitch at its middle, degrees (default 10)"},
+             {"nod-hz", true, false, "a nod's oscillation (default 2)"},
+             {"nod-seconds", true, false, "a nod's length (default 1)"},
+             {"gaze-latency-s", true, false,
+              "the listener turns to the speaker this long after a line starts (default 0.3)"},
+             {"gaze-jitter-s", true, false, "... plus up to this much, uniform (default 0.4)"}},
             {}, "dataset synthetic");
   if (args.help()) {
     std::fputs(("Writes a synthetic two-person corpus (procedural motion, espeak-ng speech).\n" +
@@ -120,6 +131,22 @@ int dataset_synthetic(const Words& words) {
   o.sessions = static_cast<int>(number("sessions", o.sessions, 1));
   o.seconds = number("seconds", o.seconds, 6);
   o.seed = static_cast<uint64_t>(number("seed", 0, 0));
+  if (args.has("listener-cue")) {
+    o.listener_cue = args.get("listener-cue");
+    if (o.listener_cue != "word" && o.listener_cue != "pause")
+      throw UsageError(fmt::format(
+          "dataset synthetic: --listener-cue: expected word or pause, got '{}'", o.listener_cue));
+  }
+  o.nod_delay_s = number("nod-delay-s", o.nod_delay_s, 0);
+  o.nod_probability = number("nod-probability", o.nod_probability, 0);
+  if (o.nod_probability > 1)
+    throw UsageError(fmt::format("dataset synthetic: --nod-probability: expected at most 1, got {}",
+                                 o.nod_probability));
+  o.nod_deg = number("nod-deg", o.nod_deg, 0);
+  o.nod_hz = number("nod-hz", o.nod_hz, 0.25);
+  o.nod_seconds = number("nod-seconds", o.nod_seconds, 0.2);
+  o.gaze_latency_s = number("gaze-latency-s", o.gaze_latency_s, 0);
+  o.gaze_jitter_s = number("gaze-jitter-s", o.gaze_jitter_s, 0);
   std::string manifest = write_synthetic_corpus(args.require("out"), o);
   log::info("wrote {}: {} sessions of {:.0f} s", manifest, o.sessions, o.seconds);
   return 0;
@@ -129,7 +156,8 @@ int cmd_dataset(const Words& words) {
   if (words.empty() || words[0] == "--help" || words[0] == "-h") {
     std::fputs(
         "usage: socialagent dataset manifest --layout photoreal|interact|genea ROOT --out M.yaml\n"
-        "       socialagent dataset synthetic --out DIR [--sessions N] [--seconds S] [--seed N]\n",
+        "       socialagent dataset synthetic --out DIR [--sessions N] [--seconds S] [--seed N]\n"
+        "                 [--listener-cue word|pause] [--nod-delay-s S] [--nod-deg D] ...\n",
         stdout);
     return words.empty() ? 2 : 0;
   }

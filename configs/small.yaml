@@ -5,6 +5,13 @@
 base: base.yaml
 run:
   name: small
+audio:
+  # The partner's pauses as the model sees them (data/audio/turn_features.h): on the validation
+  # split of a corpus whose listeners nod into pauses (scripts/pause_corpus.sh, seed 0), the
+  # generator's gaze at the partner 0.49 -> 0.79 of listening frames (real 0.72), FGD 16.1 ->
+  # 10.4; its nods stay untimed either way (docs/evaluation.md "A corpus the director was not
+  # written for").
+  turn_features: true
 model:
   hidden: 128
   blocks: 2

@@ -54,6 +54,9 @@ struct AudioConfig {
   int wavlm_layer = -1;          // -1 = the last layer
   std::string cache_dir;         // default: <store dir>/audio_cache
   int sample_rate = 16000;
+  // Three turn-taking columns after each track's features (data/audio/turn_features.h): the
+  // partner's pauses, as the model sees them, time a listener's nod.
+  bool turn_features = false;
 };
 
 // The denoiser (paper "Settings" and appendix "Model Architecture": 6 blocks, 8 heads,
@@ -114,6 +117,10 @@ struct TrainConfig {
   double loss_fk_acceleration = 0.0;   // joint accelerations through forward kinematics (m/s^2)
   double loss_foot = 0.0;              // foot velocity where the data's feet are in contact
   double loss_root_consistency = 0.0;  // root position differences = root displacement channel
+  // The head's world rotation (its matrix, about rad^2) and its rate of change ((rad/s)^2):
+  // a nod moves the head's joints by centimetres, so the position terms hardly see it.
+  double loss_head = 0.0;
+  double loss_head_velocity = 0.0;
   double min_snr_gamma = 0.0;  // min-SNR-gamma timestep weighting (Hang et al. 2023); 0 = off
   // Feature normalisation (train/normalisation.h): dim = per-dimension std; group = one std
   // per joint (its 3 rotation channels) and per root channel group; floor = per-dimension std
@@ -160,6 +167,15 @@ struct InferConfig {
   std::string guidance_carry = "all";
   double guidance_smooth_s = 0.1;  // project: the smoothing of the measured head and root
   double guidance_ease_s = 0.4;    // gaze and nod targets eased in and out over this long
+  // A gaze sets the head's heading alone (toward the partner's head, on the floor): within this
+  // many degrees of it the model's own heading is kept (a soft dead band), and the head's pitch,
+  // its nods, stays the model's (issue 46: a gaze that set the pitch too erased the listener's
+  // nods, 17.9 -> 0.6 a minute on a corpus the director was not written for).
+  double gaze_tolerance_deg = 10.0;
+  // A nod signal adds a pitch oscillation to the head the model sampled (it does not replace
+  // its pitch): nod_deg at the nod's middle, nod_hz, under a raised-cosine envelope.
+  double nod_deg = 10.0;
+  double nod_hz = 2.0;
   // project: a turn toward a gaze target is split between the upper body and the whole body
   // (the root) as people do it: up to about head_turn_max_deg by the head, the neck and the
   // spine (head_turn_share, neck_turn_share, the spine joints the rest), the remainder by
@@ -227,6 +243,11 @@ struct AgentConfig {
   bool spatial_predictor = true;
   bool gesture_predictor = true;
   bool gaze_predictor = true;
+  // The rules director's nods (agent/README.md "Nods"): pause, where the speaker's phrase ends
+  // (a word followed by a pause, from the transcript's word times or voice activity), as
+  // listeners backchannel at such places; words, at the speaker's affirming words and the
+  // listener's own backchannel words (one a round); both.
+  std::string nod_cue = "pause";
   bool decision_integrator = true;
   bool visual_descriptor = false;  // needs a vision-capable model
   std::string vision_model;        // default: agent.model
@@ -244,6 +265,9 @@ struct EvalConfig {
   int64_t fgd_steps = 1500;
   int fgd_batch = 64;
   double fgd_lr = 1e-3;
+  // The split evaluate scores: test (reported figures), or val (choosing a setting: the test
+  // split is measured once, with the setting chosen; the FGD extractor trains on val too).
+  std::string split = "test";
   int clip_frames = 150;           // the clip the per-clip values are over (5 s at 30 fps)
   double beat_sigma_s = 0.1;       // BeatAlign's Gaussian width
   int dmss_window = 30;            // T

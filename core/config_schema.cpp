@@ -44,6 +44,7 @@ void visit(FieldVisitor& v, AudioConfig& c) {
   v.field("wavlm_layer", c.wavlm_layer, between(-1, 100));
   v.field("cache_dir", c.cache_dir);
   v.field("sample_rate", c.sample_rate, between(8000, 48000));
+  v.field("turn_features", c.turn_features);
 }
 
 void visit(FieldVisitor& v, ModelConfig& c) {
@@ -86,6 +87,8 @@ void visit(FieldVisitor& v, TrainConfig& c) {
   v.field("loss_fk_acceleration", c.loss_fk_acceleration, at_least(0));
   v.field("loss_foot", c.loss_foot, at_least(0));
   v.field("loss_root_consistency", c.loss_root_consistency, at_least(0));
+  v.field("loss_head", c.loss_head, at_least(0));
+  v.field("loss_head_velocity", c.loss_head_velocity, at_least(0));
   v.field("min_snr_gamma", c.min_snr_gamma, at_least(0));
   v.field("normalisation", c.normalisation, {"dim", "group", "floor"});
   v.field("std_floor", c.std_floor, between(0, 1));
@@ -115,6 +118,9 @@ void visit(FieldVisitor& v, InferConfig& c) {
   v.field("guidance_carry", c.guidance_carry, {"all", "guided", "off"});
   v.field("guidance_smooth_s", c.guidance_smooth_s, between(0, 10));
   v.field("guidance_ease_s", c.guidance_ease_s, between(0, 10));
+  v.field("gaze_tolerance_deg", c.gaze_tolerance_deg, between(0, 90));
+  v.field("nod_deg", c.nod_deg, between(0, 45));
+  v.field("nod_hz", c.nod_hz, between(0.25, 10));
   v.field("head_turn_max_deg", c.head_turn_max_deg, between(0, 360));
   v.field("head_turn_share", c.head_turn_share, between(0, 1));
   v.field("neck_turn_share", c.neck_turn_share, between(0, 1));
@@ -162,6 +168,7 @@ void visit(FieldVisitor& v, AgentConfig& c) {
   v.field("spatial_predictor", c.spatial_predictor);
   v.field("gesture_predictor", c.gesture_predictor);
   v.field("gaze_predictor", c.gaze_predictor);
+  v.field("nod_cue", c.nod_cue, {"pause", "words", "both"});
   v.field("decision_integrator", c.decision_integrator);
   v.field("visual_descriptor", c.visual_descriptor);
   v.field("vision_model", c.vision_model);
@@ -177,6 +184,7 @@ void visit(FieldVisitor& v, EvalConfig& c) {
   v.field("fgd_steps", c.fgd_steps, at_least(0));
   v.field("fgd_batch", c.fgd_batch, between(1, 1 << 20));
   v.field("fgd_lr", c.fgd_lr, positive());
+  v.field("split", c.split, {"test", "val"});
   v.field("clip_frames", c.clip_frames, between(2, 1000000));
   v.field("beat_sigma_s", c.beat_sigma_s, positive());
   v.field("dmss_window", c.dmss_window, between(3, 100000));

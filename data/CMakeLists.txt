@@ -38,6 +38,7 @@ add_library(sa_data
   audio/live_audio.cpp
   audio/mel_features.cpp
   audio/safetensors.cpp
+  audio/turn_features.cpp
   audio/wavlm/attention.cpp
   audio/wavlm/encoder_layer.cpp
   audio/wavlm/feature_encoder.cpp

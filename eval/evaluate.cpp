@@ -473,11 +473,11 @@ Report evaluate(const Config& config, const std::vector<std::string>& generated_
     throw ConfigError(config.source_file + ": data.manifest: required for evaluate");
   Manifest manifest = read_manifest(config.data.manifest);
   ClipStore store(config.data.store);
-  const std::vector<const SessionEntry*> test = split_sessions(manifest, store, "test");
+  const std::vector<const SessionEntry*> test = split_sessions(manifest, store, config.eval.split);
   if (test.empty())
     throw InputError(fmt::format(
-        "{}: the store has no test split (data.test_fraction), or its sessions are not in {}",
-        config.data.store, config.data.manifest));
+        "{}: the store has no {} split (data.{}_fraction), or its sessions are not in {}",
+        config.data.store, config.eval.split, config.eval.split, config.data.manifest));
   const Scoring sc(config, store);
   const std::vector<const SessionEntry*> entries = scored_sessions(test);
   check_generated_files(generated_dirs, entries);

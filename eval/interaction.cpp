@@ -102,6 +102,39 @@ std::vector<double> detect_nods(const std::vector<double>& pitch_deg, double fps
   return out;
 }
 
+Recall nod_event_recall(const std::vector<double>& nods, const std::vector<double>& events,
+                        double lo, double hi, double match_s, double shift) {
+  Recall r;
+  const double span = hi - lo;
+  std::vector<double> moved;
+  for (double t : nods) {
+    if (t < lo || t >= hi) continue;
+    moved.push_back(shift == 0 ? t : lo + std::fmod(t - lo + shift, span));
+  }
+  for (double e : events) {
+    if (e < lo || e >= hi) continue;
+    ++r.events;
+    bool hit = false;
+    for (double t : moved) hit = hit || std::abs(t - e) <= match_s;
+    r.matched += hit;
+  }
+  return r;
+}
+
+std::vector<double> phrase_ends(const std::vector<uint8_t>& talking, double fps, double min_s) {
+  std::vector<double> out;
+  int run = 0;
+  for (size_t f = 0; f <= talking.size(); ++f) {
+    if (f < talking.size() && talking[f]) {
+      ++run;
+      continue;
+    }
+    if (run > 0 && run >= min_s * fps) out.push_back(f / fps);
+    run = 0;
+  }
+  return out;
+}
+
 double correlation(const Eigen::VectorXd& a, int64_t from_a, const Eigen::VectorXd& b,
                    int64_t from_b, int64_t n) {
   if (n < 2 || from_a < 0 || from_b < 0 || from_a + n > a.size() || from_b + n > b.size())
@@ -199,11 +232,66 @@ void score_gaze(InteractionClip& c, const HeadCurves h[2], const Talking& talkin
   if (listening) c.gaze = double(hits) / listening, c.gaze_angle = angle_sum / listening;
 }
 
+// Whether p listens at frame f: p does not talk, the partner talks within the last
+// listen_hold_s or in the next nod_listen_after_s.
+bool listening(const Talking& talking, int p, int f, double fps, const InteractionOptions& o) {
+  if (talking(p, f)) return false;
+  const int a = f - static_cast<int>(std::lround(o.listen_hold_s * fps)),
+            b = f + static_cast<int>(std::lround(o.nod_listen_after_s * fps));
+  for (int g = a; g <= b; ++g)
+    if (talking(1 - p, g)) return true;
+  return false;
+}
+
+// A recall and what the same nods shifted round the clip would match.
+struct RecallWithChance {
+  double recall = NAN, chance = NAN;
+};
+
+RecallWithChance recall_with_chance(const HeadCurves h[2], const std::vector<double> events[2],
+                                    double lo, double hi, const InteractionOptions& o) {
+  Recall r;
+  for (int p = 0; p < 2; ++p) {
+    const Recall q = nod_event_recall(h[p].nods, events[p], lo, hi, o.nod_match_s);
+    r.events += q.events, r.matched += q.matched;
+  }
+  RecallWithChance out;
+  if (r.events == 0) return out;
+  out.recall = double(r.matched) / r.events;
+  const double margin = 2 * o.nod_match_s, span = hi - lo - 2 * margin;
+  if (span < 0 || o.chance_shifts < 1) return out;
+  double sum = 0;
+  for (int i = 0; i < o.chance_shifts; ++i) {
+    const double shift =
+        margin + (o.chance_shifts > 1 ? span * i / (o.chance_shifts - 1) : span / 2);
+    int matched = 0;
+    for (int p = 0; p < 2; ++p)
+      matched += nod_event_recall(h[p].nods, events[p], lo, hi, o.nod_match_s, shift).matched;
+    sum += double(matched) / r.events;
+  }
+  out.chance = sum / o.chance_shifts;
+  return out;
+}
+
+// The clip's nods per listening minute.
+void score_listening_nods(InteractionClip& c, const HeadCurves h[2], const Talking& talking, int s,
+                          int K, double fps, const InteractionOptions& o) {
+  int64_t frames = 0, nods = 0;
+  for (int p = 0; p < 2; ++p) {
+    for (int f = s; f < s + K; ++f) frames += listening(talking, p, f, fps, o);
+    for (double t : h[p].nods) {
+      const int f = static_cast<int>(std::lround(t * fps));
+      nods += f >= s && f < s + K && listening(talking, p, f, fps, o);
+    }
+  }
+  if (frames >= fps) c.listening_nod_rate = nods / (frames / fps / 60.0);
+}
+
 // The clip's nods: their rate, the share made while the partner talks, the corpus's events hit.
 void score_nods(InteractionClip& c, const HeadCurves h[2], const Talking& talking,
                 const std::vector<double> nod_events[2], int s, int K, double fps,
                 const InteractionOptions& o) {
-  int n_nods = 0, while_listening = 0, events = 0, matched = 0;
+  int n_nods = 0, while_listening = 0;
   for (int p = 0; p < 2; ++p) {
     for (double t : h[p].nods) {
       if (t < s / fps || t >= (s + K) / fps) continue;
@@ -214,17 +302,20 @@ void score_nods(InteractionClip& c, const HeadCurves h[2], const Talking& talkin
       for (int f = a; f <= b && !partner; ++f) partner = talking(1 - p, f);
       while_listening += partner;
     }
-    for (double e : nod_events[p]) {
-      if (e < s / fps || e >= (s + K) / fps) continue;
-      ++events;
-      bool hit = false;
-      for (double t : h[p].nods) hit = hit || std::abs(t - e) <= o.nod_match_s;
-      matched += hit;
-    }
   }
   c.nod_rate = n_nods / 2.0 / (K / fps / 60.0);
   if (n_nods) c.nods_listening = double(while_listening) / n_nods;
-  if (events) c.nod_recall = double(matched) / events;
+  const double lo = s / fps, hi = (s + K) / fps;
+  const RecallWithChance events = recall_with_chance(h, nod_events, lo, hi, o);
+  c.nod_recall = events.recall, c.nod_recall_chance = events.chance;
+  // The partner's phrase ends, each as an event a match window after it.
+  std::vector<double> after_phrase[2];
+  for (int p = 0; p < 2; ++p)
+    for (double e : phrase_ends(talking.in.talking[1 - p], fps, o.phrase_min_s))
+      after_phrase[p].push_back(e + o.nod_match_s);
+  const RecallWithChance phrases = recall_with_chance(h, after_phrase, lo, hi, o);
+  c.phrase_recall = phrases.recall, c.phrase_recall_chance = phrases.chance;
+  score_listening_nods(c, h, talking, s, K, fps, o);
 }
 
 }  // namespace
@@ -292,6 +383,10 @@ nlohmann::json interaction_score(const std::vector<InteractionClip>& clips, int 
   add("nod_rate_per_min", &InteractionClip::nod_rate);
   add("nods_while_listening", &InteractionClip::nods_listening);
   add("nod_recall", &InteractionClip::nod_recall);
+  add("nod_recall_chance", &InteractionClip::nod_recall_chance);
+  add("listening_nod_rate_per_min", &InteractionClip::listening_nod_rate);
+  add("phrase_end_recall", &InteractionClip::phrase_recall);
+  add("phrase_end_recall_chance", &InteractionClip::phrase_recall_chance);
   add("imitation", &InteractionClip::imitation);
   nlohmann::json lags = nlohmann::json::object();  // each session's
   for (const InteractionClip& c : clips)
@@ -344,19 +439,32 @@ std::string interaction_markdown(const nlohmann::json& metrics) {
   std::string md =
       "## Interaction\n\nOn each person's listening frames (the partner talks, they do not), "
       "the share whose head faces within 20° of the partner's head, and the mean angle; nods "
-      "(head-pitch dips at 1-3 Hz) per minute, the share made while the partner talks, and the "
-      "share of the corpus's nod events nodded at; imitation, the two people's upper-body speeds "
-      "correlated at the session's lag of 1-3 s. `real (unrelated pairs)`: each session's A with "
+      "(head-pitch dips at 1-3 Hz) per minute, per listening minute (the partner talks or did "
+      "within 1 s, they do not), the share made while the partner talks; nod recall, the share "
+      "of the corpus's nod events nodded at within 0.6 s, and phrase-end recall, the share of "
+      "the partner's phrase ends (0.6 s of talk or more) nodded after within 1.2 s, each with "
+      "(in brackets after it) what the same nods moved to other times of the clip match, the "
+      "chance a nod rate alone gives; imitation, the two people's upper-body speeds correlated "
+      "at the session's lag of 1-3 s. `real (unrelated pairs)`: each session's A with "
       "the next session's B, put where this session's B stood, and their own speech: what the "
       "metrics score without interaction.\n\n| system | gaze at partner ↑ | gaze angle ° | nods / "
-      "min | nods while listening ↑ | nod recall ↑ | imitation ↑ |\n| --- | --- | --- | --- | --- "
-      "| "
-      "--- | --- |\n";
+      "min | nods / listening min | nods while listening ↑ | nod recall ↑ (chance) | "
+      "phrase-end recall ↑ (chance) | imitation ↑ |\n| --- | --- | --- | --- | --- | --- | --- "
+      "| --- | --- |\n";
+  auto with_chance = [&](const nlohmann::json& m, const nlohmann::json& chance) {
+    std::string c = cell(m, "{:.2f}");
+    if (chance.contains("value") && chance["value"].is_number())
+      c += fmt::format(" ({:.2f})", chance["value"].get<double>());
+    return c;
+  };
   auto row = [&](const std::string& name, const nlohmann::json& i) {
-    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} |\n", name,
+    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", name,
                       cell(i["gaze_at_partner"], "{:.2f}"), cell(i["gaze_angle_deg"], "{:.1f}"),
                       cell(i["nod_rate_per_min"], "{:.1f}"),
-                      cell(i["nods_while_listening"], "{:.2f}"), cell(i["nod_recall"], "{:.2f}"),
+                      cell(i["listening_nod_rate_per_min"], "{:.1f}"),
+                      cell(i["nods_while_listening"], "{:.2f}"),
+                      with_chance(i["nod_recall"], i["nod_recall_chance"]),
+                      with_chance(i["phrase_end_recall"], i["phrase_end_recall_chance"]),
                       cell(i["imitation"], "{:.2f}"));
   };
   bool any = false;

@@ -24,6 +24,15 @@ struct InteractionOptions {
   double nod_min_hz = 1, nod_max_hz = 3;
   double nod_listen_before_s = 0.5, nod_listen_after_s = 0.25;  // "while the partner talks"
   double nod_match_s = 0.6;  // a nod within this of a corpus nod event matches it
+  // A person listens while they do not talk and the partner talks now or did within this long
+  // (a nod in the pause after the partner's phrase is a listener's).
+  double listen_hold_s = 1.0;
+  // The partner's phrase ends (a stretch of talk of phrase_min_s or more ends): a nod starting
+  // within [end, end + 2 nod_match_s] answers it (the window of an event's match, after it).
+  double phrase_min_s = 0.6;
+  // Chance: the same nods moved round the clip by this many shifts spread over [2 nod_match_s,
+  // clip - 2 nod_match_s], the recall of each averaged (random dips at the nods' own rate).
+  int chance_shifts = 8;
   double imitation_min_lag_s = 1, imitation_max_lag_s = 3;
   double speech_gap_s = 0.3;  // one speaker's words closer than this are one stretch of talk
 };
@@ -40,6 +49,18 @@ struct InteractionInput {
 
 // The angle between two directions projected on the floor (radians, in [0, pi]).
 double horizontal_angle(const Eigen::Vector3d& a, const Eigen::Vector3d& b);
+
+// The recall of `events` in [lo, hi) seconds by `nods` (an event matched by a nod within
+// `match_s`), the nods first moved round [lo, hi) by `shift` seconds; events counts them
+// (0: NaN).
+struct Recall {
+  int events = 0, matched = 0;
+};
+Recall nod_event_recall(const std::vector<double>& nods, const std::vector<double>& events,
+                        double lo, double hi, double match_s, double shift = 0);
+
+// The ends (seconds) of the runs of `talking` (per frame) that last at least min_s.
+std::vector<double> phrase_ends(const std::vector<uint8_t>& talking, double fps, double min_s);
 
 // Per frame, whether `speaker` talks: a word's [start, end), gaps under `gap_s` between one
 // speaker's words filled. `words`: (speaker, start, end).
@@ -66,13 +87,17 @@ double correlation(const Eigen::VectorXd& a, int64_t from_a, const Eigen::Vector
 // frames, no nods, no events).
 struct InteractionClip {
   std::string id;
-  double gaze = NAN;             // fraction of listening frames looking at the partner
-  double gaze_angle = NAN;       // mean horizontal angle to the partner on listening frames, °
-  double nod_rate = 0;           // nods per minute, per person
-  double nods_listening = NAN;   // fraction of the nods made while the partner talks
-  double nod_recall = NAN;       // fraction of the corpus's nod events the motion nods at
-  double imitation = NAN;        // the upper-body speeds' correlation at the session's lag
-  double imitation_lag_s = NAN;  // the session's lag (+: B follows A)
+  double gaze = NAN;                // fraction of listening frames looking at the partner
+  double gaze_angle = NAN;          // mean horizontal angle to the partner on listening frames, °
+  double nod_rate = 0;              // nods per minute, per person
+  double nods_listening = NAN;      // fraction of the nods made while the partner talks
+  double nod_recall = NAN;          // fraction of the corpus's nod events the motion nods at
+  double nod_recall_chance = NAN;   // ... by the same nods at shifted times
+  double listening_nod_rate = NAN;  // nods per listening minute (InteractionOptions)
+  double phrase_recall = NAN;       // fraction of the partner's phrase ends nodded after
+  double phrase_recall_chance = NAN;  // ... by the same nods at shifted times
+  double imitation = NAN;             // the upper-body speeds' correlation at the session's lag
+  double imitation_lag_s = NAN;       // the session's lag (+: B follows A)
 };
 
 // The clips of one session. `head_facing` the head's facing in its own frame (the body's rest

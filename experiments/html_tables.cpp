@@ -72,8 +72,12 @@ std::string interaction_table_html(const nlohmann::json& m) {
     for (auto [k, f] : {std::pair{"gaze_at_partner", "{:.2f}"},
                         {"gaze_angle_deg", "{:.1f}"},
                         {"nod_rate_per_min", "{:.1f}"},
+                        {"listening_nod_rate_per_min", "{:.1f}"},
                         {"nods_while_listening", "{:.2f}"},
                         {"nod_recall", "{:.2f}"},
+                        {"nod_recall_chance", "{:.2f}"},
+                        {"phrase_end_recall", "{:.2f}"},
+                        {"phrase_end_recall_chance", "{:.2f}"},
                         {"imitation", "{:.2f}"}})
       h += "<td>" + cell(i.value(k, nlohmann::json()), f) + "</td>";
     h += "</tr>";
@@ -86,13 +90,16 @@ std::string interaction_table_html(const nlohmann::json& m) {
   }
   if (h.empty()) return h;
   return "<h3>Interaction</h3><table><tr><th>system</th><th>gaze at partner ↑</th><th>gaze "
-         "angle °</th><th>nods / min</th><th>nods while listening ↑</th><th>nod recall "
-         "↑</th><th>imitation ↑</th></tr>" +
+         "angle °</th><th>nods / min</th><th>nods / listening min</th><th>nods while listening "
+         "↑</th><th>nod recall ↑</th><th>by chance</th><th>phrase-end recall ↑</th><th>by "
+         "chance</th><th>imitation ↑</th></tr>" +
          h +
          "</table><p class=note>On listening frames (the partner talks, the person does not): "
          "the share whose head faces within 20° of the partner's head, and the mean angle. Nods: "
          "head-pitch dips at 1-3 Hz, the share made while the partner talks, the share of the "
-         "corpus's nod events nodded at. Imitation: the upper-body speeds correlated at the "
+         "corpus's nod events nodded at and of the partner's phrase ends nodded after, each "
+         "beside what the same nods at shifted times match (chance at that rate). Imitation: the "
+         "upper-body speeds correlated at the "
          "session's lag of 1-3 s. Unrelated pairs: each session's A with the next session's B "
          "(what the metrics score without interaction). eval/README.md \"Interaction\".</p>";
 }

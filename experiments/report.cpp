@@ -129,7 +129,11 @@ std::string cell(const nlohmann::json& m, int digits) {
 const MetricInfo kInteraction[] = {{"gaze_at_partner", "gaze at partner ↑"},
                                    {"nod_rate_per_min", "nods / min"},
                                    {"nods_while_listening", "nods while listening ↑"},
+                                   {"listening_nod_rate_per_min", "nods / listening min"},
                                    {"nod_recall", "nod recall ↑"},
+                                   {"nod_recall_chance", "nod recall by chance"},
+                                   {"phrase_end_recall", "phrase-end recall ↑"},
+                                   {"phrase_end_recall_chance", "phrase-end recall by chance"},
                                    {"imitation", "imitation ↑"}};
 
 // The paper's comparison (its main table and the τ ablation): the motion metrics, the

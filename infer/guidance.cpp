@@ -148,7 +148,13 @@ at::Tensor Guidance::loss(const at::Tensor& x0, const std::vector<RoundConstrain
           torch::nn::functional::normalize(torch::matmul(other, rot.t()) + shift - own,
                                            torch::nn::functional::NormalizeFuncOptions().dim(1));
       auto dirs = torch::matmul(fk.rotations[p].select(1, head_).index_select(0, frames), axis);
-      total = total + config_.alpha_head * weighted_mean((dirs - target).pow(2).sum(1),
+      // The heading alone: both directions on the floor (a gaze leaves the pitch to the model).
+      auto floor = torch::tensor({1.0, 0.0, 1.0}, x0.options());
+      auto flat = [&](const at::Tensor& v) {
+        return torch::nn::functional::normalize(
+            v * floor, torch::nn::functional::NormalizeFuncOptions().dim(1).eps(1e-6));
+      };
+      total = total + config_.alpha_head * weighted_mean((flat(dirs) - flat(target)).pow(2).sum(1),
                                                          c.gaze_weights, x0.options());
     }
   }
@@ -172,12 +178,12 @@ at::Tensor Guidance::apply_trajectory(const at::Tensor& x0_in,
 }
 
 at::Tensor Guidance::project(const at::Tensor& x0, const std::vector<RoundConstraints>& cs,
-                             int known) const {
+                             int known, bool nods) const {
   bool any = false;
   for (const auto& c : cs) any = any || c.trajectory();
   if (!any) return x0;
   auto mean = mean_.to(x0.device()), std = std_.to(x0.device());
-  auto feats = projection_->apply(x0 * std + mean, cs, known);
+  auto feats = projection_->apply(x0 * std + mean, cs, known, nods);
   return (feats.to(x0.device()) - mean) / std;
 }
 

@@ -32,9 +32,10 @@ class Guidance {
   at::Tensor apply_trajectory(const at::Tensor& x0, const std::vector<RoundConstraints>& c,
                               int known = 0) const;
   // x0 [P, K, D] normalised -> x0 with the constraints met by the posture edit of
-  // infer/projection.h (the same constraints, no loss); known as for apply_trajectory.
-  at::Tensor project(const at::Tensor& x0, const std::vector<RoundConstraints>& c,
-                     int known = 0) const;
+  // infer/projection.h (the same constraints, no loss); known as for apply_trajectory; nods:
+  // add the nods' pitch (the last step).
+  at::Tensor project(const at::Tensor& x0, const std::vector<RoundConstraints>& c, int known = 0,
+                     bool nods = true) const;
   // Replaces each imitator's upper-body rotations on its imitation frames by its partner's.
   at::Tensor apply_imitation(const at::Tensor& x0, const std::vector<RoundConstraints>& c) const;
 

@@ -8,6 +8,7 @@
 
 #include "core/log.h"
 #include "data/audio/mel_features.h"
+#include "data/audio/turn_features.h"
 
 namespace sa {
 namespace {
@@ -36,15 +37,23 @@ LiveFeatures live_features(const LiveAudio& audio, int person, int64_t from_fram
   int64_t s0 = wanted;
   while (s0 > 0 && wanted - s0 < std::llround(o.fps) && !on_hop(s0)) --s0;
   if (!on_hop(s0)) s0 = wanted;
+  const int64_t end = std::min<int64_t>(audio.held(), std::llround(frames * per_frame));
+  AudioFeatureOptions base = o;
+  base.turn = false;
   const FeatureMatrix f = audio_features(
-      audio.segment(person, static_cast<int64_t>(std::llround(s0 * per_frame)),
-                    std::min<int64_t>(audio.held(), std::llround(frames * per_frame))),
-      o);
+      audio.segment(person, static_cast<int64_t>(std::llround(s0 * per_frame)), end), base);
   LiveFeatures out;
   out.first = s0;
   out.rows = FeatureMatrix::Zero(frames - s0, audio_feature_dim(o));
   const int64_t n = std::min<int64_t>(f.rows(), frames - s0);
-  out.rows.topRows(n) = f.topRows(n);
+  out.rows.topLeftCorner(n, f.cols()) = f.topRows(n);
+  if (o.turn) {
+    // The turn-taking columns from the whole track so far: how long a pause has lasted reaches
+    // back past the segment, and the speech level they compare to is the conversation's.
+    const FeatureMatrix turn = turn_features(audio.segment(person, 0, end), o.fps);
+    const int64_t m = std::clamp<int64_t>(turn.rows() - s0, 0, frames - s0);
+    out.rows.block(0, f.cols(), m, kTurnFeatureDim) = turn.middleRows(s0, m);
+  }
   return out;
 }
 

@@ -64,7 +64,8 @@ LiveResult run_live(DyadGenerator& generator, LiveAudio& audio, const AudioFeatu
 
 // The audio features of frames [first, frames) of person p's track, computed over the audio
 // received from frame `from_frame` on (moved back by up to a second to a frame whose sample
-// offset is a whole number of mel hops, so the rows match the prefix's; that frame is `first`).
+// offset is a whole number of mel hops, so the rows match the prefix's; that frame is `first`);
+// the turn-taking columns (AudioFeatureOptions::turn) from the whole track received so far.
 struct LiveFeatures {
   FeatureMatrix rows;
   int64_t first = 0;

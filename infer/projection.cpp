@@ -17,7 +17,6 @@ using Vec3 = Eigen::Vector3d;
 
 Mat3 yaw_matrix(double a) { return Eigen::AngleAxisd(a, Vec3::UnitY()).toRotationMatrix(); }
 double yaw_of(const Vec3& v) { return std::atan2(-v.z(), v.x()); }  // 0 = +X, as heading()
-double elevation_of(const Vec3& v) { return std::asin(std::clamp(v.normalized().y(), -1.0, 1.0)); }
 double wrap(double a) { return std::remainder(a, 2 * M_PI); }
 
 std::vector<double> unwrap(std::vector<double> v) {
@@ -106,7 +105,8 @@ Projection::Projection(const Skeleton& skeleton, int head, const Eigen::Vector3d
       root_decode_(config.root_decode),
       root_blend_(config.root_blend),
       join_frames_(config.join_frames),
-      turn_max_(config.head_turn_max_deg * M_PI / 180) {
+      turn_max_(config.head_turn_max_deg * M_PI / 180),
+      gaze_tolerance_(config.gaze_tolerance_deg * M_PI / 180) {
   chain_ = head_chain(skeleton, head);
   const std::vector<bool> neck = neck_joints(skeleton, chain_);
   const int n = static_cast<int>(chain_.size());
@@ -164,21 +164,21 @@ void move_root(Rows r, const RoundConstraints& c, int64_t K, int J, const Vec3& 
   }
 }
 
-// Per frame: the heading and the elevation the head should have, each with its weight. Gaze
-// sets both (toward the partner's head); a nod sets the elevation alone, so it nods wherever
-// the head faces.
+// Per frame: the heading the head should have (a gaze: toward the partner's head, on the floor)
+// with its weight, and the elevation a nod adds (weighted). A gaze leaves the pitch alone, so
+// the model's own nods stay; a nod adds to whatever the head does, wherever it faces.
 struct HeadTargets {
-  std::vector<double> w, w_pitch, yaw, pitch;
+  std::vector<double> w, yaw, add_pitch;
 };
 
 HeadTargets head_targets(const RoundConstraints& c, const Fk& fk, const at::Tensor& root_shift,
-                         int64_t p, int64_t P, int64_t K, int head) {
+                         int64_t p, int64_t P, int64_t K, int head, bool nods) {
   auto shift = root_shift.accessor<float, 3>();
   auto head_at = [&](int64_t q, int64_t k) -> Vec3 {
     return fk.X(q, k, head) + Vec3(shift[q][k][0], shift[q][k][1], shift[q][k][2]);
   };
   HeadTargets t{std::vector<double>(K, 0.0), std::vector<double>(K, 0.0),
-                std::vector<double>(K, 0.0), std::vector<double>(K, 0.0)};
+                std::vector<double>(K, 0.0)};
   if (P == 2 && !c.gaze_frames.empty()) {
     const Mat3 to_own = yaw_matrix(c.partner_yaw);
     for (size_t i = 0; i < c.gaze_frames.size(); ++i) {
@@ -187,18 +187,24 @@ HeadTargets head_targets(const RoundConstraints& c, const Fk& fk, const at::Tens
       Vec3 other = to_own * head_at(1 - p, k) + c.partner_shift;
       Vec3 d = other - head_at(p, k);
       if (d.norm() < 1e-6) continue;
-      t.yaw[k] = yaw_of(d), t.pitch[k] = elevation_of(d);
+      t.yaw[k] = yaw_of(d);
       // Overlapping gaze signals: the strongest weight holds.
-      t.w[k] = t.w_pitch[k] = std::max(t.w[k], i < c.gaze_weights.size() ? c.gaze_weights[i] : 1.0);
+      t.w[k] = std::max(t.w[k], i < c.gaze_weights.size() ? c.gaze_weights[i] : 1.0);
     }
   }
-  for (size_t i = 0; i < c.head_frames.size(); ++i) {
+  for (size_t i = 0; nods && i < c.head_frames.size() && i < c.nod_pitch.size(); ++i) {
     const int k = c.head_frames[i];
     if (k < 0 || k >= K) continue;
-    t.pitch[k] = elevation_of(c.head_targets[i]);
-    t.w_pitch[k] = std::max(t.w_pitch[k], i < c.head_weights.size() ? c.head_weights[i] : 1.0);
+    t.add_pitch[k] += (i < c.head_weights.size() ? c.head_weights[i] : 1.0) * c.nod_pitch[i];
   }
   return t;
+}
+
+// How much of a heading error `err` a gaze corrects: a soft dead band, err - tol tanh(err / tol),
+// about err^3 / (3 tol^2) inside the tolerance (the model's own heading kept) and err -+ tol
+// beyond it (the head brought to the tolerance's edge), smooth in err so the edit has no kink.
+double beyond_tolerance(double err, double tolerance) {
+  return tolerance > 0 ? err - tolerance * std::tanh(err / tolerance) : err;
 }
 
 // The body's part of a gaze turn: eased in over twice the head's easing (the head leads, the
@@ -211,7 +217,7 @@ struct BodyTurn {
 };
 
 BodyTurn body_turn(const RoundConstraints& c, const HeadTargets& t, const std::vector<double>& yaw,
-                   int64_t K, double turn_max) {
+                   int64_t K, double turn_max, double tolerance) {
   BodyTurn b{std::vector<double>(K, 0.0), std::vector<double>(K, std::nan(""))};
   if (c.gaze_frames.empty() || c.gaze_to <= c.gaze_from) return b;
   const int ease = std::max(1, (c.seated ? 1 : 2) * c.gaze_ease);
@@ -225,7 +231,7 @@ BodyTurn body_turn(const RoundConstraints& c, const HeadTargets& t, const std::v
       continue;
     }
     const double u = std::min(1.0, double(k - c.gaze_from + 1) / ease);
-    const double err = wrap(t.yaw[k] - yaw[k]);
+    const double err = beyond_tolerance(wrap(t.yaw[k] - yaw[k]), tolerance);
     const double upper = turn_max > 0 ? turn_max * std::tanh(err / turn_max) : err;
     b.body[k] = u * u * (3 - 2 * u) * (err - upper);
     b.upper[k] = upper;
@@ -286,20 +292,19 @@ void turn_frame(Rows r, const Fk& fk, int64_t p, int64_t k, const TurnChain& cha
 at::Tensor turn_heads(const at::Tensor& feats, const Fk& fk,
                       const std::vector<RoundConstraints>& cs,
                       const std::vector<HeadTargets>& targets,
-                      const std::vector<std::vector<double>>& yaw,
-                      const std::vector<std::vector<double>>& elev, const TurnChain& chain,
-                      double turn_max) {
+                      const std::vector<std::vector<double>>& yaw, const TurnChain& chain,
+                      double turn_max, double tolerance) {
   at::Tensor out = feats.clone();
   const int64_t K = feats.size(1), D = feats.size(2);
   for (size_t p = 0; p < targets.size(); ++p) {
     const RoundConstraints& c = cs[p];
     const HeadTargets& t = targets[p];
-    const BodyTurn b = body_turn(c, t, yaw[p], K, turn_max);
+    const BodyTurn b = body_turn(c, t, yaw[p], K, turn_max, tolerance);
     for (int64_t k = 0; k < K; ++k) {
-      if (t.w[k] <= 0 && t.w_pitch[k] <= 0 && b.body[k] == 0) continue;
-      const double rest = wrap(t.yaw[k] - yaw[p][k]) - b.body[k];
+      if (t.w[k] <= 0 && t.add_pitch[k] == 0 && b.body[k] == 0) continue;
+      const double rest = beyond_tolerance(wrap(t.yaw[k] - yaw[p][k]), tolerance) - b.body[k];
       turn_frame(Rows{out[p].data_ptr<float>(), D}, fk, p, k, chain, c.seated, b.body[k], rest,
-                 t.w[k], b.upper[k], t.w_pitch[k] * (t.pitch[k] - elev[p][k]));
+                 t.w[k], b.upper[k], t.add_pitch[k]);
     }
   }
   return out;
@@ -310,18 +315,14 @@ at::Tensor turn_heads(const at::Tensor& feats, const Fk& fk,
 // in, this pass's out. Returns the largest move (radians).
 double settle_targets(HeadTargets& t, const HeadTargets& seen, HeadTargets& moved, int pass) {
   const size_t K = t.yaw.size();
-  moved.yaw.resize(K), moved.pitch.resize(K);
+  moved.yaw.resize(K);
   double largest = 0;
   for (size_t k = 0; k < K; ++k) {
     if (seen.w[k] <= 0) continue;
-    const double ry = wrap(seen.yaw[k] - t.yaw[k]), rp = seen.pitch[k] - t.pitch[k];
-    largest = std::max({largest, std::abs(ry), std::abs(rp)});
-    if (pass == 1) {
-      t.yaw[k] += secant_step(ry, moved.yaw[k]), t.pitch[k] += secant_step(rp, moved.pitch[k]);
-    } else {
-      t.yaw[k] = seen.yaw[k], t.pitch[k] = seen.pitch[k];
-    }
-    moved.yaw[k] = ry, moved.pitch[k] = rp;
+    const double ry = wrap(seen.yaw[k] - t.yaw[k]);
+    largest = std::max(largest, std::abs(ry));
+    t.yaw[k] = pass == 1 ? t.yaw[k] + secant_step(ry, moved.yaw[k]) : seen.yaw[k];
+    moved.yaw[k] = ry;
   }
   return largest;
 }
@@ -343,7 +344,7 @@ at::Tensor Projection::decoded_root_shift(const at::Tensor& feats, int known) co
 }
 
 at::Tensor Projection::apply(const at::Tensor& feats_in, const std::vector<RoundConstraints>& cs,
-                             int known) const {
+                             int known, bool nods) const {
   at::Tensor feats = feats_in.to(torch::kCPU, torch::kFloat32).contiguous().clone();
   const int64_t P = feats.size(0), K = feats.size(1), D = feats.size(2);
   const int64_t people = std::min<int64_t>(P, static_cast<int64_t>(cs.size()));
@@ -352,7 +353,8 @@ at::Tensor Projection::apply(const at::Tensor& feats_in, const std::vector<Round
     if (cs[p].root && cs[p].root_from < K) move_root(rows(p), cs[p], K, skeleton_.size(), forward_);
   }
   bool any_head = false;
-  for (const auto& c : cs) any_head = any_head || !c.head_frames.empty() || !c.gaze_frames.empty();
+  for (const auto& c : cs)
+    any_head = any_head || (nods && !c.nod_pitch.empty()) || !c.gaze_frames.empty();
   if (!any_head || chain_.empty()) return feats.to(feats_in.device());
   // The head: a direction per frame (gaze: toward the partner's head; nods: given), weighted.
   const Fk fk = run_fk(feats, skeleton_);
@@ -363,20 +365,16 @@ at::Tensor Projection::apply(const at::Tensor& feats_in, const std::vector<Round
       head_axis_, turn_max_};
   bool any_gaze = false;
   for (const auto& c : cs) any_gaze = any_gaze || !c.gaze_frames.empty();
-  // Each head's heading and elevation now, smoothed: what the edit turns from.
-  std::vector<std::vector<double>> yaw(people), elev(people);
+  // Each head's heading now, smoothed: what the edit turns from.
+  std::vector<std::vector<double>> yaw(people);
   for (int64_t p = 0; p < people; ++p) {
-    yaw[p].resize(K), elev[p].resize(K);
-    for (int64_t k = 0; k < K; ++k) {
-      Vec3 d = fk.R(p, k, head_) * head_axis_;
-      yaw[p][k] = yaw_of(d), elev[p][k] = elevation_of(d);
-    }
+    yaw[p].resize(K);
+    for (int64_t k = 0; k < K; ++k) yaw[p][k] = yaw_of(fk.R(p, k, head_) * head_axis_);
     yaw[p] = gaussian_smooth(unwrap(yaw[p]), sigma_frames_);
-    elev[p] = gaussian_smooth(elev[p], sigma_frames_);
   }
   std::vector<HeadTargets> targets;
   for (int64_t p = 0; p < people; ++p)
-    targets.push_back(head_targets(cs[p], fk, root_shift, p, P, K, head_));
+    targets.push_back(head_targets(cs[p], fk, root_shift, p, P, K, head_, nods));
   // A gaze aims from where the heads are once turned: a body turned about the hips swings a
   // head that leans ahead of them (a walking person's, by tens of centimetres) and the
   // partner's head moves with the partner's own turn. So the edit is made again from the same
@@ -386,12 +384,12 @@ at::Tensor Projection::apply(const at::Tensor& feats_in, const std::vector<Round
   at::Tensor best;                         // the edit whose targets moved least, and by how much
   double best_change = INFINITY;
   for (int pass = 0; pass < kGazePasses; ++pass) {
-    out = turn_heads(feats, fk, cs, targets, yaw, elev, chain, turn_max_);
+    out = turn_heads(feats, fk, cs, targets, yaw, chain, turn_max_, gaze_tolerance_);
     if (!any_gaze) break;
     const Fk turned = run_fk(out, skeleton_);
     double change = 0;
     for (int64_t p = 0; p < people; ++p) {
-      const HeadTargets seen = head_targets(cs[p], turned, root_shift, p, P, K, head_);
+      const HeadTargets seen = head_targets(cs[p], turned, root_shift, p, P, K, head_, false);
       change = std::max(change, settle_targets(targets[p], seen, moved[p], pass));
     }
     if (change < best_change) best_change = change, best = out;

@@ -11,15 +11,17 @@
 // model's, its low-frequency pose the target's.
 //   root  a horizontal offset added to both root channels (absolute position and displacement)
 //         and a yaw about the vertical composed onto the root's rotation;
-//   head  a turn toward the target split as people make one: up to about
-//         infer.head_turn_max_deg by the upper body, shared along the chain from the root's
-//         child to the head (InferConfig head/neck shares, the spine joints the rest; the neck
-//         the joints so named, a rig without one its head taking the neck's share), and the
+//   head  a gaze sets the heading alone (the partner's head seen on the floor; within
+//         infer.gaze_tolerance_deg the model's own heading kept, a soft dead band), a nod adds
+//         its pitch to the model's (the last step only); the turn is split as people make one: up
+//         to about infer.head_turn_max_deg by the upper body, shared along the chain from the
+//         root's child to the head (InferConfig head/neck shares, the spine joints the rest; the
+//         neck the joints so named, a rig without one its head taking the neck's share), and the
 //         remainder by turning the whole body (the root; a seated person's torso, from the
 //         chain's first joint, so the legs stay) about the vertical; each joint turned
 //         about the world vertical through it, so the head's heading changes by exactly the
-//         sum; then a pitch shared by the head (0.6) and the neck (0.4; all of it by the head
-//         on a rig without a neck) about the head's lateral axis.
+//         sum; then a nod's pitch shared by the head (0.6) and the neck (0.4; all of it by the
+//         head on a rig without a neck) about the head's lateral axis.
 //         A gaze aims from where the output puts both heads: the root as infer.root_decode
 //         decodes it, and each head once turned (a body turned about the hips swings a head that
 //         leans ahead of them by tens of centimetres). The edit is made again from the same
@@ -52,8 +54,10 @@ class Projection {
 
   // feats: [P, K, D] de-normalised features (any device); returns the edited features.
   // known: the window's first frames that are given (the root decodes from the last of them).
-  at::Tensor apply(const at::Tensor& feats, const std::vector<RoundConstraints>& c,
-                   int known = 0) const;
+  // nods: add the nods' pitch (the sampler's last step: an addition made at every guided step
+  // would add up, the network keeping what the last step added).
+  at::Tensor apply(const at::Tensor& feats, const std::vector<RoundConstraints>& c, int known = 0,
+                   bool nods = true) const;
 
   // The chain that shares a head turn (root's child first, the head last) and each joint's
   // share of the yaw and of the pitch (each sums to 1).
@@ -74,6 +78,7 @@ class Projection {
   double root_blend_;
   int join_frames_;
   double turn_max_;
+  double gaze_tolerance_;
   std::vector<int> chain_;
   std::vector<double> yaw_share_, pitch_share_;
 };

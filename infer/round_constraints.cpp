@@ -8,11 +8,6 @@
 namespace sa {
 namespace {
 
-// Nod amplitude on the head's pitch at the nod's middle: a 2 Hz oscillation under a raised-
-// cosine envelope over the nod (as the synthetic corpus nods, 10 degrees; a half-sine envelope
-// starts and ends with a slope, a jerk the data never has).
-constexpr double kNodDegrees = 10.0;
-constexpr double kNodHz = 2.0;
 constexpr double kImitationLeadS = 0.5;  // imitation starts this long before the trigger
 
 int state_of(const std::string& name) { return name == "walk" ? 1 : name == "sit" ? 2 : 0; }
@@ -51,7 +46,7 @@ void add_move(const Signal& s, const RoundGeometry& g, RoundDirection& d) {
 // Gaze at the partner's head, or a nod (about the gaze direction while a gaze holds, else
 // about straight ahead), on frames [f0, f1) of the window eased out over `ease` frames.
 void add_head(const Signal& s, const SignalSet& all, const RoundGeometry& g, int f0, int f1,
-              int ease, RoundDirection& d) {
+              int ease, const InferConfig& ic, RoundDirection& d) {
   const int p = s.person;
   RoundConstraints& c = d.constraints[p];
   const Placement &mine = g.place[p], &theirs = g.place[1 - p];
@@ -82,12 +77,11 @@ void add_head(const Signal& s, const SignalSet& all, const RoundGeometry& g, int
   } else {
     const Eigen::Vector3d lateral = base.cross(Eigen::Vector3d::UnitY()).normalized();
     for (int f = from; f < to; ++f) {
-      const double half = f < f1 ? std::sin(M_PI * (f - f0 + 0.5) / (f1 - f0)) : 0.0;
-      const double angle =
-          kNodDegrees * M_PI / 180 * half * half * std::sin(2 * M_PI * kNodHz * (f - f0) / g.fps);
+      const double angle = nod_pitch(f - f0, f1 - f0, g.fps, ic.nod_deg, ic.nod_hz);
       c.head_frames.push_back(f);
       c.head_targets.push_back(Eigen::AngleAxisd(angle, lateral) * base);
       c.head_weights.push_back(constraint_weight(f, f0, f1, ease));
+      c.nod_pitch.push_back(angle);
     }
   }
   d.signals.push_back({{"type", signal_type_name(s.type)},
@@ -134,12 +128,18 @@ RoundDirection signals_to_constraints(const SignalSet& signals, const RoundGeome
     if (s.type == SignalType::kMove && starts_here) {
       add_move(s, g, d);
     } else if ((s.type == SignalType::kGaze || s.type == SignalType::kNod) && eased_overlap) {
-      add_head(s, signals, g, f0, f1, ease, d);
+      add_head(s, signals, g, f0, f1, ease, ic, d);
     } else if (s.type == SignalType::kImitate && overlaps) {
       add_imitation(s, g, f0, f1, ic.imitation_cutoff, d);
     }
   }
   return d;
+}
+
+double nod_pitch(int f, int frames, double fps, double degrees, double hz) {
+  if (f < 0 || f >= frames || frames <= 0) return 0.0;
+  const double half = std::sin(M_PI * (f + 0.5) / frames);
+  return degrees * M_PI / 180 * half * half * std::sin(2 * M_PI * hz * f / fps);
 }
 
 double constraint_weight(int f, int f0, int f1, int ease) {

@@ -31,6 +31,9 @@ struct RoundConstraints {
   std::vector<int> head_frames;               // gaze and nod: target head directions
   std::vector<Eigen::Vector3d> head_targets;  // unit vectors, canonical frame
   std::vector<double> head_weights;           // per head frame in [0, 1] (easing); empty: 1
+  // Per head frame: the elevation a nod adds to the head the model sampled (radians, + up);
+  // projection adds it (infer/projection.h), gradient guidance aims at head_targets.
+  std::vector<double> nod_pitch;
   // Gaze: on these frames the head turns toward the partner's head as currently predicted;
   // the partner's canonical frame maps into this one by partner_yaw and partner_shift.
   std::vector<int> gaze_frames;
@@ -47,6 +50,11 @@ struct RoundConstraints {
   bool trajectory() const { return root || !head_frames.empty() || !gaze_frames.empty(); }
   bool any() const { return trajectory() || imitate_from >= 0; }
 };
+
+// A nod's added head elevation (radians, + up) at frame f of a nod `frames` long: an
+// oscillation at `hz` under a raised-cosine envelope, `degrees` at the middle (a half-sine
+// envelope starts and ends with a slope, a jerk the data never has); 0 outside [0, frames).
+double nod_pitch(int f, int frames, double fps, double degrees, double hz);
 
 // The weight of frame f of a constraint over frames [f0, f1) eased in over `ease` frames after
 // f0 and out over `ease` frames after f1: smoothstep up, 1 inside, smoothstep down; 0 outside

@@ -59,8 +59,11 @@ at::Tensor guide(at::Tensor x0, const Guidance& guidance, const InferConfig& con
   if (config.guidance == "project") {
     // The edit reaches the next step through x_t; the last step's x0 is edited too, so the
     // output meets the constraints whatever the network did with them.
-    if (guided || (guided_steps > 0 && i + 1 == steps))
-      x0 = guidance.project(x0, in.constraints, known);
+    // A nod adds its pitch at the last step alone: added at every step, the network would keep
+    // each addition and the nods would grow with the steps.
+    const bool last = i + 1 == steps;
+    if (guided || (guided_steps > 0 && last))
+      x0 = guidance.project(x0, in.constraints, known, last);
     if (t > config.imitation_cutoff) x0 = guidance.apply_imitation(x0, in.constraints);
     return x0;
   }

@@ -4,14 +4,15 @@
 # small model -> the FGD extractor -> a two-minute conversation generated with the director
 # (the offline `rules` director, or an LLM when agent.base_url is set in the config) -> the
 # test split generated six ways for the paper's comparison (experiments/paper_table.yaml) and
-# evaluated -> runs/quickstart/report.html.
+# evaluated -> the same recipe on a second corpus whose listeners' rules the director does not
+# know (scripts/pause_corpus.sh) -> runs/quickstart/report.html.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh socialagent   # the tests and benchmarks are not needed here
 BIN="${BUILD_DIR:-build}/app/socialagent"
 CFG=configs/quickstart.yaml
 OUT=runs/quickstart
-step() { echo; echo "quickstart: [$1/9] $2"; }
+step() { echo; echo "quickstart: [$1/10] $2"; }
 start=$(date +%s)
 step 1 "synthetic corpus: 12 conversations of 60 s -> $OUT/corpus"
 "$BIN" dataset synthetic --out "$OUT/corpus" --sessions 12 --seconds 60 --seed 0
@@ -43,7 +44,13 @@ ln -sfn ../paper_table/runs/system=generator__seed=0/generated "$OUT/test/genera
 ln -sfn ../paper_table/runs/system=director__seed=0/generated "$OUT/test/directed"
 "$BIN" evaluate --config "$CFG" --generated "$OUT/test/generator" --generated "$OUT/test/directed" \
   --out "$OUT/eval"   # prints the table (metrics.md's first)
-step 9 "the report"
+step 9 "a second corpus the director was not written for: listeners nod into pauses -> $OUT/pause_corpus"
+# The same recipe on a corpus whose listeners nod 0.3 s into the speaker's pauses, with no cue
+# words (docs/evaluation.md "A corpus the director was not written for"): its interaction table.
+scripts/pause_corpus.sh --out "$OUT/pause_corpus"
+awk '/^## Interaction/ { f = 1; next } /^## / { f = 0 } f && /^\|/' \
+  "$OUT/pause_corpus/test/seed0/eval/metrics.md"
+step 10 "the report"
 "$BIN" report --generated "$OUT/generated" --metrics "$OUT/eval/metrics.json" \
   --curve "$OUT/training_curve.png" --transcript "$OUT/demo/s00_words.json" \
   --paper-table "$OUT/paper_table/paper_table.json" \

@@ -9,7 +9,7 @@ namespace sa {
 bool any_aux_loss(const TrainConfig& t) {
   return t.loss_velocity > 0 || t.loss_acceleration > 0 || t.loss_fk > 0 ||
          t.loss_fk_velocity > 0 || t.loss_fk_acceleration > 0 || t.loss_foot > 0 ||
-         t.loss_root_consistency > 0;
+         t.loss_root_consistency > 0 || t.loss_head > 0 || t.loss_head_velocity > 0;
 }
 
 AuxLosses aux_losses(const at::Tensor& x0_hat, const at::Tensor& x0, const AuxLossContext& ctx,
@@ -32,7 +32,8 @@ AuxLosses aux_losses(const at::Tensor& x0_hat, const at::Tensor& x0, const AuxLo
   if (w.loss_acceleration > 0 && K >= 3)
     add("acceleration", w.loss_acceleration, torch::mse_loss(diff2(x0_hat), diff2(x0)));
   const bool fk_terms = w.loss_fk > 0 || w.loss_fk_velocity > 0 || w.loss_fk_acceleration > 0;
-  const bool need_metres = fk_terms || w.loss_foot > 0 || w.loss_root_consistency > 0;
+  const bool head = (w.loss_head > 0 || w.loss_head_velocity > 0) && ctx.head >= 0;
+  const bool need_metres = fk_terms || head || w.loss_foot > 0 || w.loss_root_consistency > 0;
   if (!need_metres) return out;
   auto mean = ctx.mean.to(x0_hat.device()), std = ctx.std.to(x0_hat.device());
   auto f_hat = x0_hat * std + mean, f = x0 * std + mean;
@@ -42,12 +43,22 @@ AuxLosses aux_losses(const at::Tensor& x0_hat, const at::Tensor& x0, const AuxLo
         torch::mse_loss(diff(pos), disp.narrow(1, 1, K - 1)));
   }
   const bool foot = w.loss_foot > 0 && ctx.foot[0] >= 0;
-  if (fk_terms || foot) {
-    auto p_hat = forward_kinematics(f_hat, ctx.skeleton).positions;  // [B, K, J, 3]
-    at::Tensor p;  // the data's joints, computed once for every term below
+  if (fk_terms || foot || head) {
+    FkResult fk_hat = forward_kinematics(f_hat, ctx.skeleton);
+    auto p_hat = fk_hat.positions;  // [B, K, J, 3]
+    at::Tensor p, r;                // the data's joints, computed once for every term below
     {
       torch::NoGradGuard g;
-      p = forward_kinematics(f, ctx.skeleton).positions;
+      FkResult fk = forward_kinematics(f, ctx.skeleton);
+      p = fk.positions;
+      if (head) r = fk.rotations.select(2, ctx.head);  // [B, K, 3, 3]
+    }
+    if (head) {
+      auto r_hat = fk_hat.rotations.select(2, ctx.head);
+      if (w.loss_head > 0) add("head", w.loss_head, torch::mse_loss(r_hat, r));
+      if (w.loss_head_velocity > 0)
+        add("head_velocity", w.loss_head_velocity,
+            torch::mse_loss(diff(r_hat, ctx.fps), diff(r, ctx.fps)));
     }
     if (w.loss_fk > 0) add("fk", w.loss_fk, torch::mse_loss(p_hat, p));
     auto velocity = [&](const at::Tensor& q) { return diff(q, ctx.fps); };

@@ -17,6 +17,7 @@ struct AuxLossContext {
   Skeleton skeleton;
   at::Tensor mean, std;    // [D] the normalisation
   int foot[2] = {-1, -1};  // joint indices of the feet (data/motion/joint_sets.h); -1: no foot loss
+  int head = -1;           // the head joint (data/motion/joint_sets.h); -1: no head loss
   double fps = 30;
   // Contact: the data's foot moves slower than this (m/s) and lies within contact_height_m of
   // its lowest point in the clip.
@@ -39,7 +40,10 @@ struct AuxLosses {
 //   loss_fk_acceleration  MSE of the joints' accelerations (second differences x fps^2), (m/s^2)^2;
 //   loss_foot             mean squared horizontal foot speed at the data's contact frames, (m/s)^2;
 //   loss_root_consistency MSE between the root position's frame differences and the root
-//                         displacement channel, both predicted, m^2.
+//                         displacement channel, both predicted, m^2;
+//   loss_head             MSE of the head joint's world rotation matrix, about rad^2 (twice the
+//                         squared angle between the two, for small angles);
+//   loss_head_velocity    MSE of its frame differences x fps, about (rad/s)^2.
 AuxLosses aux_losses(const at::Tensor& x0_hat, const at::Tensor& x0, const AuxLossContext& ctx,
                      const TrainConfig& train);
 

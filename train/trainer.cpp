@@ -224,6 +224,8 @@ std::optional<AuxLossContext> aux_context(const Config& cfg, const ClipDataset& 
     JointSets js = joint_sets(aux.skeleton, cfg.data.mirror_pairs);
     aux.foot[0] = js.foot[0], aux.foot[1] = js.foot[1];
   }
+  if (cfg.train.loss_head > 0 || cfg.train.loss_head_velocity > 0)
+    aux.head = head_joint(aux.skeleton);
   return aux;
 }
 

@@ -11,6 +11,7 @@
 #include "core/log.h"
 #include "data/audio/audio_io.h"
 #include "data/audio/mel_features.h"
+#include "data/audio/turn_features.h"
 #include "data/audio/wavlm/wavlm_config.h"
 #include "data/audio/wavlm/wavlm_features.h"
 
@@ -66,22 +67,25 @@ AudioFeatureOptions audio_feature_options(const AudioConfig& audio, double fps) 
   o.wavlm_layer = audio.wavlm_layer;
   o.sample_rate = audio.sample_rate;
   o.fps = fps;
+  o.turn = audio.turn_features;
   return o;
 }
 
 int audio_feature_dim(const AudioFeatureOptions& o) {
-  if (o.kind == "mel") return mel_feature_dim();
-  if (o.kind == "wavlm") return read_wavlm_config(o.wavlm_dir).hidden_size;
+  const int turn = o.turn ? kTurnFeatureDim : 0;
+  if (o.kind == "mel") return mel_feature_dim() + turn;
+  if (o.kind == "wavlm") return read_wavlm_config(o.wavlm_dir).hidden_size + turn;
   throw InputError(fmt::format("audio.features: unknown kind '{}'", o.kind));
 }
 
 std::string audio_feature_settings(const AudioFeatureOptions& o) {
-  if (o.kind != "wavlm") return o.kind;
+  const std::string turn = o.turn ? "+turn" : "";
+  if (o.kind != "wavlm") return o.kind + turn;
   std::string weights = o.wavlm_dir + "/model.safetensors";
   std::error_code ec;
   auto size = std::filesystem::file_size(weights, ec);
-  return fmt::format("wavlm:layer={}:weights={}:{}", o.wavlm_layer,
-                     std::filesystem::weakly_canonical(weights, ec).string(), ec ? 0 : size);
+  return fmt::format("wavlm:layer={}:weights={}:{}{}", o.wavlm_layer,
+                     std::filesystem::weakly_canonical(weights, ec).string(), ec ? 0 : size, turn);
 }
 
 FeatureMatrix audio_features(const std::string& path, int channel, const AudioFeatureOptions& o) {
@@ -96,7 +100,23 @@ FeatureMatrix audio_features(const std::string& path, int channel, const AudioFe
   return out;
 }
 
-FeatureMatrix audio_features(const Audio& audio, const AudioFeatureOptions& o) {
+namespace {
+
+FeatureMatrix with_turn_features(FeatureMatrix f, const Audio& audio,
+                                 const AudioFeatureOptions& o) {
+  if (!o.turn) return f;
+  const FeatureMatrix turn = turn_features(audio, o.fps);
+  FeatureMatrix out = FeatureMatrix::Zero(f.rows(), f.cols() + kTurnFeatureDim);
+  out.leftCols(f.cols()) = f;
+  const Eigen::Index n = std::min(f.rows(), turn.rows());
+  out.block(0, f.cols(), n, kTurnFeatureDim) = turn.topRows(n);
+  // A frame past the turn features' last (rounding): the last one's values.
+  for (Eigen::Index r = n; r < f.rows() && n > 0; ++r)
+    out.block(r, f.cols(), 1, kTurnFeatureDim) = turn.row(n - 1);
+  return out;
+}
+
+FeatureMatrix base_features(const Audio& audio, const AudioFeatureOptions& o) {
   if (o.kind == "wavlm") {
     WavLMFeatureOptions w;
     w.layer = o.wavlm_layer;
@@ -110,6 +130,12 @@ FeatureMatrix audio_features(const Audio& audio, const AudioFeatureOptions& o) {
   }
   audio_feature_dim(o);  // throws for an unknown kind
   return {};
+}
+
+}  // namespace
+
+FeatureMatrix audio_features(const Audio& audio, const AudioFeatureOptions& o) {
+  return with_turn_features(base_features(audio, o), audio, o);
 }
 
 }  // namespace sa

@@ -17,6 +17,7 @@ struct AudioFeatureOptions {
   int sample_rate = 16000;
   double fps = 30.0;
   std::string cache_dir;  // "" = no cache
+  bool turn = false;      // the turn-taking columns after the features (data/audio/turn_features.h)
 };
 
 // The options of a config's audio section at `fps` (cache_dir left to the caller).

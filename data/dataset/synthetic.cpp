@@ -177,8 +177,11 @@ Layout layout_of(int session, double distance) {
 // speaker's strokes with the other hand 1-3 s later (mirror); the speaker glances away at some
 // line starts (turn).
 nlohmann::json plan_session(int session, const std::vector<TimedWord>& words,
-                            const std::vector<LineSpan>& lines, const Layout& layout,
-                            double seconds, std::mt19937_64& rng, PersonPlan plan[2]) {
+                            const std::vector<LineSpan>& lines,
+                            const std::vector<LineSpan>& phrases, const Layout& layout,
+                            const SyntheticOptions& o, std::mt19937_64& rng, PersonPlan plan[2]) {
+  const double seconds = o.seconds;
+  const bool by_pause = o.listener_cue == "pause";
   std::uniform_real_distribution<double> u(0, 1);
   nlohmann::json ev = nlohmann::json::array();
   const char* who[2] = {"a", "b"};
@@ -188,9 +191,9 @@ nlohmann::json plan_session(int session, const std::vector<TimedWord>& words,
   };
   auto nod = [&](int p, double at, const char* cue) {
     for (double n : plan[p].nods)
-      if (std::abs(n - at) < 1.0) return;  // one nod per second at most
+      if (std::abs(n - at) < o.nod_seconds) return;  // one nod at a time
     plan[p].nods.push_back(at);
-    event("nod", p, at, at + 1.0)["cue"] = cue;
+    event("nod", p, at, at + o.nod_seconds)["cue"] = cue;
   };
   int stroke_count[2] = {0, 0};
   double last_stroke[2] = {-9, -9};
@@ -206,15 +209,18 @@ nlohmann::json plan_session(int session, const std::vector<TimedWord>& words,
     } else {
       plan[p].beats.push_back(w.start);
     }
-    if (affirming(w.word)) nod(1 - p, w.start + 0.2, "affirming");
+    if (!by_pause && affirming(w.word)) nod(1 - p, w.start + 0.2, "affirming");
   }
+  for (const LineSpan& ph : phrases)
+    if (by_pause && u(rng) < o.nod_probability)
+      nod(1 - ph.speaker, ph.end + o.nod_delay_s, "pause");
   for (size_t i = 0; i < lines.size(); ++i) {
     const LineSpan& l = lines[i];
     const int listener = 1 - l.speaker;
-    const double from = l.start + 0.3 + 0.4 * u(rng);
+    const double from = l.start + o.gaze_latency_s + o.gaze_jitter_s * u(rng);
     plan[listener].attending.push_back({from, l.end + 0.3});
     event("gaze", listener, from, l.end + 0.3);
-    if (u(rng) < 0.5) nod(listener, l.end + 0.1, "phrase_end");
+    if (!by_pause && u(rng) < 0.5) nod(listener, l.end + 0.1, "phrase_end");
     if (i > 0 && lines[i - 1].speaker != l.speaker && u(rng) < 0.35) {  // a glance away
       const double yaw = u(rng) < 0.5 ? 20.0 : -20.0;
       plan[l.speaker].glances.push_back({l.start, yaw});
@@ -241,6 +247,7 @@ nlohmann::json plan_session(int session, const std::vector<TimedWord>& words,
   }
   const bool sit = session % 4 == 3, pace = session % 4 == 1;
   for (int p = 0; p < 2; ++p) {
+    plan[p].nod_deg = o.nod_deg, plan[p].nod_hz = o.nod_hz, plan[p].nod_seconds = o.nod_seconds;
     plan[p].sit = sit;
     plan[p].partner_bearing_deg = layout.bearing_deg[p];
     if (pace) plan[p].pace_phase = 3 * u(rng);
@@ -257,6 +264,15 @@ nlohmann::json plan_session(int session, const std::vector<TimedWord>& words,
                       {"partner_bearing_deg", layout.bearing_deg[p]}};
   return {{"formation", layout.formation},
           {"mirroring", layout.mirroring},
+          {"listener",
+           {{"cue", o.listener_cue},
+            {"nod_delay_s", o.nod_delay_s},
+            {"nod_probability", o.nod_probability},
+            {"nod_deg", o.nod_deg},
+            {"nod_hz", o.nod_hz},
+            {"nod_seconds", o.nod_seconds},
+            {"gaze_latency_s", o.gaze_latency_s},
+            {"gaze_jitter_s", o.gaze_jitter_s}}},
           {"people", people},
           {"events", ev}};
 }
@@ -327,24 +343,35 @@ std::string write_synthetic_corpus(const std::string& dir, const SyntheticOption
     std::vector<float> track[2] = {std::vector<float>(total, 0.0f),
                                    std::vector<float>(total, 0.0f)};
     std::vector<TimedWord> words;
-    std::vector<LineSpan> lines;
+    std::vector<LineSpan> lines, phrases;
+    const bool by_pause = o.listener_cue == "pause";
     double t = 0.6;
     for (size_t li = 0; t < o.seconds - 1.0; ++li) {
       const Line& line = script[li % script.size()];
       const int p = line.speaker;
       std::vector<std::string> ws = split_words(line.text);
       const double line_start = t;
-      for (const std::string& w : ws) {
+      // A pause corpus's long line pauses once, after its middle word: two phrases.
+      const size_t split = by_pause && ws.size() >= 6 ? ws.size() / 2 : ws.size();
+      double phrase_start = t;
+      for (size_t wi = 0; wi < ws.size(); ++wi) {
+        const std::string& w = ws[wi];
         const std::vector<float>& audio = voices[p].say(w);
         const size_t at = static_cast<size_t>(t * kRate);
         if (at + audio.size() >= total) break;
         std::copy(audio.begin(), audio.end(), track[p].begin() + at);
         words.push_back({p, w, t, t + double(audio.size()) / kRate, false});
         t += double(audio.size()) / kRate + 0.05;
+        if (wi + 1 == split && split < ws.size()) {
+          phrases.push_back({p, phrase_start, t - 0.05});
+          t += 0.35 + 0.2 * u(rng);  // the pause
+          phrase_start = t;
+        }
       }
       if (t > line_start) lines.push_back({p, line_start, t - 0.05});
+      if (t > phrase_start) phrases.push_back({p, phrase_start, t - 0.05});
       // The listener's backchannel in the middle of a long line.
-      if (ws.size() >= 7 && u(rng) < 0.6) {
+      if (!by_pause && ws.size() >= 7 && u(rng) < 0.6) {
         const char* bc = kBackchannels[static_cast<int>(u(rng) * 4) % 4];
         const std::vector<float>& audio = voices[1 - p].say(bc);
         double bt = 0.5 * (line_start + t);
@@ -360,7 +387,7 @@ std::string write_synthetic_corpus(const std::string& dir, const SyntheticOption
               [](const auto& a, const auto& b) { return a.start < b.start; });
     const Layout layout = layout_of(si, o.distance);
     PersonPlan plan[2];
-    nlohmann::json events = plan_session(si, words, lines, layout, o.seconds, rng, plan);
+    nlohmann::json events = plan_session(si, words, lines, phrases, layout, o, rng, plan);
     const std::string id = fmt::format("s{:02}", si);
     SessionEntry entry;
     entry.id = id;

@@ -10,7 +10,8 @@
 // speaking. The two people respond to each other, and every response is written as an event
 // with its times (sNN_events.json, the manifest's `events`): the listener turns the chest, neck
 // and head toward the speaker 0.3-0.7 s after each line starts (gaze), nods at their own
-// backchannels ("mhm", "yeah"), at the speaker's affirming words and at some line ends (nod),
+// backchannels ("mhm", "yeah"), at the speaker's affirming words and at some line ends (nod;
+// SyntheticOptions::listener_cue pause: at the speaker's phrase ends instead, no backchannels),
 // and in some sessions repeats the speaker's gestures with the other hand 1-3 s later
 // (mirror); the new speaker glances away at some turn changes (turn). Formations: face to face,
 // L-shaped and side by side (the partner 0, 45 or 90 degrees off each body's forward; a speaker
@@ -34,6 +35,20 @@ struct SyntheticOptions {
   double distance = 1.2;  // metres between the two people at the start
   std::string voice_a = "en-us", voice_b = "en-gb";
   int words_per_minute = 165;
+  // The listener's rules (issue 46: a corpus whose rules the director was not written for).
+  //   word:  nods at the speaker's affirming words (+0.2 s), at their own backchannel words and
+  //          at half the line ends (+0.1 s); backchannels spoken in long lines.
+  //   pause: nods nod_delay_s after each of the speaker's phrase ends (a line ends in a pause,
+  //          and a long line pauses once in its middle), with probability nod_probability; no
+  //          backchannel words, no word cue.
+  std::string listener_cue = "word";
+  double nod_delay_s = 0.25;     // pause: after the phrase's last word
+  double nod_probability = 1.0;  // pause: the share of phrase ends nodded at
+  double nod_deg = 10.0;         // the nod's pitch at its middle
+  double nod_hz = 2.0;           // its oscillation
+  double nod_seconds = 1.0;      // its length
+  double gaze_latency_s = 0.3;   // the listener turns to the speaker this long after a line
+  double gaze_jitter_s = 0.4;    // starts, plus up to this much (uniform)
 };
 
 // The built-in skeleton (metres, faces +Z, left is +X, arms down at rest).

@@ -79,7 +79,8 @@ Motion person_motion(const Skeleton& s, const PersonPlan& plan, double seconds,
     r[spine1] = rxyz(0.5 * breathe, 1.5 * std::sin(2 * M_PI * 0.09 * t + ph3) + 0.25 * look, 0);
     double head_pitch = 0, head_yaw = 3 * std::sin(2 * M_PI * 0.07 * t + ph1);
     for (double n : plan.nods)
-      head_pitch += 10 * std::sin(2 * M_PI * 2.0 * std::max(0.0, t - n)) * bump(t, n, 1.0);
+      head_pitch += plan.nod_deg * std::sin(2 * M_PI * plan.nod_hz * std::max(0.0, t - n)) *
+                    bump(t, n, plan.nod_seconds);
     for (double b : plan.beats) head_pitch += 4 * bump(t, b, 0.3);
     for (auto [g, yaw] : plan.glances) head_yaw += yaw * bump(t, g, 1.2);
     r[neck] = rxyz(0.4 * head_pitch, 0.4 * head_yaw + 0.3 * look, 0);

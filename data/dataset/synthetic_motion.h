@@ -22,7 +22,8 @@ struct Stroke {
 
 struct PersonPlan {
   std::vector<Stroke> strokes;                       // gesture strokes (0.9 s each)
-  std::vector<double> nods;                          // nod starts (1 s each)
+  std::vector<double> nods;                          // nod starts (nod_seconds each)
+  double nod_deg = 10, nod_hz = 2, nod_seconds = 1;  // a nod's pitch, oscillation and length
   std::vector<double> beats;                         // head beats
   std::vector<std::pair<double, double>> glances;    // (start, yaw degrees)
   std::vector<std::pair<double, double>> attending;  // [start, end): turned to the partner

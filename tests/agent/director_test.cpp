@@ -71,22 +71,43 @@ TEST(Director, RulesRunGivesSignalsInferReadsBack) {
   EXPECT_EQ(j["scene"]["context"]["closeness"], "friendly");
   // Round 0: A speaks most; B looks at A from A's first word to the end of A's line (2.95 s)
   // and 0.3 s more, longer than a long gaze (2.15 s); A looks at B through B's short reply
-  // (3.4-4.75 s: the long gaze's 2.15 s); B nods at "really" and mirrors the emphatic "really"
-  // (close partners).
-  bool gaze = false, back = false, nod = false, imitate = false;
+  // (3.4-4.75 s: the long gaze's 2.15 s); B nods 0.2 s into the pause after A's line (2.95 s),
+  // A into the one after B's reply (4.75 s); B mirrors the emphatic "really" (close partners).
+  bool gaze = false, back = false, nod = false, imitate = false, nod_a = false;
   for (const Signal& s : set.signals) {
     if (s.start_s >= 5.0) continue;
     gaze |= s.type == SignalType::kGaze && s.person == 1 && std::abs(s.start_s - 0.2) < 1e-9 &&
             std::abs(s.duration_s - 3.05) < 1e-9;
     back |= s.type == SignalType::kGaze && s.person == 0 && std::abs(s.start_s - 3.4) < 1e-9 &&
             s.duration_s == 2.15;
-    nod |= s.type == SignalType::kNod && s.person == 1 && std::abs(s.start_s - 1.25) < 1e-9;
+    nod |= s.type == SignalType::kNod && s.person == 1 && std::abs(s.start_s - 3.15) < 1e-9;
+    nod_a |= s.type == SignalType::kNod && s.person == 0 && std::abs(s.start_s - 4.95) < 1e-9;
     imitate |= s.type == SignalType::kImitate && s.person == 1;
   }
   EXPECT_TRUE(gaze);
   EXPECT_TRUE(back);
   EXPECT_TRUE(nod);
+  EXPECT_TRUE(nod_a);
   EXPECT_TRUE(imitate);
+  // Every nod: one per phrase end of 0.6 s or more (A's two lines, B's reply; B's 0.3-s
+  // "Exactly" is too short), 0.2 s after it.
+  std::vector<double> nods;
+  for (const Signal& s : set.signals)
+    if (s.type == SignalType::kNod) nods.push_back(s.start_s);
+  std::sort(nods.begin(), nods.end());
+  ASSERT_EQ(nods.size(), 3u);
+  EXPECT_NEAR(nods[2], 8.85, 1e-9);
+  // The word lists instead (agent.nod_cue words): B nods at A's "really", one nod a round.
+  Config words = c;
+  words.agent.nod_cue = "words";
+  RulesDirector by_words(words);
+  nlohmann::json jw = direct_conversation(by_words, t, t.duration(), RoundPlan{5.0, 2.5});
+  bool at_really = false;
+  for (const auto& round : jw["rounds"])
+    for (const auto& s : round["signals"])
+      at_really |= s["type"] == "nod" && s["person"] == "b" &&
+                   std::abs(s["start_s"].get<double>() - 1.25) < 1e-9;
+  EXPECT_TRUE(at_really);
   // Deterministic: a second run writes the same file.
   RulesDirector again(c);
   EXPECT_EQ(direct_conversation(again, t, t.duration(), RoundPlan{5.0, 2.5}).dump(), j.dump());

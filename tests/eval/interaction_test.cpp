@@ -53,6 +53,31 @@ TEST(Interaction, TalkingFramesJoinCloseWords) {
   for (int f = 0; f < 30; ++f) EXPECT_EQ(b[f], f >= 10 && f < 15 ? 1 : 0) << f;
 }
 
+TEST(Interaction, NodRecallAndItsChanceByShiftedNods) {
+  // Events at 1, 3 and 7 s of a clip [0, 10); nods at 1.3 and 7.5 s: two of three within 0.6 s.
+  const std::vector<double> events = {1.0, 3.0, 7.0}, nods = {1.3, 7.5};
+  Recall r = nod_event_recall(nods, events, 0, 10, 0.6);
+  EXPECT_EQ(r.events, 3);
+  EXPECT_EQ(r.matched, 2);
+  // Shifted by 2 s round the clip: 3.3 (0.3 from 3.0) and 9.5: one.
+  r = nod_event_recall(nods, events, 0, 10, 0.6, 2.0);
+  EXPECT_EQ(r.matched, 1);
+  // Shifted by 3 s: 4.3 and 0.5 (wrapped; 0.5 from 1.0): one. Outside the clip: not counted.
+  EXPECT_EQ(nod_event_recall(nods, events, 0, 10, 0.6, 3.0).matched, 1);
+  EXPECT_EQ(nod_event_recall(nods, {12.0}, 0, 10, 0.6).events, 0);
+}
+
+TEST(Interaction, PhraseEndsAreTheEndsOfLongEnoughTalk) {
+  std::vector<uint8_t> talking(90, 0);
+  for (int f = 10; f < 40; ++f) talking[f] = 1;  // 1 s of talk ending at 40 / 30 s
+  for (int f = 50; f < 55; ++f) talking[f] = 1;  // a 0.17-s "mhm": too short
+  for (int f = 70; f < 90; ++f) talking[f] = 1;  // talk to the end: ends there
+  const auto ends = phrase_ends(talking, 30, 0.6);
+  ASSERT_EQ(ends.size(), 2u);
+  EXPECT_NEAR(ends[0], 40 / 30.0, 1e-12);
+  EXPECT_NEAR(ends[1], 3.0, 1e-12);
+}
+
 TEST(Interaction, CorrelationKnownAnswers) {
   Eigen::VectorXd a(5), b(5);
   a << 1, 2, 3, 4, 5;
@@ -125,6 +150,9 @@ TEST(Interaction, TheCorpusListenersAreFoundAndUnrelatedPairsAreNot) {
   EXPECT_GT(gaze, 0.7);
   EXPECT_LT(mean_of(own, &InteractionClip::gaze_angle), 25);
   EXPECT_NEAR(mean_of(own, &InteractionClip::nod_recall), 1.0, 0.05);  // every nod event found
+  // ... far above what the same nods at other times of the clip would find.
+  EXPECT_LT(mean_of(own, &InteractionClip::nod_recall_chance), 0.6);
+  EXPECT_GT(mean_of(own, &InteractionClip::listening_nod_rate), 0.0);
   EXPECT_GT(mean_of(own, &InteractionClip::nods_listening), 0.95);
   // A of s02 with B of s01 where s02's B stood: A still turns, but not when this B talks.
   Motion b = c.motion[1][1];

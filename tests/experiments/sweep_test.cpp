@@ -91,7 +91,11 @@ TEST(Sweep, ResumesAfterAKillAndReproducesItsReport) {
       "jerk_ratio_to_real,jerk_ratio_worst_session,worst_session,"
       "gaze_at_partner,gaze_at_partner_lo,gaze_at_partner_hi,nod_rate_per_min,nod_rate_per_min_"
       "lo,nod_rate_per_min_hi,nods_while_listening,nods_while_listening_lo,nods_while_listening_"
-      "hi,nod_recall,nod_recall_lo,nod_recall_hi,imitation,imitation_lo,imitation_hi");
+      "hi,listening_nod_rate_per_min,listening_nod_rate_per_min_lo,listening_nod_rate_per_min_hi,"
+      "nod_recall,nod_recall_lo,nod_recall_hi,nod_recall_chance,nod_recall_chance_lo,"
+      "nod_recall_chance_hi,phrase_end_recall,phrase_end_recall_lo,phrase_end_recall_hi,"
+      "phrase_end_recall_chance,phrase_end_recall_chance_lo,phrase_end_recall_chance_hi,"
+      "imitation,imitation_lo,imitation_hi");
   EXPECT_NE(csv.find("\ninfer.tau=0.8__seed=0,0.8,0,"), std::string::npos) << csv;
   std::string md = test::read_text(dir / "sweep/report.md");
   EXPECT_NE(md.find("| infer.tau = 0.5 |"), std::string::npos) << md;

@@ -78,6 +78,7 @@ TEST(Projection, TurnSharesFollowTheChainsNeckByName) {
 TEST(Projection, GazeTurnReachesTheTargetSharedAlongTheChain) {
   Fixture fx;
   InferConfig ic;
+  ic.gaze_tolerance_deg = 0;  // the target itself
   const int head = fx.skeleton.find("Head");
   Projection proj(fx.skeleton, head, fx.forward, ic, 30.0);
   // The chain from the root's child to the head, its yaw shares summing to 1.
@@ -114,13 +115,15 @@ TEST(Projection, GazeTurnReachesTheTargetSharedAlongTheChain) {
   double worst = 0, elevation = 0;
   for (int f = 30; f < 90; ++f) {
     auto d = torch::matmul(after.rotations[0][f][head], fwd);
+    auto d0 = torch::matmul(before.rotations[0][f][head], fwd);
     worst = std::max(worst, std::abs(std::remainder(yaw_of(d) - want, 2 * M_PI)));
-    elevation = std::max(elevation, std::abs(std::asin(d[1].item<double>())));
+    elevation = std::max(
+        elevation, std::abs(std::asin(d[1].item<double>()) - std::asin(d0[1].item<double>())));
   }
-  // The smooth part of the head's direction is the target; what is left is the clip's own
-  // frame-to-frame motion (a few degrees at most on this capture).
+  // The smooth part of the head's heading is the target; what is left is the clip's own
+  // frame-to-frame motion (a few degrees at most on this capture). The elevation is the clip's.
   EXPECT_LT(worst * 180 / M_PI, 4.0);
-  EXPECT_LT(elevation * 180 / M_PI, 4.0);
+  EXPECT_LT(elevation * 180 / M_PI, 0.05);
   // The turn is split as people make one: up to about head_turn_max_deg by the upper body
   // (max tanh(turn / max)), shared along the chain, the rest by the whole body (the root).
   const int spine = proj.chain().front();
@@ -182,11 +185,12 @@ TEST(Projection, NeutralHeadAxisIsTheRestForwardSeenFromTheMeanHead) {
   EXPECT_NEAR(mean_elevation(f), -8.0, 0.3);
   EXPECT_NEAR(mean_elevation(axis), 0.0, 0.3);
 
-  // A gaze at a level target levels the axis, not the rest forward: the head's rest forward
-  // ends as far above level as the axis is tilted below it (on the fixture clip's own motion).
+  // A gaze steers the axis's heading and leaves its elevation as the clip had it (a gaze sets
+  // where the head points on the floor; the pitch, its nods, stay the model's).
   Fixture fx;
   const int h = fx.skeleton.find("Head");
   InferConfig ic;
+  ic.gaze_tolerance_deg = 0;
   const Eigen::Vector3d tilted =
       Eigen::AngleAxisd(-10 * M_PI / 180, fx.forward.cross(Eigen::Vector3d::UnitY()).normalized()) *
       fx.forward;  // 10 degrees below the forward
@@ -200,12 +204,88 @@ TEST(Projection, NeutralHeadAxisIsTheRestForwardSeenFromTheMeanHead) {
   cs[0].partner_shift = a60 - b60 + Eigen::Vector3d(0, 0, 100);  // B's head 100 m ahead, level
   gaze_on(cs[0], 30, 90);
   FkResult after = forward_kinematics(proj.apply(x, cs), fx.skeleton);
-  auto elevation_at = [&](const Eigen::Vector3d& a, int f) {
-    auto d = torch::matmul(after.rotations[0][f][h], forward_t(a));
-    return std::asin(d[1].item<double>()) * 180 / M_PI;
+  auto axis_at = [&](const FkResult& fk, const Eigen::Vector3d& a, int f) {
+    return torch::matmul(fk.rotations[0][f][h], forward_t(a));
   };
-  EXPECT_LT(std::abs(elevation_at(tilted, 60)), 4.0);
-  EXPECT_NEAR(elevation_at(fx.forward, 60), 10.0, 4.0);
+  auto elevation = [](const at::Tensor& d) { return std::asin(d[1].item<double>()) * 180 / M_PI; };
+  for (int f = 30; f < 90; f += 10) {
+    EXPECT_NEAR(elevation(axis_at(after, tilted, f)), elevation(axis_at(before, tilted, f)), 0.05)
+        << f;
+    // B straight ahead along +Z: a heading of -90 degrees (0 = +X, as yaw_of).
+    EXPECT_LT(std::abs(yaw_of(axis_at(after, tilted, f)) + M_PI / 2) * 180 / M_PI, 4.0) << f;
+  }
+}
+
+// The heading on frames 55-65 after a gaze at a target `off_deg` to the right of the head's
+// heading at frame 60 (B's head 100 m away): the mean miss in degrees.
+double mean_miss_after_gaze(double off_deg, const InferConfig& ic) {
+  Fixture fx;
+  const int head = fx.skeleton.find("Head");
+  Projection proj(fx.skeleton, head, fx.forward, ic, 30.0);
+  auto x = fx.feats();
+  auto fwd = forward_t(fx.forward);
+  FkResult before = forward_kinematics(x, fx.skeleton);
+  const double want =
+      yaw_of(torch::matmul(before.rotations[0][60][head], fwd)) - off_deg * M_PI / 180;
+  std::vector<RoundConstraints> cs(2);
+  cs[0].partner_shift = test::joint_position(before, 0, 60, head) -
+                        test::joint_position(before, 1, 60, head) +
+                        100 * Eigen::Vector3d(std::cos(want), 0, -std::sin(want));
+  gaze_on(cs[0], 30, 90);
+  FkResult after = forward_kinematics(proj.apply(x, cs), fx.skeleton);
+  double sum = 0;
+  for (int f = 55; f <= 65; ++f)
+    sum += std::abs(
+        std::remainder(yaw_of(torch::matmul(after.rotations[0][f][head], fwd)) - want, 2 * M_PI));
+  return sum / 11 * 180 / M_PI;
+}
+
+TEST(Projection, GazeWithinItsToleranceKeepsTheModelsHeading) {
+  // infer.gaze_tolerance_deg 10: a partner 5 degrees off is left where the model looks (the
+  // soft dead band moves the heading by 5 - 10 tanh(0.5) = 0.4 degrees), one 40 degrees off
+  // is brought to the band's edge, 10 degrees off; without a tolerance both are met.
+  InferConfig ic;
+  ASSERT_EQ(ic.gaze_tolerance_deg, 10.0);
+  EXPECT_NEAR(mean_miss_after_gaze(5, ic), 5.0, 1.5);
+  EXPECT_NEAR(mean_miss_after_gaze(40, ic), 10.0, 2.5);
+  ic.gaze_tolerance_deg = 0;
+  EXPECT_LT(mean_miss_after_gaze(5, ic), 1.5);
+  EXPECT_LT(mean_miss_after_gaze(40, ic), 2.5);
+}
+
+TEST(Projection, ANodAddsToTheHeadsOwnPitchAtTheLastStepOnly) {
+  // A nod on frames 30-59 during a gaze: the head's elevation is the clip's plus the nod's
+  // curve, frame by frame; without the nods (a guided step before the last) the pitch is the
+  // clip's alone.
+  Fixture fx;
+  InferConfig ic;
+  const int head = fx.skeleton.find("Head");
+  Projection proj(fx.skeleton, head, fx.forward, ic, 30.0);
+  auto x = fx.feats();
+  auto fwd = forward_t(fx.forward);
+  FkResult before = forward_kinematics(x, fx.skeleton);
+  std::vector<RoundConstraints> cs(2);
+  cs[0].partner_shift = Eigen::Vector3d(0, 0, 100);
+  gaze_on(cs[0], 20, 90);
+  for (int f = 30; f < 60; ++f) {
+    cs[0].head_frames.push_back(f);
+    cs[0].head_targets.emplace_back(1, 0, 0);
+    cs[0].nod_pitch.push_back(nod_pitch(f - 30, 30, 30.0, ic.nod_deg, ic.nod_hz));
+  }
+  auto elevation = [&](const FkResult& fk, int f) {
+    auto d = torch::matmul(fk.rotations[0][f][head], fwd);
+    return std::asin(d[1].item<double>());
+  };
+  FkResult nodded = forward_kinematics(proj.apply(x, cs, 0, true), fx.skeleton);
+  FkResult plain = forward_kinematics(proj.apply(x, cs, 0, false), fx.skeleton);
+  double largest = 0;
+  for (int f = 20; f < 90; ++f) {
+    const double add = f >= 30 && f < 60 ? cs[0].nod_pitch[f - 30] : 0.0;
+    largest = std::max(largest, std::abs(add));
+    EXPECT_NEAR(elevation(nodded, f), elevation(before, f) + add, 1e-3) << f;
+    EXPECT_NEAR(elevation(plain, f), elevation(before, f), 1e-3) << f;
+  }
+  EXPECT_GT(largest * 180 / M_PI, 0.8 * ic.nod_deg);
 }
 
 // A partner close behind: the body's turn swings the head about the hips, so a target taken
@@ -213,6 +293,7 @@ TEST(Projection, NeutralHeadAxisIsTheRestForwardSeenFromTheMeanHead) {
 TEST(Projection, GazeAimsFromTheTurnedHead) {
   Fixture fx;
   InferConfig ic;
+  ic.gaze_tolerance_deg = 0;  // the target itself
   const int head = fx.skeleton.find("Head");
   Projection proj(fx.skeleton, head, fx.forward, ic, 30.0);
   auto x = fx.feats();
@@ -249,6 +330,7 @@ TEST(Projection, GazeAimsFromTheTurnedHead) {
 TEST(Projection, GazeAimsFromTheDecodedRoot) {
   Fixture fx;
   InferConfig ic;
+  ic.gaze_tolerance_deg = 0;  // the target itself
   ic.root_decode = "velocity";
   const int head = fx.skeleton.find("Head"), J = fx.skeleton.size();
   Projection proj(fx.skeleton, head, fx.forward, ic, 30.0);

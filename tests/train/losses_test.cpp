@@ -117,6 +117,52 @@ TEST(AuxLosses, FootLossCountsOnlyContactFrames) {
   EXPECT_NEAR(aux_losses(slide, still, none, w).values.at("foot"), 0, 1e-10);
 }
 
+TEST(AuxLosses, HeadLossIsTheHeadsRotationError) {
+  // The whole motion turned 30 degrees about the vertical: every world rotation is R_y(30) W,
+  // so ||R_y W - W||^2 = ||R_y - I||^2 = 4 (1 - cos 30) over the 9 entries of every frame.
+  Motion m = test::make_motion("ZXY", 40, 30);
+  scale_motion(m, 0.01);
+  Motion turned = m;
+  transform_motion(turned, 30 * M_PI / 180, Eigen::Vector3d::Zero());
+  auto features = [](const Motion& q) {
+    FeatureMatrix f = motion_to_features(q);
+    return torch::from_blob(f.data(), {1, f.rows(), f.cols()}, torch::kFloat32).clone();
+  };
+  const at::Tensor x0 = features(m), x_turned = features(turned);
+  AuxLossContext ctx;
+  ctx.skeleton = m.skeleton;
+  ctx.mean = torch::zeros({x0.size(2)});
+  ctx.std = torch::ones({x0.size(2)});
+  ctx.head = head_joint(m.skeleton);
+  TrainConfig w;
+  w.loss_head = 2;
+  w.loss_head_velocity = 1;
+  ASSERT_TRUE(any_aux_loss(w));
+  AuxLosses same = aux_losses(x0, x0, ctx, w);
+  EXPECT_NEAR(same.values.at("head"), 0, 1e-12);
+  EXPECT_NEAR(same.values.at("head_velocity"), 0, 1e-12);
+  AuxLosses off = aux_losses(x_turned, x0, ctx, w);
+  EXPECT_NEAR(off.values.at("head"), 4 * (1 - std::cos(30 * M_PI / 180)) / 9, 1e-5);
+  // Held still at the first frame: the velocity term is the data's own head rate, squared.
+  const int64_t K = x0.size(1);
+  at::Tensor still = x0.narrow(1, 0, 1).expand({1, K, x0.size(2)}).contiguous();
+  const std::vector<Eigen::Quaterniond> rot = world_rotations(m);
+  const int J = m.joints();
+  double want = 0;
+  for (int64_t k = 0; k + 1 < K; ++k) {
+    const Eigen::Matrix3d d = (rot[(k + 1) * J + ctx.head].toRotationMatrix() -
+                               rot[k * J + ctx.head].toRotationMatrix()) *
+                              m.fps;
+    want += d.squaredNorm() / 9 / (K - 1);
+  }
+  AuxLosses held = aux_losses(still, x0, ctx, w);
+  EXPECT_NEAR(held.values.at("head_velocity"), want, 1e-3 * want);
+  EXPECT_GT(want, 0.01);
+  // No head joint known: no head terms.
+  ctx.head = -1;
+  EXPECT_EQ(aux_losses(x_turned, x0, ctx, w).values.count("head"), 0u);
+}
+
 TEST(LearningRate, WarmUpThenCosine) {
   TrainConfig t;
   t.lr = 1e-3;

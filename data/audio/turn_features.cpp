@@ -1,0 +1,64 @@
+#include "data/audio/turn_features.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace sa {
+
+std::vector<float> voice_activity(const Audio& audio, double fps) {
+  const int frames = static_cast<int>(std::lround(audio.duration() * fps));
+  std::vector<float> out(std::max(0, frames), 0.0f);
+  if (frames <= 0 || audio.sample_rate <= 0) return out;
+  // Each frame's level (dBFS): the RMS over the frame's own samples.
+  std::vector<double> db(frames);
+  const double per_frame = audio.sample_rate / fps;
+  for (int f = 0; f < frames; ++f) {
+    const size_t a = static_cast<size_t>(f * per_frame);
+    const size_t b = std::min(audio.samples.size(), static_cast<size_t>((f + 1) * per_frame));
+    double sum = 0;
+    for (size_t i = a; i < b; ++i) sum += double(audio.samples[i]) * audio.samples[i];
+    db[f] = 10 * std::log10(sum / std::max<size_t>(1, b - a) + 1e-12);
+  }
+  // The loud level: the 98th percentile of the frames' levels.
+  std::vector<double> sorted = db;
+  const size_t q = static_cast<size_t>(0.98 * (sorted.size() - 1));
+  std::nth_element(sorted.begin(), sorted.begin() + q, sorted.end());
+  const double threshold = std::max(sorted[q] - kTurnBelowDb, kTurnFloorDbfs);
+  for (int f = 0; f < frames; ++f) out[f] = db[f] > threshold ? 1.0f : 0.0f;
+  // Short silences inside speech (between words) are speech.
+  const int gap = static_cast<int>(std::lround(kTurnGapS * fps));
+  int last = -1;
+  for (int f = 0; f < frames; ++f) {
+    if (out[f] == 0.0f) continue;
+    if (last >= 0 && f - last - 1 <= gap)
+      for (int g = last + 1; g < f; ++g) out[g] = 1.0f;
+    last = f;
+  }
+  return out;
+}
+
+FeatureMatrix turn_features_from_activity(const std::vector<float>& active, double fps) {
+  const int frames = static_cast<int>(active.size());
+  FeatureMatrix out = FeatureMatrix::Zero(frames, kTurnFeatureDim);
+  double run = 0, since = -1;  // seconds: the current stretch; since its end (-1: none yet)
+  for (int f = 0; f < frames; ++f) {
+    if (active[f] > 0.5f) {
+      run += 1 / fps;
+      since = 0;
+    } else {
+      if (run > 0 || since >= 0) since += 1 / fps;
+      run = 0;
+    }
+    out(f, 0) = active[f] > 0.5f ? 1.0f : 0.0f;
+    out(f, 1) = static_cast<float>(std::min(1.0, run / kTurnCapS));
+    out(f, 2) = since < 0 ? 1.0f : static_cast<float>(std::min(1.0, since / kTurnCapS));
+    if (active[f] > 0.5f) out(f, 2) = 0.0f;
+  }
+  return out;
+}
+
+FeatureMatrix turn_features(const Audio& audio, double fps) {
+  return turn_features_from_activity(voice_activity(audio, fps), fps);
+}
+
+}  // namespace sa

@@ -1,0 +1,70 @@
+// The turn-taking features: voice activity of a track with known speech (tone bursts in
+// silence), a word gap filled, the stretch's length and the time since its end at known frames.
+#include "data/audio/turn_features.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "data/audio/audio_features.h"
+
+namespace sa {
+namespace {
+
+// Silence, then a 0.3 amplitude tone on [from, to) seconds for each span.
+Audio bursts(double seconds, const std::vector<std::pair<double, double>>& spans) {
+  Audio a;
+  a.sample_rate = 16000;
+  a.samples.assign(static_cast<size_t>(seconds * a.sample_rate), 0.0f);
+  for (auto [from, to] : spans)
+    for (size_t i = static_cast<size_t>(from * 16000); i < static_cast<size_t>(to * 16000); ++i)
+      a.samples[i] = 0.3f * static_cast<float>(std::sin(2 * M_PI * 220 * i / 16000.0));
+  return a;
+}
+
+TEST(TurnFeatures, VoiceActivityFindsSpeechAndFillsWordGaps) {
+  // Speech on 1.0-2.0 s and 2.1-2.5 s (a 0.1 s gap: one stretch), then 1.5 s of silence.
+  const Audio a = bursts(4.0, {{1.0, 2.0}, {2.1, 2.5}});
+  const std::vector<float> v = voice_activity(a, 30);
+  ASSERT_EQ(v.size(), 120u);
+  EXPECT_EQ(v[15], 0.0f);  // 0.5 s
+  EXPECT_EQ(v[45], 1.0f);  // 1.5 s
+  EXPECT_EQ(v[61], 1.0f);  // 2.03 s: inside the filled gap
+  EXPECT_EQ(v[80], 0.0f);  // 2.67 s
+  int on = 0;
+  for (float x : v) on += x > 0.5f;
+  EXPECT_NEAR(on, 45, 1);  // 1.0-2.5 s
+}
+
+TEST(TurnFeatures, DurationsSinceOnsetAndOffset) {
+  std::vector<float> active(90, 0.0f);
+  for (int f = 30; f < 60; ++f) active[f] = 1.0f;  // speech on 1-2 s at 30 fps
+  const FeatureMatrix t = turn_features_from_activity(active, 30);
+  ASSERT_EQ(t.rows(), 90);
+  ASSERT_EQ(t.cols(), kTurnFeatureDim);
+  EXPECT_EQ(t(10, 0), 0.0f);
+  EXPECT_EQ(t(10, 2), 1.0f);  // before any speech: long since
+  EXPECT_EQ(t(59, 0), 1.0f);
+  EXPECT_NEAR(t(59, 1), 1.0 / kTurnCapS, 1e-5);  // a second into the stretch
+  EXPECT_EQ(t(59, 2), 0.0f);
+  EXPECT_EQ(t(66, 1), 0.0f);
+  EXPECT_NEAR(t(66, 2), 7.0 / 30 / kTurnCapS, 1e-5);  // 0.23 s into the pause
+}
+
+TEST(TurnFeatures, AppendedToTheAudioFeaturesWhenAsked) {
+  const Audio a = bursts(2.0, {{0.5, 1.5}});
+  AudioFeatureOptions o;
+  const FeatureMatrix plain = audio_features(a, o);
+  o.turn = true;
+  const FeatureMatrix with = audio_features(a, o);
+  ASSERT_EQ(with.cols(), plain.cols() + kTurnFeatureDim);
+  EXPECT_EQ(with.cols(), audio_feature_dim(o));
+  EXPECT_EQ(with.rows(), plain.rows());
+  EXPECT_TRUE(with.leftCols(plain.cols()).isApprox(plain));
+  EXPECT_EQ(with(30, plain.cols()), 1.0f);  // 1.0 s: speaking
+  EXPECT_EQ(with(5, plain.cols()), 0.0f);
+  EXPECT_NE(audio_feature_settings(o), "mel");  // a store of the plain features is refused
+}
+
+}  // namespace
+}  // namespace sa

@@ -9,8 +9,9 @@ audio:
   # The partner's pauses as the model sees them (data/audio/turn_features.h): on the validation
   # split of a corpus whose listeners nod into pauses (scripts/pause_corpus.sh, seed 0), the
   # generator's gaze at the partner 0.49 -> 0.79 of listening frames (real 0.72), FGD 16.1 ->
-  # 10.4; its nods stay untimed either way (docs/evaluation.md "A corpus the director was not
-  # written for").
+  # 10.4; its nods stay untimed (recall 0.06, chance 0.04). With audio.turn_bank they are timed
+  # (0.19-0.20, chance 0.04-0.06) but gaze falls to 0.60-0.63 and the quickstart's FGD rose
+  # 4.76 -> 7.25: off (docs/evaluation.md "A corpus the director was not written for").
   turn_features: true
 model:
   hidden: 128

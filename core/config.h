@@ -57,6 +57,10 @@ struct AudioConfig {
   // Three turn-taking columns after each track's features (data/audio/turn_features.h): the
   // partner's pauses, as the model sees them, time a listener's nod.
   bool turn_features = false;
+  // ... and the time since the last stretch ended as a bank of bumps too (ten more columns): the
+  // generator's nods timed to the partner's pauses (recall 3-5x chance on a pause-cued corpus),
+  // at a cost in gaze and FGD (docs/evaluation.md "A corpus the director was not written for").
+  bool turn_bank = false;
 };
 
 // The denoiser (paper "Settings" and appendix "Model Architecture": 6 blocks, 8 heads,

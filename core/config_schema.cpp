@@ -45,6 +45,7 @@ void visit(FieldVisitor& v, AudioConfig& c) {
   v.field("cache_dir", c.cache_dir);
   v.field("sample_rate", c.sample_rate, between(8000, 48000));
   v.field("turn_features", c.turn_features);
+  v.field("turn_bank", c.turn_bank);
 }
 
 void visit(FieldVisitor& v, ModelConfig& c) {

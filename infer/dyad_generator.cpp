@@ -7,8 +7,10 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/errors.h"
 #include "core/log.h"
 #include "core/progress.h"
+#include "data/audio/audio_features.h"
 #include "data/motion/head_axis.h"
 #include "data/motion/joint_sets.h"
 #include "data/motion/mirror.h"
@@ -392,6 +394,16 @@ DyadGenerator load_generator(const std::string& checkpoint, const Config& overri
   TrainedModel trained = load_trained_model(checkpoint, overrides.infer.use_ema);
   log::info("sampling with the {} weights of {}", trained.ema ? "EMA" : "trained", checkpoint);
   DyadGenerator g(std::move(trained), overrides);
+  // The audio features this build computes for the checkpoint's settings must be the ones it
+  // was trained on (a change of the turn-taking columns, say, changes their number).
+  const AudioFeatureOptions ao =
+      audio_feature_options(g.trained_config().audio, g.meta().store.fps);
+  const int dim = audio_feature_dim(ao);
+  if (dim != g.meta().audio_dim)
+    throw InputError(fmt::format(
+        "{}: trained on {} audio features ('{}'), but this build computes {} for its settings "
+        "('{}'): train it again with this build",
+        checkpoint, g.meta().audio_dim, g.meta().audio_features, dim, audio_feature_settings(ao)));
   g.log_head_axis();
   return g;
 }

@@ -50,9 +50,9 @@ LiveFeatures live_features(const LiveAudio& audio, int person, int64_t from_fram
   if (o.turn) {
     // The turn-taking columns from the whole track so far: how long a pause has lasted reaches
     // back past the segment, and the speech level they compare to is the conversation's.
-    const FeatureMatrix turn = turn_features(audio.segment(person, 0, end), o.fps);
+    const FeatureMatrix turn = turn_features(audio.segment(person, 0, end), o.fps, o.turn_bank);
     const int64_t m = std::clamp<int64_t>(turn.rows() - s0, 0, frames - s0);
-    out.rows.block(0, f.cols(), m, kTurnFeatureDim) = turn.middleRows(s0, m);
+    out.rows.block(0, f.cols(), m, turn.cols()) = turn.middleRows(s0, m);
   }
   return out;
 }

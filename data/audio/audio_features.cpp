@@ -68,18 +68,19 @@ AudioFeatureOptions audio_feature_options(const AudioConfig& audio, double fps) 
   o.sample_rate = audio.sample_rate;
   o.fps = fps;
   o.turn = audio.turn_features;
+  o.turn_bank = audio.turn_bank;
   return o;
 }
 
 int audio_feature_dim(const AudioFeatureOptions& o) {
-  const int turn = o.turn ? kTurnFeatureDim : 0;
+  const int turn = o.turn ? turn_feature_dim(o.turn_bank) : 0;
   if (o.kind == "mel") return mel_feature_dim() + turn;
   if (o.kind == "wavlm") return read_wavlm_config(o.wavlm_dir).hidden_size + turn;
   throw InputError(fmt::format("audio.features: unknown kind '{}'", o.kind));
 }
 
 std::string audio_feature_settings(const AudioFeatureOptions& o) {
-  const std::string turn = o.turn ? "+turn" : "";
+  const std::string turn = !o.turn ? "" : o.turn_bank ? "+turn+bank" : "+turn";
   if (o.kind != "wavlm") return o.kind + turn;
   std::string weights = o.wavlm_dir + "/model.safetensors";
   std::error_code ec;
@@ -105,14 +106,15 @@ namespace {
 FeatureMatrix with_turn_features(FeatureMatrix f, const Audio& audio,
                                  const AudioFeatureOptions& o) {
   if (!o.turn) return f;
-  const FeatureMatrix turn = turn_features(audio, o.fps);
-  FeatureMatrix out = FeatureMatrix::Zero(f.rows(), f.cols() + kTurnFeatureDim);
+  const FeatureMatrix turn = turn_features(audio, o.fps, o.turn_bank);
+  const Eigen::Index w = turn.cols();
+  FeatureMatrix out = FeatureMatrix::Zero(f.rows(), f.cols() + w);
   out.leftCols(f.cols()) = f;
   const Eigen::Index n = std::min(f.rows(), turn.rows());
-  out.block(0, f.cols(), n, kTurnFeatureDim) = turn.topRows(n);
+  out.block(0, f.cols(), n, w) = turn.topRows(n);
   // A frame past the turn features' last (rounding): the last one's values.
   for (Eigen::Index r = n; r < f.rows() && n > 0; ++r)
-    out.block(r, f.cols(), 1, kTurnFeatureDim) = turn.row(n - 1);
+    out.block(r, f.cols(), 1, w) = turn.row(n - 1);
   return out;
 }
 

@@ -18,6 +18,7 @@ struct AudioFeatureOptions {
   double fps = 30.0;
   std::string cache_dir;  // "" = no cache
   bool turn = false;      // the turn-taking columns after the features (data/audio/turn_features.h)
+  bool turn_bank = false;  // ... with the bank of the time since the last stretch
 };
 
 // The options of a config's audio section at `fps` (cache_dir left to the caller).

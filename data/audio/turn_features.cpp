@@ -37,9 +37,9 @@ std::vector<float> voice_activity(const Audio& audio, double fps) {
   return out;
 }
 
-FeatureMatrix turn_features_from_activity(const std::vector<float>& active, double fps) {
+FeatureMatrix turn_features_from_activity(const std::vector<float>& active, double fps, bool bank) {
   const int frames = static_cast<int>(active.size());
-  FeatureMatrix out = FeatureMatrix::Zero(frames, kTurnFeatureDim);
+  FeatureMatrix out = FeatureMatrix::Zero(frames, turn_feature_dim(bank));
   double run = 0, since = -1;  // seconds: the current stretch; since its end (-1: none yet)
   for (int f = 0; f < frames; ++f) {
     if (active[f] > 0.5f) {
@@ -53,12 +53,16 @@ FeatureMatrix turn_features_from_activity(const std::vector<float>& active, doub
     out(f, 1) = static_cast<float>(std::min(1.0, run / kTurnCapS));
     out(f, 2) = since < 0 ? 1.0f : static_cast<float>(std::min(1.0, since / kTurnCapS));
     if (active[f] > 0.5f) out(f, 2) = 0.0f;
+    for (int b = 0; bank && b < kTurnBank && since > 0; ++b) {
+      const double z = (since - (b + 0.5) * kTurnBankStepS) / kTurnBankWidthS;
+      out(f, 3 + b) = static_cast<float>(std::exp(-0.5 * z * z));
+    }
   }
   return out;
 }
 
-FeatureMatrix turn_features(const Audio& audio, double fps) {
-  return turn_features_from_activity(voice_activity(audio, fps), fps);
+FeatureMatrix turn_features(const Audio& audio, double fps, bool bank) {
+  return turn_features_from_activity(voice_activity(audio, fps), fps, bank);
 }
 
 }  // namespace sa

@@ -13,7 +13,16 @@
 
 namespace sa {
 
-constexpr int kTurnFeatureDim = 3;
+// The time since the last stretch ended, also as a bank of Gaussian bumps (centred every
+// kTurnBankStepS from kTurnBankStepS / 2, width kTurnBankWidthS): a response timed to the
+// pause (a nod 0.3 s into it) is then a linear read-out of one frame's condition.
+constexpr int kTurnBank = 10;
+constexpr double kTurnBankStepS = 0.2;
+constexpr double kTurnBankWidthS = 0.12;
+constexpr int kTurnFeatureDim = 3;  // without the bank
+
+// The number of columns: kTurnFeatureDim, and kTurnBank more with the bank.
+inline int turn_feature_dim(bool bank) { return kTurnFeatureDim + (bank ? kTurnBank : 0); }
 constexpr double kTurnGapS = 0.15;      // silences shorter than this inside speech are speech
 constexpr double kTurnCapS = 3.0;       // the two durations saturate here (features in [0, 1])
 constexpr double kTurnBelowDb = 30;     // speech: within this of the track's loud level
@@ -24,10 +33,12 @@ std::vector<float> voice_activity(const Audio& audio, double fps);
 
 // [frames, kTurnFeatureDim] from per-frame voice activity at fps: speaking (0/1), the current
 // stretch's length so far / kTurnCapS (0 in silence), the time since the last stretch ended /
-// kTurnCapS (0 while speaking, and 1 before any speech), each capped at 1.
-FeatureMatrix turn_features_from_activity(const std::vector<float>& active, double fps);
+// kTurnCapS (0 while speaking, and 1 before any speech), each capped at 1; then, with `bank`,
+// the bank of that time (all 0 while speaking and before any speech).
+FeatureMatrix turn_features_from_activity(const std::vector<float>& active, double fps,
+                                          bool bank = false);
 
 // Both steps of `audio`.
-FeatureMatrix turn_features(const Audio& audio, double fps);
+FeatureMatrix turn_features(const Audio& audio, double fps, bool bank = false);
 
 }  // namespace sa

@@ -39,9 +39,13 @@ TEST(TurnFeatures, VoiceActivityFindsSpeechAndFillsWordGaps) {
 TEST(TurnFeatures, DurationsSinceOnsetAndOffset) {
   std::vector<float> active(90, 0.0f);
   for (int f = 30; f < 60; ++f) active[f] = 1.0f;  // speech on 1-2 s at 30 fps
-  const FeatureMatrix t = turn_features_from_activity(active, 30);
+  const FeatureMatrix t = turn_features_from_activity(active, 30, true);
   ASSERT_EQ(t.rows(), 90);
-  ASSERT_EQ(t.cols(), kTurnFeatureDim);
+  ASSERT_EQ(t.cols(), kTurnFeatureDim + kTurnBank);
+  // Without the bank: the first three columns alone, the same values.
+  const FeatureMatrix three = turn_features_from_activity(active, 30);
+  ASSERT_EQ(three.cols(), kTurnFeatureDim);
+  EXPECT_TRUE(three.isApprox(t.leftCols(kTurnFeatureDim)));
   EXPECT_EQ(t(10, 0), 0.0f);
   EXPECT_EQ(t(10, 2), 1.0f);  // before any speech: long since
   EXPECT_EQ(t(59, 0), 1.0f);
@@ -49,6 +53,11 @@ TEST(TurnFeatures, DurationsSinceOnsetAndOffset) {
   EXPECT_EQ(t(59, 2), 0.0f);
   EXPECT_EQ(t(66, 1), 0.0f);
   EXPECT_NEAR(t(66, 2), 7.0 / 30 / kTurnCapS, 1e-5);  // 0.23 s into the pause
+  // The bank: 0.23 s into the pause is nearest the second bump (0.3 s), then the first (0.1 s).
+  EXPECT_NEAR(t(66, 4), std::exp(-0.5 * std::pow((7.0 / 30 - 0.3) / kTurnBankWidthS, 2)), 1e-5);
+  EXPECT_GT(t(66, 4), t(66, 3));
+  EXPECT_GT(t(66, 3), t(66, 5));
+  for (int b = 0; b < kTurnBank; ++b) EXPECT_EQ(t(59, 3 + b), 0.0f) << b;  // speaking
 }
 
 TEST(TurnFeatures, AppendedToTheAudioFeaturesWhenAsked) {
@@ -63,7 +72,11 @@ TEST(TurnFeatures, AppendedToTheAudioFeaturesWhenAsked) {
   EXPECT_TRUE(with.leftCols(plain.cols()).isApprox(plain));
   EXPECT_EQ(with(30, plain.cols()), 1.0f);  // 1.0 s: speaking
   EXPECT_EQ(with(5, plain.cols()), 0.0f);
-  EXPECT_NE(audio_feature_settings(o), "mel");  // a store of the plain features is refused
+  EXPECT_EQ(audio_feature_settings(o), "mel+turn");  // a store of the plain features is refused
+  o.turn_bank = true;
+  EXPECT_EQ(audio_features(a, o).cols(), plain.cols() + kTurnFeatureDim + kTurnBank);
+  EXPECT_EQ(audio_feature_dim(o), plain.cols() + kTurnFeatureDim + kTurnBank);
+  EXPECT_EQ(audio_feature_settings(o), "mel+turn+bank");
 }
 
 }  // namespace

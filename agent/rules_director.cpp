@@ -69,49 +69,39 @@ constexpr double kPhraseMinS = 0.6;
 constexpr double kNodDelayS = 0.2;
 constexpr double kNodSpacingS = 1.0;
 
-struct PhraseEnd {
-  int speaker;
-  double end_s;
-};
-
-// The phrase ends of both speakers in `words` (sorted by start): a word whose speaker's next
-// word starts kPauseS or more after it (or never comes), ending a phrase of kPhraseMinS or more.
-std::vector<PhraseEnd> phrase_ends(const std::vector<Word>& words) {
-  std::vector<PhraseEnd> out;
-  double phrase_from[2] = {-1, -1}, last_end[2] = {-1e9, -1e9};
-  auto close = [&](int p) {
-    if (phrase_from[p] >= 0 && last_end[p] - phrase_from[p] >= kPhraseMinS)
-      out.push_back({p, last_end[p]});
-  };
-  for (const Word& w : words) {
-    const int p = w.speaker;
-    if (w.start - last_end[p] >= kPauseS) {
-      close(p);
-      phrase_from[p] = w.start;
-    }
-    last_end[p] = std::max(last_end[p], w.end);
-  }
-  close(0), close(1);
-  std::sort(out.begin(), out.end(),
-            [](const PhraseEnd& a, const PhraseEnd& b) { return a.end_s < b.end_s; });
-  return out;
-}
-
 struct Stretch {
   double from, to;
   std::string first_word;
 };
 
-// The stretches of `speaker`'s talk among `words` (sorted by start).
-std::vector<Stretch> talk_stretches(const std::vector<Word>& words, int speaker) {
+// The stretches of `speaker`'s talk among `words` (sorted by start): words closer than `gap`.
+std::vector<Stretch> talk_stretches(const std::vector<Word>& words, int speaker,
+                                    double gap = kTalkGap) {
   std::vector<Stretch> out;
   for (const Word& w : words) {
     if (w.speaker != speaker) continue;
-    if (!out.empty() && w.start - out.back().to < kTalkGap)
+    if (!out.empty() && w.start - out.back().to < gap)
       out.back().to = std::max(out.back().to, w.end);
     else
       out.push_back({w.start, w.end, w.word});
   }
+  return out;
+}
+
+struct PhraseEnd {
+  int speaker;
+  double end_s;
+};
+
+// The phrase ends of both speakers in `words` (sorted by start): the ends of their stretches of
+// talk with pauses under kPauseS that last kPhraseMinS or more, in time order.
+std::vector<PhraseEnd> phrase_ends(const std::vector<Word>& words) {
+  std::vector<PhraseEnd> out;
+  for (int p = 0; p < 2; ++p)
+    for (const Stretch& s : talk_stretches(words, p, kPauseS))
+      if (s.to - s.from >= kPhraseMinS) out.push_back({p, s.to});
+  std::sort(out.begin(), out.end(),
+            [](const PhraseEnd& a, const PhraseEnd& b) { return a.end_s < b.end_s; });
   return out;
 }
 

@@ -52,7 +52,6 @@ FeatureMatrix turn_features_from_activity(const std::vector<float>& active, doub
     out(f, 0) = active[f] > 0.5f ? 1.0f : 0.0f;
     out(f, 1) = static_cast<float>(std::min(1.0, run / kTurnCapS));
     out(f, 2) = since < 0 ? 1.0f : static_cast<float>(std::min(1.0, since / kTurnCapS));
-    if (active[f] > 0.5f) out(f, 2) = 0.0f;
     for (int b = 0; bank && b < kTurnBank && since > 0; ++b) {
       const double z = (since - (b + 0.5) * kTurnBankStepS) / kTurnBankWidthS;
       out(f, 3 + b) = static_cast<float>(std::exp(-0.5 * z * z));

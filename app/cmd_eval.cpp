@@ -59,8 +59,9 @@ int cmd_evaluate(const Words& words) {
                               "the BVH length unit: m, cm, mm, inch or auto (default; one for "
                               "all folders or one per --generated, in order)"},
                              {"genea", false, false,
-                              "also GENEA's numerical evaluation (average acceleration and jerk "
-                              "in cm at 30 fps, histograms, Hellinger distances)"},
+                              "also GENEA's numerical evaluation in full (average acceleration "
+                              "and jerk in cm at 30 fps, histograms; the Hellinger distances are "
+                              "in the main table without it)"},
                              {"out", true, false, "the report folder"}});
   Args args(words, specs, {}, "evaluate");
   if (help_requested(args, "Scores generated conversations against the test split's real ones.\n"))

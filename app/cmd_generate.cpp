@@ -175,6 +175,7 @@ void generate_one(const Config& config, DyadGenerator& generator, const std::str
   sj["checkpoint"] = checkpoint;
   sj["seed"] = seed;
   sj["head_axis"] = {axis.x(), axis.y(), axis.z()};
+  sj["postprocess"] = dyad.postprocess;
   write_file_atomic(out + "/signals.json", sj.dump(2) + "\n");
   std::string round_log;
   for (const auto& r : dyad.rounds) round_log += r.dump() + "\n";

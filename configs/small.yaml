@@ -6,13 +6,16 @@ base: base.yaml
 run:
   name: small
 audio:
-  # The partner's pauses as the model sees them (data/audio/turn_features.h): on the validation
-  # split of a corpus whose listeners nod into pauses (scripts/pause_corpus.sh, seed 0), the
-  # generator's gaze at the partner 0.49 -> 0.79 of listening frames (real 0.72), FGD 16.1 ->
-  # 10.4; its nods stay untimed (recall 0.06, chance 0.04). With audio.turn_bank they are timed
-  # (0.19-0.20, chance 0.04-0.06) but gaze falls to 0.60-0.63 and the quickstart's FGD rose
-  # 4.76 -> 7.25: off (docs/evaluation.md "A corpus the director was not written for").
+  # The partner's pauses as the model sees them (data/audio/turn_features.h): voice activity, the
+  # stretch's length, the time since it ended, and the time since the last end as a bank of
+  # bumps that runs on through the speech after it. On the validation split of a corpus whose
+  # listeners nod into pauses (scripts/pause_corpus.sh, seed 0), with model.audio_norm: the
+  # generator's nods timed (recall 0.67, chance 0.11; 9.6 nods a listening minute, real 10.9),
+  # against 0.19 (chance 0.04) and 2.0 a minute with the three columns alone; gaze at the
+  # partner 0.57 of listening frames against 0.77 (real 0.72): docs/evaluation.md "A corpus the
+  # director was not written for".
   turn_features: true
+  turn_bank: true
 model:
   hidden: 128
   blocks: 2
@@ -20,6 +23,8 @@ model:
   ff_mult: 2
   output_kernel: 5           # the output over 5 frames: upper-body jerk 7.0x/9.0x -> 5.3x/6.4x real
   partner_condition: true    # where the partner stands: heads turn toward them (docs/generation.md)
+  audio_norm: true           # each audio column standardised: the 0-1 turn columns beside log-mel
+                             # bands of std 5-9 were hardly read (nod recall 0.02 -> 0.67, above)
 diffusion:
   prediction: x0             # eps at this budget samples noise: 308x real acceleration
 train:

@@ -79,6 +79,10 @@ struct ModelConfig {
   // the person's own frame at the window's first frame, so that the model can turn toward them.
   // false: no such input (the paper's model; the checkpoints trained before it).
   bool partner_condition = false;
+  // Each audio column standardised (its mean and std over the training clips, kept in the
+  // checkpoint) before the condition's MLP: 0-1 turn-taking columns beside log-mel bands of
+  // std 5-9 (model/condition_encoder.h). false: raw features (the checkpoints trained before it).
+  bool audio_norm = false;
   double dropout = 0.0;  // attention and feed-forward dropout
   int max_frames = 150;  // the longest window (learned positional embedding)
 };
@@ -202,6 +206,11 @@ struct InferConfig {
   double still_smooth_s = 0.0;
   double still_speed_deg_s = 10.0;
   std::string still_joints = "legs";
+  // Feet on the floor (infer/ground.h): after generation, each frame's lowest foot point (End
+  // Sites included) kept at or above world y = 0 by lifting the root, the lift eased in and out
+  // over ground_ease_s each side. Offline generation (generate, sweeps); not the live stream.
+  bool ground = false;
+  double ground_ease_s = 0.1;
   double alpha_root_position = 0.1;
   double alpha_root_rotation = 20.0;
   double alpha_head = 100.0;

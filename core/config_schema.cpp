@@ -56,6 +56,7 @@ void visit(FieldVisitor& v, ModelConfig& c) {
   v.field("cnn_kernel", c.cnn_kernel, between(1, 31));
   v.field("output_kernel", c.output_kernel, between(1, 31));
   v.field("partner_condition", c.partner_condition);
+  v.field("audio_norm", c.audio_norm);
   v.field("dropout", c.dropout, {0.0, 1.0, false, true});
   v.field("max_frames", c.max_frames, between(1, 100000));
 }
@@ -128,6 +129,8 @@ void visit(FieldVisitor& v, InferConfig& c) {
   v.field("head_axis", c.head_axis, {"data", "rest"});
   v.field("guidance_updates", c.guidance_updates, between(0, 100));
   v.field("output_smooth_s", c.output_smooth_s, between(0, 10));
+  v.field("ground", c.ground);
+  v.field("ground_ease_s", c.ground_ease_s, between(0, 2));
   v.field("still_smooth_s", c.still_smooth_s, between(0, 10));
   v.field("still_speed_deg_s", c.still_speed_deg_s, between(0, 1e4));
   v.field("still_joints", c.still_joints, {"legs", "all"});

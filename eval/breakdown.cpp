@@ -98,6 +98,15 @@ std::vector<double> PhaseProfile::means() const {
   return m;
 }
 
+double percentile(std::vector<double> values, double q) {
+  if (values.empty()) return 0.0;
+  std::sort(values.begin(), values.end());
+  const double at = q / 100.0 * double(values.size() - 1);
+  const size_t lo = static_cast<size_t>(std::floor(at));
+  const size_t hi = std::min(values.size() - 1, lo + 1);
+  return values[lo] + (at - double(lo)) * (values[hi] - values[lo]);
+}
+
 nlohmann::json kinematics_breakdown(const std::vector<KinematicsSample>& samples,
                                     const JointGroups& groups, const Skeleton& skeleton, int hop) {
   const int J = skeleton.size();
@@ -106,6 +115,7 @@ nlohmann::json kinematics_breakdown(const std::vector<KinematicsSample>& samples
   int64_t nv = 0, na = 0, nj = 0;
   PhaseProfile phase(hop);
   std::vector<PhaseProfile> group_phase(groups.names.size(), PhaseProfile(hop));
+  std::vector<std::vector<double>> group_speeds(groups.names.size());  // every frame and joint
   for (const auto& s : samples) {
     if (hop > 0 && s.jerk->cols() == J && s.jerk->rows() > 0) {
       for (size_t g = 0; g < groups.names.size(); ++g) {
@@ -116,8 +126,13 @@ nlohmann::json kinematics_breakdown(const std::vector<KinematicsSample>& samples
         group_phase[g].add(cols, s.start);
       }
     }
-    if (s.speed && s.speed->cols() == J && s.speed->rows() > 0)
+    if (s.speed && s.speed->cols() == J && s.speed->rows() > 0) {
       speed += s.speed->colwise().sum().transpose(), nv += s.speed->rows();
+      for (size_t g = 0; g < groups.names.size(); ++g)
+        for (int j : groups.joints[g])
+          for (Eigen::Index f = 0; f < s.speed->rows(); ++f)
+            group_speeds[g].push_back((*s.speed)(f, j));
+    }
     if (s.accel->cols() == J && s.accel->rows() > 0)
       accel += s.accel->colwise().sum().transpose(), na += s.accel->rows();
     if (s.jerk->cols() == J && s.jerk->rows() > 0) {
@@ -137,6 +152,8 @@ nlohmann::json kinematics_breakdown(const std::vector<KinematicsSample>& samples
     std::vector<std::string> names;
     for (int j : js) v += speed[j], a += accel[j], k += jerk[j], names.push_back(skeleton.names[j]);
     by_group[groups.names[g]] = {{"speed", v / js.size()},
+                                 {"speed_p90", percentile(group_speeds[g], 90)},
+                                 {"speed_p95", percentile(group_speeds[g], 95)},
                                  {"accel", a / js.size()},
                                  {"jerk", k / js.size()},
                                  {"joints", names}};
@@ -217,11 +234,12 @@ nlohmann::json ratio(const nlohmann::json& a, const nlohmann::json& b) {
                                    : nlohmann::json();
 }
 
-// "<q>_ratio_to_real" beside speed, accel and jerk of each group of `by_group`.
+// "<q>_ratio_to_real" beside speed (its mean, p90, p95), accel and jerk of each group of
+// `by_group`.
 void add_group_ratios(nlohmann::json& by_group, const nlohmann::json& real) {
   for (auto& [g, v] : by_group.items()) {
     if (!real.contains(g)) continue;
-    for (const char* k : {"speed", "accel", "jerk"})
+    for (const char* k : {"speed", "speed_p90", "speed_p95", "accel", "jerk"})
       if (v.contains(k) && real[g].contains(k))
         v[std::string(k) + "_ratio_to_real"] = ratio(v[k], real[g][k]);
   }

@@ -48,10 +48,13 @@ struct KinematicsSample {
   int64_t start;                 // the clip's first frame in its session
 };
 
-// {"by_group": {group: {"speed", "accel", "jerk", "joints"}}, "speed_per_joint",
+// {"by_group": {group: {"speed", "speed_p90", "speed_p95", "accel", "jerk", "joints"}},
+//  "speed_per_joint",
 //  "accel_per_joint": {name: value},
 //  "jerk_per_joint": {...}, "jerk_by_phase": {"hop", "values", "median", "max", "max_phase",
-//  "max_over_median", "boundary_over_median"}}: means over every frame of every sample.
+//  "max_over_median", "boundary_over_median"}}: means over every frame of every sample; the
+//  speed's 90th and 95th percentiles over every frame and joint of the group (a gesture's
+//  strokes, which a mean hides).
 nlohmann::json kinematics_breakdown(const std::vector<KinematicsSample>& samples,
                                     const JointGroups& groups, const Skeleton& skeleton, int hop);
 
@@ -75,6 +78,10 @@ std::vector<SessionRow> session_rows(const nlohmann::json& metrics);
 // Below this (m/s, m/s², m/s³: a micrometre a second) a real value is still: its ratios are
 // null (metrics.md: "real still").
 inline constexpr double kStill = 1e-6;
+
+// The q-th percentile (0-100) of `values`, linear between the two nearest ranks (numpy's
+// default); 0 when empty.
+double percentile(std::vector<double> values, double q);
 
 // Adds "ratio_to_real" beside each group's and joint's values of `system` (a breakdown) from
 // `real`'s (null where the real one is still, kStill); per session too ("by_session", against the

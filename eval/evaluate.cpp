@@ -501,18 +501,19 @@ Report evaluate(const Config& config, const std::vector<std::string>& generated_
   j["systems"].push_back(r);
   // The undirected generator is scored against the first directed folder's targets.
   const Targets targets = read_targets(generated_dirs, sessions, sc.fps);
-  std::vector<std::vector<GeneaSequence>> genea_sequences(genea ? generated_dirs.size() + 1 : 0);
-  if (genea) genea_sequences[0] = real_genea_sequences(manifest, entries);
+  // GENEA's Hellinger distances are in the main table; `genea` adds GENEA's whole section.
+  std::vector<std::vector<GeneaSequence>> genea_sequences(generated_dirs.size() + 1);
+  genea_sequences[0] = real_genea_sequences(manifest, entries);
   for (size_t d = 0; d < generated_dirs.size(); ++d) {
     const int from = targets.own(d) ? static_cast<int>(d) : targets.first;
     const std::string unit =
         length_units.empty() ? "auto" : length_units[length_units.size() == 1 ? 0 : d];
-    j["systems"].push_back(system_row(sc, generated_dirs[d], unit, sessions, ref, r,
-                                      from >= 0 ? &targets.of[from] : nullptr,
-                                      from >= 0 ? generated_dirs[from] : "", progress,
-                                      genea ? &genea_sequences[d + 1] : nullptr));
+    j["systems"].push_back(system_row(
+        sc, generated_dirs[d], unit, sessions, ref, r, from >= 0 ? &targets.of[from] : nullptr,
+        from >= 0 ? generated_dirs[from] : "", progress, &genea_sequences[d + 1]));
   }
-  if (genea) j["genea"] = genea_section(sc, j["systems"], genea_sequences);
+  j["genea"] = genea_section(sc, j["systems"], genea_sequences);
+  j["genea"]["section"] = genea;
   std::vector<std::string> ids;
   for (const Session& s : sessions) ids.push_back(s.id);
   j["sessions"] = ids;

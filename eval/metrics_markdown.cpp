@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include <initializer_list>
+
 #include "eval/breakdown.h"
 #include "eval/interaction.h"
 #include "eval/metric_names.h"
@@ -23,6 +25,33 @@ std::string with_ratio(const nlohmann::json& v, const nlohmann::json& ratio, con
   else if (ratio.is_null() && v.is_number() && v.get<double>() >= kStill)
     c += " (real still)";
   return c;
+}
+
+// One row per system of its by_group figures `quantities`, each over the four groups, with
+// "× real" in brackets where it has a ratio.
+std::string group_rows(const nlohmann::json& metrics,
+                       std::initializer_list<const char*> quantities) {
+  std::string md;
+  for (const auto& s : metrics["systems"]) {
+    if (!s.contains("kinematics")) continue;
+    const auto& k = s["kinematics"];
+    md += "| " + s["name"].get<std::string>() + " |";
+    for (const char* q : quantities) {
+      for (const char* g : {"torso_head", "arms", "hands", "legs_feet"}) {
+        if (!k["by_group"].contains(g) || !k["by_group"][g].contains(q)) {
+          md += " – |";
+          continue;
+        }
+        const auto& v = k["by_group"][g];
+        md += " " + number_or_dash(v[q], "{:.3f}");
+        const std::string r = std::string(q) + "_ratio_to_real";
+        if (v.contains(r)) md += " (" + number_or_dash(v[r], "{:.2f}") + "×)";
+        md += " |";
+      }
+    }
+    md += "\n";
+  }
+  return md;
 }
 
 // Per test session (the real row's order): each system's speed, acceleration and jerk against
@@ -107,25 +136,13 @@ std::string breakdown_markdown(const nlohmann::json& metrics) {
       "motion is slow, shimmer adds acceleration and jerk without speed.\n\n| system | speed "
       "torso_head | arms | hands | legs_feet | accel torso_head | arms | hands | legs_feet |\n| "
       "--- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
-  for (const auto& s : metrics["systems"]) {
-    if (!s.contains("kinematics")) continue;
-    const auto& k = s["kinematics"];
-    md += "| " + s["name"].get<std::string>() + " |";
-    for (const char* q : {"speed", "accel"}) {
-      for (const char* g : {"torso_head", "arms", "hands", "legs_feet"}) {
-        if (!k["by_group"].contains(g) || !k["by_group"][g].contains(q)) {
-          md += " – |";
-          continue;
-        }
-        const auto& v = k["by_group"][g];
-        md += " " + num(v[q], "{:.3f}");
-        const std::string r = std::string(q) + "_ratio_to_real";
-        if (v.contains(r)) md += " (" + num(v[r], "{:.2f}") + "×)";
-        md += " |";
-      }
-    }
-    md += "\n";
-  }
+  md += group_rows(metrics, {"speed", "accel"});
+  md +=
+      "\nJoint speed's 90th and 95th percentiles per group (m/s, every frame and joint), × real "
+      "in brackets: a gesture's strokes, which the mean hides.\n\n| system | p90 torso_head | "
+      "arms | hands | legs_feet | p95 torso_head | arms | hands | legs_feet |\n| --- | --- | --- "
+      "| --- | --- | --- | --- | --- | --- |\n";
+  md += group_rows(metrics, {"speed_p90", "speed_p95"});
   md += session_markdown(metrics);
   bool any = false;
   for (const auto& s : metrics["systems"]) any = any || s.contains("constraints");
@@ -152,7 +169,7 @@ std::string breakdown_markdown(const nlohmann::json& metrics) {
 
 // GENEA's numerical evaluation (eval/genea.h), when evaluate ran with --genea.
 std::string genea_markdown(const nlohmann::json& metrics) {
-  if (!metrics.contains("genea")) return "";
+  if (!metrics.contains("genea") || !metrics["genea"].value("section", true)) return "";
   const auto& g = metrics["genea"];
   const auto& p = g["parameters"];
   std::string md = fmt::format(
@@ -191,9 +208,23 @@ std::string genea_markdown(const nlohmann::json& metrics) {
 std::string metrics_markdown(const nlohmann::json& metrics) {
   std::string md = "# Evaluation\n\n| system | clips |";
   for (const MetricName& m : kMotionMetrics) md += fmt::format(" {} |", m.title);
+  // GENEA's Hellinger distances of the velocity and acceleration histograms (eval/genea.h), the
+  // i-th system's at genea.systems[i]; the real row's is its split-half.
+  const nlohmann::json* genea = metrics.contains("genea") ? &metrics["genea"]["systems"] : nullptr;
+  if (genea) md += " Hellinger velocity ↓ | Hellinger acceleration ↓ |";
   md += "\n| --- | --- |";
-  for (int i = 0; i < kMotionMetricCount; ++i) md += " --- |";
+  for (int i = 0; i < kMotionMetricCount + (genea ? 2 : 0); ++i) md += " --- |";
   md += "\n";
+  auto hellinger = [&](size_t i, const char* h) {
+    if (!genea || i >= genea->size()) return std::string(" – |");
+    const auto& s = (*genea)[i];
+    const std::string split = std::string("split_half_hellinger_") + h;
+    if (s.contains(split))
+      return s[split].is_number() ? fmt::format(" 0 (split-half {:.3f}) |", s[split].get<double>())
+                                  : std::string(" 0 |");
+    const auto& v = s[std::string("hellinger_") + h];
+    return v.is_number() ? fmt::format(" {:.3f} |", v.get<double>()) : std::string(" – |");
+  };
   auto cell = [](const nlohmann::json& m) {
     if (!m["value"].is_number()) return std::string(m.contains("not_applicable") ? "n/a" : "–");
     std::string c = metric_number(m["value"].get<double>());
@@ -207,12 +238,14 @@ std::string metrics_markdown(const nlohmann::json& metrics) {
     return c;
   };
   bool not_applicable = false;
-  for (const auto& s : metrics["systems"]) {
+  for (size_t i = 0; i < metrics["systems"].size(); ++i) {
+    const auto& s = metrics["systems"][i];
     md += fmt::format("| {} | {} |", s["name"].get<std::string>(), s["clips"].get<int>());
     for (const MetricName& m : kMotionMetrics) {
       md += " " + cell(s[m.key]) + " |";
       not_applicable = not_applicable || s[m.key].contains("not_applicable");
     }
+    if (genea) md += hellinger(i, "velocity") + hellinger(i, "acceleration");
     md += "\n";
   }
   if (not_applicable)
@@ -224,7 +257,9 @@ std::string metrics_markdown(const nlohmann::json& metrics) {
       "half-samples\nwithout replacement, eval/README.md). The `real` row is the test split's own "
       "motion (FGD and FDD\nagainst itself are 0, with the split-half noise floor). Speed, "
       "acceleration and jerk\nare means over all joints and frames through forward kinematics, "
-      "with each system's ratio to real.\n\n";
+      "with each system's ratio to real. Hellinger: GENEA's distance of the joint velocity and "
+      "acceleration histograms\nto the real motion's (eval/genea.h; the real row's, its files of "
+      "even index against those of odd index).\n\n";
   md += breakdown_markdown(metrics);
   md += interaction_markdown(metrics);
   md += genea_markdown(metrics);

@@ -16,6 +16,7 @@
 #include "data/motion/mirror.h"
 #include "data/motion/motion_ops.h"
 #include "data/motion/motion_state.h"
+#include "infer/ground.h"
 #include "infer/root_decode.h"
 #include "infer/sampler.h"
 #include "model/condition_encoder.h"
@@ -365,6 +366,35 @@ GeneratedDyad DyadGenerator::generate(const FeatureMatrix& audio_a, const Featur
                    : ""));
   }
   run.out.signals = run.signals;
+  const InferConfig& ic = config_.infer;
+  nlohmann::json& steps = run.out.postprocess;
+  steps = nlohmann::json::array();
+  steps.push_back({{"step", "clamp_x0"}, {"value", ic.clamp_x0}});
+  steps.push_back({{"step", "root_decode"}, {"mode", ic.root_decode}, {"blend", ic.root_blend}});
+  steps.push_back({{"step", "join"}, {"frames", ic.join_frames}});
+  steps.push_back({{"step", "output_smooth"}, {"sigma_s", ic.output_smooth_s}});
+  steps.push_back({{"step", "still_smooth"},
+                   {"sigma_s", ic.still_smooth_s},
+                   {"speed_deg_s", ic.still_speed_deg_s},
+                   {"joints", ic.still_joints}});
+  nlohmann::json ground = {{"step", "ground"}, {"on", ic.ground}, {"ease_s", ic.ground_ease_s}};
+  if (ic.ground) {
+    // Feet on the floor (infer/ground.h): each person's root lifted where a foot point sinks.
+    const JointSets js = joint_sets(skeleton_, config_.data.mirror_pairs);
+    const int ease = static_cast<int>(std::lround(ic.ground_ease_s * meta_.store.fps));
+    for (int p = 0; p < 2; ++p) {
+      Motion& m = run.out.motion[p];
+      const GroundReport g = keep_feet_above_floor(m, {js.foot[0], js.foot[1]}, 0.0, ease);
+      ground[p ? "b" : "a"] = {
+          {"frames_lifted", g.frames_lifted}, {"frames", m.frames}, {"max_lift_m", g.max_lift}};
+      if (g.frames_lifted)
+        log::info(
+            "generate: person {}: the feet under the floor near {} of {} frames, the root "
+            "lifted by up to {:.1f} cm (infer.ground)",
+            p ? 'b' : 'a', g.frames_lifted, m.frames, 100 * g.max_lift);
+    }
+  }
+  steps.push_back(ground);
   return std::move(run.out);
 }
 
@@ -390,20 +420,30 @@ void DyadGenerator::log_head_axis() const {
       skeleton_.names[g.head_joint()], raised * 180 / M_PI, turned * 180 / M_PI, ic.head_axis);
 }
 
+void check_trained_audio(const std::string& checkpoint, int width, const std::string& trained,
+                         const AudioFeatureOptions& ao) {
+  // A change of the turn-taking columns, say, changes their number; the bank's running on
+  // through speech (stop 46: '+turn+end-bank') kept the width of the one before it ('+turn+bank').
+  const int dim = audio_feature_dim(ao);
+  const std::string settings = audio_feature_settings(ao);
+  if (dim != width)
+    throw InputError(fmt::format(
+        "{}: trained on {} audio features ('{}'), but this build computes {} for its settings "
+        "('{}'): train it again with this build",
+        checkpoint, width, trained, dim, settings));
+  if (!trained.empty() && trained != settings)
+    throw InputError(fmt::format(
+        "{}: trained on the audio features '{}', but this build computes '{}' for its settings: "
+        "train it again with this build",
+        checkpoint, trained, settings));
+}
+
 DyadGenerator load_generator(const std::string& checkpoint, const Config& overrides) {
   TrainedModel trained = load_trained_model(checkpoint, overrides.infer.use_ema);
   log::info("sampling with the {} weights of {}", trained.ema ? "EMA" : "trained", checkpoint);
   DyadGenerator g(std::move(trained), overrides);
-  // The audio features this build computes for the checkpoint's settings must be the ones it
-  // was trained on (a change of the turn-taking columns, say, changes their number).
-  const AudioFeatureOptions ao =
-      audio_feature_options(g.trained_config().audio, g.meta().store.fps);
-  const int dim = audio_feature_dim(ao);
-  if (dim != g.meta().audio_dim)
-    throw InputError(fmt::format(
-        "{}: trained on {} audio features ('{}'), but this build computes {} for its settings "
-        "('{}'): train it again with this build",
-        checkpoint, g.meta().audio_dim, g.meta().audio_features, dim, audio_feature_settings(ao)));
+  check_trained_audio(checkpoint, g.meta().audio_dim, g.meta().audio_features,
+                      audio_feature_options(g.trained_config().audio, g.meta().store.fps));
   g.log_head_axis();
   return g;
 }

@@ -21,6 +21,8 @@
 
 namespace sa {
 
+struct AudioFeatureOptions;
+
 struct GeneratedDyad {
   Motion motion[2];       // world placement, the training skeleton, at the store's fps
   nlohmann::json rounds;  // per round: window, signals, constraints, state, agent, timing
@@ -29,6 +31,10 @@ struct GeneratedDyad {
   // earlier frames off (drop_sent_frames) to keep its memory flat.
   int64_t first_frame = 0;
   double network_s = 0, other_s = 0;
+  // What was done to the network's output, in order, with its parameters (signals.json's
+  // "postprocess"): the root decode, the round join, the low-passes, the ground step and what
+  // it lifted per person.
+  nlohmann::json postprocess = nlohmann::json::array();
 };
 
 // Per-frame motion states of each person (0 stand, 1 walk, 2 sit; data/motion/motion_state.h) at
@@ -127,6 +133,12 @@ class DyadGenerator {
   std::vector<double> still_scale_;
   double head_height_ = 1.6;  // rest-pose head height above the root's ground projection
 };
+
+// Throws InputError naming `checkpoint` unless the audio features this build computes for the
+// checkpoint's settings `ao` are the ones it was trained on: `width` of them, named `trained`
+// (audio_feature_settings; empty in a checkpoint that predates the name: the width alone).
+void check_trained_audio(const std::string& checkpoint, int width, const std::string& trained,
+                         const AudioFeatureOptions& ao);
 
 // Loads a checkpoint for generation (the EMA weights when infer.use_ema and it has them);
 // throws InputError naming it when it is missing or unreadable.

@@ -18,6 +18,18 @@ torch::Tensor timestep_embedding(const torch::Tensor& t, int dim, double max_per
   return emb;
 }
 
+void ConditionEncoderImpl::set_audio_normalisation(const torch::Tensor& mean,
+                                                   const torch::Tensor& std) {
+  TORCH_CHECK(audio_mean_.defined(), "ConditionEncoder: built without audio_norm");
+  TORCH_CHECK(mean.numel() == audio_mean_.numel() && std.numel() == audio_std_.numel(),
+              "ConditionEncoder: audio normalisation of ", mean.numel(), " columns, the model has ",
+              audio_mean_.numel());
+  torch::NoGradGuard g;
+  audio_mean_.copy_(mean.reshape({-1}));
+  auto s = std.reshape({-1}).to(audio_std_.dtype());
+  audio_std_.copy_(torch::where(s < 1e-6, torch::ones_like(s), s));
+}
+
 std::array<float, 3> partner_position_features(double x, double z) {
   const double d = std::hypot(x, z);
   if (d < 1e-9) return {0.0f, 0.0f, 0.0f};
@@ -25,8 +37,12 @@ std::array<float, 3> partner_position_features(double x, double z) {
 }
 
 ConditionEncoderImpl::ConditionEncoderImpl(int audio_dim, int hidden, int num_states,
-                                           bool partner_position)
+                                           bool partner_position, bool audio_norm)
     : hidden_(hidden) {
+  if (audio_norm) {
+    audio_mean_ = register_buffer("audio_mean", torch::zeros({audio_dim}));
+    audio_std_ = register_buffer("audio_std", torch::ones({audio_dim}));
+  }
   null_self_ = register_parameter("null_self", torch::zeros({audio_dim}));
   null_partner_ = register_parameter("null_partner", torch::zeros({audio_dim}));
   audio_in_ = register_module("audio_in", torch::nn::Linear(2 * audio_dim, hidden));
@@ -52,8 +68,12 @@ torch::Tensor ConditionEncoderImpl::forward(const torch::Tensor& audio_self,
     if (!drop.defined()) return audio;
     return torch::where(drop.view({-1, 1, 1}), null.view({1, 1, -1}).expand_as(audio), audio);
   };
-  auto audio = torch::cat({replace(audio_self, drop_self, null_self_),
-                           replace(audio_partner, drop_partner, null_partner_)},
+  auto standard = [&](const torch::Tensor& audio) {
+    if (!audio_mean_.defined()) return audio;
+    return (audio - audio_mean_.view({1, 1, -1})) / audio_std_.view({1, 1, -1});
+  };
+  auto audio = torch::cat({replace(standard(audio_self), drop_self, null_self_),
+                           replace(standard(audio_partner), drop_partner, null_partner_)},
                           -1);
   auto a = dense(audio_out_, torch::silu(dense(audio_in_, audio)));  // [B, K, H]
   auto s = dense(time_out_, torch::silu(dense(time_in_, timestep_embedding(t, hidden_))))

@@ -2,6 +2,8 @@
 // and partner audio features concatenated along the feature axis (self first) through an
 // MLP, plus the diffusion step's embedding and the motion state's learnable embedding.
 // A dropped audio stream is replaced by its learned null embedding (classifier-free guidance).
+// With audio_norm (model.audio_norm) each audio column is first standardised with buffers that
+// training sets from its clips (set_audio_normalisation) and the checkpoint keeps.
 #pragma once
 
 #include <torch/nn/module.h>
@@ -16,8 +18,8 @@ namespace sa {
 class ConditionEncoderImpl : public torch::nn::Module {
  public:
   // partner_position: the partner's place is an input (model.partner_condition).
-  ConditionEncoderImpl(int audio_dim, int hidden, int num_states = 3,
-                       bool partner_position = false);
+  ConditionEncoderImpl(int audio_dim, int hidden, int num_states = 3, bool partner_position = false,
+                       bool audio_norm = false);
   // audio_self, audio_partner: [B, K, A]; t: [B] int64 steps; state: [B, K] int64 (0 stand,
   // 1 walk, 2 sit); drop_self, drop_partner: [B] bool (undefined: keep); partner: [B, 3]
   // partner_position_features, a row of NaN where the place is unknown (undefined: unknown for
@@ -26,6 +28,9 @@ class ConditionEncoderImpl : public torch::nn::Module {
                         const torch::Tensor& t, const torch::Tensor& state,
                         const torch::Tensor& drop_self = {}, const torch::Tensor& drop_partner = {},
                         const torch::Tensor& partner = {});
+  // With audio_norm: the per-column mean and std [A] the audio is standardised with (a std
+  // under 1e-6, a column constant in training, is taken as 1). Throws without audio_norm.
+  void set_audio_normalisation(const torch::Tensor& mean, const torch::Tensor& std);
 
  private:
   int hidden_;
@@ -34,6 +39,7 @@ class ConditionEncoderImpl : public torch::nn::Module {
   torch::nn::Embedding state_{nullptr};
   torch::nn::Linear partner_in_{nullptr}, partner_out_{nullptr};
   torch::Tensor null_place_;
+  torch::Tensor audio_mean_, audio_std_;  // [A], with audio_norm
 };
 TORCH_MODULE(ConditionEncoder);
 

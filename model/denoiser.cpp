@@ -16,8 +16,8 @@ DenoiserImpl::DenoiserImpl(const DenoiserOptions& o) : o_(o) {
   conv1_ = register_module("cnn1", conv(o.motion_dim));
   conv2_ = register_module("cnn2", conv(m.hidden));
   position_ = register_parameter("position", torch::randn({m.max_frames, m.hidden}) * 0.02);
-  condition_ =
-      register_module("condition", ConditionEncoder(o.audio_dim, m.hidden, 3, m.partner_condition));
+  condition_ = register_module(
+      "condition", ConditionEncoder(o.audio_dim, m.hidden, 3, m.partner_condition, m.audio_norm));
   blocks_ = register_module("blocks", torch::nn::ModuleList());
   for (int i = 0; i < m.blocks; ++i)
     blocks_->push_back(AdaLNZeroBlock(AdaLNBlockOptions{m.hidden, m.heads, m.ff_mult, m.dropout}));

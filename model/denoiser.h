@@ -34,6 +34,10 @@ class DenoiserImpl : public torch::nn::Module {
                         const torch::Tensor& state, const torch::Tensor& drop_self = {},
                         const torch::Tensor& drop_partner = {}, const torch::Tensor& partner = {});
   const DenoiserOptions& options() const { return o_; }
+  // With model.audio_norm: the audio columns' mean and std [A] (ConditionEncoder).
+  void set_audio_normalisation(const torch::Tensor& mean, const torch::Tensor& std) {
+    condition_->set_audio_normalisation(mean, std);
+  }
 
  private:
   DenoiserOptions o_;

@@ -77,8 +77,8 @@ set_tests_properties(fixture.generation_model PROPERTIES
   FIXTURES_SETUP generation_model TIMEOUT 900
   ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE")
 sa_add_test_suite(test_infer
-  SOURCES infer/generation_test.cpp infer/guidance_test.cpp infer/root_decode_test.cpp
-          infer/projection_test.cpp infer/round_constraints_test.cpp infer/sampler_test.cpp
+  SOURCES infer/generation_test.cpp infer/ground_test.cpp infer/guidance_test.cpp
+          infer/root_decode_test.cpp infer/projection_test.cpp infer/round_constraints_test.cpp infer/sampler_test.cpp
   LIBS sa_train sa_infer
   PROPERTIES FIXTURES_REQUIRED generation_model)
 target_compile_definitions(test_infer PRIVATE SA_FIXTURE_MODEL_DIR="${SA_FIXTURE_MODEL_DIR}")

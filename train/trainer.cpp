@@ -229,6 +229,32 @@ std::optional<AuxLossContext> aux_context(const Config& cfg, const ClipDataset& 
   return aux;
 }
 
+// model.audio_norm: each audio column's mean and std over the train split's clips (their self
+// streams: every person is someone's self), from at most 4096 clips evenly spaced.
+std::pair<at::Tensor, at::Tensor> audio_statistics(const ClipDataset& data,
+                                                   const std::vector<int64_t>& train_idx) {
+  const size_t stride = std::max<size_t>(1, (train_idx.size() + 4095) / 4096);
+  std::vector<int64_t> idx;
+  for (size_t i = 0; i < train_idx.size(); i += stride) idx.push_back(train_idx[i]);
+  at::Tensor sum, squares;
+  int64_t rows = 0;
+  for (size_t i = 0; i < idx.size(); i += 256) {
+    std::vector<int64_t> chunk(idx.begin() + i, idx.begin() + std::min(idx.size(), i + 256));
+    at::Tensor a = data.batch(chunk).audio_self.to(torch::kFloat64);
+    a = a.reshape({-1, a.size(-1)});
+    sum = sum.defined() ? sum + a.sum(0) : a.sum(0);
+    squares = squares.defined() ? squares + a.pow(2).sum(0) : a.pow(2).sum(0);
+    rows += a.size(0);
+  }
+  at::Tensor mean = sum / double(rows);
+  at::Tensor std = (squares / double(rows) - mean.pow(2)).clamp_min(0).sqrt();
+  log::info(
+      "audio condition standardised per column (model.audio_norm): {} columns over {} "
+      "frames of {} training clips; std {:.3g} to {:.3g}",
+      mean.numel(), rows, idx.size(), std.min().item<double>(), std.max().item<double>());
+  return {mean.to(torch::kFloat32), std.to(torch::kFloat32)};
+}
+
 // One optimiser step on the global batch of step `step`: this rank's share forward and
 // backward, the gradients and the loss averaged over the ranks, clipped, applied, the EMA
 // updated. Returns the ranks' mean loss and this rank's parts of it.
@@ -380,6 +406,11 @@ TrainResult train_model(const Config& cfg, const std::string& run_dir, const Tra
 
   torch::manual_seed(static_cast<uint64_t>(cfg.runtime.seed));  // the initial weights
   TrainedWeights w(DenoiserOptions{meta.motion_dim, meta.audio_dim, cfg.model}, cfg.train, device);
+  if (cfg.model.audio_norm) {  // a resumed run's checkpoint restores the same values
+    auto [mean, std] = audio_statistics(data, train_idx);
+    w.model->set_audio_normalisation(mean, std);
+    if (w.ema) (*w.ema)->set_audio_normalisation(mean, std);
+  }
   const std::optional<AuxLossContext> aux = aux_context(cfg, data, device);
   const bool amp = mixed_precision(cfg.train, cuda);
   const std::string ckpt_dir = run_dir + "/checkpoints", last = ckpt_dir + "/last.pt";

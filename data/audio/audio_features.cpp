@@ -80,7 +80,7 @@ int audio_feature_dim(const AudioFeatureOptions& o) {
 }
 
 std::string audio_feature_settings(const AudioFeatureOptions& o) {
-  const std::string turn = !o.turn ? "" : o.turn_bank ? "+turn+bank" : "+turn";
+  const std::string turn = !o.turn ? "" : o.turn_bank ? "+turn+end-bank" : "+turn";
   if (o.kind != "wavlm") return o.kind + turn;
   std::string weights = o.wavlm_dir + "/model.safetensors";
   std::error_code ec;

@@ -40,8 +40,13 @@ std::vector<float> voice_activity(const Audio& audio, double fps) {
 FeatureMatrix turn_features_from_activity(const std::vector<float>& active, double fps, bool bank) {
   const int frames = static_cast<int>(active.size());
   FeatureMatrix out = FeatureMatrix::Zero(frames, turn_feature_dim(bank));
-  double run = 0, since = -1;  // seconds: the current stretch; since its end (-1: none yet)
+  // Seconds: the current stretch; since its end (-1: none yet); since the last end of any
+  // stretch, running on through the speech after it (-1: none yet).
+  double run = 0, since = -1, since_end = -1;
   for (int f = 0; f < frames; ++f) {
+    const bool ended = f > 0 && active[f - 1] > 0.5f && active[f] <= 0.5f;
+    if (ended) since_end = 0;
+    if (since_end >= 0) since_end += 1 / fps;
     if (active[f] > 0.5f) {
       run += 1 / fps;
       since = 0;
@@ -52,8 +57,8 @@ FeatureMatrix turn_features_from_activity(const std::vector<float>& active, doub
     out(f, 0) = active[f] > 0.5f ? 1.0f : 0.0f;
     out(f, 1) = static_cast<float>(std::min(1.0, run / kTurnCapS));
     out(f, 2) = since < 0 ? 1.0f : static_cast<float>(std::min(1.0, since / kTurnCapS));
-    for (int b = 0; bank && b < kTurnBank && since > 0; ++b) {
-      const double z = (since - (b + 0.5) * kTurnBankStepS) / kTurnBankWidthS;
+    for (int b = 0; bank && b < kTurnBank && since_end > 0; ++b) {
+      const double z = (since_end - (b + 0.5) * kTurnBankStepS) / kTurnBankWidthS;
       out(f, 3 + b) = static_cast<float>(std::exp(-0.5 * z * z));
     }
   }

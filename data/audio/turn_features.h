@@ -13,9 +13,12 @@
 
 namespace sa {
 
-// The time since the last stretch ended, also as a bank of Gaussian bumps (centred every
-// kTurnBankStepS from kTurnBankStepS / 2, width kTurnBankWidthS): a response timed to the
-// pause (a nod 0.3 s into it) is then a linear read-out of one frame's condition.
+// The time since the last stretch ended as a bank of Gaussian bumps (centred every
+// kTurnBankStepS from kTurnBankStepS / 2, width kTurnBankWidthS), running on through the speech
+// that follows until the next end: a response timed to the pause (a nod 0.3 s into it, lasting
+// a second, while the speaker has already resumed) is then a linear read-out of each of its
+// frames' condition. (Zero while speaking, the bank left the nod's last second unread: the
+// speaker resumes 0.35-0.55 s into a pause.)
 constexpr int kTurnBank = 10;
 constexpr double kTurnBankStepS = 0.2;
 constexpr double kTurnBankWidthS = 0.12;
@@ -34,7 +37,7 @@ std::vector<float> voice_activity(const Audio& audio, double fps);
 // [frames, kTurnFeatureDim] from per-frame voice activity at fps: speaking (0/1), the current
 // stretch's length so far / kTurnCapS (0 in silence), the time since the last stretch ended /
 // kTurnCapS (0 while speaking, and 1 before any speech), each capped at 1; then, with `bank`,
-// the bank of that time (all 0 while speaking and before any speech).
+// the bank of the time since the last end, through speech too (all 0 before the first end).
 FeatureMatrix turn_features_from_activity(const std::vector<float>& active, double fps,
                                           bool bank = false);
 

@@ -114,6 +114,36 @@ TEST(Breakdown, SpeedPerGroupWithItsRatioToReal) {
   EXPECT_NEAR(none["by_group"]["arms"]["speed"].get<double>(), 0.0, 1e-12);
 }
 
+// The speed's percentiles per group, over every frame and joint: a hand still but for one stroke
+// in ten frames has a mean far below its p95.
+TEST(Breakdown, SpeedPercentilesPerGroupSeeTheStrokesTheMeanHides) {
+  EXPECT_NEAR(percentile({3, 1, 2, 4}, 50), 2.5, 1e-12);  // numpy.percentile([1, 2, 3, 4], 50)
+  EXPECT_NEAR(percentile({1, 2, 3, 4, 5}, 90), 4.6, 1e-12);
+  EXPECT_NEAR(percentile({7}, 95), 7.0, 1e-12);
+  EXPECT_EQ(percentile({}, 90), 0.0);
+  const Skeleton s = synthetic_skeleton();
+  const JointGroups g = joint_groups(s, joint_sets(s));
+  const int J = s.size(), rows = 100;
+  const Eigen::MatrixXd ones = Eigen::MatrixXd::Ones(rows, J);
+  Eigen::MatrixXd speed = 0.1 * ones;
+  for (int j : g.joints[2])  // hands: 2 m/s on rows 0, 10, 20, ...: a tenth of the frames
+    for (int f = 0; f < rows; f += 10) speed(f, j) = 2.0;
+  const nlohmann::json real = kinematics_breakdown({{&ones, &ones, &ones, 0}}, g, s, 0);
+  nlohmann::json gen = kinematics_breakdown({{&speed, &ones, &ones, 0}}, g, s, 0);
+  add_breakdown_ratios(gen, real);
+  const auto& hands = gen["by_group"]["hands"];
+  EXPECT_NEAR(hands["speed"].get<double>(), 0.1 * 0.9 + 2.0 * 0.1, 1e-12);
+  // Sorted, the top tenth is 2.0, so p95 is 2.0; p90, at rank 0.9 (n - 1), lies a tenth of the
+  // way from the last 0.1 (rank 0.9 n - 1) to the first 2.0: 0.29.
+  const double n = double(rows * g.joints[2].size());
+  const double at = 0.9 * (n - 1), below = 0.9 * n - 1;
+  EXPECT_NEAR(hands["speed_p90"].get<double>(), 0.1 + (at - below) * 1.9, 1e-9);
+  EXPECT_NEAR(hands["speed_p95"].get<double>(), 2.0, 1e-12);
+  EXPECT_NEAR(hands["speed_p95_ratio_to_real"].get<double>(), 2.0, 1e-12);
+  EXPECT_NEAR(gen["by_group"]["arms"]["speed_p90"].get<double>(), 0.1, 1e-12);
+  EXPECT_NEAR(gen["by_group"]["arms"]["speed_p90_ratio_to_real"].get<double>(), 0.1, 1e-12);
+}
+
 TEST(Breakdown, PerSessionFiguresSeeTheStillSessionThePoolHides) {
   // Real: a walking session (every joint's jerk 40) and a still one (1). Generated: the walk as
   // real, the still one's legs at 10 (jitter): pooled, the jerk ratio is 1.1 (46.2 / 41); per

@@ -117,8 +117,26 @@ TEST(Evaluate, RanksPerturbedSystemsAndWritesReports) {
     EXPECT_GT(fdd_k, fdd_last) << k;
     fgd_last = fgd_k, fdd_last = fdd_k;
   }
+  // GENEA's Hellinger distances without --genea: in the main table, near 0 for the copy, growing
+  // with the perturbation; GENEA's whole section only with --genea.
+  const auto& hg = j["genea"]["systems"];
+  ASSERT_EQ(hg.size(), j["systems"].size());
+  for (size_t i = 1; i < hg.size(); ++i)
+    ASSERT_TRUE(hg[i]["hellinger_velocity"].is_number())
+        << i << ": " << hg[i].dump().substr(0, 300);
+  EXPECT_LT(hg[1]["hellinger_velocity"].get<double>(), 0.01);
+  EXPECT_GT(hg[3]["hellinger_velocity"].get<double>(), hg[2]["hellinger_velocity"].get<double>());
+  EXPECT_GT(hg[2]["hellinger_acceleration"].get<double>(), 0.0);
+  // The noisiest system's accelerations all lie past GENEA's last bin (49 cm/s²): no
+  // distribution to compare, a dash in the table.
+  EXPECT_TRUE(hg[3]["hellinger_acceleration"].is_null());
   std::string md = test::read_text(dir / "report/metrics.md");
   std::printf("%s\n", md.substr(0, md.find("\nValues")).c_str());
+  EXPECT_NE(md.find("| Hellinger velocity ↓ | Hellinger acceleration ↓ |\n"), std::string::npos);
+  EXPECT_NE(md.find(fmt::format(" {:.3f} | – |\n", hg[3]["hellinger_velocity"].get<double>())),
+            std::string::npos)
+      << md;
+  EXPECT_EQ(md.find("## GENEA's numerical evaluation"), std::string::npos);
   EXPECT_NE(md.find("| sys2 | 4 |"), std::string::npos) << md;
   EXPECT_NE(md.find("`dmss_window`: 30"), std::string::npos) << md;
   // A missing session folder is named in one line.
@@ -367,7 +385,8 @@ TEST(Evaluate, PhotorealTreeFromManifestToMetricsWithOnePersonPerSession) {
       cur += ch;
     }
   }
-  ASSERT_EQ(cells.size(), 2u + kMotionMetricCount) << line;       // system, clips, the metrics
+  // system, clips, the metrics, GENEA's two Hellinger distances
+  ASSERT_EQ(cells.size(), 2u + kMotionMetricCount + 2) << line;
   EXPECT_EQ(cells[4], " n/a ") << line;                           // FDD
   EXPECT_EQ(cells[5], " n/a ") << line;                           // DMSS
   EXPECT_NE(cells[2].find('['), std::string::npos) << line;       // FGD with its interval

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "core/errors.h"
 #include "data/audio/audio_features.h"
 #include "data/audio/audio_io.h"
 #include "data/audio/mel_features.h"
@@ -20,6 +21,34 @@
 
 namespace sa {
 namespace {
+
+// A checkpoint is refused when this build computes other audio features for its settings: of
+// another number, or of the same number and another meaning (the bank before it ran on through
+// speech); a checkpoint without the features' name is judged by their number.
+TEST(TrainedAudio, AFeatureSetOfAnotherWidthOrMeaningIsRefused) {
+  AudioFeatureOptions o;
+  o.turn = true;
+  o.turn_bank = true;
+  const int width = audio_feature_dim(o);
+  EXPECT_NO_THROW(check_trained_audio("m.pt", width, audio_feature_settings(o), o));
+  EXPECT_NO_THROW(check_trained_audio("m.pt", width, "", o));
+  auto message = [&](int w, const std::string& trained) {
+    try {
+      check_trained_audio("m.pt", w, trained, o);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  const std::string same_width = message(width, "mel+turn+bank");
+  EXPECT_NE(same_width.find("m.pt"), std::string::npos) << same_width;
+  EXPECT_NE(same_width.find("'mel+turn+bank'"), std::string::npos) << same_width;
+  EXPECT_NE(same_width.find("'mel+turn+end-bank'"), std::string::npos) << same_width;
+  const std::string narrow = message(width - 10, "mel+turn");
+  EXPECT_NE(narrow.find("trained on " + std::to_string(width - 10) + " audio features"),
+            std::string::npos)
+      << narrow;
+}
 
 class Generation : public ::testing::Test {
  protected:

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
+#include <sstream>
+
 #include "model/adaln_block.h"
 #include "model/condition_encoder.h"
 
@@ -150,6 +152,52 @@ TEST(Denoiser, ThePartnersPlaceConditionsOnlyWhenAsked) {
   live(plain);
   EXPECT_TRUE(
       torch::equal(plain(x, t, a, b, s, at::Tensor(), at::Tensor(), place), plain(x, t, a, b, s)));
+}
+
+// model.audio_norm: the audio is standardised per column before the condition's MLP, so a model
+// given audio a and the statistics (m, s) predicts what it predicts from (a - m) / s with the
+// identity's; the statistics are buffers, saved and loaded with the weights, not trained.
+TEST(Denoiser, AudioNormStandardisesEachColumnAndTravelsWithTheWeights) {
+  ModelConfig m = tiny();
+  m.audio_norm = true;
+  torch::manual_seed(2);
+  Denoiser d(DenoiserOptions{21, 10, m});
+  torch::NoGradGuard g;
+  for (auto& p : d->named_parameters())
+    if (p.key().find("final_out") != std::string::npos ||
+        p.key().find("modulation") != std::string::npos)
+      p.value().normal_(0, 0.1);
+  for (auto& p : d->named_parameters()) EXPECT_EQ(p.key().find("audio_mean"), std::string::npos);
+  auto x = torch::randn({2, 20, 21});
+  auto t = torch::tensor({300, 700}, torch::kLong);
+  auto a = torch::randn({2, 20, 10}), b = torch::randn({2, 20, 10});
+  auto s = torch::zeros({2, 20}, torch::kLong);
+  const auto identity = d(x, t, a, b, s);  // mean 0, std 1 until set
+  auto mean = torch::linspace(-10, 10, 10), std = torch::linspace(0.1, 8, 10);
+  std[3] = 0;  // a column constant in training: divided by 1
+  d->set_audio_normalisation(mean, std);
+  auto shown = [&](const torch::Tensor& z) {
+    auto unit = std.clone();
+    unit[3] = 1;
+    return z * unit + mean;
+  };
+  EXPECT_TRUE(torch::allclose(d(x, t, shown(a), shown(b), s), identity, 1e-4, 1e-5));
+  EXPECT_FALSE(torch::allclose(d(x, t, a, b, s), identity, 1e-3, 1e-3));
+  // Saved and loaded with the module.
+  std::stringstream buffer;
+  {
+    torch::serialize::OutputArchive out;
+    d->save(out);
+    out.save_to(buffer);
+  }
+  Denoiser e(DenoiserOptions{21, 10, m});
+  torch::serialize::InputArchive in;
+  in.load_from(buffer);
+  e->load(in);
+  EXPECT_TRUE(torch::allclose(e(x, t, shown(a), shown(b), s), identity, 1e-4, 1e-5));
+  // Without the option there is nothing to set.
+  Denoiser plain(DenoiserOptions{21, 10, tiny()});
+  EXPECT_THROW(plain->set_audio_normalisation(mean, std), c10::Error);
 }
 
 }  // namespace

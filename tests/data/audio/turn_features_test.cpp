@@ -57,7 +57,26 @@ TEST(TurnFeatures, DurationsSinceOnsetAndOffset) {
   EXPECT_NEAR(t(66, 4), std::exp(-0.5 * std::pow((7.0 / 30 - 0.3) / kTurnBankWidthS, 2)), 1e-5);
   EXPECT_GT(t(66, 4), t(66, 3));
   EXPECT_GT(t(66, 3), t(66, 5));
-  for (int b = 0; b < kTurnBank; ++b) EXPECT_EQ(t(59, 3 + b), 0.0f) << b;  // speaking
+  for (int b = 0; b < kTurnBank; ++b) EXPECT_EQ(t(59, 3 + b), 0.0f) << b;  // before any end
+  for (int b = 0; b < kTurnBank; ++b) EXPECT_EQ(t(10, 3 + b), 0.0f) << b;  // before any speech
+}
+
+TEST(TurnFeatures, TheBankRunsOnThroughTheSpeechAfterAPause) {
+  std::vector<float> active(120, 0.0f);
+  for (int f = 0; f < 30; ++f) active[f] = 1.0f;    // speech 0-1 s,
+  for (int f = 42; f < 120; ++f) active[f] = 1.0f;  // a pause of 0.4 s, speech again
+  const FeatureMatrix t = turn_features_from_activity(active, 30, true);
+  // 1.5 s (frame 45): speaking again, 0.5 s after the end at frame 30 (a frame counted at the
+  // end: 16 frames), nearest the third bump (0.5 s).
+  EXPECT_EQ(t(45, 0), 1.0f);
+  EXPECT_EQ(t(45, 2), 0.0f);  // the pause column restarts with the speech
+  const double since = 16.0 / 30;
+  for (int b = 0; b < kTurnBank; ++b)
+    EXPECT_NEAR(
+        t(45, 3 + b),
+        std::exp(-0.5 * std::pow((since - (b + 0.5) * kTurnBankStepS) / kTurnBankWidthS, 2)), 1e-5)
+        << b;
+  EXPECT_GT(t(45, 5), 0.9f);
 }
 
 TEST(TurnFeatures, AppendedToTheAudioFeaturesWhenAsked) {
@@ -76,7 +95,7 @@ TEST(TurnFeatures, AppendedToTheAudioFeaturesWhenAsked) {
   o.turn_bank = true;
   EXPECT_EQ(audio_features(a, o).cols(), plain.cols() + kTurnFeatureDim + kTurnBank);
   EXPECT_EQ(audio_feature_dim(o), plain.cols() + kTurnFeatureDim + kTurnBank);
-  EXPECT_EQ(audio_feature_settings(o), "mel+turn+bank");
+  EXPECT_EQ(audio_feature_settings(o), "mel+turn+end-bank");
 }
 
 }  // namespace

@@ -209,7 +209,7 @@ struct InferConfig {
   // Feet on the floor (infer/ground.h): after generation, each frame's lowest foot point (End
   // Sites included) kept at or above world y = 0 by lifting the root, the lift eased in and out
   // over ground_ease_s each side. Offline generation (generate, sweeps); not the live stream.
-  bool ground = false;
+  bool ground = true;
   double ground_ease_s = 0.1;
   double alpha_root_position = 0.1;
   double alpha_root_rotation = 20.0;

@@ -21,3 +21,9 @@ train:
 infer:
   ddim_steps: 200
   cfg_scale: 2.0
+  # The paper's sampler has no round join and no clamp of the predicted motion, and guides by
+  # gradient steps on the constraints' loss (OmniControl-style); base.yaml's defaults are the
+  # project's (project guidance, a 15-frame join, the clamp at 6).
+  guidance: gradient
+  join_frames: 0
+  clamp_x0: 0

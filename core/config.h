@@ -1,6 +1,8 @@
 // Typed, validated configuration. YAML files under configs/ (with `base:` inheritance and
 // `--set a.b=v` overrides) become a Config through load_config(); nothing below the loader
-// sees YAML. Defaults are the paper's values where the paper gives one.
+// sees YAML. Defaults are the paper's values where the paper gives one, but for the sampler's
+// own: infer.guidance (project; the paper's gradient), infer.join_frames and infer.clamp_x0 (the
+// paper has neither), which configs/paper.yaml sets to the paper's.
 #pragma once
 
 #include <cstdint>

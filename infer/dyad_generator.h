@@ -100,7 +100,7 @@ class DyadGenerator {
   // The checkpoint's own config (its audio features, model and diffusion settings).
   const Config& trained_config() const { return trained_config_; }
   // The head's facing that gaze and nods steer, unit length, in the head's frame (infer.head_axis,
-  // infer/projection.h neutral_head_axis); log_head_axis logs it against the rest forward.
+  // data/motion/head_axis.h neutral_head_axis); log_head_axis logs it against the rest forward.
   Eigen::Vector3d head_axis() const;
   void log_head_axis() const;
 

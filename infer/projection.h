@@ -40,7 +40,7 @@
 #include "core/config.h"
 #include "data/motion/head_axis.h"
 #include "data/motion/motion.h"
-#include "infer/guidance.h"
+#include "infer/round_constraints.h"
 
 namespace sa {
 

@@ -130,7 +130,8 @@ at::Tensor sample_round(Denoiser& model, const NoiseSchedule& schedule, Predicti
       timing->other_s += std::chrono::duration<double>(Clock::now() - start).count() - net;
     }
   }
-  // The optional last step (off by default; docs/generation.md "Upper-body shimmer"): the upper
+  // The optional last step (infer.output_smooth_s: 0 in base.yaml, 0.04 s in configs/small.yaml;
+  // docs/generation.md "Upper-body shimmer"): the upper
   // body's frame-to-frame shimmer low-passed after the join, the known frames as context only (the
   // join's own curve smoothed with the rest; before it, the join's jerk stood out 1.3-2x over
   // the smoothed frames' median).

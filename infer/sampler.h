@@ -58,7 +58,7 @@ void smooth_frames(at::Tensor& x0, const std::vector<int64_t>& dims, double sigm
 
 // The low-pass of smooth_frames (sigma frames) over the columns `dims` (whole joints: three
 // consecutive columns each) of x0 [P, K, D], mixed with the motion per joint and frame by how
-// still the joint is there: w = 1 / (1 + (speed / still_speed)^2), the speed the joint's
+// still the joint is there: w = 1 / (1 + (speed / still_speed)^4), the speed the joint's
 // rotation's rate of change on the low-passed curve (`scale` per column turns x0's units into
 // radians), still_speed in radians per frame. A joint at rest keeps its rest and loses its
 // wobble; a moving one (a step) keeps its motion. Frames from `from` on; the others context.

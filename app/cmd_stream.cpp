@@ -26,6 +26,7 @@
 #include "data/dataset/preprocess.h"
 #include "experiments/viewer_motion.h"
 #include "infer/live.h"
+#include "infer/postprocess.h"
 
 namespace sa::app {
 namespace {
@@ -248,6 +249,10 @@ int cmd_stream(const Words& words) {
   sj["checkpoint"] = checkpoint;
   sj["seed"] = seed;
   sj["head_axis"] = {head_axis.x(), head_axis.y(), head_axis.z()};
+  // The window filters as generate's; the ground step is offline only (infer.ground).
+  sj["postprocess"] = postprocess_steps(generator.infer());
+  sj["postprocess"].back()["on"] = false;
+  sj["postprocess"].back()["live"] = "not applied: offline only";
   write_file_atomic(out + "/signals.json", sj.dump(2) + "\n");
   const double seconds = frames / fps;
   nlohmann::json stats = {

@@ -200,9 +200,9 @@ struct InferConfig {
   std::string head_axis = "data";
   int guidance_updates = 2;  // gradient updates per guided step
   // A Gaussian low-pass (sigma in seconds) over the upper body's rotations of each round's new
-  // frames, the last step after the join (infer/sampler.h smooth_frames); 0 = off.
+  // frames, the last step after the join (infer/postprocess.h smooth_frames); 0 = off.
   double output_smooth_s = 0.0;
-  // A low-pass of the joints that are still (infer/sampler.h, smooth_still): its width (s; 0
+  // A low-pass of the joints that are still (infer/postprocess.h, smooth_still): its width (s; 0
   // off), the speed (degrees/s) at which a joint's weight is half, and which joints: legs (below
   // the root at rest) or all (every joint but the root).
   double still_smooth_s = 0.0;

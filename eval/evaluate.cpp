@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <random>
 #include <set>
 
@@ -177,8 +178,20 @@ std::vector<const SessionEntry*> scored_sessions(const std::vector<const Session
   return entries;
 }
 
-std::string generated_bvh(const std::string& dir, const std::string& session, int person) {
-  return fmt::format("{}/{}/person_{}.bvh", dir, session, person ? "b" : "a");
+// `sub`: "raw" for generate's unfiltered output beside the system's own (infer/postprocess.h).
+std::string generated_bvh(const std::string& dir, const std::string& session, int person,
+                          const std::string& sub = "") {
+  return sub.empty() ? fmt::format("{}/{}/person_{}.bvh", dir, session, person ? "b" : "a")
+                     : fmt::format("{}/{}/{}/person_{}.bvh", dir, session, sub, person ? "b" : "a");
+}
+
+// Whether `dir` holds generate's raw/ output for every scored person.
+bool has_raw_output(const std::string& dir, const std::vector<const SessionEntry*>& entries) {
+  for (const SessionEntry* e : entries)
+    for (int q = 0; q < 2; ++q)
+      if (!e->people[q].bvh.empty() && !fs::is_regular_file(generated_bvh(dir, e->id, q, "raw")))
+        return false;
+  return true;
 }
 
 // Every generated file is there before any work starts.
@@ -315,9 +328,10 @@ Motion stored_form(const Scoring& sc, Motion m) {
 
 // One generated folder's row: its clips scored against the real ones, the constraint errors
 // against the director's targets (its own, else folder `targets_from`'s), the ratios to real.
-nlohmann::json system_row(const Scoring& sc, const std::string& dir, const std::string& unit,
-                          const std::vector<Session>& sessions, const Reference& ref,
-                          const nlohmann::json& real, const std::vector<SessionTargets>* targets,
+nlohmann::json system_row(const Scoring& sc, const std::string& dir, const std::string& sub,
+                          const std::string& unit, const std::vector<Session>& sessions,
+                          const Reference& ref, const nlohmann::json& real,
+                          const std::vector<SessionTargets>* targets,
                           const std::string& targets_from, Progress& progress,
                           std::vector<GeneaSequence>* genea) {
   const EvalConfig& ec = sc.config.eval;
@@ -330,7 +344,8 @@ nlohmann::json system_row(const Scoring& sc, const std::string& dir, const std::
     for (int p = 0; p < 2; ++p) {
       const bool first = &s == &sessions.front() && (p == 0 || !s.has[0]);
       if (!s.has[p]) continue;
-      g[p] = read_generated_file(sc, generated_bvh(dir, s.id, p), unit, first ? &dir : nullptr);
+      g[p] = read_generated_file(sc, generated_bvh(dir, s.id, p, sub), unit,
+                                 first && sub.empty() ? &dir : nullptr);
       if (genea) genea->push_back(genea_sequence(g[p]));
       g[p] = stored_form(sc, std::move(g[p]));
     }
@@ -346,7 +361,8 @@ nlohmann::json system_row(const Scoring& sc, const std::string& dir, const std::
       interaction.insert(interaction.end(), ic.begin(), ic.end());
       any_pair = true;
     }
-    progress.advance(1, fs::path(dir).filename().string() + " " + s.id);
+    progress.advance(
+        1, fs::path(dir).filename().string() + (sub.empty() ? " " : " " + sub + " ") + s.id);
   }
   nlohmann::json sj = score(clips, ref, sc.config, sc.skeleton, sc.groups);
   add_breakdown_ratios(sj["kinematics"], real["kinematics"]);
@@ -365,10 +381,28 @@ nlohmann::json system_row(const Scoring& sc, const std::string& dir, const std::
                                  ? nlohmann::json(sj[k]["value"].get<double>() / real_value)
                                  : nlohmann::json();
   }
-  sj["name"] = fs::path(dir).lexically_normal().filename().string();
-  if (sj["name"] == "") sj["name"] = dir;
+  std::string name = fs::path(dir).lexically_normal().filename().string();
+  if (name.empty()) name = dir;
+  sj["name"] = sub.empty() ? name : name + " " + sub;
   sj["dir"] = dir;
+  if (!sub.empty()) sj["output"] = sub;
   return sj;
+}
+
+// Two folders of one name (runs/x/generated, runs/y/generated) get their paths as names, their
+// raw rows too.
+void distinct_names(nlohmann::json& systems) {
+  auto folder = [](const nlohmann::json& s) {
+    return fs::path(s["dir"].get<std::string>()).lexically_normal();
+  };
+  std::map<std::string, std::set<std::string>> dirs;  // a folder's name: the paths that have it
+  for (const auto& s : systems)
+    if (s.contains("dir")) dirs[folder(s).filename().string()].insert(folder(s).string());
+  for (auto& s : systems) {
+    if (!s.contains("dir") || dirs[folder(s).filename().string()].size() < 2) continue;
+    const std::string path = folder(s).string();
+    s["name"] = s.contains("output") ? path + " " + s["output"].get<std::string>() : path;
+  }
 }
 
 nlohmann::json parameters_of(const Scoring& sc) {
@@ -483,7 +517,17 @@ Report evaluate(const Config& config, const std::vector<std::string>& generated_
   check_generated_files(generated_dirs, entries);
   const std::vector<Session> sessions = load_sessions(sc, manifest, entries);
 
-  Progress progress("evaluate", static_cast<int64_t>(sessions.size() * (1 + generated_dirs.size())),
+  // Each folder's own output, then the raw output (generate's raw/: the same sampling without
+  // the output filters) of each folder that has it, as `NAME raw`.
+  struct Source {
+    size_t dir;
+    std::string sub;
+  };
+  std::vector<Source> sources;
+  for (size_t d = 0; d < generated_dirs.size(); ++d) sources.push_back({d, ""});
+  for (size_t d = 0; d < generated_dirs.size(); ++d)
+    if (has_raw_output(generated_dirs[d], entries)) sources.push_back({d, "raw"});
+  Progress progress("evaluate", static_cast<int64_t>(sessions.size() * (1 + sources.size())),
                     "sessions");
   std::vector<Clip> real;
   for (const Session& s : sessions) {
@@ -502,16 +546,19 @@ Report evaluate(const Config& config, const std::vector<std::string>& generated_
   // The undirected generator is scored against the first directed folder's targets.
   const Targets targets = read_targets(generated_dirs, sessions, sc.fps);
   // GENEA's Hellinger distances are in the main table; `genea` adds GENEA's whole section.
-  std::vector<std::vector<GeneaSequence>> genea_sequences(generated_dirs.size() + 1);
+  std::vector<std::vector<GeneaSequence>> genea_sequences(sources.size() + 1);
   genea_sequences[0] = real_genea_sequences(manifest, entries);
-  for (size_t d = 0; d < generated_dirs.size(); ++d) {
+  for (size_t i = 0; i < sources.size(); ++i) {
+    const size_t d = sources[i].dir;
     const int from = targets.own(d) ? static_cast<int>(d) : targets.first;
     const std::string unit =
         length_units.empty() ? "auto" : length_units[length_units.size() == 1 ? 0 : d];
-    j["systems"].push_back(system_row(
-        sc, generated_dirs[d], unit, sessions, ref, r, from >= 0 ? &targets.of[from] : nullptr,
-        from >= 0 ? generated_dirs[from] : "", progress, &genea_sequences[d + 1]));
+    j["systems"].push_back(system_row(sc, generated_dirs[d], sources[i].sub, unit, sessions, ref, r,
+                                      from >= 0 ? &targets.of[from] : nullptr,
+                                      from >= 0 ? generated_dirs[from] : "", progress,
+                                      &genea_sequences[i + 1]));
   }
+  distinct_names(j["systems"]);
   j["genea"] = genea_section(sc, j["systems"], genea_sequences);
   j["genea"]["section"] = genea;
   std::vector<std::string> ids;

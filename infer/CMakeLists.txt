@@ -6,6 +6,7 @@ add_library(sa_infer
   root_decode.cpp
   guidance.cpp
   projection.cpp
+  postprocess.cpp
   sampler.cpp
   video.cpp)
 target_link_libraries(sa_infer PUBLIC sa_model sa_scene nlohmann_json::nlohmann_json)

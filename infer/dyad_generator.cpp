@@ -17,6 +17,7 @@
 #include "data/motion/motion_ops.h"
 #include "data/motion/motion_state.h"
 #include "infer/ground.h"
+#include "infer/postprocess.h"
 #include "infer/root_decode.h"
 #include "infer/sampler.h"
 #include "model/condition_encoder.h"
@@ -112,29 +113,8 @@ DyadGenerator::DyadGenerator(TrainedModel trained, const Config& config)
   double low = rest[0].y(), high = rest[0].y();
   for (const auto& p : rest) low = std::min(low, p.y()), high = std::max(high, p.y());
   head_height_ = high - low;
-  // The upper body's rotation columns (joints above the root at rest): infer.output_smooth_s.
-  for (int j = 1; j < skeleton_.size(); ++j)
-    if (rest[j].y() > rest[0].y() + 0.05)
-      for (int k = 0; k < 3; ++k) upper_rotation_dims_.push_back(3 * j + k);
-  // infer.still_smooth_s: the legs' rotation columns (or every joint's but the root's, the
-  // neck's and the head's: their small nods are the data's, 1.8 nods a minute left of 4.2 when
-  // low-passed), with their std (the normalisation's units in radians).
-  const int head = head_joint(skeleton_);
-  std::vector<bool> talking(skeleton_.size(), false);  // the head, below it, the neck above it
-  for (int j = 0; j < skeleton_.size(); ++j) {
-    const int p = skeleton_.parents[j];
-    talking[j] = j == head || (p >= 0 && talking[p]);
-  }
-  const std::vector<int> chain = head_chain(skeleton_, head);
-  const std::vector<bool> neck = neck_joints(skeleton_, chain);
-  for (size_t i = 0; i < chain.size(); ++i)
-    if (neck[i]) talking[chain[i]] = true;
-  for (int j = 1; j < skeleton_.size(); ++j)
-    if ((config.infer.still_joints == "all" && !talking[j]) || rest[j].y() <= rest[0].y() + 0.05)
-      for (int k = 0; k < 3; ++k) {
-        still_dims_.push_back(3 * j + k);
-        still_scale_.push_back(meta_.motion_std[3 * j + k]);
-      }
+  filter_ = filter_columns(skeleton_, meta_.motion_std, meta_.motion_dim, config.infer.still_joints,
+                           meta_.store.fps);
   model_->eval();
 }
 
@@ -238,7 +218,7 @@ at::Tensor DyadGenerator::partner_places(const RoundGeometry& g, const Placement
 }
 
 void DyadGenerator::append_new_frames(const at::Tensor& x0, const RoundGeometry& g, int64_t frames,
-                                      GeneratedDyad& out) const {
+                                      int64_t first_frame, Motion (&motion)[2]) const {
   const InferConfig& ic = config_.infer;
   const int K = g.frames, J = skeleton_.size(), D = meta_.motion_dim;
   auto feats = (x0 * std_ + mean_).contiguous();
@@ -248,13 +228,13 @@ void DyadGenerator::append_new_frames(const at::Tensor& x0, const RoundGeometry&
     decode_root(f, J, ic.root_decode, ic.root_blend, g.first_new, ic.join_frames);
     Motion m = features_to_motion(f, skeleton_, g.fps);
     transform_motion(m, g.place[p].yaw, g.place[p].shift);
-    Motion& world = out.motion[p];
+    Motion& world = motion[p];
     const int keep_until = static_cast<int>(std::min<int64_t>(K, frames - g.start));
-    if (out.first_frame + world.frames != g.start + g.first_new)
+    if (first_frame + world.frames != g.start + g.first_new)
       throw std::logic_error(
           fmt::format("round {}: its new frames start at {}, the motion so "
                       "far ends at {}",
-                      g.round, g.start + g.first_new, out.first_frame + world.frames));
+                      g.round, g.start + g.first_new, first_frame + world.frames));
     for (int k = g.first_new; k < keep_until; ++k) {
       for (int j = 0; j < J; ++j) world.rotations.push_back(m.rot(k, j));
       world.root_positions.push_back(m.root_positions[k]);
@@ -283,13 +263,11 @@ DyadRun DyadGenerator::begin(const SignalSet& given, uint64_t seed,
   run.initial[1] = placement_of(b);
   run.out.rounds = nlohmann::json::array();
   for (int p = 0; p < 2; ++p) {
-    run.out.motion[p].skeleton = skeleton_;
-    run.out.motion[p].fps = meta_.store.fps;
+    for (Motion* m : {&run.out.motion[p], &run.out.raw[p]}) {
+      m->skeleton = skeleton_;
+      m->fps = meta_.store.fps;
+    }
   }
-  // Columns the join continues in position alone: the root's height and its change, the
-  // translated joints.
-  run.position_only_join = {3 * J + 1, 3 * J + 4};
-  for (int64_t col = 3 * J + 6; col < D; ++col) run.position_only_join.push_back(col);
   return run;
 }
 
@@ -320,11 +298,6 @@ bool DyadGenerator::run_round(DyadRun& run, const RoundSpan& span, const Feature
     d.constraints[p].seated = d.state[p] == 2;
   }
   in.constraints = d.constraints;
-  in.smooth_dims = upper_rotation_dims_;
-  in.still_dims = still_dims_;
-  in.still_scale = still_scale_;
-  in.position_only_join = run.position_only_join;
-  in.fps = meta_.store.fps;
   in.audio_self = torch::stack(as);
   in.audio_partner = torch::stack(ap);
   in.state = torch::stack(st);
@@ -336,13 +309,18 @@ bool DyadGenerator::run_round(DyadRun& run, const RoundSpan& span, const Feature
   SamplerTiming timing;
   InferConfig steps = ic;
   if (run.ddim_steps > 0) steps.ddim_steps = run.ddim_steps;
-  const at::Tensor x0 = sample_round(model_, diffusion_.schedule, diffusion_.prediction,
-                                     guided ? &guidance : nullptr, steps, in, run.gen, &timing);
-  append_new_frames(x0, g, span.keep_until, out);
+  at::Tensor x0 = sample_round(model_, diffusion_.schedule, diffusion_.prediction,
+                               guided ? &guidance : nullptr, steps, in, run.gen, &timing);
+  // The network's own frames, decoded alone (raw/: evaluate's `raw` row).
+  if (run.keep_raw) append_new_frames(x0, g, span.keep_until, out.first_frame, out.raw);
+  nlohmann::json post = filter_window(x0, g.first_new, ic, filter_);
+  post.push_back({{"step", "root_decode"}, {"mode", ic.root_decode}, {"blend", ic.root_blend}});
+  append_new_frames(x0, g, span.keep_until, out.first_frame, out.motion);
 
   out.network_s += timing.network_s;
   out.other_s += timing.other_s;
   out.rounds.push_back(round_record(g, span.keep_until, d, std::move(agent_record), timing));
+  out.rounds.back()["postprocess"] = std::move(post);
   ++run.round;
   return guided;
 }
@@ -354,6 +332,7 @@ GeneratedDyad DyadGenerator::generate(const FeatureMatrix& audio_a, const Featur
   const int64_t N = std::max(audio_a.rows(), audio_b.rows());
   const int rounds = N <= K ? 1 : 1 + static_cast<int>((N - K + hop - 1) / hop);
   DyadRun run = begin(given, seed, audio_a);
+  run.keep_raw = true;
   Progress progress("generate", rounds, "rounds");
   for (int r = 0; r < rounds; ++r) {
     const RoundSpan span{r * hop, r == 0 ? 0 : K - hop, N};
@@ -367,17 +346,8 @@ GeneratedDyad DyadGenerator::generate(const FeatureMatrix& audio_a, const Featur
   }
   run.out.signals = run.signals;
   const InferConfig& ic = config_.infer;
-  nlohmann::json& steps = run.out.postprocess;
-  steps = nlohmann::json::array();
-  steps.push_back({{"step", "clamp_x0"}, {"value", ic.clamp_x0}});
-  steps.push_back({{"step", "root_decode"}, {"mode", ic.root_decode}, {"blend", ic.root_blend}});
-  steps.push_back({{"step", "join"}, {"frames", ic.join_frames}});
-  steps.push_back({{"step", "output_smooth"}, {"sigma_s", ic.output_smooth_s}});
-  steps.push_back({{"step", "still_smooth"},
-                   {"sigma_s", ic.still_smooth_s},
-                   {"speed_deg_s", ic.still_speed_deg_s},
-                   {"joints", ic.still_joints}});
-  nlohmann::json ground = {{"step", "ground"}, {"on", ic.ground}, {"ease_s", ic.ground_ease_s}};
+  run.out.postprocess = postprocess_steps(ic);
+  nlohmann::json& ground = run.out.postprocess.back();
   if (ic.ground) {
     // Feet on the floor (infer/ground.h): each person's root lifted where a foot point sinks.
     const JointSets js = joint_sets(skeleton_, config_.data.mirror_pairs);
@@ -394,7 +364,6 @@ GeneratedDyad DyadGenerator::generate(const FeatureMatrix& audio_a, const Featur
             p ? 'b' : 'a', g.frames_lifted, m.frames, 100 * g.max_lift);
     }
   }
-  steps.push_back(ground);
   return std::move(run.out);
 }
 

@@ -13,6 +13,7 @@
 #include "core/config.h"
 #include "data/motion/features.h"
 #include "infer/guidance.h"
+#include "infer/postprocess.h"
 #include "infer/round_constraints.h"
 #include "model/checkpoint.h"
 #include "model/prediction.h"
@@ -24,7 +25,10 @@ namespace sa {
 struct AudioFeatureOptions;
 
 struct GeneratedDyad {
-  Motion motion[2];       // world placement, the training skeleton, at the store's fps
+  Motion motion[2];  // world placement, the training skeleton, at the store's fps
+  // The network's own frames of each round, decoded but not filtered (no join, low-pass or
+  // ground step; infer/postprocess.h): generate's raw/ output. Empty unless DyadRun::keep_raw.
+  Motion raw[2];
   nlohmann::json rounds;  // per round: window, signals, constraints, state, agent, timing
   SignalSet signals;      // the given signals and the director's, as applied
   // The conversation frame of motion[p]'s first frame: 0, unless a stream has handed the
@@ -52,7 +56,7 @@ struct DyadRun {
   std::optional<Guidance> guidance;
   at::Generator gen;
   Eigen::RowVectorXf silence;  // the audio that pads past the end
-  std::vector<int64_t> position_only_join;
+  bool keep_raw = false;       // out.raw too (generate: yes; a stream: no)
   int round = 0;
   int ddim_steps = 0;  // the rounds' DDIM steps (0: infer.ddim_steps); a stream's, as it falls back
 };
@@ -115,10 +119,10 @@ class DyadGenerator {
   // [2, 3] (NaN rows: unknown to the model, without a layout).
   at::Tensor partner_places(const RoundGeometry& g, const Placement initial[2],
                             const GeneratedDyad& out, bool has_layout) const;
-  // Decodes the round's sampled x0 [2, K, D] and appends its new frames (up to `frames` in
-  // all) to the world motions.
+  // Decodes the round's x0 [2, K, D] and appends its new frames (up to `frames` in all) to the
+  // world motions `motion`, whose first frame is conversation frame `first_frame`.
   void append_new_frames(const at::Tensor& x0, const RoundGeometry& g, int64_t frames,
-                         GeneratedDyad& out) const;
+                         int64_t first_frame, Motion (&motion)[2]) const;
 
   Denoiser model_;
   Diffusion diffusion_;
@@ -128,9 +132,7 @@ class DyadGenerator {
   Skeleton skeleton_;
   Eigen::Vector3d forward_;
   at::Tensor mean_, std_;
-  std::vector<int64_t> upper_rotation_dims_;
-  std::vector<int64_t> still_dims_;  // infer.still_smooth_s's columns and their std
-  std::vector<double> still_scale_;
+  FilterColumns filter_;      // the window filters' columns (infer/postprocess.h)
   double head_height_ = 1.6;  // rest-pose head height above the root's ground projection
 };
 

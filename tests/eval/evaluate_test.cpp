@@ -151,6 +151,33 @@ TEST(Evaluate, RanksPerturbedSystemsAndWritesReports) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   auto wrong = nlohmann::json::parse(test::read_text(dir / "r3/metrics.json"));
   EXPECT_GT(wrong["systems"][1]["fgd"]["value"].get<double>(), 10 * fgd_last);
+  // generate's raw/ output (the network's frames before the output filters) beside a folder's
+  // own is scored as `NAME raw`, after every folder's own row; two folders of one name are told
+  // apart by their paths.
+  {
+    const std::string sid = j["sessions"][0].get<std::string>();
+    write_generated(dir / "data", dir / "noisy", sid, 10, 0.3, 21, true);
+    std::filesystem::create_directories(dir / ("sys0/" + sid + "/raw"));
+    std::filesystem::create_directories(dir / ("again/sys0/" + sid));
+    for (const char* p : {"a", "b"}) {
+      const std::string f = std::string("/person_") + p + ".bvh";
+      std::filesystem::copy_file(dir / ("noisy/" + sid + f), dir / ("sys0/" + sid + "/raw" + f));
+      std::filesystem::copy_file(dir / ("sys0/" + sid + f), dir / ("again/sys0/" + sid + f));
+    }
+    r = test::run_shell(test::cli() + " evaluate --config " + cfg + " --generated " +
+                        (dir / "sys0") + " --generated " + (dir / "again/sys0") + " --out " +
+                        (dir / "r4"));
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    auto raw = nlohmann::json::parse(test::read_text(dir / "r4/metrics.json"))["systems"];
+    ASSERT_EQ(raw.size(), 4u);  // real, sys0, again/sys0, sys0 raw
+    EXPECT_EQ(raw[1]["name"], (dir / "sys0"));
+    EXPECT_EQ(raw[2]["name"], (dir / "again/sys0"));
+    EXPECT_EQ(raw[3]["name"], (dir / "sys0") + " raw");
+    EXPECT_EQ(raw[3]["output"], "raw");
+    EXPECT_NEAR(raw[1]["fgd"]["value"].get<double>(), 0.0, 1e-6);  // the exact copy
+    EXPECT_GT(raw[3]["fgd"]["value"].get<double>(), raw[1]["fgd"]["value"].get<double>() + 1e-3);
+    EXPECT_NE(test::read_text(dir / "r4/metrics.md").find("sys0 raw | 4 |"), std::string::npos);
+  }
   // GENEA's numerical evaluation (eval/genea.h) beside it: a byte-for-byte copy of the real
   // files, the noisier copies, and motion whose figures are known in closed form.
   const std::string id = j["sessions"][0].get<std::string>();
@@ -354,7 +381,8 @@ TEST(Evaluate, PhotorealTreeFromManifestToMetricsWithOnePersonPerSession) {
   EXPECT_NE(r.output.find("1 of 1 test sessions have one person's motion"), std::string::npos)
       << r.output;
   auto j = nlohmann::json::parse(test::read_text(dir / "eval/metrics.json"));
-  ASSERT_EQ(j["systems"].size(), 2u);
+  ASSERT_EQ(j["systems"].size(), 3u);  // real, gen, and generate's unfiltered output
+  EXPECT_EQ(j["systems"][2]["name"], "gen raw");
   for (const auto& sys : j["systems"]) {
     EXPECT_EQ(sys["clips"], 4) << sys["name"];  // 241 frames, one person: 4 clips of 60
     for (const char* m :

@@ -189,6 +189,73 @@ TEST_F(Generation, RootGuidanceReachesTheMoveTarget) {
   EXPECT_EQ(run(move).rounds[0]["state"][0], "walk");
 }
 
+// The output filters are a stage after sampling (infer/postprocess.h): the raw motion is the
+// network's frames of each round decoded alone. With every filter off the two are the same bit
+// for bit; with
+// the join alone they agree on the first round (nothing to join) and part after it; the
+// upper-body low-pass lowers the upper body's jerk. Each round's record lists what was done.
+TEST_F(Generation, RawOutputIsTheNetworksFramesBeforeTheFilters) {
+  auto generate = [&](double join, double smooth, bool ground) {
+    Config c = *config_;
+    c.infer.join_frames = static_cast<int>(join);
+    c.infer.output_smooth_s = smooth;
+    c.infer.still_smooth_s = 0;
+    c.infer.ground = ground;
+    DyadGenerator g = load_generator(c.run.dir + "/checkpoints/last.pt", c);
+    return g.generate(*audio_a_, *audio_b_, SignalSet{}, 5);
+  };
+  auto same = [](const Motion& a, const Motion& b, int f0, int f1) {
+    const int J = a.joints();
+    for (int f = f0; f < f1; ++f) {
+      if (!a.root_positions[f].isApprox(b.root_positions[f], 0)) return false;
+      for (int j = 0; j < J; ++j)
+        if (!a.rot(f, j).coeffs().isApprox(b.rot(f, j).coeffs(), 0)) return false;
+    }
+    return true;
+  };
+  const GeneratedDyad off = generate(0, 0, false);
+  for (int p = 0; p < 2; ++p) {
+    ASSERT_EQ(off.raw[p].frames, off.motion[p].frames);
+    EXPECT_TRUE(same(off.raw[p], off.motion[p], 0, off.motion[p].frames)) << p;
+  }
+  ASSERT_GE(off.rounds.size(), 2u);
+  ASSERT_EQ(off.rounds[1]["postprocess"].size(), 1u);  // the root decode alone
+  EXPECT_EQ(off.rounds[1]["postprocess"][0]["step"], "root_decode");
+
+  const GeneratedDyad joined = generate(15, 0, false);
+  const int K = 150;
+  EXPECT_TRUE(same(joined.raw[0], joined.motion[0], 0, K));
+  EXPECT_FALSE(same(joined.raw[0], joined.motion[0], K, K + 15));
+  // The rounds after the first are sampled from the motion as filtered (their known frames):
+  // the first round's raw frames are the unfiltered run's, the later ones are not.
+  EXPECT_TRUE(same(joined.raw[0], off.motion[0], 0, K));
+  EXPECT_FALSE(same(joined.raw[0], off.motion[0], K, joined.raw[0].frames));
+  EXPECT_EQ(joined.rounds[0]["postprocess"].size(), 1u);  // round 0: nothing known to join
+  EXPECT_EQ(joined.rounds[1]["postprocess"][0]["step"], "join");
+  EXPECT_EQ(joined.rounds[1]["postprocess"][0]["frames"], 15);
+
+  const GeneratedDyad smoothed = generate(15, 0.1, true);
+  auto upper_jerk = [](const Motion& m) {
+    const auto w = world_positions(m);
+    const int J = m.joints(), head = m.skeleton.find("Head");
+    double s = 0;
+    for (int f = 3; f < m.frames; ++f)
+      s += (w[f * J + head] - 3 * w[(f - 1) * J + head] + 3 * w[(f - 2) * J + head] -
+            w[(f - 3) * J + head])
+               .norm();
+    return s / (m.frames - 3);
+  };
+  EXPECT_LT(upper_jerk(smoothed.motion[0]), 0.8 * upper_jerk(smoothed.raw[0]));
+  const auto& steps = smoothed.postprocess;
+  std::vector<std::string> names;
+  for (const auto& s : steps) names.push_back(s["step"]);
+  EXPECT_EQ(names, (std::vector<std::string>{"clamp_x0", "root_decode", "join", "output_smooth",
+                                             "still_smooth", "ground"}));
+  EXPECT_EQ(steps[3]["sigma_s"], 0.1);
+  EXPECT_TRUE(steps[5]["on"].get<bool>());
+  EXPECT_TRUE(steps[5].contains("a"));
+}
+
 TEST_F(Generation, CoversTheAudioAndPlacesBothPeople) {
   GeneratedDyad d = run({});
   EXPECT_EQ(d.motion[0].frames, aligned_frames(8.0, 30));

@@ -1,6 +1,6 @@
-// The sampler's last steps on hand-made windows (infer/sampler.h): the join of rounds continuous
+// The output filters on hand-made windows (infer/postprocess.h): the join of rounds continuous
 // in position, velocity and acceleration; the output low-pass; the low-pass of still joints.
-#include "infer/sampler.h"
+#include "infer/postprocess.h"
 
 #include <gtest/gtest.h>
 #include <torch/torch.h>

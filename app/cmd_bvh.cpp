@@ -1,4 +1,5 @@
-// `socialagent bvh info FILE` and `socialagent bvh convert IN OUT [--fps N] [--mirror]`.
+// `socialagent bvh info FILE`, `socialagent bvh convert IN OUT [--fps N] [--mirror]` and
+// `socialagent bvh from-smpl IN.npz --out OUT.bvh [--model MODEL.npz] [--order O] [--unit U]`.
 #include <fmt/format.h>
 
 #include <cstdio>
@@ -11,6 +12,7 @@
 #include "data/motion/bvh.h"
 #include "data/motion/mirror.h"
 #include "data/motion/motion_ops.h"
+#include "data/smpl/smpl.h"
 
 namespace sa::app {
 namespace {
@@ -51,11 +53,68 @@ int bvh_convert(const Words& words) {
   return 0;
 }
 
+// "m", "cm" or "mm" in metres.
+double unit_metres(const std::string& unit, const std::string& command) {
+  if (unit == "m") return 1.0;
+  if (unit == "cm") return 0.01;
+  if (unit == "mm") return 0.001;
+  throw UsageError(fmt::format("{}: --unit: expected m, cm or mm, got '{}'", command, unit));
+}
+
+int bvh_from_smpl(const Words& words) {
+  Args args(words,
+            {{"out", true, false, "the BVH to write"},
+             {"model", true, false,
+              "the body-model file (SMPLH_*.npz / SMPLX_*.npz) whose rest skeleton, with the "
+              "take's betas, the BVH gets (default: a neutral skeleton, docs/data.md)"},
+             {"order", true, false, "the rotation channels' order (default ZXY)"},
+             {"unit", true, false, "the length unit written: m (default), cm or mm"},
+             {"fps", true, false,
+              "the take's frame rate where the file does not say it (Seamless; default 30)"}},
+            {"IN"}, "bvh from-smpl");
+  if (args.help())
+    return std::fputs(("Writes an SMPL-H or SMPL-X take (.npz: BEAT2's or Seamless "
+                       "Interaction's layout) as a BVH with the models' joint names.\n" +
+                       args.usage())
+                          .c_str(),
+                      stdout),
+           0;
+  const std::string in = args.positionals()[0], out = args.require("out");
+  EulerOrder order = parse_euler_order("ZXY");
+  if (args.has("order")) {
+    try {
+      order = parse_euler_order(args.get("order"));
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(std::string("bvh from-smpl: --order: ") + e.what());
+    }
+  }
+  const double unit = args.has("unit") ? unit_metres(args.get("unit"), "bvh from-smpl") : 1.0;
+  const double fps = args.has("fps") ? rate_option(args, "fps", "bvh from-smpl") : 30.0;
+  const SmplTake take = read_smpl_take(in, fps);
+  const SmplRest rest = args.has("model")
+                            ? smpl_rest_from_model_file(args.get("model"), take.model, take.betas)
+                            : smpl_neutral_rest(take.model);
+  int invalid = 0;
+  for (bool v : take.valid) invalid += !v;
+  std::fprintf(stderr, "%s: %s (%s layout), %d frames at %g fps; rest skeleton: %s\n", in.c_str(),
+               smpl_model_name(take.model), take.layout.c_str(), take.frames, take.fps,
+               rest.source.c_str());
+  if (invalid)
+    std::fprintf(stderr,
+                 "warning: %s: %d of %d frames are marked not valid (is_valid): written as given\n",
+                 in.c_str(), invalid, take.frames);
+  write_bvh(out, motion_to_bvh(smpl_take_to_motion(take, rest, unit), order));
+  std::fprintf(stderr, "wrote %s: %d joints, %d frames\n", out.c_str(),
+               smpl_joint_count(take.model), take.frames);
+  return 0;
+}
+
 }  // namespace
 
 int cmd_bvh(const Words& words) {
   const std::string usage =
-      "usage: socialagent bvh info FILE | bvh convert IN OUT [--fps N] [--mirror]\n";
+      "usage: socialagent bvh info FILE | bvh convert IN OUT [--fps N] [--mirror] | bvh "
+      "from-smpl IN.npz --out OUT.bvh [--model MODEL.npz]\n";
   if (words.empty() || words[0] == "--help" || words[0] == "-h") {
     std::fputs(usage.c_str(), stdout);
     return words.empty() ? 2 : 0;
@@ -63,7 +122,8 @@ int cmd_bvh(const Words& words) {
   Words rest(words.begin() + 1, words.end());
   if (words[0] == "info") return bvh_info(rest);
   if (words[0] == "convert") return bvh_convert(rest);
-  throw UsageError("bvh: unknown action '" + words[0] + "' (info | convert)");
+  if (words[0] == "from-smpl") return bvh_from_smpl(rest);
+  throw UsageError("bvh: unknown action '" + words[0] + "' (info | convert | from-smpl)");
 }
 
 }  // namespace sa::app

@@ -68,6 +68,9 @@ int cmd_retarget(const Words& words) {
        {"out", true, false, "the retargeted BVH"},
        {"fps", true, false, "resample the output to this rate (default: the motion's)"},
        {"foot-ik", false, false, "keep the feet planted where the motion's are in contact"},
+       {"no-ground", false, false,
+        "the hips' height scaled by the hip heights' ratio alone (default: the feet as high "
+        "above the floor as the motion's, scaled)"},
        {"print-map", false, false, "print what was matched and what was left out"}},
       {}, "retarget");
   if (args.help())
@@ -79,6 +82,7 @@ int cmd_retarget(const Words& words) {
     throw UsageError("retarget: --out: required (or --print-map alone)");
   RetargetOptions options = args.has("map") ? read_map(args.get("map")) : RetargetOptions{};
   options.foot_ik = args.has("foot-ik");
+  options.ground = !args.has("no-ground");
   const double fps = args.has("fps") ? rate_option(args, "fps", "retarget") : 0;
   const RetargetedFile r = retarget_file(in, to, options, fps);
   if (args.has("print-map")) std::fputs(r.map.c_str(), stdout), std::fflush(stdout);

@@ -47,9 +47,12 @@ train:
   log_every: 10
   val_every: 50
 infer:
-  ddim_steps: 20             # 20 and 50 steps measure alike for x0; 200 is the paper's
-  cfg_scale: 1.5             # against 1.75: directed FGD 4.29 -> 3.98, the generator's 5.2 -> 4.7
-                             # (seeds 0-1; docs/generation.md, "Upper-body shimmer")
+  # Chosen on the validation split (s02, s03; seed 0; docs/generation.md "Strokes: chosen on
+  # validation"): the generator's hands' 90th-percentile speed 0.72x real at CFG 1.5 and 20
+  # steps, 0.94x at CFG 2 (the paper's), 0.96x with 50 steps; FGD 3.73 -> 3.89 -> 3.40,
+  # directed 3.79 -> 3.53 -> 3.42 (its hands 0.42x -> 0.53x -> 0.72x).
+  ddim_steps: 50
+  cfg_scale: 2.0
   cfg_min_t: 300             # CFG only at t >= 300: jerk 3.9x -> 3.1x at the same FGD
   root_decode: drift         # against blend: the hips' acceleration 1.68x -> 1.33x real, all joints'
                              # 1.23x -> 1.18x, FGD alike (docs/generation.md, "The root's acceleration")

@@ -208,7 +208,7 @@ struct InferConfig {
   double still_smooth_s = 0.0;
   double still_speed_deg_s = 10.0;
   std::string still_joints = "legs";
-  // Feet on the floor (infer/ground.h): after generation, each frame's lowest foot point (End
+  // Feet on the floor (data/motion/ground.h): after generation, each frame's lowest foot point (End
   // Sites included) kept at or above world y = 0 by lifting the root, the lift eased in and out
   // over ground_ease_s each side. Offline generation (generate, sweeps); not the live stream.
   bool ground = true;

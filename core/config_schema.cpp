@@ -241,7 +241,7 @@ void validate_config(const Config& c) {
          std::to_string(c.data.clip_frames));
   }
   // A live round's new frames must leave a known prefix in the window (infer/live.h).
-  const double window_s = c.data.clip_frames / c.data.fps;
+  const double window_s = static_cast<double>(c.data.clip_frames) / c.data.fps;
   for (const auto& [key, v] : {std::pair<const char*, double>{"stream.hop_s", c.stream.hop_s},
                                {"stream.max_hop_s", c.stream.max_hop_s}})
     if (v >= window_s)

@@ -7,6 +7,7 @@ pkg_check_modules(SOXR REQUIRED IMPORTED_TARGET soxr)
 add_library(sa_motion_io
   motion/bvh_parser.cpp
   motion/bvh_writer.cpp
+  motion/ground.cpp
   motion/joint_names.cpp
   motion/head_axis.cpp
   motion/joint_sets.cpp
@@ -21,6 +22,11 @@ add_library(sa_retarget
   retarget/humanoid.cpp
   retarget/retarget.cpp)
 target_link_libraries(sa_retarget PUBLIC sa_motion_io PRIVATE fmt::fmt)
+
+# SMPL-H and SMPL-X bodies and NumPy's .npz (libzip, Debian's libzip-dev), without LibTorch.
+pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
+add_library(sa_smpl smpl/npz.cpp smpl/smpl.cpp)
+target_link_libraries(sa_smpl PUBLIC sa_motion_io PRIVATE PkgConfig::LIBZIP fmt::fmt)
 
 # glTF 2.0 export with tinygltf (Debian's libtinygltf-dev), without LibTorch.
 find_package(TinyGLTF CONFIG REQUIRED)

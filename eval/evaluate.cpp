@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <functional>
 #include <map>
+#include <numeric>
 #include <random>
 #include <set>
 
@@ -446,6 +447,11 @@ std::vector<GeneaSequence> real_genea_sequences(const Manifest& manifest,
   return out;
 }
 
+// A histogram's counts past its first bin (the moving values).
+std::vector<double> without_first_bin(const std::vector<double>& counts) {
+  return counts.empty() ? counts : std::vector<double>(counts.begin() + 1, counts.end());
+}
+
 // metrics.json's "genea": each system's figures (eval/genea.h), the Hellinger distances of its
 // histograms to the real row's (the first).
 nlohmann::json genea_section(const Scoring& sc, const nlohmann::json& systems,
@@ -472,12 +478,16 @@ nlohmann::json genea_section(const Scoring& sc, const nlohmann::json& systems,
       std::vector<GeneaSequence> half[2];
       for (size_t i = 0; i < sequences[0].size(); ++i) half[i % 2].push_back(sequences[0][i]);
       for (int order : {1, 2}) {
-        const std::string key =
-            std::string("split_half_hellinger_") + (order == 1 ? "velocity" : "acceleration");
-        f[key] = half[1].empty()
-                     ? nlohmann::json()
-                     : nlohmann::json(hellinger_distance(genea_histogram(half[0], order, hips, o),
-                                                         genea_histogram(half[1], order, hips, o)));
+        const std::string h = order == 1 ? "velocity" : "acceleration";
+        if (half[1].empty()) {
+          f["split_half_hellinger_" + h] = f["split_half_hellinger_moving_" + h] = nullptr;
+          continue;
+        }
+        const auto even = genea_histogram(half[0], order, hips, o);
+        const auto odd = genea_histogram(half[1], order, hips, o);
+        f["split_half_hellinger_" + h] = hellinger_distance(even, odd);
+        f["split_half_hellinger_moving_" + h] =
+            hellinger_distance(without_first_bin(even), without_first_bin(odd));
       }
     }
     for (const char* h : {"velocity", "acceleration"}) {
@@ -491,6 +501,17 @@ nlohmann::json genea_section(const Scoring& sc, const nlohmann::json& systems,
       f[std::string("hellinger_") + h] = none(mine) || none(theirs)
                                              ? nlohmann::json()
                                              : nlohmann::json(hellinger_distance(mine, theirs));
+      // Where the distance comes from: the share of joint-frames in the first bin (a joint at
+      // rest: a synthetic corpus holds joints exactly still, which sampled motion never does),
+      // and the distance of the rest, the moving joints'.
+      const double total = std::accumulate(mine.begin(), mine.end(), 0.0);
+      f[std::string("first_bin_share_") + h] =
+          total > 0 ? nlohmann::json(mine.front() / total) : nlohmann::json();
+      const auto mine_moving = without_first_bin(mine), theirs_moving = without_first_bin(theirs);
+      f[std::string("hellinger_moving_") + h] =
+          none(mine_moving) || none(theirs_moving)
+              ? nlohmann::json()
+              : nlohmann::json(hellinger_distance(mine_moving, theirs_moving));
     }
     f["name"] = systems[d]["name"];
     out["systems"].push_back(f);

@@ -5,26 +5,10 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/smoothing.h"
+
 namespace sa::eval {
 namespace {
-
-std::vector<double> gaussian_smooth(const std::vector<double>& x, double sigma_frames) {
-  if (sigma_frames <= 0 || x.empty()) return x;
-  const int r = static_cast<int>(std::ceil(3 * sigma_frames));
-  std::vector<double> k(2 * r + 1);
-  for (int i = -r; i <= r; ++i) k[i + r] = std::exp(-0.5 * i * i / (sigma_frames * sigma_frames));
-  std::vector<double> out(x.size());
-  const int n = static_cast<int>(x.size());
-  for (int t = 0; t < n; ++t) {
-    double s = 0, w = 0;
-    for (int i = -r; i <= r; ++i) {
-      int u = std::clamp(t + i, 0, n - 1);
-      s += k[i + r] * x[u], w += k[i + r];
-    }
-    out[t] = s / w;
-  }
-  return out;
-}
 
 // Keeps the first of events closer than `gap`.
 std::vector<double> thin(const std::vector<double>& t, double gap) {

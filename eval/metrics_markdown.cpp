@@ -93,6 +93,21 @@ std::string session_markdown(const nlohmann::json& metrics) {
                       s["kinematics"]["by_session_jerk_ratio_max"]["value"].get<double>(),
                       s["kinematics"]["by_session_jerk_ratio_max"]["session"].get<std::string>());
   if (!worst.empty()) md += "\nThe largest session jerk × real: " + worst + ".\n";
+  // The strokes by session: a pooled percentile mixes a session that gestures often with one
+  // that gestures seldom.
+  md +=
+      "\nThe hands' speed per session (m/s): the mean and the 90th and 95th percentiles over "
+      "every frame and hand joint, × the same session's real motion in brackets.\n\n| session | "
+      "system | hands speed | p90 | p95 |\n| --- | --- | --- | --- | --- |\n";
+  for (const SessionRow& row : rows) {
+    const auto& v = *row.figures;
+    if (!v["by_group"].contains("hands")) continue;
+    const auto& h = v["by_group"]["hands"];
+    md += fmt::format("| {} | {} | {} | {} | {} |\n", row.session, row.system,
+                      with_ratio(h["speed"], r(h, "speed"), "{:.3f}"),
+                      with_ratio(h["speed_p90"], r(h, "speed_p90"), "{:.3f}"),
+                      with_ratio(h["speed_p95"], r(h, "speed_p95"), "{:.3f}"));
+  }
   return md;
 }
 
@@ -164,6 +179,40 @@ std::string breakdown_markdown(const nlohmann::json& metrics) {
         c["root"]["moves"].get<int>(), num(c["root"]["position_error_m"], "{:.3f}"),
         num(c["root"]["yaw_error_deg"], "{:.1f}"), c["targets_from"].get<std::string>());
   }
+  return md + "\n";
+}
+
+// The Hellinger distances of the main table broken down: each system's share of joint-frames
+// in the histograms' first bin (a joint at rest) and the distance of the moving rest.
+std::string hellinger_breakdown_markdown(const nlohmann::json& metrics) {
+  if (!metrics.contains("genea")) return "";
+  const auto& g = metrics["genea"];
+  const double width = g["parameters"]["bin_width"].get<double>();
+  std::string md = fmt::format(
+      "### Where the Hellinger distances come from\n\nThe share of joint-frames in GENEA's first "
+      "bin (under {} cm/s, cm/s²: a joint at rest) and the distances of the rest, the moving "
+      "joints' histograms (the real row: its split-half). A synthetic corpus holds joints "
+      "exactly still, which no sampled motion does: there the first bin alone parts the "
+      "systems from the real motion.\n\n| system | at rest: velocity | acceleration | "
+      "Hellinger velocity, moving ↓ | acceleration, moving ↓ |\n| --- | --- | --- | --- | --- "
+      "|\n",
+      width);
+  auto share = [](const nlohmann::json& s, const std::string& h) {
+    const auto& v = s["first_bin_share_" + h];
+    return v.is_number() ? fmt::format("{:.1f}%", 100 * v.get<double>()) : std::string("–");
+  };
+  auto moving = [](const nlohmann::json& s, const std::string& h) {
+    const std::string split = "split_half_hellinger_moving_" + h;
+    if (s.contains(split))
+      return s[split].is_number() ? fmt::format("0 (split-half {:.3f})", s[split].get<double>())
+                                  : std::string("0");
+    const auto& v = s["hellinger_moving_" + h];
+    return v.is_number() ? fmt::format("{:.3f}", v.get<double>()) : std::string("–");
+  };
+  for (const auto& s : g["systems"])
+    md += fmt::format("| {} | {} | {} | {} | {} |\n", s["name"].get<std::string>(),
+                      share(s, "velocity"), share(s, "acceleration"), moving(s, "velocity"),
+                      moving(s, "acceleration"));
   return md + "\n";
 }
 
@@ -261,6 +310,7 @@ std::string metrics_markdown(const nlohmann::json& metrics) {
       "acceleration histograms\nto the real motion's (eval/genea.h; the real row's, its files of "
       "even index against those of odd index).\n\n";
   md += breakdown_markdown(metrics);
+  md += hellinger_breakdown_markdown(metrics);
   md += interaction_markdown(metrics);
   md += genea_markdown(metrics);
   md += "## Parameters\n\n";

@@ -1,6 +1,5 @@
 add_library(sa_infer
   dyad_generator.cpp
-  ground.cpp
   live.cpp
   round_constraints.cpp
   root_decode.cpp

@@ -11,12 +11,12 @@
 #include "core/log.h"
 #include "core/progress.h"
 #include "data/audio/audio_features.h"
+#include "data/motion/ground.h"
 #include "data/motion/head_axis.h"
 #include "data/motion/joint_sets.h"
 #include "data/motion/mirror.h"
 #include "data/motion/motion_ops.h"
 #include "data/motion/motion_state.h"
-#include "infer/ground.h"
 #include "infer/postprocess.h"
 #include "infer/root_decode.h"
 #include "infer/sampler.h"
@@ -349,7 +349,7 @@ GeneratedDyad DyadGenerator::generate(const FeatureMatrix& audio_a, const Featur
   run.out.postprocess = postprocess_steps(ic);
   nlohmann::json& ground = run.out.postprocess.back();
   if (ic.ground) {
-    // Feet on the floor (infer/ground.h): each person's root lifted where a foot point sinks.
+    // Feet on the floor (data/motion/ground.h): each person's root lifted where a foot point sinks.
     const JointSets js = joint_sets(skeleton_, config_.data.mirror_pairs);
     const int ease = static_cast<int>(std::lround(ic.ground_ease_s * meta_.store.fps));
     for (int p = 0; p < 2; ++p) {

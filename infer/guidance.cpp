@@ -2,6 +2,7 @@
 
 #include <torch/torch.h>
 
+#include "core/smoothing.h"
 #include "data/motion/fk_torch.h"
 #include "infer/projection.h"
 
@@ -85,7 +86,7 @@ at::Tensor Guidance::loss(const at::Tensor& x0, const std::vector<RoundConstrain
       const int n = c.root_frame - c.root_from + 1;
       std::vector<float> xz, yaw_vec;
       for (int k = 0; k < n; ++k) {
-        double u = n > 1 ? double(k) / (n - 1) : 1.0, e = u * u * (3 - 2 * u);
+        const double e = smoothstep(n > 1 ? double(k) / (n - 1) : 1.0);
         Eigen::Vector2d q = (1 - e) * c.root_start + e * c.root_xz;
         double yaw = (1 - e) * c.root_start_yaw + e * c.root_yaw;
         xz.insert(xz.end(), {float(q.x()), float(q.y())});

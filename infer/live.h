@@ -19,13 +19,15 @@
 namespace sa {
 
 struct LiveOptions {
-  double hop_s = 1.0;      // new frames per round (stream.hop_s)
-  bool realtime = true;    // latency is measured (the audio arrives at its own pace)
-  double margin_s = 1.0;   // audio before the window the features are computed over
-  double max_hop_s = 2.0;  // the falling-back hop's limit when rounds fall behind
+  double hop_s = StreamConfig{}.hop_s;  // new frames per round (stream.hop_s's default)
+  bool realtime = true;                 // latency is measured (the audio arrives at its own pace)
+  double margin_s =
+      StreamConfig{}.margin_s;  // audio before the window the features are computed over
+  double max_hop_s =
+      StreamConfig{}.max_hop_s;  // the falling-back hop's limit when rounds fall behind
   // A round's DDIM steps (0: infer.ddim_steps); rounds that fall behind take fewer, down to
   // min_ddim_steps, before the hop grows; ten rounds in a row under half their hop step back.
-  int ddim_steps = 0, min_ddim_steps = 4;
+  int ddim_steps = 0, min_ddim_steps = StreamConfig{}.min_ddim_steps;
   uint64_t seed = 0;
 };
 

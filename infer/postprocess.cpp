@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "core/smoothing.h"
 #include "data/motion/head_axis.h"
 #include "data/motion/joint_sets.h"
 #include "data/motion/motion_ops.h"
@@ -173,7 +174,7 @@ void blend_join(at::Tensor& x0, int64_t known, int frames,
     auto rest = x0.index_select(2, idx);
     auto offset = 2 * rest.select(1, known - 1) - rest.select(1, known - 2) - rest.select(1, known);
     for (int64_t k = 0; k < n; ++k) {
-      const double u = double(k) / n, fade = 1 - u * u * (3 - 2 * u);
+      const double fade = 1 - smoothstep(double(k) / n);
       rest.select(1, known + k).add_(offset, fade);
     }
     blend_join(x0, known, frames);

@@ -2,7 +2,7 @@
 // named steps with their parameters. The sampler (infer/sampler.h) returns the network's x0;
 // each round's window then goes through filter_window (the round join, the upper body's
 // low-pass, the still joints' low-pass), and the conversation's motion through the root decode
-// (infer/root_decode.h) and the ground step (infer/ground.h). `generate` also writes the
+// (infer/root_decode.h) and the ground step (data/motion/ground.h). `generate` also writes the
 // network's own frames, decoded but unfiltered, under raw/: evaluate scores them as the
 // system's `raw` row.
 #pragma once

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/smoothing.h"
 #include "data/motion/fk_torch.h"
 #include "data/motion/rotations.h"
 #include "infer/root_decode.h"
@@ -77,23 +78,6 @@ Fk run_fk(const at::Tensor& feats, const Skeleton& s) {
 
 }  // namespace
 
-std::vector<double> gaussian_smooth(const std::vector<double>& v, double sigma) {
-  if (sigma <= 0 || v.size() < 2) return v;
-  const int n = static_cast<int>(v.size()), r = static_cast<int>(std::ceil(3 * sigma));
-  std::vector<double> kernel(2 * r + 1);
-  for (int i = -r; i <= r; ++i) kernel[i + r] = std::exp(-0.5 * i * i / (sigma * sigma));
-  std::vector<double> out(n);
-  for (int f = 0; f < n; ++f) {
-    double sum = 0, wsum = 0;
-    for (int i = -r; i <= r; ++i) {
-      sum += kernel[i + r] * v[std::clamp(f + i, 0, n - 1)];
-      wsum += kernel[i + r];
-    }
-    out[f] = sum / wsum;
-  }
-  return out;
-}
-
 Projection::Projection(const Skeleton& skeleton, int head, const Eigen::Vector3d& forward_local,
                        const InferConfig& config, double fps,
                        const std::optional<Eigen::Vector3d>& head_axis)
@@ -151,8 +135,7 @@ void move_root(Rows r, const RoundConstraints& c, int64_t K, int J, const Vec3& 
   const double span = static_cast<double>(end - c.root_from + 1);
   Eigen::Vector2d prev_edit = Eigen::Vector2d::Zero();
   for (int64_t k = c.root_from; k < K; ++k) {
-    const double u = std::clamp((k - c.root_from + 1) / span, 0.0, 1.0);
-    const double e = u * u * (3 - 2 * u);
+    const double e = smoothstep((k - c.root_from + 1) / span);
     const Eigen::Vector2d edit = e * miss;
     Vec3 pos = r.get(k, 3 * J), disp = r.get(k, 3 * J + 3);
     pos.x() += edit.x(), pos.z() += edit.y();
@@ -230,10 +213,10 @@ BodyTurn body_turn(const RoundConstraints& c, const HeadTargets& t, const std::v
       b.body[k] = k > 0 ? b.body[k - 1] : 0.0;
       continue;
     }
-    const double u = std::min(1.0, double(k - c.gaze_from + 1) / ease);
+    const double u = double(k - c.gaze_from + 1) / ease;
     const double err = beyond_tolerance(wrap(t.yaw[k] - yaw[k]), tolerance);
     const double upper = turn_max > 0 ? turn_max * std::tanh(err / turn_max) : err;
-    b.body[k] = u * u * (3 - 2 * u) * (err - upper);
+    b.body[k] = smoothstep(u) * (err - upper);
     b.upper[k] = upper;
   }
   return b;

@@ -83,7 +83,4 @@ class Projection {
   std::vector<double> yaw_share_, pitch_share_;
 };
 
-// A Gaussian smoothing of v (sigma in samples; edges clamp); sigma <= 0 returns v.
-std::vector<double> gaussian_smooth(const std::vector<double>& v, double sigma);
-
 }  // namespace sa

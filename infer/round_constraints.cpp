@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/smoothing.h"
+
 namespace sa {
 namespace {
 
@@ -144,13 +146,9 @@ double nod_pitch(int f, int frames, double fps, double degrees, double hz) {
 
 double constraint_weight(int f, int f0, int f1, int ease) {
   if (ease <= 0) return f >= f0 && f < f1 ? 1.0 : 0.0;
-  auto smooth = [](double u) {
-    u = std::clamp(u, 0.0, 1.0);
-    return u * u * (3 - 2 * u);
-  };
   if (f < f0 || f >= f1 + ease) return 0.0;
-  const double in = smooth(double(f - f0 + 1) / ease);
-  const double out = f < f1 ? 1.0 : 1.0 - smooth(double(f - f1 + 1) / ease);
+  const double in = smoothstep(double(f - f0 + 1) / ease);
+  const double out = f < f1 ? 1.0 : 1.0 - smoothstep(double(f - f1 + 1) / ease);
   return std::min(in, out);
 }
 

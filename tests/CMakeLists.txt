@@ -39,7 +39,7 @@ sa_add_test_suite(test_app
 sa_add_test_suite(test_data
   SOURCES data/motion/rotations_test.cpp data/motion/bvh_parser_test.cpp
           data/motion/bvh_writer_test.cpp data/motion/motion_test.cpp data/motion/fk_torch_test.cpp
-          data/motion/feature_rig_test.cpp
+          data/motion/feature_rig_test.cpp data/motion/ground_test.cpp
           data/audio/audio_test.cpp data/audio/turn_features_test.cpp
           data/audio/wavlm/wavlm_reference_test.cpp
           data/audio/wavlm/relative_position_bias_test.cpp data/audio/wavlm/wavlm_model_test.cpp
@@ -51,7 +51,8 @@ sa_use_torch_pch(test_data)
 # Your own character: retargeting and glTF export (no LibTorch).
 sa_add_test_suite(test_character
   SOURCES data/retarget/retarget_test.cpp data/export/gltf_export_test.cpp
-  LIBS sa_retarget sa_export nlohmann_json::nlohmann_json)
+          data/smpl/smpl_test.cpp
+  LIBS sa_retarget sa_export sa_smpl nlohmann_json::nlohmann_json)
 
 sa_add_test_suite(test_model
   SOURCES model/noise_schedule_test.cpp model/denoiser_test.cpp model/prediction_test.cpp
@@ -77,7 +78,7 @@ set_tests_properties(fixture.generation_model PROPERTIES
   FIXTURES_SETUP generation_model TIMEOUT 900
   ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE")
 sa_add_test_suite(test_infer
-  SOURCES infer/generation_test.cpp infer/ground_test.cpp infer/guidance_test.cpp
+  SOURCES infer/generation_test.cpp infer/guidance_test.cpp
           infer/root_decode_test.cpp infer/projection_test.cpp infer/round_constraints_test.cpp infer/sampler_test.cpp
   LIBS sa_train sa_infer
   PROPERTIES FIXTURES_REQUIRED generation_model)

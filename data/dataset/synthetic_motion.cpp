@@ -4,6 +4,9 @@
 #include <cmath>
 #include <random>
 
+#include "core/smoothing.h"
+#include "data/motion/ground.h"
+
 namespace sa::synthetic {
 namespace {
 
@@ -13,10 +16,7 @@ double bump(double t, double t0, double len) {
   return 0.5 - 0.5 * std::cos(2 * M_PI * (t - t0) / len);
 }
 
-double ease(double x) {
-  x = std::clamp(x, 0.0, 1.0);
-  return x * x * (3 - 2 * x);
-}
+double ease(double x) { return smoothstep(x); }
 
 Eigen::Quaterniond rxyz(double x_deg, double y_deg, double z_deg) {
   const double k = M_PI / 180;
@@ -95,7 +95,9 @@ Motion person_motion(const Skeleton& s, const PersonPlan& plan, double seconds,
     }
     Eigen::Vector3d root = origin + Eigen::Vector3d(0, s.offsets[0].y(), 0);
     if (plan.sit) {
-      root.y() -= 0.45;
+      // Thighs level, shins upright: the toes' End Sites 1 cm up, where standing puts them
+      // (0.45 put them 2 cm under the floor on every seated frame).
+      root.y() -= 0.42;
       for (int h = 0; h < 2; ++h) r[upleg[h]] = rxyz(-90, 0, 0), r[leg[h]] = rxyz(90, 0, 0);
     } else if (plan.pace_phase >= 0) {
       // A 3 s cycle: 0.3 m forward over 1 s, a 0.5 s pause, back over 1 s, a pause.
@@ -119,6 +121,10 @@ Motion person_motion(const Skeleton& s, const PersonPlan& plan, double seconds,
     m.root_positions.push_back(root);
     for (int j = 0; j < J; ++j) m.rotations.push_back(r[j].normalized());
   }
+  // A swinging leg's toe dips 0.6 cm under the floor (its End Site): the root lifted there,
+  // eased over 0.05 s each side, so every foot point stays on or above it.
+  keep_feet_above_floor(m, {idx("LeftFoot"), idx("RightFoot")}, 0.0,
+                        static_cast<int>(std::lround(0.05 * kFps)));
   return m;
 }
 

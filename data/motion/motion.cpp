@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cmath>
+#include <functional>
 
 #include "core/errors.h"
 
@@ -131,7 +132,6 @@ Bvh motion_to_bvh(const Motion& m, const EulerOrder& order, std::vector<Eigen::V
                              static_cast<BvhChannel>(3 + order[1]),
                              static_cast<BvhChannel>(3 + order[2])};
   const std::vector<int> slot = m.translation_slots();
-  int count = 0;
   for (int j = 0; j < J; ++j) {
     BvhJoint joint;
     joint.name = m.skeleton.names[j];
@@ -141,10 +141,19 @@ Bvh motion_to_bvh(const Motion& m, const EulerOrder& order, std::vector<Eigen::V
     if (j == 0 || m.skeleton.has_position_channels(j) || slot[j] >= 0)
       joint.channels = {BvhChannel::kXpos, BvhChannel::kYpos, BvhChannel::kZpos};
     joint.channels.insert(joint.channels.end(), rot, rot + 3);
-    joint.first_channel = count;
-    count += static_cast<int>(joint.channels.size());
     bvh.joints.push_back(std::move(joint));
   }
+  // The channels in the order the hierarchy lists the joints (depth first, children by index,
+  // as the writer writes it): a skeleton whose joints are in another order (SMPL's: both hips
+  // before either knee) keeps each joint's values under its own name.
+  int count = 0;
+  std::function<void(int)> assign = [&](int j) {
+    bvh.joints[j].first_channel = count;
+    count += static_cast<int>(bvh.joints[j].channels.size());
+    for (int c = j + 1; c < J; ++c)
+      if (bvh.joints[c].parent == j) assign(c);
+  };
+  if (J > 0) assign(0);
   bvh.channel_count = count;
   bvh.frames = m.frames;
   bvh.frame_time = 1.0 / m.fps;
@@ -159,8 +168,9 @@ Bvh motion_to_bvh(const Motion& m, const EulerOrder& order, std::vector<Eigen::V
   std::vector<char> started(J, 0);
   if (angles && angles->size() == static_cast<size_t>(J)) prev = *angles, started.assign(J, 1);
   for (int f = 0; f < m.frames; ++f) {
-    double* v = bvh.values.data() + static_cast<size_t>(f) * count;
+    double* row = bvh.values.data() + static_cast<size_t>(f) * count;
     for (int j = 0; j < J; ++j) {
+      double* v = row + bvh.joints[j].first_channel;
       if (bvh.joints[j].channels.size() == 6) {
         const Eigen::Vector3d& p = j == 0         ? m.root_positions[f]
                                    : slot[j] >= 0 ? m.translation(f, slot[j])

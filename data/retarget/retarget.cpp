@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "core/errors.h"
+#include "data/motion/ground.h"
 #include "data/motion/rotations.h"
 
 namespace sa {
@@ -267,6 +268,42 @@ void plant_feet(const Motion& source, const std::vector<Vec>& ps, const Skeleton
   }
 }
 
+// The feet of a humanoid (left and right, those it has).
+std::vector<int> feet_of(const Humanoid& h) {
+  std::vector<int> feet;
+  for (const char* side : {"left_foot", "right_foot"})
+    if (h.at(side) >= 0) feet.push_back(h.at(side));
+  return feet;
+}
+
+// RetargetOptions::ground: per frame, how far to move the target vertically so its lowest foot
+// point stands as far above the floor (world y = 0, both motions') as the source's, scaled.
+std::vector<double> ground_shift(const Motion& source, const RetargetPlan& plan,
+                                 const Motion& target) {
+  const std::vector<int> sf = feet_of(plan.source), tf = feet_of(plan.target);
+  std::vector<double> dy(target.frames, 0.0);
+  if (sf.empty() || tf.empty()) return dy;
+  const std::vector<double> low_s = lowest_foot_points(source, sf);
+  const std::vector<double> low_t = lowest_foot_points(target, tf);
+  for (int f = 0; f < target.frames; ++f) dy[f] = plan.scale * low_s[f] - low_t[f];
+  return dy;
+}
+
+// The root over the floor under the hips, its rotation kept; the hips' place relative to it in
+// their own (moving) translation.
+void root_on_floor(const RetargetPlan& plan, int hips, Motion& out) {
+  const std::vector<Vec> wp = world_positions(out);
+  const int J = out.joints();
+  out.skeleton.translated = {hips};
+  out.translations.assign(static_cast<size_t>(out.frames), Vec::Zero());
+  for (int f = 0; f < out.frames; ++f) {
+    const Vec h = wp[static_cast<size_t>(f) * J + hips];
+    const Vec root(h.x(), plan.target_floor, h.z());
+    out.translations[f] = out.rot(f, 0).conjugate() * (h - root);
+    out.root_positions[f] = root;
+  }
+}
+
 }  // namespace
 
 Motion retarget(const Motion& source, const Skeleton& target, const RetargetPlan& plan) {
@@ -295,22 +332,37 @@ Motion retarget(const Motion& source, const Skeleton& target, const RetargetPlan
                    plan.scale * h.z());
     positions_from(target, want - pose.pos[f][t_hips], wt, pose.pos[f]);
   }
-  if (plan.options.foot_ik) plant_feet(source, ps, target, plan, pose);
-  Motion out;
-  out.skeleton = target;
-  out.skeleton.translated.clear();  // the target's own motion is not kept
-  out.fps = source.fps;
-  out.frames = F;
-  out.rotations.resize(static_cast<size_t>(F) * J);
-  out.root_positions.resize(F);
-  for (int f = 0; f < F; ++f) {
-    const std::vector<Quat>& wt = pose.rot[f];
-    for (int j = 0; j < J; ++j) {
-      const int p = target.parents[j];
-      out.rot(f, j) = p < 0 ? wt[j] : (wt[p].conjugate() * wt[j]).normalized();
+  // The motion of `pose`: local rotations, the root's world position.
+  auto motion_of = [&](const Pose& p) {
+    Motion out;
+    out.skeleton = target;
+    out.skeleton.translated.clear();  // the target's own motion is not kept
+    out.fps = source.fps;
+    out.frames = F;
+    out.rotations.resize(static_cast<size_t>(F) * J);
+    out.root_positions.resize(F);
+    for (int f = 0; f < F; ++f) {
+      const std::vector<Quat>& wt = p.rot[f];
+      for (int j = 0; j < J; ++j) {
+        const int q = target.parents[j];
+        out.rot(f, j) = q < 0 ? wt[j] : (wt[q].conjugate() * wt[j]).normalized();
+      }
+      out.root_positions[f] = p.pos[f][0];
     }
-    out.root_positions[f] = pose.pos[f][0];
+    return out;
+  };
+  // The ground first, so the planted feet are planted where they stand.
+  if (plan.options.ground) {
+    const std::vector<double> dy = ground_shift(source, plan, motion_of(pose));
+    for (int f = 0; f < F; ++f)
+      for (Vec& p : pose.pos[f]) p.y() += dy[f];
   }
+  if (plan.options.foot_ik) plant_feet(source, ps, target, plan, pose);
+  Motion out = motion_of(pose);
+  if (t_hips > 0 && target.parents[t_hips] == 0 &&
+      std::find(target.translated.begin(), target.translated.end(), t_hips) !=
+          target.translated.end())
+    root_on_floor(plan, t_hips, out);
   return out;
 }
 

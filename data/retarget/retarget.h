@@ -20,6 +20,12 @@ struct RetargetOptions {
   // Legs solved by two-bone IK where the source's feet are in contact, so the target's stay
   // put (foot skating).
   bool foot_ik = false;
+  // The source's ground contact kept: per frame the target is raised or lowered so its lowest
+  // foot point (feet, toes and their End Sites) is as high above the floor (world y = 0, both
+  // motions') as the source's, in the hip heights' ratio (a seated source whose feet rest on the
+  // floor gives a target whose feet rest on it, whatever its legs' lengths), before the feet are
+  // planted (foot_ik). false: the hips' height scaled by that ratio alone.
+  bool ground = true;
   // A source foot is in contact below its rest height + contact_height and slower than
   // contact_speed per second, both in the source's hip heights (0.05 m and 0.5 m/s at 0.95 m).
   double contact_height = 0.053;
@@ -50,7 +56,10 @@ RetargetPlan plan_retarget(const Skeleton& source, const std::string& source_fil
                            const RetargetOptions& options = {});
 
 // `source` on `target`'s skeleton, at the source's frame rate; the target's moving
-// translations below the root are left at their offsets.
+// translations below the root are left at their offsets, but for a root above the hips that
+// only carries the body over the floor in the target's capture (Talking With Hands'
+// `body_world`, the hips' parent, with `b_root`'s translation moving): written so, the root on
+// the floor under the hips and the hips' height in their own translation.
 Motion retarget(const Motion& source, const Skeleton& target, const RetargetPlan& plan);
 
 // What was matched (bone: source joint -> target joint), the chains, and what was left out, as

@@ -161,6 +161,14 @@ TEST(ConfigLoader, RulesAcrossKeys) {
             std::string::npos);
   write_text(dir / "f.yaml", "stream: {hop_s: 0.5, max_hop_s: 4.9}\n");
   EXPECT_EQ(load_config(dir / "f.yaml").stream.max_hop_s, 4.9);
+  // The window in seconds, not whole seconds: 150 frames at 60 fps are 2.5 s.
+  write_text(dir / "g.yaml", "data: {fps: 60}\nstream: {hop_s: 0.5, max_hop_s: 2.2}\n");
+  EXPECT_EQ(load_config(dir / "g.yaml").stream.max_hop_s, 2.2);
+  write_text(dir / "h.yaml", "data: {fps: 60}\nstream: {hop_s: 0.5, max_hop_s: 2.6}\n");
+  EXPECT_NE(error_of([&] { load_config(dir / "h.yaml"); })
+                .find("stream.max_hop_s: 2.6 s is not shorter than the model's window "
+                      "(data.clip_frames / data.fps = 2.5 s)"),
+            std::string::npos);
 }
 
 TEST(ConfigLoader, MissingFileSyntaxErrorAndCycle) {

@@ -130,6 +130,15 @@ TEST(Evaluate, RanksPerturbedSystemsAndWritesReports) {
   // The noisiest system's accelerations all lie past GENEA's last bin (49 cm/s²): no
   // distribution to compare, a dash in the table.
   EXPECT_TRUE(hg[3]["hellinger_acceleration"].is_null());
+  // Broken down: the exact copy has the real share of joints at rest and no distance moving;
+  // the noise moves every joint (no share at rest) and parts the moving histograms too.
+  EXPECT_DOUBLE_EQ(hg[1]["first_bin_share_velocity"].get<double>(),
+                   hg[0]["first_bin_share_velocity"].get<double>());
+  EXPECT_LT(hg[1]["hellinger_moving_velocity"].get<double>(), 0.01);
+  EXPECT_LE(hg[2]["first_bin_share_velocity"].get<double>(),
+            hg[0]["first_bin_share_velocity"].get<double>());
+  EXPECT_GT(hg[2]["hellinger_moving_velocity"].get<double>(), 1e-3);
+  EXPECT_TRUE(hg[0]["split_half_hellinger_moving_velocity"].is_number());
   std::string md = test::read_text(dir / "report/metrics.md");
   std::printf("%s\n", md.substr(0, md.find("\nValues")).c_str());
   EXPECT_NE(md.find("| Hellinger velocity ↓ | Hellinger acceleration ↓ |\n"), std::string::npos);
@@ -137,6 +146,18 @@ TEST(Evaluate, RanksPerturbedSystemsAndWritesReports) {
             std::string::npos)
       << md;
   EXPECT_EQ(md.find("## GENEA's numerical evaluation"), std::string::npos);
+  EXPECT_NE(md.find("### Where the Hellinger distances come from"), std::string::npos);
+  // The hands' strokes per session, the exact copy at 1x its session's real speed.
+  const size_t hands = md.find("| session | system | hands speed | p90 | p95 |");
+  ASSERT_NE(hands, std::string::npos) << md;
+  const size_t copy_row =
+      md.find(fmt::format("| {} | sys0 | ", j["sessions"][0].get<std::string>()), hands);
+  ASSERT_NE(copy_row, std::string::npos) << md;
+  const std::string line = md.substr(copy_row, md.find('\n', copy_row) - copy_row);
+  int at_real = 0;
+  for (size_t at = line.find("(1.00×)"); at != std::string::npos; at = line.find("(1.00×)", at + 1))
+    ++at_real;
+  EXPECT_EQ(at_real, 3) << line;  // the mean, p90 and p95 at the real session's
   EXPECT_NE(md.find("| sys2 | 4 |"), std::string::npos) << md;
   EXPECT_NE(md.find("`dmss_window`: 30"), std::string::npos) << md;
   // A missing session folder is named in one line.

@@ -157,7 +157,9 @@ TEST(Interaction, TheCorpusListenersAreFoundAndUnrelatedPairsAreNot) {
   // A of s02 with B of s01 where s02's B stood: A still turns, but not when this B talks.
   Motion b = c.motion[1][1];
   place_like(b, c.motion[2][1], forward);
-  EXPECT_NEAR((b.root_positions[0] - c.motion[2][1].root_positions[0]).norm(), 0, 1e-9);
+  // On the floor where s02's B stood (its own height kept: a walker's toe lifts it by mm).
+  const Eigen::Vector3d moved = b.root_positions[0] - c.motion[2][1].root_positions[0];
+  EXPECT_NEAR(Eigen::Vector2d(moved.x(), moved.z()).norm(), 0, 1e-9);
   InteractionInput pair = input(c, 2, c.motion[2][0], b, false);
   pair.talking[1] = talking_frames(c.words[1], 1, b.frames, b.fps, 0.3);
   const auto unrelated = interaction_clips(pair, js, forward, 150);

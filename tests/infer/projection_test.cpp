@@ -9,6 +9,7 @@
 #include <cmath>
 #include <functional>
 
+#include "core/smoothing.h"
 #include "data/dataset/synthetic.h"
 #include "data/motion/fk_torch.h"
 #include "infer/sampler.h"

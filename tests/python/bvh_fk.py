@@ -3,6 +3,7 @@ C++ code's motion with another reading of the same files: tests/data/retarget/ch
 tests/eval/genea_reference.py.
   fk(path) -> ({joint name: index}, world positions [frames, joints, 3], rest positions
               [joints, 3], the floor (the lowest rest point, End Sites included), fps)
+  fk_with_ends(path) -> the same and the End Sites' world positions {joint name: [frames, 3]}
 BVH position channels replace the joint's OFFSET (as Blender and this project read them).
 """
 import numpy as np
@@ -48,6 +49,12 @@ def axis_rotation(axis, deg):
 
 
 def fk(path):
+    index, P, rest, floor, fps, _ = fk_with_ends(path)
+    return index, P, rest, floor, fps
+
+
+def fk_with_ends(path):
+    """fk's five, and the End Sites' world positions {joint name: [frames, 3]}."""
     names, parents, offsets, channels, ends, data, fps = load(path)
     F = len(data); col = 0; Rw = []; Pw = []
     for j, ch in enumerate(channels):
@@ -67,4 +74,5 @@ def fk(path):
         rest.append(offsets[j] if parents[j] < 0 else rest[parents[j]] + offsets[j])
     rest = np.array(rest)
     floor = min([rest[:, 1].min()] + [rest[j][1] + e[1] for j, e in ends.items()])
-    return {n: i for i, n in enumerate(names)}, np.stack(Pw, 1), rest, floor, fps
+    end_world = {names[j]: Pw[j] + np.einsum('fij,j->fi', Rw[j], np.array(e)) for j, e in ends.items()}
+    return {n: i for i, n in enumerate(names)}, np.stack(Pw, 1), rest, floor, fps, end_world

@@ -48,6 +48,34 @@ TEST(SyntheticCorpus, PreprocessesAndTrainsLikeAnyDataset) {
   auto st = read_states_csv(m.sessions[3].people[0].states, sit.fps, sit.frames, 30);
   EXPECT_EQ(st.front(), MotionState::kSit);
   EXPECT_LT(sit.root_positions[0].y(), 0.6);
+  // Standing, walking and sitting, the feet stay on the floor (y = 0): on at most 1% of frames
+  // does a joint or End Site go under it by more than 0.5 cm (a walk's swinging toe), never by
+  // 1 cm, and the toes' End Sites touch it when the feet are flat (1 cm up).
+  for (const auto& session : m.sessions)
+    for (const auto& person : session.people) {
+      const Motion mo = bvh_to_motion(read_bvh(person.bvh));
+      const auto pos = world_positions(mo);
+      const auto rot = world_rotations(mo);
+      const int J = mo.joints();
+      double lowest = 1e9;
+      int sunk = 0;
+      for (int f = 0; f < mo.frames; ++f) {
+        double low = 1e9;
+        for (int j = 0; j < J; ++j) {
+          const size_t i = static_cast<size_t>(f) * J + j;
+          low = std::min(low, pos[i].y());
+          if (mo.skeleton.end_sites[j])
+            low = std::min(low, (pos[i] + rot[i] * *mo.skeleton.end_sites[j]).y());
+        }
+        sunk += low < -0.005;
+        lowest = std::min(lowest, low);
+      }
+      std::printf("%s: lowest point %.2f cm, %d of %d frames under -0.5 cm\n", person.bvh.c_str(),
+                  100 * lowest, sunk, mo.frames);
+      EXPECT_LE(sunk, 0.01 * mo.frames) << person.bvh;
+      EXPECT_GE(lowest, -0.01) << person.bvh;
+      EXPECT_LT(lowest, 0.011) << person.bvh;
+    }
   Config c;
   c.data.manifest = manifest_path;
   c.data.store = dir / "store.h5";

@@ -161,12 +161,13 @@ class RetargetCli : public ::testing::Test {
   static void SetUpTestSuite() {
     dir_ = new test::TempDir();
     auto r = test::run_shell(test::cli() + " dataset synthetic --out " + (*dir_ / "syn") +
-                             " --sessions 2 --seconds 8 --seed 3");
+                             " --sessions 4 --seconds 8 --seed 3");
     ASSERT_EQ(r.exit_code, 0) << r.output;
   }
   static void TearDownTestSuite() { delete dir_; }
-  // Session s01 walks (the corpus's pacing session): its person A is the source.
+  // Session s01 walks (the corpus's pacing session): its person A is the source; s03 sits.
   static std::string source() { return *dir_ / "syn/s01_a.bvh"; }
+  static std::string seated() { return *dir_ / "syn/s03_a.bvh"; }
   static test::TempDir* dir_;
 };
 test::TempDir* RetargetCli::dir_ = nullptr;
@@ -239,6 +240,12 @@ TEST_F(RetargetCli, OntoAMixamoTPoseRigInCentimetresBonesPointAsTheSourcesDo) {
   EXPECT_LT(ci["skate_target"].get<double>(), c["skate_target"].get<double>());
   EXPECT_LE(ci["max_angle_deg"]["mixamorig:LeftForeArm"].get<double>(), 2.0);
   EXPECT_NEAR(c["scale"].get<double>(), 103.0 / 0.94, 2.0);  // cm and a taller rig
+  // The source's ground contact kept on the taller rig: its toes on the floor, walking, with
+  // the feet planted too (the source's own lowest point: its toes' End Sites, 1 cm up).
+  for (const auto* g : {&c["ground"], &ci["ground"]}) {
+    EXPECT_LE((*g)["target_below_1cm"].get<double>(), 0.01) << g->dump();
+    EXPECT_GE((*g)["target_min"].get<double>(), -0.01) << g->dump();
+  }
   EXPECT_NE(test::read_text(out).find("ROOT mixamorig:Hips\n{\n\tOFFSET 0.000000 104.000000"),
             std::string::npos);
 }
@@ -271,6 +278,29 @@ TEST_F(RetargetCli, OntoTheTalkingWithHandsRigBonesPointAsTheSourcesDo) {
   for (const auto& [bone, angle] : c["max_angle_deg"].items())
     EXPECT_LE(angle.get<double>(), 2.0) << bone;
   EXPECT_LE(c["skate_target"].get<double>(), c["skate_source"].get<double>() + 0.02);
+  // As the capture does it: body_world on the floor, b_root carrying the hips' height; the toes
+  // on the floor, walking and seated (the seated hips 40 cm lower, the root still on the floor).
+  EXPECT_NEAR(c["root_height"][0].get<double>(), 0.0, 1e-4);
+  EXPECT_NEAR(c["root_height"][1].get<double>(), 0.0, 1e-4);
+  EXPECT_LE(c["ground"]["target_below_1cm"].get<double>(), 0.01) << c["ground"].dump();
+  const std::string sat = *dir_ / "on_twh_seated.bvh", sat_old = *dir_ / "on_twh_seated_old.bvh";
+  r = test::run_shell(test::cli() + " retarget --motion " + seated() + " --to " + rig + " --out " +
+                      sat + " && " + test::cli() + " retarget --motion " + seated() + " --to " +
+                      rig + " --no-ground --out " + sat_old);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto cs = check(seated(), sat, pairs, dir_->path());
+  const auto co = check(seated(), sat_old, pairs, dir_->path());
+  std::printf(
+      "seated: %s\n--no-ground: %s\n", cs["ground"].dump().c_str(),
+      nlohmann::json{{"ground", co["ground"]}, {"root_height", co["root_height"]}}.dump().c_str());
+  EXPECT_NEAR(cs["root_height"][0].get<double>(), 0.0, 1e-4);
+  EXPECT_NEAR(cs["root_height"][1].get<double>(), 0.0, 1e-4);
+  EXPECT_GE(cs["ground"]["target_min"].get<double>(), -0.01) << cs["ground"].dump();
+  EXPECT_LE(cs["ground"]["target_below_1cm"].get<double>(), 0.01);
+  // The feet exactly as high as the source's (in its units); the hips' height alone misses.
+  EXPECT_LT(cs["ground"]["clearance_gap_max"].get<double>(), 1e-4);
+  EXPECT_LT(c["ground"]["clearance_gap_max"].get<double>(), 1e-4);
+  EXPECT_GT(co["ground"]["clearance_gap_max"].get<double>(), 1e-3);
   // Resampled when asked (--fps), in the target's rotation order.
   const std::string at60 = *dir_ / "on_twh_60.bvh";
   r = test::run_shell(test::cli() + " retarget --motion " + source() + " --to " + rig + " --out " +

@@ -1,6 +1,6 @@
-// Known answers for infer.ground (infer/ground.h): the feet's lowest point through forward
+// Known answers for infer.ground (data/motion/ground.h): the feet's lowest point through forward
 // kinematics, End Sites included, and a lift that keeps it on the floor, eased, never short.
-#include "infer/ground.h"
+#include "data/motion/ground.h"
 
 #include <gtest/gtest.h>
 

@@ -1,8 +1,8 @@
-// Ground contact (infer.ground, issue 47): the network predicts the root's height itself, and a
-// body sunk a few centimetres puts its toes under the floor, which a viewer sees in any engine.
-// Each frame's lowest foot point (the foot joints, every joint below them and their End Sites)
-// is kept at or above the floor (world y = 0) by lifting the root: a step after generation,
-// which leaves every rotation as sampled.
+// Ground contact (issue 47): a body sunk a few centimetres puts its toes under the floor, which a
+// viewer sees in any engine. Each frame's lowest foot point (the foot joints, every joint below
+// them and their End Sites) is kept at or above the floor (world y = 0) by lifting the root,
+// which leaves every rotation as it is: after generation (infer.ground: the network predicts
+// the root's height itself) and in the synthetic corpus (a swinging leg's toe).
 #pragma once
 
 #include <vector>

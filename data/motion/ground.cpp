@@ -1,4 +1,4 @@
-#include "infer/ground.h"
+#include "data/motion/ground.h"
 
 #include <algorithm>
 

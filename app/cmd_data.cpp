@@ -30,7 +30,7 @@ int dataset_manifest(const Words& words) {
   AdapterOptions o;
   Args args(
       words,
-      {{"layout", true, false, "photoreal | interact | genea"},
+      {{"layout", true, false, "photoreal | interact | genea | beat2 | seamless"},
        {"out", true, false, "the manifest to write"},
        {"length-unit", true, false, "cm | m | inch (default cm)"},
        {"audio-pattern", true, false,
@@ -45,9 +45,12 @@ int dataset_manifest(const Words& words) {
        {"transcript-pattern", true, false, "genea: TSV transcript pattern (" + o.genea_tsv + ")"},
        {"roles", true, false, "genea: the two role folders (main-agent,interloctr)"},
        {"keep-splits", false, false, "genea: keep the release's trn/val/tst as train/val/test"},
+       {"motion-pattern", true, false,
+        "beat2, seamless: the .npz pattern (beat2: " + o.beat2_motion +
+            "; seamless, a file name at any depth: " + o.seamless_motion + ")"},
        {"transcripts", true, false,
-        "genea: the folder for the word-level transcripts (default: beside --out, "
-        "<name>_transcripts/)"}},
+        "genea, beat2, seamless: the folder for the word-level transcripts (default: beside "
+        "--out, <name>_transcripts/)"}},
       {"ROOT"}, "dataset manifest");
   if (args.help()) {
     std::fputs(("Scans a dataset folder and writes a manifest.\n" + args.usage()).c_str(), stdout);
@@ -75,9 +78,22 @@ int dataset_manifest(const Words& words) {
     const std::filesystem::path out = args.require("out");
     o.transcript_dir = args.get(
         "transcripts", (out.parent_path() / (out.stem().string() + "_transcripts")).string());
+  } else if (o.layout == "beat2" || o.layout == "seamless") {
+    const bool b = o.layout == "beat2";
+    std::string& motion = b ? o.beat2_motion : o.seamless_motion;
+    std::string& audio = b ? o.beat2_audio : o.seamless_audio;
+    motion = args.get("motion-pattern", motion);
+    audio = args.get("audio-pattern", audio);
+    if (b) o.beat2_textgrid = args.get("transcript-pattern", o.beat2_textgrid);
+    if (!b) o.seamless_transcript = args.get("transcript-pattern", o.seamless_transcript);
   } else {
     o.interact_audio = args.get("audio-pattern", o.interact_audio);
     o.interact_bvh = args.get("bvh-pattern", o.interact_bvh);
+  }
+  if (o.layout == "beat2" || o.layout == "seamless") {
+    const std::filesystem::path out = args.require("out");
+    o.transcript_dir = args.get(
+        "transcripts", (out.parent_path() / (out.stem().string() + "_transcripts")).string());
   }
   o.interact_states = args.get("states-pattern", o.interact_states);
   if (args.has("people")) o.interact_people = split_list(args.get("people"));
@@ -155,7 +171,8 @@ int dataset_synthetic(const Words& words) {
 int cmd_dataset(const Words& words) {
   if (words.empty() || words[0] == "--help" || words[0] == "-h") {
     std::fputs(
-        "usage: socialagent dataset manifest --layout photoreal|interact|genea ROOT --out M.yaml\n"
+        "usage: socialagent dataset manifest --layout photoreal|interact|genea|beat2|seamless ROOT "
+        "--out M.yaml\n"
         "       socialagent dataset synthetic --out DIR [--sessions N] [--seconds S] [--seed N]\n"
         "                 [--listener-cue word|pause] [--nod-delay-s S] [--nod-deg D] ...\n",
         stdout);

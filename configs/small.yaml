@@ -47,12 +47,13 @@ train:
   log_every: 10
   val_every: 50
 infer:
-  # Chosen on the validation split (s02, s03; seed 0; docs/generation.md "Strokes: chosen on
-  # validation"): the generator's hands' 90th-percentile speed 0.72x real at CFG 1.5 and 20
-  # steps, 0.94x at CFG 2 (the paper's), 0.96x with 50 steps; FGD 3.73 -> 3.89 -> 3.40,
-  # directed 3.79 -> 3.53 -> 3.42 (its hands 0.42x -> 0.53x -> 0.72x).
-  ddim_steps: 50
-  cfg_scale: 2.0
+  # Chosen on the validation splits of both corpora (s02, s03; seed 0; docs/generation.md
+  # "Strokes: chosen on validation"): CFG 2 and 50 steps gave the quickstart corpus's hands
+  # their 90th-percentile speed (0.72x -> 0.96x real, FGD 3.73 -> 3.40) but overshot the pause
+  # corpus's (1.17x -> 1.62x, FGD 4.84 -> 6.64, nod recall 0.67 -> 0.61): summed over both
+  # splits and both systems, FGD 18.2 here against 21.6 (CFG 2 at 20 steps 18.8).
+  ddim_steps: 20
+  cfg_scale: 1.5
   cfg_min_t: 300             # CFG only at t >= 300: jerk 3.9x -> 3.1x at the same FGD
   root_decode: drift         # against blend: the hips' acceleration 1.68x -> 1.33x real, all joints'
                              # 1.23x -> 1.18x, FGD alike (docs/generation.md, "The root's acceleration")

@@ -58,12 +58,13 @@ add_library(sa_data
   dataset/clip_store.cpp
   dataset/hdf5_file.cpp
   dataset/manifest.cpp
+  dataset/motion_file.cpp
   dataset/preprocess.cpp
   dataset/synthetic.cpp
   dataset/synthetic_motion.cpp)
 target_link_libraries(sa_data
   PUBLIC sa_motion_io sa_core Eigen3::Eigen
-  PRIVATE yaml-cpp nlohmann_json::nlohmann_json PkgConfig::SNDFILE PkgConfig::SOXR Threads::Threads)
+  PRIVATE sa_smpl yaml-cpp nlohmann_json::nlohmann_json PkgConfig::SNDFILE PkgConfig::SOXR Threads::Threads)
 target_include_directories(sa_data PUBLIC ${HDF5_INCLUDE_DIRS})
 target_link_libraries(sa_data PUBLIC ${HDF5_C_LIBRARIES})
 sa_use_torch_pch(sa_data)

@@ -20,6 +20,7 @@
 #include "data/audio/mel_features.h"
 #include "data/dataset/clip_store.h"
 #include "data/dataset/manifest.h"
+#include "data/dataset/motion_file.h"
 #include "data/dataset/preprocess.h"
 #include "data/motion/bvh.h"
 #include "data/motion/head_axis.h"
@@ -439,9 +440,9 @@ std::vector<GeneaSequence> real_genea_sequences(const Manifest& manifest,
   for (const SessionEntry* e : entries) {
     for (const PersonEntry& p : e->people) {
       if (p.bvh.empty()) continue;
-      Motion m = bvh_to_motion(read_bvh(p.bvh));
-      scale_motion(m, manifest.metres_per_unit());
-      out.push_back(genea_sequence(m));
+      MotionFile file = read_motion_file(p.bvh);
+      if (!file.in_metres) scale_motion(file.motion, manifest.metres_per_unit());
+      out.push_back(genea_sequence(file.motion));
     }
   }
   return out;

@@ -18,9 +18,9 @@ declare -A allowed=(
   [experiments]="core data eval"
   [bench]="core data scene model train infer agent eval experiments"
 )
-# Within data/: motion and audio are side by side, dataset above both, retarget, export and smpl on
-# motion.
-declare -A allowed_data=([motion]="" [audio]="" [dataset]="motion audio" [retarget]="motion" [export]="motion" [smpl]="motion")
+# Within data/: motion and audio are side by side; retarget, export and smpl on motion; dataset
+# above motion, audio and smpl.
+declare -A allowed_data=([motion]="" [audio]="" [dataset]="motion audio smpl" [retarget]="motion" [export]="motion" [smpl]="motion")
 bad=0
 for folder in "${!allowed[@]}"; do
   [ -d "$folder" ] || continue

@@ -32,8 +32,28 @@ struct AdapterOptions {
   std::string genea_tsv = "{split}/{role}/tsv/{split}_2023_v0_{id}_{role}.tsv";
   std::vector<std::string> genea_roles = {"main-agent", "interloctr"};
   bool keep_splits = false;    // the release's trn/val/tst as the sessions' train/val/test
-  std::string transcript_dir;  // genea: where the word-level transcripts (JSON) are written
+  std::string transcript_dir;  // genea, beat2, seamless: where the transcripts (JSON) are written
+  // BEAT2: one person per take {take}: the SMPL-X npz, the speech, the Praat TextGrid whose
+  // IntervalTier "words" is the transcript.
+  std::string beat2_motion = "smplxflame_30/{take}.npz";
+  std::string beat2_audio = "wave16k/{take}.wav";
+  std::string beat2_textgrid = "textgrid/{take}.TextGrid";
+  // Seamless Interaction: one npz, WAV and transcript JSON per participant, at any depth under
+  // the root; the two participants of an interaction share {interaction}.
+  std::string seamless_motion = "{vendor}_{session}_{interaction}_{participant}.npz";
+  std::string seamless_audio = "{vendor}_{session}_{interaction}_{participant}.wav";
+  std::string seamless_transcript = "{vendor}_{session}_{interaction}_{participant}.json";
 };
+
+// A Praat TextGrid's IntervalTier named `tier` (long or short text format): its non-empty
+// intervals as words (start s, end s, text). InputError naming the file when there is no such
+// tier (and the tiers there are) or a value is not a number.
+struct TextGridWord {
+  double start = 0, end = 0;
+  std::string word;
+};
+std::vector<TextGridWord> read_textgrid_words(const std::string& path,
+                                              const std::string& tier = "words");
 
 // A GENEA TSV transcript's words: (start s, end s, word). InputError naming file:line.
 struct TsvWord {

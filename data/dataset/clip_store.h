@@ -45,6 +45,7 @@ void read_source_skeleton_json(StoreMeta& meta, const std::string& json, const s
 // Clips of one person of one session, appended together.
 struct ClipBatch {
   int count = 0;
+  int invalid = 0;  // clips left out: a frame the motion file marks not valid (not stored)
   std::vector<float> motion;         // [count, K, D]
   std::vector<float> audio_self;     // [count, K, A]
   std::vector<float> audio_partner;  // [count, K, A]

@@ -14,6 +14,7 @@
 #include "core/progress.h"
 #include "data/audio/audio_features.h"
 #include "data/dataset/clip_store.h"
+#include "data/dataset/motion_file.h"
 #include "data/motion/features.h"
 #include "data/motion/mirror.h"
 #include "data/motion/motion_ops.h"
@@ -81,11 +82,23 @@ std::map<std::string, std::string> manifest_splits(const Manifest& m) {
 }
 
 Motion load_source_motion(const Config& cfg, const Manifest& manifest, const PersonEntry& person,
-                          double* source_fps) {
-  Motion raw = bvh_to_motion(read_bvh(person.bvh));
-  scale_motion(raw, manifest.metres_per_unit());
+                          double* source_fps, std::vector<bool>* valid) {
+  MotionFile file = read_motion_file(person.bvh);
+  Motion& raw = file.motion;
+  if (!file.in_metres) scale_motion(raw, manifest.metres_per_unit());
   if (source_fps) *source_fps = raw.fps;
-  return std::abs(raw.fps - cfg.data.fps) < 1e-9 ? raw : resample(raw, cfg.data.fps);
+  Motion out = std::abs(raw.fps - cfg.data.fps) < 1e-9 ? raw : resample(raw, cfg.data.fps);
+  if (valid) {
+    // Each frame at data.fps is valid when the source frames around it are.
+    valid->assign(out.frames, true);
+    for (int f = 0; f < out.frames; ++f) {
+      const double at = f * raw.fps / cfg.data.fps;
+      const int lo = std::clamp(static_cast<int>(std::floor(at)), 0, raw.frames - 1);
+      const int hi = std::clamp(static_cast<int>(std::ceil(at)), 0, raw.frames - 1);
+      (*valid)[f] = file.valid[lo] && file.valid[hi];
+    }
+  }
+  return out;
 }
 
 void check_same_skeleton(const Skeleton& s, const std::string& file, const Skeleton& ref,
@@ -112,7 +125,7 @@ PersonMotion load_person_motion(const Config& cfg, const Manifest& manifest,
   const PersonEntry& person = session.people.at(i);
   PersonMotion t;
   double source_fps = 0;
-  Motion source = load_source_motion(cfg, manifest, person, &source_fps);
+  Motion source = load_source_motion(cfg, manifest, person, &source_fps, &t.valid);
   check_same_skeleton(source.skeleton, person.bvh, rig.source, "the store's skeleton");
   t.motion = fold_motion(source, rig);
   const std::string& states = !person.states.empty() ? person.states : session.states;
@@ -130,7 +143,8 @@ struct PersonTrack {
   Motion motion;
   std::vector<MotionState> states;
   FeatureMatrix audio_self, audio_partner;
-  int frames = 0;  // usable frames (motion and audio both present)
+  int frames = 0;           // usable frames (motion and audio both present)
+  std::vector<bool> valid;  // per frame: the motion file marks it valid
   // Per frame, the partner's root on the floor in this person's heading frame (x forward along
   // the heading, z as the canonical frame has it); empty without a partner with motion.
   std::vector<Eigen::Vector2f> partner;
@@ -204,6 +218,13 @@ class Preprocessor {
             if (variant == 1) track.motion = mirror_motion(track.motion, *mirror_plan_);
             ClipBatch batch =
                 make_clips(track, session.id, static_cast<int>(i), variant == 1, split);
+            if (batch.invalid && variant == 0) {
+              const int bad =
+                  static_cast<int>(std::count(track.valid.begin(), track.valid.end(), false));
+              log::info("preprocess: {}: {} of {} frames marked not valid: {} of {} clips left out",
+                        person.bvh, bad, track.valid.size(), batch.invalid,
+                        batch.invalid + batch.count);
+            }
             summary.clips_per_split[split] += batch.count;
             writer->append(batch);
           }
@@ -254,7 +275,7 @@ class Preprocessor {
     std::string why;
     rig_ = make_feature_rig(first, survey, cfg_.data.root_joint,
                             cfg_.source_file + ": data.root_joint", &why);
-    rotation_order_ = euler_order_name(bvh_rotation_order(read_bvh(first_file)));
+    rotation_order_ = read_motion_file(first_file).rotation_order;
     std::string moving, jitter;
     for (int k : rig_.skeleton.translated) moving += " " + rig_.skeleton.names[k];
     for (size_t i = 1; i < rig_.joints.size(); ++i) {
@@ -287,6 +308,7 @@ class Preprocessor {
           session.people[i].bvh, pm.source_fps);
     t.motion = std::move(pm.motion);
     t.states = std::move(pm.states);
+    t.valid = std::move(pm.valid);
     return t;
   }
 
@@ -364,6 +386,12 @@ class Preprocessor {
     const int K = cfg_.data.clip_frames, D = meta_.motion_dim, A = meta_.audio_dim;
     ClipBatch b;
     for (int start = 0; start + K <= t.frames; start += cfg_.data.stride_frames) {
+      // A clip with a frame the file marks invalid (Seamless' is_valid) is left out, counted.
+      if (std::find(t.valid.begin() + start, t.valid.begin() + start + K, false) !=
+          t.valid.begin() + start + K) {
+        ++b.invalid;
+        continue;
+      }
       Motion clip = slice_motion(t.motion, start, K);
       double yaw = -heading(clip, 0, forward_);
       Eigen::Vector3d p = quat_from_yaw(yaw) * clip.root_positions[0];

@@ -44,12 +44,14 @@ struct PersonMotion {
   std::vector<MotionState> states;  // per frame: the states file, or derived from the motion
   std::string states_file;          // the file they came from ("" when derived)
   double source_fps = 0;            // the BVH's own rate (the states file's frames are at it)
+  std::vector<bool> valid;          // per frame at data.fps: the file marks it valid (Seamless)
 };
 
-// A person's BVH as read (Blender's reading), scaled to metres by the manifest's unit and
-// resampled to data.fps; `source_fps` gets the file's own rate.
+// A person's motion file as read (a BVH as Blender reads it, scaled to metres by the manifest's
+// unit; an SMPL .npz, data/dataset/motion_file.h, in metres) and resampled to data.fps;
+// `source_fps` gets the file's own rate, `valid` which frames (at data.fps) the file marks valid.
 Motion load_source_motion(const Config& config, const Manifest& manifest, const PersonEntry& person,
-                          double* source_fps = nullptr);
+                          double* source_fps = nullptr, std::vector<bool>* valid = nullptr);
 
 // InputError naming both files when `s` is not `ref`'s hierarchy (joints, parents and, with
 // `channels`, which joints below the root have position channels).

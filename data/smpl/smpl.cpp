@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <functional>
 
 #include "core/errors.h"
 
@@ -302,18 +303,31 @@ Motion smpl_take_to_motion(const SmplTake& take, const SmplRest& rest, double un
   if (static_cast<int>(rest.joints.size()) != J || rest.model != take.model)
     throw std::invalid_argument("smpl_take_to_motion: the rest skeleton is another model's");
   const double k = 1.0 / unit;  // metres to the file's unit
+  // The joints in the order a BVH lists them (depth first, children by the model's index), so
+  // this Motion is the one its BVH reads back as: both hips come before either knee in the
+  // model's order, not in a file's.
+  std::vector<int> order, place(J, -1);
+  std::function<void(int)> visit = [&](int j) {
+    place[j] = static_cast<int>(order.size());
+    order.push_back(j);
+    for (int c = j + 1; c < J; ++c)
+      if (t.parents[c] == j) visit(c);
+  };
+  visit(0);
   Motion m;
   m.fps = take.fps;
   m.frames = take.frames;
-  m.skeleton.names = t.names;
-  m.skeleton.parents = t.parents;
-  for (int j = 0; j < J; ++j)
-    m.skeleton.offsets.push_back(
-        k * (t.parents[j] < 0 ? rest.joints[j] : Vec(rest.joints[j] - rest.joints[t.parents[j]])));
+  for (int j : order) {
+    const int p = t.parents[j];
+    m.skeleton.names.push_back(t.names[j]);
+    m.skeleton.parents.push_back(p < 0 ? -1 : place[p]);
+    m.skeleton.offsets.push_back(k *
+                                 (p < 0 ? rest.joints[j] : Vec(rest.joints[j] - rest.joints[p])));
+  }
   add_end_sites(m.skeleton, k);
   m.rotations.reserve(static_cast<size_t>(take.frames) * J);
   for (int f = 0; f < take.frames; ++f) {
-    for (int j = 0; j < J; ++j)
+    for (int j : order)
       m.rotations.push_back(
           axis_angle_to_quaternion(take.axis_angle[static_cast<size_t>(f) * J + j]));
     m.root_positions.push_back(k * (take.translation[f] + rest.joints[0]));

@@ -68,9 +68,10 @@ struct SmplTake {
 // frame rate that is not a number.
 SmplTake read_smpl_take(const std::string& path, double fps_if_unknown = 30);
 
-// The take as a Motion on the SMPL tree: offsets from `rest` (in `unit` metres: 1 for m, 0.01
-// for cm), each joint's local rotation its axis-angle, the root at translation + the rest
-// pelvis. The skeleton's End Sites: the head's top, the feet's toes, the fingertips.
+// The take as a Motion on the SMPL tree, its joints in the order its BVH lists them (depth
+// first): offsets from `rest` (in `unit` metres: 1 for m, 0.01 for cm), each joint's local
+// rotation its axis-angle, the root at translation + the rest pelvis. The skeleton's End
+// Sites: the head's top, the feet's toes, the fingertips.
 Motion smpl_take_to_motion(const SmplTake& take, const SmplRest& rest, double unit = 1.0);
 
 // The other way: a Motion on an SMPL tree (its joints named as smpl_joint_names, any order, in

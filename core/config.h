@@ -202,6 +202,9 @@ struct InferConfig {
   // A Gaussian low-pass (sigma in seconds) over the upper body's rotations of each round's new
   // frames, the last step after the join (infer/postprocess.h smooth_frames); 0 = off.
   double output_smooth_s = 0.0;
+  // Whether that low-pass takes the head and the neck above it too (true) or leaves them as
+  // sampled (false: their nods are the data's; infer/postprocess.h).
+  bool output_smooth_head = true;
   // A low-pass of the joints that are still (infer/postprocess.h, smooth_still): its width (s; 0
   // off), the speed (degrees/s) at which a joint's weight is half, and which joints: legs (below
   // the root at rest) or all (every joint but the root).

@@ -129,6 +129,7 @@ void visit(FieldVisitor& v, InferConfig& c) {
   v.field("head_axis", c.head_axis, {"data", "rest"});
   v.field("guidance_updates", c.guidance_updates, between(0, 100));
   v.field("output_smooth_s", c.output_smooth_s, between(0, 10));
+  v.field("output_smooth_head", c.output_smooth_head);
   v.field("ground", c.ground);
   v.field("ground_ease_s", c.ground_ease_s, between(0, 2));
   v.field("still_smooth_s", c.still_smooth_s, between(0, 10));

@@ -114,7 +114,7 @@ DyadGenerator::DyadGenerator(TrainedModel trained, const Config& config)
   for (const auto& p : rest) low = std::min(low, p.y()), high = std::max(high, p.y());
   head_height_ = high - low;
   filter_ = filter_columns(skeleton_, meta_.motion_std, meta_.motion_dim, config.infer.still_joints,
-                           meta_.store.fps);
+                           meta_.store.fps, config.infer.output_smooth_head);
   model_->eval();
 }
 

@@ -12,14 +12,12 @@
 namespace sa {
 
 FilterColumns filter_columns(const Skeleton& skeleton, const std::vector<float>& motion_std,
-                             int64_t motion_dim, const std::string& still_joints, double fps) {
+                             int64_t motion_dim, const std::string& still_joints, double fps,
+                             bool smooth_head) {
   FilterColumns c;
   c.fps = fps;
   const int J = skeleton.size();
   const auto rest = rest_positions(skeleton);
-  for (int j = 1; j < J; ++j)
-    if (rest[j].y() > rest[0].y() + 0.05)
-      for (int k = 0; k < 3; ++k) c.smooth_dims.push_back(3 * j + k);
   // The head, the joints below it and the neck above it: the talking joints.
   const int head = head_joint(skeleton);
   std::vector<bool> talking(J, false);
@@ -31,6 +29,9 @@ FilterColumns filter_columns(const Skeleton& skeleton, const std::vector<float>&
   const std::vector<bool> neck = neck_joints(skeleton, chain);
   for (size_t i = 0; i < chain.size(); ++i)
     if (neck[i]) talking[chain[i]] = true;
+  for (int j = 1; j < J; ++j)
+    if (rest[j].y() > rest[0].y() + 0.05 && (smooth_head || !talking[j]))
+      for (int k = 0; k < 3; ++k) c.smooth_dims.push_back(3 * j + k);
   for (int j = 1; j < J; ++j)
     if ((still_joints == "all" && !talking[j]) || rest[j].y() <= rest[0].y() + 0.05)
       for (int k = 0; k < 3; ++k) {
@@ -54,7 +55,9 @@ nlohmann::json filter_window(at::Tensor& x0, int64_t known, const InferConfig& i
   // out 1.3-2x over the smoothed frames' median).
   if (ic.output_smooth_s > 0 && !c.smooth_dims.empty()) {
     smooth_frames(x0, c.smooth_dims, ic.output_smooth_s * c.fps, known);
-    steps.push_back({{"step", "output_smooth"}, {"sigma_s", ic.output_smooth_s}});
+    steps.push_back({{"step", "output_smooth"},
+                     {"sigma_s", ic.output_smooth_s},
+                     {"head", ic.output_smooth_head}});
   }
   if (ic.still_smooth_s > 0 && !c.still_dims.empty()) {
     smooth_still(x0, c.still_dims, c.still_scale, ic.still_smooth_s * c.fps,
@@ -72,7 +75,9 @@ nlohmann::json postprocess_steps(const InferConfig& ic) {
       {{{"step", "clamp_x0"}, {"value", ic.clamp_x0}, {"where", "sampler"}},
        {{"step", "root_decode"}, {"mode", ic.root_decode}, {"blend", ic.root_blend}},
        {{"step", "join"}, {"frames", ic.join_frames}},
-       {{"step", "output_smooth"}, {"sigma_s", ic.output_smooth_s}},
+       {{"step", "output_smooth"},
+        {"sigma_s", ic.output_smooth_s},
+        {"head", ic.output_smooth_head}},
        {{"step", "still_smooth"},
         {"sigma_s", ic.still_smooth_s},
         {"speed_deg_s", ic.still_speed_deg_s},

@@ -36,8 +36,11 @@ struct FilterColumns {
 // `motion_std` the normalisation's std per column). infer.still_joints: "legs" (below the root
 // at rest) or "all" (every joint but the root, the neck's and the head's: their small nods are
 // the data's, 1.8 nods a minute left of 4.2 when low-passed).
+// infer.output_smooth_head false (`smooth_head`): the upper-body low-pass leaves the talking
+// joints (the head, below it, the neck above it) out, as the still joints' does.
 FilterColumns filter_columns(const Skeleton& skeleton, const std::vector<float>& motion_std,
-                             int64_t motion_dim, const std::string& still_joints, double fps);
+                             int64_t motion_dim, const std::string& still_joints, double fps,
+                             bool smooth_head = true);
 
 // The window filters of one round, in order, on x0 [P, K, D] normalised with `known` frames
 // given (context only: they keep their values): the join (infer.join_frames), the upper-body

@@ -195,10 +195,11 @@ TEST_F(Generation, RootGuidanceReachesTheMoveTarget) {
 // the join alone they agree on the first round (nothing to join) and part after it; the
 // upper-body low-pass lowers the upper body's jerk. Each round's record lists what was done.
 TEST_F(Generation, RawOutputIsTheNetworksFramesBeforeTheFilters) {
-  auto generate = [&](double join, double smooth, bool ground) {
+  auto generate = [&](double join, double smooth, bool ground, bool head = true) {
     Config c = *config_;
     c.infer.join_frames = static_cast<int>(join);
     c.infer.output_smooth_s = smooth;
+    c.infer.output_smooth_head = head;
     c.infer.still_smooth_s = 0;
     c.infer.ground = ground;
     DyadGenerator g = load_generator(c.run.dir + "/checkpoints/last.pt", c);
@@ -254,6 +255,23 @@ TEST_F(Generation, RawOutputIsTheNetworksFramesBeforeTheFilters) {
   EXPECT_EQ(steps[3]["sigma_s"], 0.1);
   EXPECT_TRUE(steps[5]["on"].get<bool>());
   EXPECT_TRUE(steps[5].contains("a"));
+  // infer.output_smooth_head false: the low-pass leaves the head and the neck as sampled (their
+  // nods), the rest of the upper body low-passed as before.
+  const GeneratedDyad nods = generate(0, 0.1, false, false);
+  const Skeleton& sk = nods.motion[0].skeleton;
+  const int head = sk.find("Head"), arm = sk.find("LeftArm");
+  ASSERT_GE(head, 0);
+  ASSERT_GE(arm, 0);
+  double head_diff = 0, arm_diff = 0;
+  for (int f = 0; f < nods.motion[0].frames; ++f) {
+    head_diff =
+        std::max(head_diff, nods.motion[0].rot(f, head).angularDistance(nods.raw[0].rot(f, head)));
+    arm_diff =
+        std::max(arm_diff, nods.motion[0].rot(f, arm).angularDistance(nods.raw[0].rot(f, arm)));
+  }
+  EXPECT_EQ(head_diff, 0.0);
+  EXPECT_GT(arm_diff, 1e-4);
+  EXPECT_EQ(nods.rounds[1]["postprocess"][0]["head"], false);
 }
 
 TEST_F(Generation, CoversTheAudioAndPlacesBothPeople) {

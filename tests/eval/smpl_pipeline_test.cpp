@@ -10,6 +10,8 @@
 
 #include "core/config.h"
 #include "data/dataset/manifest.h"
+#include "data/motion/bvh.h"
+#include "data/motion/motion.h"
 #include "tests/test_utils.h"
 
 namespace sa {
@@ -111,6 +113,45 @@ TEST_F(SmplPipeline, SeamlessInteractionsGoFromTheirTreeToMetricsWithTheirInvali
   const auto& gen = j["systems"][1];
   EXPECT_TRUE(gen["fdd"]["value"].is_number());  // two people: everything
   EXPECT_TRUE(gen["interaction"]["gaze_at_partner"]["value"].is_number());
+  // A generated person back to Seamless' parameters: numpy reads them, and from-smpl of them
+  // (the same neutral skeleton the store was made on) stands every joint where the BVH did.
+  const std::string id = j["sessions"][0].get<std::string>();
+  const std::string bvh = dir_ / ("seamless/gen/" + id + "/person_a.bvh");
+  const std::string npz = dir_ / "seamless/back.npz", again = dir_ / "seamless/back.bvh";
+  auto r = test::run_shell(test::cli() + " export --motion " + bvh + " --smpl " + npz +
+                           " && /usr/bin/python3 -c \"import numpy as np; a = np.load('" + npz +
+                           "'); assert a['smplh:body_pose'].shape[1:] == (21, 3); assert "
+                           "a['smplh:left_hand_pose'].shape[1:] == (15, 3); assert "
+                           "a['smplh:is_valid'].all(); print('numpy ok')\" && " +
+                           test::cli() + " bvh from-smpl " + npz + " --out " + again);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("numpy ok"), std::string::npos) << r.output;
+  const auto pa = world_positions(bvh_to_motion(read_bvh(bvh)));
+  const auto pb = world_positions(bvh_to_motion(read_bvh(again)));
+  ASSERT_EQ(pa.size(), pb.size());
+  double worst = 0;
+  for (size_t i = 0; i < pa.size(); ++i) worst = std::max(worst, (pa[i] - pb[i]).norm());
+  EXPECT_LT(worst, 1e-4);
+}
+
+// A TextGrid without a "words" tier is one line naming the file and the tiers it has, exit 2,
+// and no manifest.
+TEST_F(SmplPipeline, ATextGridWithoutWordsIsOneLineAndNoManifest) {
+  const std::string grid = dir_ / "beat2/textgrid/1_wayne_0_1_1.TextGrid";
+  std::string text = test::read_text(grid);
+  for (size_t at; (at = text.find("\"words\"")) != std::string::npos;)
+    text.replace(at, 7, "\"tokens\"");
+  test::write_text(grid, text);
+  const std::string out = dir_ / "beat2/bad.yaml";
+  auto r = test::run_shell(test::cli() + " dataset manifest --layout beat2 " + (dir_ / "beat2") +
+                           " --out " + out);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_EQ(test::count_lines(r.output), 1) << r.output;
+  EXPECT_NE(r.output.find("1_wayne_0_1_1.TextGrid: no IntervalTier named 'words' (tiers: phones, "
+                          "tokens)"),
+            std::string::npos)
+      << r.output;
+  EXPECT_FALSE(std::filesystem::exists(out));
 }
 
 }  // namespace

@@ -17,6 +17,16 @@
 namespace sa::app {
 namespace {
 
+// --order's rotation order, `fallback` without it; UsageError naming `command` otherwise.
+EulerOrder order_option(const Args& args, const std::string& command, const EulerOrder& fallback) {
+  if (!args.has("order")) return fallback;
+  try {
+    return parse_euler_order(args.get("order"));
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(command + ": --order: " + e.what());
+  }
+}
+
 int bvh_convert(const Words& words) {
   Args args(words,
             {{"fps", true, false, "resample to this frame rate"},
@@ -39,15 +49,8 @@ int bvh_convert(const Words& words) {
     }
     m = mirror_motion(m, plan_mirror(m.skeleton, extra));
   }
-  EulerOrder order = bvh_rotation_order(bvh);
-  if (args.has("order")) {
-    try {
-      order = parse_euler_order(args.get("order"));
-    } catch (const std::invalid_argument& e) {
-      throw UsageError(std::string("bvh convert: --order: ") + e.what());
-    }
-  }
-  write_bvh(args.positionals()[1], motion_to_bvh(m, order));
+  write_bvh(args.positionals()[1],
+            motion_to_bvh(m, order_option(args, "bvh convert", bvh_rotation_order(bvh))));
   std::fprintf(stderr, "wrote %s: %d frames at %g fps\n", args.positionals()[1].c_str(), m.frames,
                m.fps);
   return 0;
@@ -80,14 +83,7 @@ int bvh_from_smpl(const Words& words) {
                       stdout),
            0;
   const std::string in = args.positionals()[0], out = args.require("out");
-  EulerOrder order = parse_euler_order("ZXY");
-  if (args.has("order")) {
-    try {
-      order = parse_euler_order(args.get("order"));
-    } catch (const std::invalid_argument& e) {
-      throw UsageError(std::string("bvh from-smpl: --order: ") + e.what());
-    }
-  }
+  const EulerOrder order = order_option(args, "bvh from-smpl", parse_euler_order("ZXY"));
   const double unit = args.has("unit") ? unit_metres(args.get("unit"), "bvh from-smpl") : 1.0;
   const double fps = args.has("fps") ? rate_option(args, "fps", "bvh from-smpl") : 30.0;
   const SmplTake take = read_smpl_take(in, fps);

@@ -57,10 +57,11 @@ int cmd_export(const Words& words) {
     SmplTake take = motion_to_smpl_take(m, *model, scale, files[0]);
     if (args.has("model")) {
       double miss = 0;
-      take.betas = fit_smpl_betas(args.get("model"), *model,
-                                  smpl_rest_of_motion(m, *model, scale, files[0]), 300, &miss);
+      const SmplModelFile file = read_smpl_model_file(args.get("model"), *model);
+      take.betas =
+          fit_smpl_betas(file, smpl_rest_of_motion(m, *model, scale, files[0]), 300, &miss);
       // The translation is the root less the model's pelvis with these betas.
-      const SmplRest rest = smpl_rest_from_model_file(args.get("model"), *model, take.betas);
+      const SmplRest rest = smpl_rest(file, take.betas);
       const Eigen::Vector3d own = scale * m.skeleton.offsets[m.skeleton.find("pelvis")];
       for (auto& t : take.translation) t += own - rest.joints[0];
       std::fprintf(stderr,

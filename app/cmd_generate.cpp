@@ -143,18 +143,18 @@ void generate_one(const Config& config, DyadGenerator& generator, const std::str
   std::vector<GltfPerson> people;
   // The head's facing gaze steered: drawn by the video and the glTF, read by the report.
   const Eigen::Vector3d axis = generator.head_axis();
+  const EulerOrder order = parse_euler_order(meta.store.rotation_order);
   for (int p = 0; p < 2; ++p) {
     const std::string path = fmt::format("{}/person_{}.bvh", out, p ? "b" : "a");
     const Motion motion = unfold_motion(dyad.motion[p], rig);
     if (req.glb) people.push_back({p ? "person_b" : "person_a", motion, axis});
-    write_bvh(path, motion_to_bvh(motion, parse_euler_order(meta.store.rotation_order)));
+    write_bvh(path, motion_to_bvh(motion, order));
     // The network's own frames, decoded but not filtered (infer/postprocess.h): evaluate's
     // `raw` row beside this system's.
     if (dyad.raw[p].frames > 0) {
       std::filesystem::create_directories(out + "/raw");
       write_bvh(fmt::format("{}/raw/person_{}.bvh", out, p ? "b" : "a"),
-                motion_to_bvh(unfold_motion(dyad.raw[p], rig),
-                              parse_euler_order(meta.store.rotation_order)));
+                motion_to_bvh(unfold_motion(dyad.raw[p], rig), order));
     }
     if (retarget)
       write_bvh(fmt::format("{}/person_{}.{}.bvh", out, p ? "b" : "a",

@@ -182,6 +182,17 @@ std::string breakdown_markdown(const nlohmann::json& metrics) {
   return md + "\n";
 }
 
+// A system's Hellinger distance `key` (hellinger_velocity, hellinger_moving_acceleration, ...)
+// to three places; the real row's, 0 with its split-half (split_half_<key>) beside it.
+std::string hellinger_cell(const nlohmann::json& s, const std::string& key) {
+  const std::string split = "split_half_" + key;
+  if (s.contains(split))
+    return s[split].is_number() ? fmt::format("0 (split-half {:.3f})", s[split].get<double>())
+                                : std::string("0");
+  const auto& v = s[key];
+  return v.is_number() ? fmt::format("{:.3f}", v.get<double>()) : std::string("–");
+}
+
 // The Hellinger distances of the main table broken down: each system's share of joint-frames
 // in the histograms' first bin (a joint at rest) and the distance of the moving rest.
 std::string hellinger_breakdown_markdown(const nlohmann::json& metrics) {
@@ -201,18 +212,11 @@ std::string hellinger_breakdown_markdown(const nlohmann::json& metrics) {
     const auto& v = s["first_bin_share_" + h];
     return v.is_number() ? fmt::format("{:.1f}%", 100 * v.get<double>()) : std::string("–");
   };
-  auto moving = [](const nlohmann::json& s, const std::string& h) {
-    const std::string split = "split_half_hellinger_moving_" + h;
-    if (s.contains(split))
-      return s[split].is_number() ? fmt::format("0 (split-half {:.3f})", s[split].get<double>())
-                                  : std::string("0");
-    const auto& v = s["hellinger_moving_" + h];
-    return v.is_number() ? fmt::format("{:.3f}", v.get<double>()) : std::string("–");
-  };
   for (const auto& s : g["systems"])
     md += fmt::format("| {} | {} | {} | {} | {} |\n", s["name"].get<std::string>(),
-                      share(s, "velocity"), share(s, "acceleration"), moving(s, "velocity"),
-                      moving(s, "acceleration"));
+                      share(s, "velocity"), share(s, "acceleration"),
+                      hellinger_cell(s, "hellinger_moving_velocity"),
+                      hellinger_cell(s, "hellinger_moving_acceleration"));
   return md + "\n";
 }
 
@@ -266,13 +270,7 @@ std::string metrics_markdown(const nlohmann::json& metrics) {
   md += "\n";
   auto hellinger = [&](size_t i, const char* h) {
     if (!genea || i >= genea->size()) return std::string(" – |");
-    const auto& s = (*genea)[i];
-    const std::string split = std::string("split_half_hellinger_") + h;
-    if (s.contains(split))
-      return s[split].is_number() ? fmt::format(" 0 (split-half {:.3f}) |", s[split].get<double>())
-                                  : std::string(" 0 |");
-    const auto& v = s[std::string("hellinger_") + h];
-    return v.is_number() ? fmt::format(" {:.3f} |", v.get<double>()) : std::string(" – |");
+    return " " + hellinger_cell((*genea)[i], std::string("hellinger_") + h) + " |";
   };
   auto cell = [](const nlohmann::json& m) {
     if (!m["value"].is_number()) return std::string(m.contains("not_applicable") ? "n/a" : "–");

@@ -150,10 +150,11 @@ NpyArray parse_npy(const std::string& bytes, const std::string& what) {
                                  item, bytes.size() - data));
   // C order from Fortran order: index i of the C layout is the Fortran index of its reversed
   // subscripts.
+  const bool reorder = fortran.find("True") != std::string::npos && a.shape.size() >= 2;
+  std::vector<int64_t> sub(a.shape.size());
   auto source_index = [&](int64_t i) {
-    if (fortran.find("True") == std::string::npos || a.shape.size() < 2) return i;
+    if (!reorder) return i;
     int64_t f = 0, stride = 1, rest = i;
-    std::vector<int64_t> sub(a.shape.size());
     for (size_t d = a.shape.size(); d-- > 0;) sub[d] = rest % a.shape[d], rest /= a.shape[d];
     for (size_t d = 0; d < a.shape.size(); ++d) f += sub[d] * stride, stride *= a.shape[d];
     return f;

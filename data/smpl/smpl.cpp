@@ -174,8 +174,7 @@ SmplRest smpl_neutral_rest(SmplModel model) {
   return r;
 }
 
-SmplRest smpl_rest_from_model_file(const std::string& path, SmplModel model,
-                                   const std::vector<double>& betas) {
+SmplModelFile read_smpl_model_file(const std::string& path, SmplModel model) {
   const auto a = read_npz(path);
   const int J = smpl_joint_count(model);
   const NpyArray& vt = need(a, "v_template", path);
@@ -197,31 +196,52 @@ SmplRest smpl_rest_from_model_file(const std::string& path, SmplModel model,
           fmt::format("{}: 'kintree_table' puts joint {} under {}, where {} puts {} under {}", path,
                       j, static_cast<int>(kt.values[j]), smpl_model_name(model),
                       smpl_joint_names(model)[j], smpl_parents(model)[j]));
-  std::vector<double> verts = vt.values;
-  int used = 0;
-  if (!betas.empty()) {
-    const NpyArray& sd = need(a, "shapedirs", path);
-    if (sd.shape.size() != 3 || sd.shape[0] != V || sd.shape[1] != 3)
+  const NpyArray* sd = nullptr;
+  if (a.count("shapedirs")) {
+    sd = &need(a, "shapedirs", path);
+    if (sd->shape.size() != 3 || sd->shape[0] != V || sd->shape[1] != 3)
       throw InputError(fmt::format("{}: 'shapedirs' has shape ({}), not ({}, 3, K)", path,
-                                   fmt::join(sd.shape, ", "), V));
-    const int64_t K = sd.shape[2];
-    used = static_cast<int>(std::min<int64_t>(K, static_cast<int64_t>(betas.size())));
-    for (int64_t v = 0; v < V; ++v)
-      for (int c = 0; c < 3; ++c)
-        for (int k = 0; k < used; ++k)
-          verts[(v * 3 + c)] += sd.values[(v * 3 + c) * K + k] * betas[k];
+                                   fmt::join(sd->shape, ", "), V));
   }
-  SmplRest r;
-  r.model = model;
-  r.joints.assign(J, Vec::Zero());
+  // The joints are linear in the shape: J_regressor (v_template + shapedirs b) = base + dirs b.
+  SmplModelFile m;
+  m.path = path;
+  m.model = model;
+  m.vertices = V;
+  const int64_t K = sd ? sd->shape[2] : 0;
+  m.base = Eigen::VectorXd::Zero(3 * J);
+  m.dirs = Eigen::MatrixXd::Zero(3 * J, K);
   for (int j = 0; j < J; ++j)
     for (int64_t v = 0; v < V; ++v) {
       const double w = jr.values[j * V + v];
-      if (w != 0) r.joints[j] += w * Vec(verts[v * 3], verts[v * 3 + 1], verts[v * 3 + 2]);
+      if (w == 0) continue;
+      for (int c = 0; c < 3; ++c) {
+        m.base[3 * j + c] += w * vt.values[v * 3 + c];
+        for (int64_t k = 0; k < K; ++k) m.dirs(3 * j + c, k) += w * sd->values[(v * 3 + c) * K + k];
+      }
     }
-  r.source =
-      fmt::format("{} ({} vertices, {} of {} shape parameters)", path, V, used, betas.size());
+  return m;
+}
+
+SmplRest smpl_rest(const SmplModelFile& file, const std::vector<double>& betas) {
+  const int J = smpl_joint_count(file.model);
+  const int used =
+      static_cast<int>(std::min<int64_t>(file.dirs.cols(), static_cast<int64_t>(betas.size())));
+  if (!betas.empty() && file.dirs.cols() == 0)
+    throw InputError(fmt::format("{}: no 'shapedirs' array for the take's betas", file.path));
+  const Eigen::VectorXd joints =
+      file.base + file.dirs.leftCols(used) * Eigen::Map<const Eigen::VectorXd>(betas.data(), used);
+  SmplRest r;
+  r.model = file.model;
+  for (int j = 0; j < J; ++j) r.joints.push_back(joints.segment<3>(3 * j));
+  r.source = fmt::format("{} ({} vertices, {} of {} shape parameters)", file.path, file.vertices,
+                         used, betas.size());
   return r;
+}
+
+SmplRest smpl_rest_from_model_file(const std::string& path, SmplModel model,
+                                   const std::vector<double>& betas) {
+  return smpl_rest(read_smpl_model_file(path, model), betas);
 }
 
 SmplTake read_smpl_take(const std::string& path, double fps_if_unknown) {
@@ -377,34 +397,15 @@ std::vector<Vec> smpl_rest_of_motion(const Motion& motion, SmplModel model, doub
   return rest;
 }
 
-std::vector<double> fit_smpl_betas(const std::string& model_path, SmplModel model,
-                                   const std::vector<Vec>& rest, int max_betas, double* residual) {
-  const auto a = read_npz(model_path);
-  const int J = smpl_joint_count(model);
-  const NpyArray& vt = need(a, "v_template", model_path);
-  const NpyArray& jr = need(a, "J_regressor", model_path);
-  const NpyArray& sd = need(a, "shapedirs", model_path);
-  const int64_t V = vt.shape.empty() ? 0 : vt.shape[0];
-  if (jr.shape.size() != 2 || jr.shape[0] != J || jr.shape[1] != V || sd.shape.size() != 3 ||
-      sd.shape[0] != V || sd.shape[1] != 3 || static_cast<int>(rest.size()) != J)
-    throw InputError(fmt::format("{}: not an {} model file of {} joints", model_path,
-                                 smpl_model_name(model), J));
-  const int K = static_cast<int>(std::min<int64_t>(sd.shape[2], max_betas));
-  // rest = Jr v + (Jr S) b: A [3J, K], y [3J].
-  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(3 * J, K);
+std::vector<double> fit_smpl_betas(const SmplModelFile& file, const std::vector<Vec>& rest,
+                                   int max_betas, double* residual) {
+  const int J = smpl_joint_count(file.model);
+  if (static_cast<int>(rest.size()) != J || file.dirs.cols() == 0)
+    throw InputError(
+        fmt::format("{}: no shape directions to fit {} joints with", file.path, rest.size()));
+  const Eigen::MatrixXd A = file.dirs.leftCols(std::min<int64_t>(file.dirs.cols(), max_betas));
   Eigen::VectorXd y(3 * J);
-  for (int j = 0; j < J; ++j) {
-    Vec base = Vec::Zero();
-    for (int64_t v = 0; v < V; ++v) {
-      const double w = jr.values[j * V + v];
-      if (w == 0) continue;
-      for (int c = 0; c < 3; ++c) {
-        base[c] += w * vt.values[v * 3 + c];
-        for (int k = 0; k < K; ++k) A(3 * j + c, k) += w * sd.values[(v * 3 + c) * sd.shape[2] + k];
-      }
-    }
-    for (int c = 0; c < 3; ++c) y[3 * j + c] = rest[j][c] - base[c];
-  }
+  for (int j = 0; j < J; ++j) y.segment<3>(3 * j) = rest[j] - file.base.segment<3>(3 * j);
   const Eigen::VectorXd b = A.colPivHouseholderQr().solve(y);
   if (residual) {
     const Eigen::VectorXd miss = A * b - y;
@@ -412,7 +413,7 @@ std::vector<double> fit_smpl_betas(const std::string& model_path, SmplModel mode
     for (int j = 0; j < J; ++j) worst = std::max(worst, miss.segment<3>(3 * j).norm());
     *residual = worst;
   }
-  return std::vector<double>(b.data(), b.data() + K);
+  return std::vector<double>(b.data(), b.data() + b.size());
 }
 
 std::map<std::string, NpyArray> smpl_take_arrays(const SmplTake& take) {

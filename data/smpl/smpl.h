@@ -4,6 +4,7 @@
 // Torch-free, as data/motion is. The model files are licensed to their users: none is shipped.
 #pragma once
 
+#include <Eigen/Dense>
 #include <Eigen/Geometry>
 
 #include <map>
@@ -35,10 +36,22 @@ struct SmplRest {
   std::string source;
 };
 
-// From a body-model file (SMPLH_*.npz / SMPLX_*.npz): J_regressor · (v_template + shapedirs ·
-// betas), the first betas.size() shape directions (as many as the file has). The file's
-// kintree_table must be this model's tree. InputError naming the file and the key otherwise
-// (a sparse, pickled J_regressor included: save it dense).
+// A body-model file (SMPLH_*.npz / SMPLX_*.npz: `v_template`, `J_regressor`, `shapedirs`,
+// `kintree_table`) reduced to its joints, which are linear in the shape: J_regressor ·
+// (v_template + shapedirs · betas) = base + dirs · betas (metres, the model's joint order, x y
+// z per joint). InputError naming the file and the key when the file is not this model's (its
+// kintree_table another tree, a sparse, pickled J_regressor: save it dense).
+struct SmplModelFile {
+  std::string path;
+  SmplModel model = SmplModel::kSmplX;
+  int64_t vertices = 0;
+  Eigen::VectorXd base;  // [3J]
+  Eigen::MatrixXd dirs;  // [3J, K]: K shape directions (0 without `shapedirs`)
+};
+SmplModelFile read_smpl_model_file(const std::string& path, SmplModel model);
+
+// Its rest joints with the take's `betas`, the first as many as the file has directions for.
+SmplRest smpl_rest(const SmplModelFile& file, const std::vector<double>& betas);
 SmplRest smpl_rest_from_model_file(const std::string& path, SmplModel model,
                                    const std::vector<double>& betas);
 // A neutral adult's rest joints: this project's approximation of the models' proportions
@@ -83,7 +96,7 @@ SmplTake motion_to_smpl_take(const Motion& motion, SmplModel model, double unit,
 // The shape parameters (as many as the model file has directions for, at most `max_betas`)
 // whose rest joints come nearest, by least squares, to `rest` (metres, the model's order;
 // absolute, the pelvis included); `residual` gets the largest joint's miss (metres).
-std::vector<double> fit_smpl_betas(const std::string& model_path, SmplModel model,
+std::vector<double> fit_smpl_betas(const SmplModelFile& file,
                                    const std::vector<Eigen::Vector3d>& rest, int max_betas,
                                    double* residual = nullptr);
 

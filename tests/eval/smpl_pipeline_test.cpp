@@ -10,8 +10,7 @@
 
 #include "core/config.h"
 #include "data/dataset/manifest.h"
-#include "data/motion/bvh.h"
-#include "data/motion/motion.h"
+#include "tests/data/motion/motion_fixtures.h"
 #include "tests/test_utils.h"
 
 namespace sa {
@@ -126,12 +125,7 @@ TEST_F(SmplPipeline, SeamlessInteractionsGoFromTheirTreeToMetricsWithTheirInvali
                            test::cli() + " bvh from-smpl " + npz + " --out " + again);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("numpy ok"), std::string::npos) << r.output;
-  const auto pa = world_positions(bvh_to_motion(read_bvh(bvh)));
-  const auto pb = world_positions(bvh_to_motion(read_bvh(again)));
-  ASSERT_EQ(pa.size(), pb.size());
-  double worst = 0;
-  for (size_t i = 0; i < pa.size(); ++i) worst = std::max(worst, (pa[i] - pb[i]).norm());
-  EXPECT_LT(worst, 1e-4);
+  EXPECT_LT(test::max_joint_distance(bvh, again), 1e-4);
 }
 
 // A TextGrid without a "words" tier is one line naming the file and the tiers it has, exit 2,

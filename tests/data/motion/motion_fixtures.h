@@ -5,6 +5,7 @@
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <string>
@@ -193,6 +194,17 @@ inline double max_position_error(const Motion& a, const Motion& b) {
   double worst = pa.size() == pb.size() ? 0.0 : 1e30;
   for (size_t i = 0; i < pa.size() && i < pb.size(); ++i)
     worst = std::max(worst, (pa[i] - pb[i]).norm());
+  return worst;
+}
+
+// The largest distance between the same joint of two BVH files on the same frame, in their
+// unit (infinity when their joints or frames differ in number).
+inline double max_joint_distance(const std::string& a, const std::string& b) {
+  const auto pa = world_positions(bvh_to_motion(read_bvh(a)));
+  const auto pb = world_positions(bvh_to_motion(read_bvh(b)));
+  if (pa.size() != pb.size()) return INFINITY;
+  double worst = 0;
+  for (size_t i = 0; i < pa.size(); ++i) worst = std::max(worst, (pa[i] - pb[i]).norm());
   return worst;
 }
 

@@ -13,6 +13,7 @@
 #include "data/motion/bvh.h"
 #include "data/smpl/npz.h"
 #include "data/smpl/smpl.h"
+#include "tests/data/motion/motion_fixtures.h"
 #include "tests/test_utils.h"
 
 namespace sa {
@@ -173,12 +174,7 @@ TEST_F(Smpl, ExportSmplRoundTripsThroughNumpyAndBack) {
   r = test::run_shell(test::cli() + " bvh from-smpl " + npz + " --model " + at("SMPLX_TEST.npz") +
                       " --out " + second);
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  const auto pa = world_positions(bvh_to_motion(read_bvh(first)));
-  const auto pb = world_positions(bvh_to_motion(read_bvh(second)));
-  ASSERT_EQ(pa.size(), pb.size());
-  double worst = 0;
-  for (size_t i = 0; i < pa.size(); ++i) worst = std::max(worst, (pa[i] - pb[i]).norm());
-  EXPECT_LT(worst, 1e-4);
+  EXPECT_LT(test::max_joint_distance(first, second), 1e-4);
 }
 
 // Seamless Interaction's participant file: SMPL-H from the smplh: arrays (the others ignored),

@@ -5,6 +5,7 @@ add_library(sa_agent
   director.cpp
   http.cpp
   json_schema.cpp
+  judge.cpp
   llm_client.cpp
   live_director.cpp
   llm_director.cpp

@@ -41,7 +41,7 @@ int cmd_direct(const Words& words) {
   const std::string out = args.require("out");
   const AudioTrack audio_a = audio_track_option(args, "a", false),
                    audio_b = audio_track_option(args, "b", false);
-  agent::Transcript transcript = agent::obtain_transcript(
+  Transcript transcript = agent::obtain_transcript(
       config.agent, args.get("transcript", ""), audio_a, audio_b, run_dir(config) + "/llm_cache");
   double duration = transcript.duration();
   for (const AudioTrack& a : {audio_a, audio_b}) {

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <numeric>
 
+#include "agent/judge.h"
 #include "agent/llm_client.h"
 #include "agent/prompts.h"
 #include "app/cli_args.h"
@@ -22,7 +23,6 @@
 #include "eval/constraint_errors.h"
 #include "eval/evaluate.h"
 #include "eval/fgd.h"
-#include "eval/judge.h"
 
 namespace sa::app {
 namespace {
@@ -152,7 +152,7 @@ int cmd_judge(const Words& words) {
     } catch (const nlohmann::json::exception& e) {
       throw InputError(fmt::format("{}: not valid JSON: {}", path, e.what()));
     }
-    eval::JudgeScores s = eval::judge_direction(*client, prompts, d);
+    agent::JudgeScores s = agent::judge_direction(*client, prompts, d);
     all.push_back({{"direction", path},
                    {"layout", s.layout ? nlohmann::json(*s.layout) : nlohmann::json()},
                    {"behaviour", s.behaviour},

@@ -92,7 +92,7 @@ void generate_one(const Config& config, DyadGenerator& generator, const std::str
   SignalSet signals;
   std::unique_ptr<agent::Director> director;
   agent::SceneDesign scene;
-  agent::Transcript transcript;
+  Transcript transcript;
   if (!req.signals.empty()) {
     signals = read_signals(req.signals);
   } else if (req.no_agent && req.layout) {

@@ -7,8 +7,7 @@ add_library(sa_eval
   frechet.cpp
   genea.cpp
   interaction.cpp
-  judge.cpp
   metrics.cpp
   metrics_markdown.cpp)
-target_link_libraries(sa_eval PUBLIC sa_agent sa_data nlohmann_json::nlohmann_json)
+target_link_libraries(sa_eval PUBLIC sa_scene sa_data nlohmann_json::nlohmann_json)
 sa_use_torch_pch(sa_eval)

@@ -11,7 +11,6 @@
 #include <random>
 #include <set>
 
-#include "agent/transcript.h"
 #include "core/errors.h"
 #include "core/fs_util.h"
 #include "core/log.h"
@@ -37,6 +36,7 @@
 #include "eval/metric_names.h"
 #include "eval/metrics.h"
 #include "eval/metrics_markdown.h"
+#include "scene/transcript.h"
 
 namespace sa::eval {
 namespace {
@@ -54,11 +54,12 @@ struct Session {
 
 // The session's speech and corpus events for the interaction metrics (eval/interaction.h).
 void read_speech(Session& s, const SessionEntry& e, double fps) {
-  const agent::Transcript t = e.transcript.empty() ? agent::voice_activity_transcript(
-                                                         e.people[0].track(), e.people[1].track())
-                                                   : agent::read_transcript(e.transcript);
+  const Transcript t = e.transcript.empty()
+                           ? voice_activity_transcript(read_audio(e.people[0].track()),
+                                                       read_audio(e.people[1].track()))
+                           : read_transcript(e.transcript);
   std::vector<TimedSpan> words;
-  for (const agent::Word& w : t.words) words.push_back({w.speaker, w.start, w.end});
+  for (const Word& w : t.words) words.push_back({w.speaker, w.start, w.end});
   const int frames = std::max(s.motion[0].frames, s.motion[1].frames);
   for (int p = 0; p < 2; ++p) {
     s.talking[p] = talking_frames(words, p, frames, fps, InteractionOptions().speech_gap_s);

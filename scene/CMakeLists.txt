@@ -1,7 +1,8 @@
 # What the director and the generator both speak, without LibTorch: the signals file, world
-# placement (top view, the partner's place), the round view the director sees.
+# placement (top view, the partner's place), the round view the director sees, the transcript.
 add_library(sa_scene
   signals.cpp
+  transcript.cpp
   world.cpp)
 target_link_libraries(sa_scene PUBLIC sa_motion_io sa_files nlohmann_json::nlohmann_json
   Eigen3::Eigen fmt::fmt)

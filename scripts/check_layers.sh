@@ -14,7 +14,7 @@ declare -A allowed=(
   [train]="core data model"
   [infer]="core data scene model"
   [agent]="core data scene"
-  [eval]="core data scene agent"
+  [eval]="core data scene"
   [experiments]="core data eval"
   [bench]="core data scene model train infer agent eval experiments"
 )

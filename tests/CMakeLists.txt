@@ -95,11 +95,11 @@ sa_use_torch_pch(test_stream)
 
 sa_add_test_suite(test_agent
   SOURCES agent/llm_client_test.cpp agent/mapping_test.cpp agent/signal_parser_test.cpp
-          agent/director_test.cpp
+          agent/director_test.cpp agent/judge_test.cpp
   LIBS sa_agent)
 
 sa_add_test_suite(test_eval
-  SOURCES eval/metrics_test.cpp eval/evaluate_test.cpp eval/smpl_pipeline_test.cpp eval/judge_test.cpp
+  SOURCES eval/metrics_test.cpp eval/evaluate_test.cpp eval/smpl_pipeline_test.cpp
           eval/breakdown_test.cpp eval/interaction_test.cpp
   LIBS sa_eval)
 sa_use_torch_pch(test_eval)

@@ -395,7 +395,8 @@ TEST(Director, VoiceActivityStandsInForWords) {
   EXPECT_EQ(transcript_text(t, 0, 5), "A speaks (0.5-2.0 s)\nB speaks (2.5-5.0 s)\n");
 }
 
-// Photoreal keeps both people in one stereo file: each person's voice activity is their channel's.
+// Photoreal keeps both people in one stereo file: each person's voice activity is their channel's
+// (no transcript and no endpoint: the director reads voice activity).
 TEST(Director, VoiceActivityOfEachPersonsChannel) {
   test::TempDir dir;
   write_bursts(dir / "a.wav", {{0.5, 2.0}}, 6.0);
@@ -403,14 +404,14 @@ TEST(Director, VoiceActivityOfEachPersonsChannel) {
   const Audio a = read_audio(dir / "a.wav"), b = read_audio(dir / "b.wav");
   write_wav_channels(dir / "both.wav", {a.samples, b.samples}, a.sample_rate);
   const std::string both = dir / "both.wav";
-  Transcript t = voice_activity_transcript({both, 0}, {both, 1});
+  Transcript t = obtain_transcript(AgentConfig{}, "", {both, 0}, {both, 1}, "");
   ASSERT_EQ(t.words.size(), 2u);
   EXPECT_EQ(t.words[0].speaker, 0);
   EXPECT_NEAR(t.words[0].start, 0.5, 0.03);
   EXPECT_EQ(t.words[1].speaker, 1);
   EXPECT_NEAR(t.words[1].start, 3.0, 0.03);
   // The mix gives both people both bursts.
-  Transcript mixed = voice_activity_transcript({both, -1}, {both, -1});
+  Transcript mixed = obtain_transcript(AgentConfig{}, "", {both, -1}, {both, -1}, "");
   EXPECT_EQ(mixed.words.size(), 4u);
 }
 

@@ -106,7 +106,7 @@ Corpus corpus(const std::string& dir) {
         {bvh_to_motion(read_bvh(e.people[0].bvh)), bvh_to_motion(read_bvh(e.people[1].bvh))});
     c.events.push_back(nlohmann::json::parse(test::read_text(e.events)));
     std::vector<TimedSpan> w;
-    for (const auto& x : agent::read_transcript(e.transcript).words)
+    for (const auto& x : read_transcript(e.transcript).words)
       w.push_back({x.speaker, x.start, x.end});
     c.words.push_back(w);
   }

@@ -48,7 +48,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   }
   nlohmann::json value = nlohmann::json::parse(sa::agent::unfence(text), nullptr, false);
   if (value.is_discarded()) return 0;
-  sa::agent::Transcript t;
+  sa::Transcript t;
   t.words = {{0, "so", 1.0, 1.2}, {1, "right", 2.0, 2.3}, {0, "well", 3.5, 3.9}};
   sa::RoundView view;
   view.round = 1, view.start_s = 0.5, view.end_s = 4.5;

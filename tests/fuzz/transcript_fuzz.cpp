@@ -5,9 +5,9 @@
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string path = sa::fuzz::write_input(data, size, ".json");
   return sa::fuzz::run([&] {
-    sa::agent::Transcript t = sa::agent::read_transcript(path);
-    (void)sa::agent::transcript_text(t, 0, 10);
-    (void)sa::agent::find_trigger(t, "so", 0, 10);
+    sa::Transcript t = sa::read_transcript(path);
+    (void)sa::transcript_text(t, 0, 10);
+    (void)sa::find_trigger(t, "so", 0, 10);
     (void)t.talk_time(0, 10);
   });
 }

@@ -13,7 +13,7 @@
 #include "agent/llm_client.h"
 #include "agent/prompts.h"
 
-namespace sa::eval {
+namespace sa::agent {
 
 struct JudgeScores {
   std::optional<int> layout;
@@ -23,7 +23,7 @@ struct JudgeScores {
 };
 
 // `direction`: a signals file as `direct` or `generate` write it (scene, layout, rounds).
-JudgeScores judge_direction(agent::LlmClient& client, const agent::PromptLibrary& prompts,
+JudgeScores judge_direction(LlmClient& client, const PromptLibrary& prompts,
                             const nlohmann::json& direction);
 
-}  // namespace sa::eval
+}  // namespace sa::agent

@@ -1,4 +1,4 @@
-#include "eval/judge.h"
+#include "agent/judge.h"
 
 #include <fmt/format.h>
 
@@ -9,19 +9,19 @@
 #include "agent/pose_image.h"
 #include "scene/world.h"
 
-namespace sa::eval {
+namespace sa::agent {
 
 double JudgeScores::mean_behaviour() const {
   if (behaviour.empty()) return NAN;
   return std::accumulate(behaviour.begin(), behaviour.end(), 0.0) / behaviour.size();
 }
 
-JudgeScores judge_direction(agent::LlmClient& client, const agent::PromptLibrary& prompts,
+JudgeScores judge_direction(LlmClient& client, const PromptLibrary& prompts,
                             const nlohmann::json& d) {
   JudgeScores s;
-  agent::SceneContext ctx;
+  SceneContext ctx;
   if (d.contains("scene"))
-    ctx = agent::SceneContext::from_json(d["scene"].value("context", nlohmann::json::object()));
+    ctx = SceneContext::from_json(d["scene"].value("context", nlohmann::json::object()));
   const auto& l = d.at("layout");
   const double theta = l.value("theta_deg", 0.0), phi = l.value("phi_deg", 0.0),
                dist = l.value("distance_m", 1.0);
@@ -33,17 +33,17 @@ JudgeScores judge_direction(agent::LlmClient& client, const agent::PromptLibrary
       "B faces {:.0f} degrees away from facing A straight on. Postures: {}.",
       d.contains("scene") ? d["scene"].value("formation", "unknown") : "unknown", dist,
       std::abs(theta), theta >= 0 ? "left" : "right", phi, posture);
-  agent::LlmRequest req =
+  LlmRequest req =
       prompts.request("judge_layout", {{"scene_context", ctx.text()}, {"layout", layout_text}});
-  req.messages.back().image_png = agent::render_layout_png(a, b);
-  agent::LlmResult r = client.ask(req);
+  req.messages.back().image_png = render_layout_png(a, b);
+  LlmResult r = client.ask(req);
   s.record["layout"] = r.ok ? r.value : nlohmann::json();
   if (r.ok) s.layout = r.value["score"].get<int>();
   s.record["rounds"] = nlohmann::json::array();
   for (const auto& round : d.value("rounds", nlohmann::json::array())) {
     const auto& agent = round.contains("agent") ? round["agent"] : round;  // generate vs direct
     nlohmann::json signals = round.value("signals", nlohmann::json::array());
-    agent::LlmResult j = client.ask(prompts.request(
+    LlmResult j = client.ask(prompts.request(
         "judge_behaviour", {{"scene_context", ctx.text()},
                             {"previous_motion", agent.value("context", "(not recorded)")},
                             {"transcript", agent.value("transcript", "(not recorded)")},
@@ -54,4 +54,4 @@ JudgeScores judge_direction(agent::LlmClient& client, const agent::PromptLibrary
   return s;
 }
 
-}  // namespace sa::eval
+}  // namespace sa::agent

@@ -1,6 +1,6 @@
 // The LLM judge through the mock backend: a layout score, one behaviour score per round, the
 // layout picture in the request; an invalid score is left out, never invented.
-#include "eval/judge.h"
+#include "agent/judge.h"
 
 #include <gtest/gtest.h>
 
@@ -12,7 +12,7 @@
 #include "tests/agent/http_test_server.h"
 #include "tests/test_utils.h"
 
-namespace sa::eval {
+namespace sa::agent {
 namespace {
 
 TEST(Judge, ScoresLayoutAndEveryRound) {
@@ -24,7 +24,7 @@ TEST(Judge, ScoresLayoutAndEveryRound) {
   Config c;
   c.run.dir = dir / "run";
   agent::RulesDirector director(c);
-  agent::Transcript t;
+  Transcript t;
   t.words = {
       {0, "hey", 0.2, 0.5}, {0, "friend", 0.5, 0.9}, {1, "yeah", 5.5, 5.9}, {0, "cool", 8.0, 8.4}};
   nlohmann::json direction =
@@ -82,4 +82,4 @@ TEST(Judge, TheLayoutRequestCarriesTheLayoutPicture) {
 }
 
 }  // namespace
-}  // namespace sa::eval
+}  // namespace sa::agent

@@ -23,6 +23,7 @@
 #include "eval/constraint_errors.h"
 #include "eval/evaluate.h"
 #include "eval/fgd.h"
+#include "scene/conversation.h"
 
 namespace sa::app {
 namespace {
@@ -86,8 +87,9 @@ int cmd_constraints(const Words& words) {
        "score against this output's targets instead of each folder's own (e.g. the directed "
        "run's, for an undirected one)"},
       {"config", true, false,
-       "read the head's facing as evaluate does, on the mean pose of this config's data.store "
-       "(default: the body's rest forward)"},
+       "for a folder whose signals.json has no head_axis (another tool's output): read the "
+       "head's facing on the mean pose of this config's data.store (default: the body's rest "
+       "forward)"},
       {"set", true, false, "override a config key of --config (repeatable)"}};
   Args args(words, specs, {}, "constraints");
   if (help_requested(args,
@@ -98,9 +100,9 @@ int cmd_constraints(const Words& words) {
   if (dirs.empty()) throw UsageError("constraints: give at least one --generated DIR");
   nlohmann::json out = nlohmann::json::object();
   for (const std::string& dir : dirs) {
+    const Conversation conversation = read_conversation(dir);
     Motion m[2];
-    for (int p = 0; p < 2; ++p)
-      m[p] = bvh_to_motion(read_bvh(fmt::format("{}/person_{}.bvh", dir, p ? "b" : "a")));
+    for (int p = 0; p < 2; ++p) m[p] = bvh_to_motion(conversation.person[p]);
     const std::string from = args.has("targets") ? args.get("targets") : dir;
     eval::SessionTargets t = eval::read_session_targets(from, m[0].fps);
     if (t.empty())
@@ -111,8 +113,10 @@ int cmd_constraints(const Words& words) {
     const Eigen::Vector3d forward =
         skeleton_forward(m[0].skeleton, find_mirror_pairs(m[0].skeleton));
     const int head = joint_sets(m[0].skeleton).head;
-    std::optional<Eigen::Vector3d> axis;
-    if (args.has("config")) {
+    // The head's facing gaze was steered with; else as evaluate reads it, or the rest forward.
+    std::optional<Eigen::Vector3d> axis =
+        steered_head_axis(conversation.signals, conversation_signals_path(dir));
+    if (!axis && args.has("config")) {
       const Config c = load_config(args.get("config"), args.all("set"));
       axis = neutral_head_axis(m[0].skeleton, head, ClipStore(c.data.store).motion_mean(), forward);
     }

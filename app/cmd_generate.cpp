@@ -25,6 +25,7 @@
 #include "data/motion/motion_ops.h"
 #include "infer/dyad_generator.h"
 #include "infer/video.h"
+#include "scene/conversation.h"
 
 namespace sa::app {
 
@@ -144,18 +145,15 @@ void generate_one(const Config& config, DyadGenerator& generator, const std::str
   // The head's facing gaze steered: drawn by the video and the glTF, read by the report.
   const Eigen::Vector3d axis = generator.head_axis();
   const EulerOrder order = parse_euler_order(meta.store.rotation_order);
+  Conversation conversation;
   for (int p = 0; p < 2; ++p) {
-    const std::string path = fmt::format("{}/person_{}.bvh", out, p ? "b" : "a");
     const Motion motion = unfold_motion(dyad.motion[p], rig);
     if (req.glb) people.push_back({p ? "person_b" : "person_a", motion, axis});
-    write_bvh(path, motion_to_bvh(motion, order));
+    conversation.person[p] = motion_to_bvh(motion, order);
     // The network's own frames, decoded but not filtered (infer/postprocess.h): evaluate's
     // `raw` row beside this system's.
-    if (dyad.raw[p].frames > 0) {
-      std::filesystem::create_directories(out + "/raw");
-      write_bvh(fmt::format("{}/raw/person_{}.bvh", out, p ? "b" : "a"),
-                motion_to_bvh(unfold_motion(dyad.raw[p], rig), order));
-    }
+    if (dyad.raw[p].frames > 0)
+      conversation.raw[p] = motion_to_bvh(unfold_motion(dyad.raw[p], rig), order);
     if (retarget)
       write_bvh(fmt::format("{}/person_{}.{}.bvh", out, p ? "b" : "a",
                             std::filesystem::path(retarget->target.path).stem().string()),
@@ -184,10 +182,9 @@ void generate_one(const Config& config, DyadGenerator& generator, const std::str
   sj["seed"] = seed;
   sj["head_axis"] = {axis.x(), axis.y(), axis.z()};
   sj["postprocess"] = dyad.postprocess;
-  write_file_atomic(out + "/signals.json", sj.dump(2) + "\n");
-  std::string round_log;
-  for (const auto& r : dyad.rounds) round_log += r.dump() + "\n";
-  write_file_atomic(out + "/rounds.jsonl", round_log);
+  conversation.signals = std::move(sj);
+  for (const auto& r : dyad.rounds) conversation.rounds.push_back(r);
+  write_conversation(out, conversation);
   if (config.infer.video) {
     render_dyad_video(out + "/video.mp4", dyad.motion[0], dyad.motion[1],
                       VideoOptions{1280, 720, audio_a, audio_b, axis});

@@ -27,6 +27,7 @@
 #include "experiments/viewer_motion.h"
 #include "infer/live.h"
 #include "infer/postprocess.h"
+#include "scene/conversation.h"
 
 namespace sa::app {
 namespace {
@@ -253,7 +254,7 @@ int cmd_stream(const Words& words) {
   sj["postprocess"] = postprocess_steps(generator.infer());
   sj["postprocess"].back()["on"] = false;
   sj["postprocess"].back()["live"] = "not applied: offline only";
-  write_file_atomic(out + "/signals.json", sj.dump(2) + "\n");
+  write_conversation_signals(out, sj);
   const double seconds = frames / fps;
   nlohmann::json stats = {
       {"frames", frames},

@@ -1,8 +1,7 @@
 // What `socialagent stream` sends and keeps: each frame of both people as a JSON line, and the
-// whole conversation written to --out as `generate` writes it (person_a.bvh, person_b.bvh,
-// rounds.jsonl). Frames and rounds go to files in --out as they come (`.person_a.bvh.frames`,
-// `.rounds.jsonl.part`), not to memory, so an hour's stream holds what a minute's does; finish()
-// puts each BVH's header before its frames and renames the results into place.
+// whole conversation written to --out as `generate` writes it, spooled as it comes
+// (scene/conversation.h's ConversationSpool: the frames on the source's hierarchy, each round's
+// record).
 #pragma once
 
 #include <cstdio>
@@ -12,6 +11,7 @@
 
 #include "data/motion/feature_rig.h"
 #include "infer/dyad_generator.h"
+#include "scene/conversation.h"
 
 namespace sa::app {
 
@@ -22,10 +22,8 @@ nlohmann::json frame_json(const GeneratedDyad& d, int64_t f, double fps, double 
 
 class StreamRecorder {
  public:
+  // Without finish(), the parts are removed.
   StreamRecorder(const std::string& out, const FeatureRig& rig, const std::string& rotation_order);
-  ~StreamRecorder();  // without finish(): removes the parts
-  StreamRecorder(const StreamRecorder&) = delete;
-  StreamRecorder& operator=(const StreamRecorder&) = delete;
 
   // Frames [first, first + count) of `d` (in d.motion at first - d.first_frame).
   void add_frames(const GeneratedDyad& d, int64_t first, int64_t count);
@@ -34,16 +32,11 @@ class StreamRecorder {
   int64_t finish();
 
  private:
-  std::string out_;
   FeatureRig rig_;
   std::string order_;
-  std::string frames_path_[2], rounds_path_;
-  std::FILE* frames_[2] = {nullptr, nullptr};
-  std::FILE* rounds_ = nullptr;
+  ConversationSpool spool_;
   // Each person's joints' last written angles: the next round's frames continue from them.
   std::vector<Eigen::Vector3d> angles_[2];
-  std::string header_[2];  // from the first frames (the hierarchy does not change)
-  int64_t written_ = 0;
 };
 
 }  // namespace sa::app

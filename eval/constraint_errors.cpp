@@ -5,18 +5,19 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 
 #include "core/errors.h"
 #include "data/motion/motion_ops.h"
 #include "eval/interaction.h"
+#include "scene/conversation.h"
 #include "scene/signals.h"
 
 namespace sa::eval {
 
 SessionTargets read_session_targets(const std::string& dir, double fps) {
   SessionTargets t;
-  const std::string signals = dir + "/signals.json", rounds = dir + "/rounds.jsonl";
+  const std::string signals = conversation_signals_path(dir),
+                    rounds = conversation_rounds_path(dir);
   if (std::filesystem::is_regular_file(signals)) {
     for (const Signal& s : read_signals(signals).signals) {
       if (s.type != SignalType::kGaze) continue;
@@ -24,28 +25,23 @@ SessionTargets read_session_targets(const std::string& dir, double fps) {
       t.gaze[s.person].push_back({from, from + static_cast<int>(std::lround(s.duration_s * fps))});
     }
   }
-  if (std::filesystem::is_regular_file(rounds)) {
-    std::ifstream in(rounds);
-    std::string line;
-    for (int n = 1; std::getline(in, line); ++n) {
-      if (line.empty()) continue;
-      nlohmann::json r;
-      try {
-        r = nlohmann::json::parse(line);
-        if (!r.contains("constraints")) continue;
-        for (const auto& c : r["constraints"]) {
-          if (!c.contains("world_frame")) continue;
-          SessionTargets::Move m;
-          m.person = c.at("person").get<std::string>() == "b" ? 1 : 0;
-          m.frame = c.at("world_frame").get<int>();
-          m.x = c.at("world_xz").at(0).get<double>();
-          m.z = c.at("world_xz").at(1).get<double>();
-          m.yaw = c.at("world_yaw_deg").get<double>() * M_PI / 180;
-          t.moves.push_back(m);
-        }
-      } catch (const nlohmann::json::exception& e) {
-        throw InputError(fmt::format("{}:{}: {}", rounds, n, e.what()));
+  int n = 0;  // the record's place in rounds.jsonl
+  for (const nlohmann::json& r : read_conversation_rounds(dir)) {
+    ++n;
+    if (!r.contains("constraints")) continue;
+    try {
+      for (const auto& c : r["constraints"]) {
+        if (!c.contains("world_frame")) continue;
+        SessionTargets::Move m;
+        m.person = c.at("person").get<std::string>() == "b" ? 1 : 0;
+        m.frame = c.at("world_frame").get<int>();
+        m.x = c.at("world_xz").at(0).get<double>();
+        m.z = c.at("world_xz").at(1).get<double>();
+        m.yaw = c.at("world_yaw_deg").get<double>() * M_PI / 180;
+        t.moves.push_back(m);
       }
+    } catch (const nlohmann::json::exception& e) {
+      throw InputError(fmt::format("{}: record {}: {}", rounds, n, e.what()));
     }
   }
   return t;

@@ -36,6 +36,7 @@
 #include "eval/metric_names.h"
 #include "eval/metrics.h"
 #include "eval/metrics_markdown.h"
+#include "scene/conversation.h"
 #include "scene/transcript.h"
 
 namespace sa::eval {
@@ -184,17 +185,34 @@ std::vector<const SessionEntry*> scored_sessions(const std::vector<const Session
 // `sub`: "raw" for generate's unfiltered output beside the system's own (infer/postprocess.h).
 std::string generated_bvh(const std::string& dir, const std::string& session, int person,
                           const std::string& sub = "") {
-  return sub.empty() ? fmt::format("{}/{}/person_{}.bvh", dir, session, person ? "b" : "a")
-                     : fmt::format("{}/{}/{}/person_{}.bvh", dir, session, sub, person ? "b" : "a");
+  return conversation_bvh_path(dir + "/" + session, person, sub == "raw");
 }
 
-// Whether `dir` holds generate's raw/ output for every scored person.
+// Whether `dir` holds generate's raw/ output for every scored session.
 bool has_raw_output(const std::string& dir, const std::vector<const SessionEntry*>& entries) {
   for (const SessionEntry* e : entries)
-    for (int q = 0; q < 2; ++q)
-      if (!e->people[q].bvh.empty() && !fs::is_regular_file(generated_bvh(dir, e->id, q, "raw")))
-        return false;
+    if (!has_raw_conversation(dir + "/" + e->id)) return false;
   return true;
+}
+
+// The head's facing a generated session's gaze was steered with (its signals.json), else the
+// one evaluate reads on the mean pose (an output of another tool, or older than the field);
+// a difference over 1 degree is logged once per folder.
+Eigen::Vector3d session_head_axis(const Scoring& sc, const std::string& dir,
+                                  const std::string& session, bool log_it) {
+  const std::string folder = dir + "/" + session;
+  const std::optional<Eigen::Vector3d> steered =
+      steered_head_axis(read_conversation_signals(folder), conversation_signals_path(folder));
+  if (!steered) return sc.head_axis;
+  const Eigen::Vector3d a = steered->normalized();
+  const double deg =
+      std::acos(std::clamp(a.dot(sc.head_axis.normalized()), -1.0, 1.0)) * 180 / M_PI;
+  if (log_it && deg > 1.0)
+    log::info(
+        "evaluate: {}: gaze and nods read with the head's facing its signals.json steered, "
+        "{:.1f} degrees from the mean pose's",
+        dir, deg);
+  return a;
 }
 
 // Every generated file is there before any work starts.
@@ -353,14 +371,15 @@ nlohmann::json system_row(const Scoring& sc, const std::string& dir, const std::
       g[p] = stored_form(sc, std::move(g[p]));
     }
     const bool pair = s.has[0] && s.has[1];
+    const Eigen::Vector3d axis =
+        session_head_axis(sc, dir, s.id, &s == &sessions.front() && sub.empty());
     if (targets && pair)
       add_constraint_errors(errors, g, (*targets)[&s - sessions.data()], sc.js.head, sc.forward,
-                            sc.head_axis);
+                            axis);
     auto c = clips_of(s.id, g, s.has, s.onsets, sc.clip);
     clips.insert(clips.end(), std::make_move_iterator(c.begin()), std::make_move_iterator(c.end()));
     if (pair) {
-      auto ic =
-          interaction_clips(interaction_input(s, g[0], g[1]), sc.js, sc.head_axis, ec.clip_frames);
+      auto ic = interaction_clips(interaction_input(s, g[0], g[1]), sc.js, axis, ec.clip_frames);
       interaction.insert(interaction.end(), ic.begin(), ic.end());
       any_pair = true;
     }

@@ -16,6 +16,7 @@
 #include "experiments/html_tables.h"
 #include "experiments/viewer_assets.h"
 #include "experiments/viewer_motion.h"
+#include "scene/conversation.h"
 
 #ifndef SA_SOURCE_DIR
 #define SA_SOURCE_DIR "."
@@ -261,30 +262,15 @@ constexpr const char* kLoadVideo =
 
 // The 3D viewer: a canvas, its controls, three.js and the viewer script, the two people's motion.
 // Returns "" and sets `why` when it cannot be made.
-// The head's facing in its own frame that the generator steered (signals.json "head_axis",
-// written by `generate` and `stream`); none in an older output: the viewer's rest forward.
-std::optional<Eigen::Vector3d> signals_head_axis(const nlohmann::json& signals,
-                                                 const std::string& path) {
-  const auto it = signals.find("head_axis");
-  if (it == signals.end()) return std::nullopt;
-  if (!it->is_array() || it->size() != 3 || !(*it)[0].is_number() || !(*it)[1].is_number() ||
-      !(*it)[2].is_number())
-    throw InputError(fmt::format("{}: head_axis must be [x, y, z], not {}", path, it->dump()));
-  const Eigen::Vector3d a((*it)[0].get<double>(), (*it)[1].get<double>(), (*it)[2].get<double>());
-  if (!(a.norm() > 1e-9) || !a.allFinite())
-    throw InputError(fmt::format("{}: head_axis {} is not a direction", path, it->dump()));
-  return a;
-}
-
 std::string viewer(const HtmlReportInputs& in, const std::optional<Eigen::Vector3d>& head_axis,
                    std::string& why) {
   const std::string scripts =
       viewer_scripts(viewer_dir(in.viewer_dir), {"people.js", "viewer.js"}, why);
   if (scripts.empty()) return "";
   if (in.glb.empty()) {
-    for (const char* p : {"/person_a.bvh", "/person_b.bvh"}) {
-      if (!fs::is_regular_file(in.generated + p)) {
-        why = in.generated + p + " is missing";
+    for (int p = 0; p < 2; ++p) {
+      if (!fs::is_regular_file(conversation_bvh_path(in.generated, p))) {
+        why = conversation_bvh_path(in.generated, p) + " is missing";
         return "";
       }
     }
@@ -312,10 +298,10 @@ std::string viewer(const HtmlReportInputs& in, const std::optional<Eigen::Vector
     // The motion as rotations ready to draw (experiments/viewer_motion.h), not BVH text:
     // parsing two 2-minute BVH files in the browser took 2.9 s of the viewer's 4.2 s to its
     // first frame.
-    for (const char* who : {"a", "b"}) {
-      const std::string bvh = fmt::format("{}/person_{}.bvh", in.generated, who);
+    for (int p = 0; p < 2; ++p) {
+      const std::string bvh = conversation_bvh_path(in.generated, p);
       try {
-        h += fmt::format("<script type='application/json' id='motion-{}'>", who) +
+        h += fmt::format("<script type='application/json' id='motion-{}'>", p ? "b" : "a") +
              inline_safe(viewer_motion(bvh_to_motion(read_bvh(bvh)), head_axis).dump()) +
              "</script>";
       } catch (const InputError& e) {
@@ -330,7 +316,7 @@ std::string viewer(const HtmlReportInputs& in, const std::optional<Eigen::Vector
 }  // namespace
 
 void write_html_report(const std::string& out, const HtmlReportInputs& in) {
-  const nlohmann::json signals = load(in.generated + "/signals.json");
+  const nlohmann::json signals = load(conversation_signals_path(in.generated));
   const nlohmann::json words =
       in.transcript.empty() ? nlohmann::json::array() : load(in.transcript);
   std::string h =
@@ -363,7 +349,7 @@ void write_html_report(const std::string& out, const HtmlReportInputs& in) {
   }
   // The viewer's canvas under the video, its scripts at the end (they wire up the timeline).
   std::string why, scripts,
-      view = viewer(in, signals_head_axis(signals, in.generated + "/signals.json"), why);
+      view = viewer(in, steered_head_axis(signals, conversation_signals_path(in.generated)), why);
   if (view.empty()) {
     log::warn("report: no 3D viewer: {}", why);
     h += "<p class=note>No 3D viewer: " + esc(why) + ".</p>";

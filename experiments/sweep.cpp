@@ -18,6 +18,7 @@
 #include "data/dataset/manifest.h"
 #include "eval/metric_names.h"
 #include "experiments/report.h"
+#include "scene/conversation.h"
 
 namespace sa::exp {
 namespace {
@@ -183,7 +184,7 @@ bool execute_run(const Sweep& s, const SweepRun& r, const std::vector<TestSessio
               {"--split", "test", "--seed", std::to_string(r.seed), "--out", dir + "/generated"});
   if (int rc = run_child(argv, log_file)) return fail("generate", rc);
   for (const TestSession& t : sessions) {
-    const std::string signals = dir + "/generated/" + t.id + "/signals.json";
+    const std::string signals = conversation_signals_path(dir + "/generated/" + t.id);
     if (!fs::is_regular_file(signals)) continue;
     auto sj = nlohmann::json::parse(read_file(signals));
     if (!sj.contains("agent") || !sj["agent"].is_object()) continue;
@@ -228,7 +229,7 @@ bool execute_run(const Sweep& s, const SweepRun& r, const std::vector<TestSessio
     jv.insert(jv.end(), cfg.begin(), cfg.end());
     for (const auto& o : s.judge_set) jv.insert(jv.end(), {"--set", o});
     for (const TestSession& t : sessions)
-      jv.insert(jv.end(), {"--direction", dir + "/generated/" + t.id + "/signals.json"});
+      jv.insert(jv.end(), {"--direction", conversation_signals_path(dir + "/generated/" + t.id)});
     jv.insert(jv.end(), {"--out", dir + "/judge"});
     if (int rc = run_child(jv, log_file)) return fail("judge", rc);
     auto jj = nlohmann::json::parse(read_file(dir + "/judge/judge.json"));

@@ -1,6 +1,7 @@
 # What the director and the generator both speak, without LibTorch: the signals file, world
-# placement (top view, the partner's place), the round view the director sees, the transcript.
+# placement (top view, the partner's place), the round view the director sees, the transcript, the generated conversation's folder.
 add_library(sa_scene
+  conversation.cpp
   signals.cpp
   transcript.cpp
   world.cpp)

@@ -15,7 +15,7 @@ declare -A allowed=(
   [infer]="core data scene model"
   [agent]="core data scene"
   [eval]="core data scene"
-  [experiments]="core data eval"
+  [experiments]="core data scene eval"
   [bench]="core data scene model train infer agent eval experiments"
 )
 # Within data/: motion and audio are side by side; retarget, export and smpl on motion; dataset

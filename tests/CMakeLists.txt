@@ -54,6 +54,11 @@ sa_add_test_suite(test_character
           data/smpl/smpl_test.cpp
   LIBS sa_retarget sa_export sa_smpl nlohmann_json::nlohmann_json)
 
+# What the director, the generator and the metrics share (no LibTorch): the conversation's folder.
+sa_add_test_suite(test_scene
+  SOURCES scene/conversation_test.cpp
+  LIBS sa_scene)
+
 sa_add_test_suite(test_model
   SOURCES model/noise_schedule_test.cpp model/denoiser_test.cpp model/prediction_test.cpp
           model/cpu_kernels_test.cpp

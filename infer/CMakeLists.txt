@@ -1,6 +1,7 @@
 add_library(sa_infer
   dyad_generator.cpp
   live.cpp
+  pacer.cpp
   round_constraints.cpp
   root_decode.cpp
   guidance.cpp

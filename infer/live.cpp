@@ -9,6 +9,7 @@
 #include "core/log.h"
 #include "data/audio/mel_features.h"
 #include "data/audio/turn_features.h"
+#include "infer/pacer.h"
 
 namespace sa {
 namespace {
@@ -66,6 +67,51 @@ double latency_quantile(const LiveResult& result, double q) {
   return i + 1 < v.size() ? v[i] + (at - i) * (v[i + 1] - v[i]) : v[i];
 }
 
+namespace {
+
+// The pacer's change, said as the stream's log says it.
+void log_pace(const PaceChange& c, int round, double behind_s, double fps) {
+  using Kind = PaceChange::Kind;
+  const std::string late =
+      fmt::format("stream: round {} ended {:.2f} s after its audio", round, behind_s);
+  const std::string easy = "stream: caught up (10 rounds under half their hop)";
+  switch (c.kind) {
+    case Kind::kNone:
+      break;
+    case Kind::kFewerSteps:
+      log::warn("{}, behind the next one's; DDIM steps {} -> {}", late, c.from, c.to);
+      break;
+    case Kind::kLongerHop:
+      log::warn("{}, behind the next one's; hop {:.2f} -> {:.2f} s", late, c.from / fps,
+                c.to / fps);
+      break;
+    case Kind::kAtLongestHop:
+      log::warn("{} at the longest hop ({:.2f} s)", late, c.from / fps);
+      break;
+    case Kind::kShorterHop:
+      log::info("{}; hop {:.2f} -> {:.2f} s", easy, c.from / fps, c.to / fps);
+      break;
+    case Kind::kMoreSteps:
+      log::info("{}; DDIM steps {} -> {}", easy, c.from, c.to);
+      break;
+  }
+}
+
+// Frames [sent, need) and the rounds' records to the sink, each frame's latency measured.
+void hand_over(LiveResult& result, DyadRun& run, const LiveSink& sink, const LiveAudio& audio,
+               const std::vector<double>& arrived, int64_t sent, int64_t need, bool realtime) {
+  const double written = audio.clock_s();
+  if (sink.frames) sink.frames(sent, need - sent, run.out, arrived, realtime ? written : 0);
+  if (realtime)
+    for (double t : arrived) result.latency_s.push_back(written - t);
+  if (sink.round) {
+    for (auto& r : run.out.rounds) sink.round(std::move(r));
+    run.out.rounds = nlohmann::json::array();
+  }
+}
+
+}  // namespace
+
 LiveResult run_live(DyadGenerator& generator, LiveAudio& audio, const AudioFeatureOptions& features,
                     const SignalSet& signals, const LiveOptions& options, const LiveSink& sink,
                     const RoundDirector& director, const std::function<bool()>& stop) {
@@ -73,8 +119,6 @@ LiveResult run_live(DyadGenerator& generator, LiveAudio& audio, const AudioFeatu
   const double per_frame = audio.sample_rate() / fps;
   const int K = generator.meta().store.clip_frames;
   const int margin = static_cast<int>(std::lround(options.margin_s * fps));
-  int hop = std::max(1, static_cast<int>(std::lround(options.hop_s * fps)));
-  const int max_hop = std::max(hop, static_cast<int>(std::lround(options.max_hop_s * fps)));
   // The audio for frame f has arrived with sample end_sample(f) - 1.
   auto end_sample = [&](int64_t f) { return static_cast<int64_t>(std::ceil((f + 1) * per_frame)); };
   // The silence that pads the window past the newest audio: the features of a second of zeros.
@@ -82,10 +126,12 @@ LiveResult run_live(DyadGenerator& generator, LiveAudio& audio, const AudioFeatu
   quiet.sample_rate = features.sample_rate;
   quiet.samples.assign(features.sample_rate, 0.0f);
   DyadRun run = generator.begin(signals, options.seed, audio_features(quiet, features));
-  run.ddim_steps = options.ddim_steps > 0 ? options.ddim_steps : generator.infer().ddim_steps;
-  const int min_steps = std::min(run.ddim_steps, std::max(1, options.min_ddim_steps));
-  const int base_hop = hop, base_steps = run.ddim_steps;
-  int easy_rounds = 0;  // rounds in a row with time to spare, while fallen back
+  PacerOptions po;
+  po.hop = std::max(1, static_cast<int>(std::lround(options.hop_s * fps)));
+  po.max_hop = static_cast<int>(std::lround(options.max_hop_s * fps));
+  po.ddim_steps = options.ddim_steps > 0 ? options.ddim_steps : generator.infer().ddim_steps;
+  po.min_steps = options.min_ddim_steps;
+  Pacer pacer(po);
 
   LiveResult result;
   int64_t sent = 0;
@@ -94,7 +140,7 @@ LiveResult run_live(DyadGenerator& generator, LiveAudio& audio, const AudioFeatu
       result.stopped = true;
       break;
     }
-    int64_t need = sent + hop;
+    int64_t need = sent + pacer.hop();
     const int64_t held = audio.wait_for(end_sample(need - 1), stop);
     if (held < end_sample(need - 1)) {
       if (!audio.ended()) {  // stopped while waiting
@@ -108,77 +154,33 @@ LiveResult run_live(DyadGenerator& generator, LiveAudio& audio, const AudioFeatu
     const int start = static_cast<int>(std::max<int64_t>(0, need - K));
     const LiveFeatures fa = live_features(audio, 0, start - margin, need, features);
     const LiveFeatures fb = live_features(audio, 1, fa.first, need, features);
-    const RoundSpan span{start, static_cast<int>(sent - start), need, fa.first};
-    generator.run_round(run, span, fa.rows, fb.rows, director);
+    run.ddim_steps = pacer.ddim_steps();
+    generator.run_round(run, RoundSpan{start, static_cast<int>(sent - start), need, fa.first},
+                        fa.rows, fb.rows, director);
     run.out.rounds.back()["ddim_steps"] = run.ddim_steps;
-    run.out.rounds.back()["hop_s"] = hop / fps;
+    run.out.rounds.back()["hop_s"] = pacer.hop() / fps;
     const double round_s = std::chrono::duration<double>(Clock::now() - round_start).count();
     result.compute_s += round_s;
     ++result.rounds;
     std::vector<double> arrived(need - sent, 0.0);
-    const double written = audio.clock_s();
-    for (int64_t f = sent; f < need; ++f)
-      if (options.realtime) arrived[f - sent] = audio.arrived_s(end_sample(f) - 1);
-    if (sink.frames)
-      sink.frames(sent, need - sent, run.out, arrived, options.realtime ? written : 0);
-    if (options.realtime)
-      for (double t : arrived) result.latency_s.push_back(written - t);
-    if (sink.round) {
-      for (auto& r : run.out.rounds) sink.round(std::move(r));
-      run.out.rounds = nlohmann::json::array();
-    }
+    for (int64_t f = sent; f < need && options.realtime; ++f)
+      arrived[f - sent] = audio.arrived_s(end_sample(f) - 1);
+    hand_over(result, run, sink, audio, arrived, sent, need, options.realtime);
     sent = need;
     // What no later round reads: frames before its window, audio before its features' margin.
     drop_sent_frames(run.out, sent - K);
     audio.release_before(
         std::max<int64_t>(0, static_cast<int64_t>((sent - K - margin - 2 * fps) * per_frame)));
-    // Behind: the next round's audio is already there. Fewer DDIM steps first (a round costs
-    // about as many network passes), then longer rounds (they cost less per frame).
-    if (options.realtime && !audio.ended() && audio.held() >= end_sample(sent + hop - 1)) {
-      ++result.late_rounds;
-      const double behind = written - arrived.back();
-      if (run.ddim_steps > min_steps) {
-        const int fewer = std::max(min_steps, run.ddim_steps * 2 / 3);
-        log::warn(
-            "stream: round {} ended {:.2f} s after its audio, behind the next one's; DDIM steps "
-            "{} -> {}",
-            result.rounds, behind, run.ddim_steps, fewer);
-        run.ddim_steps = fewer;
-      } else if (hop < max_hop) {
-        const int longer = std::min(max_hop, hop + std::max(1, hop / 2));
-        log::warn(
-            "stream: round {} ended {:.2f} s after its audio, behind the next one's; hop "
-            "{:.2f} -> {:.2f} s",
-            result.rounds, behind, hop / fps, longer / fps);
-        hop = longer;
-      } else {
-        log::warn("stream: round {} ended {:.2f} s after its audio at the longest hop ({:.2f} s)",
-                  result.rounds, behind, hop / fps);
-      }
-      easy_rounds = 0;
-    } else if (options.realtime && (hop > base_hop || run.ddim_steps < base_steps)) {
-      // Caught up: after 10 rounds in a row that took under half their hop, one step back
-      // toward the configured setting (the hop first, then the steps), and it says so.
-      easy_rounds = round_s < 0.5 * hop / fps ? easy_rounds + 1 : 0;
-      if (easy_rounds >= 10) {
-        easy_rounds = 0;
-        if (hop > base_hop) {
-          const int shorter = std::max(base_hop, hop * 2 / 3);
-          log::info("stream: caught up (10 rounds under half their hop); hop {:.2f} -> {:.2f} s",
-                    hop / fps, shorter / fps);
-          hop = shorter;
-        } else {
-          const int more = std::min(base_steps, run.ddim_steps * 3 / 2 + 1);
-          log::info("stream: caught up (10 rounds under half their hop); DDIM steps {} -> {}",
-                    run.ddim_steps, more);
-          run.ddim_steps = more;
-        }
-      }
-    }
+    if (!options.realtime) continue;
+    // Behind: the next round's audio is already there.
+    const bool behind = !audio.ended() && audio.held() >= end_sample(sent + pacer.hop() - 1);
+    const PaceChange change = pacer.after_round(behind, round_s, fps);
+    result.late_rounds += change.behind();
+    log_pace(change, result.rounds, audio.clock_s() - arrived.back(), fps);
   }
   result.frames = sent;
-  result.final_hop_s = hop / fps;
-  result.final_ddim_steps = run.ddim_steps;
+  result.final_hop_s = pacer.hop() / fps;
+  result.final_ddim_steps = pacer.ddim_steps();
   run.out.signals = run.signals;
   result.dyad = std::move(run.out);
   return result;

@@ -1,0 +1,49 @@
+#include "infer/pacer.h"
+
+#include <algorithm>
+
+namespace sa {
+
+Pacer::Pacer(const PacerOptions& options)
+    : o_(options), hop_(std::max(1, options.hop)), steps_(std::max(1, options.ddim_steps)) {
+  o_.hop = hop_;
+  o_.max_hop = std::max(hop_, options.max_hop);
+  o_.ddim_steps = steps_;
+  o_.min_steps = std::clamp(options.min_steps, 1, steps_);
+}
+
+PaceChange Pacer::after_round(bool behind, double round_s, double fps) {
+  using Kind = PaceChange::Kind;
+  if (behind) {
+    easy_ = 0;
+    if (steps_ > o_.min_steps) {
+      const int fewer = std::max(o_.min_steps, steps_ * 2 / 3);
+      PaceChange c{Kind::kFewerSteps, steps_, fewer};
+      steps_ = fewer;
+      return c;
+    }
+    if (hop_ < o_.max_hop) {
+      const int longer = std::min(o_.max_hop, hop_ + std::max(1, hop_ / 2));
+      PaceChange c{Kind::kLongerHop, hop_, longer};
+      hop_ = longer;
+      return c;
+    }
+    return {Kind::kAtLongestHop, hop_, hop_};
+  }
+  if (hop_ == o_.hop && steps_ == o_.ddim_steps) return {};
+  easy_ = round_s < o_.easy_share * hop_ / fps ? easy_ + 1 : 0;
+  if (easy_ < o_.easy_rounds) return {};
+  easy_ = 0;
+  if (hop_ > o_.hop) {
+    const int shorter = std::max(o_.hop, hop_ * 2 / 3);
+    PaceChange c{Kind::kShorterHop, hop_, shorter};
+    hop_ = shorter;
+    return c;
+  }
+  const int more = std::min(o_.ddim_steps, steps_ * 3 / 2 + 1);
+  PaceChange c{Kind::kMoreSteps, steps_, more};
+  steps_ = more;
+  return c;
+}
+
+}  // namespace sa

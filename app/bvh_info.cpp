@@ -12,9 +12,7 @@ namespace sa::app {
 
 int bvh_info(const Words& words) {
   Args args(words, {}, {"FILE"}, "bvh info");
-  if (args.help())
-    return std::fputs(("Prints a BVH file's structure as JSON.\n" + args.usage()).c_str(), stdout),
-           0;
+  if (args.print_help("Prints a BVH file's structure as JSON.\n")) return 0;
   Bvh bvh = read_bvh(args.positionals()[0]);
   nlohmann::ordered_json j;
   j["joints"] = bvh.joints.size();

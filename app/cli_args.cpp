@@ -1,6 +1,7 @@
 #include "app/cli_args.h"
 
 #include <fmt/format.h>
+#include <cstdio>
 
 #include <cstdlib>
 
@@ -70,6 +71,12 @@ std::string Args::require(const std::string& name) const {
 std::vector<std::string> Args::all(const std::string& name) const {
   auto it = values_.find(name);
   return it == values_.end() ? std::vector<std::string>{} : it->second;
+}
+
+bool Args::print_help(const std::string& what) const {
+  if (!help_) return false;
+  std::fputs((what + usage()).c_str(), stdout);
+  return true;
 }
 
 std::string Args::usage() const {

@@ -31,6 +31,9 @@ class Args {
   bool help() const { return help_; }
   // "usage: socialagent CMD ..." with one line per option.
   std::string usage() const;
+  // With --help: prints `what` (the command's one-paragraph description) and the usage on
+  // stdout and returns true (the command returns 0); else false.
+  bool print_help(const std::string& what) const;
 
  private:
   std::vector<OptionSpec> specs_;

@@ -34,12 +34,7 @@ int audio_features_cmd(const Words& words) {
              {"fps", true, false, "the frame rate (default 30)"},
              {"out", true, false, "the HDF5 file to write (dataset 'features' [frames, A])"}},
             {}, "audio features");
-  if (args.help()) {
-    std::fputs(
-        ("Computes one audio file's features at the motion frame rate.\n" + args.usage()).c_str(),
-        stdout);
-    return 0;
-  }
+  if (args.print_help("Computes one audio file's features at the motion frame rate.\n")) return 0;
   AudioFeatureOptions o;
   if (args.has("wavlm")) {
     o.kind = "wavlm";

@@ -34,8 +34,7 @@ int bvh_convert(const Words& words) {
              {"mirror-pair", true, true, "an extra LEFT=RIGHT joint pair for --mirror"},
              {"order", true, false, "rotation channel order to write (default: the input's)"}},
             {"IN", "OUT"}, "bvh convert");
-  if (args.help())
-    return std::fputs(("Resamples and/or mirrors a BVH file.\n" + args.usage()).c_str(), stdout), 0;
+  if (args.print_help("Resamples and/or mirrors a BVH file.\n")) return 0;
   Bvh bvh = read_bvh(args.positionals()[0]);
   Motion m = bvh_to_motion(bvh);
   if (args.has("fps")) m = resample(m, rate_option(args, "fps", "bvh convert"));
@@ -75,13 +74,9 @@ int bvh_from_smpl(const Words& words) {
              {"fps", true, false,
               "the take's frame rate where the file does not say it (Seamless; default 30)"}},
             {"IN"}, "bvh from-smpl");
-  if (args.help())
-    return std::fputs(("Writes an SMPL-H or SMPL-X take (.npz: BEAT2's or Seamless "
-                       "Interaction's layout) as a BVH with the models' joint names.\n" +
-                       args.usage())
-                          .c_str(),
-                      stdout),
-           0;
+  if (args.print_help("Writes an SMPL-H or SMPL-X take (.npz: BEAT2's or Seamless "
+                      "Interaction's layout) as a BVH with the models' joint names.\n"))
+    return 0;
   const std::string in = args.positionals()[0], out = args.require("out");
   const EulerOrder order = order_option(args, "bvh from-smpl", parse_euler_order("ZXY"));
   const double unit = args.has("unit") ? unit_metres(args.get("unit"), "bvh from-smpl") : 1.0;

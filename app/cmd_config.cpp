@@ -8,13 +8,8 @@ namespace sa::app {
 
 int cmd_config(const Words& words) {
   Args args(words, config_options(), {}, "config");
-  if (args.help()) {
-    std::fputs(
-        ("Prints the fully resolved config (bases merged, overrides applied).\n" + args.usage())
-            .c_str(),
-        stdout);
+  if (args.print_help("Prints the fully resolved config (bases merged, overrides applied).\n"))
     return 0;
-  }
   std::fputs(dump_config(config_from_args(args)).c_str(), stdout);
   return 0;
 }

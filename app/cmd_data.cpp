@@ -52,10 +52,7 @@ int dataset_manifest(const Words& words) {
         "genea, beat2, seamless: the folder for the word-level transcripts (default: beside "
         "--out, <name>_transcripts/)"}},
       {"ROOT"}, "dataset manifest");
-  if (args.help()) {
-    std::fputs(("Scans a dataset folder and writes a manifest.\n" + args.usage()).c_str(), stdout);
-    return 0;
-  }
+  if (args.print_help("Scans a dataset folder and writes a manifest.\n")) return 0;
   o.layout = args.require("layout");
   o.root = args.positionals()[0];
   o.length_unit = args.get("length-unit", "cm");
@@ -125,13 +122,9 @@ int dataset_synthetic(const Words& words) {
               "the listener turns to the speaker this long after a line starts (default 0.3)"},
              {"gaze-jitter-s", true, false, "... plus up to this much, uniform (default 0.4)"}},
             {}, "dataset synthetic");
-  if (args.help()) {
-    std::fputs(("Writes a synthetic two-person corpus (procedural motion, espeak-ng speech).\n" +
-                args.usage())
-                   .c_str(),
-               stdout);
+  if (args.print_help(
+          "Writes a synthetic two-person corpus (procedural motion, espeak-ng speech).\n"))
     return 0;
-  }
   auto number = [&](const char* key, double fallback, double lo) {
     if (!args.has(key)) return fallback;
     char* end = nullptr;
@@ -185,13 +178,8 @@ int cmd_dataset(const Words& words) {
 
 int cmd_preprocess(const Words& words) {
   Args args(words, config_options(), {}, "preprocess");
-  if (args.help()) {
-    std::fputs(("Builds the HDF5 clip store (data.store) from a manifest (data.manifest).\n" +
-                args.usage())
-                   .c_str(),
-               stdout);
+  if (args.print_help("Builds the HDF5 clip store (data.store) from a manifest (data.manifest).\n"))
     return 0;
-  }
   RunSetup run = start_run(args, join_command("preprocess", words));
   if (run.config.data.manifest.empty()) {
     throw ConfigError(run.config.source_file + ": data.manifest: is required");

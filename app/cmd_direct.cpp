@@ -27,15 +27,10 @@ int cmd_direct(const Words& words) {
        {"duration", true, false, "seconds to direct (default: transcript or audio length)"},
        {"out", true, false, "the signals file to write"}});
   Args args(words, specs, {}, "direct");
-  if (args.help()) {
-    std::fputs(
-        ("Runs the Scene Designer and the Dynamic Controller over a conversation and writes\n"
-         "the direction as a signals file for 'generate --signals'.\n" +
-         args.usage())
-            .c_str(),
-        stdout);
+  if (args.print_help(
+          "Runs the Scene Designer and the Dynamic Controller over a conversation and writes\n"
+          "the direction as a signals file for 'generate --signals'.\n"))
     return 0;
-  }
   Config config = config_from_args(args);
   apply_runtime(config.runtime);
   const std::string out = args.require("out");

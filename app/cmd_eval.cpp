@@ -26,20 +26,10 @@
 #include "scene/conversation.h"
 
 namespace sa::app {
-namespace {
-
-bool help_requested(const Args& args, const char* text) {
-  if (!args.help()) return false;
-  std::fputs((std::string(text) + args.usage()).c_str(), stdout);
-  return true;
-}
-
-}  // namespace
 
 int cmd_train_fgd(const Words& words) {
   Args args(words, config_options(), {}, "train-fgd");
-  if (help_requested(args,
-                     "Trains the FGD feature extractor (a motion autoencoder) on data.store.\n"))
+  if (args.print_help("Trains the FGD feature extractor (a motion autoencoder) on data.store.\n"))
     return 0;
   Config config = config_from_args(args);
   apply_runtime(config.runtime);
@@ -65,7 +55,7 @@ int cmd_evaluate(const Words& words) {
                               "in the main table without it)"},
                              {"out", true, false, "the report folder"}});
   Args args(words, specs, {}, "evaluate");
-  if (help_requested(args, "Scores generated conversations against the test split's real ones.\n"))
+  if (args.print_help("Scores generated conversations against the test split's real ones.\n"))
     return 0;
   Config config = config_from_args(args);
   apply_runtime(config.runtime);
@@ -92,9 +82,8 @@ int cmd_constraints(const Words& words) {
        "forward)"},
       {"set", true, false, "override a config key of --config (repeatable)"}};
   Args args(words, specs, {}, "constraints");
-  if (help_requested(args,
-                     "Prints, as JSON, each generated conversation's gaze angle on its gaze "
-                     "frames and its root error where moves end (eval/README.md).\n"))
+  if (args.print_help("Prints, as JSON, each generated conversation's gaze angle on its gaze "
+                      "frames and its root error where moves end (eval/README.md).\n"))
     return 0;
   std::vector<std::string> dirs = args.all("generated");
   if (dirs.empty()) throw UsageError("constraints: give at least one --generated DIR");
@@ -134,7 +123,7 @@ int cmd_judge(const Words& words) {
   specs.insert(specs.end(), {{"direction", true, true, "a signals file from direct or generate"},
                              {"out", true, false, "the report folder"}});
   Args args(words, specs, {}, "judge");
-  if (help_requested(args, "Scores directions with an LLM judge (agent.backend openai or mock).\n"))
+  if (args.print_help("Scores directions with an LLM judge (agent.backend openai or mock).\n"))
     return 0;
   Config config = config_from_args(args);
   apply_runtime(config.runtime);

@@ -29,10 +29,7 @@ int cmd_export(const Words& words) {
               "(default: betas zero)"},
              {"scale", true, false, "the motion's unit in metres (default 1; 0.01 for cm)"}},
             {}, "export");
-  if (args.help())
-    return std::fputs(("Writes BVH motions as one glTF 2.0 scene (.glb).\n" + args.usage()).c_str(),
-                      stdout),
-           0;
+  if (args.print_help("Writes BVH motions as one glTF 2.0 scene (.glb).\n")) return 0;
   const std::vector<std::string> files = args.all("motion");
   if (files.empty()) throw UsageError("export: --motion: required (a BVH file, once per person)");
   double scale = 1.0;

@@ -220,12 +220,7 @@ int cmd_generate(const Words& words) {
                  "data.store (audio and transcripts from data.manifest), into OUT/<session>"},
                 {"out", true, false, "the output folder"}});
   Args args(words, specs, {}, "generate");
-  if (args.help()) {
-    std::fputs(
-        ("Generates both people's motion for a two-track conversation.\n" + args.usage()).c_str(),
-        stdout);
-    return 0;
-  }
+  if (args.print_help("Generates both people's motion for a two-track conversation.\n")) return 0;
   Config config = config_from_args(args);
   apply_runtime(config.runtime);
   const std::string out = args.require("out");

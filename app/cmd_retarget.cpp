@@ -73,10 +73,7 @@ int cmd_retarget(const Words& words) {
         "above the floor as the motion's, scaled)"},
        {"print-map", false, false, "print what was matched and what was left out"}},
       {}, "retarget");
-  if (args.help())
-    return std::fputs(("Puts a motion on another humanoid skeleton.\n" + args.usage()).c_str(),
-                      stdout),
-           0;
+  if (args.print_help("Puts a motion on another humanoid skeleton.\n")) return 0;
   const std::string in = args.require("motion"), to = args.require("to");
   if (!args.has("out") && !args.has("print-map"))
     throw UsageError("retarget: --out: required (or --print-map alone)");

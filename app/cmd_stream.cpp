@@ -67,9 +67,185 @@ nlohmann::json viewer_skeleton(const Skeleton& skeleton, double fps,
   return v;
 }
 
-}  // namespace
+// What the command line asks for, checked.
+struct StreamRequest {
+  std::string out, checkpoint;
+  uint64_t seed = 0;
+  bool pcm = false;
+  int rate = 16000;
+  std::string pcm_path[2];
+  AudioTrack track[2];
+};
 
-int cmd_stream(const Words& words) {
+StreamRequest parse_stream_request(const Args& args, const Config& config) {
+  StreamRequest q;
+  q.out = args.require("out");
+  q.pcm = args.has("pcm-a") || args.has("pcm-b");
+  if (q.pcm && (args.has("audio-a") || args.has("audio-b")))
+    throw UsageError("stream: give --pcm-a/--pcm-b or --audio-a/--audio-b, not both");
+  if (q.pcm && !(args.has("pcm-a") && args.has("pcm-b")))
+    throw UsageError(fmt::format("stream: --{} is missing (a live stream takes both people's PCM)",
+                                 args.has("pcm-a") ? "pcm-b" : "pcm-a"));
+  if (q.pcm && args.get("pcm-a") == "-" && args.get("pcm-b") == "-")
+    throw UsageError("stream: --pcm-a and --pcm-b cannot both be standard input (-)");
+  if (!q.pcm && args.has("rate")) throw UsageError("stream: --rate is for --pcm-a/--pcm-b");
+  q.rate = int_option(args, "rate", "stream", 8000, 192000, 16000);
+  q.checkpoint = trained_checkpoint(args, config);
+  q.seed = seed_option(args, config, "stream");
+  if (q.pcm) {
+    q.pcm_path[0] = args.get("pcm-a");
+    q.pcm_path[1] = args.get("pcm-b");
+  } else {
+    q.track[0] = audio_track_option(args, "a", true);
+    q.track[1] = audio_track_option(args, "b", true);
+  }
+  return q;
+}
+
+// The stream's options from the config (stream.*) and the command line.
+LiveOptions live_options(const StreamConfig& c, bool realtime, uint64_t seed) {
+  LiveOptions lo;
+  lo.hop_s = c.hop_s;
+  lo.max_hop_s = c.max_hop_s;
+  lo.margin_s = c.margin_s;
+  lo.ddim_steps = c.ddim_steps;
+  lo.min_ddim_steps = c.min_ddim_steps;
+  lo.realtime = realtime;
+  lo.seed = seed;
+  return lo;
+}
+
+// The audio's producers start with the clock: files from their first sample (at the
+// features' rate; the read copies are let go of), pipes as soon as their writer sends.
+void start_audio(LiveAudio& audio, const StreamRequest& q, const LiveOptions& lo, int sample_rate) {
+  if (q.pcm) {
+    for (int p = 0; p < 2; ++p)
+      audio.read_pcm(p, open_pcm(q.pcm_path[p], p ? "pcm-b" : "pcm-a"), q.pcm_path[p]);
+    log::info("stream: 16-bit PCM at {} Hz from {} and {}, hop {:.2f} s", q.rate, q.pcm_path[0],
+              q.pcm_path[1], lo.hop_s);
+    return;
+  }
+  Audio a = read_audio(q.track[0]), b = read_audio(q.track[1]);
+  log::info("stream: {} and {} ({:.1f} s), hop {:.2f} s{}", q.track[0].name(), q.track[1].name(),
+            std::max(a.duration(), b.duration()), lo.hop_s,
+            lo.realtime ? ", at real-time pace" : "");
+  audio.play(0, resample_audio(a, sample_rate), lo.realtime);
+  audio.play(1, resample_audio(b, sample_rate), lo.realtime);
+}
+
+// The director while streaming: it hears what has arrived (voice activity of both tracks, fed
+// at each round) and places the people before the first.
+struct StreamDirection {
+  std::unique_ptr<agent::LiveDirector> director;
+  SignalSet given;
+  std::unique_ptr<agent::LiveVoiceActivity> heard;
+  int64_t heard_until = 0;
+
+  StreamDirection(const Config& config, bool on, int sample_rate) {
+    heard = std::make_unique<agent::LiveVoiceActivity>(sample_rate);
+    if (!on) return;
+    director = std::make_unique<agent::LiveDirector>(
+        agent::make_director(config), agent::resolved_backend(config.agent) != "rules");
+    given.has_layout = true;
+    given.layout = director->scene().layout;
+    given.posture[0] = director->scene().posture[0];
+    given.posture[1] = director->scene().posture[1];
+  }
+  RoundDirector hook(const LiveAudio& audio) {
+    if (!director) return {};
+    return [this, &audio](const RoundView& view, nlohmann::json& record) {
+      const int64_t held = audio.held();
+      for (int p = 0; p < 2; ++p) heard->feed(p, audio.segment(p, heard_until, held).samples);
+      heard_until = held;
+      return director->direct(view, heard->transcript(), record);
+    };
+  }
+  nlohmann::json agent_record(const AgentConfig& agent) const {
+    if (!director) return {{"backend", "none"}};
+    return {{"backend", agent::resolved_backend(agent)},
+            {"input", "voice activity of the audio received so far"},
+            {"requests", director->requests()},
+            {"applied", director->applied()},
+            {"summary", director->summary()}};
+  }
+};
+
+// Each new frame as a JSON line on stdout (and to the live page), into the recorder, and the
+// memory held after the first minute of motion and how far it grows after that.
+struct FrameOutput {
+  StreamRecorder& recorder;
+  LiveServer* server;
+  double fps;
+  bool realtime;
+  double rss_minute = 0, rss_peak = 0;
+
+  void operator()(int64_t first, int64_t count, const GeneratedDyad& d,
+                  const std::vector<double>& arrived, double now) {
+    const double rss = resident_mb();
+    if (rss_minute == 0 && first + count >= 60 * fps) rss_minute = rss;
+    if (rss_minute > 0) rss_peak = std::max(rss_peak, rss);
+    std::string lines;
+    for (int64_t k = 0; k < count; ++k) {
+      const std::string line =
+          frame_json(d, first + k, fps, realtime ? now - arrived[k] : 0.0).dump();
+      lines += line + "\n";
+      if (server) server->publish(line);
+    }
+    std::fputs(lines.c_str(), stdout);
+    std::fflush(stdout);
+    recorder.add_frames(d, first, count);
+  }
+};
+
+// signals.json as generate writes it, for the stream's run.
+nlohmann::json stream_signals(const LiveResult& r, const Config& config, const StreamRequest& q,
+                              const StreamDirection& direction, const DyadGenerator& generator) {
+  nlohmann::json sj = signals_to_json(
+      r.dyad.signals, Layout{config.infer.theta_deg, config.infer.phi_deg, config.infer.distance});
+  sj["agent"] = direction.agent_record(config.agent);
+  if (direction.director)
+    sj["scene"] = {{"formation", direction.director->scene().formation},
+                   {"distance_class", direction.director->scene().distance_class},
+                   {"modules", direction.director->scene().record}};
+  sj["checkpoint"] = q.checkpoint;
+  sj["seed"] = q.seed;
+  const Eigen::Vector3d axis = generator.head_axis();
+  sj["head_axis"] = {axis.x(), axis.y(), axis.z()};
+  // The window filters as generate's; the ground step is offline only (infer.ground).
+  sj["postprocess"] = postprocess_steps(generator.infer());
+  sj["postprocess"].back()["on"] = false;
+  sj["postprocess"].back()["live"] = "not applied: offline only";
+  return sj;
+}
+
+// stream.json: frames, rounds, pacing, real-time factor, memory and latency.
+nlohmann::json stream_stats(const LiveResult& r, int64_t frames, double fps, const LiveOptions& lo,
+                            int ddim_steps, bool pcm, const FrameOutput& output) {
+  const double seconds = frames / fps;
+  nlohmann::json stats = {{"frames", frames},
+                          {"seconds", seconds},
+                          {"rounds", r.rounds},
+                          {"late_rounds", r.late_rounds},
+                          {"hop_s", lo.hop_s},
+                          {"final_hop_s", r.final_hop_s},
+                          {"ddim_steps", ddim_steps},
+                          {"final_ddim_steps", r.final_ddim_steps},
+                          {"compute_s", r.compute_s},
+                          {"real_time_factor", seconds > 0 ? r.compute_s / seconds : 0.0},
+                          {"realtime", lo.realtime},
+                          {"stopped", r.stopped},
+                          {"input", pcm ? "pcm" : "files"}};
+  stats["memory_mb"] = {{"after_first_minute", output.rss_minute},
+                        {"peak_after_it", output.rss_peak},
+                        {"end", resident_mb()}};
+  if (lo.realtime)
+    stats["latency_s"] = {{"p50", latency_quantile(r, 0.5)},
+                          {"p95", latency_quantile(r, 0.95)},
+                          {"max", latency_quantile(r, 1.0)}};
+  return stats;
+}
+
+std::vector<OptionSpec> stream_options() {
   std::vector<OptionSpec> specs = config_options();
   specs.insert(
       specs.end(),
@@ -93,54 +269,24 @@ int cmd_stream(const Words& words) {
        {"seed", true, false, "the sampling seed (default runtime.seed)"},
        {"checkpoint", true, false, "default <run.dir>/checkpoints/last.pt"},
        {"out", true, false, "the folder for the BVH pair, signals and rounds at the end"}});
-  Args args(words, specs, {}, "stream");
-  if (args.help()) {
-    std::fputs(("Generates both people's motion as their audio arrives: JSON lines on stdout,\n"
-                "the whole conversation in --out at the end (or on Ctrl-C).\n" +
-                args.usage())
-                   .c_str(),
-               stdout);
+  return specs;
+}
+
+}  // namespace
+
+int cmd_stream(const Words& words) {
+  Args args(words, stream_options(), {}, "stream");
+  if (args.print_help("Generates both people's motion as their audio arrives: JSON lines on "
+                      "stdout,\nthe whole conversation in --out at the end (or on Ctrl-C).\n"))
     return 0;
-  }
   Config config = config_from_args(args);
   apply_runtime(config.runtime);
-  const std::string out = args.require("out");
-  const bool pcm = args.has("pcm-a") || args.has("pcm-b");
-  if (pcm && (args.has("audio-a") || args.has("audio-b")))
-    throw UsageError("stream: give --pcm-a/--pcm-b or --audio-a/--audio-b, not both");
-  if (pcm && !(args.has("pcm-a") && args.has("pcm-b")))
-    throw UsageError(fmt::format("stream: --{} is missing (a live stream takes both people's PCM)",
-                                 args.has("pcm-a") ? "pcm-b" : "pcm-a"));
-  if (pcm && args.get("pcm-a") == "-" && args.get("pcm-b") == "-")
-    throw UsageError("stream: --pcm-a and --pcm-b cannot both be standard input (-)");
-  if (!pcm && args.has("rate")) throw UsageError("stream: --rate is for --pcm-a/--pcm-b");
-  const int rate = int_option(args, "rate", "stream", 8000, 192000, 16000);
-  const std::string checkpoint = trained_checkpoint(args, config);
-  const uint64_t seed = seed_option(args, config, "stream");
-  AudioTrack ta, tb;
-  Audio a, b;
-  if (!pcm) {
-    ta = audio_track_option(args, "a", true);
-    tb = audio_track_option(args, "b", true);
-    a = read_audio(ta);
-    b = read_audio(tb);
-  }
-  const int pcm_fd[2] = {pcm ? open_pcm(args.get("pcm-a"), "pcm-a") : -1,
-                         pcm ? open_pcm(args.get("pcm-b"), "pcm-b") : -1};
-  DyadGenerator generator = load_generator(checkpoint, config);
+  const StreamRequest q = parse_stream_request(args, config);
+  DyadGenerator generator = load_generator(q.checkpoint, config);
   const CheckpointMeta& meta = generator.meta();
   const double fps = meta.store.fps;
   const AudioFeatureOptions ao = audio_feature_options(generator.trained_config().audio, fps);
-
-  LiveOptions lo;
-  lo.hop_s = config.stream.hop_s;
-  lo.max_hop_s = config.stream.max_hop_s;
-  lo.margin_s = config.stream.margin_s;
-  lo.ddim_steps = config.stream.ddim_steps;
-  lo.min_ddim_steps = config.stream.min_ddim_steps;
-  lo.realtime = pcm || args.has("realtime");
-  lo.seed = seed;
-  const Eigen::Vector3d head_axis = generator.head_axis();  // the viewer's and signals.json's
+  const LiveOptions lo = live_options(config.stream, q.pcm || args.has("realtime"), q.seed);
   const nlohmann::json header = {
       {"stream",
        {{"fps", fps},
@@ -148,7 +294,7 @@ int cmd_stream(const Words& words) {
         {"people", {"a", "b"}},
         {"hop_s", lo.hop_s},
         {"realtime", lo.realtime},
-        {"skeleton", viewer_skeleton(generator.skeleton(), fps, head_axis)}}}};
+        {"skeleton", viewer_skeleton(generator.skeleton(), fps, generator.head_axis())}}}};
   std::unique_ptr<LiveServer> server;
   if (args.has("serve")) {
     server = std::make_unique<LiveServer>(int_option(args, "serve", "stream", 0, 65535, 0),
@@ -159,133 +305,39 @@ int cmd_stream(const Words& words) {
   std::fputs((header.dump() + "\n").c_str(), stdout);
   std::fflush(stdout);
 
-  // The audio's producers start with the clock: files from their first sample, pipes as soon as
-  // their writer sends.
-  LiveAudio audio(pcm ? rate : ao.sample_rate);
-  if (pcm) {
-    audio.read_pcm(0, pcm_fd[0], args.get("pcm-a"));
-    audio.read_pcm(1, pcm_fd[1], args.get("pcm-b"));
-    log::info("stream: 16-bit PCM at {} Hz from {} and {}, hop {:.2f} s", rate, args.get("pcm-a"),
-              args.get("pcm-b"), lo.hop_s);
-  } else {
-    log::info("stream: {} and {} ({:.1f} s), hop {:.2f} s{}", ta.name(), tb.name(),
-              std::max(a.duration(), b.duration()), lo.hop_s,
-              lo.realtime ? ", at real-time pace" : "");
-    // The players hold the recordings at the features' rate; the read copies are let go of.
-    audio.play(0, resample_audio(a, ao.sample_rate), lo.realtime);
-    audio.play(1, resample_audio(b, ao.sample_rate), lo.realtime);
-    a = Audio{};
-    b = Audio{};
-  }
-
-  // The director hears what has arrived: voice activity of both tracks, fed at each round.
-  std::unique_ptr<agent::LiveDirector> director;
-  SignalSet given;
-  if (!args.has("no-agent")) {
-    director = std::make_unique<agent::LiveDirector>(
-        agent::make_director(config), agent::resolved_backend(config.agent) != "rules");
-    given.has_layout = true;
-    given.layout = director->scene().layout;
-    given.posture[0] = director->scene().posture[0];
-    given.posture[1] = director->scene().posture[1];
-  }
-  agent::LiveVoiceActivity heard(audio.sample_rate());
-  int64_t heard_until = 0;
-  RoundDirector hook;
-  if (director) {
-    hook = [&](const RoundView& view, nlohmann::json& record) {
-      const int64_t held = audio.held();
-      for (int p = 0; p < 2; ++p) heard.feed(p, audio.segment(p, heard_until, held).samples);
-      heard_until = held;
-      return director->direct(view, heard.transcript(), record);
-    };
-  }
-
-  StreamRecorder recorder(out, store_rig(meta.store), meta.store.rotation_order);
+  LiveAudio audio(q.pcm ? q.rate : ao.sample_rate);
+  start_audio(audio, q, lo, ao.sample_rate);
+  StreamDirection direction(config, !args.has("no-agent"), audio.sample_rate());
+  StreamRecorder recorder(q.out, store_rig(meta.store), meta.store.rotation_order);
+  FrameOutput output{recorder, server.get(), fps, lo.realtime};
+  LiveSink sink;
+  sink.frames = std::ref(output);
+  sink.round = [&](nlohmann::json round) { recorder.add_round(round); };
   g_interrupted = false;
   const auto previous_int = std::signal(SIGINT, on_interrupt);
   const auto previous_term = std::signal(SIGTERM, on_interrupt);
-  // Memory after the first minute of motion, and how far it grows after that.
-  double rss_minute = 0, rss_peak = 0;
-  LiveSink sink;
-  sink.frames = [&](int64_t first, int64_t count, const GeneratedDyad& d,
-                    const std::vector<double>& arrived, double now) {
-    const double rss = resident_mb();
-    if (rss_minute == 0 && first + count >= 60 * fps) rss_minute = rss;
-    if (rss_minute > 0) rss_peak = std::max(rss_peak, rss);
-    std::string lines;
-    for (int64_t k = 0; k < count; ++k) {
-      const std::string line =
-          frame_json(d, first + k, fps, lo.realtime ? now - arrived[k] : 0.0).dump();
-      lines += line + "\n";
-      if (server) server->publish(line);
-    }
-    std::fputs(lines.c_str(), stdout);
-    std::fflush(stdout);
-    recorder.add_frames(d, first, count);
-  };
-  sink.round = [&](nlohmann::json round) { recorder.add_round(round); };
-  LiveResult r =
-      run_live(generator, audio, ao, given, lo, sink, hook, [] { return g_interrupted.load(); });
+  LiveResult r = run_live(generator, audio, ao, direction.given, lo, sink, direction.hook(audio),
+                          [] { return g_interrupted.load(); });
   std::signal(SIGINT, previous_int);
   std::signal(SIGTERM, previous_term);
   if (const std::string e = audio.error(); !e.empty()) log::warn("stream: {}", e);
 
   // What was sent, whole, as generate writes it.
   const int64_t frames = recorder.finish();
-  nlohmann::json sj = signals_to_json(
-      r.dyad.signals, Layout{config.infer.theta_deg, config.infer.phi_deg, config.infer.distance});
-  if (director) {
-    sj["agent"] = {{"backend", agent::resolved_backend(config.agent)},
-                   {"input", "voice activity of the audio received so far"},
-                   {"requests", director->requests()},
-                   {"applied", director->applied()},
-                   {"summary", director->summary()}};
-    sj["scene"] = {{"formation", director->scene().formation},
-                   {"distance_class", director->scene().distance_class},
-                   {"modules", director->scene().record}};
-  } else {
-    sj["agent"] = {{"backend", "none"}};
-  }
-  sj["checkpoint"] = checkpoint;
-  sj["seed"] = seed;
-  sj["head_axis"] = {head_axis.x(), head_axis.y(), head_axis.z()};
-  // The window filters as generate's; the ground step is offline only (infer.ground).
-  sj["postprocess"] = postprocess_steps(generator.infer());
-  sj["postprocess"].back()["on"] = false;
-  sj["postprocess"].back()["live"] = "not applied: offline only";
-  write_conversation_signals(out, sj);
-  const double seconds = frames / fps;
-  nlohmann::json stats = {
-      {"frames", frames},
-      {"seconds", seconds},
-      {"rounds", r.rounds},
-      {"late_rounds", r.late_rounds},
-      {"hop_s", lo.hop_s},
-      {"final_hop_s", r.final_hop_s},
-      {"ddim_steps", lo.ddim_steps > 0 ? lo.ddim_steps : generator.infer().ddim_steps},
-      {"final_ddim_steps", r.final_ddim_steps},
-      {"compute_s", r.compute_s},
-      {"real_time_factor", seconds > 0 ? r.compute_s / seconds : 0.0},
-      {"realtime", lo.realtime},
-      {"stopped", r.stopped},
-      {"input", pcm ? "pcm" : "files"}};
-  stats["memory_mb"] = {
-      {"after_first_minute", rss_minute}, {"peak_after_it", rss_peak}, {"end", resident_mb()}};
-  if (lo.realtime)
-    stats["latency_s"] = {{"p50", latency_quantile(r, 0.5)},
-                          {"p95", latency_quantile(r, 0.95)},
-                          {"max", latency_quantile(r, 1.0)}};
-  write_file_atomic(out + "/stream.json", stats.dump(2) + "\n");
+  write_conversation_signals(q.out, stream_signals(r, config, q, direction, generator));
+  const nlohmann::json stats =
+      stream_stats(r, frames, fps, lo,
+                   lo.ddim_steps > 0 ? lo.ddim_steps : generator.infer().ddim_steps, q.pcm, output);
+  write_file_atomic(q.out + "/stream.json", stats.dump(2) + "\n");
   if (server) server->finish(stats.dump());
   log::info("stream: {} frames ({:.1f} s){} in {} rounds, real-time factor {:.2f}{}; wrote {}",
-            frames, seconds, r.stopped ? ", stopped" : "", r.rounds,
+            frames, frames / fps, r.stopped ? ", stopped" : "", r.rounds,
             stats["real_time_factor"].get<double>(),
             lo.realtime ? fmt::format(", latency p50 {:.2f} s, p95 {:.2f} s",
                                       stats["latency_s"]["p50"].get<double>(),
                                       stats["latency_s"]["p95"].get<double>())
                         : "",
-            out);
+            q.out);
   return 0;
 }
 

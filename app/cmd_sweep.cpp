@@ -20,14 +20,9 @@ int cmd_sweep(const Words& words) {
        {"fresh", false, false, "delete the run folders first (the LLM cache stays)"},
        {"slurm", false, false, "write <out>/slurm.sh (one array task per run) instead of running"}},
       {}, "sweep");
-  if (args.help()) {
-    std::fputs(("Runs an ablation sweep: one run per combination of the axes, each as child\n"
-                "processes (generate, evaluate, judge); finished runs are skipped.\n" +
-                args.usage())
-                   .c_str(),
-               stdout);
+  if (args.print_help("Runs an ablation sweep: one run per combination of the axes, each as child\n"
+                      "processes (generate, evaluate, judge); finished runs are skipped.\n"))
     return 0;
-  }
   exp::Sweep sweep = exp::read_sweep(args.require("config"));
   exp::SweepOptions o;
   o.only = args.get("only", "");
@@ -60,15 +55,10 @@ int cmd_report(const Words& words) {
               "figures and differing config keys in a table)"},
              {"out", true, false, "the HTML file to write"}},
             {}, "report");
-  if (args.help()) {
-    std::fputs(
-        ("Writes a one-page HTML report: video, director timeline, metrics, training curve; or,\n"
-         "with --runs, several training runs side by side.\n" +
-         args.usage())
-            .c_str(),
-        stdout);
+  if (args.print_help(
+          "Writes a one-page HTML report: video, director timeline, metrics, training curve; or,\n"
+          "with --runs, several training runs side by side.\n"))
     return 0;
-  }
   if (args.has("runs")) {
     const std::string out = args.require("out");
     const std::string table =

@@ -14,16 +14,11 @@ int cmd_train(const Words& words) {
   std::vector<OptionSpec> specs = config_options();
   specs.push_back({"resume", false, false, "continue from <run.dir>/checkpoints/last.pt"});
   Args args(words, specs, {}, "train");
-  if (args.help()) {
-    std::fputs(
-        ("Trains the dual-person diffusion model from a config. Data parallel when started\n"
-         "with RANK, WORLD_SIZE, MASTER_ADDR and MASTER_PORT set (docs/training.md: several\n"
-         "processes or machines).\n" +
-         args.usage())
-            .c_str(),
-        stdout);
+  if (args.print_help(
+          "Trains the dual-person diffusion model from a config. Data parallel when started\n"
+          "with RANK, WORLD_SIZE, MASTER_ADDR and MASTER_PORT set (docs/training.md: several\n"
+          "processes or machines).\n"))
     return 0;
-  }
   Config config = config_from_args(args);
   RuntimeInfo runtime = apply_runtime(config.runtime);
   Distributed dist = Distributed::from_environment(runtime.cuda);

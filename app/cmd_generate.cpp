@@ -26,6 +26,7 @@
 #include "infer/dyad_generator.h"
 #include "infer/video.h"
 #include "scene/conversation.h"
+#include "scene/world.h"
 
 namespace sa::app {
 
@@ -83,50 +84,64 @@ void fit_lengths(FeatureMatrix& fa, FeatureMatrix& fb, const AudioTrack& audio_a
       long_s, a_shorter ? "A" : "B", short_s, long_s - short_s, short_s);
 }
 
-// One conversation: the director (or a replayed direction), the rounds, the outputs.
-void generate_one(const Config& config, DyadGenerator& generator, const std::string& checkpoint,
-                  const GenerateRequest& req, const RetargetJob* retarget) {
-  const CheckpointMeta& meta = generator.meta();
-  const AudioTrack &audio_a = req.audio_a, &audio_b = req.audio_b;
-  const std::string& out = req.out;
-  const uint64_t seed = req.seed;
+// The conversation's direction: a replayed signals file, the test session's own placement, or
+// the director's scene (and its hook for every round).
+struct Direction {
   SignalSet signals;
   std::unique_ptr<agent::Director> director;
   agent::SceneDesign scene;
   Transcript transcript;
-  if (!req.signals.empty()) {
-    signals = read_signals(req.signals);
-  } else if (req.no_agent && req.layout) {
-    signals.has_layout = true;
-    signals.layout = *req.layout;
-  } else if (!req.no_agent) {
-    transcript = agent::obtain_transcript(config.agent, req.transcript, audio_a, audio_b,
-                                          run_dir(config) + "/llm_cache");
-    director = agent::make_director(config);
-    scene = director->design_scene(transcript);
-    // No Scene Designer on a test session: the people stand as the capture's did, and the
-    // Dynamic Controller directs them there (the paper's modules measured apart: a formation
-    // the capture did not have moves FGD by itself, docs/evaluation.md).
-    // Their formation and distance class too: the default vis-a-vis would have the Dynamic
-    // Controller turn a side-by-side pair to face each other, round after round.
-    if (req.layout && !config.agent.scene_designer) {
-      scene.layout = *req.layout;
-      scene.formation = agent::formation_name(agent::formation_of(scene.layout));
-      scene.distance_class =
-          agent::distance_class_name(agent::distance_class_of(scene.layout.distance_m));
-    }
-    signals.has_layout = true;
-    signals.layout = scene.layout;
-    signals.posture[0] = scene.posture[0];
-    signals.posture[1] = scene.posture[1];
-  }
-  RoundDirector hook;
-  if (director) {
-    hook = [&](const RoundView& view, nlohmann::json& record) {
+
+  RoundDirector hook() {
+    if (!director) return {};
+    return [this](const RoundView& view, nlohmann::json& record) {
       return director->direct_round(scene, view, transcript, record);
     };
   }
-  AudioFeatureOptions ao = audio_feature_options(generator.trained_config().audio, meta.store.fps);
+  nlohmann::json record(const GenerateRequest& req) const {
+    if (!director) return {{"backend", !req.signals.empty() ? "replay " + req.signals : "none"}};
+    return director->summary();
+  }
+};
+
+Direction direct(const Config& config, const GenerateRequest& req) {
+  Direction d;
+  if (!req.signals.empty()) {
+    d.signals = read_signals(req.signals);
+    return d;
+  }
+  if (req.no_agent) {
+    if (req.layout) d.signals.has_layout = true, d.signals.layout = *req.layout;
+    return d;
+  }
+  d.transcript = agent::obtain_transcript(config.agent, req.transcript, req.audio_a, req.audio_b,
+                                          run_dir(config) + "/llm_cache");
+  d.director = agent::make_director(config);
+  d.scene = d.director->design_scene(d.transcript);
+  // No Scene Designer on a test session: the people stand as the capture's did, and the
+  // Dynamic Controller directs them there (the paper's modules measured apart: a formation
+  // the capture did not have moves FGD by itself, docs/evaluation.md).
+  // Their formation and distance class too: the default vis-a-vis would have the Dynamic
+  // Controller turn a side-by-side pair to face each other, round after round.
+  if (req.layout && !config.agent.scene_designer) {
+    d.scene.layout = *req.layout;
+    d.scene.formation = agent::formation_name(agent::formation_of(d.scene.layout));
+    d.scene.distance_class =
+        agent::distance_class_name(agent::distance_class_of(d.scene.layout.distance_m));
+  }
+  d.signals.has_layout = true;
+  d.signals.layout = d.scene.layout;
+  d.signals.posture[0] = d.scene.posture[0];
+  d.signals.posture[1] = d.scene.posture[1];
+  return d;
+}
+
+// Both people's audio features at the model's rate, their lengths fitted as asked.
+std::pair<FeatureMatrix, FeatureMatrix> conversation_features(const DyadGenerator& generator,
+                                                              const GenerateRequest& req) {
+  const AudioTrack &audio_a = req.audio_a, &audio_b = req.audio_b;
+  AudioFeatureOptions ao =
+      audio_feature_options(generator.trained_config().audio, generator.meta().store.fps);
   FeatureMatrix fa = audio_features(audio_a.path, audio_a.channel, ao),
                 fb = audio_features(audio_b.path, audio_b.channel, ao);
   fit_lengths(fa, fb, audio_a, audio_b, ao.fps, req);
@@ -135,16 +150,48 @@ void generate_one(const Config& config, DyadGenerator& generator, const std::str
         "generate: both people are given the same audio, {} (a stereo file with one "
         "person per channel: --channel-a 0 --channel-b 1)",
         audio_a.name());
-  log::info("generating {:.1f} s for two people from {}", std::max(fa.rows(), fb.rows()) / ao.fps,
-            checkpoint);
-  GeneratedDyad dyad = generator.generate(fa, fb, signals, seed, hook, req.states);
+  return {std::move(fa), std::move(fb)};
+}
+
+// signals.json: the signals as applied, the layout, the director's record, the run's facts.
+nlohmann::json conversation_signals(const Config& config, const GenerateRequest& req,
+                                    const Direction& d, const GeneratedDyad& dyad,
+                                    const std::string& checkpoint, const Eigen::Vector3d& axis) {
+  Layout layout{config.infer.theta_deg, config.infer.phi_deg, config.infer.distance};
+  if (d.signals.has_layout) layout = d.signals.layout;
+  nlohmann::json sj = signals_to_json(dyad.signals, layout);
+  sj["rounds"] = dyad.rounds;
+  sj["agent"] = d.record(req);
+  if (d.director) {
+    sj["scene"] = {{"context", d.scene.context.to_json()},
+                   {"formation", d.scene.formation},
+                   {"distance_class", d.scene.distance_class},
+                   {"modules", d.scene.record}};
+    sj["transcript_source"] = d.transcript.from_voice_activity ? "voice activity" : "words";
+    agent::log_usage(sj["agent"]);
+  }
+  sj["audio"] = {{"a", {{"path", req.audio_a.path}, {"channel", req.audio_a.channel}}},
+                 {"b", {{"path", req.audio_b.path}, {"channel", req.audio_b.channel}}}};
+  sj["checkpoint"] = checkpoint;
+  sj["seed"] = req.seed;
+  sj["head_axis"] = {axis.x(), axis.y(), axis.z()};
+  sj["postprocess"] = dyad.postprocess;
+  return sj;
+}
+
+// The conversation's folder (scene/conversation.h), and beside it the retargeted people, the
+// glTF scene and the video as asked.
+void write_outputs(const Config& config, const DyadGenerator& generator, const GenerateRequest& req,
+                   const RetargetJob* retarget, const GeneratedDyad& dyad, nlohmann::json signals) {
+  const CheckpointMeta& meta = generator.meta();
+  const std::string& out = req.out;
   std::filesystem::create_directories(out);
   // On the source's hierarchy: the joints above the features' root, every joint's channels.
   const FeatureRig rig = store_rig(meta.store);
-  std::vector<GltfPerson> people;
   // The head's facing gaze steered: drawn by the video and the glTF, read by the report.
   const Eigen::Vector3d axis = generator.head_axis();
   const EulerOrder order = parse_euler_order(meta.store.rotation_order);
+  std::vector<GltfPerson> people;
   Conversation conversation;
   for (int p = 0; p < 2; ++p) {
     const Motion motion = unfold_motion(dyad.motion[p], rig);
@@ -161,42 +208,57 @@ void generate_one(const Config& config, DyadGenerator& generator, const std::str
                               retarget->target.order));
   }
   if (req.glb) write_glb(out + "/conversation.glb", people);  // the store's motion is in metres
-  Layout layout{config.infer.theta_deg, config.infer.phi_deg, config.infer.distance};
-  if (signals.has_layout) layout = signals.layout;
-  nlohmann::json sj = signals_to_json(dyad.signals, layout);
-  sj["rounds"] = dyad.rounds;
-  if (director) {
-    sj["scene"] = {{"context", scene.context.to_json()},
-                   {"formation", scene.formation},
-                   {"distance_class", scene.distance_class},
-                   {"modules", scene.record}};
-    sj["agent"] = director->summary();
-    sj["transcript_source"] = transcript.from_voice_activity ? "voice activity" : "words";
-    agent::log_usage(sj["agent"]);
-  } else {
-    sj["agent"] = {{"backend", !req.signals.empty() ? "replay " + req.signals : "none"}};
-  }
-  sj["audio"] = {{"a", {{"path", audio_a.path}, {"channel", audio_a.channel}}},
-                 {"b", {{"path", audio_b.path}, {"channel", audio_b.channel}}}};
-  sj["checkpoint"] = checkpoint;
-  sj["seed"] = seed;
-  sj["head_axis"] = {axis.x(), axis.y(), axis.z()};
-  sj["postprocess"] = dyad.postprocess;
-  conversation.signals = std::move(sj);
+  conversation.signals = std::move(signals);
   for (const auto& r : dyad.rounds) conversation.rounds.push_back(r);
   write_conversation(out, conversation);
-  if (config.infer.video) {
+  if (config.infer.video)
     render_dyad_video(out + "/video.mp4", dyad.motion[0], dyad.motion[1],
-                      VideoOptions{1280, 720, audio_a, audio_b, axis});
-  }
-  double seconds = dyad.motion[0].frames / dyad.motion[0].fps;
-  log::info("wrote {}: {} frames ({:.1f} s) per person; network {:.1f} s, other {:.1f} s", out,
-            dyad.motion[0].frames, seconds, dyad.network_s, dyad.other_s);
+                      VideoOptions{1280, 720, req.audio_a, req.audio_b, axis});
 }
 
-}  // namespace
+// One conversation: the director (or a replayed direction), the rounds, the outputs.
+void generate_one(const Config& config, DyadGenerator& generator, const std::string& checkpoint,
+                  const GenerateRequest& req, const RetargetJob* retarget) {
+  Direction direction = direct(config, req);
+  auto [fa, fb] = conversation_features(generator, req);
+  log::info("generating {:.1f} s for two people from {}",
+            double(std::max(fa.rows(), fb.rows())) / generator.meta().store.fps, checkpoint);
+  GeneratedDyad dyad =
+      generator.generate(fa, fb, direction.signals, req.seed, direction.hook(), req.states);
+  write_outputs(
+      config, generator, req, retarget, dyad,
+      conversation_signals(config, req, direction, dyad, checkpoint, generator.head_axis()));
+  log::info("wrote {}: {} frames ({:.1f} s) per person; network {:.1f} s, other {:.1f} s", req.out,
+            dyad.motion[0].frames, dyad.motion[0].frames / dyad.motion[0].fps, dyad.network_s,
+            dyad.other_s);
+}
 
-int cmd_generate(const Words& words) {
+// A test session as generate reads it: its people's speech and transcript, their own motion
+// states (they condition the model as the audio does, so a sitting or walking session is
+// generated sitting or walking; infer.data_states=false: the director's postures instead) and,
+// with infer.data_layout, where they stood (scene/world.h; the caller keeps it only without a
+// director, or for one without its Scene Designer).
+GenerateRequest session_request(const Config& config, const Manifest& manifest,
+                                const SessionEntry& e, const FeatureRig& rig,
+                                const Eigen::Vector3d& forward) {
+  GenerateRequest req{e.people[0].track(), e.people[1].track(), e.transcript};
+  Motion first[2];
+  int placed = 0;
+  for (int p = 0; p < 2 && (config.infer.data_states || config.infer.data_layout); ++p) {
+    if (e.people[p].bvh.empty()) continue;
+    PersonMotion person = load_person_motion(config, manifest, e, p, rig);
+    if (config.infer.data_states)
+      for (MotionState st : person.states) req.states.person[p].push_back(static_cast<int>(st));
+    if (person.motion.frames == 0) continue;
+    first[p] = std::move(person.motion);
+    ++placed;
+  }
+  if (config.infer.data_layout && placed == 2)
+    req.layout = layout_as_they_stood(first[0], first[1], forward);
+  return req;
+}
+
+std::vector<OptionSpec> generate_options() {
   std::vector<OptionSpec> specs = config_options();
   specs.insert(specs.end(),
                {{"audio-a", true, false, "person A's speech"},
@@ -219,7 +281,13 @@ int cmd_generate(const Words& words) {
                  "instead of --audio-a/--audio-b: every two-person session of this split of "
                  "data.store (audio and transcripts from data.manifest), into OUT/<session>"},
                 {"out", true, false, "the output folder"}});
-  Args args(words, specs, {}, "generate");
+  return specs;
+}
+
+}  // namespace
+
+int cmd_generate(const Words& words) {
+  Args args(words, generate_options(), {}, "generate");
   if (args.print_help("Generates both people's motion for a two-track conversation.\n")) return 0;
   Config config = config_from_args(args);
   apply_runtime(config.runtime);
@@ -263,41 +331,18 @@ int cmd_generate(const Words& words) {
     const SessionEntry& e = *ep;
     if (e.people.size() != 2) continue;
     log::info("generate: session {} ({} split)", e.id, split);
-    GenerateRequest req{e.people[0].track(),
-                        e.people[1].track(),
-                        e.transcript,
-                        args.get("signals", ""),
-                        out + "/" + e.id,
-                        no_agent,
-                        seed};
+    GenerateRequest req = session_request(config, manifest, e, rig, generator.forward());
+    req.signals = args.get("signals", "");
+    req.out = out + "/" + e.id;
+    req.no_agent = no_agent;
+    req.seed = seed;
     req.glb = args.has("glb");
-    // The session's own motion states condition the model, as its audio does, so a sitting
-    // or walking test session is generated sitting or walking (--set infer.data_states=false:
-    // the director's postures instead).
-    const bool with_layout = (no_agent || !config.agent.scene_designer) && req.signals.empty() &&
-                             config.infer.data_layout;
-    TopView first[2];
-    int placed = 0;
-    for (int p = 0; p < 2 && (config.infer.data_states || with_layout); ++p) {
-      if (e.people[p].bvh.empty()) continue;
-      const PersonMotion person = load_person_motion(config, manifest, e, p, rig);
-      if (config.infer.data_states)
-        for (MotionState st : person.states) req.states.person[p].push_back(static_cast<int>(st));
-      if (person.motion.frames == 0) continue;
-      const Eigen::Vector3d& root = person.motion.root_positions[0];
-      first[p] = {root.x(), -root.z(), heading(person.motion, 0, generator.forward())};
-      ++placed;
-    }
-    // Without a director, or a director without its Scene Designer, the two stand as the
-    // session's people stood (infer.data_layout).
-    if (with_layout && placed == 2) {
-      const RelativePlacement r = relative_placement(first[0], first[1]);
-      req.layout = Layout{r.theta * 180 / M_PI, r.phi * 180 / M_PI, r.distance};
+    if (!req.signals.empty() || !(no_agent || !config.agent.scene_designer)) req.layout.reset();
+    if (req.layout)
       log::info(
           "generate: session {}: placed as its people stood (theta {:.0f}°, phi {:.0f}°, "
           "{:.2f} m; infer.data_layout)",
           e.id, req.layout->theta_deg, req.layout->phi_deg, req.layout->distance_m);
-    }
     generate_one(config, generator, checkpoint, req, job);
     ++n;
   }

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "data/motion/motion_ops.h"
+
 namespace sa {
 
 Eigen::Vector3d Placement::to_world(const Eigen::Vector3d& c) const {
@@ -35,6 +37,18 @@ RelativePlacement relative_placement(const TopView& first, const TopView& second
   r.theta = r.distance > 0 ? wrap_angle(std::atan2(dv, du) - first.alpha) : 0.0;
   r.phi = wrap_angle(first.alpha + r.theta + M_PI - second.alpha);
   return r;
+}
+
+TopView top_view_at(const Motion& m, int f, const Eigen::Vector3d& forward_local) {
+  const Eigen::Vector3d& root = m.root_positions[f];
+  return {root.x(), -root.z(), heading(m, f, forward_local)};
+}
+
+Layout layout_as_they_stood(const Motion& a, const Motion& b,
+                            const Eigen::Vector3d& forward_local) {
+  const RelativePlacement r =
+      relative_placement(top_view_at(a, 0, forward_local), top_view_at(b, 0, forward_local));
+  return Layout{r.theta * 180 / M_PI, r.phi * 180 / M_PI, r.distance};
 }
 
 Placement placement_of(const TopView& t) {

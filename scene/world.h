@@ -6,6 +6,9 @@
 
 #include <Eigen/Geometry>
 
+#include "data/motion/motion.h"
+#include "scene/signals.h"
+
 namespace sa {
 
 struct Placement {
@@ -35,5 +38,11 @@ struct RelativePlacement {
   double theta = 0, phi = 0, distance = 0;
 };
 RelativePlacement relative_placement(const TopView& first, const TopView& second);
+
+// A person's place and facing on the floor at frame f (`forward_local`: the body's rest facing).
+TopView top_view_at(const Motion& m, int f, const Eigen::Vector3d& forward_local);
+// The layout (degrees, metres) that puts two people where they stood at their first frames: a
+// test session generated as its people stood (infer.data_layout).
+Layout layout_as_they_stood(const Motion& a, const Motion& b, const Eigen::Vector3d& forward_local);
 
 }  // namespace sa

@@ -213,15 +213,9 @@ std::string table_markdown(const nlohmann::json& t) {
   return md;
 }
 
-}  // namespace
-
-void write_reports(const Sweep& s) {
-  std::vector<nlohmann::json> done;
-  for (const SweepRun& r : s.runs) {
-    const std::string f = s.out + "/runs/" + r.id + "/done.json";
-    done.push_back(fs::is_regular_file(f) ? nlohmann::json::parse(read_file(f)) : nlohmann::json());
-  }
-  // CSV.
+// report.csv: one row per run, each metric with its interval, the ratios to real, the worst
+// session's jerk, the interaction metrics and the judge's scores.
+std::string csv_header(const Sweep& s) {
   std::string csv = "run";
   for (const auto& a : s.axes) csv += "," + a;
   csv += ",seed,clips";
@@ -231,44 +225,98 @@ void write_reports(const Sweep& s) {
   csv += ",jerk_ratio_worst_session,worst_session";
   for (const auto& m : kInteraction) csv += fmt::format(",{0},{0}_lo,{0}_hi", m.key);
   if (s.judge) csv += ",layout_plausibility,behaviour_appropriateness";
-  csv += "\n";
-  for (size_t i = 0; i < s.runs.size(); ++i) {
-    const SweepRun& r = s.runs[i];
-    csv += r.id;
-    for (const auto& [k, v] : r.axis_values) csv += "," + v;
-    csv += fmt::format(",{}", r.seed);
-    if (done[i].is_null()) {
-      csv += ",not finished\n";
+  return csv + "\n";
+}
+
+std::string csv_row(const Sweep& s, const SweepRun& r, const nlohmann::json& done) {
+  std::string csv = r.id;
+  for (const auto& [k, v] : r.axis_values) csv += "," + v;
+  csv += fmt::format(",{}", r.seed);
+  if (done.is_null()) return csv + ",not finished\n";
+  csv += fmt::format(",{}", done["clips"].get<int>());
+  // ",value,lo,hi" of one metric of a group of done.json ("metrics", "interaction").
+  auto value_ci = [&](const char* group, const char* key) {
+    const nlohmann::json mm =
+        done.value(group, nlohmann::json::object()).value(key, nlohmann::json::object());
+    const nlohmann::json ci = mm.value("ci95", nlohmann::json());
+    return "," + num(mm.value("value", nlohmann::json())) + "," +
+           (ci.is_array() ? num(ci[0]) + "," + num(ci[1]) : ",");
+  };
+  for (const auto& m : kMetrics) csv += value_ci("metrics", m.key);
+  for (const eval::MetricName& m : eval::kMotionMetrics)
+    if (m.vs_real)
+      csv += "," + num(done["metrics"]
+                           .value(m.key, nlohmann::json::object())
+                           .value("ratio_to_real", nlohmann::json()));
+  const nlohmann::json worst = done.value("jerk_ratio_worst_session", nlohmann::json());
+  csv += worst.is_object() ? "," + num(worst["value"]) + "," + worst["session"].get<std::string>()
+                           : std::string(",,");
+  for (const auto& m : kInteraction) csv += value_ci("interaction", m.key);
+  if (s.judge) {
+    const auto& j = done.value("judge", nlohmann::json::object());
+    csv += "," + num(j.value("layout_plausibility", nlohmann::json())) + "," +
+           num(j.value("behaviour_appropriateness", nlohmann::json()));
+  }
+  return csv + "\n";
+}
+
+// One run's row of report.md's first table.
+std::string markdown_row(const Sweep& s, size_t i, const nlohmann::json& done) {
+  std::string label;
+  for (const auto& [k, v] : s.runs[i].axis_values)
+    label += (label.empty() ? "" : ", ") + k + " = " + v;
+  if (s.runs.size() > 1 && s.runs[i].seed != s.runs[0].seed)
+    label += fmt::format(" (seed {})", s.runs[i].seed);
+  std::string md = "| " + label + " |";
+  if (done.is_null()) return md + " not finished |\n";
+  for (const auto& m : kMetrics) {
+    const auto& mm = done["metrics"].value(m.key, nlohmann::json::object());
+    if (!mm.contains("value") || !mm["value"].is_number()) {
+      md += mm.contains("not_applicable") ? " n/a |" : " |";
       continue;
     }
-    csv += fmt::format(",{}", done[i]["clips"].get<int>());
-    // ",value,lo,hi" of one metric of a group of done.json ("metrics", "interaction").
-    auto value_ci = [&](const char* group, const char* key) {
-      const nlohmann::json mm =
-          done[i].value(group, nlohmann::json::object()).value(key, nlohmann::json::object());
-      const nlohmann::json ci = mm.value("ci95", nlohmann::json());
-      return "," + num(mm.value("value", nlohmann::json())) + "," +
-             (ci.is_array() ? num(ci[0]) + "," + num(ci[1]) : ",");
-    };
-    for (const auto& m : kMetrics) csv += value_ci("metrics", m.key);
-    for (const eval::MetricName& m : eval::kMotionMetrics)
-      if (m.vs_real)
-        csv += "," + num(done[i]["metrics"]
-                             .value(m.key, nlohmann::json::object())
-                             .value("ratio_to_real", nlohmann::json()));
-    const nlohmann::json worst = done[i].value("jerk_ratio_worst_session", nlohmann::json());
-    csv += worst.is_object() ? "," + num(worst["value"]) + "," + worst["session"].get<std::string>()
-                             : std::string(",,");
-    for (const auto& m : kInteraction) csv += value_ci("interaction", m.key);
-    if (s.judge) {
-      const auto& j = done[i].value("judge", nlohmann::json::object());
-      csv += "," + num(j.value("layout_plausibility", nlohmann::json())) + "," +
-             num(j.value("behaviour_appropriateness", nlohmann::json()));
-    }
-    csv += "\n";
+    md += " " + eval::metric_number(mm["value"].get<double>());
+    if (mm["ci95"].is_array())
+      md += " [" + eval::metric_number(mm["ci95"][0].get<double>()) + ", " +
+            eval::metric_number(mm["ci95"][1].get<double>()) + "]";
+    md += ratio(mm) + " |";
   }
+  if (s.judge) {
+    const auto& j = done.value("judge", nlohmann::json::object());
+    md += " " + num(j.value("layout_plausibility", nlohmann::json())) + " | " +
+          num(j.value("behaviour_appropriateness", nlohmann::json())) + " |";
+  }
+  return md + "\n";
+}
+
+std::string provenance_table(const Sweep& s, const std::vector<nlohmann::json>& done) {
+  std::string md =
+      "\n## Provenance\n\n| run | config sha256 | git commit | seed | checkpoint sha256 | LLM "
+      "backend | calls | cache hits |\n|---|---|---|---|---|---|---|---|\n";
+  for (size_t i = 0; i < s.runs.size(); ++i) {
+    if (done[i].is_null()) continue;
+    const auto& p = done[i]["provenance"];
+    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} |\n", s.runs[i].id,
+                      p["config_sha256"].get<std::string>().substr(0, 12),
+                      p["git_commit"].get<std::string>(), p["seed"].get<int64_t>(),
+                      p["checkpoint_sha256"].get<std::string>().substr(0, 12),
+                      p["llm_backend"].get<std::string>(), p["llm_calls"].get<long>(),
+                      p["llm_cache_hits"].get<long>());
+  }
+  return md;
+}
+
+}  // namespace
+
+void write_reports(const Sweep& s) {
+  std::vector<nlohmann::json> done;
+  for (const SweepRun& r : s.runs) {
+    const std::string f = s.out + "/runs/" + r.id + "/done.json";
+    done.push_back(fs::is_regular_file(f) ? nlohmann::json::parse(read_file(f)) : nlohmann::json());
+  }
+  std::string csv = csv_header(s);
+  for (size_t i = 0; i < s.runs.size(); ++i) csv += csv_row(s, s.runs[i], done[i]);
   write_file_atomic(s.out + "/report.csv", csv);
-  // Markdown.
   std::string md = fmt::format("# Sweep `{}`\n\nBase config `{}`", s.name, s.config);
   for (const auto& o : s.set) md += fmt::format(", `{}`", o);
   md += fmt::format(
@@ -281,35 +329,8 @@ void write_reports(const Sweep& s) {
   md += "\n";
   nlohmann::json prov = nlohmann::json::object();
   for (size_t i = 0; i < s.runs.size(); ++i) {
-    std::string label;
-    for (const auto& [k, v] : s.runs[i].axis_values)
-      label += (label.empty() ? "" : ", ") + k + " = " + v;
-    if (s.runs.size() > 1 && s.runs[i].seed != s.runs[0].seed)
-      label += fmt::format(" (seed {})", s.runs[i].seed);
-    md += "| " + label + " |";
-    if (done[i].is_null()) {
-      md += " not finished |\n";
-      continue;
-    }
-    for (const auto& m : kMetrics) {
-      const auto& mm = done[i]["metrics"].value(m.key, nlohmann::json::object());
-      if (!mm.contains("value") || !mm["value"].is_number()) {
-        md += mm.contains("not_applicable") ? " n/a |" : " |";
-        continue;
-      }
-      md += " " + eval::metric_number(mm["value"].get<double>());
-      if (mm["ci95"].is_array())
-        md += " [" + eval::metric_number(mm["ci95"][0].get<double>()) + ", " +
-              eval::metric_number(mm["ci95"][1].get<double>()) + "]";
-      md += ratio(mm) + " |";
-    }
-    if (s.judge) {
-      const auto& j = done[i].value("judge", nlohmann::json::object());
-      md += " " + num(j.value("layout_plausibility", nlohmann::json())) + " | " +
-            num(j.value("behaviour_appropriateness", nlohmann::json())) + " |";
-    }
-    md += "\n";
-    prov[s.runs[i].id] = done[i]["provenance"];
+    md += markdown_row(s, i, done[i]);
+    if (!done[i].is_null()) prov[s.runs[i].id] = done[i]["provenance"];
   }
   const nlohmann::json table = paper_table(s, done);
   md +=
@@ -319,20 +340,7 @@ void write_reports(const Sweep& s) {
       "root's distance from where a move was asked to end. 95% intervals in brackets. `" +
       table["command"].get<std::string>() + "`\n\n" + table_markdown(table) + "\n";
   write_file_atomic(s.out + "/paper_table.json", table.dump(1) + "\n");
-  md +=
-      "![metrics](plots/metrics.png)\n\n## Provenance\n\n| run | config sha256 | git commit | "
-      "seed | checkpoint sha256 | LLM backend | calls | cache hits "
-      "|\n|---|---|---|---|---|---|---|---|\n";
-  for (size_t i = 0; i < s.runs.size(); ++i) {
-    if (done[i].is_null()) continue;
-    const auto& p = done[i]["provenance"];
-    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} |\n", s.runs[i].id,
-                      p["config_sha256"].get<std::string>().substr(0, 12),
-                      p["git_commit"].get<std::string>(), p["seed"].get<int64_t>(),
-                      p["checkpoint_sha256"].get<std::string>().substr(0, 12),
-                      p["llm_backend"].get<std::string>(), p["llm_calls"].get<long>(),
-                      p["llm_cache_hits"].get<long>());
-  }
+  md += "![metrics](plots/metrics.png)\n" + provenance_table(s, done);
   write_file_atomic(s.out + "/report.md", md);
   write_file_atomic(s.out + "/provenance.json", prov.dump(1) + "\n");
   fs::create_directories(s.out + "/plots");

@@ -167,6 +167,98 @@ SceneDesign RulesDirector::design_scene(const Transcript& t) {
   return d;
 }
 
+namespace {
+
+// Who talks in a round and how close the two are: what the rules read.
+struct RoundTalk {
+  double talk[2] = {0, 0};
+  int speaker = 0, listener = 1;
+  std::vector<Word> words;
+  std::string closeness;
+  bool close = false;
+};
+
+// Gaze: a listener attends to the speaker for as long as they talk. Each stretch of the
+// partner's talk in the round (words less than kTalkGap apart) gets one gaze signal, from its
+// first word to its end plus a short hold, never shorter than the closeness class's duration.
+// Both people: the round's listener, and the speaker during a backchannel.
+void gaze_rules(const RoundView& view, const RoundTalk& rt, std::vector<Signal>& out,
+                nlohmann::json& notes) {
+  const char* cls = rt.close ? "long" : rt.closeness == "neutral" ? "medium" : "short";
+  for (int p = 0; p < 2; ++p) {
+    if (std::abs(partner_angle(view.person[p], view.person[1 - p])) > 100 * M_PI / 180) continue;
+    for (auto [from, to, word] : talk_stretches(rt.words, 1 - p)) {
+      out.push_back(
+          {SignalType::kGaze, p, from, std::max(gaze_seconds(cls), to - from + kGazeHoldS)});
+      notes.push_back({{"rule", p == rt.listener ? "listener looks at the speaker"
+                                                 : "looks at the partner while they talk"},
+                       {"word", word},
+                       {"class", cls},
+                       {"until_s", to}});
+    }
+  }
+}
+
+// Meshing with the word lists (agent.nod_cue words or both): a nod on the speaker's affirming
+// or salient words or the listener's backchannel, one a round; without words (voice activity),
+// where the speaker's segment ends.
+void word_nods(const RoundView& view, const RoundTalk& rt, const Transcript& t,
+               const std::string& nod_cue, std::vector<Signal>& out, nlohmann::json& notes) {
+  const Word* cue = first_in(rt.words, rt.speaker, kNodWords);
+  if (!cue) cue = first_in(rt.words, rt.listener, kBackchannels);
+  if (cue) {
+    out.push_back({SignalType::kNod, rt.listener, cue->start, kNodSeconds});
+    notes.push_back({{"rule", "listener nods"}, {"word", cue->word}});
+    return;
+  }
+  if (nod_cue != "words" || !t.from_voice_activity || !first_in(rt.words, rt.speaker, {}) ||
+      rt.talk[rt.speaker] <= 1.5)
+    return;
+  double end = 0;
+  for (const Word& w : rt.words)
+    if (w.speaker == rt.speaker) end = std::max(end, w.end);
+  out.push_back(
+      {SignalType::kNod, rt.listener, std::min(end, view.end_s - kNodSeconds), kNodSeconds});
+  notes.push_back({{"rule", "listener nods at the speaker's pause"}});
+}
+
+// Spatial: keep the formation's directions and the distance class's range. Turning toward the
+// partner (a listener who turned to look at the speaker and stayed turned) narrows the
+// formation and is left alone; only turning away is corrected. The listener (or A in silence)
+// corrects the distance, stepping toward or away.
+void spatial_rules(const SceneDesign& scene, const RoundView& view, const RoundTalk& rt,
+                   std::vector<Signal>& out, nlohmann::json& notes) {
+  auto formation = parse_formation(scene.formation).value_or(Formation::kVisAVis);
+  auto [b_from_a, a_from_b] = formation_clocks(formation, scene.layout.theta_deg >= 0);
+  const double want[2] = {clock_to_radians(b_from_a) * 180 / M_PI,
+                          clock_to_radians(a_from_b) * 180 / M_PI};
+  auto [lo, hi] =
+      distance_range(parse_distance_class(scene.distance_class).value_or(DistanceClass::kSocial));
+  const double d = distance_between(view.person[0], view.person[1]);
+  for (int p = 0; p < 2; ++p) {
+    double now = partner_angle(view.person[p], view.person[1 - p]) * 180 / M_PI;
+    double off = wrap_deg(now - want[p]);
+    Signal s{SignalType::kMove, p, view.start_s, view.end_s - view.start_s};
+    bool act = false;
+    const bool toward = std::abs(now) < std::abs(want[p]);
+    if (std::abs(off) > 30 && !toward) s.turn_deg = std::clamp(off, -60.0, 60.0), act = true;
+    const bool mover = (rt.talk[0] >= rt.talk[1] ? 1 : 0) == p;
+    if (mover && (d < lo - 0.1 || d > hi + 0.1)) {
+      double target = std::clamp(d, lo, hi), step = std::min(kMaxStepM, std::abs(d - target));
+      double dir = (now * M_PI / 180) + (d > hi ? 0 : M_PI);
+      s.forward_m = step * std::cos(dir), s.left_m = step * std::sin(dir), act = true;
+    }
+    if (!act) continue;
+    out.push_back(s);
+    notes.push_back({{"rule", "keep the formation and distance"},
+                     {"person", p ? "b" : "a"},
+                     {"partner_deg", now},
+                     {"distance_m", d}});
+  }
+}
+
+}  // namespace
+
 std::vector<Signal> RulesDirector::direct_round(const SceneDesign& scene, const RoundView& view,
                                                 const Transcript& t, nlohmann::json& record) {
   const AgentConfig& ac = config_.agent;
@@ -178,98 +270,30 @@ std::vector<Signal> RulesDirector::direct_round(const SceneDesign& scene, const 
   record["transcript"] = transcript_text(t, view.start_s, view.end_s);
   std::vector<Signal> out;
   nlohmann::json notes = nlohmann::json::array();
-  auto [talk_a, talk_b] = t.talk_time(view.start_s, view.end_s);
-  const std::vector<Word> words = t.between(view.start_s, view.end_s);
-  const std::string& closeness = scene.context.closeness;
-  const bool close = closeness == "intimate" || closeness == "friendly";
+  RoundTalk rt;
+  std::tie(rt.talk[0], rt.talk[1]) = t.talk_time(view.start_s, view.end_s);
+  rt.words = t.between(view.start_s, view.end_s);
+  rt.closeness = scene.context.closeness;
+  rt.close = rt.closeness == "intimate" || rt.closeness == "friendly";
+  const bool feedback = ac.gesture_predictor && rt.closeness != "hostile";
   // Meshing: nods where the partner's phrase ends (a pause invites feedback).
-  if (ac.gesture_predictor && closeness != "hostile" && ac.nod_cue != "words")
-    pause_nods(view, t, out, notes);
-  if (talk_a + talk_b > 0.1) {
-    const int speaker = talk_a >= talk_b ? 0 : 1, listener = 1 - speaker;
-    record["speaker"] = speaker ? "b" : "a";
-    const Word* first = first_in(words, speaker, {});
-    // Gaze: a listener attends to the speaker for as long as they talk. Each stretch of the
-    // partner's talk in the round (words less than kTalkGap apart) gets one gaze signal, from
-    // its first word to its end plus a short hold, never shorter than the closeness class's
-    // duration. Both people: the round's listener, and the speaker during a backchannel.
-    const char* cls = close ? "long" : closeness == "neutral" ? "medium" : "short";
-    for (int p = 0; p < 2 && ac.gaze_predictor; ++p) {
-      if (std::abs(partner_angle(view.person[p], view.person[1 - p])) > 100 * M_PI / 180) continue;
-      for (auto [from, to, word] : talk_stretches(words, 1 - p)) {
-        out.push_back(
-            {SignalType::kGaze, p, from, std::max(gaze_seconds(cls), to - from + kGazeHoldS)});
-        notes.push_back({{"rule", p == listener ? "listener looks at the speaker"
-                                                : "looks at the partner while they talk"},
-                         {"word", word},
-                         {"class", cls},
-                         {"until_s", to}});
-      }
-    }
-    // Meshing with the word lists (agent.nod_cue words or both): a nod on the speaker's
-    // affirming or salient words or the listener's backchannel, one a round.
-    if (ac.gesture_predictor && closeness != "hostile" && ac.nod_cue != "pause") {
-      const Word* cue = first_in(words, speaker, kNodWords);
-      if (!cue) cue = first_in(words, listener, kBackchannels);
-      if (cue) {
-        out.push_back({SignalType::kNod, listener, cue->start, kNodSeconds});
-        notes.push_back({{"rule", "listener nods"}, {"word", cue->word}});
-      } else if (ac.nod_cue == "words" && t.from_voice_activity && first &&
-                 (speaker ? talk_b : talk_a) > 1.5) {
-        // Without words: a nod where the speaker's segment ends (a pause invites feedback).
-        double end = 0;
-        for (const Word& w : words)
-          if (w.speaker == speaker) end = std::max(end, w.end);
-        out.push_back(
-            {SignalType::kNod, listener, std::min(end, view.end_s - kNodSeconds), kNodSeconds});
-        notes.push_back({{"rule", "listener nods at the speaker's pause"}});
-      }
-    }
-    if (ac.gesture_predictor && closeness != "hostile") {
-      // Matching: close partners mirror an emphatic speaker, at most every other round.
-      const Word* emphatic = first_in(words, speaker, kEmphasis);
-      if (close && emphatic && view.round - last_imitation_round_ >= 2 &&
-          (speaker ? talk_b : talk_a) >= 1.5) {
-        out.push_back({SignalType::kImitate, listener, emphatic->start, kImitationSeconds});
-        notes.push_back({{"rule", "close partner mirrors the speaker"}, {"word", emphatic->word}});
-        last_imitation_round_ = view.round;
-      }
+  if (feedback && ac.nod_cue != "words") pause_nods(view, t, out, notes);
+  if (rt.talk[0] + rt.talk[1] > 0.1) {
+    rt.speaker = rt.talk[0] >= rt.talk[1] ? 0 : 1;
+    rt.listener = 1 - rt.speaker;
+    record["speaker"] = rt.speaker ? "b" : "a";
+    if (ac.gaze_predictor) gaze_rules(view, rt, out, notes);
+    if (feedback && ac.nod_cue != "pause") word_nods(view, rt, t, ac.nod_cue, out, notes);
+    // Matching: close partners mirror an emphatic speaker, at most every other round.
+    const Word* emphatic = first_in(rt.words, rt.speaker, kEmphasis);
+    if (feedback && rt.close && emphatic && view.round - last_imitation_round_ >= 2 &&
+        rt.talk[rt.speaker] >= 1.5) {
+      out.push_back({SignalType::kImitate, rt.listener, emphatic->start, kImitationSeconds});
+      notes.push_back({{"rule", "close partner mirrors the speaker"}, {"word", emphatic->word}});
+      last_imitation_round_ = view.round;
     }
   }
-  // Spatial: keep the formation's directions and the distance class's range.
-  if (ac.spatial_predictor) {
-    auto formation = parse_formation(scene.formation).value_or(Formation::kVisAVis);
-    auto [b_from_a, a_from_b] = formation_clocks(formation, scene.layout.theta_deg >= 0);
-    const double want[2] = {clock_to_radians(b_from_a) * 180 / M_PI,
-                            clock_to_radians(a_from_b) * 180 / M_PI};
-    auto [lo, hi] =
-        distance_range(parse_distance_class(scene.distance_class).value_or(DistanceClass::kSocial));
-    const double d = distance_between(view.person[0], view.person[1]);
-    for (int p = 0; p < 2; ++p) {
-      double now = partner_angle(view.person[p], view.person[1 - p]) * 180 / M_PI;
-      double off = wrap_deg(now - want[p]);
-      Signal s{SignalType::kMove, p, view.start_s, view.end_s - view.start_s};
-      bool act = false;
-      // Turning toward the partner (a listener who turned to look at the speaker and stayed
-      // turned) narrows the formation and is left alone; only turning away is corrected.
-      const bool toward = std::abs(now) < std::abs(want[p]);
-      if (std::abs(off) > 30 && !toward) s.turn_deg = std::clamp(off, -60.0, 60.0), act = true;
-      // The listener (or A in silence) corrects the distance, stepping toward or away.
-      const bool mover = (talk_a >= talk_b ? 1 : 0) == p;
-      if (mover && (d < lo - 0.1 || d > hi + 0.1)) {
-        double target = std::clamp(d, lo, hi), step = std::min(kMaxStepM, std::abs(d - target));
-        double dir = (now * M_PI / 180) + (d > hi ? 0 : M_PI);
-        s.forward_m = step * std::cos(dir), s.left_m = step * std::sin(dir), act = true;
-      }
-      if (act) {
-        out.push_back(s);
-        notes.push_back({{"rule", "keep the formation and distance"},
-                         {"person", p ? "b" : "a"},
-                         {"partner_deg", now},
-                         {"distance_m", d}});
-      }
-    }
-  }
+  if (ac.spatial_predictor) spatial_rules(scene, view, rt, out, notes);
   record["rules"] = notes;
   return out;
 }

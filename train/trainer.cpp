@@ -383,6 +383,32 @@ struct LogWindow {
   std::map<std::string, double> aux;
 };
 
+// train.epochs > 0: that many passes over the train split, else train.steps.
+int64_t total_steps_of(const TrainConfig& t, size_t train_clips, int global_batch) {
+  return t.epochs > 0 ? (int64_t(t.epochs) * int64_t(train_clips) + global_batch - 1) / global_batch
+                      : t.steps;
+}
+
+// model.audio_norm: each audio column's mean and std over the training clips, in the model and
+// its EMA (a resumed run's checkpoint restores the same values).
+void set_audio_norm(TrainedWeights& w, const ClipDataset& data,
+                    const std::vector<int64_t>& train_idx) {
+  auto [mean, std] = audio_statistics(data, train_idx);
+  w.model->set_audio_normalisation(mean, std);
+  if (w.ema) (*w.ema)->set_audio_normalisation(mean, std);
+}
+
+// TensorBoard: the log written again, whole, from the lines kept (a resumed run redoes the rest).
+void open_tensorboard(std::optional<tensorboard::EventWriter>& tb, const Config& cfg,
+                      const std::string& run_dir, const std::vector<nlohmann::json>& lines) {
+  tb.emplace(run_dir + "/tb");
+  tb->text(0, tensorboard::wall_time_now(), "config", config_markdown(cfg));
+  for (const auto& line : lines) log_event(*tb, line);
+  log::info("TensorBoard events: {}{} (tensorboard --logdir {})", tb->path(),
+            tb->removed() ? fmt::format(", replacing {} earlier file(s)", tb->removed()) : "",
+            run_dir + "/tb");
+}
+
 }  // namespace
 
 TrainResult train_model(const Config& cfg, const std::string& run_dir, const TrainOptions& options,
@@ -398,35 +424,19 @@ TrainResult train_model(const Config& cfg, const std::string& run_dir, const Tra
   std::vector<int64_t> train_idx = data.indices("train"), val_idx = data.indices("val");
   if (train_idx.empty()) throw InputError(cfg.data.store + ": no clips in the train split");
   const int B = cfg.train.batch_size, global = B * dist.world();
-  // train.epochs > 0: that many passes over the train split, else train.steps.
-  const int64_t total_steps =
-      cfg.train.epochs > 0
-          ? (int64_t(cfg.train.epochs) * int64_t(train_idx.size()) + global - 1) / global
-          : cfg.train.steps;
+  const int64_t total_steps = total_steps_of(cfg.train, train_idx.size(), global);
 
   torch::manual_seed(static_cast<uint64_t>(cfg.runtime.seed));  // the initial weights
   TrainedWeights w(DenoiserOptions{meta.motion_dim, meta.audio_dim, cfg.model}, cfg.train, device);
-  if (cfg.model.audio_norm) {  // a resumed run's checkpoint restores the same values
-    auto [mean, std] = audio_statistics(data, train_idx);
-    w.model->set_audio_normalisation(mean, std);
-    if (w.ema) (*w.ema)->set_audio_normalisation(mean, std);
-  }
+  if (cfg.model.audio_norm) set_audio_norm(w, data, train_idx);
   const std::optional<AuxLossContext> aux = aux_context(cfg, data, device);
   const bool amp = mixed_precision(cfg.train, cuda);
   const std::string ckpt_dir = run_dir + "/checkpoints", last = ckpt_dir + "/last.pt";
   int64_t step = options.resume ? resume_step(cfg, last, meta, w) : 0;
   std::vector<nlohmann::json> metrics = read_metrics(run_dir + "/metrics.jsonl", step);
   if (!options.resume) metrics.clear();
-  // TensorBoard: the log written again, whole, from the lines kept (a resumed run redoes the rest).
   std::optional<tensorboard::EventWriter> tb;
-  if (cfg.train.tensorboard && dist.main()) {
-    tb.emplace(run_dir + "/tb");
-    tb->text(0, tensorboard::wall_time_now(), "config", config_markdown(cfg));
-    for (const auto& line : metrics) log_event(*tb, line);
-    log::info("TensorBoard events: {}{} (tensorboard --logdir {})", tb->path(),
-              tb->removed() ? fmt::format(", replacing {} earlier file(s)", tb->removed()) : "",
-              run_dir + "/tb");
-  }
+  if (cfg.train.tensorboard && dist.main()) open_tensorboard(tb, cfg, run_dir, metrics);
   log::info("training {} parameters for {} steps (batch {} x {} ranks) on {}; predicting {}{}",
             parameter_count(*w.model), total_steps, B, dist.world(), cuda ? "cuda" : "cpu",
             prediction_name(diffusion.prediction), aux ? " with auxiliary losses" : "");

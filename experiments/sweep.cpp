@@ -145,6 +145,62 @@ nlohmann::json summary_interaction(const nlohmann::json& in) {
   return out;
 }
 
+// The director's LLM use over a run's generated sessions (their signals.json "agent" records).
+struct LlmUsage {
+  std::string backend;
+  long calls = 0, failures = 0, cache_hits = 0;
+};
+
+LlmUsage llm_usage(const std::string& generated, const std::vector<TestSession>& sessions) {
+  LlmUsage u;
+  for (const TestSession& t : sessions) {
+    const nlohmann::json sj = read_conversation_signals(generated + "/" + t.id);
+    if (!sj.is_object() || !sj.contains("agent") || !sj["agent"].is_object()) continue;
+    u.backend = sj["agent"].value("backend", "");
+    // A named copy: items() of the temporary value() returns would dangle in the loop.
+    const nlohmann::json usage = sj["agent"].value("usage", nlohmann::json::object());
+    for (const auto& [m, x] : usage.items())
+      u.cache_hits += x.value("cache_hits", 0), u.calls += x.value("calls", 0),
+          u.failures += x.value("failures", 0);
+  }
+  return u;
+}
+
+// done.json's figures from the run's metrics.json: the system's and the real rows' summaries.
+nlohmann::json run_summary(const SweepRun& r, const nlohmann::json& metrics) {
+  nlohmann::json done = {{"id", r.id}, {"seed", r.seed}};
+  nlohmann::json axes = nlohmann::json::object();
+  for (const auto& [k, v] : r.axis_values) axes[k] = v;
+  done["axes"] = axes;
+  const auto& sys = metrics["systems"][1];
+  done["metrics"] = summary_metrics(sys);
+  done["clips"] = sys["clips"];
+  done["interaction"] = summary_interaction(sys.value("interaction", nlohmann::json()));
+  if (sys.contains("constraints")) done["constraints"] = sys["constraints"];
+  if (sys.contains("kinematics") && sys["kinematics"].contains("by_session_jerk_ratio_max"))
+    done["jerk_ratio_worst_session"] = sys["kinematics"]["by_session_jerk_ratio_max"];
+  // The real motion's rows, the same in every run: the report's reference lines.
+  const auto& real = metrics["systems"][0];
+  done["real"] = {{"metrics", summary_metrics(real)},
+                  {"interaction", summary_interaction(real.value("interaction", nlohmann::json()))},
+                  {"interaction_unrelated",
+                   summary_interaction(real.value("interaction_unrelated", nlohmann::json()))}};
+  return done;
+}
+
+// The judge's mean scores over a run's directions (judge.json).
+nlohmann::json judge_summary(const nlohmann::json& jj) {
+  double layout = 0, behaviour = 0;
+  int nl = 0, nb = 0;
+  for (const auto& d : jj["directions"]) {
+    if (d["layout"].is_number()) layout += d["layout"].get<double>(), ++nl;
+    for (const auto& b : d["behaviour"]) behaviour += b.get<double>(), ++nb;
+  }
+  return {{"layout_plausibility", nl ? nlohmann::json(layout / nl) : nlohmann::json()},
+          {"behaviour_appropriateness", nb ? nlohmann::json(behaviour / nb) : nlohmann::json()},
+          {"judge_backend", jj["backend"]}};
+}
+
 // One run: (train when its model differs), generate every test session, evaluate, judge;
 // done.json last.
 bool execute_run(const Sweep& s, const SweepRun& r, const std::vector<TestSession>& sessions,
@@ -174,8 +230,6 @@ bool execute_run(const Sweep& s, const SweepRun& r, const std::vector<TestSessio
     log::warn("sweep {}: {} failed in {} (exit {}); see {}", s.name, r.id, step, rc, log_file);
     return false;
   };
-  long cache_hits = 0, llm_calls = 0, llm_failures = 0;
-  std::string backend;
   // The test split exactly as `generate --split test` makes it (each session's transcript and
   // motion states), so a run's row and the quickstart's of the same settings agree.
   std::vector<std::string> argv = {exe, "generate"};
@@ -183,47 +237,20 @@ bool execute_run(const Sweep& s, const SweepRun& r, const std::vector<TestSessio
   argv.insert(argv.end(),
               {"--split", "test", "--seed", std::to_string(r.seed), "--out", dir + "/generated"});
   if (int rc = run_child(argv, log_file)) return fail("generate", rc);
-  for (const TestSession& t : sessions) {
-    const std::string signals = conversation_signals_path(dir + "/generated/" + t.id);
-    if (!fs::is_regular_file(signals)) continue;
-    auto sj = nlohmann::json::parse(read_file(signals));
-    if (!sj.contains("agent") || !sj["agent"].is_object()) continue;
-    backend = sj["agent"].value("backend", "");
-    // A named copy: items() of the temporary value() returns would dangle in the loop.
-    const nlohmann::json usage = sj["agent"].value("usage", nlohmann::json::object());
-    for (const auto& [m, u] : usage.items())
-      cache_hits += u.value("cache_hits", 0), llm_calls += u.value("calls", 0),
-          llm_failures += u.value("failures", 0);
-  }
+  const LlmUsage usage = llm_usage(dir + "/generated", sessions);
   // A director whose every request failed directed nothing: its row would be the Scene
   // Designer's default under the LLM's name.
-  if (llm_calls > 0 && llm_failures >= llm_calls) {
+  if (usage.calls > 0 && usage.failures >= usage.calls) {
     log::warn("sweep {}: {}: all {} LLM requests failed (is the endpoint up? {}); see {}", s.name,
-              r.id, llm_calls, resolved.agent.base_url, log_file);
+              r.id, usage.calls, resolved.agent.base_url, log_file);
     return false;
   }
   std::vector<std::string> ev = {exe, "evaluate"};
   ev.insert(ev.end(), cfg.begin(), cfg.end());
   ev.insert(ev.end(), {"--generated", dir + "/generated", "--out", dir + "/eval"});
   if (int rc = run_child(ev, log_file)) return fail("evaluate", rc);
-  auto metrics = nlohmann::json::parse(read_file(dir + "/eval/metrics.json"));
-  nlohmann::json done = {{"id", r.id}, {"seed", r.seed}};
-  nlohmann::json axes = nlohmann::json::object();
-  for (const auto& [k, v] : r.axis_values) axes[k] = v;
-  done["axes"] = axes;
-  const auto& sys = metrics["systems"][1];
-  done["metrics"] = summary_metrics(sys);
-  done["clips"] = sys["clips"];
-  done["interaction"] = summary_interaction(sys.value("interaction", nlohmann::json()));
-  if (sys.contains("constraints")) done["constraints"] = sys["constraints"];
-  if (sys.contains("kinematics") && sys["kinematics"].contains("by_session_jerk_ratio_max"))
-    done["jerk_ratio_worst_session"] = sys["kinematics"]["by_session_jerk_ratio_max"];
-  // The real motion's rows, the same in every run: the report's reference lines.
-  const auto& real = metrics["systems"][0];
-  done["real"] = {{"metrics", summary_metrics(real)},
-                  {"interaction", summary_interaction(real.value("interaction", nlohmann::json()))},
-                  {"interaction_unrelated",
-                   summary_interaction(real.value("interaction_unrelated", nlohmann::json()))}};
+  nlohmann::json done =
+      run_summary(r, nlohmann::json::parse(read_file(dir + "/eval/metrics.json")));
   if (s.judge) {
     std::vector<std::string> jv = {exe, "judge"};
     jv.insert(jv.end(), cfg.begin(), cfg.end());
@@ -232,27 +259,17 @@ bool execute_run(const Sweep& s, const SweepRun& r, const std::vector<TestSessio
       jv.insert(jv.end(), {"--direction", conversation_signals_path(dir + "/generated/" + t.id)});
     jv.insert(jv.end(), {"--out", dir + "/judge"});
     if (int rc = run_child(jv, log_file)) return fail("judge", rc);
-    auto jj = nlohmann::json::parse(read_file(dir + "/judge/judge.json"));
-    double layout = 0, behaviour = 0;
-    int nl = 0, nb = 0;
-    for (const auto& d : jj["directions"]) {
-      if (d["layout"].is_number()) layout += d["layout"].get<double>(), ++nl;
-      for (const auto& b : d["behaviour"]) behaviour += b.get<double>(), ++nb;
-    }
-    done["judge"] = {
-        {"layout_plausibility", nl ? nlohmann::json(layout / nl) : nlohmann::json()},
-        {"behaviour_appropriateness", nb ? nlohmann::json(behaviour / nb) : nlohmann::json()},
-        {"judge_backend", jj["backend"]}};
+    done["judge"] = judge_summary(nlohmann::json::parse(read_file(dir + "/judge/judge.json")));
   }
   done["provenance"] = {{"config_sha256", sha256_hex(yaml)},
                         {"git_commit", git_commit()},
                         {"seed", r.seed},
                         {"checkpoint", checkpoint},
                         {"checkpoint_sha256", sha256_hex(read_file(checkpoint))},
-                        {"llm_backend", backend},
-                        {"llm_calls", llm_calls},
-                        {"llm_failures", llm_failures},
-                        {"llm_cache_hits", cache_hits}};
+                        {"llm_backend", usage.backend},
+                        {"llm_calls", usage.calls},
+                        {"llm_failures", usage.failures},
+                        {"llm_cache_hits", usage.cache_hits}};
   write_file_atomic(dir + "/done.json", done.dump(1) + "\n");
   log::info("sweep {}: {} done", s.name, r.id);
   return true;

@@ -88,15 +88,8 @@ double number_at(const char* p, char kind, int width, bool swap) {
   }
 }
 
-}  // namespace
-
-int64_t NpyArray::size() const {
-  int64_t n = 1;
-  for (int64_t d : shape) n *= d;
-  return n;
-}
-
-NpyArray parse_npy(const std::string& bytes, const std::string& what) {
+// Where an .npy file's header starts and how long it is (format versions 1-3).
+std::pair<size_t, size_t> npy_header_span(const std::string& bytes, const std::string& what) {
   if (bytes.size() < 10 || bytes.compare(0, 6, "\x93NUMPY") != 0)
     throw InputError(fmt::format("{}: not an .npy array (no \\x93NUMPY magic)", what));
   const int major = static_cast<unsigned char>(bytes[6]);
@@ -115,6 +108,39 @@ NpyArray parse_npy(const std::string& bytes, const std::string& what) {
   }
   if (start + header_len > bytes.size())
     throw InputError(fmt::format("{}: a truncated .npy header", what));
+  return {start, header_len};
+}
+
+// One element of a `<U` (UTF-32) or `|S` (bytes) array, up to its first NUL; characters
+// outside ASCII read as '?'.
+std::string npy_string(const char* e, char kind, int width, bool swap) {
+  std::string s;
+  for (int c = 0; c < width; ++c) {
+    uint32_t code = 0;
+    if (kind == 'U') {
+      unsigned char b[4];
+      std::memcpy(b, e + 4 * c, 4);
+      if (swap) std::reverse(b, b + 4);
+      code = b[0] | (b[1] << 8) | (b[2] << 16) | (uint32_t(b[3]) << 24);
+    } else {
+      code = static_cast<unsigned char>(e[c]);
+    }
+    if (code == 0) break;
+    s += code < 0x80 ? static_cast<char>(code) : '?';
+  }
+  return s;
+}
+
+}  // namespace
+
+int64_t NpyArray::size() const {
+  int64_t n = 1;
+  for (int64_t d : shape) n *= d;
+  return n;
+}
+
+NpyArray parse_npy(const std::string& bytes, const std::string& what) {
+  const auto [start, header_len] = npy_header_span(bytes, what);
   const std::string header = bytes.substr(start, header_len);
   NpyArray a;
   std::string descr = header_field(header, "descr", what);
@@ -161,24 +187,8 @@ NpyArray parse_npy(const std::string& bytes, const std::string& what) {
   };
   const char* p = bytes.data() + data;
   if (kind == 'U' || kind == 'S') {
-    for (int64_t i = 0; i < n; ++i) {
-      const char* e = p + source_index(i) * item;
-      std::string s;
-      for (int c = 0; c < width; ++c) {
-        uint32_t code = 0;
-        if (kind == 'U') {
-          unsigned char b[4];
-          std::memcpy(b, e + 4 * c, 4);
-          if (swap) std::reverse(b, b + 4);
-          code = b[0] | (b[1] << 8) | (b[2] << 16) | (uint32_t(b[3]) << 24);
-        } else {
-          code = static_cast<unsigned char>(e[c]);
-        }
-        if (code == 0) break;
-        s += code < 0x80 ? static_cast<char>(code) : '?';
-      }
-      a.strings.push_back(s);
-    }
+    for (int64_t i = 0; i < n; ++i)
+      a.strings.push_back(npy_string(p + source_index(i) * item, kind, width, swap));
     return a;
   }
   a.values.resize(n);

@@ -17,6 +17,41 @@ at::Tensor weighted_mean(const at::Tensor& errors, const std::vector<double>& we
   return (errors * torch::tensor(w, options)).mean();
 }
 
+// A root trajectory's term: from the start to the target with a smoothstep easing, on the
+// absolute channel and, integrated from the first frame, the displacement channel (the
+// decoders that integrate it, infer/root_decode.h, then follow it too), and the facing.
+// `feats` [K, D] one person's features, `rotations` [K, J, 3, 3] their FK rotations.
+at::Tensor root_term(const at::Tensor& feats, const at::Tensor& rotations,
+                     const RoundConstraints& c, int64_t J, const at::Tensor& fwd,
+                     const InferConfig& config) {
+  const int n = c.root_frame - c.root_from + 1;
+  std::vector<float> xz, yaw_vec;
+  for (int k = 0; k < n; ++k) {
+    const double e = smoothstep(n > 1 ? double(k) / (n - 1) : 1.0);
+    Eigen::Vector2d q = (1 - e) * c.root_start + e * c.root_xz;
+    double yaw = (1 - e) * c.root_start_yaw + e * c.root_yaw;
+    xz.insert(xz.end(), {float(q.x()), float(q.y())});
+    yaw_vec.insert(yaw_vec.end(), {float(std::cos(yaw)), float(-std::sin(yaw))});
+  }
+  auto target = torch::tensor(xz, feats.options()).view({n, 2});
+  auto want = torch::tensor(yaw_vec, feats.options()).view({n, 2});
+  auto root = feats.narrow(0, c.root_from, n).narrow(1, 3 * J, 3);  // [n, 3]
+  auto got = torch::stack({root.select(1, 0), root.select(1, 2)}, 1);
+  auto total = config.alpha_root_position * (got - target).pow(2).sum();
+  if (n > 1) {
+    auto disp = feats.narrow(0, c.root_from + 1, n - 1).narrow(1, 3 * J + 3, 3);
+    auto path =
+        got.narrow(0, 0, 1) + torch::stack({disp.select(1, 0), disp.select(1, 2)}, 1).cumsum(0);
+    // Divided by n: a displacement moves every later frame of the path, so the sum's
+    // curvature grows with n^2 and a unit gradient step would overshoot.
+    total = total + config.alpha_root_position * (path - target.narrow(0, 1, n - 1)).pow(2).sum() /
+                        double(n);
+  }
+  auto facing = torch::matmul(rotations.narrow(0, c.root_from, n).select(1, 0), fwd);  // [n, 3]
+  auto face = torch::stack({facing.select(1, 0), facing.select(1, 2)}, 1);
+  return total + config.alpha_root_rotation * (face - want).pow(2).sum(1).mean();
+}
+
 }  // namespace
 
 Guidance::~Guidance() = default;
@@ -81,38 +116,7 @@ at::Tensor Guidance::loss(const at::Tensor& x0, const std::vector<RoundConstrain
   at::Tensor root_shift;  // [P, K, 3] the decoded root minus the absolute channel, once needed
   for (size_t p = 0; p < cs.size(); ++p) {
     const RoundConstraints& c = cs[p];
-    if (c.root) {
-      // A root trajectory: from the start to the target with a smoothstep easing.
-      const int n = c.root_frame - c.root_from + 1;
-      std::vector<float> xz, yaw_vec;
-      for (int k = 0; k < n; ++k) {
-        const double e = smoothstep(n > 1 ? double(k) / (n - 1) : 1.0);
-        Eigen::Vector2d q = (1 - e) * c.root_start + e * c.root_xz;
-        double yaw = (1 - e) * c.root_start_yaw + e * c.root_yaw;
-        xz.insert(xz.end(), {float(q.x()), float(q.y())});
-        yaw_vec.insert(yaw_vec.end(), {float(std::cos(yaw)), float(-std::sin(yaw))});
-      }
-      auto target = torch::tensor(xz, x0.options()).view({n, 2});
-      auto want = torch::tensor(yaw_vec, x0.options()).view({n, 2});
-      auto root = feats[p].narrow(0, c.root_from, n).narrow(1, 3 * J, 3);  // [n, 3]
-      auto got = torch::stack({root.select(1, 0), root.select(1, 2)}, 1);
-      total = total + config_.alpha_root_position * (got - target).pow(2).sum();
-      if (n > 1) {
-        // The same trajectory through the displacement channel, integrated from the first
-        // frame: the decoders that integrate it (infer/root_decode.h) then follow it too.
-        auto disp = feats[p].narrow(0, c.root_from + 1, n - 1).narrow(1, 3 * J + 3, 3);
-        auto path =
-            got.narrow(0, 0, 1) + torch::stack({disp.select(1, 0), disp.select(1, 2)}, 1).cumsum(0);
-        // Divided by n: a displacement moves every later frame of the path, so the sum's
-        // curvature grows with n^2 and a unit gradient step would overshoot.
-        total = total + config_.alpha_root_position *
-                            (path - target.narrow(0, 1, n - 1)).pow(2).sum() / double(n);
-      }
-      auto facing =
-          torch::matmul(fk.rotations[p].narrow(0, c.root_from, n).select(1, 0), fwd);  // [n, 3]
-      auto face = torch::stack({facing.select(1, 0), facing.select(1, 2)}, 1);
-      total = total + config_.alpha_root_rotation * (face - want).pow(2).sum(1).mean();
-    }
+    if (c.root) total = total + root_term(feats[p], fk.rotations[p], c, J, fwd, config_);
     if (!c.head_frames.empty()) {
       std::vector<float> t;
       for (const auto& v : c.head_targets)

@@ -46,7 +46,9 @@ def strip(text):
 
 def name_before(s, brace):
     """The function's name: before the parameter list that closes last before `brace`."""
-    close = s.rfind(')', 0, brace)
+    lo = max(0, brace - 400)
+    init = re.search(r'\)\s*:(?!:)[^;{}]*$', s[lo:brace])  # a constructor's initialisers
+    close = lo + init.start() if init else s.rfind(')', 0, brace)
     depth, i = 0, close
     while i >= 0:
         depth += {')': 1, '(': -1}.get(s[i], 0)
@@ -103,8 +105,8 @@ def main(argv):
                 path = os.path.join(base, f)
                 for name, line, length in functions(open(path, encoding='utf-8').read()):
                     if length > limit:
-                        print(f'{os.path.relpath(path, root)}:{line}: {name} is {length} lines '
-                              f'(over {limit})')
+                        shown = os.path.relpath(path, root) if path.startswith(root) else path
+                        print(f'{shown}:{line}: {name} is {length} lines (over {limit})')
                         bad = 1
     return bad
 

@@ -123,3 +123,7 @@ sa_use_torch_pch(test_experiments)
 add_test(NAME layering.check_layers
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/layering/check_layers_test.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(layering.check_layers PROPERTIES TIMEOUT 60 LABELS layering)
+# No function over 80 lines (STYLE rule 12).
+add_test(NAME layering.check_functions
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/layering/check_functions_test.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(layering.check_functions PROPERTIES TIMEOUT 60 LABELS layering)

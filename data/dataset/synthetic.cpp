@@ -176,6 +176,61 @@ Layout layout_of(int session, double distance) {
 // speaker's affirming words and at some line ends (nod), and in mirroring sessions repeats the
 // speaker's strokes with the other hand 1-3 s later (mirror); the speaker glances away at some
 // line starts (turn).
+// The session's events as they are planned (sNN_events.json).
+struct EventLog {
+  nlohmann::json list = nlohmann::json::array();
+  nlohmann::json& add(const char* type, int p, double start, double end) {
+    list.push_back({{"type", type}, {"person", p ? "b" : "a"}, {"start", start}, {"end", end}});
+    return list.back();
+  }
+};
+
+// Mirroring sessions: the listener repeats the speaker's strokes with the other hand `lag`
+// seconds later (one lag a session), only while listening.
+void plan_mirrors(const std::vector<TimedWord>& words, double seconds, double lag,
+                  PersonPlan plan[2], EventLog& events) {
+  for (int p = 0; p < 2; ++p) {
+    for (const Stroke& k : std::vector<Stroke>(plan[p].strokes)) {
+      if (k.amplitude < 1.0) continue;  // a mirror of a mirror
+      const double at = k.start + lag;
+      bool speaking = false;  // the partner mirrors only while listening
+      for (const TimedWord& w : words)
+        speaking =
+            speaking || (w.speaker == 1 - p && !w.backchannel && w.end > at && w.start < at + 0.9);
+      if (speaking || at + 0.9 > seconds) continue;
+      plan[1 - p].strokes.push_back({at, 1 - k.hand, 0.6});
+      auto& e = events.add("mirror", 1 - p, at, at + 0.9);
+      e["lag_s"] = lag;
+      e["of"] = k.start;
+    }
+  }
+}
+
+// The session's record beside its events: the formation, the listener's rules, the people's
+// places.
+nlohmann::json session_record(const Layout& layout, const SyntheticOptions& o,
+                              nlohmann::json events) {
+  nlohmann::json people = nlohmann::json::object();
+  for (int p = 0; p < 2; ++p)
+    people[p ? "b" : "a"] = {{"x", layout.at[p].x()},
+                             {"z", layout.at[p].z()},
+                             {"yaw_deg", layout.yaw_deg[p]},
+                             {"partner_bearing_deg", layout.bearing_deg[p]}};
+  return {{"formation", layout.formation},
+          {"mirroring", layout.mirroring},
+          {"listener",
+           {{"cue", o.listener_cue},
+            {"nod_delay_s", o.nod_delay_s},
+            {"nod_probability", o.nod_probability},
+            {"nod_deg", o.nod_deg},
+            {"nod_hz", o.nod_hz},
+            {"nod_seconds", o.nod_seconds},
+            {"gaze_latency_s", o.gaze_latency_s},
+            {"gaze_jitter_s", o.gaze_jitter_s}}},
+          {"people", people},
+          {"events", std::move(events)}};
+}
+
 nlohmann::json plan_session(int session, const std::vector<TimedWord>& words,
                             const std::vector<LineSpan>& lines,
                             const std::vector<LineSpan>& phrases, const Layout& layout,
@@ -183,17 +238,12 @@ nlohmann::json plan_session(int session, const std::vector<TimedWord>& words,
   const double seconds = o.seconds;
   const bool by_pause = o.listener_cue == "pause";
   std::uniform_real_distribution<double> u(0, 1);
-  nlohmann::json ev = nlohmann::json::array();
-  const char* who[2] = {"a", "b"};
-  auto event = [&](const char* type, int p, double start, double end) -> nlohmann::json& {
-    ev.push_back({{"type", type}, {"person", who[p]}, {"start", start}, {"end", end}});
-    return ev.back();
-  };
+  EventLog events;
   auto nod = [&](int p, double at, const char* cue) {
     for (double n : plan[p].nods)
       if (std::abs(n - at) < o.nod_seconds) return;  // one nod at a time
     plan[p].nods.push_back(at);
-    event("nod", p, at, at + o.nod_seconds)["cue"] = cue;
+    events.add("nod", p, at, at + o.nod_seconds)["cue"] = cue;
   };
   int stroke_count[2] = {0, 0};
   double last_stroke[2] = {-9, -9};
@@ -219,32 +269,15 @@ nlohmann::json plan_session(int session, const std::vector<TimedWord>& words,
     const int listener = 1 - l.speaker;
     const double from = l.start + o.gaze_latency_s + o.gaze_jitter_s * u(rng);
     plan[listener].attending.push_back({from, l.end + 0.3});
-    event("gaze", listener, from, l.end + 0.3);
+    events.add("gaze", listener, from, l.end + 0.3);
     if (!by_pause && u(rng) < 0.5) nod(listener, l.end + 0.1, "phrase_end");
     if (i > 0 && lines[i - 1].speaker != l.speaker && u(rng) < 0.35) {  // a glance away
       const double yaw = u(rng) < 0.5 ? 20.0 : -20.0;
       plan[l.speaker].glances.push_back({l.start, yaw});
-      event("turn", l.speaker, l.start, l.start + 1.2)["yaw_deg"] = yaw;
+      events.add("turn", l.speaker, l.start, l.start + 1.2)["yaw_deg"] = yaw;
     }
   }
-  if (layout.mirroring) {
-    const double lag = 1.0 + 2.0 * u(rng);
-    for (int p = 0; p < 2; ++p) {
-      for (const Stroke& k : std::vector<Stroke>(plan[p].strokes)) {
-        if (k.amplitude < 1.0) continue;  // a mirror of a mirror
-        const double at = k.start + lag;
-        bool speaking = false;  // the partner mirrors only while listening
-        for (const TimedWord& w : words)
-          speaking = speaking ||
-                     (w.speaker == 1 - p && !w.backchannel && w.end > at && w.start < at + 0.9);
-        if (speaking || at + 0.9 > seconds) continue;
-        plan[1 - p].strokes.push_back({at, 1 - k.hand, 0.6});
-        auto& e = event("mirror", 1 - p, at, at + 0.9);
-        e["lag_s"] = lag;
-        e["of"] = k.start;
-      }
-    }
-  }
+  if (layout.mirroring) plan_mirrors(words, seconds, 1.0 + 2.0 * u(rng), plan, events);
   const bool sit = session % 4 == 3, pace = session % 4 == 1;
   for (int p = 0; p < 2; ++p) {
     plan[p].nod_deg = o.nod_deg, plan[p].nod_hz = o.nod_hz, plan[p].nod_seconds = o.nod_seconds;
@@ -253,28 +286,11 @@ nlohmann::json plan_session(int session, const std::vector<TimedWord>& words,
     if (pace) plan[p].pace_phase = 3 * u(rng);
     if (!sit && !pace && u(rng) < 0.5 && seconds > 12) plan[p].step_at = 3 + u(rng) * (seconds - 9);
   }
-  std::sort(ev.begin(), ev.end(), [](const nlohmann::json& a, const nlohmann::json& b) {
-    return a["start"].get<double>() < b["start"].get<double>();
-  });
-  nlohmann::json people = nlohmann::json::object();
-  for (int p = 0; p < 2; ++p)
-    people[who[p]] = {{"x", layout.at[p].x()},
-                      {"z", layout.at[p].z()},
-                      {"yaw_deg", layout.yaw_deg[p]},
-                      {"partner_bearing_deg", layout.bearing_deg[p]}};
-  return {{"formation", layout.formation},
-          {"mirroring", layout.mirroring},
-          {"listener",
-           {{"cue", o.listener_cue},
-            {"nod_delay_s", o.nod_delay_s},
-            {"nod_probability", o.nod_probability},
-            {"nod_deg", o.nod_deg},
-            {"nod_hz", o.nod_hz},
-            {"nod_seconds", o.nod_seconds},
-            {"gaze_latency_s", o.gaze_latency_s},
-            {"gaze_jitter_s", o.gaze_jitter_s}}},
-          {"people", people},
-          {"events", ev}};
+  std::sort(events.list.begin(), events.list.end(),
+            [](const nlohmann::json& a, const nlohmann::json& b) {
+              return a["start"].get<double>() < b["start"].get<double>();
+            });
+  return session_record(layout, o, std::move(events.list));
 }
 
 void write_states(const std::string& path, const std::vector<int>& states) {
@@ -283,6 +299,90 @@ void write_states(const std::string& path, const std::vector<int>& states) {
   for (size_t f = 0; f < states.size(); ++f)
     if (f == 0 || states[f] != states[f - 1]) csv += fmt::format("{},{}\n", f, names[states[f]]);
   write_file_atomic(path, csv);
+}
+
+// A session's speech: the script's lines spoken word by word in turn until the session is
+// full, each person's own track, the word timings, the lines and the phrases (a pause corpus's
+// long line pauses once, after its middle word); in a word corpus the listener says a
+// backchannel in the middle of a long line.
+struct SpokenSession {
+  std::vector<float> track[2];
+  std::vector<TimedWord> words;  // by start
+  std::vector<LineSpan> lines, phrases;
+};
+
+SpokenSession speak_session(const std::vector<Line>& script, Voice voices[2],
+                            const SyntheticOptions& o, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(0, 1);
+  SpokenSession sp;
+  std::vector<float>(&track)[2] = sp.track;
+  std::vector<TimedWord>& words = sp.words;
+  std::vector<LineSpan>&lines = sp.lines, &phrases = sp.phrases;
+  const size_t total = static_cast<size_t>(o.seconds * kRate);
+  track[0].assign(total, 0.0f);
+  track[1].assign(total, 0.0f);
+  const bool by_pause = o.listener_cue == "pause";
+  double t = 0.6;
+  for (size_t li = 0; t < o.seconds - 1.0; ++li) {
+    const Line& line = script[li % script.size()];
+    const int p = line.speaker;
+    std::vector<std::string> ws = split_words(line.text);
+    const double line_start = t;
+    // A pause corpus's long line pauses once, after its middle word: two phrases.
+    const size_t split = by_pause && ws.size() >= 6 ? ws.size() / 2 : ws.size();
+    double phrase_start = t;
+    for (size_t wi = 0; wi < ws.size(); ++wi) {
+      const std::string& w = ws[wi];
+      const std::vector<float>& audio = voices[p].say(w);
+      const size_t at = static_cast<size_t>(t * kRate);
+      if (at + audio.size() >= total) break;
+      std::copy(audio.begin(), audio.end(), track[p].begin() + at);
+      words.push_back({p, w, t, t + double(audio.size()) / kRate, false});
+      t += double(audio.size()) / kRate + 0.05;
+      if (wi + 1 == split && split < ws.size()) {
+        phrases.push_back({p, phrase_start, t - 0.05});
+        t += 0.35 + 0.2 * u(rng);  // the pause
+        phrase_start = t;
+      }
+    }
+    if (t > line_start) lines.push_back({p, line_start, t - 0.05});
+    if (t > phrase_start) phrases.push_back({p, phrase_start, t - 0.05});
+    // The listener's backchannel in the middle of a long line.
+    if (!by_pause && ws.size() >= 7 && u(rng) < 0.6) {
+      const char* bc = kBackchannels[static_cast<int>(u(rng) * 4) % 4];
+      const std::vector<float>& audio = voices[1 - p].say(bc);
+      double bt = 0.5 * (line_start + t);
+      size_t at = static_cast<size_t>(bt * kRate);
+      if (at + audio.size() < total) {
+        std::copy(audio.begin(), audio.end(), track[1 - p].begin() + at);
+        words.push_back({1 - p, bc, bt, bt + double(audio.size()) / kRate, true});
+      }
+    }
+    t += 0.45 + 0.3 * u(rng);  // the turn gap
+  }
+  std::sort(words.begin(), words.end(),
+            [](const auto& a, const auto& b) { return a.start < b.start; });
+  return sp;
+}
+
+// One person's files (BVH, WAV, states) and their manifest entry.
+PersonEntry write_person(const std::string& base, const Skeleton& skeleton, const PersonPlan& plan,
+                         const SyntheticOptions& o, const Layout& layout, int session, int p,
+                         const std::vector<float>& track) {
+  std::vector<int> states;
+  Motion m = person_motion(skeleton, plan, o.seconds, layout.yaw_deg[p], layout.at[p],
+                           o.seed * 7919 + session * 2 + p, states);
+  write_bvh(base + ".bvh", motion_to_bvh(m, parse_euler_order("ZXY")));
+  Audio a;
+  a.sample_rate = kRate;
+  a.samples = track;
+  write_wav(base + ".wav", a);
+  write_states(base + "_states.csv", states);
+  PersonEntry pe;
+  pe.bvh = base + ".bvh";
+  pe.audio = base + ".wav";
+  pe.states = base + "_states.csv";
+  return pe;
 }
 
 }  // namespace
@@ -337,78 +437,18 @@ std::string write_synthetic_corpus(const std::string& dir, const SyntheticOption
   Progress progress("synthetic corpus", o.sessions, "sessions");
   for (int si = 0; si < o.sessions; ++si) {
     std::mt19937_64 rng(o.seed * 1000003 + si);
-    std::uniform_real_distribution<double> u(0, 1);
     const auto& script = scripts()[si % scripts().size()];
-    const size_t total = static_cast<size_t>(o.seconds * kRate);
-    std::vector<float> track[2] = {std::vector<float>(total, 0.0f),
-                                   std::vector<float>(total, 0.0f)};
-    std::vector<TimedWord> words;
-    std::vector<LineSpan> lines, phrases;
-    const bool by_pause = o.listener_cue == "pause";
-    double t = 0.6;
-    for (size_t li = 0; t < o.seconds - 1.0; ++li) {
-      const Line& line = script[li % script.size()];
-      const int p = line.speaker;
-      std::vector<std::string> ws = split_words(line.text);
-      const double line_start = t;
-      // A pause corpus's long line pauses once, after its middle word: two phrases.
-      const size_t split = by_pause && ws.size() >= 6 ? ws.size() / 2 : ws.size();
-      double phrase_start = t;
-      for (size_t wi = 0; wi < ws.size(); ++wi) {
-        const std::string& w = ws[wi];
-        const std::vector<float>& audio = voices[p].say(w);
-        const size_t at = static_cast<size_t>(t * kRate);
-        if (at + audio.size() >= total) break;
-        std::copy(audio.begin(), audio.end(), track[p].begin() + at);
-        words.push_back({p, w, t, t + double(audio.size()) / kRate, false});
-        t += double(audio.size()) / kRate + 0.05;
-        if (wi + 1 == split && split < ws.size()) {
-          phrases.push_back({p, phrase_start, t - 0.05});
-          t += 0.35 + 0.2 * u(rng);  // the pause
-          phrase_start = t;
-        }
-      }
-      if (t > line_start) lines.push_back({p, line_start, t - 0.05});
-      if (t > phrase_start) phrases.push_back({p, phrase_start, t - 0.05});
-      // The listener's backchannel in the middle of a long line.
-      if (!by_pause && ws.size() >= 7 && u(rng) < 0.6) {
-        const char* bc = kBackchannels[static_cast<int>(u(rng) * 4) % 4];
-        const std::vector<float>& audio = voices[1 - p].say(bc);
-        double bt = 0.5 * (line_start + t);
-        size_t at = static_cast<size_t>(bt * kRate);
-        if (at + audio.size() < total) {
-          std::copy(audio.begin(), audio.end(), track[1 - p].begin() + at);
-          words.push_back({1 - p, bc, bt, bt + double(audio.size()) / kRate, true});
-        }
-      }
-      t += 0.45 + 0.3 * u(rng);  // the turn gap
-    }
-    std::sort(words.begin(), words.end(),
-              [](const auto& a, const auto& b) { return a.start < b.start; });
+    SpokenSession sp = speak_session(script, voices, o, rng);
+    const std::vector<TimedWord>& words = sp.words;
     const Layout layout = layout_of(si, o.distance);
     PersonPlan plan[2];
-    nlohmann::json events = plan_session(si, words, lines, phrases, layout, o, rng, plan);
+    nlohmann::json events = plan_session(si, words, sp.lines, sp.phrases, layout, o, rng, plan);
     const std::string id = fmt::format("s{:02}", si);
     SessionEntry entry;
     entry.id = id;
-    for (int p = 0; p < 2; ++p) {
-      std::vector<int> states;
-      Motion m = person_motion(skeleton, plan[p], o.seconds, layout.yaw_deg[p], layout.at[p],
-                               o.seed * 7919 + si * 2 + p, states);
-      const char* who = p ? "b" : "a";
-      const std::string base = fmt::format("{}/{}_{}", dir, id, who);
-      write_bvh(base + ".bvh", motion_to_bvh(m, parse_euler_order("ZXY")));
-      Audio a;
-      a.sample_rate = kRate;
-      a.samples = track[p];
-      write_wav(base + ".wav", a);
-      write_states(base + "_states.csv", states);
-      PersonEntry pe;
-      pe.bvh = base + ".bvh";
-      pe.audio = base + ".wav";
-      pe.states = base + "_states.csv";
-      entry.people.push_back(pe);
-    }
+    for (int p = 0; p < 2; ++p)
+      entry.people.push_back(write_person(fmt::format("{}/{}_{}", dir, id, p ? "b" : "a"), skeleton,
+                                          plan[p], o, layout, si, p, sp.track[p]));
     entry.events = fmt::format("{}/{}_events.json", dir, id);
     write_file_atomic(entry.events, events.dump(1) + "\n");
     nlohmann::json wj = nlohmann::json::array();

@@ -298,6 +298,9 @@ struct EvalConfig {
   // published tables use 0.05) and last edge.
   double genea_bin_width = 0.05;
   double genea_bin_max = 49;
+  // GENEA's scripts to the letter (eval/genea.h GeneaOptions::literal): the last frame dropped
+  // as PyMO's down-sampler does, the histograms over columns [:, 8:].
+  bool genea_literal = false;
 };
 
 // `socialagent stream` (infer/live.h): the new frames per round, the longest hop it falls back

@@ -200,6 +200,7 @@ void visit(FieldVisitor& v, EvalConfig& c) {
   v.field("contact_speed_mps", c.contact_speed_mps, positive());
   v.field("genea_bin_width", c.genea_bin_width, positive());
   v.field("genea_bin_max", c.genea_bin_max, positive());
+  v.field("genea_literal", c.genea_literal);
 }
 
 void visit(FieldVisitor& v, StreamConfig& c) {

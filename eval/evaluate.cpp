@@ -367,7 +367,7 @@ nlohmann::json system_row(const Scoring& sc, const std::string& dir, const std::
       if (!s.has[p]) continue;
       g[p] = read_generated_file(sc, generated_bvh(dir, s.id, p, sub), unit,
                                  first && sub.empty() ? &dir : nullptr);
-      if (genea) genea->push_back(genea_sequence(g[p]));
+      if (genea) genea->push_back(genea_sequence(g[p], sc.config.eval.genea_literal));
       g[p] = stored_form(sc, std::move(g[p]));
     }
     const bool pair = s.has[0] && s.has[1];
@@ -455,14 +455,15 @@ nlohmann::json parameters_of(const Scoring& sc) {
 
 // The real motion as GENEA reads it: each test file whole, in metres, at its own rate.
 std::vector<GeneaSequence> real_genea_sequences(const Manifest& manifest,
-                                                const std::vector<const SessionEntry*>& entries) {
+                                                const std::vector<const SessionEntry*>& entries,
+                                                bool literal) {
   std::vector<GeneaSequence> out;
   for (const SessionEntry* e : entries) {
     for (const PersonEntry& p : e->people) {
       if (p.bvh.empty()) continue;
       MotionFile file = read_motion_file(p.bvh);
       if (!file.in_metres) scale_motion(file.motion, manifest.metres_per_unit());
-      out.push_back(genea_sequence(file.motion));
+      out.push_back(genea_sequence(file.motion, literal));
     }
   }
   return out;
@@ -480,15 +481,24 @@ nlohmann::json genea_section(const Scoring& sc, const nlohmann::json& systems,
   GeneaOptions o;
   o.bin_width = sc.config.eval.genea_bin_width;
   o.bin_max = sc.config.eval.genea_bin_max;
+  o.literal = sc.config.eval.genea_literal;
   const std::vector<int> hips = genea_fixed_hips(sc.rig.source);
-  std::vector<std::string> hip_names;
-  for (int j : hips) hip_names.push_back(sc.rig.source.names[j]);
+  nlohmann::json left_out = nlohmann::json::array();
+  if (o.literal) {
+    left_out = fmt::format(
+        "columns before {} of the flattened positions ([:, {}:], GENEA's "
+        "scripts to the letter)",
+        kGeneaLiteralFirstColumn, kGeneaLiteralFirstColumn);
+  } else {
+    for (int j : hips) left_out.push_back(sc.rig.source.names[j]);
+  }
   nlohmann::json out = {{"parameters",
                          {{"fps", 30},
                           {"unit", "cm"},
                           {"bin_width", o.bin_width},
                           {"bin_max", o.bin_max},
-                          {"histograms_leave_out", hip_names}}},
+                          {"literal", o.literal},
+                          {"histograms_leave_out", left_out}}},
                         {"systems", nlohmann::json::array()}};
   nlohmann::json real;
   for (size_t d = 0; d < sequences.size(); ++d) {
@@ -589,7 +599,7 @@ Report evaluate(const Config& config, const std::vector<std::string>& generated_
   const Targets targets = read_targets(generated_dirs, sessions, sc.fps);
   // GENEA's Hellinger distances are in the main table; `genea` adds GENEA's whole section.
   std::vector<std::vector<GeneaSequence>> genea_sequences(sources.size() + 1);
-  genea_sequences[0] = real_genea_sequences(manifest, entries);
+  genea_sequences[0] = real_genea_sequences(manifest, entries, config.eval.genea_literal);
   for (size_t i = 0; i < sources.size(); ++i) {
     const size_t d = sources[i].dir;
     const int from = targets.own(d) ? static_cast<int>(d) : targets.first;

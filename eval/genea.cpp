@@ -44,14 +44,16 @@ std::vector<int> genea_fixed_hips(const Skeleton& s) {
   return out;
 }
 
-GeneaSequence genea_sequence(const Motion& motion) {
+GeneaSequence genea_sequence(const Motion& motion, bool literal) {
   GeneaSequence s;
   const double ratio = motion.fps / kFps;
   Motion m;
   if (std::abs(ratio - std::round(ratio)) < 1e-9 && std::round(ratio) >= 1) {
     const int k = static_cast<int>(std::round(ratio));
     m = motion;
-    m.frames = (motion.frames + k - 1) / k;
+    // Frames 0, k, 2k, ...: all of them, or (literal) those before the last frame.
+    const int used = literal ? std::max(0, motion.frames - 1) : motion.frames;
+    m.frames = (used + k - 1) / k;
     m.fps = kFps;
     const int J = motion.joints(), T = motion.translated_count();
     m.rotations.resize(static_cast<size_t>(m.frames) * J);
@@ -65,6 +67,7 @@ GeneaSequence genea_sequence(const Motion& motion) {
   } else {
     m = resample(motion, kFps);
     s.resampled = true;
+    if (literal && m.frames > 0) m = slice_motion(m, 0, m.frames - 1);
   }
   s.frames = m.frames;
   s.joints = m.joints();
@@ -93,22 +96,37 @@ std::vector<double> genea_histogram(const std::vector<GeneaSequence>& sequences,
   std::vector<double> counts(bins, 0.0);
   int64_t past = 0;
   const double scale = std::pow(kFps, order);
+  auto count = [&](double v) {
+    if (v > bins * o.bin_width) {
+      ++past;
+      return;
+    }
+    // Edges k × width (NumPy's arange): the bin from the quotient, then moved to the one whose
+    // edges hold v when rounding put it one off; the last bin holds its right edge.
+    int b = std::min(bins - 1, static_cast<int>(std::floor(v / o.bin_width)));
+    if (b > 0 && v < b * o.bin_width) --b;
+    if (b < bins - 1 && v >= (b + 1) * o.bin_width) ++b;
+    counts[b] += 1;
+  };
   for (const GeneaSequence& s : sequences) {
+    if (o.literal) {
+      const int first = kGeneaLiteralFirstColumn, triplets = (3 * s.joints - first) / 3;
+      for (int f = 0; f + order < s.frames; ++f) {
+        std::vector<double> d(3 * s.joints);  // the flattened difference, column by column
+        for (int j = 0; j < s.joints; ++j) {
+          const Eigen::Vector3d dj = difference(s, order, f, j);
+          for (int a = 0; a < 3; ++a) d[3 * j + a] = dj[a];
+        }
+        for (int t = 0; t < triplets; ++t) {
+          const double* c = d.data() + first + 3 * t;
+          count(std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]) * scale);
+        }
+      }
+      continue;
+    }
     for (int j = 0; j < s.joints; ++j) {
       if (std::find(skip.begin(), skip.end(), j) != skip.end()) continue;
-      for (int f = 0; f + order < s.frames; ++f) {
-        const double v = difference(s, order, f, j).norm() * scale;
-        if (v > bins * o.bin_width) {
-          ++past;
-          continue;
-        }
-        // Edges k × width (NumPy's arange): the bin from the quotient, then moved to the one
-        // whose edges hold v when rounding put it one off; the last bin holds its right edge.
-        int b = std::min(bins - 1, static_cast<int>(std::floor(v / o.bin_width)));
-        if (b > 0 && v < b * o.bin_width) --b;
-        if (b < bins - 1 && v >= (b + 1) * o.bin_width) ++b;
-        counts[b] += 1;
-      }
+      for (int f = 0; f + order < s.frames; ++f) count(difference(s, order, f, j).norm() * scale);
     }
   }
   if (beyond) *beyond = past;

@@ -27,7 +27,15 @@ namespace sa::eval {
 struct GeneaOptions {
   double bin_width = 0.05;  // cm/s (cm/s² for acceleration): GENEA's published tables
   double bin_max = 49;      // the last bin edge (GENEA's scripts)
+  // The scripts to the letter (eval.genea_literal): the histograms slice columns [:, 8:] of the
+  // flattened [frames, 3 x joints] positions (2⅔ joints cut, the rest read in triplets from
+  // column 8: a joint's z with the next one's x and y; the last column left over), where the
+  // default leaves out the fixed hips' joints whole.
+  bool literal = false;
 };
+
+// The first column the literal histograms read (GENEA's `[:, 8:]`).
+constexpr int kGeneaLiteralFirstColumn = 8;
 
 // The joints GENEA's histograms leave out as "the fixed hips": the root and the chain of single
 // children under it down to the first joint that branches (Hips here; body_world and b_root on
@@ -41,15 +49,17 @@ struct GeneaSequence {
   bool resampled = false;  // its rate was not a whole multiple of 30 fps
 };
 
-// `motion` in metres.
-GeneaSequence genea_sequence(const Motion& motion);
+// `motion` in metres. `literal`: as PyMO's down-sampler (`values[0:-1:rate]`), the last frame
+// dropped, even at 30 fps.
+GeneaSequence genea_sequence(const Motion& motion, bool literal = false);
 
 // The sequence's average acceleration (`order` 2, cm/s²) or jerk (3, cm/s³): the per-joint
 // means of the difference norms, averaged over joints.
 double genea_average(const GeneaSequence& s, int order);
 
 // Bin counts of the 1st (velocity) or 2nd (acceleration) difference norms over every sequence
-// and every joint but `skip`; `beyond` counts the values past the last edge.
+// and every joint but `skip` (o.literal: every column triplet from column 8, `skip` unread);
+// `beyond` counts the values past the last edge.
 std::vector<double> genea_histogram(const std::vector<GeneaSequence>& sequences, int order,
                                     const std::vector<int>& skip, const GeneaOptions& o,
                                     int64_t* beyond = nullptr);

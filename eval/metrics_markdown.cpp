@@ -6,6 +6,7 @@
 #include <initializer_list>
 
 #include "eval/breakdown.h"
+#include "eval/genea.h"
 #include "eval/interaction.h"
 #include "eval/metric_names.h"
 
@@ -225,17 +226,24 @@ std::string genea_markdown(const nlohmann::json& metrics) {
   if (!metrics.contains("genea") || !metrics["genea"].value("section", true)) return "";
   const auto& g = metrics["genea"];
   const auto& p = g["parameters"];
+  const std::string left_out =
+      p.value("literal", false)
+          ? fmt::format(
+                "GENEA's scripts to the letter: the flattened positions' columns [:, {}:], "
+                "the last frame dropped as PyMO's down-sampler does",
+                kGeneaLiteralFirstColumn)
+          : fmt::format("the fixed hips, {}, left out",
+                        fmt::join(p["histograms_leave_out"].get<std::vector<std::string>>(), ", "));
   std::string md = fmt::format(
       "## GENEA's numerical evaluation\n\nAs the genea_numerical_evaluations scripts compute "
       "it (eval/README.md): joint positions in cm at 30 fps, one sequence per file; average "
       "acceleration and jerk as mean ± standard deviation over sequences; histograms of the "
-      "velocity and acceleration norms in bins of {} up to {} (the fixed hips, {}, left out) "
+      "velocity and acceleration norms in bins of {} up to {} ({}) "
       "and their Hellinger distance to the real motion's (for the real row: its files of even "
       "index against those of odd index, what two real samples score).\n\n| system | sequences | "
       "acceleration cm/s² | jerk cm/s³ | Hellinger velocity | Hellinger acceleration | past "
       "the last bin (velocity, acceleration) |\n| --- | --- | --- | --- | --- | --- | --- |\n",
-      p["bin_width"].get<double>(), p["bin_max"].get<double>(),
-      fmt::join(p["histograms_leave_out"].get<std::vector<std::string>>(), ", "));
+      p["bin_width"].get<double>(), p["bin_max"].get<double>(), left_out);
   auto distance = [](const nlohmann::json& s, const std::string& h) {
     const std::string split = "split_half_hellinger_" + h;
     if (s.contains(split))

@@ -262,5 +262,41 @@ TEST(Genea, HistogramEdgesHellingerAndTheFixedHips) {
   EXPECT_EQ(genea_fixed_hips(twh), std::vector<int>({0, 1}));
 }
 
+// eval.genea_literal: the histograms read the flattened positions' columns from 8 on in
+// triplets (GENEA's `[:, 8:]`), and the down-sampler drops the last frame.
+TEST(Genea, LiteralSlicesColumnsFromEightAndDropsTheLastFrame) {
+  // Four joints, 12 columns: one triplet from column 8, (joint 2's z, joint 3's x, joint 3's y).
+  // Joint 2 moves 0.3 cm a frame in z, joint 3 0.4 in x: the triplet's norm 0.5, 15 cm/s;
+  // joints 0 and 1 move fast (900 cm/s), cut with columns 0-7; joint 3's z (column 11) is the
+  // column left over: its motion is never read.
+  GeneaSequence s;
+  s.frames = 3, s.joints = 4;
+  for (int f = 0; f < 3; ++f) {
+    s.positions.push_back(Eigen::Vector3d(30.0 * f, 0, 0));
+    s.positions.push_back(Eigen::Vector3d(0, 30.0 * f, 0));
+    s.positions.push_back(Eigen::Vector3d(5, 5, 0.3 * f));
+    s.positions.push_back(Eigen::Vector3d(0.4 * f, 0, 1000.0 * f));
+  }
+  GeneaOptions o;
+  o.bin_width = 1, o.bin_max = 49, o.literal = true;
+  int64_t beyond = -1;
+  const std::vector<double> h = genea_histogram({s}, 1, {0}, o, &beyond);
+  EXPECT_EQ(h[15], 2);  // both frame differences, one triplet each
+  EXPECT_EQ(std::accumulate(h.begin(), h.end(), 0.0), 2);
+  EXPECT_EQ(beyond, 0);
+  // By joints (the default), joint 3's z motion is read (past the last bin) and joint 2's 9 cm/s.
+  o.literal = false;
+  const std::vector<double> by_joint = genea_histogram({s}, 1, {0, 1}, o, &beyond);
+  EXPECT_EQ(by_joint[9], 2);
+  EXPECT_EQ(beyond, 2);
+  // PyMO's values[0:-1:rate]: 7 frames at 30 fps keep 6, at 60 fps 0, 2, 4 (frame 6 is the last).
+  Motion m = test::make_motion("ZXY", 7, 30);
+  EXPECT_EQ(genea_sequence(m).frames, 7);
+  EXPECT_EQ(genea_sequence(m, true).frames, 6);
+  m.fps = 60;
+  EXPECT_EQ(genea_sequence(m).frames, 4);
+  EXPECT_EQ(genea_sequence(m, true).frames, 3);
+}
+
 }  // namespace
 }  // namespace sa::eval

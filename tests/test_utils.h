@@ -11,6 +11,13 @@
 
 namespace sa::test {
 
+// Whether a package that scripts/setup.sh installs must be there: SA_REQUIRE_SETUP=1 (.ci/run
+// sets it), so a broken set-up fails in CI instead of passing as skipped tests.
+inline bool setup_required() {
+  const char* v = std::getenv("SA_REQUIRE_SETUP");
+  return v && std::string(v) == "1";
+}
+
 // A fresh directory under the system temp dir, removed when the object dies.
 class TempDir {
  public:
@@ -75,3 +82,14 @@ inline int count_lines(const std::string& s) {
 }
 
 }  // namespace sa::test
+
+// A test that needs a package scripts/setup.sh installs (numpy, h5py, protoc, espeak-ng,
+// chromium, torchaudio): skipped with `why` on a machine without it; a failure naming it under
+// SA_REQUIRE_SETUP=1. Tests that need ../shared's fixtures skip as before (a user's clone has
+// none).
+#define SA_SKIP_WITHOUT_SETUP(why)                                                          \
+  do {                                                                                      \
+    if (::sa::test::setup_required())                                                       \
+      FAIL() << "the set-up is incomplete (SA_REQUIRE_SETUP=1, scripts/setup.sh): " << why; \
+    GTEST_SKIP() << why;                                                                    \
+  } while (0)

@@ -93,7 +93,7 @@ TEST(HostileInput, AudioAndMotionLengthsFurtherApartThanTheToleranceAreRefused) 
 // Stores rewritten with h5py so that a dataset disagrees with the attributes: `train`,
 // `generate --split` and `evaluate` all open stores through the same reader.
 TEST(HostileInput, StoresWhoseDatasetsDisagreeWithTheirAttributesAreRefused) {
-  if (!have_h5py()) GTEST_SKIP() << "python3-h5py missing: the stores cannot be rewritten";
+  if (!have_h5py()) SA_SKIP_WITHOUT_SETUP("python3-h5py missing: the stores cannot be rewritten");
   test::TempDir dir;
   std::string cfg = config_for(dir, "c", test::make_generic_dataset(dir / "data", 2));
   auto r = test::run_shell(test::cli() + " preprocess --config " + cfg);

@@ -34,7 +34,7 @@ class SmplPipeline : public ::testing::Test {
  protected:
   void SetUp() override {
     if (test::run_shell("/usr/bin/python3 -c 'import numpy'").exit_code != 0)
-      GTEST_SKIP() << "needs /usr/bin/python3 with numpy (python3-numpy)";
+      SA_SKIP_WITHOUT_SETUP("needs /usr/bin/python3 with numpy (python3-numpy)");
     auto r = test::run_shell("/usr/bin/python3 " + std::string(SA_SOURCE_DIR) +
                              "/tests/data/smpl/make_smpl_trees.py " + dir_.path());
     ASSERT_EQ(r.exit_code, 0) << r.output;

@@ -18,6 +18,7 @@
 #include "scene/world.h"
 #include "tests/agent/http_test_server.h"
 #include "tests/infer/fixture_model.h"
+#include "tests/test_utils.h"
 
 namespace sa {
 namespace {
@@ -578,8 +579,9 @@ TEST_F(Generation, ReportOpensInHeadlessChromiumWithBothPeopleDrawn) {
   if (!std::filesystem::exists("/usr/bin/chromium") ||
       !std::filesystem::exists(viewer + "/puppeteer-core") ||
       test::run_shell("node --version").exit_code != 0)
-    GTEST_SKIP() << "no chromium, node or experiments/viewer/node_modules (scripts/setup.sh "
-                    "installs them): the browser test did not run";
+    SA_SKIP_WITHOUT_SETUP(
+        "no chromium, node or experiments/viewer/node_modules (scripts/setup.sh "
+        "installs them): the browser test did not run");
   const char* keep = std::getenv("SA_REPORT_DIR");
   const std::string dir = keep ? std::string(keep) : (*dir_ / "report");
   std::filesystem::create_directories(dir);

@@ -264,8 +264,9 @@ TEST(Stream, LivePageReceivesFramesFromServe) {
   if (!std::filesystem::exists("/usr/bin/chromium") ||
       !std::filesystem::exists(viewer + "/puppeteer-core") ||
       test::run_shell("node --version").exit_code != 0)
-    GTEST_SKIP() << "no chromium, node or experiments/viewer/node_modules (scripts/setup.sh "
-                    "installs them): the live page's test did not run";
+    SA_SKIP_WITHOUT_SETUP(
+        "no chromium, node or experiments/viewer/node_modules (scripts/setup.sh "
+        "installs them): the live page's test did not run");
   test::TempDir dir;
   const Config c = test::fixture_model(dir / "model");
   const std::string data = std::filesystem::path(c.data.manifest).parent_path().string();

@@ -40,7 +40,7 @@ bool have_reader() {
 
 TEST(EventWriter, RecordsReadBackWithTheirValuesAndTimes) {
   if (!have_reader())
-    GTEST_SKIP() << "no protoc or python3-protobuf (scripts/setup.sh installs them)";
+    SA_SKIP_WITHOUT_SETUP("no protoc or python3-protobuf (scripts/setup.sh installs them)");
   test::TempDir dir;
   const std::string tb = dir / "tb";
   std::filesystem::create_directories(tb);

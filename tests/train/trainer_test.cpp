@@ -12,6 +12,7 @@
 #include "core/errors.h"
 #include "data/dataset/preprocess.h"
 #include "tests/data/dataset/dataset_fixtures.h"
+#include "tests/test_utils.h"
 #include "train/checkpoint.h"
 #include "train/step_draws.h"
 
@@ -135,7 +136,7 @@ TEST(Trainer, LossFallsAndHeldOutErrorBeatsTheUntrainedModel) {
 TEST(Trainer, TensorBoardHoldsEveryMetricsScalar) {
   if (test::run_shell("protoc --version && /usr/bin/python3 -c 'import google.protobuf'")
           .exit_code != 0)
-    GTEST_SKIP() << "no protoc or python3-protobuf (scripts/setup.sh installs them)";
+    SA_SKIP_WITHOUT_SETUP("no protoc or python3-protobuf (scripts/setup.sh installs them)");
   test::TempDir dir;
   Config c = load_config(std::string(SA_SOURCE_DIR) + "/configs/quickstart.yaml");
   c.data.manifest = test::make_generic_dataset(dir / "data", 4);

@@ -113,7 +113,7 @@ TEST(AudioFeatures, RealSpeechFromEspeak) {
   test::TempDir dir;
   auto r = test::run_shell("espeak-ng -w " + (dir / "speech.wav") +
                            " 'Hello there, shall we talk about the weather today?'");
-  if (r.exit_code != 0) GTEST_SKIP() << "espeak-ng missing: " << r.output;
+  if (r.exit_code != 0) SA_SKIP_WITHOUT_SETUP("espeak-ng missing: " << r.output);
   Audio a = read_audio(dir / "speech.wav");
   EXPECT_GT(a.duration(), 1.0);
   FeatureMatrix f = audio_features(dir / "speech.wav", -1, {});

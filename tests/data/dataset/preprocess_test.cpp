@@ -6,6 +6,7 @@
 #include "core/errors.h"
 #include "data/dataset/clip_store.h"
 #include "tests/data/dataset/dataset_fixtures.h"
+#include "tests/test_utils.h"
 
 namespace sa {
 namespace {
@@ -89,7 +90,8 @@ TEST(Preprocess, GenericManifestStoreShapesSplitsAndStats) {
   for (auto& e : std::filesystem::directory_iterator(dir / "out")) files += e.is_regular_file();
   EXPECT_EQ(files, 1);
   nlohmann::json h5 = check_with_h5py(c.data.store);
-  if (h5.is_null()) GTEST_SKIP() << "python3-h5py missing: the independent check did not run";
+  if (h5.is_null())
+    SA_SKIP_WITHOUT_SETUP("python3-h5py missing: the independent check did not run");
   EXPECT_EQ(h5["clips"], 48);
   EXPECT_EQ(h5["frames"], 150);
   EXPECT_EQ(h5["splits"]["train"], 32);

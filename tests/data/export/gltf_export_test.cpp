@@ -55,8 +55,9 @@ TEST(GltfExport, TwoPeopleOpenInThreeJsWhereTheirBvhPutsThem) {
   const std::string modules = std::string(SA_SOURCE_DIR) + "/experiments/viewer/node_modules";
   if (!fs::exists("/usr/bin/chromium") || !fs::exists(modules + "/puppeteer-core") ||
       test::run_shell("node --version").exit_code != 0)
-    GTEST_SKIP() << "no chromium, node or experiments/viewer/node_modules (scripts/setup.sh "
-                    "installs them): the browser half did not run";
+    SA_SKIP_WITHOUT_SETUP(
+        "no chromium, node or experiments/viewer/node_modules (scripts/setup.sh "
+        "installs them): the browser half did not run");
   r = test::run_shell("node " + std::string(SA_SOURCE_DIR) + "/tests/experiments/glb_browser.mjs " +
                       out + " " + a + " " + b);
   std::printf("%s\n", r.output.c_str());

@@ -185,7 +185,7 @@ nlohmann::json check(const std::string& src, const std::string& out, const nlohm
 bool have_numpy() { return test::run_shell("/usr/bin/python3 -c 'import numpy'").exit_code == 0; }
 
 TEST_F(RetargetCli, OntoAMixamoTPoseRigInCentimetresBonesPointAsTheSourcesDo) {
-  if (!have_numpy()) GTEST_SKIP() << "needs /usr/bin/python3 with numpy (python3-numpy)";
+  if (!have_numpy()) SA_SKIP_WITHOUT_SETUP("needs /usr/bin/python3 with numpy (python3-numpy)");
   const std::string rig = *dir_ / "mixamo.bvh", out = *dir_ / "on_mixamo.bvh";
   test::write_text(rig, rig_bvh(mixamo_rig(), "XYZ"));
   auto r = test::run_shell(test::cli() + " retarget --motion " + source() + " --to " + rig +
@@ -251,7 +251,7 @@ TEST_F(RetargetCli, OntoAMixamoTPoseRigInCentimetresBonesPointAsTheSourcesDo) {
 }
 
 TEST_F(RetargetCli, OntoTheTalkingWithHandsRigBonesPointAsTheSourcesDo) {
-  if (!have_numpy()) GTEST_SKIP() << "needs /usr/bin/python3 with numpy (python3-numpy)";
+  if (!have_numpy()) SA_SKIP_WITHOUT_SETUP("needs /usr/bin/python3 with numpy (python3-numpy)");
   const std::string rig = *dir_ / "twh.bvh", out = *dir_ / "on_twh.bvh";
   test::write_text(rig, test::make_twh_like_bvh_text(3, 120));
   auto r = test::run_shell(test::cli() + " retarget --motion " + source() + " --to " + rig +

@@ -31,7 +31,7 @@ class Smpl : public ::testing::Test {
   }
   static void TearDownTestSuite() { delete dir_; }
   void SetUp() override {
-    if (!numpy_) GTEST_SKIP() << "needs /usr/bin/python3 with numpy (python3-numpy)";
+    if (!numpy_) SA_SKIP_WITHOUT_SETUP("needs /usr/bin/python3 with numpy (python3-numpy)");
   }
   static std::string at(const std::string& f) { return *dir_ / f; }
   static test::TempDir* dir_;

@@ -11,6 +11,7 @@
 #include "data/dataset/hdf5_file.h"
 #include "data/dataset/preprocess.h"
 #include "tests/data/dataset/dataset_fixtures.h"
+#include "tests/test_utils.h"
 
 namespace sa {
 namespace {
@@ -74,7 +75,7 @@ TEST(WavLMModel, SpeechThroughTheCliAndPreprocess) {
   write_tiny_wavlm(dir / "wavlm");
   auto r =
       test::run_shell("espeak-ng -w " + (dir / "s.wav") + " 'Nice to meet you, how was the trip?'");
-  if (r.exit_code != 0) GTEST_SKIP() << "espeak-ng missing";
+  if (r.exit_code != 0) SA_SKIP_WITHOUT_SETUP("espeak-ng missing");
   r = test::run_shell(test::cli() + " audio features --audio " + (dir / "s.wav") + " --wavlm " +
                       (dir / "wavlm") + " --out " + (dir / "s.h5"));
   ASSERT_EQ(r.exit_code, 0) << r.output;

@@ -33,7 +33,7 @@ void check_against_reference(const std::string& mode) {
   test::TempDir dir;
   std::string ref_dir = make_reference(dir, mode);
   if (ref_dir.empty())
-    GTEST_SKIP() << "python3-torchaudio is missing: the reference test did not run";
+    SA_SKIP_WITHOUT_SETUP("python3-torchaudio is missing: the reference test did not run");
   WavLMModel model = load_wavlm(ref_dir);
   auto ref = read_safetensors(ref_dir + "/reference.safetensors");
   torch::NoGradGuard no_grad;
@@ -56,7 +56,7 @@ TEST(WavLMReference, LargeConfigurationMatchesTorchaudio) { check_against_refere
 TEST(WavLMReference, ChunkedFeaturesCoverEveryFrameAndAlignTo30Fps) {
   test::TempDir dir;
   std::string ref_dir = make_reference(dir, "base");
-  if (ref_dir.empty()) GTEST_SKIP() << "python3-torchaudio is missing";
+  if (ref_dir.empty()) SA_SKIP_WITHOUT_SETUP("python3-torchaudio is missing");
   WavLMModel model = load_wavlm(ref_dir);
   Audio audio;
   audio.samples.resize(16000 * 3 + 123);

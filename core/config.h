@@ -147,6 +147,19 @@ struct TrainConfig {
   bool tensorboard = true;
 };
 
+// infer.*'s modes, read once by the loader (the YAML keeps their names: mode_name, and
+// config_schema.cpp's tables, which also reject any other name).
+enum class RootDecode { kPosition, kVelocity, kBlend, kDrift };  // position|velocity|blend|drift
+enum class GuidanceMode { kProject, kGradient };                 // project|gradient
+enum class GuidanceCarry { kAll, kGuided, kOff };                // all|guided|off
+enum class HeadAxisMode { kData, kRest };                        // data|rest
+enum class StillJoints { kLegs, kAll };                          // legs|all
+const char* mode_name(RootDecode m);
+const char* mode_name(GuidanceMode m);
+const char* mode_name(GuidanceCarry m);
+const char* mode_name(HeadAxisMode m);
+const char* mode_name(StillJoints m);
+
 // Generation (paper "Settings" and "Interaction Guided Motion Generation": 200 DDIM steps,
 // CFG scale 2, control scope 0.8, guidance strengths 0.1 / 20 / 100, imitation cutoff 200).
 struct InferConfig {
@@ -159,7 +172,7 @@ struct InferConfig {
   // position (the absolute channel), velocity (integrate the displacement from the window's
   // first frame), blend (least squares of both, position weighted by root_blend), drift (the
   // displacement integrated, eased once a round onto the absolute channel's end).
-  std::string root_decode = "position";
+  RootDecode root_decode = RootDecode::kPosition;
   double root_blend = 0.05;
   double cfg_scale = 2.0;  // lambda * cond + (1 - lambda) * uncond
   // CFG only at steps t >= cfg_min_t (of diffusion.steps), the conditional output alone below:
@@ -171,10 +184,10 @@ struct InferConfig {
   // How trajectory constraints enter sampling (infer/projection.h, infer/guidance.h):
   // project (the posture edit that meets them, at the guided steps and the last) or gradient
   // (gradient steps on the loss, the paper's OmniControl-style update).
-  std::string guidance = "project";
+  GuidanceMode guidance = GuidanceMode::kProject;
   // gradient: the accumulated edit added to later x0 predictions: all (every later step),
   // guided (the guided steps only) or off.
-  std::string guidance_carry = "all";
+  GuidanceCarry guidance_carry = GuidanceCarry::kAll;
   double guidance_smooth_s = 0.1;  // project: the smoothing of the measured head and root
   double guidance_ease_s = 0.4;    // gaze and nod targets eased in and out over this long
   // A gaze sets the head's heading alone (toward the partner's head, on the floor): within this
@@ -197,7 +210,7 @@ struct InferConfig {
   // forward seen from the head of the model's mean pose (the checkpoint's feature mean; a rig
   // whose head bone is tilted at rest looks level on it, as its data does); "rest", the body's
   // rest forward itself.
-  std::string head_axis = "data";
+  HeadAxisMode head_axis = HeadAxisMode::kData;
   int guidance_updates = 2;  // gradient updates per guided step
   // A Gaussian low-pass (sigma in seconds) over the upper body's rotations of each round's new
   // frames, the last step after the join (infer/postprocess.h smooth_frames); 0 = off.
@@ -210,7 +223,7 @@ struct InferConfig {
   // the root at rest) or all (every joint but the root).
   double still_smooth_s = 0.0;
   double still_speed_deg_s = 10.0;
-  std::string still_joints = "legs";
+  StillJoints still_joints = StillJoints::kLegs;
   // Feet on the floor (data/motion/ground.h): after generation, each frame's lowest foot point (End
   // Sites included) kept at or above world y = 0 by lifting the root, the lift eased in and out
   // over ground_ease_s each side. Offline generation (generate, sweeps); not the live stream.

@@ -10,6 +10,28 @@
 namespace sa {
 namespace {
 
+// infer.*'s modes and their names in the YAML.
+const std::vector<std::pair<std::string, RootDecode>> kRootDecodeNames = {
+    {"position", RootDecode::kPosition},
+    {"velocity", RootDecode::kVelocity},
+    {"blend", RootDecode::kBlend},
+    {"drift", RootDecode::kDrift}};
+const std::vector<std::pair<std::string, GuidanceMode>> kGuidanceNames = {
+    {"project", GuidanceMode::kProject}, {"gradient", GuidanceMode::kGradient}};
+const std::vector<std::pair<std::string, GuidanceCarry>> kCarryNames = {
+    {"all", GuidanceCarry::kAll}, {"guided", GuidanceCarry::kGuided}, {"off", GuidanceCarry::kOff}};
+const std::vector<std::pair<std::string, HeadAxisMode>> kHeadAxisNames = {
+    {"data", HeadAxisMode::kData}, {"rest", HeadAxisMode::kRest}};
+const std::vector<std::pair<std::string, StillJoints>> kStillJointsNames = {
+    {"legs", StillJoints::kLegs}, {"all", StillJoints::kAll}};
+
+template <typename E>
+const char* name_in(const std::vector<std::pair<std::string, E>>& names, E value) {
+  for (const auto& [name, e] : names)
+    if (e == value) return name.c_str();
+  return "?";
+}
+
 void visit(FieldVisitor& v, RunConfig& c) {
   v.field("name", c.name);
   v.field("dir", c.dir);
@@ -109,15 +131,15 @@ void visit(FieldVisitor& v, InferConfig& c) {
   v.field("eta", c.eta, between(0, 1));
   v.field("clamp_x0", c.clamp_x0, at_least(0));
   v.field("use_ema", c.use_ema);
-  v.field("root_decode", c.root_decode, {"position", "velocity", "blend", "drift"});
+  enum_field(v, "root_decode", c.root_decode, kRootDecodeNames);
   v.field("root_blend", c.root_blend, positive());
   v.field("cfg_scale", c.cfg_scale, between(0, 100));
   v.field("cfg_min_t", c.cfg_min_t, at_least(0));
   v.field("hop", c.hop, between(1, 100000));
   v.field("join_frames", c.join_frames, between(0, 100000));
   v.field("tau", c.tau, between(0, 1));
-  v.field("guidance", c.guidance, {"project", "gradient"});
-  v.field("guidance_carry", c.guidance_carry, {"all", "guided", "off"});
+  enum_field(v, "guidance", c.guidance, kGuidanceNames);
+  enum_field(v, "guidance_carry", c.guidance_carry, kCarryNames);
   v.field("guidance_smooth_s", c.guidance_smooth_s, between(0, 10));
   v.field("guidance_ease_s", c.guidance_ease_s, between(0, 10));
   v.field("gaze_tolerance_deg", c.gaze_tolerance_deg, between(0, 90));
@@ -126,7 +148,7 @@ void visit(FieldVisitor& v, InferConfig& c) {
   v.field("head_turn_max_deg", c.head_turn_max_deg, between(0, 360));
   v.field("head_turn_share", c.head_turn_share, between(0, 1));
   v.field("neck_turn_share", c.neck_turn_share, between(0, 1));
-  v.field("head_axis", c.head_axis, {"data", "rest"});
+  enum_field(v, "head_axis", c.head_axis, kHeadAxisNames);
   v.field("guidance_updates", c.guidance_updates, between(0, 100));
   v.field("output_smooth_s", c.output_smooth_s, between(0, 10));
   v.field("output_smooth_head", c.output_smooth_head);
@@ -134,7 +156,7 @@ void visit(FieldVisitor& v, InferConfig& c) {
   v.field("ground_ease_s", c.ground_ease_s, between(0, 2));
   v.field("still_smooth_s", c.still_smooth_s, between(0, 10));
   v.field("still_speed_deg_s", c.still_speed_deg_s, between(0, 1e4));
-  v.field("still_joints", c.still_joints, {"legs", "all"});
+  enum_field(v, "still_joints", c.still_joints, kStillJointsNames);
   v.field("alpha_root_position", c.alpha_root_position, at_least(0));
   v.field("alpha_root_rotation", c.alpha_root_rotation, at_least(0));
   v.field("alpha_head", c.alpha_head, at_least(0));
@@ -272,5 +294,11 @@ void validate_config(const Config& c) {
 std::string run_dir(const Config& config) {
   return config.run.dir.empty() ? "runs/" + config.run.name : config.run.dir;
 }
+
+const char* mode_name(RootDecode m) { return name_in(kRootDecodeNames, m); }
+const char* mode_name(GuidanceMode m) { return name_in(kGuidanceNames, m); }
+const char* mode_name(GuidanceCarry m) { return name_in(kCarryNames, m); }
+const char* mode_name(HeadAxisMode m) { return name_in(kHeadAxisNames, m); }
+const char* mode_name(StillJoints m) { return name_in(kStillJointsNames, m); }
 
 }  // namespace sa

@@ -7,6 +7,7 @@
 #include <limits>
 #include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace sa {
@@ -42,5 +43,21 @@ class FieldVisitor {
   // A nested mapping whose fields `body` describes.
   virtual void section(const char* key, const std::function<void(FieldVisitor&)>& body) = 0;
 };
+
+// An enum field through its names: read, written and described as the string field of those
+// choices, the enum set from the name the visitor leaves.
+template <typename E>
+void enum_field(FieldVisitor& v, const char* key, E& value,
+                const std::vector<std::pair<std::string, E>>& names) {
+  std::vector<std::string> choices;
+  std::string text;
+  for (const auto& [name, e] : names) {
+    choices.push_back(name);
+    if (e == value) text = name;
+  }
+  v.field(key, text, choices);
+  for (const auto& [name, e] : names)
+    if (name == text) value = e;
+}
 
 }  // namespace sa

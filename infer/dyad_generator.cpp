@@ -314,7 +314,8 @@ bool DyadGenerator::run_round(DyadRun& run, const RoundSpan& span, const Feature
   // The network's own frames, decoded alone (raw/: evaluate's `raw` row).
   if (run.keep_raw) append_new_frames(x0, g, span.keep_until, out.first_frame, out.raw);
   nlohmann::json post = filter_window(x0, g.first_new, ic, filter_);
-  post.push_back({{"step", "root_decode"}, {"mode", ic.root_decode}, {"blend", ic.root_blend}});
+  post.push_back(
+      {{"step", "root_decode"}, {"mode", mode_name(ic.root_decode)}, {"blend", ic.root_blend}});
   append_new_frames(x0, g, span.keep_until, out.first_frame, out.motion);
 
   out.network_s += timing.network_s;
@@ -386,7 +387,8 @@ void DyadGenerator::log_head_axis() const {
   log::info(
       "gaze and nods steer {}'s facing: the body's rest forward raised {:.1f}° and turned "
       "{:.1f}° in the head's frame (infer.head_axis {})",
-      skeleton_.names[g.head_joint()], raised * 180 / M_PI, turned * 180 / M_PI, ic.head_axis);
+      skeleton_.names[g.head_joint()], raised * 180 / M_PI, turned * 180 / M_PI,
+      mode_name(ic.head_axis));
 }
 
 void check_trained_audio(const std::string& checkpoint, int width, const std::string& trained,

@@ -78,7 +78,8 @@ Guidance::Guidance(const Skeleton& skeleton, const at::Tensor& mean, const at::T
   }
   // The head's facing in its own frame: on the model's mean pose (infer.head_axis).
   Eigen::Vector3d axis = forward_local;
-  if (config.head_axis == "data" && mean.defined() && mean.numel() >= 3 * skeleton.size()) {
+  if (config.head_axis == HeadAxisMode::kData && mean.defined() &&
+      mean.numel() >= 3 * skeleton.size()) {
     at::Tensor m = mean.to(torch::kCPU, torch::kFloat32).contiguous();
     axis = neutral_head_axis(
         skeleton, head_, std::vector<float>(m.data_ptr<float>(), m.data_ptr<float>() + m.numel()),

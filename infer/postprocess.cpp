@@ -12,7 +12,7 @@
 namespace sa {
 
 FilterColumns filter_columns(const Skeleton& skeleton, const std::vector<float>& motion_std,
-                             int64_t motion_dim, const std::string& still_joints, double fps,
+                             int64_t motion_dim, StillJoints still_joints, double fps,
                              bool smooth_head) {
   FilterColumns c;
   c.fps = fps;
@@ -33,7 +33,7 @@ FilterColumns filter_columns(const Skeleton& skeleton, const std::vector<float>&
     if (rest[j].y() > rest[0].y() + 0.05 && (smooth_head || !talking[j]))
       for (int k = 0; k < 3; ++k) c.smooth_dims.push_back(3 * j + k);
   for (int j = 1; j < J; ++j)
-    if ((still_joints == "all" && !talking[j]) || rest[j].y() <= rest[0].y() + 0.05)
+    if ((still_joints == StillJoints::kAll && !talking[j]) || rest[j].y() <= rest[0].y() + 0.05)
       for (int k = 0; k < 3; ++k) {
         c.still_dims.push_back(3 * j + k);
         c.still_scale.push_back(motion_std[3 * j + k]);
@@ -65,7 +65,7 @@ nlohmann::json filter_window(at::Tensor& x0, int64_t known, const InferConfig& i
     steps.push_back({{"step", "still_smooth"},
                      {"sigma_s", ic.still_smooth_s},
                      {"speed_deg_s", ic.still_speed_deg_s},
-                     {"joints", ic.still_joints}});
+                     {"joints", mode_name(ic.still_joints)}});
   }
   return steps;
 }
@@ -73,7 +73,7 @@ nlohmann::json filter_window(at::Tensor& x0, int64_t known, const InferConfig& i
 nlohmann::json postprocess_steps(const InferConfig& ic) {
   return nlohmann::json::array(
       {{{"step", "clamp_x0"}, {"value", ic.clamp_x0}, {"where", "sampler"}},
-       {{"step", "root_decode"}, {"mode", ic.root_decode}, {"blend", ic.root_blend}},
+       {{"step", "root_decode"}, {"mode", mode_name(ic.root_decode)}, {"blend", ic.root_blend}},
        {{"step", "join"}, {"frames", ic.join_frames}},
        {{"step", "output_smooth"},
         {"sigma_s", ic.output_smooth_s},
@@ -81,7 +81,7 @@ nlohmann::json postprocess_steps(const InferConfig& ic) {
        {{"step", "still_smooth"},
         {"sigma_s", ic.still_smooth_s},
         {"speed_deg_s", ic.still_speed_deg_s},
-        {"joints", ic.still_joints}},
+        {"joints", mode_name(ic.still_joints)}},
        {{"step", "ground"}, {"on", ic.ground}, {"ease_s", ic.ground_ease_s}}});
 }
 

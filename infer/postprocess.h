@@ -39,7 +39,7 @@ struct FilterColumns {
 // infer.output_smooth_head false (`smooth_head`): the upper-body low-pass leaves the talking
 // joints (the head, below it, the neck above it) out, as the still joints' does.
 FilterColumns filter_columns(const Skeleton& skeleton, const std::vector<float>& motion_std,
-                             int64_t motion_dim, const std::string& still_joints, double fps,
+                             int64_t motion_dim, StillJoints still_joints, double fps,
                              bool smooth_head = true);
 
 // The window filters of one round, in order, on x0 [P, K, D] normalised with `known` frames

@@ -74,7 +74,7 @@ class Projection {
   int head_;
   Eigen::Vector3d forward_, head_axis_;
   double sigma_frames_;
-  std::string root_decode_;
+  RootDecode root_decode_ = RootDecode::kPosition;
   double root_blend_;
   int join_frames_;
   double turn_max_;

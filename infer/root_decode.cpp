@@ -29,19 +29,18 @@ void thomas(std::vector<double> a, std::vector<double> b, std::vector<double> c,
 
 }  // namespace
 
-void decode_root(FeatureMatrix& f, int joints, const std::string& mode, double blend, int known,
-                 int ease) {
-  if (mode == "position") return;
+void decode_root(FeatureMatrix& f, int joints, RootDecode mode, double blend, int known, int ease) {
+  if (mode == RootDecode::kPosition) return;
   const int K = static_cast<int>(f.rows()), P = 3 * joints, V = P + 3;
   if (K == 0) return;
   // The frame the integrated displacement starts from: the last known one, else the first.
   const int anchor = known > 0 ? std::min(known, K) - 1 : 0;
-  if (mode == "velocity") {
+  if (mode == RootDecode::kVelocity) {
     for (int k = anchor + 1; k < K; ++k)
       for (int a = 0; a < 3; ++a) f(k, P + a) = f(k - 1, P + a) + f(k, V + a);
     return;
   }
-  if (mode == "drift") {
+  if (mode == RootDecode::kDrift) {
     // The displacement integrated from the anchor, plus one correction per axis toward the
     // absolute channel: its mean offset over the window's last frames, eased in over all the
     // new frames (a smootherstep from the anchor: zero value, slope and curvature there).
@@ -62,8 +61,6 @@ void decode_root(FeatureMatrix& f, int joints, const std::string& mode, double b
     }
     return;
   }
-  if (mode != "blend")
-    throw std::invalid_argument("infer.root_decode: unknown mode '" + mode + "'");
   for (int a = 0; a < 3; ++a) {
     // Normal equations: (W + L^T L) p = W position + L^T displacement, L the difference operator.
     std::vector<double> lo(K, 0), di(K, 0), up(K, 0), rhs(K, 0);

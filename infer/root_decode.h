@@ -24,13 +24,14 @@
 
 #include <string>
 
+#include "core/config.h"
 #include "data/motion/features.h"
 
 namespace sa {
 
 // Rewrites the root position columns [3J, 3J + 3) of `features` [K, 3J + 6] (de-normalised,
 // metres) in place. `known`: the first frames that are given (the inpainted prefix), 0 for none.
-void decode_root(FeatureMatrix& features, int joints, const std::string& mode, double blend,
-                 int known, int ease = 0);
+void decode_root(FeatureMatrix& features, int joints, RootDecode mode, double blend, int known,
+                 int ease = 0);
 
 }  // namespace sa

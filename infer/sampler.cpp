@@ -56,7 +56,7 @@ at::Tensor guide(at::Tensor x0, const Guidance& guidance, const InferConfig& con
                  int guided_steps, int64_t t, at::Tensor& carry) {
   const bool guided = static_cast<int>(i) < guided_steps;
   const int known = in.prefix.defined() ? static_cast<int>(in.prefix.size(1)) : 0;
-  if (config.guidance == "project") {
+  if (config.guidance == GuidanceMode::kProject) {
     // The edit reaches the next step through x_t; the last step's x0 is edited too, so the
     // output meets the constraints whatever the network did with them.
     // A nod adds its pitch at the last step alone: added at every step, the network would keep
@@ -71,8 +71,8 @@ at::Tensor guide(at::Tensor x0, const Guidance& guidance, const InferConfig& con
   // predicted noise); an x0 or v model predicts x0 afresh and, at high noise, all but ignores
   // x_t. infer.guidance_carry adds the accumulated edit to later x0 predictions (all, or while
   // guided) for those models.
-  const bool carry_all = config.guidance_carry == "all",
-             carry_guided = config.guidance_carry == "guided";
+  const bool carry_all = config.guidance_carry == GuidanceCarry::kAll,
+             carry_guided = config.guidance_carry == GuidanceCarry::kGuided;
   const at::Tensor predicted = x0;
   if (carry.defined() && (carry_all || guided)) x0 = x0 + carry;
   if (guided) x0 = guidance.apply_trajectory(x0, in.constraints, known);

@@ -26,7 +26,7 @@ inline Config fixture_model_config(const std::string& dir) {
   // The objective configs/small.yaml uses (the x0 model), its root decoding and CFG interval.
   c.diffusion.prediction = "x0";
   c.train.ema = 0.99;
-  c.infer.root_decode = "drift";
+  c.infer.root_decode = RootDecode::kDrift;
   c.infer.cfg_min_t = 300;
   return c;
 }

@@ -50,7 +50,7 @@ TEST(Guidance, GradientStepsReduceHeadAndRootErrors) {
 TEST(Guidance, GradientGazeAimsFromTheDecodedRoot) {
   Fixture fx;
   InferConfig ic;
-  ic.root_decode = "velocity";
+  ic.root_decode = RootDecode::kVelocity;
   Guidance g(fx.skeleton, fx.data->mean(), fx.data->std(), fx.forward, ic, 30.0);
   const int J = fx.skeleton.size(), head = g.head_joint();
   auto feats = fx.data->batch({0, 1}).motion * fx.data->std() + fx.data->mean();

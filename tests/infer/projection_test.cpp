@@ -332,7 +332,7 @@ TEST(Projection, GazeAimsFromTheDecodedRoot) {
   Fixture fx;
   InferConfig ic;
   ic.gaze_tolerance_deg = 0;  // the target itself
-  ic.root_decode = "velocity";
+  ic.root_decode = RootDecode::kVelocity;
   const int head = fx.skeleton.find("Head"), J = fx.skeleton.size();
   Projection proj(fx.skeleton, head, fx.forward, ic, 30.0);
   auto x = fx.feats();

@@ -34,10 +34,11 @@ double mean_accel(const FeatureMatrix& f) {
 }
 
 TEST(RootDecode, ConsistentFeaturesDecodeToThemselves) {
-  for (const char* mode : {"position", "velocity", "blend", "drift"}) {
+  for (RootDecode mode :
+       {RootDecode::kPosition, RootDecode::kVelocity, RootDecode::kBlend, RootDecode::kDrift}) {
     FeatureMatrix f = walk(), g = f;
     decode_root(g, kJ, mode, 0.05, 0);
-    EXPECT_LT((g - f).cwiseAbs().maxCoeff(), 1e-5) << mode;
+    EXPECT_LT((g - f).cwiseAbs().maxCoeff(), 1e-5) << mode_name(mode);
   }
 }
 
@@ -48,8 +49,8 @@ TEST(RootDecode, BlendRemovesPositionNoiseAndKeepsKnownFrames) {
   for (int k = 0; k < kK; ++k)
     for (int a = 0; a < 3; ++a) noisy(k, kP + a) += n(rng);
   FeatureMatrix blended = noisy, integrated = noisy;
-  decode_root(blended, kJ, "blend", 0.05, 0);
-  decode_root(integrated, kJ, "velocity", 0.05, 0);
+  decode_root(blended, kJ, RootDecode::kBlend, 0.05, 0);
+  decode_root(integrated, kJ, RootDecode::kVelocity, 0.05, 0);
   std::printf("mean root accel (m/frame^2): clean %.5f, noisy %.5f, blend %.5f, velocity %.5f\n",
               mean_accel(clean), mean_accel(noisy), mean_accel(blended), mean_accel(integrated));
   EXPECT_LT(mean_accel(blended), 0.1 * mean_accel(noisy));
@@ -60,10 +61,10 @@ TEST(RootDecode, BlendRemovesPositionNoiseAndKeepsKnownFrames) {
   EXPECT_LT(err / kK, 0.02);
   // Known frames: the first 75 are given and kept; the velocity decoder anchors at the last.
   FeatureMatrix known = noisy;
-  decode_root(known, kJ, "blend", 0.05, 75);
+  decode_root(known, kJ, RootDecode::kBlend, 0.05, 75);
   for (int k = 0; k < 75; ++k) EXPECT_NEAR(known(k, kP), noisy(k, kP), 5e-3) << k;
   FeatureMatrix anchored = noisy;
-  decode_root(anchored, kJ, "velocity", 0.05, 75);
+  decode_root(anchored, kJ, RootDecode::kVelocity, 0.05, 75);
   EXPECT_EQ(anchored(74, kP), noisy(74, kP));
   EXPECT_NEAR(anchored(100, kP), noisy(74, kP) + 26 * 0.02f, 1e-4);
 }
@@ -78,8 +79,8 @@ TEST(RootDecode, BlendLeavesKnownFramesAtTheDisplacementsVelocity) {
     return (g(75, kP + a) - g(74, kP + a)) - (g(74, kP + a) - g(73, kP + a));
   };
   FeatureMatrix sharp = f, eased = f;
-  decode_root(sharp, kJ, "blend", 0.05, 75, 0);
-  decode_root(eased, kJ, "blend", 0.05, 75, 15);
+  decode_root(sharp, kJ, RootDecode::kBlend, 0.05, 75, 0);
+  decode_root(eased, kJ, RootDecode::kBlend, 0.05, 75, 15);
   std::printf("velocity change at the join (m/frame): z sharp %.5f, eased %.6f\n",
               velocity_step(sharp, 2), velocity_step(eased, 2));
   EXPECT_GT(std::abs(velocity_step(sharp, 2)), 2e-3);
@@ -101,7 +102,7 @@ TEST(RootDecode, DriftEndsOnTheAbsoluteChannelAndBendsOnceARound) {
   std::normal_distribution<float> n(0, 0.01f);
   for (int k = 75; k < kK; ++k) f(k, kP + 2) += 0.05f + n(rng);
   FeatureMatrix d = f;
-  decode_root(d, kJ, "drift", 0.05, 75);
+  decode_root(d, kJ, RootDecode::kDrift, 0.05, 75);
   const FeatureMatrix clean = walk();
   // Known frames kept; the first new frame moves by the displacement (the correction starts
   // with zero value, slope and curvature: 10 / 75^3 of it at the first frame).
@@ -122,7 +123,7 @@ TEST(RootDecode, DriftEndsOnTheAbsoluteChannelAndBendsOnceARound) {
   }
   EXPECT_LT(worst, 5.77 * 0.058 / (74.0 * 74.0));
   FeatureMatrix b = f;
-  decode_root(b, kJ, "blend", 0.05, 75, 15);
+  decode_root(b, kJ, RootDecode::kBlend, 0.05, 75, 15);
   // Mean acceleration over the clean path's (m/frame^2, this test: drift 1.4e-5, blend 1.6e-4).
   const double c = mean_accel(clean);
   std::printf("excess root accel (m/frame^2): drift %.2g, blend %.2g\n", mean_accel(d) - c,

@@ -141,7 +141,7 @@ std::pair<FeatureMatrix, FeatureMatrix> conversation_features(const DyadGenerato
                                                               const GenerateRequest& req) {
   const AudioTrack &audio_a = req.audio_a, &audio_b = req.audio_b;
   AudioFeatureOptions ao =
-      audio_feature_options(generator.trained_config().audio, generator.meta().store.fps);
+      audio_feature_options(generator.config().audio, generator.meta().store.fps);
   FeatureMatrix fa = audio_features(audio_a.path, audio_a.channel, ao),
                 fb = audio_features(audio_b.path, audio_b.channel, ao);
   fit_lengths(fa, fb, audio_a, audio_b, ao.fps, req);

@@ -285,7 +285,7 @@ int cmd_stream(const Words& words) {
   DyadGenerator generator = load_generator(q.checkpoint, config);
   const CheckpointMeta& meta = generator.meta();
   const double fps = meta.store.fps;
-  const AudioFeatureOptions ao = audio_feature_options(generator.trained_config().audio, fps);
+  const AudioFeatureOptions ao = audio_feature_options(generator.config().audio, fps);
   const LiveOptions lo = live_options(config.stream, q.pcm || args.has("realtime"), q.seed);
   const nlohmann::json header = {
       {"stream",

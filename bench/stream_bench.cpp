@@ -85,7 +85,7 @@ int run(int argc, char** argv) {
                                      : config.infer.checkpoint;
   DyadGenerator generator = load_generator(checkpoint, config);
   const double fps = generator.meta().store.fps;
-  const AudioFeatureOptions ao = audio_feature_options(generator.trained_config().audio, fps);
+  const AudioFeatureOptions ao = audio_feature_options(generator.config().audio, fps);
   Audio tracks[2] = {resample_audio(read_audio(track[0]), ao.sample_rate),
                      resample_audio(read_audio(track[1]), ao.sample_rate)};
   for (Audio& t : tracks)

@@ -97,15 +97,22 @@ void drop_sent_frames(GeneratedDyad& out, int64_t keep_from) {
   out.first_frame += drop;
 }
 
+Config generation_config(const Config& trained, const Config& user) {
+  Config c = user;
+  c.model = trained.model;
+  c.diffusion = trained.diffusion;
+  c.audio = trained.audio;
+  if (!user.audio.wavlm_dir.empty()) c.audio.wavlm_dir = user.audio.wavlm_dir;
+  if (!user.audio.cache_dir.empty()) c.audio.cache_dir = user.audio.cache_dir;
+  return c;
+}
+
 DyadGenerator::DyadGenerator(TrainedModel trained, const Config& config)
     : model_(std::move(trained.model)),
-      diffusion_(trained.config.diffusion),
+      diffusion_(config.diffusion),
       meta_(std::move(trained.meta)),
-      trained_config_(std::move(trained.config)),
       config_(config),
       skeleton_(store_skeleton(meta_.store)) {
-  config_.model = trained_config_.model;
-  config_.diffusion = trained_config_.diffusion;
   forward_ = skeleton_forward(skeleton_, find_mirror_pairs(skeleton_, config.data.mirror_pairs));
   mean_ = torch::tensor(meta_.motion_mean);
   std_ = torch::tensor(meta_.motion_std);
@@ -412,9 +419,10 @@ void check_trained_audio(const std::string& checkpoint, int width, const std::st
 DyadGenerator load_generator(const std::string& checkpoint, const Config& overrides) {
   TrainedModel trained = load_trained_model(checkpoint, overrides.infer.use_ema);
   log::info("sampling with the {} weights of {}", trained.ema ? "EMA" : "trained", checkpoint);
-  DyadGenerator g(std::move(trained), overrides);
+  const Config resolved = generation_config(trained.config, overrides);
+  DyadGenerator g(std::move(trained), resolved);
   check_trained_audio(checkpoint, g.meta().audio_dim, g.meta().audio_features,
-                      audio_feature_options(g.trained_config().audio, g.meta().store.fps));
+                      audio_feature_options(g.config().audio, g.meta().store.fps));
   g.log_head_axis();
   return g;
 }

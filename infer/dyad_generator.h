@@ -73,10 +73,17 @@ struct RoundSpan {
 // written out); the rounds go on from the frames kept, which must include the next window's.
 void drop_sent_frames(GeneratedDyad& out, int64_t keep_from);
 
+// The one config a generator runs with, merged where the checkpoint meets the command line:
+// what the model was trained with from the checkpoint's config (model, diffusion, the audio
+// features' settings), everything else from the user's (infer, stream, agent, data, eval,
+// runtime), and the audio's paths (audio.wavlm_dir, audio.cache_dir) the user's where given: a
+// checkpoint trained on another machine names that machine's WavLM folder.
+Config generation_config(const Config& trained, const Config& user);
+
 class DyadGenerator {
  public:
-  // `trained`: the checkpoint (its model and diffusion settings are the ones it was trained
-  // with); `config`: the infer settings and data.mirror_pairs.
+  // `trained`: the checkpoint; `config`: the one resolved config it samples with
+  // (generation_config of the checkpoint's and the user's).
   DyadGenerator(TrainedModel trained, const Config& config);
 
   // audio_a, audio_b: [frames, A] features at the store's fps (person a's and b's own track).
@@ -99,10 +106,9 @@ class DyadGenerator {
   // The body's facing in the root's rest frame (data/motion/motion_ops.h skeleton_forward).
   const Eigen::Vector3d& forward() const { return forward_; }
   const CheckpointMeta& meta() const { return meta_; }
-  // The infer settings it samples with (the config it was made with).
+  // The resolved config it samples with, and its infer settings.
+  const Config& config() const { return config_; }
   const InferConfig& infer() const { return config_.infer; }
-  // The checkpoint's own config (its audio features, model and diffusion settings).
-  const Config& trained_config() const { return trained_config_; }
   // The head's facing that gaze and nods steer, unit length, in the head's frame (infer.head_axis,
   // data/motion/head_axis.h neutral_head_axis); log_head_axis logs it against the rest forward.
   Eigen::Vector3d head_axis() const;
@@ -127,7 +133,6 @@ class DyadGenerator {
   Denoiser model_;
   Diffusion diffusion_;
   CheckpointMeta meta_;
-  Config trained_config_;
   Config config_;
   Skeleton skeleton_;
   Eigen::Vector3d forward_;

@@ -89,9 +89,9 @@ sa_add_test_suite(test_infer
   PROPERTIES FIXTURES_REQUIRED generation_model)
 target_compile_definitions(test_infer PRIVATE SA_FIXTURE_MODEL_DIR="${SA_FIXTURE_MODEL_DIR}")
 sa_use_torch_pch(test_infer)
-# The stream's pacing alone (no model, no clock).
-sa_add_test_suite(test_pacing
-  SOURCES infer/pacer_test.cpp
+# Generation's parts that need no model: the stream's pacing (no clock), the resolved config.
+sa_add_test_suite(test_infer_parts
+  SOURCES infer/pacer_test.cpp infer/generation_config_test.cpp
   LIBS sa_infer)
 # Live streaming at real-time pace measures its own latency: alone on the cores (a neighbour
 # test made its rounds fall behind, 1.52 s where it answers in 0.77 s alone).

@@ -14,6 +14,7 @@
 #include "core/base64.h"
 #include "core/errors.h"
 #include "core/fs_util.h"
+#include "core/json_file.h"
 #include "core/log.h"
 
 namespace sa::agent {
@@ -144,12 +145,7 @@ ChatReply OpenAiChat::chat(const LlmRequest& request, const std::string& model) 
 }
 
 MockChat::MockChat(const std::string& path) : path_(path) {
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(read_file(path));
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(fmt::format("{}: not valid JSON: {}", path, e.what()));
-  }
+  nlohmann::json j = read_json_file(path);
   if (!j.contains("replies") || !j["replies"].is_object())
     throw InputError(fmt::format("{}: replies: expected an object of module -> list", path));
   for (const auto& [module, list] : j["replies"].items()) {

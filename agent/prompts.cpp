@@ -6,6 +6,7 @@
 
 #include "core/errors.h"
 #include "core/fs_util.h"
+#include "core/json_file.h"
 
 #ifndef SA_SOURCE_DIR
 #define SA_SOURCE_DIR "."
@@ -105,11 +106,7 @@ const nlohmann::json& PromptLibrary::schema(const std::string& module) const {
   auto it = schemas_.find(module);
   if (it != schemas_.end()) return it->second;
   const std::string path = dir_ + "/schemas/" + module + ".json";
-  try {
-    return schemas_[module] = nlohmann::json::parse(read_file(path));
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(fmt::format("{}: not valid JSON: {}", path, e.what()));
-  }
+  return schemas_[module] = read_json_file(path);
 }
 
 LlmRequest PromptLibrary::request(const std::string& module,

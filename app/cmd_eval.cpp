@@ -13,6 +13,7 @@
 #include "app/run_setup.h"
 #include "core/errors.h"
 #include "core/fs_util.h"
+#include "core/json_file.h"
 #include "core/log.h"
 #include "data/dataset/clip_store.h"
 #include "data/motion/bvh.h"
@@ -139,12 +140,7 @@ int cmd_judge(const Words& words) {
       "| direction | layout plausibility | behaviour appropriateness (mean) | rounds judged |\n| "
       "--- | --- | --- | --- |\n";
   for (const std::string& path : args.all("direction")) {
-    nlohmann::json d;
-    try {
-      d = nlohmann::json::parse(read_file(path));
-    } catch (const nlohmann::json::exception& e) {
-      throw InputError(fmt::format("{}: not valid JSON: {}", path, e.what()));
-    }
+    const nlohmann::json d = read_json_file(path);
     agent::JudgeScores s = agent::judge_direction(*client, prompts, d);
     all.push_back({{"direction", path},
                    {"layout", s.layout ? nlohmann::json(*s.layout) : nlohmann::json()},

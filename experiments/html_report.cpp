@@ -10,6 +10,7 @@
 #include "core/base64.h"
 #include "core/errors.h"
 #include "core/fs_util.h"
+#include "core/json_file.h"
 #include "core/log.h"
 #include "data/motion/bvh.h"
 #include "eval/metric_names.h"
@@ -31,14 +32,6 @@ std::string esc(const std::string& s) { return html_escape(s); }
 
 std::string relative(const std::string& path, const std::string& out) {
   return fs::relative(fs::absolute(path), fs::absolute(out).parent_path()).string();
-}
-
-nlohmann::json load(const std::string& path) {
-  try {
-    return nlohmann::json::parse(read_file(path));
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(fmt::format("{}: not valid JSON: {}", path, e.what()));
-  }
 }
 
 std::string metrics_table(const nlohmann::json& m) {
@@ -316,9 +309,9 @@ std::string viewer(const HtmlReportInputs& in, const std::optional<Eigen::Vector
 }  // namespace
 
 void write_html_report(const std::string& out, const HtmlReportInputs& in) {
-  const nlohmann::json signals = load(conversation_signals_path(in.generated));
+  const nlohmann::json signals = read_json_file(conversation_signals_path(in.generated));
   const nlohmann::json words =
-      in.transcript.empty() ? nlohmann::json::array() : load(in.transcript);
+      in.transcript.empty() ? nlohmann::json::array() : read_json_file(in.transcript);
   std::string h =
       "<!doctype html><html><head><meta charset='utf-8'><title>" + esc(in.title) +
       "</title><style>body{font-family:sans-serif;max-width:1200px;margin:2em auto;color:#222}"
@@ -362,12 +355,12 @@ void write_html_report(const std::string& out, const HtmlReportInputs& in) {
        "move grey; hover a bar for its time.</p><div class=scroll>" +
        timeline(signals, words) + "</div>" + decisions_table(signals);
   if (!in.metrics.empty()) {
-    const nlohmann::json m = load(in.metrics);
+    const nlohmann::json m = read_json_file(in.metrics);
     h += "<h2>Metrics</h2>" + metrics_table(m) + breakdown_tables(m) + session_table_html(m) +
          interaction_table_html(m);
   }
   if (!in.paper_table.empty()) {
-    h += "<h2>The paper's comparison</h2>" + paper_table_html(load(in.paper_table));
+    h += "<h2>The paper's comparison</h2>" + paper_table_html(read_json_file(in.paper_table));
   }
   if (!in.training_curve.empty() && fs::is_regular_file(in.training_curve))
     h += "<h2>Training</h2><img src='" + esc(relative(in.training_curve, out)) + "' width='640'>";

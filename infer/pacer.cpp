@@ -3,6 +3,16 @@
 #include <algorithm>
 
 namespace sa {
+namespace {
+
+// `value` moved to `to`, said as the change of `kind`.
+PaceChange move_to(PaceChange::Kind kind, int& value, int to) {
+  const PaceChange c{kind, value, to};
+  value = to;
+  return c;
+}
+
+}  // namespace
 
 Pacer::Pacer(const PacerOptions& options)
     : o_(options), hop_(std::max(1, options.hop)), steps_(std::max(1, options.ddim_steps)) {
@@ -17,16 +27,10 @@ PaceChange Pacer::after_round(bool behind, double round_s, double fps) {
   if (behind) {
     easy_ = 0;
     if (steps_ > o_.min_steps) {
-      const int fewer = std::max(o_.min_steps, steps_ * 2 / 3);
-      PaceChange c{Kind::kFewerSteps, steps_, fewer};
-      steps_ = fewer;
-      return c;
+      return move_to(Kind::kFewerSteps, steps_, std::max(o_.min_steps, steps_ * 2 / 3));
     }
     if (hop_ < o_.max_hop) {
-      const int longer = std::min(o_.max_hop, hop_ + std::max(1, hop_ / 2));
-      PaceChange c{Kind::kLongerHop, hop_, longer};
-      hop_ = longer;
-      return c;
+      return move_to(Kind::kLongerHop, hop_, std::min(o_.max_hop, hop_ + std::max(1, hop_ / 2)));
     }
     return {Kind::kAtLongestHop, hop_, hop_};
   }
@@ -34,16 +38,8 @@ PaceChange Pacer::after_round(bool behind, double round_s, double fps) {
   easy_ = round_s < o_.easy_share * hop_ / fps ? easy_ + 1 : 0;
   if (easy_ < o_.easy_rounds) return {};
   easy_ = 0;
-  if (hop_ > o_.hop) {
-    const int shorter = std::max(o_.hop, hop_ * 2 / 3);
-    PaceChange c{Kind::kShorterHop, hop_, shorter};
-    hop_ = shorter;
-    return c;
-  }
-  const int more = std::min(o_.ddim_steps, steps_ * 3 / 2 + 1);
-  PaceChange c{Kind::kMoreSteps, steps_, more};
-  steps_ = more;
-  return c;
+  if (hop_ > o_.hop) return move_to(Kind::kShorterHop, hop_, std::max(o_.hop, hop_ * 2 / 3));
+  return move_to(Kind::kMoreSteps, steps_, std::min(o_.ddim_steps, steps_ * 3 / 2 + 1));
 }
 
 }  // namespace sa

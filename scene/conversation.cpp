@@ -7,6 +7,7 @@
 
 #include "core/errors.h"
 #include "core/fs_util.h"
+#include "core/json_file.h"
 
 namespace sa {
 namespace {
@@ -80,11 +81,7 @@ void write_conversation(const std::string& dir, const Conversation& c) {
 nlohmann::json read_conversation_signals(const std::string& dir) {
   const std::string path = conversation_signals_path(dir);
   if (!fs::is_regular_file(path)) return nullptr;
-  try {
-    return nlohmann::json::parse(read_file(path));
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(fmt::format("{}: not valid JSON: {}", path, e.what()));
-  }
+  return read_json_file(path);
 }
 
 std::vector<nlohmann::json> read_conversation_rounds(const std::string& dir) {

@@ -6,6 +6,7 @@
 
 #include "core/errors.h"
 #include "core/fs_util.h"
+#include "core/json_file.h"
 
 namespace sa {
 
@@ -125,12 +126,7 @@ struct SignalsReader {
 }  // namespace
 
 SignalSet read_signals(const std::string& path) {
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(read_file(path));
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(fmt::format("{}: not valid JSON: {}", path, e.what()));
-  }
+  nlohmann::json j = read_json_file(path);
   const SignalsReader r{path};
   SignalSet set;
   r.object(j, "the file");

@@ -9,6 +9,7 @@
 
 #include "core/errors.h"
 #include "core/fs_util.h"
+#include "core/json_file.h"
 
 namespace sa {
 namespace {
@@ -100,12 +101,7 @@ std::string normalise_word(const std::string& word) {
 }
 
 Transcript read_transcript(const std::string& path) {
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(read_file(path));
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(fmt::format("{}: not valid JSON: {}", path, e.what()));
-  }
+  nlohmann::json j = read_json_file(path);
   if (j.is_object() && j.contains("words")) j = j["words"];
   if (!j.is_array()) throw InputError(fmt::format("{}: expected a list of words", path));
   Transcript t;

@@ -7,6 +7,7 @@
 
 #include "core/errors.h"
 #include "core/fs_util.h"
+#include "core/json_file.h"
 
 namespace sa {
 
@@ -17,14 +18,6 @@ int WavLMConfig::total_stride() const {
 }
 
 namespace {
-
-nlohmann::json parse_json(const std::string& path) {
-  try {
-    return nlohmann::json::parse(read_file(path));
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(fmt::format("{}: not valid JSON: {}", path, e.what()));
-  }
-}
 
 template <typename T>
 void get(const nlohmann::json& j, const char* key, T& out, const std::string& file) {
@@ -44,7 +37,7 @@ WavLMConfig read_wavlm_config(const std::string& dir) {
     throw InputError(
         fmt::format("{}: no config.json (docs/data.md, audio features: WavLM weights)", dir));
   }
-  nlohmann::json j = parse_json(file);
+  nlohmann::json j = read_json_file(file);
   WavLMConfig c;
   get(j, "model_type", c.model_type, file);
   get(j, "conv_dim", c.conv_dim, file);
@@ -81,7 +74,7 @@ WavLMConfig read_wavlm_config(const std::string& dir) {
   }
   std::string pre = dir + "/preprocessor_config.json";
   if (std::filesystem::is_regular_file(pre))
-    get(parse_json(pre), "do_normalize", c.do_normalize, pre);
+    get(read_json_file(pre), "do_normalize", c.do_normalize, pre);
   return c;
 }
 

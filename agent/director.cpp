@@ -51,8 +51,9 @@ SceneContext SceneContext::from_json(const nlohmann::json& j) {
 
 SceneDesign default_scene(const Config& config) {
   SceneDesign d;
-  d.layout = Layout{config.infer.theta_deg, config.infer.phi_deg, config.infer.distance};
-  d.posture[0] = d.posture[1] = config.infer.state == "sit" ? "sit" : "stand";
+  d.layout = Layout{config.infer.placement.theta_deg, config.infer.placement.phi_deg,
+                    config.infer.placement.distance};
+  d.posture[0] = d.posture[1] = config.infer.placement.state == "sit" ? "sit" : "stand";
   d.record = {{"scene_designer", "off"}};
   return d;
 }

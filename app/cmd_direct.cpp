@@ -46,7 +46,7 @@ int cmd_direct(const Words& words) {
   if (!(duration > 0)) throw InputError("direct: the conversation is empty (no words, no audio)");
   auto director = agent::make_director(config);
   agent::RoundPlan plan{double(config.data.clip_frames) / config.data.fps,
-                        double(config.infer.hop) / config.data.fps};
+                        double(config.infer.ddim.hop) / config.data.fps};
   nlohmann::json j = agent::direct_conversation(*director, transcript, duration, plan);
   write_file_atomic(out, j.dump(2) + "\n");
   log::info("wrote {}: {} round(s), {} signal(s) ({} director)", out, j["rounds"].size(),

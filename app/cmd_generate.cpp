@@ -157,7 +157,8 @@ std::pair<FeatureMatrix, FeatureMatrix> conversation_features(const DyadGenerato
 nlohmann::json conversation_signals(const Config& config, const GenerateRequest& req,
                                     const Direction& d, const GeneratedDyad& dyad,
                                     const std::string& checkpoint, const Eigen::Vector3d& axis) {
-  Layout layout{config.infer.theta_deg, config.infer.phi_deg, config.infer.distance};
+  Layout layout{config.infer.placement.theta_deg, config.infer.placement.phi_deg,
+                config.infer.placement.distance};
   if (d.signals.has_layout) layout = d.signals.layout;
   nlohmann::json sj = signals_to_json(dyad.signals, layout);
   sj["rounds"] = dyad.rounds;
@@ -244,16 +245,17 @@ GenerateRequest session_request(const Config& config, const Manifest& manifest,
   GenerateRequest req{e.people[0].track(), e.people[1].track(), e.transcript};
   Motion first[2];
   int placed = 0;
-  for (int p = 0; p < 2 && (config.infer.data_states || config.infer.data_layout); ++p) {
+  for (int p = 0;
+       p < 2 && (config.infer.placement.data_states || config.infer.placement.data_layout); ++p) {
     if (e.people[p].bvh.empty()) continue;
     PersonMotion person = load_person_motion(config, manifest, e, p, rig);
-    if (config.infer.data_states)
+    if (config.infer.placement.data_states)
       for (MotionState st : person.states) req.states.person[p].push_back(static_cast<int>(st));
     if (person.motion.frames == 0) continue;
     first[p] = std::move(person.motion);
     ++placed;
   }
-  if (config.infer.data_layout && placed == 2)
+  if (config.infer.placement.data_layout && placed == 2)
     req.layout = layout_as_they_stood(first[0], first[1], forward);
   return req;
 }

@@ -201,7 +201,8 @@ struct FrameOutput {
 nlohmann::json stream_signals(const LiveResult& r, const Config& config, const StreamRequest& q,
                               const StreamDirection& direction, const DyadGenerator& generator) {
   nlohmann::json sj = signals_to_json(
-      r.dyad.signals, Layout{config.infer.theta_deg, config.infer.phi_deg, config.infer.distance});
+      r.dyad.signals, Layout{config.infer.placement.theta_deg, config.infer.placement.phi_deg,
+                             config.infer.placement.distance});
   sj["agent"] = direction.agent_record(config.agent);
   if (direction.director)
     sj["scene"] = {{"formation", direction.director->scene().formation},
@@ -327,7 +328,7 @@ int cmd_stream(const Words& words) {
   write_conversation_signals(q.out, stream_signals(r, config, q, direction, generator));
   const nlohmann::json stats =
       stream_stats(r, frames, fps, lo,
-                   lo.ddim_steps > 0 ? lo.ddim_steps : generator.infer().ddim_steps, q.pcm, output);
+                   lo.ddim_steps > 0 ? lo.ddim_steps : generator.infer().ddim.steps, q.pcm, output);
   write_file_atomic(q.out + "/stream.json", stats.dump(2) + "\n");
   if (server) server->finish(stats.dump());
   log::info("stream: {} frames ({:.1f} s){} in {} rounds, real-time factor {:.2f}{}; wrote {}",

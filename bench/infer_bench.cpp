@@ -35,11 +35,12 @@ void run(const char* name, const ModelConfig& m, bool guided, int steps) {
   model->eval();
   NoiseSchedule schedule{DiffusionConfig{}};
   InferConfig ic;
-  ic.ddim_steps = steps;
+  ic.ddim.steps = steps;
   Skeleton s = chain_skeleton(J);
-  Guidance guidance(s, torch::zeros({D}), torch::ones({D}), Eigen::Vector3d::UnitZ(), ic, 30.0);
+  Guidance guidance(s, torch::zeros({D}), torch::ones({D}), Eigen::Vector3d::UnitZ(), ic.guidance,
+                    ic.root, ic.post.join_frames, 30.0);
   RoundInput in{torch::randn({2, K, A}), torch::randn({2, K, A}),
-                torch::zeros({2, K}, torch::kLong), torch::randn({2, K - ic.hop, D}),
+                torch::zeros({2, K}, torch::kLong), torch::randn({2, K - ic.ddim.hop, D}),
                 std::vector<RoundConstraints>(2)};
   if (guided) {
     for (int f = 80; f < 140; ++f)
@@ -52,10 +53,11 @@ void run(const char* name, const ModelConfig& m, bool guided, int steps) {
   const int rounds = 2;
   auto start = std::chrono::steady_clock::now();
   for (int r = 0; r < rounds; ++r)
-    sample_round(model, schedule, Prediction::kEps, guided ? &guidance : nullptr, ic, in, gen, &t);
+    sample_round(model, schedule, Prediction::kEps, guided ? &guidance : nullptr, ic.ddim, in, gen,
+                 &t);
   double total =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() / rounds;
-  double round_seconds = ic.hop / 30.0;
+  double round_seconds = ic.ddim.hop / 30.0;
   std::printf("| %-6s | %-8s | %5d | %10.2f | %10.2f | %10.2f | %6.2f |\n", name,
               guided ? "guided" : "none", steps, total, t.network_s / rounds, t.other_s / rounds,
               total / round_seconds);

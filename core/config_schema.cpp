@@ -125,48 +125,54 @@ void visit(FieldVisitor& v, TrainConfig& c) {
   v.field("tensorboard", c.tensorboard);
 }
 
+// infer.*: flat keys, each filling its stage's struct (in the order the resolved config has always
+// listed them, so a run's config.yaml and its hash stay as they were).
 void visit(FieldVisitor& v, InferConfig& c) {
+  DdimOptions& d = c.ddim;
+  GuidanceOptions& g = c.guidance;
+  PostprocessOptions& post = c.post;
+  PlacementOptions& place = c.placement;
   v.field("checkpoint", c.checkpoint);
-  v.field("ddim_steps", c.ddim_steps, between(1, 100000));
-  v.field("eta", c.eta, between(0, 1));
-  v.field("clamp_x0", c.clamp_x0, at_least(0));
-  v.field("use_ema", c.use_ema);
-  enum_field(v, "root_decode", c.root_decode, kRootDecodeNames);
-  v.field("root_blend", c.root_blend, positive());
-  v.field("cfg_scale", c.cfg_scale, between(0, 100));
-  v.field("cfg_min_t", c.cfg_min_t, at_least(0));
-  v.field("hop", c.hop, between(1, 100000));
-  v.field("join_frames", c.join_frames, between(0, 100000));
-  v.field("tau", c.tau, between(0, 1));
-  enum_field(v, "guidance", c.guidance, kGuidanceNames);
-  enum_field(v, "guidance_carry", c.guidance_carry, kCarryNames);
-  v.field("guidance_smooth_s", c.guidance_smooth_s, between(0, 10));
-  v.field("guidance_ease_s", c.guidance_ease_s, between(0, 10));
-  v.field("gaze_tolerance_deg", c.gaze_tolerance_deg, between(0, 90));
-  v.field("nod_deg", c.nod_deg, between(0, 45));
-  v.field("nod_hz", c.nod_hz, between(0.25, 10));
-  v.field("head_turn_max_deg", c.head_turn_max_deg, between(0, 360));
-  v.field("head_turn_share", c.head_turn_share, between(0, 1));
-  v.field("neck_turn_share", c.neck_turn_share, between(0, 1));
-  enum_field(v, "head_axis", c.head_axis, kHeadAxisNames);
-  v.field("guidance_updates", c.guidance_updates, between(0, 100));
-  v.field("output_smooth_s", c.output_smooth_s, between(0, 10));
-  v.field("output_smooth_head", c.output_smooth_head);
-  v.field("ground", c.ground);
-  v.field("ground_ease_s", c.ground_ease_s, between(0, 2));
-  v.field("still_smooth_s", c.still_smooth_s, between(0, 10));
-  v.field("still_speed_deg_s", c.still_speed_deg_s, between(0, 1e4));
-  enum_field(v, "still_joints", c.still_joints, kStillJointsNames);
-  v.field("alpha_root_position", c.alpha_root_position, at_least(0));
-  v.field("alpha_root_rotation", c.alpha_root_rotation, at_least(0));
-  v.field("alpha_head", c.alpha_head, at_least(0));
-  v.field("imitation_cutoff", c.imitation_cutoff, at_least(0));
-  v.field("state", c.state, {"stand", "walk", "sit"});
-  v.field("data_states", c.data_states);
-  v.field("data_layout", c.data_layout);
-  v.field("distance", c.distance, positive());
-  v.field("theta_deg", c.theta_deg, between(-360, 360));
-  v.field("phi_deg", c.phi_deg, between(-360, 360));
+  v.field("ddim_steps", d.steps, between(1, 100000));
+  v.field("eta", d.eta, between(0, 1));
+  v.field("clamp_x0", d.clamp_x0, at_least(0));
+  v.field("use_ema", d.use_ema);
+  enum_field(v, "root_decode", c.root.mode, kRootDecodeNames);
+  v.field("root_blend", c.root.blend, positive());
+  v.field("cfg_scale", d.cfg_scale, between(0, 100));
+  v.field("cfg_min_t", d.cfg_min_t, at_least(0));
+  v.field("hop", d.hop, between(1, 100000));
+  v.field("join_frames", post.join_frames, between(0, 100000));
+  v.field("tau", g.tau, between(0, 1));
+  enum_field(v, "guidance", g.mode, kGuidanceNames);
+  enum_field(v, "guidance_carry", g.carry, kCarryNames);
+  v.field("guidance_smooth_s", g.smooth_s, between(0, 10));
+  v.field("guidance_ease_s", g.ease_s, between(0, 10));
+  v.field("gaze_tolerance_deg", g.gaze_tolerance_deg, between(0, 90));
+  v.field("nod_deg", g.nod_deg, between(0, 45));
+  v.field("nod_hz", g.nod_hz, between(0.25, 10));
+  v.field("head_turn_max_deg", g.head_turn_max_deg, between(0, 360));
+  v.field("head_turn_share", g.head_turn_share, between(0, 1));
+  v.field("neck_turn_share", g.neck_turn_share, between(0, 1));
+  enum_field(v, "head_axis", g.head_axis, kHeadAxisNames);
+  v.field("guidance_updates", g.updates, between(0, 100));
+  v.field("output_smooth_s", post.output_smooth_s, between(0, 10));
+  v.field("output_smooth_head", post.output_smooth_head);
+  v.field("ground", post.ground);
+  v.field("ground_ease_s", post.ground_ease_s, between(0, 2));
+  v.field("still_smooth_s", post.still_smooth_s, between(0, 10));
+  v.field("still_speed_deg_s", post.still_speed_deg_s, between(0, 1e4));
+  enum_field(v, "still_joints", post.still_joints, kStillJointsNames);
+  v.field("alpha_root_position", g.alpha_root_position, at_least(0));
+  v.field("alpha_root_rotation", g.alpha_root_rotation, at_least(0));
+  v.field("alpha_head", g.alpha_head, at_least(0));
+  v.field("imitation_cutoff", g.imitation_cutoff, at_least(0));
+  v.field("state", place.state, {"stand", "walk", "sit"});
+  v.field("data_states", place.data_states);
+  v.field("data_layout", place.data_layout);
+  v.field("distance", place.distance, positive());
+  v.field("theta_deg", place.theta_deg, between(-360, 360));
+  v.field("phi_deg", place.phi_deg, between(-360, 360));
   v.field("video", c.video);
 }
 
@@ -260,8 +266,8 @@ void validate_config(const Config& c) {
     fail("model.heads: " + std::to_string(c.model.heads) + " does not divide model.hidden " +
          std::to_string(c.model.hidden));
   }
-  if (c.infer.hop > c.data.clip_frames) {
-    fail("infer.hop: " + std::to_string(c.infer.hop) + " exceeds data.clip_frames " +
+  if (c.infer.ddim.hop > c.data.clip_frames) {
+    fail("infer.hop: " + std::to_string(c.infer.ddim.hop) + " exceeds data.clip_frames " +
          std::to_string(c.data.clip_frames));
   }
   // A live round's new frames must leave a known prefix in the window (infer/live.h).

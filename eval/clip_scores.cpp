@@ -304,7 +304,7 @@ nlohmann::json score(const std::vector<Clip>& clips, const Reference& ref, const
         samples.push_back({&c.speeds[q], &c.accel_norms[q], &c.jerk_norms[q], c.start});
         sessions.push_back(c.id.substr(0, c.id.rfind(':')));
       }
-  j["kinematics"] = kinematics_breakdown(samples, groups, skeleton, config.infer.hop);
+  j["kinematics"] = kinematics_breakdown(samples, groups, skeleton, config.infer.ddim.hop);
   j["kinematics"]["by_session"] = session_breakdown(samples, sessions, groups, skeleton);
   std::vector<std::string> ids;
   for (const Clip& c : clips) ids.push_back(c.id);

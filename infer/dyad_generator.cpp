@@ -120,8 +120,9 @@ DyadGenerator::DyadGenerator(TrainedModel trained, const Config& config)
   double low = rest[0].y(), high = rest[0].y();
   for (const auto& p : rest) low = std::min(low, p.y()), high = std::max(high, p.y());
   head_height_ = high - low;
-  filter_ = filter_columns(skeleton_, meta_.motion_std, meta_.motion_dim, config.infer.still_joints,
-                           meta_.store.fps, config.infer.output_smooth_head);
+  filter_ =
+      filter_columns(skeleton_, meta_.motion_std, meta_.motion_dim, config.infer.post.still_joints,
+                     meta_.store.fps, config.infer.post.output_smooth_head);
   model_->eval();
 }
 
@@ -197,8 +198,13 @@ at::Tensor DyadGenerator::known_prefix(const RoundGeometry& g, const GeneratedDy
     Motion known = slice_motion(world, s, L);
     transform_motion(known, 0, -place.shift);
     transform_motion(known, -place.yaw, Eigen::Vector3d::Zero());
-    Eigen::Vector3d prev = place.to_canonical(world.root_positions[s - 1]);
-    prev.y() = world.root_positions[s - 1].y();
+    // The root the frame before the window had; none where the window starts the conversation
+    // (a live round before the first K frames: its first velocity is zero, as the first frame's).
+    std::optional<Eigen::Vector3d> prev;
+    if (s > 0) {
+      prev = place.to_canonical(world.root_positions[s - 1]);
+      prev->y() = world.root_positions[s - 1].y();
+    }
     FeatureMatrix f = motion_to_features(known, prev);
     auto t = torch::from_blob(f.data(), {L, D}, torch::kFloat32).clone();
     // As it is: the sampler clamps what the network sees of it, the join continues it.
@@ -232,7 +238,7 @@ void DyadGenerator::append_new_frames(const at::Tensor& x0, const RoundGeometry&
   for (int p = 0; p < 2; ++p) {
     FeatureMatrix f(K, D);
     std::memcpy(f.data(), feats[p].data_ptr<float>(), sizeof(float) * K * D);
-    decode_root(f, J, ic.root_decode, ic.root_blend, g.first_new, ic.join_frames);
+    decode_root(f, J, ic.root.mode, ic.root.blend, g.first_new, ic.post.join_frames);
     Motion m = features_to_motion(f, skeleton_, g.fps);
     transform_motion(m, g.place[p].yaw, g.place[p].shift);
     Motion& world = motion[p];
@@ -259,9 +265,9 @@ DyadRun DyadGenerator::begin(const SignalSet& given, uint64_t seed,
   DyadRun run;
   run.signals = given;  // the director's signals join round by round
   run.silence = quietest_frame(audio_a);
-  run.guidance.emplace(skeleton_, mean_, std_, forward_, ic, meta_.store.fps);
+  run.guidance.emplace(make_guidance());
   run.gen = at::detail::createCPUGenerator(seed);
-  Layout layout{ic.theta_deg, ic.phi_deg, ic.distance};
+  Layout layout{ic.placement.theta_deg, ic.placement.phi_deg, ic.placement.distance};
   if (run.signals.has_layout) layout = run.signals.layout;
   const TopView a{0, 0, 0};
   const TopView b = place_partner(a, layout.theta_deg * M_PI / 180, layout.phi_deg * M_PI / 180,
@@ -293,7 +299,7 @@ bool DyadGenerator::run_round(DyadRun& run, const RoundSpan& span, const Feature
         director_view(g, span.keep_until, run.initial, out, guidance.head_joint());
     for (const Signal& s : director(view, agent_record)) run.signals.signals.push_back(s);
   }
-  RoundDirection d = signals_to_constraints(run.signals, g, ic);
+  RoundDirection d = signals_to_constraints(run.signals, g, ic.guidance, ic.placement.state);
 
   RoundInput in;
   std::vector<at::Tensor> as, ap, st;
@@ -314,15 +320,20 @@ bool DyadGenerator::run_round(DyadRun& run, const RoundSpan& span, const Feature
 
   const bool guided = in.constraints[0].any() || in.constraints[1].any();
   SamplerTiming timing;
-  InferConfig steps = ic;
-  if (run.ddim_steps > 0) steps.ddim_steps = run.ddim_steps;
+  DdimOptions steps = ic.ddim;
+  if (run.ddim_steps > 0) steps.steps = run.ddim_steps;
   at::Tensor x0 = sample_round(model_, diffusion_.schedule, diffusion_.prediction,
                                guided ? &guidance : nullptr, steps, in, run.gen, &timing);
+  // A network that diverged says so here, not as a BVH another tool cannot read.
+  if (!torch::isfinite(x0).all().item<bool>())
+    throw std::runtime_error(fmt::format(
+        "generate: round {} (frames {}-{}) sampled a non-finite motion ({} DDIM steps{})", g.round,
+        g.start + g.first_new, g.start + g.frames, steps.steps, guided ? ", guided" : ""));
   // The network's own frames, decoded alone (raw/: evaluate's `raw` row).
   if (run.keep_raw) append_new_frames(x0, g, span.keep_until, out.first_frame, out.raw);
-  nlohmann::json post = filter_window(x0, g.first_new, ic, filter_);
+  nlohmann::json post = filter_window(x0, g.first_new, ic.post, filter_);
   post.push_back(
-      {{"step", "root_decode"}, {"mode", mode_name(ic.root_decode)}, {"blend", ic.root_blend}});
+      {{"step", "root_decode"}, {"mode", mode_name(ic.root.mode)}, {"blend", ic.root.blend}});
   append_new_frames(x0, g, span.keep_until, out.first_frame, out.motion);
 
   out.network_s += timing.network_s;
@@ -336,7 +347,7 @@ bool DyadGenerator::run_round(DyadRun& run, const RoundSpan& span, const Feature
 GeneratedDyad DyadGenerator::generate(const FeatureMatrix& audio_a, const FeatureMatrix& audio_b,
                                       const SignalSet& given, uint64_t seed,
                                       const RoundDirector& director, const StateTracks& tracks) {
-  const int K = meta_.store.clip_frames, hop = config_.infer.hop;
+  const int K = meta_.store.clip_frames, hop = config_.infer.ddim.hop;
   const int64_t N = std::max(audio_a.rows(), audio_b.rows());
   const int rounds = N <= K ? 1 : 1 + static_cast<int>((N - K + hop - 1) / hop);
   DyadRun run = begin(given, seed, audio_a);
@@ -356,10 +367,10 @@ GeneratedDyad DyadGenerator::generate(const FeatureMatrix& audio_a, const Featur
   const InferConfig& ic = config_.infer;
   run.out.postprocess = postprocess_steps(ic);
   nlohmann::json& ground = run.out.postprocess.back();
-  if (ic.ground) {
+  if (ic.post.ground) {
     // Feet on the floor (data/motion/ground.h): each person's root lifted where a foot point sinks.
     const JointSets js = joint_sets(skeleton_, config_.data.mirror_pairs);
-    const int ease = static_cast<int>(std::lround(ic.ground_ease_s * meta_.store.fps));
+    const int ease = static_cast<int>(std::lround(ic.post.ground_ease_s * meta_.store.fps));
     for (int p = 0; p < 2; ++p) {
       Motion& m = run.out.motion[p];
       const GroundReport g = keep_feet_above_floor(m, {js.foot[0], js.foot[1]}, 0.0, ease);
@@ -375,15 +386,21 @@ GeneratedDyad DyadGenerator::generate(const FeatureMatrix& audio_a, const Featur
   return std::move(run.out);
 }
 
+Guidance DyadGenerator::make_guidance() const {
+  const InferConfig& ic = config_.infer;
+  return Guidance(skeleton_, mean_, std_, forward_, ic.guidance, ic.root, ic.post.join_frames,
+                  meta_.store.fps);
+}
+
 Eigen::Vector3d DyadGenerator::head_axis() const {
-  return Guidance(skeleton_, mean_, std_, forward_, config_.infer, meta_.store.fps)
+  return make_guidance()
       .head_axis()
       .normalized();  // unit in double (the guidance holds it in float)
 }
 
 void DyadGenerator::log_head_axis() const {
   const InferConfig& ic = config_.infer;
-  const Guidance g(skeleton_, mean_, std_, forward_, ic, meta_.store.fps);
+  const Guidance g = make_guidance();
   const Eigen::Vector3d a = g.head_axis(), f = forward_.normalized();
   // The axis against the rest forward, in the head's frame: raised by, and turned about the
   // vertical by (a head whose mean pose looks down has its axis raised as much).
@@ -395,7 +412,7 @@ void DyadGenerator::log_head_axis() const {
       "gaze and nods steer {}'s facing: the body's rest forward raised {:.1f}° and turned "
       "{:.1f}° in the head's frame (infer.head_axis {})",
       skeleton_.names[g.head_joint()], raised * 180 / M_PI, turned * 180 / M_PI,
-      mode_name(ic.head_axis));
+      mode_name(ic.guidance.head_axis));
 }
 
 void check_trained_audio(const std::string& checkpoint, int width, const std::string& trained,
@@ -417,7 +434,7 @@ void check_trained_audio(const std::string& checkpoint, int width, const std::st
 }
 
 DyadGenerator load_generator(const std::string& checkpoint, const Config& overrides) {
-  TrainedModel trained = load_trained_model(checkpoint, overrides.infer.use_ema);
+  TrainedModel trained = load_trained_model(checkpoint, overrides.infer.ddim.use_ema);
   log::info("sampling with the {} weights of {}", trained.ema ? "EMA" : "trained", checkpoint);
   const Config resolved = generation_config(trained.config, overrides);
   DyadGenerator g(std::move(trained), resolved);

@@ -115,6 +115,7 @@ class DyadGenerator {
   void log_head_axis() const;
 
  private:
+  Guidance make_guidance() const;  // the guidance of infer.*, on this model's skeleton
   RoundGeometry round_geometry(int round, const RoundSpan& span, const Placement initial[2],
                                const GeneratedDyad& out, int head_joint) const;
   RoundView director_view(const RoundGeometry& g, int64_t frames, const Placement initial[2],

@@ -23,7 +23,7 @@ at::Tensor weighted_mean(const at::Tensor& errors, const std::vector<double>& we
 // `feats` [K, D] one person's features, `rotations` [K, J, 3, 3] their FK rotations.
 at::Tensor root_term(const at::Tensor& feats, const at::Tensor& rotations,
                      const RoundConstraints& c, int64_t J, const at::Tensor& fwd,
-                     const InferConfig& config) {
+                     const GuidanceOptions& config) {
   const int n = c.root_frame - c.root_from + 1;
   std::vector<float> xz, yaw_vec;
   for (int k = 0; k < n; ++k) {
@@ -58,7 +58,8 @@ Guidance::~Guidance() = default;
 Guidance::Guidance(Guidance&&) noexcept = default;
 
 Guidance::Guidance(const Skeleton& skeleton, const at::Tensor& mean, const at::Tensor& std,
-                   const Eigen::Vector3d& forward_local, const InferConfig& config, double fps)
+                   const Eigen::Vector3d& forward_local, const GuidanceOptions& config,
+                   const RootDecodeOptions& root, int join_frames, double fps)
     : skeleton_(skeleton), mean_(mean), std_(std), config_(config) {
   forward_ =
       torch::tensor({forward_local.x(), forward_local.y(), forward_local.z()}, torch::kFloat32);
@@ -86,7 +87,8 @@ Guidance::Guidance(const Skeleton& skeleton, const at::Tensor& mean, const at::T
         forward_local);
   }
   head_axis_ = torch::tensor({axis.x(), axis.y(), axis.z()}, torch::kFloat32);
-  projection_ = std::make_unique<Projection>(skeleton, head_, forward_local, config, fps, axis);
+  projection_ = std::make_unique<Projection>(skeleton, head_, forward_local, config, root,
+                                             join_frames, fps, axis);
   // The upper body: every non-root joint above the root in the rest pose.
   for (int j = 1; j < skeleton.size(); ++j) {
     if (rest[j].y() > rest[0].y()) {
@@ -173,7 +175,7 @@ at::Tensor Guidance::apply_trajectory(const at::Tensor& x0_in,
   for (const auto& c : cs) any = any || c.trajectory();
   if (!any) return x0_in;
   at::Tensor x0 = x0_in.detach();
-  for (int u = 0; u < config_.guidance_updates; ++u) {
+  for (int u = 0; u < config_.updates; ++u) {
     torch::AutoGradMode grad(true);
     auto x = x0.clone().set_requires_grad(true);
     auto l = loss(x, cs, known);

@@ -12,7 +12,7 @@
 #include <memory>
 #include <vector>
 
-#include "core/config.h"
+#include "core/infer_options.h"
 #include "data/motion/motion.h"
 #include "infer/round_constraints.h"
 
@@ -22,12 +22,13 @@ class Guidance {
  public:
   // mean, std: [D] the feature normalisation; forward_local: the body's facing in its rest frame.
   Guidance(const Skeleton& skeleton, const at::Tensor& mean, const at::Tensor& std,
-           const Eigen::Vector3d& forward_local, const InferConfig& config, double fps);
+           const Eigen::Vector3d& forward_local, const GuidanceOptions& options,
+           const RootDecodeOptions& root, int join_frames, double fps);
   ~Guidance();
   Guidance(Guidance&&) noexcept;
 
   // x0: [P, K, D] normalised predicted clean motions of the P people -> x0 after
-  // config.guidance_updates gradient steps on the trajectory losses. known: the window's first
+  // options.updates gradient steps on the trajectory losses. known: the window's first
   // frames that are given (the inpainted prefix; a gaze aims from the root decoded after them).
   at::Tensor apply_trajectory(const at::Tensor& x0, const std::vector<RoundConstraints>& c,
                               int known = 0) const;
@@ -43,6 +44,7 @@ class Guidance {
   at::Tensor head_directions(const at::Tensor& x0) const;
   // The joint whose direction gaze and nodding steer, and the facing they steer in its frame.
   int head_joint() const { return head_; }
+  const GuidanceOptions& options() const { return config_; }
   Eigen::Vector3d head_axis() const;
 
  private:
@@ -50,7 +52,7 @@ class Guidance {
 
   Skeleton skeleton_;
   at::Tensor mean_, std_, forward_, head_axis_;  // head_axis_: the head's facing, its own frame
-  InferConfig config_;
+  GuidanceOptions config_;
   int head_ = 0;
   std::vector<int64_t> upper_body_dims_;  // feature columns of the upper body's rotations
   std::unique_ptr<class Projection> projection_;

@@ -129,7 +129,7 @@ LiveResult run_live(DyadGenerator& generator, LiveAudio& audio, const AudioFeatu
   PacerOptions po;
   po.hop = std::max(1, static_cast<int>(std::lround(options.hop_s * fps)));
   po.max_hop = static_cast<int>(std::lround(options.max_hop_s * fps));
-  po.ddim_steps = options.ddim_steps > 0 ? options.ddim_steps : generator.infer().ddim_steps;
+  po.ddim_steps = options.ddim_steps > 0 ? options.ddim_steps : generator.infer().ddim.steps;
   po.min_steps = options.min_ddim_steps;
   Pacer pacer(po);
 

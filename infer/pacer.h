@@ -11,9 +11,11 @@
 
 namespace sa {
 
+// The caller sets the first four from stream.* (run_live: LiveOptions; their one default each is
+// core/config.h StreamConfig's).
 struct PacerOptions {
-  int hop = 21, max_hop = 45;  // frames: the configured hop and the longest
-  int ddim_steps = 8, min_steps = 4;
+  int hop = 0, max_hop = 0;  // frames: the configured hop and the longest
+  int ddim_steps = 0, min_steps = 0;
   int easy_rounds = 10;     // rounds in a row with time to spare before a step back
   double easy_share = 0.5;  // ... each under this share of its hop's time
 };

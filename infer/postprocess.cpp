@@ -43,46 +43,46 @@ FilterColumns filter_columns(const Skeleton& skeleton, const std::vector<float>&
   return c;
 }
 
-nlohmann::json filter_window(at::Tensor& x0, int64_t known, const InferConfig& ic,
+nlohmann::json filter_window(at::Tensor& x0, int64_t known, const PostprocessOptions& post,
                              const FilterColumns& c) {
   nlohmann::json steps = nlohmann::json::array();
-  if (known >= 2 && ic.join_frames > 0) {
-    blend_join(x0, known, ic.join_frames, c.position_only_join);
-    steps.push_back({{"step", "join"}, {"frames", ic.join_frames}});
+  if (known >= 2 && post.join_frames > 0) {
+    blend_join(x0, known, post.join_frames, c.position_only_join);
+    steps.push_back({{"step", "join"}, {"frames", post.join_frames}});
   }
   // The upper body's frame-to-frame shimmer low-passed after the join, the known frames as
   // context only (the join's own curve smoothed with the rest; before it, the join's jerk stood
   // out 1.3-2x over the smoothed frames' median).
-  if (ic.output_smooth_s > 0 && !c.smooth_dims.empty()) {
-    smooth_frames(x0, c.smooth_dims, ic.output_smooth_s * c.fps, known);
+  if (post.output_smooth_s > 0 && !c.smooth_dims.empty()) {
+    smooth_frames(x0, c.smooth_dims, post.output_smooth_s * c.fps, known);
     steps.push_back({{"step", "output_smooth"},
-                     {"sigma_s", ic.output_smooth_s},
-                     {"head", ic.output_smooth_head}});
+                     {"sigma_s", post.output_smooth_s},
+                     {"head", post.output_smooth_head}});
   }
-  if (ic.still_smooth_s > 0 && !c.still_dims.empty()) {
-    smooth_still(x0, c.still_dims, c.still_scale, ic.still_smooth_s * c.fps,
-                 ic.still_speed_deg_s * M_PI / 180 / c.fps, known);
+  if (post.still_smooth_s > 0 && !c.still_dims.empty()) {
+    smooth_still(x0, c.still_dims, c.still_scale, post.still_smooth_s * c.fps,
+                 post.still_speed_deg_s * M_PI / 180 / c.fps, known);
     steps.push_back({{"step", "still_smooth"},
-                     {"sigma_s", ic.still_smooth_s},
-                     {"speed_deg_s", ic.still_speed_deg_s},
-                     {"joints", mode_name(ic.still_joints)}});
+                     {"sigma_s", post.still_smooth_s},
+                     {"speed_deg_s", post.still_speed_deg_s},
+                     {"joints", mode_name(post.still_joints)}});
   }
   return steps;
 }
 
 nlohmann::json postprocess_steps(const InferConfig& ic) {
   return nlohmann::json::array(
-      {{{"step", "clamp_x0"}, {"value", ic.clamp_x0}, {"where", "sampler"}},
-       {{"step", "root_decode"}, {"mode", mode_name(ic.root_decode)}, {"blend", ic.root_blend}},
-       {{"step", "join"}, {"frames", ic.join_frames}},
+      {{{"step", "clamp_x0"}, {"value", ic.ddim.clamp_x0}, {"where", "sampler"}},
+       {{"step", "root_decode"}, {"mode", mode_name(ic.root.mode)}, {"blend", ic.root.blend}},
+       {{"step", "join"}, {"frames", ic.post.join_frames}},
        {{"step", "output_smooth"},
-        {"sigma_s", ic.output_smooth_s},
-        {"head", ic.output_smooth_head}},
+        {"sigma_s", ic.post.output_smooth_s},
+        {"head", ic.post.output_smooth_head}},
        {{"step", "still_smooth"},
-        {"sigma_s", ic.still_smooth_s},
-        {"speed_deg_s", ic.still_speed_deg_s},
-        {"joints", mode_name(ic.still_joints)}},
-       {{"step", "ground"}, {"on", ic.ground}, {"ease_s", ic.ground_ease_s}}});
+        {"sigma_s", ic.post.still_smooth_s},
+        {"speed_deg_s", ic.post.still_speed_deg_s},
+        {"joints", mode_name(ic.post.still_joints)}},
+       {{"step", "ground"}, {"on", ic.post.ground}, {"ease_s", ic.post.ground_ease_s}}});
 }
 
 namespace {

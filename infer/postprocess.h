@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "core/config.h"
+#include "core/infer_options.h"
 #include "data/motion/motion.h"
 
 namespace sa {
@@ -47,7 +47,7 @@ FilterColumns filter_columns(const Skeleton& skeleton, const std::vector<float>&
 // low-pass (infer.output_smooth_s), the still joints' low-pass (infer.still_smooth_s,
 // still_speed_deg_s). Returns the steps applied with their parameters (rounds.jsonl's
 // "postprocess"; empty when every filter is off).
-nlohmann::json filter_window(at::Tensor& x0, int64_t known, const InferConfig& config,
+nlohmann::json filter_window(at::Tensor& x0, int64_t known, const PostprocessOptions& options,
                              const FilterColumns& columns);
 
 // Every step of post-processing in order with its parameters, on or off (signals.json's

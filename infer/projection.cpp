@@ -79,16 +79,16 @@ Fk run_fk(const at::Tensor& feats, const Skeleton& s) {
 }  // namespace
 
 Projection::Projection(const Skeleton& skeleton, int head, const Eigen::Vector3d& forward_local,
-                       const InferConfig& config, double fps,
-                       const std::optional<Eigen::Vector3d>& head_axis)
+                       const GuidanceOptions& config, const RootDecodeOptions& root,
+                       int join_frames, double fps, const std::optional<Eigen::Vector3d>& head_axis)
     : skeleton_(skeleton),
       head_(head),
       forward_(forward_local),
       head_axis_(head_axis.value_or(forward_local)),
-      sigma_frames_(config.guidance_smooth_s * fps),
-      root_decode_(config.root_decode),
-      root_blend_(config.root_blend),
-      join_frames_(config.join_frames),
+      sigma_frames_(config.smooth_s * fps),
+      root_decode_(root.mode),
+      root_blend_(root.blend),
+      join_frames_(join_frames),
       turn_max_(config.head_turn_max_deg * M_PI / 180),
       gaze_tolerance_(config.gaze_tolerance_deg * M_PI / 180) {
   chain_ = head_chain(skeleton, head);

@@ -37,7 +37,7 @@
 #include <string>
 #include <vector>
 
-#include "core/config.h"
+#include "core/infer_options.h"
 #include "data/motion/head_axis.h"
 #include "data/motion/motion.h"
 #include "infer/round_constraints.h"
@@ -49,8 +49,8 @@ class Projection {
   // forward_local: the body's facing in its rest frame; head: the joint gaze and nods steer;
   // head_axis: the head's facing in its own frame (neutral_head_axis; default forward_local).
   Projection(const Skeleton& skeleton, int head, const Eigen::Vector3d& forward_local,
-             const InferConfig& config, double fps,
-             const std::optional<Eigen::Vector3d>& head_axis = std::nullopt);
+             const GuidanceOptions& guidance, const RootDecodeOptions& root, int join_frames,
+             double fps, const std::optional<Eigen::Vector3d>& head_axis = std::nullopt);
 
   // feats: [P, K, D] de-normalised features (any device); returns the edited features.
   // known: the window's first frames that are given (the root decodes from the last of them).

@@ -24,7 +24,7 @@
 
 #include <string>
 
-#include "core/config.h"
+#include "core/infer_options.h"
 #include "data/motion/features.h"
 
 namespace sa {

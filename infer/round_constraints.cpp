@@ -48,7 +48,7 @@ void add_move(const Signal& s, const RoundGeometry& g, RoundDirection& d) {
 // Gaze at the partner's head, or a nod (about the gaze direction while a gaze holds, else
 // about straight ahead), on frames [f0, f1) of the window eased out over `ease` frames.
 void add_head(const Signal& s, const SignalSet& all, const RoundGeometry& g, int f0, int f1,
-              int ease, const InferConfig& ic, RoundDirection& d) {
+              int ease, const GuidanceOptions& guidance, RoundDirection& d) {
   const int p = s.person;
   RoundConstraints& c = d.constraints[p];
   const Placement &mine = g.place[p], &theirs = g.place[1 - p];
@@ -79,7 +79,7 @@ void add_head(const Signal& s, const SignalSet& all, const RoundGeometry& g, int
   } else {
     const Eigen::Vector3d lateral = base.cross(Eigen::Vector3d::UnitY()).normalized();
     for (int f = from; f < to; ++f) {
-      const double angle = nod_pitch(f - f0, f1 - f0, g.fps, ic.nod_deg, ic.nod_hz);
+      const double angle = nod_pitch(f - f0, f1 - f0, g.fps, guidance.nod_deg, guidance.nod_hz);
       c.head_frames.push_back(f);
       c.head_targets.push_back(Eigen::AngleAxisd(angle, lateral) * base);
       c.head_weights.push_back(constraint_weight(f, f0, f1, ease));
@@ -115,12 +115,13 @@ void add_imitation(const Signal& s, const RoundGeometry& g, int f0, int f1, int 
 }  // namespace
 
 RoundDirection signals_to_constraints(const SignalSet& signals, const RoundGeometry& g,
-                                      const InferConfig& ic) {
+                                      const GuidanceOptions& guidance,
+                                      const std::string& default_state) {
   RoundDirection d;
   for (int p = 0; p < 2; ++p) {
-    d.state[p] = state_of(signals.posture[p].empty() ? ic.state : signals.posture[p]);
+    d.state[p] = state_of(signals.posture[p].empty() ? default_state : signals.posture[p]);
   }
-  const int ease = static_cast<int>(std::lround(ic.guidance_ease_s * g.fps));
+  const int ease = static_cast<int>(std::lround(guidance.ease_s * g.fps));
   for (const Signal& s : signals.signals) {
     const int f0 = static_cast<int>(std::lround(s.start_s * g.fps)) - g.start;
     const int f1 = f0 + static_cast<int>(std::lround(s.duration_s * g.fps));
@@ -130,9 +131,9 @@ RoundDirection signals_to_constraints(const SignalSet& signals, const RoundGeome
     if (s.type == SignalType::kMove && starts_here) {
       add_move(s, g, d);
     } else if ((s.type == SignalType::kGaze || s.type == SignalType::kNod) && eased_overlap) {
-      add_head(s, signals, g, f0, f1, ease, ic, d);
+      add_head(s, signals, g, f0, f1, ease, guidance, d);
     } else if (s.type == SignalType::kImitate && overlaps) {
-      add_imitation(s, g, f0, f1, ic.imitation_cutoff, d);
+      add_imitation(s, g, f0, f1, guidance.imitation_cutoff, d);
     }
   }
   return d;

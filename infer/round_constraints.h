@@ -10,7 +10,7 @@
 #include <array>
 #include <vector>
 
-#include "core/config.h"
+#include "core/infer_options.h"
 #include "scene/signals.h"
 #include "scene/world.h"
 
@@ -87,6 +87,7 @@ struct RoundDirection {
 // round), imitation that overlaps them; states from infer.state, the signals' postures and
 // moves.
 RoundDirection signals_to_constraints(const SignalSet& signals, const RoundGeometry& g,
-                                      const InferConfig& ic);
+                                      const GuidanceOptions& guidance,
+                                      const std::string& default_state);
 
 }  // namespace sa

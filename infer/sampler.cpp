@@ -51,12 +51,12 @@ struct CfgInputs {
 
 // Interaction guidance on the predicted x0 of step i (of `steps`, the first `guided_steps`
 // guided). `carry`: the accumulated edit (gradient guidance of x0 and v models).
-at::Tensor guide(at::Tensor x0, const Guidance& guidance, const InferConfig& config,
-                 const RoundInput& in, Prediction prediction, size_t i, size_t steps,
-                 int guided_steps, int64_t t, at::Tensor& carry) {
+at::Tensor guide(at::Tensor x0, const Guidance& guidance, const RoundInput& in,
+                 Prediction prediction, size_t i, size_t steps, int guided_steps, int64_t t,
+                 at::Tensor& carry) {
   const bool guided = static_cast<int>(i) < guided_steps;
   const int known = in.prefix.defined() ? static_cast<int>(in.prefix.size(1)) : 0;
-  if (config.guidance == GuidanceMode::kProject) {
+  if (guidance.options().mode == GuidanceMode::kProject) {
     // The edit reaches the next step through x_t; the last step's x0 is edited too, so the
     // output meets the constraints whatever the network did with them.
     // A nod adds its pitch at the last step alone: added at every step, the network would keep
@@ -64,19 +64,19 @@ at::Tensor guide(at::Tensor x0, const Guidance& guidance, const InferConfig& con
     const bool last = i + 1 == steps;
     if (guided || (guided_steps > 0 && last))
       x0 = guidance.project(x0, in.constraints, known, last);
-    if (t > config.imitation_cutoff) x0 = guidance.apply_imitation(x0, in.constraints);
+    if (t > guidance.options().imitation_cutoff) x0 = guidance.apply_imitation(x0, in.constraints);
     return x0;
   }
   // An eps model carries an edit of x0 to the next step through x_t (its x0 is x_t minus the
   // predicted noise); an x0 or v model predicts x0 afresh and, at high noise, all but ignores
   // x_t. infer.guidance_carry adds the accumulated edit to later x0 predictions (all, or while
   // guided) for those models.
-  const bool carry_all = config.guidance_carry == GuidanceCarry::kAll,
-             carry_guided = config.guidance_carry == GuidanceCarry::kGuided;
+  const bool carry_all = guidance.options().carry == GuidanceCarry::kAll,
+             carry_guided = guidance.options().carry == GuidanceCarry::kGuided;
   const at::Tensor predicted = x0;
   if (carry.defined() && (carry_all || guided)) x0 = x0 + carry;
   if (guided) x0 = guidance.apply_trajectory(x0, in.constraints, known);
-  if (t > config.imitation_cutoff) x0 = guidance.apply_imitation(x0, in.constraints);
+  if (t > guidance.options().imitation_cutoff) x0 = guidance.apply_imitation(x0, in.constraints);
   if (prediction != Prediction::kEps && (carry_all || carry_guided)) carry = x0 - predicted;
   return x0;
 }
@@ -84,7 +84,7 @@ at::Tensor guide(at::Tensor x0, const Guidance& guidance, const InferConfig& con
 }  // namespace
 
 at::Tensor sample_round(Denoiser& model, const NoiseSchedule& schedule, Prediction prediction,
-                        const Guidance* guidance, const InferConfig& config, const RoundInput& in,
+                        const Guidance* guidance, const DdimOptions& ddim, const RoundInput& in,
                         at::Generator& gen, SamplerTiming* timing) {
   using Clock = std::chrono::steady_clock;
   torch::NoGradGuard no_grad;
@@ -96,8 +96,9 @@ at::Tensor sample_round(Denoiser& model, const NoiseSchedule& schedule, Predicti
     return torch::randn(shape, gen, torch::kFloat32).to(device);
   };
   auto x = randn({P, K, D});
-  const auto ts = ddim_timesteps(schedule.steps(), config.ddim_steps);
-  const int guided_steps = static_cast<int>(config.tau * ts.size() + 1e-9);
+  const auto ts = ddim_timesteps(schedule.steps(), ddim.steps);
+  const int guided_steps =
+      guidance ? static_cast<int>(guidance->options().tau * ts.size() + 1e-9) : 0;
   const CfgInputs network(in, device);
   at::Tensor x0, carry;
   // What the network sees of the known frames is clamped like x0: dimensions that are (near)
@@ -105,25 +106,24 @@ at::Tensor sample_round(Denoiser& model, const NoiseSchedule& schedule, Predicti
   // the director turned) reach many stds. The output keeps them as they are, and the join
   // continues them, so the round starts where the last one ended.
   const at::Tensor prefix_in =
-      L > 0 && config.clamp_x0 > 0 ? in.prefix.clamp(-config.clamp_x0, config.clamp_x0) : in.prefix;
+      L > 0 && ddim.clamp_x0 > 0 ? in.prefix.clamp(-ddim.clamp_x0, ddim.clamp_x0) : in.prefix;
   for (size_t i = 0; i < ts.size(); ++i) {
     auto start = Clock::now();
     const int64_t t = ts[i], t_prev = i + 1 < ts.size() ? ts[i + 1] : -1;
     auto tv = torch::full({P}, t, torch::kLong).to(device);
     if (L > 0) x.narrow(1, 0, L).copy_(schedule.q_sample(prefix_in, tv, randn({P, L, D})));
     auto net_start = Clock::now();
-    const at::Tensor out = network(model, x, tv, t >= config.cfg_min_t ? config.cfg_scale : 1.0);
+    const at::Tensor out = network(model, x, tv, t >= ddim.cfg_min_t ? ddim.cfg_scale : 1.0);
     auto net_end = Clock::now();
     Denoised den = from_prediction(schedule, prediction, x, tv, out);
     x0 = den.x0;
-    if (config.clamp_x0 > 0) x0 = x0.clamp(-config.clamp_x0, config.clamp_x0);
-    if (guidance)
-      x0 = guide(x0, *guidance, config, in, prediction, i, ts.size(), guided_steps, t, carry);
+    if (ddim.clamp_x0 > 0) x0 = x0.clamp(-ddim.clamp_x0, ddim.clamp_x0);
+    if (guidance) x0 = guide(x0, *guidance, in, prediction, i, ts.size(), guided_steps, t, carry);
     if (L > 0) x0.narrow(1, 0, L).copy_(in.prefix);
     // The network's eps is kept: the edited x0 then moves x_{t-1} by sqrt(abar_{t-1}) dx0
     // (recomputing eps from the edited x0 would cancel most of the edit at high noise).
-    x = schedule.ddim_step(x0, den.eps, t, t_prev, config.eta,
-                           config.eta > 0 ? randn({P, K, D}) : at::Tensor());
+    x = schedule.ddim_step(x0, den.eps, t, t_prev, ddim.eta,
+                           ddim.eta > 0 ? randn({P, K, D}) : at::Tensor());
     if (timing) {
       double net = std::chrono::duration<double>(net_end - net_start).count();
       timing->network_s += net;

@@ -37,7 +37,7 @@ std::vector<int64_t> ddim_timesteps(int T, int steps);
 // output at a given x_t, so the mix is the same in every space). `guidance` may be null (no
 // trajectory or similarity constraints).
 at::Tensor sample_round(Denoiser& model, const NoiseSchedule& schedule, Prediction prediction,
-                        const Guidance* guidance, const InferConfig& config, const RoundInput& in,
+                        const Guidance* guidance, const DdimOptions& ddim, const RoundInput& in,
                         at::Generator& gen, SamplerTiming* timing = nullptr);
 
 }  // namespace sa

@@ -53,7 +53,9 @@ struct CommandResult {
   std::string output;  // stdout and stderr together
 };
 
-// Runs a shell command, capturing its output and exit code.
+// Runs a shell command, capturing its output (standard error too: a redirection of standard
+// output in `command` must not be to /dev/null alone, or "2>&1" sends the errors there) and exit
+// code.
 inline CommandResult run_shell(const std::string& command) {
   CommandResult r;
   FILE* pipe = popen((command + " 2>&1").c_str(), "r");

@@ -24,7 +24,7 @@ Config tiny_config(const std::string& dir, const std::string& manifest) {
   c.run.dir = dir + "/run";
   c.model.hidden = 32, c.model.blocks = 1, c.model.heads = 2, c.model.ff_mult = 2;
   c.train.batch_size = 4, c.train.steps = 30, c.train.val_every = 0;
-  c.infer.ddim_steps = 4, c.infer.video = false;
+  c.infer.ddim.steps = 4, c.infer.video = false;
   c.eval.clip_frames = 60, c.eval.fgd_window = 30, c.eval.fgd_hop = 10;
   c.eval.fgd_steps = 60, c.eval.fgd_latent = 8, c.eval.bootstrap = 50;
   return c;

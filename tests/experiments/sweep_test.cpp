@@ -36,7 +36,7 @@ TEST(Sweep, ResumesAfterAKillAndReproducesItsReport) {
   c.model.hidden = 32, c.model.blocks = 1, c.model.heads = 2, c.model.ff_mult = 2;
   c.train.batch_size = 8, c.train.steps = 30, c.train.val_every = 0;
   c.eval.fgd_steps = 30, c.eval.bootstrap = 100;
-  c.infer.ddim_steps = 6, c.infer.video = false;
+  c.infer.ddim.steps = 6, c.infer.video = false;
   c.runtime.threads = 1;
   preprocess(c);
   Distributed dist;

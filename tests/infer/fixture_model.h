@@ -26,8 +26,8 @@ inline Config fixture_model_config(const std::string& dir) {
   // The objective configs/small.yaml uses (the x0 model), its root decoding and CFG interval.
   c.diffusion.prediction = "x0";
   c.train.ema = 0.99;
-  c.infer.root_decode = RootDecode::kDrift;
-  c.infer.cfg_min_t = 300;
+  c.infer.root.mode = RootDecode::kDrift;
+  c.infer.ddim.cfg_min_t = 300;
   return c;
 }
 

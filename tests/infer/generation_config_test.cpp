@@ -14,13 +14,13 @@ TEST(GenerationConfig, TrainedSettingsFromTheCheckpointTheRestAndPathsFromTheUse
   trained.audio.turn_bank = true;
   trained.audio.wavlm_dir = "/training-machine/wavlm";
   trained.audio.cache_dir = "/training-machine/cache";
-  trained.infer.cfg_scale = 1.0;
+  trained.infer.ddim.cfg_scale = 1.0;
   user.model.hidden = 999;
   user.diffusion.prediction = "eps";
   user.audio.turn_bank = false;
   user.audio.wavlm_dir = "/mine/wavlm";
-  user.infer.cfg_scale = 3.0;
-  user.infer.root_decode = RootDecode::kBlend;
+  user.infer.ddim.cfg_scale = 3.0;
+  user.infer.root.mode = RootDecode::kBlend;
   user.data.mirror_pairs = {{"L", "R"}};
   Config c = generation_config(trained, user);
   EXPECT_EQ(c.model.hidden, 64);
@@ -28,8 +28,8 @@ TEST(GenerationConfig, TrainedSettingsFromTheCheckpointTheRestAndPathsFromTheUse
   EXPECT_TRUE(c.audio.turn_bank);  // the features the model was trained on
   EXPECT_EQ(c.audio.wavlm_dir, "/mine/wavlm");
   EXPECT_EQ(c.audio.cache_dir, "/training-machine/cache");  // not given: the checkpoint's
-  EXPECT_DOUBLE_EQ(c.infer.cfg_scale, 3.0);
-  EXPECT_EQ(c.infer.root_decode, RootDecode::kBlend);
+  EXPECT_DOUBLE_EQ(c.infer.ddim.cfg_scale, 3.0);
+  EXPECT_EQ(c.infer.root.mode, RootDecode::kBlend);
   EXPECT_EQ(c.data.mirror_pairs.at("L"), "R");
 }
 

@@ -58,8 +58,8 @@ class Generation : public ::testing::Test {
     dir_ = new test::TempDir();
     Config c = test::fixture_model(*dir_ / "model");
     config_ = new Config(c);
-    config_->infer.ddim_steps = 20;
-    config_->infer.state = "walk";  // the fixture's clips all walk
+    config_->infer.ddim.steps = 20;
+    config_->infer.placement.state = "walk";  // the fixture's clips all walk
     AudioFeatureOptions o;
     data_ = new std::string(std::filesystem::path(c.data.manifest).parent_path().string());
     audio_a_ = new FeatureMatrix(audio_features(*data_ + "/s00_a.wav", -1, o));
@@ -71,7 +71,7 @@ class Generation : public ::testing::Test {
 
   GeneratedDyad run(const SignalSet& signals, uint64_t seed = 5, double tau = 0.8) {
     Config c = *config_;
-    c.infer.tau = tau;
+    c.infer.guidance.tau = tau;
     DyadGenerator g = load_generator(c.run.dir + "/checkpoints/last.pt", c);
     return g.generate(*audio_a_, *audio_b_, signals, seed);
   }
@@ -198,11 +198,11 @@ TEST_F(Generation, RootGuidanceReachesTheMoveTarget) {
 TEST_F(Generation, RawOutputIsTheNetworksFramesBeforeTheFilters) {
   auto generate = [&](double join, double smooth, bool ground, bool head = true) {
     Config c = *config_;
-    c.infer.join_frames = static_cast<int>(join);
-    c.infer.output_smooth_s = smooth;
-    c.infer.output_smooth_head = head;
-    c.infer.still_smooth_s = 0;
-    c.infer.ground = ground;
+    c.infer.post.join_frames = static_cast<int>(join);
+    c.infer.post.output_smooth_s = smooth;
+    c.infer.post.output_smooth_head = head;
+    c.infer.post.still_smooth_s = 0;
+    c.infer.post.ground = ground;
     DyadGenerator g = load_generator(c.run.dir + "/checkpoints/last.pt", c);
     return g.generate(*audio_a_, *audio_b_, SignalSet{}, 5);
   };

@@ -15,7 +15,8 @@ using Fixture = test::ClipFixture;
 TEST(Guidance, GradientStepsReduceHeadAndRootErrors) {
   Fixture fx;
   InferConfig ic;
-  Guidance g(fx.skeleton, fx.data->mean(), fx.data->std(), fx.forward, ic, 30.0);
+  Guidance g(fx.skeleton, fx.data->mean(), fx.data->std(), fx.forward, ic.guidance, ic.root,
+             ic.post.join_frames, 30.0);
   EXPECT_EQ(fx.skeleton.names[g.head_joint()], "Head");
   auto x = fx.data->batch({0, 1}).motion;
   std::vector<RoundConstraints> cs(2);
@@ -50,8 +51,9 @@ TEST(Guidance, GradientStepsReduceHeadAndRootErrors) {
 TEST(Guidance, GradientGazeAimsFromTheDecodedRoot) {
   Fixture fx;
   InferConfig ic;
-  ic.root_decode = RootDecode::kVelocity;
-  Guidance g(fx.skeleton, fx.data->mean(), fx.data->std(), fx.forward, ic, 30.0);
+  ic.root.mode = RootDecode::kVelocity;
+  Guidance g(fx.skeleton, fx.data->mean(), fx.data->std(), fx.forward, ic.guidance, ic.root,
+             ic.post.join_frames, 30.0);
   const int J = fx.skeleton.size(), head = g.head_joint();
   auto feats = fx.data->batch({0, 1}).motion * fx.data->std() + fx.data->mean();
   feats[0].narrow(1, 3 * J + 3, 3).zero_();
@@ -92,7 +94,8 @@ TEST(Guidance, GradientGazeAimsFromTheDecodedRoot) {
 
 TEST(Guidance, ImitationCopiesThePartnersUpperBodyOnItsFrames) {
   Fixture fx;
-  Guidance g(fx.skeleton, fx.data->mean(), fx.data->std(), fx.forward, InferConfig{}, 30.0);
+  Guidance g(fx.skeleton, fx.data->mean(), fx.data->std(), fx.forward, GuidanceOptions{},
+             RootDecodeOptions{}, PostprocessOptions{}.join_frames, 30.0);
   auto x = fx.data->batch({0, 3}).motion;
   std::vector<RoundConstraints> cs(2);
   cs[1].imitate_from = 40, cs[1].imitate_to = 80;

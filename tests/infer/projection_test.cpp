@@ -57,11 +57,13 @@ TEST(Projection, TurnSharesFollowTheChainsNeckByName) {
   // (j1, j2, j3, head) reads the joint below the head as one.
   InferConfig ic;
   const Skeleton syn = synthetic_skeleton();
-  Projection p(syn, syn.find("Head"), Eigen::Vector3d::UnitZ(), ic, 30.0);
+  Projection p(syn, syn.find("Head"), Eigen::Vector3d::UnitZ(), ic.guidance, ic.root,
+               ic.post.join_frames, 30.0);
   ASSERT_EQ(p.chain().size(), 4u);
   EXPECT_EQ(syn.names[p.chain()[2]], "Neck");
-  const double rest = 1 - ic.head_turn_share - ic.neck_turn_share;
-  const std::vector<double> yaw = {rest / 2, rest / 2, ic.neck_turn_share, ic.head_turn_share},
+  const double rest = 1 - ic.guidance.head_turn_share - ic.guidance.neck_turn_share;
+  const std::vector<double> yaw = {rest / 2, rest / 2, ic.guidance.neck_turn_share,
+                                   ic.guidance.head_turn_share},
                             pitch = {0, 0, 0.4, 0.6};
   for (int i = 0; i < 4; ++i) {
     EXPECT_NEAR(p.yaw_shares()[i], yaw[i], 1e-12) << i;
@@ -69,7 +71,8 @@ TEST(Projection, TurnSharesFollowTheChainsNeckByName) {
   }
   Skeleton plain = syn;
   for (int i = 0; i < 3; ++i) plain.names[p.chain()[i]] = "j" + std::to_string(i + 1);
-  Projection q(plain, plain.find("Head"), Eigen::Vector3d::UnitZ(), ic, 30.0);
+  Projection q(plain, plain.find("Head"), Eigen::Vector3d::UnitZ(), ic.guidance, ic.root,
+               ic.post.join_frames, 30.0);
   for (int i = 0; i < 4; ++i) {
     EXPECT_NEAR(q.yaw_shares()[i], yaw[i], 1e-12) << i;
     EXPECT_NEAR(q.pitch_shares()[i], pitch[i], 1e-12) << i;
@@ -79,9 +82,9 @@ TEST(Projection, TurnSharesFollowTheChainsNeckByName) {
 TEST(Projection, GazeTurnReachesTheTargetSharedAlongTheChain) {
   Fixture fx;
   InferConfig ic;
-  ic.gaze_tolerance_deg = 0;  // the target itself
+  ic.guidance.gaze_tolerance_deg = 0;  // the target itself
   const int head = fx.skeleton.find("Head");
-  Projection proj(fx.skeleton, head, fx.forward, ic, 30.0);
+  Projection proj(fx.skeleton, head, fx.forward, ic.guidance, ic.root, ic.post.join_frames, 30.0);
   // The chain from the root's child to the head, its yaw shares summing to 1.
   ASSERT_GE(proj.chain().size(), 2u);
   EXPECT_EQ(proj.chain().back(), head);
@@ -91,8 +94,10 @@ TEST(Projection, GazeTurnReachesTheTargetSharedAlongTheChain) {
   // This skeleton's chain is Spine, Head, no neck: the head takes the neck's share too (its
   // rotation carries the neck's), the spine the rest; a nod is the head's alone.
   ASSERT_EQ(proj.chain().size(), 2u);
-  EXPECT_NEAR(proj.yaw_shares().back(), ic.head_turn_share + ic.neck_turn_share, 1e-12);
-  EXPECT_NEAR(proj.yaw_shares().front(), 1 - ic.head_turn_share - ic.neck_turn_share, 1e-12);
+  EXPECT_NEAR(proj.yaw_shares().back(), ic.guidance.head_turn_share + ic.guidance.neck_turn_share,
+              1e-12);
+  EXPECT_NEAR(proj.yaw_shares().front(),
+              1 - ic.guidance.head_turn_share - ic.guidance.neck_turn_share, 1e-12);
   EXPECT_NEAR(proj.pitch_shares().back(), 1.0, 1e-12);
   EXPECT_NEAR(proj.pitch_shares().front(), 0.0, 1e-12);
 
@@ -131,7 +136,7 @@ TEST(Projection, GazeTurnReachesTheTargetSharedAlongTheChain) {
   auto change = [&](int j) {
     return std::remainder(turn(after, j, 60) - turn(before, j, 60), 2 * M_PI);
   };
-  const double total = change(head), max = ic.head_turn_max_deg * M_PI / 180;
+  const double total = change(head), max = ic.guidance.head_turn_max_deg * M_PI / 180;
   const double upper = max * std::tanh(total / max);
   EXPECT_NEAR(std::abs(total), M_PI / 2, 0.1);
   EXPECT_NEAR(change(0), total - upper, 0.02) << total;
@@ -191,12 +196,13 @@ TEST(Projection, NeutralHeadAxisIsTheRestForwardSeenFromTheMeanHead) {
   Fixture fx;
   const int h = fx.skeleton.find("Head");
   InferConfig ic;
-  ic.gaze_tolerance_deg = 0;
+  ic.guidance.gaze_tolerance_deg = 0;
   const Eigen::Vector3d tilted =
       Eigen::AngleAxisd(-10 * M_PI / 180, fx.forward.cross(Eigen::Vector3d::UnitY()).normalized()) *
       fx.forward;  // 10 degrees below the forward
   ASSERT_LT(tilted.y(), 0);
-  Projection proj(fx.skeleton, h, fx.forward, ic, 30.0, tilted);
+  Projection proj(fx.skeleton, h, fx.forward, ic.guidance, ic.root, ic.post.join_frames, 30.0,
+                  tilted);
   auto x = fx.feats();
   FkResult before = forward_kinematics(x, fx.skeleton);
   std::vector<RoundConstraints> cs(2);
@@ -222,7 +228,7 @@ TEST(Projection, NeutralHeadAxisIsTheRestForwardSeenFromTheMeanHead) {
 double mean_miss_after_gaze(double off_deg, const InferConfig& ic) {
   Fixture fx;
   const int head = fx.skeleton.find("Head");
-  Projection proj(fx.skeleton, head, fx.forward, ic, 30.0);
+  Projection proj(fx.skeleton, head, fx.forward, ic.guidance, ic.root, ic.post.join_frames, 30.0);
   auto x = fx.feats();
   auto fwd = forward_t(fx.forward);
   FkResult before = forward_kinematics(x, fx.skeleton);
@@ -246,10 +252,10 @@ TEST(Projection, GazeWithinItsToleranceKeepsTheModelsHeading) {
   // soft dead band moves the heading by 5 - 10 tanh(0.5) = 0.4 degrees), one 40 degrees off
   // is brought to the band's edge, 10 degrees off; without a tolerance both are met.
   InferConfig ic;
-  ASSERT_EQ(ic.gaze_tolerance_deg, 10.0);
+  ASSERT_EQ(ic.guidance.gaze_tolerance_deg, 10.0);
   EXPECT_NEAR(mean_miss_after_gaze(5, ic), 5.0, 1.5);
   EXPECT_NEAR(mean_miss_after_gaze(40, ic), 10.0, 2.5);
-  ic.gaze_tolerance_deg = 0;
+  ic.guidance.gaze_tolerance_deg = 0;
   EXPECT_LT(mean_miss_after_gaze(5, ic), 1.5);
   EXPECT_LT(mean_miss_after_gaze(40, ic), 2.5);
 }
@@ -261,7 +267,7 @@ TEST(Projection, ANodAddsToTheHeadsOwnPitchAtTheLastStepOnly) {
   Fixture fx;
   InferConfig ic;
   const int head = fx.skeleton.find("Head");
-  Projection proj(fx.skeleton, head, fx.forward, ic, 30.0);
+  Projection proj(fx.skeleton, head, fx.forward, ic.guidance, ic.root, ic.post.join_frames, 30.0);
   auto x = fx.feats();
   auto fwd = forward_t(fx.forward);
   FkResult before = forward_kinematics(x, fx.skeleton);
@@ -271,7 +277,7 @@ TEST(Projection, ANodAddsToTheHeadsOwnPitchAtTheLastStepOnly) {
   for (int f = 30; f < 60; ++f) {
     cs[0].head_frames.push_back(f);
     cs[0].head_targets.emplace_back(1, 0, 0);
-    cs[0].nod_pitch.push_back(nod_pitch(f - 30, 30, 30.0, ic.nod_deg, ic.nod_hz));
+    cs[0].nod_pitch.push_back(nod_pitch(f - 30, 30, 30.0, ic.guidance.nod_deg, ic.guidance.nod_hz));
   }
   auto elevation = [&](const FkResult& fk, int f) {
     auto d = torch::matmul(fk.rotations[0][f][head], fwd);
@@ -286,7 +292,7 @@ TEST(Projection, ANodAddsToTheHeadsOwnPitchAtTheLastStepOnly) {
     EXPECT_NEAR(elevation(nodded, f), elevation(before, f) + add, 1e-3) << f;
     EXPECT_NEAR(elevation(plain, f), elevation(before, f), 1e-3) << f;
   }
-  EXPECT_GT(largest * 180 / M_PI, 0.8 * ic.nod_deg);
+  EXPECT_GT(largest * 180 / M_PI, 0.8 * ic.guidance.nod_deg);
 }
 
 // A partner close behind: the body's turn swings the head about the hips, so a target taken
@@ -294,9 +300,9 @@ TEST(Projection, ANodAddsToTheHeadsOwnPitchAtTheLastStepOnly) {
 TEST(Projection, GazeAimsFromTheTurnedHead) {
   Fixture fx;
   InferConfig ic;
-  ic.gaze_tolerance_deg = 0;  // the target itself
+  ic.guidance.gaze_tolerance_deg = 0;  // the target itself
   const int head = fx.skeleton.find("Head");
-  Projection proj(fx.skeleton, head, fx.forward, ic, 30.0);
+  Projection proj(fx.skeleton, head, fx.forward, ic.guidance, ic.root, ic.post.join_frames, 30.0);
   auto x = fx.feats();
   auto fwd = forward_t(fx.forward);
   FkResult before = forward_kinematics(x, fx.skeleton);
@@ -331,10 +337,10 @@ TEST(Projection, GazeAimsFromTheTurnedHead) {
 TEST(Projection, GazeAimsFromTheDecodedRoot) {
   Fixture fx;
   InferConfig ic;
-  ic.gaze_tolerance_deg = 0;  // the target itself
-  ic.root_decode = RootDecode::kVelocity;
+  ic.guidance.gaze_tolerance_deg = 0;  // the target itself
+  ic.root.mode = RootDecode::kVelocity;
   const int head = fx.skeleton.find("Head"), J = fx.skeleton.size();
-  Projection proj(fx.skeleton, head, fx.forward, ic, 30.0);
+  Projection proj(fx.skeleton, head, fx.forward, ic.guidance, ic.root, ic.post.join_frames, 30.0);
   auto x = fx.feats();
   x[0].narrow(1, 3 * J + 3, 3).zero_();  // A's displacement: none
   x[0].narrow(1, 3 * J, 1).add_(torch::arange(x.size(1)).to(torch::kFloat32).view({-1, 1}) * 0.02);
@@ -361,7 +367,8 @@ TEST(Projection, GazeAimsFromTheDecodedRoot) {
 TEST(Projection, RootFollowsItsTrajectoryInBothChannels) {
   Fixture fx;
   InferConfig ic;
-  Projection proj(fx.skeleton, fx.skeleton.find("Head"), fx.forward, ic, 30.0);
+  Projection proj(fx.skeleton, fx.skeleton.find("Head"), fx.forward, ic.guidance, ic.root,
+                  ic.post.join_frames, 30.0);
   auto x = fx.feats();
   const int J = fx.skeleton.size(), K = static_cast<int>(x.size(1));
   std::vector<RoundConstraints> cs(2);
@@ -392,7 +399,8 @@ TEST(Projection, RootFollowsItsTrajectoryInBothChannels) {
 TEST(Projection, AMoveLeavesTheKnownFramesAtTheirVelocity) {
   Fixture fx;
   InferConfig ic;
-  Projection proj(fx.skeleton, fx.skeleton.find("Head"), fx.forward, ic, 30.0);
+  Projection proj(fx.skeleton, fx.skeleton.find("Head"), fx.forward, ic.guidance, ic.root,
+                  ic.post.join_frames, 30.0);
   auto x = fx.feats();
   const int J = fx.skeleton.size(), K = static_cast<int>(x.size(1)), from = 20;
   const double v = 0.04;  // m a frame along +x: 1.2 m/s

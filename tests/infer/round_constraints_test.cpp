@@ -31,11 +31,10 @@ RoundGeometry second_round() {
   return g;
 }
 
-InferConfig eased(double ease_s) {
-  InferConfig ic;
-  ic.guidance_ease_s = ease_s;
-  ic.state = "stand";
-  return ic;
+GuidanceOptions eased(double ease_s) {
+  GuidanceOptions o;
+  o.ease_s = ease_s;
+  return o;
 }
 
 Signal signal(SignalType type, int person, double start_s, double duration_s) {
@@ -50,7 +49,8 @@ Signal signal(SignalType type, int person, double start_s, double duration_s) {
 TEST(RoundConstraints, GazePointsAtThePartnersHeadInTheOwnFrameWithEasedWeights) {
   SignalSet set;
   set.signals.push_back(signal(SignalType::kGaze, 0, 5.5, 1.0));  // frames 90..119 of the window
-  RoundDirection d = signals_to_constraints(set, second_round(), eased(0.2));  // 6 frames of ease
+  RoundDirection d =
+      signals_to_constraints(set, second_round(), eased(0.2), "stand");  // 6 frames of ease
   const RoundConstraints& c = d.constraints[0];
   EXPECT_FALSE(d.constraints[1].any());
   EXPECT_EQ(c.gaze_from, 90);
@@ -87,7 +87,7 @@ TEST(RoundConstraints, AMoveTargetsItsDisplacementAtTheWindowsEndAndWalks) {
   earlier.start_s = 4.0;
   set.signals.push_back(earlier);
   const RoundGeometry g = second_round();
-  RoundDirection d = signals_to_constraints(set, g, eased(0));
+  RoundDirection d = signals_to_constraints(set, g, eased(0), "stand");
   EXPECT_FALSE(d.constraints[0].root);
   EXPECT_EQ(d.state[0], 0);
   const RoundConstraints& c = d.constraints[1];
@@ -114,7 +114,7 @@ TEST(RoundConstraints, AMoveTargetsItsDisplacementAtTheWindowsEndAndWalks) {
 TEST(RoundConstraints, ANodDipsTheHeadUpToTenDegreesInItsOwnVerticalPlane) {
   SignalSet set;
   set.signals.push_back(signal(SignalType::kNod, 1, 5.0, 1.0));  // frames 75..104, no gaze
-  RoundDirection d = signals_to_constraints(set, second_round(), eased(0));
+  RoundDirection d = signals_to_constraints(set, second_round(), eased(0), "stand");
   const RoundConstraints& c = d.constraints[1];
   ASSERT_EQ(c.head_frames.size(), 30u);
   EXPECT_TRUE(c.gaze_frames.empty());
@@ -136,7 +136,7 @@ TEST(RoundConstraints, ANodDipsTheHeadUpToTenDegreesInItsOwnVerticalPlane) {
   both.signals.push_back(signal(SignalType::kNod, 0, 5.5, 1.0));
   RoundGeometry g = second_round();
   g.head_world[1] = Eigen::Vector3d(2, 1.6, 0);  // B now to A's right: canonical +z for A
-  RoundDirection dn = signals_to_constraints(both, g, eased(0));
+  RoundDirection dn = signals_to_constraints(both, g, eased(0), "stand");
   const auto& nod = dn.constraints_record[1];
   EXPECT_EQ(nod["kind"], "nod");
   EXPECT_NEAR(nod["target_first"][2].get<double>(), 1.0, 1e-12);
@@ -148,9 +148,9 @@ TEST(RoundConstraints, ImitationPosturesAndSignalsOutsideTheRound) {
   set.signals.push_back(signal(SignalType::kImitate, 1, 5.5, 1.0));
   set.signals.push_back(signal(SignalType::kGaze, 0, 10.0, 1.0));  // the next round's
   set.signals.push_back(signal(SignalType::kNod, 1, 1.0, 0.5));    // long before
-  InferConfig ic = eased(0.2);
-  ic.imitation_cutoff = 400;
-  RoundDirection d = signals_to_constraints(set, second_round(), ic);
+  GuidanceOptions o = eased(0.2);
+  o.imitation_cutoff = 400;
+  RoundDirection d = signals_to_constraints(set, second_round(), o, "stand");
   EXPECT_EQ(d.state[0], 2);
   EXPECT_EQ(d.state[1], 0);
   EXPECT_FALSE(d.constraints[0].any());

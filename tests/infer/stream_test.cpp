@@ -56,8 +56,8 @@ double mean_jerk(const Motion& m, int from) {
 // walk), one thread, hop `hop_s`; written to DIR/stream.yaml, whose path it returns.
 std::string stream_config(const test::TempDir& dir, const Config& c, double hop_s) {
   Config s = c;
-  s.infer.ddim_steps = 20;
-  s.infer.state = "walk";
+  s.infer.ddim.steps = 20;
+  s.infer.placement.state = "walk";
   s.stream.hop_s = hop_s;
   s.runtime.threads = 1;
   const std::string cfg = dir / "stream.yaml";
@@ -152,7 +152,7 @@ TEST(Stream, FramesArriveWhileTheAudioPlaysAndTheBvhIsWhatWasSent) {
   // small.yaml's 8 steps and a 0.7-s hop (docs/generation.md "Live").
   auto r = test::run_shell(test::cli() + " stream --config " + cfg + " --audio-a " + a +
                            " --audio-b " + b + " --set stream.hop_s=1 --no-agent --seed 3 --out " +
-                           (dir / "fast") + " > /dev/null");
+                           (dir / "fast") + " > " + (dir / "fast.jsonl"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   r = test::run_shell(test::cli() + " generate --config " + cfg + " --audio-a " + a +
                       " --audio-b " + b + " --no-agent --seed 3 --out " + (dir / "offline"));
@@ -354,8 +354,8 @@ TEST(Stream, LlmDirectorAnswersOffTheCriticalPath) {
     return r;
   });
   Config s = c;
-  s.infer.ddim_steps = 20;
-  s.infer.state = "walk";
+  s.infer.ddim.steps = 20;
+  s.infer.placement.state = "walk";
   s.stream.hop_s = 0.5;
   s.runtime.threads = 1;
   s.agent.backend = "openai";
@@ -363,9 +363,9 @@ TEST(Stream, LlmDirectorAnswersOffTheCriticalPath) {
   s.agent.cache = false;
   const std::string cfg = dir / "llm.yaml";
   test::write_text(cfg, dump_config(s));
-  auto r =
-      test::run_shell(test::cli() + " stream --config " + cfg + " --audio-a " + a + " --audio-b " +
-                      b + " --realtime --seed 3 --out " + (dir / "live") + " > /dev/null");
+  auto r = test::run_shell(test::cli() + " stream --config " + cfg + " --audio-a " + a +
+                           " --audio-b " + b + " --realtime --seed 3 --out " + (dir / "live") +
+                           " > " + (dir / "live.jsonl"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto stats = nlohmann::json::parse(test::read_text(dir / "live/stream.json"));
   std::printf("llm stream: %s\n", stats.dump().c_str());
@@ -424,7 +424,7 @@ TEST(Stream, MemoryStaysFlatAfterTheFirstMinute) {
   const std::string cfg = stream_config(dir, c, 0.7);
   auto r =
       test::run_shell(test::cli() + " stream --config " + cfg + " --audio-a " + a + " --audio-b " +
-                      b + " --seed 3 --out " + (dir / "long") + " > /dev/null");
+                      b + " --seed 3 --out " + (dir / "long") + " > " + (dir / "long.jsonl"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto stats = nlohmann::json::parse(test::read_text(dir / "long/stream.json"));
   std::printf("3-min stream: %s\n", stats.dump().c_str());

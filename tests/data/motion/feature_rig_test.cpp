@@ -165,7 +165,7 @@ TEST(FeatureRig, TwhLikeDatasetPreprocessesTrainsAndGeneratesTheSourceHierarchy)
   c.run.dir = dir / "run";
   c.model.hidden = 32, c.model.blocks = 1, c.model.heads = 2, c.model.ff_mult = 2;
   c.train.steps = 4, c.train.batch_size = 4, c.train.checkpoint_every = 4;
-  c.infer.ddim_steps = 2, c.infer.video = false;
+  c.infer.ddim.steps = 2, c.infer.video = false;
   c.runtime.threads = 1;
   const std::string cfg = dir / "c.yaml";
   test::write_text(cfg, dump_config(c));

@@ -35,6 +35,10 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(Threads REQUIRED)
+# The live page's HTTP server (app/live_server.cpp): Debian's libcpp-httplib-dev, a compiled
+# library with a pkg-config file.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 
 # One precompiled torch header shared by every target that includes torch (saves ~15 s a file).
 add_library(sa_torch_pch OBJECT cmake/pch_anchor.cpp)

@@ -22,7 +22,7 @@ add_library(sa_app
   retarget_file.cpp
   run_setup.cpp)
 target_link_libraries(sa_app PUBLIC sa_app_light sa_train sa_infer sa_agent sa_eval sa_experiments
-  sa_retarget sa_export sa_smpl PRIVATE nlohmann_json::nlohmann_json yaml-cpp)
+  sa_retarget sa_export sa_smpl PRIVATE nlohmann_json::nlohmann_json yaml-cpp PkgConfig::HTTPLIB)
 
 # socialagent-torch: every command; socialagent: the launcher users and tests run (app/launcher.cpp).
 add_executable(socialagent-torch main.cpp)

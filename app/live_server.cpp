@@ -1,16 +1,18 @@
 #include "app/live_server.h"
 
-#include <arpa/inet.h>
-#include <fcntl.h>
 #include <fmt/format.h>
-#include <netinet/in.h>
-#include <poll.h>
+#include <httplib.h>
 #include <sys/socket.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
+#include <chrono>
+#include <condition_variable>
 #include <cstring>
+#include <deque>
+#include <mutex>
+#include <thread>
+#include <vector>
 
 #include "core/errors.h"
 #include "core/log.h"
@@ -21,162 +23,188 @@ namespace {
 
 constexpr size_t kMaxPending = 8u << 20;
 
-// Writes all of `text` to a blocking socket (the page, the events' opening); false on error.
-bool send_all(int fd, const std::string& text) {
-  size_t done = 0;
-  while (done < text.size()) {
-    const ssize_t n = ::send(fd, text.data() + done, text.size() - done, MSG_NOSIGNAL);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) return false;
-    done += static_cast<size_t>(n);
-  }
-  return true;
-}
-
 std::string sse(const std::string& event, const std::string& data) {
   return "event: " + event + "\ndata: " + data + "\n\n";
 }
 
 }  // namespace
 
-LiveServer::LiveServer(int port, std::string header_line)
-    : header_(std::move(header_line)), page_(exp::live_page_html()) {
-  listen_fd_ = ::socket(AF_INET, SOCK_STREAM, 0);
-  if (listen_fd_ < 0) throw InputError("stream --serve: cannot open a socket");
-  const int one = 1;
-  ::setsockopt(listen_fd_, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
-  sockaddr_in addr{};
-  addr.sin_family = AF_INET;
-  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  addr.sin_port = htons(static_cast<uint16_t>(port));
-  if (::bind(listen_fd_, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0 ||
-      ::listen(listen_fd_, 8) != 0) {
-    const std::string why = std::strerror(errno);
-    ::close(listen_fd_);
-    throw InputError(
-        fmt::format("stream --serve {}: cannot listen on 127.0.0.1:{}: {}", port, port, why));
-  }
-  socklen_t len = sizeof addr;
-  ::getsockname(listen_fd_, reinterpret_cast<sockaddr*>(&addr), &len);
-  port_ = ntohs(addr.sin_port);
-  thread_ = std::thread([this] { serve(); });
-}
+struct LiveServer::State {
+  struct Client {
+    std::deque<std::string> queue;  // events not yet written to it
+    size_t bytes = 0;
+    bool dropped = false;
+  };
 
-LiveServer::~LiveServer() {
-  stop_ = true;
-  if (thread_.joinable()) thread_.join();
-  std::lock_guard<std::mutex> lock(mu_);
-  for (Client& c : clients_) ::close(c.fd);
-  ::close(listen_fd_);
-}
+  httplib::Server server;
+  int port = 0;
+  std::string header, page;
+  mutable std::mutex mu;
+  std::condition_variable cv;
+  std::vector<std::shared_ptr<Client>> clients;
+  bool finished = false;
+  std::thread thread;
 
-void LiveServer::serve() {
-  while (!stop_) {
-    pollfd p{listen_fd_, POLLIN, 0};
-    if (::poll(&p, 1, 50) <= 0) continue;
-    const int fd = ::accept(listen_fd_, nullptr, nullptr);
-    if (fd >= 0) answer(fd);
+  // Queues `text` to every client (under mu).
+  void queue_locked(const std::string& text) {
+    for (auto& c : clients) {
+      if (c->dropped) continue;
+      if (c->bytes + text.size() > kMaxPending) {
+        log::warn("stream --serve: a client fell {} MiB behind; dropped", kMaxPending >> 20);
+        c->dropped = true;
+        continue;
+      }
+      c->queue.push_back(text);
+      c->bytes += text.size();
+    }
   }
-}
 
-// Reads the request line (a second at most) and answers it.
-void LiveServer::answer(int fd) {
-  timeval tv{1, 0};
-  ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
-  std::string request;
-  char buf[2048];
-  while (request.find("\r\n\r\n") == std::string::npos && request.size() < 16384) {
-    const ssize_t n = ::recv(fd, buf, sizeof buf, 0);
-    if (n <= 0) break;
-    request.append(buf, static_cast<size_t>(n));
+  bool own_origin(const httplib::Request& req) const {
+    if (!req.has_header("Origin")) return true;
+    const std::string origin = req.get_header_value("Origin");
+    return origin == fmt::format("http://127.0.0.1:{}", port) ||
+           origin == fmt::format("http://localhost:{}", port);
   }
-  const size_t sp1 = request.find(' '), sp2 = request.find(' ', sp1 + 1);
-  const std::string method = request.substr(0, sp1);
-  std::string path = sp1 == std::string::npos ? "" : request.substr(sp1 + 1, sp2 - sp1 - 1);
-  path = path.substr(0, path.find('?'));
-  if (method == "GET" && path == "/events") {
-    const std::string head =
-        "HTTP/1.1 200 OK\r\nContent-Type: text/event-stream\r\nCache-Control: no-cache\r\n"
-        "Connection: keep-alive\r\nAccess-Control-Allow-Origin: *\r\n\r\n";
-    std::lock_guard<std::mutex> lock(mu_);
-    if (!send_all(fd, head + sse("header", header_))) {
-      ::close(fd);
+
+  // Writes the client's queue as it fills; ends when the stream has finished (after what is
+  // queued) or the client was dropped or went away.
+  bool write_events(const std::shared_ptr<Client>& c, httplib::DataSink& sink) {
+    std::unique_lock<std::mutex> lock(mu);
+    cv.wait_for(lock, std::chrono::milliseconds(100),
+                [&] { return !c->queue.empty() || c->dropped || finished; });
+    while (!c->queue.empty() && !c->dropped) {
+      const std::string text = std::move(c->queue.front());
+      c->queue.pop_front();
+      c->bytes -= text.size();
+      lock.unlock();
+      if (!sink.write(text.data(), text.size())) return false;
+      lock.lock();
+    }
+    if (c->dropped) return false;
+    if (finished) {
+      lock.unlock();
+      sink.done();
+      return true;
+    }
+    lock.unlock();
+    return sink.is_writable();
+  }
+
+  void events(const httplib::Request& req, httplib::Response& res) {
+    if (!own_origin(req)) {
+      log::warn("stream --serve: refused /events from origin {}", req.get_header_value("Origin"));
+      res.status = 403;
+      res.set_content(fmt::format("stream --serve: origin {} is not the live page's\n",
+                                  req.get_header_value("Origin")),
+                      "text/plain");
       return;
     }
-    ::fcntl(fd, F_SETFL, ::fcntl(fd, F_GETFL) | O_NONBLOCK);
-    clients_.push_back({fd, ""});
-    return;
-  }
-  if (path == "/favicon.ico") {  // none: "no content" rather than an error in the console
-    send_all(fd, "HTTP/1.1 204 No Content\r\nConnection: close\r\n\r\n");
-    ::close(fd);
-    return;
-  }
-  const bool page = method == "GET" && (path == "/" || path == "/index.html");
-  const std::string body = page ? page_ : "not found: " + path + "\n";
-  send_all(fd, fmt::format("HTTP/1.1 {}\r\nContent-Type: {}\r\nContent-Length: {}\r\n"
-                           "Connection: close\r\n\r\n",
-                           page ? "200 OK" : "404 Not Found",
-                           page ? "text/html; charset=utf-8" : "text/plain", body.size()) +
-                   body);
-  ::close(fd);
-}
-
-void LiveServer::flush(Client& c) {
-  while (!c.pending.empty()) {
-    const ssize_t n = ::send(c.fd, c.pending.data(), c.pending.size(), MSG_NOSIGNAL);
-    if (n < 0 && errno == EINTR) continue;
-    if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) return;
-    if (n <= 0) {
-      ::close(c.fd);
-      c.fd = -1;
-      return;
+    auto c = std::make_shared<Client>();
+    {
+      std::lock_guard<std::mutex> lock(mu);
+      c->queue.push_back(sse("header", header));
+      c->bytes = c->queue.back().size();
+      clients.push_back(c);
     }
-    c.pending.erase(0, static_cast<size_t>(n));
+    res.set_header("Cache-Control", "no-cache");
+    res.set_chunked_content_provider(
+        "text/event-stream",
+        [this, c](size_t, httplib::DataSink& sink) { return write_events(c, sink); },
+        [this, c](bool) {
+          std::lock_guard<std::mutex> lock(mu);
+          clients.erase(std::remove(clients.begin(), clients.end(), c), clients.end());
+        });
   }
-}
 
-void LiveServer::send_event(const std::string& event, const std::string& data) {
-  const std::string text = sse(event, data);
-  std::lock_guard<std::mutex> lock(mu_);
-  for (Client& c : clients_) {
-    c.pending += text;
-    flush(c);
-    if (c.fd >= 0 && c.pending.size() > kMaxPending) {
-      log::warn("stream --serve: a client fell {} MiB behind; dropped", kMaxPending >> 20);
-      ::close(c.fd);
-      c.fd = -1;
+  void routes() {
+    // SO_REUSEADDR alone: cpp-httplib's default, SO_REUSEPORT, would let a second stream listen
+    // on the same port and take half of the first one's visitors.
+    server.set_socket_options([](socket_t sock) {
+      int yes = 1;
+      ::setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+    });
+    auto page_handler = [this](const httplib::Request&, httplib::Response& res) {
+      res.set_content(page, "text/html; charset=utf-8");
+    };
+    server.Get("/", page_handler);
+    server.Get("/index.html", page_handler);
+    // None: "no content" rather than an error in the browser's console.
+    server.Get("/favicon.ico",
+               [](const httplib::Request&, httplib::Response& res) { res.status = 204; });
+    server.Get("/events",
+               [this](const httplib::Request& req, httplib::Response& res) { events(req, res); });
+    server.set_error_handler([](const httplib::Request& req, httplib::Response& res) {
+      if (res.body.empty())
+        res.set_content(fmt::format("{} {}: {}\n", req.method, req.path,
+                                    res.status == 404 ? "not found (the live page serves / and "
+                                                        "/events only)"
+                                                      : "refused"),
+                        "text/plain");
+    });
+  }
+
+  void stop() {
+    {
+      std::lock_guard<std::mutex> lock(mu);
+      finished = true;
     }
+    cv.notify_all();
+    server.stop();
+    if (thread.joinable()) thread.join();
   }
-  clients_.erase(
-      std::remove_if(clients_.begin(), clients_.end(), [](const Client& c) { return c.fd < 0; }),
-      clients_.end());
+};
+
+LiveServer::LiveServer(int port, std::string header_line) : s_(std::make_unique<State>()) {
+  s_->header = std::move(header_line);
+  s_->page = exp::live_page_html();
+  s_->routes();
+  errno = 0;
+  const int bound = port == 0 ? s_->server.bind_to_any_port("127.0.0.1")
+                              : (s_->server.bind_to_port("127.0.0.1", port) ? port : -1);
+  if (bound <= 0)
+    throw InputError(fmt::format("stream --serve {}: cannot listen on 127.0.0.1:{}: {}", port, port,
+                                 errno ? std::strerror(errno) : "refused"));
+  s_->port = bound;
+  s_->thread = std::thread([s = s_.get()] { s->server.listen_after_bind(); });
 }
 
-void LiveServer::publish(const std::string& frame_line) { send_event("frame", frame_line); }
+LiveServer::~LiveServer() { s_->stop(); }
+
+int LiveServer::port() const { return s_->port; }
+
+void LiveServer::publish(const std::string& frame_line) {
+  {
+    std::lock_guard<std::mutex> lock(s_->mu);
+    s_->queue_locked(sse("frame", frame_line));
+  }
+  s_->cv.notify_all();
+}
 
 void LiveServer::finish(const std::string& summary) {
-  send_event("end", summary);
-  stop_ = true;
-  if (thread_.joinable()) thread_.join();
+  {
+    std::lock_guard<std::mutex> lock(s_->mu);
+    s_->queue_locked(sse("end", summary));
+    s_->finished = true;
+  }
+  s_->cv.notify_all();
   // What the clients have not taken yet, for up to a second.
   for (int i = 0; i < 20; ++i) {
     {
-      std::lock_guard<std::mutex> lock(mu_);
+      std::lock_guard<std::mutex> lock(s_->mu);
       bool left = false;
-      for (Client& c : clients_) {
-        if (c.fd >= 0) flush(c);
-        left |= c.fd >= 0 && !c.pending.empty();
-      }
+      for (const auto& c : s_->clients) left |= !c->dropped && !c->queue.empty();
       if (!left) break;
     }
-    ::usleep(50000);
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
+  s_->stop();
 }
 
 int LiveServer::clients() const {
-  std::lock_guard<std::mutex> lock(mu_);
-  return static_cast<int>(clients_.size());
+  std::lock_guard<std::mutex> lock(s_->mu);
+  int n = 0;
+  for (const auto& c : s_->clients) n += !c->dropped;
+  return n;
 }
 
 }  // namespace sa::app

@@ -1,17 +1,18 @@
-// The live stream's own small HTTP server on 127.0.0.1 (`socialagent stream --serve PORT`):
+// The live stream's small HTTP server (`socialagent stream --serve PORT`), on cpp-httplib
+// (Debian's libcpp-httplib-dev):
 //   GET /        the live page (experiments/live_page.h)
 //   GET /events  Server-Sent Events: "header" (the stream's header line), then one "frame" event
 //                per frame line from the moment the client joined, "end" when the stream has
 //                written its files.
-// One thread accepts and answers; publish() writes to every events client without blocking the
-// rounds (a client that falls 8 MiB behind is dropped, with a warning).
+// Nothing else: no file is served, so no path from a request reaches the disk (anything else is
+// 404). It listens on 127.0.0.1. /events refuses (403) a request whose Origin is not the page's
+// own (http://127.0.0.1:PORT or http://localhost:PORT); a request without one (curl, a tool) is
+// taken. publish() queues to every events client without blocking the rounds (a client that
+// falls 8 MiB behind is dropped, with a warning).
 #pragma once
 
-#include <atomic>
-#include <mutex>
+#include <memory>
 #include <string>
-#include <thread>
-#include <vector>
 
 namespace sa::app {
 
@@ -23,28 +24,16 @@ class LiveServer {
   LiveServer(const LiveServer&) = delete;
   LiveServer& operator=(const LiveServer&) = delete;
 
-  int port() const { return port_; }
+  int port() const;
   void publish(const std::string& frame_line);  // one "frame" event
-  // Sends "end" (the clients close) and stops taking new ones.
+  // Sends "end" (the clients close), waits up to a second for them to take what is queued, and
+  // stops the server.
   void finish(const std::string& summary = "{}");
   int clients() const;
 
  private:
-  struct Client {
-    int fd;
-    std::string pending;  // bytes the socket did not take yet
-  };
-  void serve();
-  void answer(int fd);
-  void send_event(const std::string& event, const std::string& data);
-  void flush(Client& c);
-
-  int listen_fd_ = -1, port_ = 0;
-  std::string header_, page_;
-  std::atomic<bool> stop_{false};
-  mutable std::mutex mu_;
-  std::vector<Client> clients_;
-  std::thread thread_;
+  struct State;
+  std::unique_ptr<State> s_;
 };
 
 }  // namespace sa::app

@@ -12,7 +12,7 @@ PACKAGES=(
   build-essential cmake ninja-build pkg-config git clang-format
   clang libclang-rt-14-dev llvm
   libtorch-dev libgloo-dev libopenblas0-openmp libeigen3-dev libhdf5-dev libyaml-cpp-dev nlohmann-json3-dev
-  libfmt-dev libcurl4-openssl-dev libopencv-dev libsndfile1-dev libsoxr-dev libtinygltf-dev libzip-dev
+  libfmt-dev libcurl4-openssl-dev libcpp-httplib-dev libopencv-dev libsndfile1-dev libsoxr-dev libtinygltf-dev libzip-dev
   libprotobuf-dev protobuf-compiler
   googletest libgtest-dev libgmock-dev libbenchmark-dev
   espeak-ng ffmpeg python3 python3-numpy python3-h5py python3-torchaudio python3-protobuf

@@ -85,7 +85,7 @@ set_tests_properties(fixture.generation_model PROPERTIES
 sa_add_test_suite(test_infer
   SOURCES infer/generation_test.cpp infer/guidance_test.cpp
           infer/root_decode_test.cpp infer/projection_test.cpp infer/round_constraints_test.cpp infer/sampler_test.cpp
-  LIBS sa_train sa_infer
+  LIBS sa_train sa_infer PkgConfig::HTTPLIB
   PROPERTIES FIXTURES_REQUIRED generation_model)
 target_compile_definitions(test_infer PRIVATE SA_FIXTURE_MODEL_DIR="${SA_FIXTURE_MODEL_DIR}")
 sa_use_torch_pch(test_infer)
@@ -97,7 +97,7 @@ sa_add_test_suite(test_infer_parts
 # test made its rounds fall behind, 1.52 s where it answers in 0.77 s alone).
 sa_add_test_suite(test_stream
   SOURCES infer/stream_test.cpp
-  LIBS sa_train sa_infer
+  LIBS sa_train sa_infer PkgConfig::HTTPLIB
   PROPERTIES FIXTURES_REQUIRED generation_model RUN_SERIAL TRUE)
 target_compile_definitions(test_stream PRIVATE SA_FIXTURE_MODEL_DIR="${SA_FIXTURE_MODEL_DIR}")
 sa_use_torch_pch(test_stream)
@@ -105,7 +105,7 @@ sa_use_torch_pch(test_stream)
 sa_add_test_suite(test_agent
   SOURCES agent/llm_client_test.cpp agent/mapping_test.cpp agent/signal_parser_test.cpp
           agent/director_test.cpp agent/judge_test.cpp
-  LIBS sa_agent)
+  LIBS sa_agent PkgConfig::HTTPLIB)
 
 sa_add_test_suite(test_eval
   SOURCES eval/metrics_test.cpp eval/evaluate_test.cpp eval/smpl_pipeline_test.cpp

@@ -1,17 +1,16 @@
-// A real HTTP/1.1 server on 127.0.0.1 for the agent tests: a thread accepts connections on an
-// ephemeral port, reads each request (headers and Content-Length body) and answers what the
-// test's handler returns. Stops (and joins) when the object dies.
+// A real HTTP/1.1 server on 127.0.0.1 for the agent tests, on cpp-httplib (as the stream's live
+// server): an ephemeral port, one request at a time (the tests' timings assume it), each answered
+// with what the test's handler returns, the connection closed after it. Stops (and joins) when
+// the object dies.
 #pragma once
 
-#include <arpa/inet.h>
-#include <netinet/in.h>
-#include <poll.h>
+#include <httplib.h>
 #include <sys/socket.h>
-#include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
 #include <atomic>
+#include <cctype>
 #include <chrono>
 #include <functional>
 #include <map>
@@ -23,7 +22,7 @@
 namespace sa::test {
 
 struct HttpRequest {
-  std::string method, path, body;
+  std::string method, path, body;              // path: the request's target, its query included
   std::map<std::string, std::string> headers;  // lower-case names
 };
 
@@ -38,24 +37,28 @@ class HttpTestServer {
  public:
   explicit HttpTestServer(std::function<HttpReply(const HttpRequest&)> handler)
       : handler_(std::move(handler)) {
-    fd_ = ::socket(AF_INET, SOCK_STREAM, 0);
-    int one = 1;
-    ::setsockopt(fd_, SOL_SOCKET, SO_REUSEADDR, &one, sizeof(one));
-    sockaddr_in addr{};
-    addr.sin_family = AF_INET;
-    addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    addr.sin_port = 0;
-    ::bind(fd_, reinterpret_cast<sockaddr*>(&addr), sizeof(addr));
-    socklen_t len = sizeof(addr);
-    ::getsockname(fd_, reinterpret_cast<sockaddr*>(&addr), &len);
-    port_ = ntohs(addr.sin_port);
-    ::listen(fd_, 16);
-    thread_ = std::thread([this] { serve(); });
+    server_.new_task_queue = [] { return new httplib::ThreadPool(1); };
+    server_.set_keep_alive_max_count(1);
+    server_.set_socket_options([](socket_t sock) {
+      int yes = 1;
+      ::setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+    });
+    auto answer = [this](const httplib::Request& req, httplib::Response& res,
+                         const httplib::ContentReader& read) { handle(req, res, &read); };
+    auto answer_bodyless = [this](const httplib::Request& req, httplib::Response& res) {
+      handle(req, res, nullptr);
+    };
+    server_.Post(".*", answer);
+    server_.Put(".*", answer);
+    server_.Get(".*", answer_bodyless);
+    server_.Delete(".*", answer_bodyless);
+    port_ = server_.bind_to_any_port("127.0.0.1");
+    thread_ = std::thread([this] { server_.listen_after_bind(); });
   }
   ~HttpTestServer() {
     stop_ = true;
+    server_.stop();
     thread_.join();
-    ::close(fd_);
   }
   std::string url() const { return "http://127.0.0.1:" + std::to_string(port_); }
   std::vector<HttpRequest> requests() {
@@ -64,53 +67,35 @@ class HttpTestServer {
   }
 
  private:
-  void serve() {
-    while (!stop_) {
-      pollfd p{fd_, POLLIN, 0};
-      if (::poll(&p, 1, 50) <= 0) continue;
-      int client = ::accept(fd_, nullptr, nullptr);
-      if (client < 0) continue;
-      handle(client);
-      ::close(client);
-    }
-  }
-  void handle(int client) {
-    std::string data;
-    char buf[65536];
-    size_t header_end = std::string::npos, need = 0;
-    while (true) {
-      pollfd p{client, POLLIN, 0};
-      if (::poll(&p, 1, 2000) <= 0) return;
-      ssize_t n = ::recv(client, buf, sizeof(buf), 0);
-      if (n <= 0) return;
-      data.append(buf, static_cast<size_t>(n));
-      if (header_end == std::string::npos) {
-        header_end = data.find("\r\n\r\n");
-        if (header_end == std::string::npos) continue;
-        auto pos = data.find("ontent-Length:");
-        if (pos == std::string::npos) pos = data.find("ontent-length:");
-        need = pos != std::string::npos && pos < header_end ? std::stoul(data.substr(pos + 14)) : 0;
-      }
-      if (data.size() >= header_end + 4 + need) break;
-    }
+  void handle(const httplib::Request& in, httplib::Response& res,
+              const httplib::ContentReader* read) {
     HttpRequest req;
-    size_t line_end = data.find("\r\n");
-    std::string first = data.substr(0, line_end);
-    req.method = first.substr(0, first.find(' '));
-    req.path = first.substr(first.find(' ') + 1, first.rfind(' ') - first.find(' ') - 1);
-    size_t at = line_end + 2;
-    while (at < header_end) {
-      size_t e = data.find("\r\n", at);
-      std::string line = data.substr(at, e - at);
-      auto colon = line.find(':');
-      std::string name = line.substr(0, colon);
-      for (char& c : name) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-      std::string value = line.substr(colon + 1);
-      while (!value.empty() && value.front() == ' ') value.erase(0, 1);
-      req.headers[name] = value;
-      at = e + 2;
+    req.method = in.method;
+    req.path = in.target.empty() ? in.path : in.target;
+    for (const auto& [name, value] : in.headers) {
+      std::string lower = name;
+      for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+      req.headers[lower] = value;
     }
-    req.body = data.substr(header_end + 4, need);
+    // The body as sent; a multipart upload's as each part's Content-Disposition line and content
+    // (httplib hands those over, not the raw bytes).
+    const bool multipart =
+        req.headers["content-type"].find("multipart/form-data") != std::string::npos;
+    auto append = [&req](const char* data, size_t n) {
+      req.body.append(data, n);
+      return true;
+    };
+    if (read && multipart)
+      (*read)(
+          [&req](const httplib::MultipartFormData& part) {
+            req.body += "\r\nContent-Disposition: form-data; name=\"" + part.name + "\"" +
+                        (part.filename.empty() ? "" : "; filename=\"" + part.filename + "\"") +
+                        "\r\n\r\n";
+            return true;
+          },
+          append);
+    else if (read)
+      (*read)(append);
     {
       std::lock_guard<std::mutex> lock(mutex_);
       requests_.push_back(req);
@@ -119,15 +104,22 @@ class HttpTestServer {
     auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(reply.delay_s);
     while (!stop_ && std::chrono::steady_clock::now() < until)
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    std::string out = "HTTP/1.1 " + std::to_string(reply.status) + " X\r\n";
-    out += "Content-Type: application/json\r\nConnection: close\r\n";
-    for (const auto& h : reply.headers) out += h + "\r\n";
-    out += "Content-Length: " + std::to_string(reply.body.size()) + "\r\n\r\n" + reply.body;
-    ::send(client, out.data(), out.size(), MSG_NOSIGNAL);
+    res.status = reply.status;
+    std::string type = "application/json";
+    for (const auto& h : reply.headers) {
+      const size_t colon = h.find(':');
+      std::string name = h.substr(0, colon), value = h.substr(colon + 1);
+      while (!value.empty() && value.front() == ' ') value.erase(0, 1);
+      if (name == "Content-Type")
+        type = value;
+      else
+        res.set_header(name.c_str(), value);
+    }
+    res.set_content(reply.body, type.c_str());
   }
 
   std::function<HttpReply(const HttpRequest&)> handler_;
-  int fd_ = -1;
+  httplib::Server server_;
   int port_ = 0;
   std::atomic<bool> stop_{false};
   std::thread thread_;

@@ -264,6 +264,10 @@ std::vector<OptionSpec> stream_options() {
        {"serve", true, false,
         "also send the frames as Server-Sent Events on 127.0.0.1:PORT (0: any free port), "
         "with a live page at /"},
+       {"host", true, false,
+        "the address --serve listens on (default 127.0.0.1; another is warned about)"},
+       {"allow-origin", true, true,
+        "an origin (http://host:port) whose pages may read /events besides the live page's own"},
        {"no-agent", false, false,
         "no director (by default the rules director, or agent.backend's LLM off the critical "
         "path, directs the rounds from who speaks when)"},
@@ -271,6 +275,23 @@ std::vector<OptionSpec> stream_options() {
        {"checkpoint", true, false, "default <run.dir>/checkpoints/last.pt"},
        {"out", true, false, "the folder for the BVH pair, signals and rounds at the end"}});
   return specs;
+}
+
+// --serve's server, or none without it.
+std::unique_ptr<LiveServer> start_server(const Args& args, const std::string& header) {
+  if (!args.has("serve")) {
+    if (args.has("host") || args.has("allow-origin"))
+      throw UsageError("stream: --host and --allow-origin are for --serve");
+    return nullptr;
+  }
+  LiveServerOptions o;
+  if (args.has("host")) o.host = args.get("host");
+  o.allow_origins = args.all("allow-origin");
+  auto server =
+      std::make_unique<LiveServer>(int_option(args, "serve", "stream", 0, 65535, 0), header, o);
+  log::info("stream: the live page is at http://{}:{}/ (events at /events)", o.host,
+            server->port());
+  return server;
 }
 
 }  // namespace
@@ -296,13 +317,7 @@ int cmd_stream(const Words& words) {
         {"hop_s", lo.hop_s},
         {"realtime", lo.realtime},
         {"skeleton", viewer_skeleton(generator.skeleton(), fps, generator.head_axis())}}}};
-  std::unique_ptr<LiveServer> server;
-  if (args.has("serve")) {
-    server = std::make_unique<LiveServer>(int_option(args, "serve", "stream", 0, 65535, 0),
-                                          header.dump());
-    log::info("stream: the live page is at http://127.0.0.1:{}/ (events at /events)",
-              server->port());
-  }
+  std::unique_ptr<LiveServer> server = start_server(args, header.dump());
   std::fputs((header.dump() + "\n").c_str(), stdout);
   std::fflush(stdout);
 

@@ -29,6 +29,10 @@ std::string sse(const std::string& event, const std::string& data) {
 
 }  // namespace
 
+bool is_loopback_host(const std::string& host) {
+  return host.rfind("127.", 0) == 0 || host == "localhost" || host == "::1";
+}
+
 struct LiveServer::State {
   struct Client {
     std::deque<std::string> queue;  // events not yet written to it
@@ -39,6 +43,7 @@ struct LiveServer::State {
   httplib::Server server;
   int port = 0;
   std::string header, page;
+  LiveServerOptions options;
   mutable std::mutex mu;
   std::condition_variable cv;
   std::vector<std::shared_ptr<Client>> clients;
@@ -62,8 +67,11 @@ struct LiveServer::State {
   bool own_origin(const httplib::Request& req) const {
     if (!req.has_header("Origin")) return true;
     const std::string origin = req.get_header_value("Origin");
-    return origin == fmt::format("http://127.0.0.1:{}", port) ||
-           origin == fmt::format("http://localhost:{}", port);
+    for (const std::string& host :
+         {std::string("127.0.0.1"), std::string("localhost"), options.host})
+      if (origin == fmt::format("http://{}:{}", host, port)) return true;
+    return std::find(options.allow_origins.begin(), options.allow_origins.end(), origin) !=
+           options.allow_origins.end();
   }
 
   // Writes the client's queue as it fills; ends when the stream has finished (after what is
@@ -154,8 +162,11 @@ struct LiveServer::State {
   }
 };
 
-LiveServer::LiveServer(int port, std::string header_line) : s_(std::make_unique<State>()) {
+LiveServer::LiveServer(int port, std::string header_line, LiveServerOptions options)
+    : s_(std::make_unique<State>()) {
   s_->header = std::move(header_line);
+  s_->options = std::move(options);
+  const std::string& host = s_->options.host;
   s_->page = exp::live_page_html();
   s_->routes();
   errno = 0;
@@ -166,6 +177,9 @@ LiveServer::LiveServer(int port, std::string header_line) : s_(std::make_unique<
                                  errno ? std::strerror(errno) : "refused"));
   s_->port = bound;
   s_->thread = std::thread([s = s_.get()] { s->server.listen_after_bind(); });
+  // Until its loop runs: a stop() before that is lost, and the join would wait forever.
+  for (int i = 0; i < 500 && !s_->server.is_running(); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
 }
 
 LiveServer::~LiveServer() { s_->stop(); }

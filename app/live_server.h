@@ -5,21 +5,31 @@
 //                per frame line from the moment the client joined, "end" when the stream has
 //                written its files.
 // Nothing else: no file is served, so no path from a request reaches the disk (anything else is
-// 404). It listens on 127.0.0.1. /events refuses (403) a request whose Origin is not the page's
-// own (http://127.0.0.1:PORT or http://localhost:PORT); a request without one (curl, a tool) is
-// taken. publish() queues to every events client without blocking the rounds (a client that
-// falls 8 MiB behind is dropped, with a warning).
+// 404). It listens on 127.0.0.1 unless told otherwise. /events refuses (403) a request whose
+// Origin is not the page's own (http://127.0.0.1:PORT, http://localhost:PORT, http://HOST:PORT)
+// or one allowed; a request without one (curl, a tool) is taken. publish() queues to every events
+// client without blocking the rounds (a client that falls 8 MiB behind is dropped, with a warning).
 #pragma once
 
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace sa::app {
 
+struct LiveServerOptions {
+  std::string host = "127.0.0.1";  // the address it listens on (stream --host)
+  // Origins whose pages may read /events besides the page's own (stream --allow-origin).
+  std::vector<std::string> allow_origins;
+};
+
+// Whether `host` is this machine's loopback (127.0.0.0/8, localhost, ::1).
+bool is_loopback_host(const std::string& host);
+
 class LiveServer {
  public:
-  // Listens on 127.0.0.1:port (0: a free port); throws InputError when it cannot.
-  LiveServer(int port, std::string header_line);
+  // Listens on host:port (0: a free port); throws InputError when it cannot.
+  LiveServer(int port, std::string header_line, LiveServerOptions options = {});
   ~LiveServer();
   LiveServer(const LiveServer&) = delete;
   LiveServer& operator=(const LiveServer&) = delete;

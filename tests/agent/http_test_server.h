@@ -54,6 +54,9 @@ class HttpTestServer {
     server_.Delete(".*", answer_bodyless);
     port_ = server_.bind_to_any_port("127.0.0.1");
     thread_ = std::thread([this] { server_.listen_after_bind(); });
+    // Until its loop runs: a stop() before that is lost, and the join would wait forever.
+    for (int i = 0; i < 500 && !server_.is_running(); ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
   ~HttpTestServer() {
     stop_ = true;

@@ -108,6 +108,30 @@ TEST(LiveServer, ServesThePageAndRefusesTheRest) {
   own.join();
 }
 
+TEST(LiveServer, AnAllowedOriginMayReadTheEvents) {
+  LiveServerOptions o;
+  o.allow_origins = {"http://lab.example:8000"};
+  LiveServer server(0, "{}", o);
+  httplib::Client c("127.0.0.1", server.port());
+  EXPECT_EQ(c.Get("/events", {{"Origin", "http://other.example:8000"}})->status, 403);
+  int status = 0;
+  std::thread allowed([&] {
+    httplib::Client a("127.0.0.1", server.port());
+    auto r = a.Get("/events", {{"Origin", "http://lab.example:8000"}},
+                   [](const char*, size_t) { return true; });
+    status = r ? r->status : -1;
+  });
+  wait_for_clients(server, 1);
+  EXPECT_EQ(server.clients(), 1);
+  server.finish();
+  allowed.join();
+  EXPECT_EQ(status, 200);
+  EXPECT_TRUE(is_loopback_host("127.0.0.1"));
+  EXPECT_TRUE(is_loopback_host("localhost"));
+  EXPECT_FALSE(is_loopback_host("0.0.0.0"));
+  EXPECT_FALSE(is_loopback_host("192.168.1.20"));
+}
+
 TEST(LiveServer, ATakenPortIsOneClearError) {
   LiveServer first(0, "{}");
   try {

@@ -170,11 +170,16 @@ LiveServer::LiveServer(int port, std::string header_line, LiveServerOptions opti
   s_->page = exp::live_page_html();
   s_->routes();
   errno = 0;
-  const int bound = port == 0 ? s_->server.bind_to_any_port("127.0.0.1")
-                              : (s_->server.bind_to_port("127.0.0.1", port) ? port : -1);
+  const int bound = port == 0 ? s_->server.bind_to_any_port(host)
+                              : (s_->server.bind_to_port(host, port) ? port : -1);
   if (bound <= 0)
-    throw InputError(fmt::format("stream --serve {}: cannot listen on 127.0.0.1:{}: {}", port, port,
+    throw InputError(fmt::format("stream --serve {}: cannot listen on {}:{}: {}", port, host, port,
                                  errno ? std::strerror(errno) : "refused"));
+  if (!is_loopback_host(host))
+    log::warn(
+        "stream --serve: listening on {} (not this machine's loopback): whoever reaches it can "
+        "watch the stream",
+        host);
   s_->port = bound;
   s_->thread = std::thread([s = s_.get()] { s->server.listen_after_bind(); });
   // Until its loop runs: a stop() before that is lost, and the join would wait forever.

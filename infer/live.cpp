@@ -49,11 +49,17 @@ LiveFeatures live_features(const LiveAudio& audio, int person, int64_t from_fram
   const int64_t n = std::min<int64_t>(f.rows(), frames - s0);
   out.rows.topLeftCorner(n, f.cols()) = f.topRows(n);
   if (o.turn) {
-    // The turn-taking columns from the whole track so far: how long a pause has lasted reaches
-    // back past the segment, and the speech level they compare to is the conversation's.
-    const FeatureMatrix turn = turn_features(audio.segment(person, 0, end), o.fps, o.turn_bank);
-    const int64_t m = std::clamp<int64_t>(turn.rows() - s0, 0, frames - s0);
-    out.rows.block(0, f.cols(), m, turn.cols()) = turn.middleRows(s0, m);
+    // The turn-taking columns from all the audio still kept (from the first whole frame after
+    // what run_live released: at least the window, its margin and two seconds): a pause reaches
+    // back past the segment, up to there. (They once read the track from its first sample,
+    // which run_live releases: the stream stopped after ten seconds on "sample 0 was released".)
+    const int64_t t0 =
+        std::min<int64_t>(s0, static_cast<int64_t>(std::ceil(audio.released() / per_frame - 1e-9)));
+    const FeatureMatrix turn = turn_features(
+        audio.segment(person, static_cast<int64_t>(std::llround(t0 * per_frame)), end), o.fps,
+        o.turn_bank);
+    const int64_t m = std::clamp<int64_t>(turn.rows() - (s0 - t0), 0, frames - s0);
+    out.rows.block(0, f.cols(), m, turn.cols()) = turn.middleRows(s0 - t0, m);
   }
   return out;
 }

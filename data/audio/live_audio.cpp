@@ -136,6 +136,11 @@ int64_t LiveAudio::first_kept() const {
   return std::min(tracks_[0].first, tracks_[1].first);
 }
 
+int64_t LiveAudio::released() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return std::max(tracks_[0].first, tracks_[1].first);
+}
+
 std::string LiveAudio::error() const {
   std::lock_guard<std::mutex> lock(mu_);
   return error_;

@@ -53,6 +53,9 @@ class LiveAudio {
   void release_before(int64_t s);
   // The first sample still kept (what release_before has let go of), for tests.
   int64_t first_kept() const;
+  // The sample release_before last let go of everything before (0 before any): segment() may
+  // read from it in either track (a track that ended before it reads as silence).
+  int64_t released() const;
 
   // Producers that feed this buffer: a recording played from its first sample, at real-time
   // pace or as fast as the consumer takes it; 16-bit little-endian mono PCM from a file

@@ -132,6 +132,20 @@ TEST(LiveServer, AnAllowedOriginMayReadTheEvents) {
   EXPECT_FALSE(is_loopback_host("192.168.1.20"));
 }
 
+// --host is the address it listens on (127.0.0.2: another loopback address, so the test's
+// traffic stays on this machine).
+TEST(LiveServer, ListensOnTheHostItIsGiven) {
+  LiveServerOptions o;
+  o.host = "127.0.0.2";
+  LiveServer server(0, "{}", o);
+  httplib::Client there("127.0.0.2", server.port());
+  auto page = there.Get("/");
+  ASSERT_TRUE(page);
+  EXPECT_EQ(page->status, 200);
+  httplib::Client elsewhere("127.0.0.1", server.port());
+  EXPECT_FALSE(elsewhere.Get("/"));
+}
+
 TEST(LiveServer, ATakenPortIsOneClearError) {
   LiveServer first(0, "{}");
   try {

@@ -12,6 +12,7 @@ add_library(sa_app
   cmd_eval.cpp
   cmd_export.cpp
   cmd_stream.cpp
+  live_mic.cpp
   live_server.cpp
   stream_recorder.cpp
   cmd_sweep.cpp

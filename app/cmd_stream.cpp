@@ -1,9 +1,12 @@
 // `socialagent stream --config FILE (--audio-a A.wav --audio-b B.wav [--realtime] |
-// --pcm-a PATH --pcm-b PATH [--rate HZ]) --out DIR [--serve PORT]`: both people's motion as
-// their audio arrives (infer/live.h), one JSON line per frame on stdout as it is made (and, with
-// --serve, as Server-Sent Events to a live page on 127.0.0.1); at the end of the input or on
-// Ctrl-C, the BVH pair, signals.json, rounds.jsonl and stream.json (latency, real-time factor,
-// rounds behind) in DIR.
+// --pcm-a PATH --pcm-b PATH [--rate HZ]) --out DIR [--serve PORT [--mic a|b]...]`: both
+// people's motion as their audio arrives (infer/live.h), one JSON line per frame on stdout as it
+// is made (and, with --serve, as Server-Sent Events to a live page on 127.0.0.1, each round's
+// signals too); with --mic, that person's audio comes from the live page's microphone
+// (app/live_mic.h) and the other's from its file or a second page. At the end of the input, on
+// Ctrl-C or when a microphone's page closes, the BVH pair, signals.json, rounds.jsonl and
+// stream.json (latency, real-time factor, rounds behind, what the microphones sent and what was
+// dropped) in DIR.
 #include <fcntl.h>
 #include <fmt/format.h>
 #include <unistd.h>
@@ -13,10 +16,12 @@
 #include <csignal>
 #include <cstdio>
 #include <memory>
+#include <thread>
 
 #include "agent/live_director.h"
 #include "app/cli_args.h"
 #include "app/commands.h"
+#include "app/live_mic.h"
 #include "app/live_server.h"
 #include "app/run_setup.h"
 #include "app/stream_recorder.h"
@@ -75,12 +80,31 @@ struct StreamRequest {
   int rate = 16000;
   std::string pcm_path[2];
   AudioTrack track[2];
+  bool mic[2] = {false, false};  // this person's audio comes from the live page
+  std::vector<int> mics() const {
+    std::vector<int> m;
+    for (int p = 0; p < 2; ++p)
+      if (mic[p]) m.push_back(p);
+    return m;
+  }
 };
 
 StreamRequest parse_stream_request(const Args& args, const Config& config) {
   StreamRequest q;
   q.out = args.require("out");
+  for (const std::string& m : args.all("mic")) {
+    const int p = person_index(m);
+    if (p < 0) throw UsageError(fmt::format("stream: --mic {}: expected a or b", m));
+    if (q.mic[p]) throw UsageError(fmt::format("stream: --mic {} is given twice", m));
+    if (args.has(std::string("audio-") + m))
+      throw UsageError(fmt::format("stream: person {} has --mic and --audio-{}; give one", m, m));
+    q.mic[p] = true;
+  }
+  if ((q.mic[0] || q.mic[1]) && !args.has("serve"))
+    throw UsageError("stream: --mic takes its audio from the live page: give --serve PORT too");
   q.pcm = args.has("pcm-a") || args.has("pcm-b");
+  if (q.pcm && (q.mic[0] || q.mic[1]))
+    throw UsageError("stream: --mic goes with --audio-a/--audio-b or a second --mic, not --pcm");
   if (q.pcm && (args.has("audio-a") || args.has("audio-b")))
     throw UsageError("stream: give --pcm-a/--pcm-b or --audio-a/--audio-b, not both");
   if (q.pcm && !(args.has("pcm-a") && args.has("pcm-b")))
@@ -96,8 +120,14 @@ StreamRequest parse_stream_request(const Args& args, const Config& config) {
     q.pcm_path[0] = args.get("pcm-a");
     q.pcm_path[1] = args.get("pcm-b");
   } else {
-    q.track[0] = audio_track_option(args, "a", true);
-    q.track[1] = audio_track_option(args, "b", true);
+    for (int p = 0; p < 2; ++p) {
+      const char* who = p ? "b" : "a";
+      if (q.mic[p]) continue;
+      if (!args.has(std::string("audio-") + who))
+        throw UsageError(fmt::format("stream: person {} needs --audio-{} (a file){}", who, who,
+                                     args.has("serve") ? fmt::format(" or --mic {}", who) : ""));
+      q.track[p] = audio_track_option(args, who, true);
+    }
   }
   return q;
 }
@@ -125,12 +155,17 @@ void start_audio(LiveAudio& audio, const StreamRequest& q, const LiveOptions& lo
               q.pcm_path[1], lo.hop_s);
     return;
   }
-  Audio a = read_audio(q.track[0]), b = read_audio(q.track[1]);
-  log::info("stream: {} and {} ({:.1f} s), hop {:.2f} s{}", q.track[0].name(), q.track[1].name(),
-            std::max(a.duration(), b.duration()), lo.hop_s,
-            lo.realtime ? ", at real-time pace" : "");
-  audio.play(0, resample_audio(a, sample_rate), lo.realtime);
-  audio.play(1, resample_audio(b, sample_rate), lo.realtime);
+  for (int p = 0; p < 2; ++p) {
+    if (q.mic[p]) {
+      log::info("stream: person {} from the live page's microphone", p ? 'B' : 'A');
+      continue;
+    }
+    Audio a = read_audio(q.track[p]);
+    log::info("stream: person {} from {} ({:.1f} s){}", p ? 'B' : 'A', q.track[p].name(),
+              a.duration(), lo.realtime ? ", at real-time pace" : "");
+    audio.play(p, resample_audio(a, sample_rate), lo.realtime);
+  }
+  log::info("stream: hop {:.2f} s", lo.hop_s);
 }
 
 // The director while streaming: it hears what has arrived (voice activity of both tracks, fed
@@ -197,6 +232,13 @@ struct FrameOutput {
   }
 };
 
+// What the live page shows of a round: its new frames and the director's signals.
+nlohmann::json round_event(const nlohmann::json& round) {
+  return {{"round", round.value("round", 0)},
+          {"new_frames", round.value("new_frames", nlohmann::json::array())},
+          {"signals", round.value("signals", nlohmann::json::array())}};
+}
+
 // signals.json as generate writes it, for the stream's run.
 nlohmann::json stream_signals(const LiveResult& r, const Config& config, const StreamRequest& q,
                               const StreamDirection& direction, const DyadGenerator& generator) {
@@ -221,7 +263,7 @@ nlohmann::json stream_signals(const LiveResult& r, const Config& config, const S
 
 // stream.json: frames, rounds, pacing, real-time factor, memory and latency.
 nlohmann::json stream_stats(const LiveResult& r, int64_t frames, double fps, const LiveOptions& lo,
-                            int ddim_steps, bool pcm, const FrameOutput& output) {
+                            int ddim_steps, const StreamRequest& q, const FrameOutput& output) {
   const double seconds = frames / fps;
   nlohmann::json stats = {{"frames", frames},
                           {"seconds", seconds},
@@ -235,7 +277,9 @@ nlohmann::json stream_stats(const LiveResult& r, int64_t frames, double fps, con
                           {"real_time_factor", seconds > 0 ? r.compute_s / seconds : 0.0},
                           {"realtime", lo.realtime},
                           {"stopped", r.stopped},
-                          {"input", pcm ? "pcm" : "files"}};
+                          {"input", q.pcm                  ? "pcm"
+                                    : q.mic[0] || q.mic[1] ? "microphone"
+                                                           : "files"}};
   stats["memory_mb"] = {{"after_first_minute", output.rss_minute},
                         {"peak_after_it", output.rss_peak},
                         {"end", resident_mb()}};
@@ -266,6 +310,9 @@ std::vector<OptionSpec> stream_options() {
         "with a live page at /"},
        {"host", true, false,
         "the address --serve listens on (default 127.0.0.1; another is warned about)"},
+       {"mic", true, true,
+        "a person (a or b) whose audio comes from the live page's microphone (with --serve; "
+        "the page asks for it; the other person from --audio-X or a second --mic)"},
        {"allow-origin", true, true,
         "an origin (http://host:port) whose pages may read /events besides the live page's own"},
        {"no-agent", false, false,
@@ -277,8 +324,24 @@ std::vector<OptionSpec> stream_options() {
   return specs;
 }
 
+// Until every --mic person's page has claimed its microphone and sends (or Ctrl-C).
+void wait_for_pages(const MicInputs& mic, int port) {
+  std::string who;
+  for (int p : mic.people())
+    who += fmt::format("{}http://127.0.0.1:{}/?mic={}", who.empty() ? "" : " and ", port,
+                       p ? 'b' : 'a');
+  log::info("stream: waiting for the microphone: open {} (the conversation starts when {} sending)",
+            who, mic.people().size() > 1 ? "both pages are" : "the page is");
+  while (!mic.all_sending()) {
+    if (g_interrupted) throw InputError("stream: interrupted before the microphone's page came");
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  log::info("stream: the microphone is there; the conversation starts");
+}
+
 // --serve's server, or none without it.
-std::unique_ptr<LiveServer> start_server(const Args& args, const std::string& header) {
+std::unique_ptr<LiveServer> start_server(const Args& args, const std::string& header,
+                                         MicInputs* mic) {
   if (!args.has("serve")) {
     if (args.has("host") || args.has("allow-origin"))
       throw UsageError("stream: --host and --allow-origin are for --serve");
@@ -287,6 +350,7 @@ std::unique_ptr<LiveServer> start_server(const Args& args, const std::string& he
   LiveServerOptions o;
   if (args.has("host")) o.host = args.get("host");
   o.allow_origins = args.all("allow-origin");
+  o.mic = mic;
   auto server =
       std::make_unique<LiveServer>(int_option(args, "serve", "stream", 0, 65535, 0), header, o);
   log::info("stream: the live page is at http://{}:{}/ (events at /events)", o.host,
@@ -308,8 +372,9 @@ int cmd_stream(const Words& words) {
   const CheckpointMeta& meta = generator.meta();
   const double fps = meta.store.fps;
   const AudioFeatureOptions ao = audio_feature_options(generator.config().audio, fps);
-  const LiveOptions lo = live_options(config.stream, q.pcm || args.has("realtime"), q.seed);
-  const nlohmann::json header = {
+  const LiveOptions lo =
+      live_options(config.stream, q.pcm || q.mic[0] || q.mic[1] || args.has("realtime"), q.seed);
+  nlohmann::json header = {
       {"stream",
        {{"fps", fps},
         {"joints", generator.skeleton().names},
@@ -317,23 +382,45 @@ int cmd_stream(const Words& words) {
         {"hop_s", lo.hop_s},
         {"realtime", lo.realtime},
         {"skeleton", viewer_skeleton(generator.skeleton(), fps, generator.head_axis())}}}};
-  std::unique_ptr<LiveServer> server = start_server(args, header.dump());
+  std::unique_ptr<MicInputs> mic;
+  if (!q.mics().empty()) {
+    MicOptions mo;
+    mo.sample_rate = ao.sample_rate;
+    mic = std::make_unique<MicInputs>(q.mics(), mo);
+    nlohmann::json people = nlohmann::json::array();
+    for (int p : q.mics()) people.push_back(p ? "b" : "a");
+    header["stream"]["mic"] = {
+        {"people", people}, {"rate", mo.sample_rate}, {"max_message_bytes", mo.max_message_bytes}};
+  }
+  std::unique_ptr<LiveServer> server = start_server(args, header.dump(), mic.get());
   std::fputs((header.dump() + "\n").c_str(), stdout);
   std::fflush(stdout);
+  g_interrupted = false;
+  const auto previous_int = std::signal(SIGINT, on_interrupt);
+  const auto previous_term = std::signal(SIGTERM, on_interrupt);
+  if (mic) wait_for_pages(*mic, server->port());
 
   LiveAudio audio(q.pcm ? q.rate : ao.sample_rate);
+  if (mic) mic->start(&audio);
   start_audio(audio, q, lo, ao.sample_rate);
   StreamDirection direction(config, !args.has("no-agent"), audio.sample_rate());
   StreamRecorder recorder(q.out, store_rig(meta.store), meta.store.rotation_order);
   FrameOutput output{recorder, server.get(), fps, lo.realtime};
   LiveSink sink;
   sink.frames = std::ref(output);
-  sink.round = [&](nlohmann::json round) { recorder.add_round(round); };
-  g_interrupted = false;
-  const auto previous_int = std::signal(SIGINT, on_interrupt);
-  const auto previous_term = std::signal(SIGTERM, on_interrupt);
-  LiveResult r = run_live(generator, audio, ao, direction.given, lo, sink, direction.hook(audio),
-                          [] { return g_interrupted.load(); });
+  sink.round = [&](nlohmann::json round) {
+    if (server) server->publish("round", round_event(round).dump());
+    recorder.add_round(round);
+  };
+  std::string over;  // why a microphone's input ended
+  LiveResult r =
+      run_live(generator, audio, ao, direction.given, lo, sink, direction.hook(audio), [&] {
+        if (g_interrupted) return true;
+        if (mic && over.empty()) over = mic->over();
+        return !over.empty();
+      });
+  if (mic) mic->detach();
+  if (!over.empty()) log::info("stream: {}; the input ends here", over);
   std::signal(SIGINT, previous_int);
   std::signal(SIGTERM, previous_term);
   if (const std::string e = audio.error(); !e.empty()) log::warn("stream: {}", e);
@@ -341,9 +428,13 @@ int cmd_stream(const Words& words) {
   // What was sent, whole, as generate writes it.
   const int64_t frames = recorder.finish();
   write_conversation_signals(q.out, stream_signals(r, config, q, direction, generator));
-  const nlohmann::json stats =
+  nlohmann::json stats =
       stream_stats(r, frames, fps, lo,
-                   lo.ddim_steps > 0 ? lo.ddim_steps : generator.infer().ddim.steps, q.pcm, output);
+                   lo.ddim_steps > 0 ? lo.ddim_steps : generator.infer().ddim.steps, q, output);
+  if (mic) {
+    stats["mic"] = mic->stats();
+    stats["mic_ended"] = over;
+  }
   write_file_atomic(q.out + "/stream.json", stats.dump(2) + "\n");
   if (server) server->finish(stats.dump());
   log::info("stream: {} frames ({:.1f} s){} in {} rounds, real-time factor {:.2f}{}; wrote {}",

@@ -10,10 +10,12 @@
 #include <condition_variable>
 #include <cstring>
 #include <deque>
+#include <functional>
 #include <mutex>
 #include <thread>
 #include <vector>
 
+#include "app/live_mic.h"
 #include "core/errors.h"
 #include "core/log.h"
 #include "experiments/live_page.h"
@@ -62,6 +64,26 @@ struct LiveServer::State {
       c->queue.push_back(text);
       c->bytes += text.size();
     }
+  }
+
+  // A microphone request: the page's origin only, then MicInputs' answer.
+  void mic(const httplib::Request& req, httplib::Response& res,
+           const std::function<MicReply(const std::string&, const std::string&)>& act) {
+    MicReply r;
+    if (!options.mic) {
+      r = {404, "stream --serve: no microphone input (start the stream with --mic a or b)\n"};
+    } else if (!own_origin(req)) {
+      r = {403, fmt::format("stream --serve: origin {} is not the live page's\n",
+                            req.get_header_value("Origin"))};
+    } else {
+      r = act(req.get_param_value("person"), req.get_param_value("token"));
+    }
+    if (r.status != 200)
+      log::warn("stream --serve: {} refused ({}): {}", req.path, r.status,
+                r.body.substr(0, r.body.size() - 1));
+    res.status = r.status;
+    res.set_header("Cache-Control", "no-store");
+    res.set_content(r.body, r.status == 200 ? "application/json" : "text/plain");
   }
 
   bool own_origin(const httplib::Request& req) const {
@@ -141,13 +163,32 @@ struct LiveServer::State {
                [](const httplib::Request&, httplib::Response& res) { res.status = 204; });
     server.Get("/events",
                [this](const httplib::Request& req, httplib::Response& res) { events(req, res); });
-    server.set_error_handler([](const httplib::Request& req, httplib::Response& res) {
+    server.Post("/mic/claim", [this](const httplib::Request& req, httplib::Response& res) {
+      mic(req, res,
+          [this](const std::string& p, const std::string&) { return options.mic->claim(p); });
+    });
+    server.Post("/mic/audio", [this](const httplib::Request& req, httplib::Response& res) {
+      mic(req, res, [this, &req](const std::string& p, const std::string& token) {
+        return options.mic->audio(p, token, req.body);
+      });
+    });
+    server.Post("/mic/end", [this](const httplib::Request& req, httplib::Response& res) {
+      mic(req, res, [this](const std::string& p, const std::string& token) {
+        return options.mic->end(p, token);
+      });
+    });
+    // Every body is bounded: the microphone's messages, and nothing else takes one.
+    const size_t payload_max = options.mic ? options.mic->options().max_message_bytes : 4096;
+    server.set_payload_max_length(payload_max);
+    server.set_error_handler([payload_max](const httplib::Request& req, httplib::Response& res) {
       if (res.body.empty())
-        res.set_content(fmt::format("{} {}: {}\n", req.method, req.path,
-                                    res.status == 404 ? "not found (the live page serves / and "
-                                                        "/events only)"
-                                                      : "refused"),
-                        "text/plain");
+        res.set_content(
+            fmt::format("{} {}: {}\n", req.method, req.path,
+                        res.status == 404   ? "not found (the live page serves /, /events and "
+                                              "/mic/* only)"
+                        : res.status == 413 ? fmt::format("a body over {} bytes", payload_max)
+                                            : std::string("refused")),
+            "text/plain");
     });
   }
 
@@ -195,6 +236,14 @@ void LiveServer::publish(const std::string& frame_line) {
   {
     std::lock_guard<std::mutex> lock(s_->mu);
     s_->queue_locked(sse("frame", frame_line));
+  }
+  s_->cv.notify_all();
+}
+
+void LiveServer::publish(const std::string& event, const std::string& data) {
+  {
+    std::lock_guard<std::mutex> lock(s_->mu);
+    s_->queue_locked(sse(event, data));
   }
   s_->cv.notify_all();
 }

@@ -34,7 +34,7 @@ sa_add_test_suite(test_core
   LIBS sa_core)
 sa_add_test_suite(test_app
   SOURCES app/cli_test.cpp app/cli_args_test.cpp app/hostile_input_test.cpp
-          app/generate_split_test.cpp app/live_server_test.cpp
+          app/generate_split_test.cpp app/live_server_test.cpp app/live_mic_test.cpp
   LIBS sa_app PkgConfig::HTTPLIB)
 sa_add_test_suite(test_data
   SOURCES data/motion/rotations_test.cpp data/motion/bvh_parser_test.cpp

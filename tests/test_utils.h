@@ -76,6 +76,15 @@ inline std::string shared_fixture(const std::string& name) {
   return std::string(SA_SHARED_FIXTURES) + "/" + name;
 }
 
+// Whether the browser tests can run: Debian's chromium, node, and puppeteer-core in
+// experiments/viewer/node_modules (scripts/setup.sh installs them).
+inline bool have_browser() {
+  return std::filesystem::exists("/usr/bin/chromium") &&
+         std::filesystem::exists(std::string(SA_SOURCE_DIR) +
+                                 "/experiments/viewer/node_modules/puppeteer-core") &&
+         run_shell("node --version").exit_code == 0;
+}
+
 // Counts the lines of a string (a trailing newline ends the last line).
 inline int count_lines(const std::string& s) {
   int n = 0;

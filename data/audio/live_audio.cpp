@@ -42,6 +42,23 @@ void LiveAudio::push(int person, const float* samples, size_t n) {
   changed_.notify_all();
 }
 
+size_t LiveAudio::try_push(int person, const float* samples, size_t n) {
+  size_t take = 0;
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    Track& t = tracks_[person];
+    if (closed_ || t.ended) return 0;
+    const int64_t room = capacity_ - (t.size - t.first);
+    take = static_cast<size_t>(std::clamp<int64_t>(room, 0, static_cast<int64_t>(n)));
+    if (take == 0) return 0;
+    t.samples.insert(t.samples.end(), samples, samples + take);
+    t.size += static_cast<int64_t>(take);
+    t.arrivals.emplace_back(t.size, clock_s());
+  }
+  changed_.notify_all();
+  return take;
+}
+
 void LiveAudio::end(int person) {
   {
     std::lock_guard<std::mutex> lock(mu_);

@@ -34,6 +34,11 @@ class LiveAudio {
 
   // Producer side (any thread).
   void push(int person, const float* samples, size_t n);
+  // As push(), without waiting: a live input (the page's microphone) must never block its
+  // connection nor grow the buffer. Takes what fits under the capacity and returns how many
+  // samples it took (0 once the buffer is closed or the track has ended); the rest are the
+  // caller's to count as dropped.
+  size_t try_push(int person, const float* samples, size_t n);
   void end(int person);  // this track has no more samples
 
   // Blocks until both tracks hold `samples` samples (a track that has ended counts as silence up

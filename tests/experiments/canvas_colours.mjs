@@ -15,3 +15,11 @@ export function colourPixels() {
   }
   return {a, b};
 }
+
+// Both people drawn in the page's canvas (over 200 pixels of each colour): the counts in
+// result.pixels, a problem for each one missing.
+export async function checkBothDrawn(page, result, problems) {
+  result.pixels = await page.evaluate(colourPixels);
+  if (!(result.pixels.a > 200)) problems.push('person A (orange) not drawn: ' + result.pixels.a);
+  if (!(result.pixels.b > 200)) problems.push('person B (blue) not drawn: ' + result.pixels.b);
+}

@@ -4,28 +4,15 @@
 // still arriving a second later, both people drawn (pixels of both colours in the canvas), the
 // drawn root where the newest frame line put it. Prints one JSON line; exit 1 on a failure.
 //   node tests/experiments/live_browser.mjs URL [SCREENSHOT.png]
-import {createRequire} from 'node:module';
-import {colourPixels} from './canvas_colours.mjs';
-import path from 'node:path';
-import {fileURLToPath} from 'node:url';
-
-const here = path.dirname(fileURLToPath(import.meta.url));
-const require = createRequire(path.join(here, '../../experiments/viewer/package.json'));
-const puppeteer = require('puppeteer-core');
+import {checkBothDrawn} from './canvas_colours.mjs';
+import {launchChromium, report, watchedPage} from './chromium.mjs';
 
 const [url, shot] = process.argv.slice(2);
-const browser = await puppeteer.launch({
-  executablePath: process.env.CHROMIUM || '/usr/bin/chromium',
-  headless: true,
-  args: ['--no-sandbox', '--window-size=1100,800'],
-});
+const browser = await launchChromium(['--window-size=1100,800']);
 const problems = [];
 const result = {};
 try {
-  const page = await browser.newPage();
-  await page.setViewport({width: 1100, height: 800});
-  page.on('console', (m) => { if (m.type() === 'error') problems.push('console: ' + m.text()); });
-  page.on('pageerror', (e) => problems.push('page error: ' + e.message));
+  const page = await watchedPage(browser, 1100, 800, problems);
   const t0 = Date.now();
   await page.goto(url, {waitUntil: 'load'});
   await page.waitForFunction(() => window.liveState && (window.liveState.frames >= 15 &&
@@ -52,14 +39,9 @@ try {
                       p.holder.scale.x)) : null;
   });
   if (!(result.root_error_m < 1e-4)) problems.push('root drawn off its line: ' + result.root_error_m);
-  result.pixels = await page.evaluate(colourPixels);
-  if (!(result.pixels.a > 200)) problems.push('person A (orange) not drawn: ' + result.pixels.a);
-  if (!(result.pixels.b > 200)) problems.push('person B (blue) not drawn: ' + result.pixels.b);
+  await checkBothDrawn(page, result, problems);
   if (shot) await page.screenshot({path: shot});
 } catch (e) {
   problems.push(String(e.message || e));
 }
-await browser.close();
-result.problems = problems;
-console.log(JSON.stringify(result));
-process.exit(problems.length ? 1 : 0);
+await report(browser, result, problems);

@@ -575,10 +575,7 @@ TEST_F(Generation, OpenAiBackendThroughTheCliExitsZero) {
 // with `--glb`, both standing there too. SA_REPORT_DIR=DIR keeps the run (report.html,
 // report_glb.html, gen_report/, viewer.png) there.
 TEST_F(Generation, ReportOpensInHeadlessChromiumWithBothPeopleDrawn) {
-  const std::string viewer = std::string(SA_SOURCE_DIR) + "/experiments/viewer/node_modules";
-  if (!std::filesystem::exists("/usr/bin/chromium") ||
-      !std::filesystem::exists(viewer + "/puppeteer-core") ||
-      test::run_shell("node --version").exit_code != 0)
+  if (!test::have_browser())
     SA_SKIP_WITHOUT_SETUP(
         "no chromium, node or experiments/viewer/node_modules (scripts/setup.sh "
         "installs them): the browser test did not run");

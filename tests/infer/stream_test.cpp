@@ -52,6 +52,19 @@ double mean_jerk(const Motion& m, int from) {
   return n ? sum / n * m.fps * m.fps * m.fps : 0;
 }
 
+// The live page's address (http://127.0.0.1:PORT/) from a stream's log, once `ready` is logged
+// too (30 s at most; empty if not by then).
+std::string logged_url(const std::string& log, const std::string& ready) {
+  for (int i = 0; i < 300; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    const std::string text = std::filesystem::exists(log) ? test::read_text(log) : "";
+    const size_t at = text.find("http://127.0.0.1:");
+    if (at != std::string::npos && text.find(ready) != std::string::npos)
+      return text.substr(at, text.find('/', at + 17) - at + 1);
+  }
+  return "";
+}
+
 // The fixture model's config for streaming: 20 DDIM steps, walking (the fixture's clips all
 // walk), one thread, hop `hop_s`; written to DIR/stream.yaml, whose path it returns.
 std::string stream_config(const test::TempDir& dir, const Config& c, double hop_s) {
@@ -260,10 +273,7 @@ TEST(Stream, PcmFromNamedPipesAtTheirOwnPace) {
 // The live page a watcher opens: `--serve 0` while two 12-s files play at real-time pace, the
 // page in headless Chromium (tests/experiments/live_browser.mjs) receiving and drawing frames.
 TEST(Stream, LivePageReceivesFramesFromServe) {
-  const std::string viewer = std::string(SA_SOURCE_DIR) + "/experiments/viewer/node_modules";
-  if (!std::filesystem::exists("/usr/bin/chromium") ||
-      !std::filesystem::exists(viewer + "/puppeteer-core") ||
-      test::run_shell("node --version").exit_code != 0)
+  if (!test::have_browser())
     SA_SKIP_WITHOUT_SETUP(
         "no chromium, node or experiments/viewer/node_modules (scripts/setup.sh "
         "installs them): the live page's test did not run");
@@ -280,14 +290,7 @@ TEST(Stream, LivePageReceivesFramesFromServe) {
                       b + " --realtime --serve 0 --seed 3 --out " + (dir / "live") + " > " +
                       (dir / "lines.jsonl") + " 2> " + log + " & echo $! > " + (dir / "pid"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  // The address it logs.
-  std::string url;
-  for (int i = 0; i < 300 && url.empty(); ++i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    const std::string text = std::filesystem::exists(log) ? test::read_text(log) : "";
-    const size_t at = text.find("http://127.0.0.1:");
-    if (at != std::string::npos) url = text.substr(at, text.find('/', at + 17) - at + 1);
-  }
+  const std::string url = logged_url(log, "the live page is at");
   ASSERT_FALSE(url.empty()) << test::read_text(log);
   r = test::run_shell("node " + std::string(SA_SOURCE_DIR) +
                       "/tests/experiments/live_browser.mjs " + url + " " + (dir / "live.png"));
@@ -303,6 +306,61 @@ TEST(Stream, LivePageReceivesFramesFromServe) {
   ASSERT_TRUE(std::filesystem::exists(dir / "live/stream.json")) << test::read_text(log);
   test::run_shell("kill $(cat " + (dir / "pid") + ") 2>/dev/null; sleep 0.2");
   EXPECT_EQ(nlohmann::json::parse(test::read_text(dir / "live/stream.json"))["frames"], 360);
+}
+
+// Speaking into the live page: `--serve 0 --mic a --audio-b B.wav`, headless Chromium with a fake
+// microphone playing real speech (../shared/fixtures' 11-s recording where present, else the
+// fixture corpus's track) clicks "Speak as person A" (tests/experiments/live_mic_browser.mjs):
+// its audio reaches the stream, frames come back and both people are drawn; closing the page
+// ends the input and the run writes its files, with what the microphone sent.
+TEST(Stream, SpeakingIntoTheLivePageDrivesAPersonAndClosingItWritesTheRun) {
+  if (!test::have_browser())
+    SA_SKIP_WITHOUT_SETUP(
+        "no chromium, node or experiments/viewer/node_modules (scripts/setup.sh "
+        "installs them): the live microphone's test did not run");
+  test::TempDir dir;
+  const Config c = test::fixture_model(dir / "model");
+  const std::string data = std::filesystem::path(c.data.manifest).parent_path().string();
+  std::string speech = test::shared_fixture("speech_jfk_16k.wav");
+  if (!std::filesystem::exists(speech)) speech = data + "/s00_a.wav";
+  const std::string b = dir / "b.wav";
+  write_long_track(data + "/s00_b.wav", b, 30);
+  const std::string cfg = stream_config(dir, c, 0.5);
+  const std::string log = dir / "stream.log";
+  auto r = test::run_shell(test::cli() + " stream --config " + cfg + " --mic a --audio-b " + b +
+                           " --serve 0 --seed 3 --out " + (dir / "live") + " > " +
+                           (dir / "lines.jsonl") + " 2> " + log + " & echo $! > " + (dir / "pid"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string url = logged_url(log, "waiting for the microphone");
+  ASSERT_FALSE(url.empty()) << test::read_text(log);
+  r = test::run_shell("node " + std::string(SA_SOURCE_DIR) +
+                      "/tests/experiments/live_mic_browser.mjs " + url + " " + speech + " 6 " +
+                      (dir / "mic.png"));
+  std::printf("%s\n", r.output.c_str());
+  EXPECT_EQ(r.exit_code, 0) << r.output << test::read_text(log);
+  const size_t brace = r.output.find('{');
+  ASSERT_NE(brace, std::string::npos) << r.output;
+  auto j = nlohmann::json::parse(r.output.substr(brace));
+  EXPECT_GT(j["frames_later"].get<int>(), j["frames_then"].get<int>());
+  EXPECT_GT(j["pixels"]["a"].get<int>(), 200);
+  EXPECT_GT(j["pixels"]["b"].get<int>(), 200);
+  // The page closed: the stream ends by itself (the page's end, or its silence after 3 s) and
+  // writes its files; the test's 30-s partner track is far from over.
+  for (int i = 0; i < 200 && !std::filesystem::exists(dir / "live/stream.json"); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  test::run_shell("kill $(cat " + (dir / "pid") + ") 2>/dev/null; sleep 0.2");
+  ASSERT_TRUE(std::filesystem::exists(dir / "live/stream.json")) << test::read_text(log);
+  const auto stats = nlohmann::json::parse(test::read_text(dir / "live/stream.json"));
+  std::printf("stream.json: %s\n", stats.dump().c_str());
+  EXPECT_EQ(stats["input"], "microphone");
+  EXPECT_FALSE(stats["mic_ended"].get<std::string>().empty());
+  EXPECT_GT(stats["mic"]["a"]["kept_s"].get<double>(), 3.0);
+  EXPECT_EQ(stats["mic"]["a"]["dropped_ahead_of_real_time_s"].get<double>(), 0.0);
+  EXPECT_LT(stats["seconds"].get<double>(), 20.0);
+  for (const char* p : {"a", "b"})
+    EXPECT_EQ(bvh_to_motion(read_bvh(dir / (std::string("live/person_") + p + ".bvh"))).frames,
+              stats["frames"].get<int>());
+  EXPECT_TRUE(std::filesystem::exists(dir / "live/signals.json"));
 }
 
 // An LLM director while streaming, through the CLI against an OpenAI-compatible server on

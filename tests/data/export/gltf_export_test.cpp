@@ -52,9 +52,7 @@ TEST(GltfExport, TwoPeopleOpenInThreeJsWhereTheirBvhPutsThem) {
   ASSERT_EQ(j["animations"].size(), 1u);
   // Per person: a rotation for every joint, the root's translation and each moving one's.
   EXPECT_EQ(j["animations"][0]["channels"].size(), 2 * (m.joints() + 1 + m.translated_count()));
-  const std::string modules = std::string(SA_SOURCE_DIR) + "/experiments/viewer/node_modules";
-  if (!fs::exists("/usr/bin/chromium") || !fs::exists(modules + "/puppeteer-core") ||
-      test::run_shell("node --version").exit_code != 0)
+  if (!test::have_browser())
     SA_SKIP_WITHOUT_SETUP(
         "no chromium, node or experiments/viewer/node_modules (scripts/setup.sh "
         "installs them): the browser half did not run");

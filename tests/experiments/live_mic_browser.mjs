@@ -1,0 +1,62 @@
+// Speaks into the live page of `socialagent stream --serve PORT --mic a` from headless Chromium
+// (puppeteer-core from experiments/viewer/node_modules, Debian's /usr/bin/chromium) with a fake
+// microphone that plays SPEECH.wav: clicks "Speak as person A" (a real click: the browser's
+// audio needs a gesture), then checks what a speaker sees: the page's audio sent and taken,
+// frames arriving in order and still arriving, both people drawn, the director's rounds
+// received; then closes the page, which ends the stream's input. Prints one JSON line (first_s:
+// from the click to the first frame; first_after_audio_s: from the stream's taking the first
+// audio to the first frame; to_frames_s: to 15 frames drawn; stalled_s: how long the playhead
+// stood waiting for frames); exit 1 on a failure.
+//   node tests/experiments/live_mic_browser.mjs URL SPEECH.wav [SECONDS] [SCREENSHOT.png]
+import {checkBothDrawn} from './canvas_colours.mjs';
+import {launchChromium, report, watchedPage} from './chromium.mjs';
+
+const [url, speech, secondsArg, shot] = process.argv.slice(2);
+const seconds = Number(secondsArg || 6);
+const browser = await launchChromium(['--window-size=1100,800', '--use-fake-ui-for-media-stream',
+                                      '--use-fake-device-for-media-stream',
+                                      '--use-file-for-fake-audio-capture=' + speech]);
+const problems = [];
+const result = {};
+try {
+  const page = await watchedPage(browser, 1100, 800, problems);
+  await page.goto(url, {waitUntil: 'load'});
+  await page.waitForSelector('#mic-a', {timeout: 10000});
+  const t0 = Date.now();
+  await page.click('#mic-a');
+  await page.waitForFunction(() => window.liveState.frames > 0 || window.liveState.error ||
+                                   (window.liveState.mic && window.liveState.mic.refused),
+                             {timeout: 30000});
+  result.first_s = (Date.now() - t0) / 1000;
+  await page.waitForFunction(() => window.liveState.frames >= 15 && window.liveState.drawn > 0 ||
+                                   window.liveState.error ||
+                                   (window.liveState.mic && window.liveState.mic.refused),
+                             {timeout: 30000});
+  result.to_frames_s = (Date.now() - t0) / 1000;
+  const first = await page.evaluate(() => JSON.parse(JSON.stringify(window.liveState)));
+  await new Promise((r) => setTimeout(r, seconds * 1000));
+  const later = await page.evaluate(() => JSON.parse(JSON.stringify(window.liveState)));
+  Object.assign(result, {frames_then: first.frames, frames_later: later.frames,
+                         drawn: later.drawn, rounds: later.rounds, signals: later.signals,
+                         mic: later.mic, error: later.error, delay_s: later.delay_s,
+                         stalled_s: later.stalled_s,
+                         first_after_audio_s: later.mic && later.mic.ms.first_kept !== undefined ?
+                             (later.first_frame_ms - later.mic.t0 - later.mic.ms.first_kept) /
+                                 1000 : null,
+                         signals_line: await page.$eval('#live-signals', (e) => e.textContent)});
+  if (later.error) problems.push('live page: ' + later.error);
+  if (!later.mic || later.mic.refused) problems.push('microphone: ' + JSON.stringify(later.mic));
+  else if (!(later.mic.kept_s > seconds / 2))
+    problems.push('the stream took ' + later.mic.kept_s + ' s of the microphone in ' +
+                  seconds + ' s');
+  if (!(later.frames > first.frames))
+    problems.push('no frame arrived in ' + seconds + ' s (' + first.frames + ' then ' +
+                  later.frames + ')');
+  if (!(later.rounds > 0)) problems.push('no round event arrived');
+  await checkBothDrawn(page, result, problems);
+  if (shot) await page.screenshot({path: shot});
+  await page.close();  // pagehide: the page ends its input
+} catch (e) {
+  problems.push(String(e.message || e));
+}
+await report(browser, result, problems);

@@ -72,6 +72,13 @@ nlohmann::json viewer_skeleton(const Skeleton& skeleton, double fps,
   return v;
 }
 
+// The runtime while streaming: stream.threads LibTorch threads (0: runtime.threads).
+RuntimeConfig stream_runtime(const Config& config) {
+  RuntimeConfig r = config.runtime;
+  if (config.stream.threads > 0) r.threads = config.stream.threads;
+  return r;
+}
+
 // What the command line asks for, checked.
 struct StreamRequest {
   std::string out, checkpoint;
@@ -324,6 +331,43 @@ std::vector<OptionSpec> stream_options() {
   return specs;
 }
 
+// The stream's header line: what a reader needs to draw the frame lines.
+nlohmann::json stream_header(const DyadGenerator& generator, const LiveOptions& lo) {
+  const double fps = generator.meta().store.fps;
+  return {{"stream",
+           {{"fps", fps},
+            {"joints", generator.skeleton().names},
+            {"people", {"a", "b"}},
+            {"hop_s", lo.hop_s},
+            {"realtime", lo.realtime},
+            {"skeleton", viewer_skeleton(generator.skeleton(), fps, generator.head_axis())}}}};
+}
+
+// The pages' microphones for --mic (none without), told to the page in the header.
+std::unique_ptr<MicInputs> make_mic(const StreamRequest& q, int sample_rate,
+                                    nlohmann::json& header) {
+  if (q.mics().empty()) return nullptr;
+  MicOptions mo;
+  mo.sample_rate = sample_rate;
+  nlohmann::json people = nlohmann::json::array();
+  for (int p : q.mics()) people.push_back(p ? "b" : "a");
+  header["stream"]["mic"] = {
+      {"people", people}, {"rate", mo.sample_rate}, {"max_message_bytes", mo.max_message_bytes}};
+  return std::make_unique<MicInputs>(q.mics(), mo);
+}
+
+void log_summary(const nlohmann::json& stats, const LiveResult& r, const std::string& out) {
+  const bool realtime = stats["realtime"].get<bool>();
+  log::info("stream: {} frames ({:.1f} s){} in {} rounds, real-time factor {:.2f}{}; wrote {}",
+            stats["frames"].get<int64_t>(), stats["seconds"].get<double>(),
+            r.stopped ? ", stopped" : "", r.rounds, stats["real_time_factor"].get<double>(),
+            realtime ? fmt::format(", latency p50 {:.2f} s, p95 {:.2f} s",
+                                   stats["latency_s"]["p50"].get<double>(),
+                                   stats["latency_s"]["p95"].get<double>())
+                     : "",
+            out);
+}
+
 // Until every --mic person's page has claimed its microphone and sends (or Ctrl-C).
 void wait_for_pages(const MicInputs& mic, int port) {
   std::string who;
@@ -366,7 +410,7 @@ int cmd_stream(const Words& words) {
                       "stdout,\nthe whole conversation in --out at the end (or on Ctrl-C).\n"))
     return 0;
   Config config = config_from_args(args);
-  apply_runtime(config.runtime);
+  apply_runtime(stream_runtime(config));
   const StreamRequest q = parse_stream_request(args, config);
   DyadGenerator generator = load_generator(q.checkpoint, config);
   const CheckpointMeta& meta = generator.meta();
@@ -374,24 +418,8 @@ int cmd_stream(const Words& words) {
   const AudioFeatureOptions ao = audio_feature_options(generator.config().audio, fps);
   const LiveOptions lo =
       live_options(config.stream, q.pcm || q.mic[0] || q.mic[1] || args.has("realtime"), q.seed);
-  nlohmann::json header = {
-      {"stream",
-       {{"fps", fps},
-        {"joints", generator.skeleton().names},
-        {"people", {"a", "b"}},
-        {"hop_s", lo.hop_s},
-        {"realtime", lo.realtime},
-        {"skeleton", viewer_skeleton(generator.skeleton(), fps, generator.head_axis())}}}};
-  std::unique_ptr<MicInputs> mic;
-  if (!q.mics().empty()) {
-    MicOptions mo;
-    mo.sample_rate = ao.sample_rate;
-    mic = std::make_unique<MicInputs>(q.mics(), mo);
-    nlohmann::json people = nlohmann::json::array();
-    for (int p : q.mics()) people.push_back(p ? "b" : "a");
-    header["stream"]["mic"] = {
-        {"people", people}, {"rate", mo.sample_rate}, {"max_message_bytes", mo.max_message_bytes}};
-  }
+  nlohmann::json header = stream_header(generator, lo);
+  std::unique_ptr<MicInputs> mic = make_mic(q, ao.sample_rate, header);
   std::unique_ptr<LiveServer> server = start_server(args, header.dump(), mic.get());
   std::fputs((header.dump() + "\n").c_str(), stdout);
   std::fflush(stdout);
@@ -401,7 +429,7 @@ int cmd_stream(const Words& words) {
   if (mic) wait_for_pages(*mic, server->port());
 
   LiveAudio audio(q.pcm ? q.rate : ao.sample_rate);
-  if (mic) mic->start(&audio);
+  if (mic) mic->start(&audio, q.out);
   start_audio(audio, q, lo, ao.sample_rate);
   StreamDirection direction(config, !args.has("no-agent"), audio.sample_rate());
   StreamRecorder recorder(q.out, store_rig(meta.store), meta.store.rotation_order);
@@ -419,7 +447,11 @@ int cmd_stream(const Words& words) {
         if (mic && over.empty()) over = mic->over();
         return !over.empty();
       });
-  if (mic) mic->detach();
+  if (mic) {
+    mic->detach();
+    for (const std::string& path : mic->save_recordings())
+      log::info("stream: wrote {} (what the stream heard)", path);
+  }
   if (!over.empty()) log::info("stream: {}; the input ends here", over);
   std::signal(SIGINT, previous_int);
   std::signal(SIGTERM, previous_term);
@@ -437,14 +469,7 @@ int cmd_stream(const Words& words) {
   }
   write_file_atomic(q.out + "/stream.json", stats.dump(2) + "\n");
   if (server) server->finish(stats.dump());
-  log::info("stream: {} frames ({:.1f} s){} in {} rounds, real-time factor {:.2f}{}; wrote {}",
-            frames, frames / fps, r.stopped ? ", stopped" : "", r.rounds,
-            stats["real_time_factor"].get<double>(),
-            lo.realtime ? fmt::format(", latency p50 {:.2f} s, p95 {:.2f} s",
-                                      stats["latency_s"]["p50"].get<double>(),
-                                      stats["latency_s"]["p95"].get<double>())
-                        : "",
-            q.out);
+  log_summary(stats, r, q.out);
   return 0;
 }
 

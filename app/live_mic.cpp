@@ -5,8 +5,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <random>
 
+#include "core/errors.h"
+#include "data/audio/audio_io.h"
 #include "data/audio/live_audio.h"
 
 namespace sa::app {
@@ -32,6 +35,14 @@ int person_index(const std::string& name) {
 
 MicInputs::MicInputs(std::vector<int> people, MicOptions options)
     : people_(std::move(people)), options_(options) {}
+
+MicInputs::~MicInputs() {
+  for (Source& s : sources_)
+    if (s.spool) {
+      std::fclose(s.spool);
+      std::remove(s.spool_path.c_str());
+    }
+}
 
 bool MicInputs::has(int person) const {
   return std::find(people_.begin(), people_.end(), person) != people_.end();
@@ -112,7 +123,10 @@ MicReply MicInputs::audio(const std::string& person, const std::string& token,
   s->last = now;
   s->sending = true;
   const int64_t n = static_cast<int64_t>(bytes.size() / 2);
-  if (!started_ || !audio_) {
+  if (started_ && (!audio_ || !over_.empty()))  // another page ended it, or the stream did
+    return refuse(409, fmt::format("stream --mic: the stream's input has ended ({})",
+                                   over_.empty() ? "the stream stopped" : over_));
+  if (!started_) {
     s->before_start += n;
     return {200, nlohmann::json{{"kept", 0}, {"waiting", true}}.dump()};
   }
@@ -131,6 +145,14 @@ MicReply MicInputs::audio(const std::string& person, const std::string& token,
   }
   const int p = person_index(person);
   const int64_t pushed = static_cast<int64_t>(audio_->try_push(p, samples.data(), samples.size()));
+  for (int64_t i = 0; i < pushed; ++i) s->sum_squares += double(samples[i]) * samples[i];
+  if (s->spool && pushed > 0 &&
+      std::fwrite(bytes.data(), 2, static_cast<size_t>(pushed), s->spool) !=
+          static_cast<size_t>(pushed)) {
+    std::fclose(s->spool);  // a full disk: the recording stops, the stream goes on
+    std::remove(s->spool_path.c_str());
+    s->spool = nullptr;
+  }
   s->dropped_full += take - pushed;
   s->kept += pushed;
   return {200, nlohmann::json{{"kept", pushed}, {"dropped", n - pushed}}.dump()};
@@ -169,11 +191,46 @@ bool MicInputs::all_sending() const {
   return true;
 }
 
-void MicInputs::start(LiveAudio* audio) {
+void MicInputs::start(LiveAudio* audio, const std::string& record_dir) {
   std::lock_guard<std::mutex> lock(mu_);
   audio_ = audio;
   started_ = true;
   start_ = Clock::now();
+  record_dir_ = record_dir;
+  if (record_dir.empty()) return;
+  std::filesystem::create_directories(record_dir);
+  for (int p : people_) {
+    Source& s = sources_[p];
+    s.spool_path = record_dir + "/.mic_" + kNames[p] + ".pcm.part";
+    s.spool = std::fopen(s.spool_path.c_str(), "wb");
+    if (!s.spool) throw InputError(fmt::format("{}: cannot write", s.spool_path));
+  }
+}
+
+std::vector<std::string> MicInputs::save_recordings() {
+  std::lock_guard<std::mutex> lock(mu_);
+  std::vector<std::string> written;
+  for (int p : people_) {
+    Source& s = sources_[p];
+    if (!s.spool) continue;
+    std::fclose(s.spool);
+    s.spool = nullptr;
+    Audio a;
+    a.sample_rate = options_.sample_rate;
+    {
+      std::FILE* f = std::fopen(s.spool_path.c_str(), "rb");
+      if (!f) throw InputError(fmt::format("{}: cannot read back", s.spool_path));
+      int16_t buf[4096];
+      for (size_t n; (n = std::fread(buf, 2, 4096, f)) > 0;)
+        for (size_t i = 0; i < n; ++i) a.samples.push_back(buf[i] / 32768.0f);
+      std::fclose(f);
+    }
+    const std::string path = record_dir_ + "/mic_" + kNames[p] + ".wav";
+    write_wav(path, a);
+    std::remove(s.spool_path.c_str());
+    written.push_back(path);
+  }
+  return written;
 }
 
 void MicInputs::detach() {
@@ -199,13 +256,16 @@ nlohmann::json MicInputs::stats() const {
   for (int p : people_) {
     const Source& s = sources_[p];
     const double rate = options_.sample_rate;
-    j[kNames[p]] = {{"messages", s.messages},
-                    {"kept_s", s.kept / rate},
-                    {"before_start_s", s.before_start / rate},
-                    {"dropped_ahead_of_real_time_s", s.dropped_ahead / rate},
-                    {"dropped_buffer_full_s", s.dropped_full / rate},
-                    {"refused_requests", s.refused},
-                    {"ended_by_page", s.ended}};
+    j[kNames[p]] = {
+        {"messages", s.messages},
+        {"kept_s", s.kept / rate},
+        {"level_dbfs", s.kept ? nlohmann::json(10 * std::log10(s.sum_squares / s.kept + 1e-9))
+                              : nlohmann::json(nullptr)},
+        {"before_start_s", s.before_start / rate},
+        {"dropped_ahead_of_real_time_s", s.dropped_ahead / rate},
+        {"dropped_buffer_full_s", s.dropped_full / rate},
+        {"refused_requests", s.refused},
+        {"ended_by_page", s.ended}};
   }
   return j;
 }

@@ -11,12 +11,15 @@
 // stream writes its files as on Ctrl-C. Everything a client sends is bounded: a message holds at
 // most max_message_bytes (an even count); audio is taken no faster than real time (what arrives
 // more than slack_s ahead of the clock is dropped and counted) nor past the stream's buffer
-// (LiveAudio's capacity: dropped and counted). The HTTP side is app/live_server.cpp's; this is
+// (LiveAudio's capacity: dropped and counted). What the stream kept of each page is saved
+// beside the run's files (mic_a.wav: what the motion was made from, to replay or `generate`
+// offline). The HTTP side is app/live_server.cpp's; this is
 // the bookkeeping, thread-safe, with no socket of its own.
 #pragma once
 
 #include <chrono>
 #include <cstdint>
+#include <cstdio>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -48,6 +51,9 @@ class MicInputs {
  public:
   // `people`: the persons (0, 1) whose audio comes from a page.
   explicit MicInputs(std::vector<int> people, MicOptions options = {});
+  ~MicInputs();
+  MicInputs(const MicInputs&) = delete;
+  MicInputs& operator=(const MicInputs&) = delete;
 
   const std::vector<int>& people() const { return people_; }
   const MicOptions& options() const { return options_; }
@@ -61,13 +67,18 @@ class MicInputs {
   bool all_claimed() const;
   bool all_sending() const;
   // The conversation starts: from now on the pages' audio goes to `audio`, whose clock the
-  // real-time bound counts from. detach() before `audio` goes.
-  void start(LiveAudio* audio);
+  // real-time bound counts from, and, with `record_dir`, what it keeps is spooled there
+  // (.mic_a.pcm.part). detach() before `audio` goes.
+  void start(LiveAudio* audio, const std::string& record_dir = "");
   void detach();
+  // After detach(): the spooled audio as record_dir/mic_a.wav (mic_b.wav), 16-bit mono at the
+  // stream's rate; their paths.
+  std::vector<std::string> save_recordings();
   // Why the input is over (empty while it goes on): a page ended or went silent.
   std::string over() const;
-  // Per person: messages, samples kept, sent before the start, dropped (ahead of the clock, the
-  // buffer full), refusals.
+  // Per person: messages, samples kept and their level (RMS, dB below full scale: a page whose
+  // microphone gives silence shows as about -90), sent before the start, dropped (ahead of the
+  // clock, the buffer full), refusals.
   nlohmann::json stats() const;
 
  private:
@@ -78,6 +89,9 @@ class MicInputs {
     Clock::time_point last;
     int64_t messages = 0, kept = 0, before_start = 0, dropped_ahead = 0, dropped_full = 0;
     int64_t refused = 0;
+    double sum_squares = 0;      // of the kept samples (full scale 1)
+    std::FILE* spool = nullptr;  // the kept samples as they came, 16-bit
+    std::string spool_path;
   };
   // The person's source, or a refusal (not a --mic person, a wrong token) in `reply`.
   Source* source_locked(const std::string& person, const std::string* token, MicReply& reply);
@@ -90,6 +104,7 @@ class MicInputs {
   bool started_ = false;
   Clock::time_point start_;
   std::string over_;
+  std::string record_dir_;
 };
 
 }  // namespace sa::app

@@ -230,6 +230,10 @@ struct StreamConfig {
   // goes down to before it lengthens the hop.
   int ddim_steps = 0;
   int min_ddim_steps = 4;
+  // LibTorch intra-op threads while streaming (0: runtime.threads). One: on 2 cores it was the
+  // faster (a round 0.068 s against 0.092 s at 2), and with the cores shared (the live page's
+  // browser, busy processes) the two threads' rounds waited for each other (docs/performance.md).
+  int threads = 1;
 };
 
 struct Config {

@@ -237,6 +237,7 @@ void visit(FieldVisitor& v, StreamConfig& c) {
   v.field("margin_s", c.margin_s, at_least(0));
   v.field("ddim_steps", c.ddim_steps, between(0, 100000));
   v.field("min_ddim_steps", c.min_ddim_steps, between(1, 100000));
+  v.field("threads", c.threads, between(0, 4096));
 }
 
 template <typename Section>

@@ -37,6 +37,7 @@
   let drawnAt = -1, cameraMoved = true;
   let delay = 0.7 + MARGIN_S, batchAt = 0;
   const gaps = [];
+  let micControl = null;
   controls.addEventListener('change', () => { cameraMoved = true; });
   const signals = [];
   const signalsLine = document.getElementById('live-signals');
@@ -96,6 +97,7 @@
   });
   source.addEventListener('end', (e) => {
     state.ended = true;
+    if (micControl) micControl.stop();  // the stream has written its files: the microphone off
     state.end = JSON.parse(e.data);
     source.close();
     say('The stream ended: ' + state.frames + ' frames (' + (state.frames / fps).toFixed(1) +
@@ -117,6 +119,7 @@
         say('Asking for the microphone.');
         const m = await window.LiveMic.start(person, mic, state, say);
         if (!m) return;
+        micControl = m;
         const show = () => {
           if (state.mic.ended) return;
           say('Person ' + person.toUpperCase() + ' speaks through this microphone: ' +

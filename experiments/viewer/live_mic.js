@@ -12,6 +12,7 @@
   async function start(person, spec, state, say) {
     const m = (state.mic = {person, claimed: false, started: false, messages: 0, sent_bytes: 0,
                             kept_s: 0, dropped_here_bytes: 0, dropped_by_stream_s: 0, level: 0,
+                            peak: 0,
                             ended: false, refused: null, ms: {}});
     // When each step was done, in ms after the start (claimed, microphone, first_kept).
     const t0 = (m.t0 = performance.now());
@@ -68,6 +69,7 @@
         peak = Math.max(peak, Math.abs(v));
       }
       m.level = peak;
+      m.peak = Math.max(m.peak, peak);
       pile.push(pcm);
       piled += pcm.length;
       while (piled > PILE_S * spec.rate) {

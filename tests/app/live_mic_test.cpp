@@ -10,13 +10,16 @@
 
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "app/live_server.h"
+#include "data/audio/audio_io.h"
 #include "data/audio/live_audio.h"
+#include "tests/test_utils.h"
 
 namespace sa::app {
 namespace {
@@ -87,7 +90,8 @@ TEST(LiveMic, ThePagesAudioReachesTheStreamSampleForSample) {
   EXPECT_TRUE(rig.mic.all_sending());
 
   LiveAudio audio(16000);
-  rig.mic.start(&audio);
+  test::TempDir dir;
+  rig.mic.start(&audio, dir.path());
   for (int m = 0; m < 5; ++m) {
     auto r = page.send(pcm(1600, 1600 * m));
     ASSERT_TRUE(r);
@@ -107,7 +111,18 @@ TEST(LiveMic, ThePagesAudioReachesTheStreamSampleForSample) {
   EXPECT_TRUE(audio.ended());
   EXPECT_NE(rig.mic.over().find("person a's page closed"), std::string::npos);
   rig.mic.detach();
+  // What the stream kept, saved beside the run: the same samples.
+  EXPECT_EQ(rig.mic.save_recordings(), std::vector<std::string>{dir / "mic_a.wav"});
+  const Audio saved = read_audio(dir / "mic_a.wav");
+  ASSERT_EQ(saved.samples.size(), 8000u);
+  double squares = 0;
+  for (int i = 0; i < 8000; ++i) {
+    ASSERT_EQ(saved.samples[i], got.samples[i]) << i;
+    squares += double(got.samples[i]) * got.samples[i];
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir / ".mic_a.pcm.part"));
   const nlohmann::json s = rig.mic.stats()["a"];
+  EXPECT_NEAR(s["level_dbfs"].get<double>(), 10 * std::log10(squares / 8000), 1e-6);
   EXPECT_DOUBLE_EQ(s["kept_s"].get<double>(), 0.5);
   EXPECT_DOUBLE_EQ(s["before_start_s"].get<double>(), 0.1);
   EXPECT_EQ(s["messages"], 6);
@@ -228,6 +243,27 @@ TEST(LiveMic, APageThatGoesSilentEndsTheInputAndOneThatLeavesEarlyGivesThePerson
   EXPECT_NE(rig.mic.over().find("person b's page sent no audio for 0.2 s"), std::string::npos)
       << rig.mic.over();
   rig.mic.detach();
+}
+
+TEST(LiveMic, WhenOnePageEndsTheInputTheOthersAudioIsRefused) {
+  Rig rig({0, 1});
+  Page a(rig.server.port(), "a"), b(rig.server.port(), "b");
+  ASSERT_EQ(a.claim()->status, 200);
+  ASSERT_EQ(b.claim()->status, 200);
+  LiveAudio audio(16000);
+  rig.mic.start(&audio);
+  ASSERT_EQ(a.send(pcm(800))->status, 200);
+  ASSERT_EQ(b.send(pcm(800))->status, 200);
+  ASSERT_EQ(a.end()->status, 200);
+  auto r = b.send(pcm(800));
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 409);
+  EXPECT_NE(r->body.find("person a's page closed its microphone"), std::string::npos) << r->body;
+  EXPECT_EQ(a.send(pcm(800))->status, 409);  // its own input has ended
+  rig.mic.detach();
+  const nlohmann::json s = rig.mic.stats();
+  EXPECT_DOUBLE_EQ(s["b"]["kept_s"].get<double>(), 0.05);
+  EXPECT_DOUBLE_EQ(s["b"]["before_start_s"].get<double>(), 0.0);
 }
 
 }  // namespace

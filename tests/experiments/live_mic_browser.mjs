@@ -7,11 +7,16 @@
 // from the click to the first frame; first_after_audio_s: from the stream's taking the first
 // audio to the first frame; to_frames_s: to 15 frames drawn; stalled_s: how long the playhead
 // stood waiting for frames); exit 1 on a failure.
-//   node tests/experiments/live_mic_browser.mjs URL SPEECH.wav [SECONDS] [SCREENSHOT.png]
+// With PEOPLE "a,b" (a stream with --mic a --mic b) it opens a page per person, as two tabs.
+//   node tests/experiments/live_mic_browser.mjs URL SPEECH.wav [SECONDS] [SCREENSHOT.png] [PEOPLE]
 import {checkBothDrawn} from './canvas_colours.mjs';
 import {launchChromium, report, watchedPage} from './chromium.mjs';
+import path from 'node:path';
 
-const [url, speech, secondsArg, shot] = process.argv.slice(2);
+const [url, speechArg, secondsArg, shot, peopleArg] = process.argv.slice(2);
+const people = (peopleArg || 'a').split(',');
+// Chromium's fake microphone plays silence, without a word, for a relative path or one with '..'.
+const speech = path.resolve(speechArg);
 const seconds = Number(secondsArg || 6);
 const browser = await launchChromium(['--window-size=1100,800', '--use-fake-ui-for-media-stream',
                                       '--use-fake-device-for-media-stream',
@@ -19,11 +24,21 @@ const browser = await launchChromium(['--window-size=1100,800', '--use-fake-ui-f
 const problems = [];
 const result = {};
 try {
-  const page = await watchedPage(browser, 1100, 800, problems);
-  await page.goto(url, {waitUntil: 'load'});
-  await page.waitForSelector('#mic-a', {timeout: 10000});
-  const t0 = Date.now();
-  await page.click('#mic-a');
+  const pages = [];
+  for (const person of people) {
+    const p = await watchedPage(browser, 1100, 800, problems);
+    await p.goto(url, {waitUntil: 'load'});
+    await p.waitForSelector('#mic-' + person, {timeout: 10000});
+    pages.push(p);
+  }
+  // The conversation starts with the last page's audio: the time counts from its click.
+  let t0 = 0;
+  for (let i = 0; i < people.length; ++i) {
+    await pages[i].bringToFront();  // a click waits for frames a background tab does not draw
+    t0 = Date.now();
+    await pages[i].click('#mic-' + people[i]);
+  }
+  const page = pages[pages.length - 1];
   await page.waitForFunction(() => window.liveState.frames > 0 || window.liveState.error ||
                                    (window.liveState.mic && window.liveState.mic.refused),
                              {timeout: 30000});
@@ -45,17 +60,24 @@ try {
                                  1000 : null,
                          signals_line: await page.$eval('#live-signals', (e) => e.textContent)});
   if (later.error) problems.push('live page: ' + later.error);
-  if (!later.mic || later.mic.refused) problems.push('microphone: ' + JSON.stringify(later.mic));
-  else if (!(later.mic.kept_s > seconds / 2))
-    problems.push('the stream took ' + later.mic.kept_s + ' s of the microphone in ' +
-                  seconds + ' s');
+  result.mics = [];
+  for (const p of pages) {
+    const mic = await p.evaluate(() => window.liveState.mic);
+    result.mics.push(mic);
+    if (!mic || mic.refused) problems.push('microphone: ' + JSON.stringify(mic));
+    else if (!(mic.peak > 0.05))
+      problems.push('person ' + mic.person + "'s microphone gave silence (peak " + mic.peak + ')');
+    else if (!(mic.kept_s > seconds / 2))
+      problems.push('the stream took ' + mic.kept_s + ' s of person ' + mic.person +
+                    "'s microphone in " + seconds + ' s');
+  }
   if (!(later.frames > first.frames))
     problems.push('no frame arrived in ' + seconds + ' s (' + first.frames + ' then ' +
                   later.frames + ')');
   if (!(later.rounds > 0)) problems.push('no round event arrived');
   await checkBothDrawn(page, result, problems);
   if (shot) await page.screenshot({path: shot});
-  await page.close();  // pagehide: the page ends its input
+  for (const p of pages) await p.close();  // pagehide: each page ends its input
 } catch (e) {
   problems.push(String(e.message || e));
 }

@@ -308,52 +308,119 @@ TEST(Stream, LivePageReceivesFramesFromServe) {
   EXPECT_EQ(nlohmann::json::parse(test::read_text(dir / "live/stream.json"))["frames"], 360);
 }
 
-// Speaking into the live page: `--serve 0 --mic a --audio-b B.wav`, headless Chromium with a fake
-// microphone playing real speech (../shared/fixtures' 11-s recording where present, else the
-// fixture corpus's track) clicks "Speak as person A" (tests/experiments/live_mic_browser.mjs):
-// its audio reaches the stream, frames come back and both people are drawn; closing the page
-// ends the input and the run writes its files, with what the microphone sent.
+// The best correlation of `heard`'s first 3 s of loudness (20-ms RMS) with `spoken`'s, looped,
+// at any offset: whether a microphone's recording is that speech (the page's gain control
+// scales it, which a correlation ignores); -1 for silence.
+double envelope_match(const Audio& heard, const Audio& spoken_at_any_rate) {
+  const Audio spoken = resample_audio(spoken_at_any_rate, heard.sample_rate);
+  auto envelope = [](const Audio& a) {
+    const int hop = a.sample_rate / 50;
+    std::vector<double> e;
+    for (size_t i = 0; i + hop <= a.samples.size(); i += hop) {
+      double sum = 0;
+      for (int k = 0; k < hop; ++k) sum += double(a.samples[i + k]) * a.samples[i + k];
+      e.push_back(std::sqrt(sum / hop));
+    }
+    return e;
+  };
+  const std::vector<double> h = envelope(heard);
+  std::vector<double> sp = envelope(spoken);
+  sp.insert(sp.end(), sp.begin(), sp.end());
+  const size_t n = std::min<size_t>(150, h.size());
+  double best = -1;
+  for (size_t lag = 0; lag + n <= sp.size(); ++lag) {
+    double mx = 0, my = 0, sxy = 0, sxx = 0, syy = 0;
+    for (size_t i = 0; i < n; ++i) mx += h[i] / n, my += sp[lag + i] / n;
+    for (size_t i = 0; i < n; ++i) {
+      sxy += (h[i] - mx) * (sp[lag + i] - my);
+      sxx += (h[i] - mx) * (h[i] - mx);
+      syy += (sp[lag + i] - my) * (sp[lag + i] - my);
+    }
+    if (sxx > 0 && syy > 0) best = std::max(best, sxy / std::sqrt(sxx * syy));
+  }
+  return best;
+}
+
+// A stream whose `people` ("a", or "a,b" for a page each) speak through the live page: the CLI
+// with --mic for each (the other person from a 30-s file) on the generation suite's model, and
+// headless Chromium whose fake microphone plays `speech`
+// (tests/experiments/live_mic_browser.mjs), the pages watched for `seconds` and closed; then
+// the stream's own end. The browser's JSON line, its exit code and stream.json.
+struct MicRun {
+  int browser_exit = -1;
+  nlohmann::json browser, stats;
+};
+MicRun run_mic_stream(const test::TempDir& dir, const std::string& speech,
+                      const std::string& people, int seconds) {
+  MicRun run;
+  const Config c = test::fixture_model(dir / "model");
+  const std::string data = std::filesystem::path(c.data.manifest).parent_path().string();
+  std::string inputs;
+  for (const char* p : {"a", "b"}) {
+    if (people.find(p) != std::string::npos) {
+      inputs += std::string(" --mic ") + p;
+    } else {
+      write_long_track(data + "/s00_" + p + ".wav", dir / (std::string(p) + ".wav"), 30);
+      inputs += std::string(" --audio-") + p + " " + (dir / (std::string(p) + ".wav"));
+    }
+  }
+  const std::string log = dir / "stream.log";
+  auto r = test::run_shell(test::cli() + " stream --config " + stream_config(dir, c, 0.5) + inputs +
+                           " --serve 0 --seed 3 --out " + (dir / "live") + " > " +
+                           (dir / "lines.jsonl") + " 2> " + log + " & echo $! > " + (dir / "pid"));
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  const std::string url = logged_url(log, "waiting for the microphone");
+  EXPECT_FALSE(url.empty()) << test::read_text(log);
+  if (url.empty()) return run;
+  r = test::run_shell("node " + std::string(SA_SOURCE_DIR) +
+                      "/tests/experiments/live_mic_browser.mjs " + url + " " + speech + " " +
+                      std::to_string(seconds) + " " + (dir / "mic.png") + " " + people);
+  std::printf("%s\n", r.output.c_str());
+  run.browser_exit = r.exit_code;
+  const size_t brace = r.output.find('{');
+  if (brace != std::string::npos) run.browser = nlohmann::json::parse(r.output.substr(brace));
+  // The pages closed: the stream ends by itself (a page's end, or its silence after 3 s) and
+  // writes its files; the 30-s partner track is far from over.
+  for (int i = 0; i < 200 && !std::filesystem::exists(dir / "live/stream.json"); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  test::run_shell("kill $(cat " + (dir / "pid") + ") 2>/dev/null; sleep 0.2");
+  EXPECT_TRUE(std::filesystem::exists(dir / "live/stream.json")) << test::read_text(log);
+  if (std::filesystem::exists(dir / "live/stream.json"))
+    run.stats = nlohmann::json::parse(test::read_text(dir / "live/stream.json"));
+  std::printf("stream.json: %s\n", run.stats.dump().c_str());
+  return run;
+}
+
+// The speech the fake microphone plays: ../shared/fixtures' 11-s recording where present, else
+// the fixture corpus's track.
+std::string mic_speech(const test::TempDir& dir) {
+  const std::string real = test::shared_fixture("speech_jfk_16k.wav");
+  if (std::filesystem::exists(real)) return real;
+  const Config c = test::fixture_model(dir / "model");
+  return std::filesystem::path(c.data.manifest).parent_path().string() + "/s00_a.wav";
+}
+
+// Speaking into the live page: `--serve 0 --mic a --audio-b B.wav`, a click on "Speak as person
+// A": its audio reaches the stream (what the stream saved is the speech), frames come back and
+// both people are drawn; closing the page ends the input and the run writes its files, with
+// what the microphone sent.
 TEST(Stream, SpeakingIntoTheLivePageDrivesAPersonAndClosingItWritesTheRun) {
   if (!test::have_browser())
     SA_SKIP_WITHOUT_SETUP(
         "no chromium, node or experiments/viewer/node_modules (scripts/setup.sh "
         "installs them): the live microphone's test did not run");
   test::TempDir dir;
-  const Config c = test::fixture_model(dir / "model");
-  const std::string data = std::filesystem::path(c.data.manifest).parent_path().string();
-  std::string speech = test::shared_fixture("speech_jfk_16k.wav");
-  if (!std::filesystem::exists(speech)) speech = data + "/s00_a.wav";
-  const std::string b = dir / "b.wav";
-  write_long_track(data + "/s00_b.wav", b, 30);
-  const std::string cfg = stream_config(dir, c, 0.5);
-  const std::string log = dir / "stream.log";
-  auto r = test::run_shell(test::cli() + " stream --config " + cfg + " --mic a --audio-b " + b +
-                           " --serve 0 --seed 3 --out " + (dir / "live") + " > " +
-                           (dir / "lines.jsonl") + " 2> " + log + " & echo $! > " + (dir / "pid"));
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  const std::string url = logged_url(log, "waiting for the microphone");
-  ASSERT_FALSE(url.empty()) << test::read_text(log);
-  r = test::run_shell("node " + std::string(SA_SOURCE_DIR) +
-                      "/tests/experiments/live_mic_browser.mjs " + url + " " + speech + " 6 " +
-                      (dir / "mic.png"));
-  std::printf("%s\n", r.output.c_str());
-  EXPECT_EQ(r.exit_code, 0) << r.output << test::read_text(log);
-  const size_t brace = r.output.find('{');
-  ASSERT_NE(brace, std::string::npos) << r.output;
-  auto j = nlohmann::json::parse(r.output.substr(brace));
-  EXPECT_GT(j["frames_later"].get<int>(), j["frames_then"].get<int>());
-  EXPECT_GT(j["pixels"]["a"].get<int>(), 200);
-  EXPECT_GT(j["pixels"]["b"].get<int>(), 200);
-  // The page closed: the stream ends by itself (the page's end, or its silence after 3 s) and
-  // writes its files; the test's 30-s partner track is far from over.
-  for (int i = 0; i < 200 && !std::filesystem::exists(dir / "live/stream.json"); ++i)
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  test::run_shell("kill $(cat " + (dir / "pid") + ") 2>/dev/null; sleep 0.2");
-  ASSERT_TRUE(std::filesystem::exists(dir / "live/stream.json")) << test::read_text(log);
-  const auto stats = nlohmann::json::parse(test::read_text(dir / "live/stream.json"));
-  std::printf("stream.json: %s\n", stats.dump().c_str());
+  const std::string speech = mic_speech(dir);
+  const MicRun run = run_mic_stream(dir, speech, "a", 6);
+  EXPECT_EQ(run.browser_exit, 0) << run.browser.dump();
+  ASSERT_TRUE(run.browser.is_object());
+  EXPECT_GT(run.browser["frames_later"].get<int>(), run.browser["frames_then"].get<int>());
+  EXPECT_GT(run.browser["pixels"]["a"].get<int>(), 200);
+  EXPECT_GT(run.browser["pixels"]["b"].get<int>(), 200);
+  ASSERT_TRUE(run.stats.is_object());
+  const nlohmann::json& stats = run.stats;
   EXPECT_EQ(stats["input"], "microphone");
-  EXPECT_FALSE(stats["mic_ended"].get<std::string>().empty());
+  EXPECT_EQ(stats["mic_ended"], "person a's page closed its microphone");
   EXPECT_GT(stats["mic"]["a"]["kept_s"].get<double>(), 3.0);
   EXPECT_EQ(stats["mic"]["a"]["dropped_ahead_of_real_time_s"].get<double>(), 0.0);
   EXPECT_LT(stats["seconds"].get<double>(), 20.0);
@@ -361,6 +428,40 @@ TEST(Stream, SpeakingIntoTheLivePageDrivesAPersonAndClosingItWritesTheRun) {
     EXPECT_EQ(bvh_to_motion(read_bvh(dir / (std::string("live/person_") + p + ".bvh"))).frames,
               stats["frames"].get<int>());
   EXPECT_TRUE(std::filesystem::exists(dir / "live/signals.json"));
+  // What the stream heard is the speech, saved beside the run, as long as what it kept.
+  EXPECT_GT(stats["mic"]["a"]["level_dbfs"].get<double>(), -40.0);
+  const Audio heard = read_audio(dir / "live/mic_a.wav");
+  EXPECT_NEAR(heard.duration(), stats["mic"]["a"]["kept_s"].get<double>(), 1e-3);
+  const double match = envelope_match(heard, read_audio(speech));
+  std::printf("the heard audio's envelope against the speech's: correlation %.3f\n", match);
+  EXPECT_GT(match, 0.8);
+  EXPECT_FALSE(std::filesystem::exists(dir / "live/mic_b.wav"));
+}
+
+// Both people through the live page, a tab each (`--mic a --mic b`): the conversation starts
+// when the second page sends, both tracks are the speech, and closing the pages ends the run.
+TEST(Stream, TwoPagesSpeakForBothPeople) {
+  if (!test::have_browser())
+    SA_SKIP_WITHOUT_SETUP(
+        "no chromium, node or experiments/viewer/node_modules (scripts/setup.sh "
+        "installs them): the two microphones' test did not run");
+  test::TempDir dir;
+  const std::string speech = mic_speech(dir);
+  const MicRun run = run_mic_stream(dir, speech, "a,b", 4);
+  EXPECT_EQ(run.browser_exit, 0) << run.browser.dump();
+  ASSERT_TRUE(run.stats.is_object());
+  EXPECT_EQ(run.stats["input"], "microphone");
+  for (const char* p : {"a", "b"}) {
+    SCOPED_TRACE(p);
+    EXPECT_GT(run.stats["mic"][p]["kept_s"].get<double>(), 2.0);
+    const Audio heard = read_audio(dir / (std::string("live/mic_") + p + ".wav"));
+    EXPECT_GT(envelope_match(heard, read_audio(speech)), 0.8);
+    EXPECT_EQ(bvh_to_motion(read_bvh(dir / (std::string("live/person_") + p + ".bvh"))).frames,
+              run.stats["frames"].get<int>());
+  }
+  // The tracks start together: the first page's audio before the second's is not kept.
+  EXPECT_NEAR(run.stats["mic"]["a"]["kept_s"].get<double>(),
+              run.stats["mic"]["b"]["kept_s"].get<double>(), 0.5);
 }
 
 // An LLM director while streaming, through the CLI against an OpenAI-compatible server on

@@ -37,7 +37,7 @@
   let drawnAt = -1, cameraMoved = true;
   let delay = 0.7 + MARGIN_S, batchAt = 0;
   const gaps = [];
-  let micControl = null;
+  const micControls = [];
   controls.addEventListener('change', () => { cameraMoved = true; });
   const signals = [];
   const signalsLine = document.getElementById('live-signals');
@@ -97,42 +97,60 @@
   });
   source.addEventListener('end', (e) => {
     state.ended = true;
-    if (micControl) micControl.stop();  // the stream has written its files: the microphone off
+    for (const m of micControls) m.stop();  // the stream has written its files: microphones off
     state.end = JSON.parse(e.data);
     source.close();
     say('The stream ended: ' + state.frames + ' frames (' + (state.frames / fps).toFixed(1) +
         ' s); its files are in the stream\'s --out folder.');
   });
 
-  // A button per microphone person; ?mic=a starts A's at once where the browser allows it.
+  // Per microphone person a button and the input it records from (one page can speak for both
+  // people through two inputs: a headset and a second microphone); ?mic=a starts A's at once
+  // where the browser allows it.
   function offerMic(mic) {
     micBox.dataset.offered = '1';
     const wanted = new URLSearchParams(location.search).get('mic');
-    const line = document.createElement('span');
-    const say = (text) => { line.textContent = ' ' + text; };
-    for (const person of mic.people) {
+    const lines = {};
+    mic.people.forEach((person, i) => {
+      const row = document.createElement('div');
       const b = document.createElement('button');
       b.id = 'mic-' + person;
       b.textContent = 'Speak as person ' + person.toUpperCase();
+      const device = document.createElement('select');
+      device.id = 'mic-device-' + person;
+      const line = (lines[person] = document.createElement('span'));
+      const say = (text) => { line.textContent = ' ' + text; };
+      // The inputs the browser lists; each person a different one at first where there are more.
+      navigator.mediaDevices.enumerateDevices().then((all) => {
+        const inputs = all.filter((d) => d.kind === 'audioinput');
+        inputs.forEach((d, k) => {
+          const o = document.createElement('option');
+          o.value = d.deviceId;
+          o.textContent = d.label || 'microphone ' + (k + 1);
+          device.appendChild(o);
+        });
+        if (inputs.length > i) device.selectedIndex = i;
+      });
       b.onclick = async () => {
-        for (const other of micBox.querySelectorAll('button')) other.disabled = true;
+        b.disabled = device.disabled = true;
         say('Asking for the microphone.');
-        const m = await window.LiveMic.start(person, mic, state, say);
+        const m = await window.LiveMic.start(person, mic, state, say, device.value);
         if (!m) return;
-        micControl = m;
+        micControls.push(m);
+        const mine = state.mics[person];
         const show = () => {
-          if (state.mic.ended) return;
-          say('Person ' + person.toUpperCase() + ' speaks through this microphone: ' +
-              (state.mic.started ? state.mic.kept_s.toFixed(1) + ' s sent'
-                                 : 'waiting for the other page') +
-              ', level ' + '|'.repeat(Math.round(10 * state.mic.level)));
+          if (mine.ended) return;
+          say('Person ' + person.toUpperCase() + ' speaks through ' +
+              (device.selectedOptions[0] ? device.selectedOptions[0].textContent : 'the microphone') +
+              ': ' + (mine.started ? mine.kept_s.toFixed(1) + ' s sent' : 'waiting for the others') +
+              ', level ' + '|'.repeat(Math.round(10 * mine.level)));
           setTimeout(show, 250);
         };
         show();
       };
-      micBox.appendChild(b);
-    }
-    micBox.appendChild(line);
+      row.append(b, ' ', device, line);
+      micBox.appendChild(row);
+    });
     if (wanted && mic.people.includes(wanted)) document.getElementById('mic-' + wanted).click();
   }
 

@@ -4,13 +4,16 @@
 // resamples the device) and sends it in messages of about 128 ms to /mic/audio, one at a time and
 // in order: the next waits for the answer, and what piles up past two seconds (a stalled
 // connection) is dropped here and counted. Closing the page ends the input (/mic/end, sent as a
-// beacon), and the stream writes its files. What was sent is in state.mic, for a test.
+// beacon), and the stream writes its files. `deviceId` picks the input (empty: the browser's
+// default). What was sent is in state.mics[person] (and state.mic, the last one started), for a
+// test.
 (function () {
   'use strict';
   const PILE_S = 2;  // audio waiting to be sent beyond this is dropped
 
-  async function start(person, spec, state, say) {
-    const m = (state.mic = {person, claimed: false, started: false, messages: 0, sent_bytes: 0,
+  async function start(person, spec, state, say, deviceId) {
+    state.mics = state.mics || {};
+    const m = (state.mic = state.mics[person] = {person, claimed: false, started: false, messages: 0, sent_bytes: 0,
                             kept_s: 0, dropped_here_bytes: 0, dropped_by_stream_s: 0, level: 0,
                             peak: 0,
                             ended: false, refused: null, ms: {}});
@@ -30,8 +33,9 @@
     const endUrl = '/mic/end?person=' + person + '&token=' + token;
     let input;
     try {
-      input = await navigator.mediaDevices.getUserMedia(
-          {audio: {channelCount: 1, echoCancellation: true, noiseSuppression: false}});
+      const audio = {channelCount: 1, echoCancellation: true, noiseSuppression: false};
+      if (deviceId) audio.deviceId = {exact: deviceId};
+      input = await navigator.mediaDevices.getUserMedia({audio});
     } catch (e) {
       navigator.sendBeacon(endUrl);
       return refuse('the browser gave no microphone (' + e.message + '; it needs this page on ' +

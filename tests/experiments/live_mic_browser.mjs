@@ -7,14 +7,16 @@
 // from the click to the first frame; first_after_audio_s: from the stream's taking the first
 // audio to the first frame; to_frames_s: to 15 frames drawn; stalled_s: how long the playhead
 // stood waiting for frames); exit 1 on a failure.
-// With PEOPLE "a,b" (a stream with --mic a --mic b) it opens a page per person, as two tabs.
+// PEOPLE says who speaks on which page: "a" (the default), "a,b" (a stream with --mic a --mic b:
+// a page per person, as two tabs) or "a+b" (one page, both people, each through its own input:
+// the fake device lists three).
 //   node tests/experiments/live_mic_browser.mjs URL SPEECH.wav [SECONDS] [SCREENSHOT.png] [PEOPLE]
 import {checkBothDrawn} from './canvas_colours.mjs';
 import {launchChromium, report, watchedPage} from './chromium.mjs';
 import path from 'node:path';
 
 const [url, speechArg, secondsArg, shot, peopleArg] = process.argv.slice(2);
-const people = (peopleArg || 'a').split(',');
+const pagePeople = (peopleArg || 'a').split(',').map((p) => p.split('+'));
 // Chromium's fake microphone plays silence, without a word, for a relative path or one with '..'.
 const speech = path.resolve(speechArg);
 const seconds = Number(secondsArg || 6);
@@ -25,18 +27,23 @@ const problems = [];
 const result = {};
 try {
   const pages = [];
-  for (const person of people) {
+  for (const people of pagePeople) {
     const p = await watchedPage(browser, 1100, 800, problems);
     await p.goto(url, {waitUntil: 'load'});
-    await p.waitForSelector('#mic-' + person, {timeout: 10000});
+    for (const person of people) await p.waitForSelector('#mic-' + person, {timeout: 10000});
+    // The inputs listed (each person's select has its own at first).
+    await p.waitForFunction((who) => who.every((w) => document.querySelector(
+                                '#mic-device-' + w).options.length > 0), {timeout: 10000}, people);
     pages.push(p);
   }
-  // The conversation starts with the last page's audio: the time counts from its click.
+  // The conversation starts with the last microphone's audio: the time counts from its click.
   let t0 = 0;
-  for (let i = 0; i < people.length; ++i) {
+  for (let i = 0; i < pages.length; ++i) {
     await pages[i].bringToFront();  // a click waits for frames a background tab does not draw
-    t0 = Date.now();
-    await pages[i].click('#mic-' + people[i]);
+    for (const person of pagePeople[i]) {
+      t0 = Date.now();
+      await pages[i].click('#mic-' + person);
+    }
   }
   const page = pages[pages.length - 1];
   await page.waitForFunction(() => window.liveState.frames > 0 || window.liveState.error ||
@@ -61,8 +68,9 @@ try {
                          signals_line: await page.$eval('#live-signals', (e) => e.textContent)});
   if (later.error) problems.push('live page: ' + later.error);
   result.mics = [];
-  for (const p of pages) {
-    const mic = await p.evaluate(() => window.liveState.mic);
+  const heard = pagePeople.flatMap((people, i) => people.map((person) => [pages[i], person]));
+  for (const [p, person] of heard) {
+    const mic = await p.evaluate((w) => (window.liveState.mics || {})[w], person);
     result.mics.push(mic);
     if (!mic || mic.refused) problems.push('microphone: ' + JSON.stringify(mic));
     else if (!(mic.peak > 0.05))

@@ -438,16 +438,10 @@ TEST(Stream, SpeakingIntoTheLivePageDrivesAPersonAndClosingItWritesTheRun) {
   EXPECT_FALSE(std::filesystem::exists(dir / "live/mic_b.wav"));
 }
 
-// Both people through the live page, a tab each (`--mic a --mic b`): the conversation starts
-// when the second page sends, both tracks are the speech, and closing the pages ends the run.
-TEST(Stream, TwoPagesSpeakForBothPeople) {
-  if (!test::have_browser())
-    SA_SKIP_WITHOUT_SETUP(
-        "no chromium, node or experiments/viewer/node_modules (scripts/setup.sh "
-        "installs them): the two microphones' test did not run");
-  test::TempDir dir;
-  const std::string speech = mic_speech(dir);
-  const MicRun run = run_mic_stream(dir, speech, "a,b", 4);
+// Both people's microphones through the live page: each track is the speech, both as long as the
+// run (they start together: a page's audio before the last one's is not kept), and closing the
+// pages ends it.
+void expect_both_heard(const MicRun& run, const test::TempDir& dir, const std::string& speech) {
   EXPECT_EQ(run.browser_exit, 0) << run.browser.dump();
   ASSERT_TRUE(run.stats.is_object());
   EXPECT_EQ(run.stats["input"], "microphone");
@@ -459,9 +453,34 @@ TEST(Stream, TwoPagesSpeakForBothPeople) {
     EXPECT_EQ(bvh_to_motion(read_bvh(dir / (std::string("live/person_") + p + ".bvh"))).frames,
               run.stats["frames"].get<int>());
   }
-  // The tracks start together: the first page's audio before the second's is not kept.
   EXPECT_NEAR(run.stats["mic"]["a"]["kept_s"].get<double>(),
               run.stats["mic"]["b"]["kept_s"].get<double>(), 0.5);
+}
+
+// Both people through the live page, a tab each (`--mic a --mic b`).
+TEST(Stream, TwoPagesSpeakForBothPeople) {
+  if (!test::have_browser())
+    SA_SKIP_WITHOUT_SETUP(
+        "no chromium, node or experiments/viewer/node_modules (scripts/setup.sh "
+        "installs them): the two microphones' test did not run");
+  test::TempDir dir;
+  const std::string speech = mic_speech(dir);
+  expect_both_heard(run_mic_stream(dir, speech, "a,b", 4), dir, speech);
+}
+
+// Both people from one page, each through its own input (Chromium's fake device lists three).
+TEST(Stream, OnePageSpeaksForBothPeopleThroughTwoInputs) {
+  if (!test::have_browser())
+    SA_SKIP_WITHOUT_SETUP(
+        "no chromium, node or experiments/viewer/node_modules (scripts/setup.sh "
+        "installs them): the page's two inputs' test did not run");
+  test::TempDir dir;
+  const std::string speech = mic_speech(dir);
+  const MicRun run = run_mic_stream(dir, speech, "a+b", 4);
+  expect_both_heard(run, dir, speech);
+  ASSERT_EQ(run.browser["mics"].size(), 2u);
+  EXPECT_EQ(run.browser["mics"][0]["person"], "a");
+  EXPECT_EQ(run.browser["mics"][1]["person"], "b");
 }
 
 // An LLM director while streaming, through the CLI against an OpenAI-compatible server on

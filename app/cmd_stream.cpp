@@ -430,6 +430,14 @@ int cmd_stream(const Words& words) {
 
   LiveAudio audio(q.pcm ? q.rate : ao.sample_rate);
   if (mic) mic->start(&audio, q.out);
+  // The pages' requests push into `audio` from the server's threads: they stop before it goes,
+  // on every way out of here (a round that throws too).
+  struct Detach {
+    MicInputs* mic;
+    ~Detach() {
+      if (mic) mic->detach();
+    }
+  } detach{mic.get()};
   start_audio(audio, q, lo, ao.sample_rate);
   StreamDirection direction(config, !args.has("no-agent"), audio.sample_rate());
   StreamRecorder recorder(q.out, store_rig(meta.store), meta.store.rotation_order);

@@ -5,6 +5,7 @@
 #include <sys/socket.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <chrono>
 #include <condition_variable>
@@ -51,6 +52,7 @@ struct LiveServer::State {
   std::vector<std::shared_ptr<Client>> clients;
   bool finished = false;
   std::thread thread;
+  std::atomic<int> refusals{0};  // microphone requests refused
 
   // Queues `text` to every client (under mu).
   void queue_locked(const std::string& text) {
@@ -78,9 +80,17 @@ struct LiveServer::State {
     } else {
       r = act(req.get_param_value("person"), req.get_param_value("token"));
     }
-    if (r.status != 200)
-      log::warn("stream --serve: {} refused ({}): {}", req.path, r.status,
-                r.body.substr(0, r.body.size() - 1));
+    // Logged, but a client sending refusals by the thousand does not flood the log: the first
+    // 20, then every 100th.
+    if (r.status != 200) {
+      const int n = ++refusals;
+      if (n <= 20 || n % 100 == 0)
+        log::warn("stream --serve: {} refused ({}): {}{}", req.path, r.status,
+                  r.body.substr(0, r.body.size() - 1),
+                  n == 20  ? " (from here on every 100th refusal is logged)"
+                  : n > 20 ? fmt::format(" ({} refusals so far)", n)
+                           : "");
+    }
     res.status = r.status;
     res.set_header("Cache-Control", "no-store");
     res.set_content(r.body, r.status == 200 ? "application/json" : "text/plain");

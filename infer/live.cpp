@@ -23,7 +23,7 @@ double seconds_since(Clock::time_point t0) {
 }  // namespace
 
 LiveFeatures live_features(const LiveAudio& audio, int person, int64_t from_frame, int64_t frames,
-                           const AudioFeatureOptions& o) {
+                           const AudioFeatureOptions& o, double loud_db) {
   const MelOptions mel;
   const double per_frame = audio.sample_rate() / o.fps;  // samples a frame
   // Back, by up to a second, to a frame that starts on a whole mel hop, so the segment's rows
@@ -57,7 +57,7 @@ LiveFeatures live_features(const LiveAudio& audio, int person, int64_t from_fram
         std::min<int64_t>(s0, static_cast<int64_t>(std::ceil(audio.released() / per_frame - 1e-9)));
     const FeatureMatrix turn = turn_features(
         audio.segment(person, static_cast<int64_t>(std::llround(t0 * per_frame)), end), o.fps,
-        o.turn_bank);
+        o.turn_bank, loud_db);
     const int64_t m = std::clamp<int64_t>(turn.rows() - (s0 - t0), 0, frames - s0);
     out.rows.block(0, f.cols(), m, turn.cols()) = turn.middleRows(s0 - t0, m);
   }
@@ -118,6 +118,26 @@ void hand_over(LiveResult& result, DyadRun& run, const LiveSink& sink, const Liv
 
 }  // namespace
 
+// Both tracks' loud levels over all that has arrived (the turn-taking columns' speech threshold),
+// fed each round before the audio is let go of.
+class TrackLevels {
+ public:
+  TrackLevels(int rate, double fps) : level_{LoudLevel(rate, fps), LoudLevel(rate, fps)} {}
+  void hear(const LiveAudio& audio) {
+    const int64_t held = audio.held();
+    for (int p = 0; p < 2; ++p) {
+      const Audio a = audio.segment(p, heard_, held);
+      level_[p].feed(a.samples.data(), a.samples.size());
+    }
+    heard_ = held;
+  }
+  double db(int p) const { return level_[p].db(); }
+
+ private:
+  LoudLevel level_[2];
+  int64_t heard_ = 0;
+};
+
 LiveResult run_live(DyadGenerator& generator, LiveAudio& audio, const AudioFeatureOptions& features,
                     const SignalSet& signals, const LiveOptions& options, const LiveSink& sink,
                     const RoundDirector& director, const std::function<bool()>& stop) {
@@ -139,6 +159,7 @@ LiveResult run_live(DyadGenerator& generator, LiveAudio& audio, const AudioFeatu
   po.min_steps = options.min_ddim_steps;
   Pacer pacer(po);
 
+  TrackLevels level(audio.sample_rate(), fps);
   LiveResult result;
   int64_t sent = 0;
   for (;;) {
@@ -158,8 +179,9 @@ LiveResult run_live(DyadGenerator& generator, LiveAudio& audio, const AudioFeatu
     }
     const Clock::time_point round_start = Clock::now();
     const int start = static_cast<int>(std::max<int64_t>(0, need - K));
-    const LiveFeatures fa = live_features(audio, 0, start - margin, need, features);
-    const LiveFeatures fb = live_features(audio, 1, fa.first, need, features);
+    if (features.turn) level.hear(audio);
+    const LiveFeatures fa = live_features(audio, 0, start - margin, need, features, level.db(0));
+    const LiveFeatures fb = live_features(audio, 1, fa.first, need, features, level.db(1));
     run.ddim_steps = pacer.ddim_steps();
     generator.run_round(run, RoundSpan{start, static_cast<int>(sent - start), need, fa.first},
                         fa.rows, fb.rows, director);

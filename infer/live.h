@@ -9,6 +9,7 @@
 #pragma once
 
 #include <functional>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <vector>
 
@@ -67,12 +68,15 @@ LiveResult run_live(DyadGenerator& generator, LiveAudio& audio, const AudioFeatu
 // The audio features of frames [first, frames) of person p's track, computed over the audio
 // received from frame `from_frame` on (moved back by up to a second to a frame whose sample
 // offset is a whole number of mel hops, so the rows match the prefix's; that frame is `first`);
-// the turn-taking columns (AudioFeatureOptions::turn) from the whole track received so far.
+// the turn-taking columns (AudioFeatureOptions::turn) from all the audio still kept, speech
+// judged against `loud_db` (the track's loud level so far, data/audio/turn_features.h LoudLevel;
+// NaN: the kept audio's own, which through a long pause is the room's noise).
 struct LiveFeatures {
   FeatureMatrix rows;
   int64_t first = 0;
 };
 LiveFeatures live_features(const LiveAudio& audio, int person, int64_t from_frame, int64_t frames,
-                           const AudioFeatureOptions& o);
+                           const AudioFeatureOptions& o,
+                           double loud_db = std::numeric_limits<double>::quiet_NaN());
 
 }  // namespace sa

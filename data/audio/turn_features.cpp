@@ -5,7 +5,7 @@
 
 namespace sa {
 
-std::vector<float> voice_activity(const Audio& audio, double fps) {
+std::vector<float> voice_activity(const Audio& audio, double fps, double loud_db) {
   const int frames = static_cast<int>(std::lround(audio.duration() * fps));
   std::vector<float> out(std::max(0, frames), 0.0f);
   if (frames <= 0 || audio.sample_rate <= 0) return out;
@@ -20,10 +20,13 @@ std::vector<float> voice_activity(const Audio& audio, double fps) {
     db[f] = 10 * std::log10(sum / std::max<size_t>(1, b - a) + 1e-12);
   }
   // The loud level: the 98th percentile of the frames' levels.
-  std::vector<double> sorted = db;
-  const size_t q = static_cast<size_t>(0.98 * (sorted.size() - 1));
-  std::nth_element(sorted.begin(), sorted.begin() + q, sorted.end());
-  const double threshold = std::max(sorted[q] - kTurnBelowDb, kTurnFloorDbfs);
+  if (std::isnan(loud_db)) {
+    std::vector<double> sorted = db;
+    const size_t q = static_cast<size_t>(0.98 * (sorted.size() - 1));
+    std::nth_element(sorted.begin(), sorted.begin() + q, sorted.end());
+    loud_db = sorted[q];
+  }
+  const double threshold = std::max(loud_db - kTurnBelowDb, kTurnFloorDbfs);
   for (int f = 0; f < frames; ++f) out[f] = db[f] > threshold ? 1.0f : 0.0f;
   // Short silences inside speech (between words) are speech.
   const int gap = static_cast<int>(std::lround(kTurnGapS * fps));
@@ -65,8 +68,41 @@ FeatureMatrix turn_features_from_activity(const std::vector<float>& active, doub
   return out;
 }
 
-FeatureMatrix turn_features(const Audio& audio, double fps, bool bank) {
-  return turn_features_from_activity(voice_activity(audio, fps), fps, bank);
+FeatureMatrix turn_features(const Audio& audio, double fps, bool bank, double loud_db) {
+  return turn_features_from_activity(voice_activity(audio, fps, loud_db), fps, bank);
+}
+
+LoudLevel::LoudLevel(int sample_rate, double fps)
+    : per_frame_(sample_rate / fps), bins_(static_cast<size_t>(-kLowDb / kBinDb) + 300, 0) {}
+
+void LoudLevel::feed(const float* samples, size_t n) {
+  for (size_t i = 0; i < n; ++i, ++fed_) {
+    // The frame's bounds as voice_activity's: [f * per_frame, (f + 1) * per_frame), truncated.
+    while (fed_ >= static_cast<int64_t>((frame_ + 1) * per_frame_)) {
+      const int64_t a = static_cast<int64_t>(frame_ * per_frame_),
+                    b = static_cast<int64_t>((frame_ + 1) * per_frame_);
+      const double level = 10 * std::log10(sum_ / std::max<int64_t>(1, b - a) + 1e-12);
+      const int64_t bin = std::clamp<int64_t>(std::llround((level - kLowDb) / kBinDb), 0,
+                                              static_cast<int64_t>(bins_.size()) - 1);
+      ++bins_[bin];
+      ++count_;
+      sum_ = 0;
+      ++frame_;
+    }
+    sum_ += double(samples[i]) * samples[i];
+  }
+}
+
+double LoudLevel::db() const {
+  if (count_ == 0) return std::numeric_limits<double>::quiet_NaN();
+  // The level at index floor(0.98 (n - 1)) of the sorted frames, as voice_activity takes it.
+  const int64_t rank = static_cast<int64_t>(0.98 * (count_ - 1));
+  int64_t seen = 0;
+  for (size_t b = 0; b < bins_.size(); ++b) {
+    seen += bins_[b];
+    if (seen > rank) return kLowDb + b * kBinDb;
+  }
+  return kLowDb + (bins_.size() - 1) * kBinDb;
 }
 
 }  // namespace sa

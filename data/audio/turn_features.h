@@ -6,6 +6,8 @@
 // frame's condition. Causal but for the gap filling (a pause shorter than kTurnGapS is speech).
 #pragma once
 
+#include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "data/audio/audio_io.h"
@@ -32,7 +34,11 @@ constexpr double kTurnBelowDb = 30;     // speech: within this of the track's lo
 constexpr double kTurnFloorDbfs = -55;  // ... and above this absolute level
 
 // Per motion frame of `audio` (round(duration * fps) frames): 1 where the track speaks, else 0.
-std::vector<float> voice_activity(const Audio& audio, double fps);
+// Speech is a frame within kTurnBelowDb of the loud level (and above kTurnFloorDbfs): the 98th
+// percentile of the frames' levels (dBFS), the track's own unless `loud_db` (not NaN) gives it
+// (a live stream's: LoudLevel over all it has heard).
+std::vector<float> voice_activity(const Audio& audio, double fps,
+                                  double loud_db = std::numeric_limits<double>::quiet_NaN());
 
 // [frames, kTurnFeatureDim] from per-frame voice activity at fps: speaking (0/1), the current
 // stretch's length so far / kTurnCapS (0 in silence), the time since the last stretch ended /
@@ -42,6 +48,29 @@ FeatureMatrix turn_features_from_activity(const std::vector<float>& active, doub
                                           bool bank = false);
 
 // Both steps of `audio`.
-FeatureMatrix turn_features(const Audio& audio, double fps, bool bank = false);
+FeatureMatrix turn_features(const Audio& audio, double fps, bool bank = false,
+                            double loud_db = std::numeric_limits<double>::quiet_NaN());
+
+// The loud level of a track heard piece by piece (a live stream): the 98th percentile of the
+// levels of its motion frames (frame f: samples [f, f + 1) * rate / fps from the first fed) so
+// far, to 0.1 dB. A stream's track is let go of as it goes, so the level of the audio still
+// kept is not the track's: through a long pause it is the room's noise, which then reads as
+// speech.
+class LoudLevel {
+ public:
+  LoudLevel(int sample_rate, double fps);
+  // The track's next samples, in order from its first.
+  void feed(const float* samples, size_t n);
+  // NaN before a whole frame was fed.
+  double db() const;
+
+ private:
+  static constexpr double kLowDb = -140, kBinDb = 0.1;
+  double per_frame_;
+  int64_t fed_ = 0, frame_ = 0;  // samples fed; the frame being summed
+  double sum_ = 0;               // its squares so far
+  int64_t count_ = 0;            // whole frames
+  std::vector<int64_t> bins_;
+};
 
 }  // namespace sa

@@ -15,10 +15,12 @@
 #include <filesystem>
 #include <map>
 #include <mutex>
+#include <random>
 #include <sstream>
 #include <thread>
 
 #include "data/audio/audio_features.h"
+#include "data/audio/turn_features.h"
 #include "data/motion/bvh.h"
 #include "infer/live.h"
 #include "tests/agent/http_test_server.h"
@@ -63,6 +65,37 @@ std::string logged_url(const std::string& log, const std::string& ready) {
       return text.substr(at, text.find('/', at + 17) - at + 1);
   }
   return "";
+}
+
+// The turn-taking columns a stream computes for person 0's track `a` (16 kHz), round by round as
+// run_live does (0.7-s hop, K = 150, a second's margin, the audio before the window, its margin
+// and two seconds let go of), for frames [0, frames): the rows each round adds. `with_level`: the
+// speech threshold from the track's loud level so far, as run_live gives it (LoudLevel).
+FeatureMatrix streamed_turn_columns(const Audio& a, const AudioFeatureOptions& o, bool with_level) {
+  const double per_frame = 16000 / o.fps;
+  const int64_t frames = std::llround(a.duration() * o.fps), K = 150, margin = 30, hop = 21;
+  const int width = turn_feature_dim(o.turn_bank), at = audio_feature_dim(o) - width;
+  LiveAudio audio(16000, 1e6);
+  audio.push(0, a.samples.data(), a.samples.size());
+  audio.end(0);
+  audio.end(1);
+  FeatureMatrix out = FeatureMatrix::Zero(frames, width);
+  LoudLevel level(16000, o.fps);
+  int64_t fed = 0;
+  for (int64_t sent = 0; sent < frames;) {
+    const int64_t need = std::min(frames, sent + hop), start = std::max<int64_t>(0, need - K);
+    // What has arrived by this round's end, at real-time pace.
+    const int64_t heard = std::min<int64_t>(a.samples.size(), std::llround(need * per_frame));
+    level.feed(a.samples.data() + fed, heard - fed);
+    fed = heard;
+    const LiveFeatures f =
+        live_features(audio, 0, start - margin, need, o, with_level ? level.db() : std::nan(""));
+    out.middleRows(sent, need - sent) = f.rows.block(sent - f.first, at, need - sent, width);
+    sent = need;
+    audio.release_before(
+        std::max<int64_t>(0, static_cast<int64_t>((sent - K - margin - 2 * o.fps) * per_frame)));
+  }
+  return out;
 }
 
 // The fixture model's config for streaming: 20 DDIM steps, walking (the fixture's clips all
@@ -183,6 +216,64 @@ TEST(Stream, FramesArriveWhileTheAudioPlaysAndTheBvhIsWhatWasSent) {
 
 // The live features of a window are those of the whole prefix of the audio (the rows the model
 // sees), though computed from a second before it only.
+// The turn-taking columns live and offline on a conversation a microphone would give: speech,
+// a 12-s pause with room noise at -50 dBFS (over the activity's absolute floor, -55), speech.
+TEST(Stream, TurnColumnsLiveAgreeWithOfflineThroughALongPause) {
+  test::TempDir dir;
+  std::string speech = test::shared_fixture("speech_jfk_16k.wav");
+  if (!std::filesystem::exists(speech))
+    speech = std::filesystem::path(test::fixture_model(dir / "model").data.manifest)
+                 .parent_path()
+                 .string() +
+             "/s00_a.wav";
+  const Audio said = resample_audio(read_audio(speech), 16000);
+  Audio a;
+  a.sample_rate = 16000;
+  a.samples = said.samples;
+  std::mt19937 rng(7);
+  std::normal_distribution<float> noise(0.0f, std::pow(10.0f, -50.0f / 20));
+  for (int i = 0; i < 12 * 16000; ++i) a.samples.push_back(noise(rng));
+  a.samples.insert(a.samples.end(), said.samples.begin(), said.samples.end());
+  AudioFeatureOptions o;
+  o.turn = true;
+  o.turn_bank = true;
+  const FeatureMatrix offline = turn_features(a, o.fps, o.turn_bank);
+  // Per column, the share of frames within 1e-4 of offline; and the pause's frames taken for
+  // speech (offline: none).
+  const int64_t pause0 = std::llround(said.duration() * o.fps) + 15, pause1 = pause0 + 12 * 30 - 30;
+  auto compare = [&](const FeatureMatrix& live, const char* how) {
+    EXPECT_EQ(live.rows(), offline.rows());
+    std::vector<double> same(live.cols(), 0);
+    for (int c = 0; c < live.cols(); ++c)
+      for (int64_t f = 0; f < live.rows(); ++f)
+        same[c] += (std::abs(live(f, c) - offline(f, c)) < 1e-4f) / double(live.rows());
+    int64_t pause_speaking = 0;
+    for (int64_t f = pause0; f < pause1; ++f) pause_speaking += live(f, 0) > 0.5f;
+    std::printf(
+        "%s: as offline on %.3f (speaking), %.3f (stretch), %.3f (since) of %ld frames, "
+        "bank %.3f-%.3f; the pause's frames taken for speech %ld of %ld\n",
+        how, same[0], same[1], same[2], static_cast<long>(live.rows()),
+        *std::min_element(same.begin() + 3, same.end()),
+        *std::max_element(same.begin() + 3, same.end()), static_cast<long>(pause_speaking),
+        static_cast<long>(pause1 - pause0));
+    return std::make_pair(same, pause_speaking);
+  };
+  for (int64_t f = pause0; f < pause1; ++f) ASSERT_EQ(offline(f, 0), 0.0f) << f;
+  // The kept audio's own level: through the pause the noise is its loud level, and reads as
+  // speech (found so: 129 of 330 frames).
+  const auto [kept, kept_pause] = compare(streamed_turn_columns(a, o, false), "kept audio's level");
+  EXPECT_GT(kept_pause, 50);
+  // The track's level so far, as run_live gives it: the pause is silence. What still differs is
+  // causal: the first frames, before a loud one was heard, and words at the threshold, where
+  // the level so far and the whole track's (the future's too) part (found so: speaking 0.956,
+  // the stretch 0.861, the time since 0.884, against 0.807, 0.610, 0.734).
+  const auto [so_far, so_far_pause] = compare(streamed_turn_columns(a, o, true), "level so far");
+  EXPECT_EQ(so_far_pause, 0);
+  EXPECT_GT(so_far[0], 0.93);
+  EXPECT_GT(so_far[1], 0.8);
+  EXPECT_GT(so_far[2], 0.8);
+}
+
 TEST(Stream, WindowFeaturesEqualThePrefixs) {
   test::TempDir dir;
   const Config c = test::fixture_model(dir / "model");

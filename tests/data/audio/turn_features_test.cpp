@@ -98,5 +98,25 @@ TEST(TurnFeatures, AppendedToTheAudioFeaturesWhenAsked) {
   EXPECT_EQ(audio_feature_settings(o), "mel+turn+end-bank");
 }
 
+// The loud level of a track fed piece by piece is the one voice_activity takes of it whole: a
+// tone of known level (0.3 amplitude: RMS 0.3/sqrt 2, -13.46 dBFS) and fed in uneven pieces.
+TEST(TurnFeatures, TheLoudLevelFedPieceByPieceIsTheWholeTracks) {
+  Audio a = bursts(6.0, {{0.5, 2.0}, {3.0, 5.5}});
+  for (size_t i = 0; i < a.samples.size(); i += 7) a.samples[i] += 1e-4f;  // no exact silence
+  LoudLevel level(16000, 30);
+  EXPECT_TRUE(std::isnan(level.db()));
+  level.feed(a.samples.data(), 100);  // under a frame (533.3 samples)
+  EXPECT_TRUE(std::isnan(level.db()));
+  for (size_t at = 100, n = 1; at < a.samples.size(); at += n, n = n * 3 % 4001 + 17)
+    level.feed(a.samples.data() + at, std::min(n, a.samples.size() - at));
+  EXPECT_NEAR(level.db(), 20 * std::log10(0.3 / std::sqrt(2.0)), 0.1);
+  // Given as the loud level, it marks the same frames as the track's own.
+  EXPECT_EQ(voice_activity(a, 30, level.db()), voice_activity(a, 30));
+  // A louder level heard before (a stream's earlier speech) raises the threshold: the tone at
+  // 35 dB under it is no longer speech.
+  const std::vector<float> quiet = voice_activity(a, 30, level.db() + 35);
+  for (float v : quiet) EXPECT_EQ(v, 0.0f);
+}
+
 }  // namespace
 }  // namespace sa

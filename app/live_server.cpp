@@ -25,6 +25,10 @@ namespace sa::app {
 namespace {
 
 constexpr size_t kMaxPending = 8u << 20;
+// Each events client holds one of the server's threads for as long as it watches: the watchers
+// are bounded so that the microphones' requests always find a thread.
+constexpr int kMaxWatchers = 16;
+constexpr int kThreads = kMaxWatchers + 8;
 
 std::string sse(const std::string& event, const std::string& data) {
   return "event: " + event + "\ndata: " + data + "\n\n";
@@ -142,6 +146,14 @@ struct LiveServer::State {
     auto c = std::make_shared<Client>();
     {
       std::lock_guard<std::mutex> lock(mu);
+      if (static_cast<int>(clients.size()) >= kMaxWatchers) {
+        log::warn("stream --serve: refused /events: {} pages watch already", kMaxWatchers);
+        res.status = 503;
+        res.set_content(
+            fmt::format("stream --serve: {} pages watch this stream already\n", kMaxWatchers),
+            "text/plain");
+        return;
+      }
       c->queue.push_back(sse("header", header));
       c->bytes = c->queue.back().size();
       clients.push_back(c);
@@ -159,6 +171,7 @@ struct LiveServer::State {
   void routes() {
     // SO_REUSEADDR alone: cpp-httplib's default, SO_REUSEPORT, would let a second stream listen
     // on the same port and take half of the first one's visitors.
+    server.new_task_queue = [] { return new httplib::ThreadPool(kThreads); };
     server.set_socket_options([](socket_t sock) {
       int yes = 1;
       ::setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);

@@ -11,7 +11,8 @@
 // or one allowed, and so do the microphone's requests; a request without one (curl, a tool) is
 // taken. A request body over the microphone's message bound is refused (413). publish() queues to
 // every events client without blocking the rounds (a client that falls 8 MiB behind is dropped,
-// with a warning).
+// with a warning). At most 16 pages watch at once (the 17th gets 503): each holds a server thread,
+// and the microphones' requests must always find one.
 #pragma once
 
 #include <memory>

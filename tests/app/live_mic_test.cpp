@@ -266,5 +266,32 @@ TEST(LiveMic, WhenOnePageEndsTheInputTheOthersAudioIsRefused) {
   EXPECT_DOUBLE_EQ(s["b"]["before_start_s"].get<double>(), 0.0);
 }
 
+// Sixteen pages watching hold sixteen of the server's threads: a seventeenth is refused (503),
+// and a microphone's requests still find a thread.
+TEST(LiveMic, WatchersAreBoundedAndTheMicrophoneStillGetsThrough) {
+  Rig rig({0});
+  std::vector<std::thread> watchers;
+  for (int i = 0; i < 16; ++i)
+    watchers.emplace_back([&] {
+      httplib::Client w("127.0.0.1", rig.server.port());
+      w.set_read_timeout(10, 0);
+      w.Get("/events", [](const char*, size_t) { return true; });
+    });
+  for (int i = 0; i < 300 && rig.server.clients() < 16; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ASSERT_EQ(rig.server.clients(), 16);
+  httplib::Client late("127.0.0.1", rig.server.port());
+  auto r = late.Get("/events");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 503);
+  EXPECT_NE(r->body.find("16 pages watch"), std::string::npos) << r->body;
+  Page page(rig.server.port(), "a");
+  auto claimed = page.claim();
+  ASSERT_TRUE(claimed);
+  EXPECT_EQ(claimed->status, 200);
+  rig.server.finish();
+  for (auto& w : watchers) w.join();
+}
+
 }  // namespace
 }  // namespace sa::app

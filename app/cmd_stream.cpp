@@ -88,6 +88,7 @@ struct StreamRequest {
   std::string pcm_path[2];
   AudioTrack track[2];
   bool mic[2] = {false, false};  // this person's audio comes from the live page
+  bool any_mic() const { return mic[0] || mic[1]; }
   std::vector<int> mics() const {
     std::vector<int> m;
     for (int p = 0; p < 2; ++p)
@@ -107,10 +108,10 @@ StreamRequest parse_stream_request(const Args& args, const Config& config) {
       throw UsageError(fmt::format("stream: person {} has --mic and --audio-{}; give one", m, m));
     q.mic[p] = true;
   }
-  if ((q.mic[0] || q.mic[1]) && !args.has("serve"))
+  if (q.any_mic() && !args.has("serve"))
     throw UsageError("stream: --mic takes its audio from the live page: give --serve PORT too");
   q.pcm = args.has("pcm-a") || args.has("pcm-b");
-  if (q.pcm && (q.mic[0] || q.mic[1]))
+  if (q.pcm && q.any_mic())
     throw UsageError("stream: --mic goes with --audio-a/--audio-b or a second --mic, not --pcm");
   if (q.pcm && (args.has("audio-a") || args.has("audio-b")))
     throw UsageError("stream: give --pcm-a/--pcm-b or --audio-a/--audio-b, not both");
@@ -284,9 +285,9 @@ nlohmann::json stream_stats(const LiveResult& r, int64_t frames, double fps, con
                           {"real_time_factor", seconds > 0 ? r.compute_s / seconds : 0.0},
                           {"realtime", lo.realtime},
                           {"stopped", r.stopped},
-                          {"input", q.pcm                  ? "pcm"
-                                    : q.mic[0] || q.mic[1] ? "microphone"
-                                                           : "files"}};
+                          {"input", q.pcm         ? "pcm"
+                                    : q.any_mic() ? "microphone"
+                                                  : "files"}};
   stats["memory_mb"] = {{"after_first_minute", output.rss_minute},
                         {"peak_after_it", output.rss_peak},
                         {"end", resident_mb()}};
@@ -417,7 +418,7 @@ int cmd_stream(const Words& words) {
   const double fps = meta.store.fps;
   const AudioFeatureOptions ao = audio_feature_options(generator.config().audio, fps);
   const LiveOptions lo =
-      live_options(config.stream, q.pcm || q.mic[0] || q.mic[1] || args.has("realtime"), q.seed);
+      live_options(config.stream, q.pcm || q.any_mic() || args.has("realtime"), q.seed);
   nlohmann::json header = stream_header(generator, lo);
   std::unique_ptr<MicInputs> mic = make_mic(q, ao.sample_rate, header);
   std::unique_ptr<LiveServer> server = start_server(args, header.dump(), mic.get());

@@ -118,25 +118,26 @@ void hand_over(LiveResult& result, DyadRun& run, const LiveSink& sink, const Liv
 
 }  // namespace
 
-// Both tracks' loud levels over all that has arrived (the turn-taking columns' speech threshold),
-// fed each round before the audio is let go of.
-class TrackLevels {
- public:
-  TrackLevels(int rate, double fps) : level_{LoudLevel(rate, fps), LoudLevel(rate, fps)} {}
-  void hear(const LiveAudio& audio) {
-    const int64_t held = audio.held();
-    for (int p = 0; p < 2; ++p) {
-      const Audio a = audio.segment(p, heard_, held);
-      level_[p].feed(a.samples.data(), a.samples.size());
-    }
-    heard_ = held;
-  }
-  double db(int p) const { return level_[p].db(); }
+LiveLevels::LiveLevels(int sample_rate, double fps)
+    : level_{LoudLevel(sample_rate, fps), LoudLevel(sample_rate, fps)} {}
 
- private:
-  LoudLevel level_[2];
-  int64_t heard_ = 0;
-};
+void LiveLevels::hear(const LiveAudio& audio) {
+  const int64_t held = audio.held();
+  for (int p = 0; p < 2; ++p) {
+    const Audio a = audio.segment(p, heard_, held);
+    level_[p].feed(a.samples.data(), a.samples.size());
+  }
+  heard_ = held;
+}
+
+RoundFeatures round_features(const LiveAudio& audio, LiveLevels& levels, int64_t from_frame,
+                             int64_t frames, const AudioFeatureOptions& o) {
+  if (o.turn) levels.hear(audio);
+  RoundFeatures r;
+  r.a = live_features(audio, 0, from_frame, frames, o, levels.db(0));
+  r.b = live_features(audio, 1, r.a.first, frames, o, levels.db(1));
+  return r;
+}
 
 LiveResult run_live(DyadGenerator& generator, LiveAudio& audio, const AudioFeatureOptions& features,
                     const SignalSet& signals, const LiveOptions& options, const LiveSink& sink,
@@ -159,7 +160,7 @@ LiveResult run_live(DyadGenerator& generator, LiveAudio& audio, const AudioFeatu
   po.min_steps = options.min_ddim_steps;
   Pacer pacer(po);
 
-  TrackLevels level(audio.sample_rate(), fps);
+  LiveLevels levels(audio.sample_rate(), fps);
   LiveResult result;
   int64_t sent = 0;
   for (;;) {
@@ -179,12 +180,10 @@ LiveResult run_live(DyadGenerator& generator, LiveAudio& audio, const AudioFeatu
     }
     const Clock::time_point round_start = Clock::now();
     const int start = static_cast<int>(std::max<int64_t>(0, need - K));
-    if (features.turn) level.hear(audio);
-    const LiveFeatures fa = live_features(audio, 0, start - margin, need, features, level.db(0));
-    const LiveFeatures fb = live_features(audio, 1, fa.first, need, features, level.db(1));
+    const RoundFeatures f = round_features(audio, levels, start - margin, need, features);
     run.ddim_steps = pacer.ddim_steps();
-    generator.run_round(run, RoundSpan{start, static_cast<int>(sent - start), need, fa.first},
-                        fa.rows, fb.rows, director);
+    generator.run_round(run, RoundSpan{start, static_cast<int>(sent - start), need, f.a.first},
+                        f.a.rows, f.b.rows, director);
     run.out.rounds.back()["ddim_steps"] = run.ddim_steps;
     run.out.rounds.back()["hop_s"] = pacer.hop() / fps;
     const double round_s = std::chrono::duration<double>(Clock::now() - round_start).count();

@@ -15,6 +15,7 @@
 
 #include "data/audio/audio_features.h"
 #include "data/audio/live_audio.h"
+#include "data/audio/turn_features.h"
 #include "infer/dyad_generator.h"
 
 namespace sa {
@@ -78,5 +79,27 @@ struct LiveFeatures {
 LiveFeatures live_features(const LiveAudio& audio, int person, int64_t from_frame, int64_t frames,
                            const AudioFeatureOptions& o,
                            double loud_db = std::numeric_limits<double>::quiet_NaN());
+
+// The turn-taking columns' speech threshold while streaming: both tracks' loud levels over all
+// that has arrived (LoudLevel), heard each round before the audio is let go of.
+class LiveLevels {
+ public:
+  LiveLevels(int sample_rate, double fps);
+  void hear(const LiveAudio& audio);  // what has arrived since the last time
+  double db(int person) const { return level_[person].db(); }
+
+ private:
+  LoudLevel level_[2];
+  int64_t heard_ = 0;
+};
+
+// A round's features, both people's, as run_live computes them: frames [.., frames) from
+// `from_frame` (the window's start less the margin; person b's from person a's first frame);
+// with the turn-taking columns, `levels` first hears what has arrived.
+struct RoundFeatures {
+  LiveFeatures a, b;
+};
+RoundFeatures round_features(const LiveAudio& audio, LiveLevels& levels, int64_t from_frame,
+                             int64_t frames, const AudioFeatureOptions& o);
 
 }  // namespace sa

@@ -104,3 +104,13 @@ inline int count_lines(const std::string& s) {
       FAIL() << "the set-up is incomplete (SA_REQUIRE_SETUP=1, scripts/setup.sh): " << why; \
     GTEST_SKIP() << why;                                                                    \
   } while (0)
+
+// A browser test without chromium, node or puppeteer-core (test::have_browser): skipped as
+// above, `what` (a string literal: "the live page's test") named in the reason.
+#define SA_SKIP_WITHOUT_BROWSER(what)                                \
+  do {                                                               \
+    if (!::sa::test::have_browser())                                 \
+      SA_SKIP_WITHOUT_SETUP(                                         \
+          "no chromium, node or experiments/viewer/node_modules "    \
+          "(scripts/setup.sh installs them): " what " did not run"); \
+  } while (0)

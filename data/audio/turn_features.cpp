@@ -4,6 +4,14 @@
 #include <cmath>
 
 namespace sa {
+namespace {
+
+// A frame's level (dBFS): the RMS of its n samples from their sum of squares.
+double frame_level_db(double sum_squares, int64_t n) {
+  return 10 * std::log10(sum_squares / std::max<int64_t>(1, n) + 1e-12);
+}
+
+}  // namespace
 
 std::vector<float> voice_activity(const Audio& audio, double fps, double loud_db) {
   const int frames = static_cast<int>(std::lround(audio.duration() * fps));
@@ -17,7 +25,7 @@ std::vector<float> voice_activity(const Audio& audio, double fps, double loud_db
     const size_t b = std::min(audio.samples.size(), static_cast<size_t>((f + 1) * per_frame));
     double sum = 0;
     for (size_t i = a; i < b; ++i) sum += double(audio.samples[i]) * audio.samples[i];
-    db[f] = 10 * std::log10(sum / std::max<size_t>(1, b - a) + 1e-12);
+    db[f] = frame_level_db(sum, static_cast<int64_t>(b - a));
   }
   // The loud level: the 98th percentile of the frames' levels.
   if (std::isnan(loud_db)) {
@@ -81,7 +89,7 @@ void LoudLevel::feed(const float* samples, size_t n) {
     while (fed_ >= static_cast<int64_t>((frame_ + 1) * per_frame_)) {
       const int64_t a = static_cast<int64_t>(frame_ * per_frame_),
                     b = static_cast<int64_t>((frame_ + 1) * per_frame_);
-      const double level = 10 * std::log10(sum_ / std::max<int64_t>(1, b - a) + 1e-12);
+      const double level = frame_level_db(sum_, b - a);
       const int64_t bin = std::clamp<int64_t>(std::llround((level - kLowDb) / kBinDb), 0,
                                               static_cast<int64_t>(bins_.size()) - 1);
       ++bins_[bin];

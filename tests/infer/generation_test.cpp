@@ -575,10 +575,7 @@ TEST_F(Generation, OpenAiBackendThroughTheCliExitsZero) {
 // with `--glb`, both standing there too. SA_REPORT_DIR=DIR keeps the run (report.html,
 // report_glb.html, gen_report/, viewer.png) there.
 TEST_F(Generation, ReportOpensInHeadlessChromiumWithBothPeopleDrawn) {
-  if (!test::have_browser())
-    SA_SKIP_WITHOUT_SETUP(
-        "no chromium, node or experiments/viewer/node_modules (scripts/setup.sh "
-        "installs them): the browser test did not run");
+  SA_SKIP_WITHOUT_BROWSER("the browser test");
   const char* keep = std::getenv("SA_REPORT_DIR");
   const std::string dir = keep ? std::string(keep) : (*dir_ / "report");
   std::filesystem::create_directories(dir);

@@ -68,28 +68,27 @@ std::string logged_url(const std::string& log, const std::string& ready) {
 }
 
 // The turn-taking columns a stream computes for person 0's track `a` (16 kHz), round by round as
-// run_live does (0.7-s hop, K = 150, a second's margin, the audio before the window, its margin
-// and two seconds let go of), for frames [0, frames): the rows each round adds. `with_level`: the
-// speech threshold from the track's loud level so far, as run_live gives it (LoudLevel).
+// run_live does: the audio arriving at real-time pace, a 0.7-s hop, K = 150, a second's margin,
+// the audio before the window, its margin and two seconds let go of; the rows each round adds,
+// frames [0, frames). `with_level`: the speech threshold from the track's loud level so far
+// (round_features, as run_live takes them); else the kept audio's own.
 FeatureMatrix streamed_turn_columns(const Audio& a, const AudioFeatureOptions& o, bool with_level) {
   const double per_frame = 16000 / o.fps;
   const int64_t frames = std::llround(a.duration() * o.fps), K = 150, margin = 30, hop = 21;
   const int width = turn_feature_dim(o.turn_bank), at = audio_feature_dim(o) - width;
   LiveAudio audio(16000, 1e6);
-  audio.push(0, a.samples.data(), a.samples.size());
-  audio.end(0);
   audio.end(1);
+  LiveLevels levels(16000, o.fps);
   FeatureMatrix out = FeatureMatrix::Zero(frames, width);
-  LoudLevel level(16000, o.fps);
-  int64_t fed = 0;
+  int64_t pushed = 0;
   for (int64_t sent = 0; sent < frames;) {
     const int64_t need = std::min(frames, sent + hop), start = std::max<int64_t>(0, need - K);
-    // What has arrived by this round's end, at real-time pace.
     const int64_t heard = std::min<int64_t>(a.samples.size(), std::llround(need * per_frame));
-    level.feed(a.samples.data() + fed, heard - fed);
-    fed = heard;
-    const LiveFeatures f =
-        live_features(audio, 0, start - margin, need, o, with_level ? level.db() : std::nan(""));
+    audio.push(0, a.samples.data() + pushed, heard - pushed);
+    pushed = heard;
+    if (need == frames) audio.end(0);
+    const LiveFeatures f = with_level ? round_features(audio, levels, start - margin, need, o).a
+                                      : live_features(audio, 0, start - margin, need, o);
     out.middleRows(sent, need - sent) = f.rows.block(sent - f.first, at, need - sent, width);
     sent = need;
     audio.release_before(
@@ -364,10 +363,7 @@ TEST(Stream, PcmFromNamedPipesAtTheirOwnPace) {
 // The live page a watcher opens: `--serve 0` while two 12-s files play at real-time pace, the
 // page in headless Chromium (tests/experiments/live_browser.mjs) receiving and drawing frames.
 TEST(Stream, LivePageReceivesFramesFromServe) {
-  if (!test::have_browser())
-    SA_SKIP_WITHOUT_SETUP(
-        "no chromium, node or experiments/viewer/node_modules (scripts/setup.sh "
-        "installs them): the live page's test did not run");
+  SA_SKIP_WITHOUT_BROWSER("the live page's test");
   test::TempDir dir;
   const Config c = test::fixture_model(dir / "model");
   const std::string data = std::filesystem::path(c.data.manifest).parent_path().string();
@@ -496,10 +492,7 @@ std::string mic_speech(const test::TempDir& dir) {
 // both people are drawn; closing the page ends the input and the run writes its files, with
 // what the microphone sent.
 TEST(Stream, SpeakingIntoTheLivePageDrivesAPersonAndClosingItWritesTheRun) {
-  if (!test::have_browser())
-    SA_SKIP_WITHOUT_SETUP(
-        "no chromium, node or experiments/viewer/node_modules (scripts/setup.sh "
-        "installs them): the live microphone's test did not run");
+  SA_SKIP_WITHOUT_BROWSER("the live microphone's test");
   test::TempDir dir;
   const std::string speech = mic_speech(dir);
   const MicRun run = run_mic_stream(dir, speech, "a", 6);
@@ -550,10 +543,7 @@ void expect_both_heard(const MicRun& run, const test::TempDir& dir, const std::s
 
 // Both people through the live page, a tab each (`--mic a --mic b`).
 TEST(Stream, TwoPagesSpeakForBothPeople) {
-  if (!test::have_browser())
-    SA_SKIP_WITHOUT_SETUP(
-        "no chromium, node or experiments/viewer/node_modules (scripts/setup.sh "
-        "installs them): the two microphones' test did not run");
+  SA_SKIP_WITHOUT_BROWSER("the two microphones' test");
   test::TempDir dir;
   const std::string speech = mic_speech(dir);
   expect_both_heard(run_mic_stream(dir, speech, "a,b", 4), dir, speech);
@@ -561,10 +551,7 @@ TEST(Stream, TwoPagesSpeakForBothPeople) {
 
 // Both people from one page, each through its own input (Chromium's fake device lists three).
 TEST(Stream, OnePageSpeaksForBothPeopleThroughTwoInputs) {
-  if (!test::have_browser())
-    SA_SKIP_WITHOUT_SETUP(
-        "no chromium, node or experiments/viewer/node_modules (scripts/setup.sh "
-        "installs them): the page's two inputs' test did not run");
+  SA_SKIP_WITHOUT_BROWSER("the page's two inputs' test");
   test::TempDir dir;
   const std::string speech = mic_speech(dir);
   const MicRun run = run_mic_stream(dir, speech, "a+b", 4);

@@ -52,10 +52,7 @@ TEST(GltfExport, TwoPeopleOpenInThreeJsWhereTheirBvhPutsThem) {
   ASSERT_EQ(j["animations"].size(), 1u);
   // Per person: a rotation for every joint, the root's translation and each moving one's.
   EXPECT_EQ(j["animations"][0]["channels"].size(), 2 * (m.joints() + 1 + m.translated_count()));
-  if (!test::have_browser())
-    SA_SKIP_WITHOUT_SETUP(
-        "no chromium, node or experiments/viewer/node_modules (scripts/setup.sh "
-        "installs them): the browser half did not run");
+  SA_SKIP_WITHOUT_BROWSER("the browser half");
   r = test::run_shell("node " + std::string(SA_SOURCE_DIR) + "/tests/experiments/glb_browser.mjs " +
                       out + " " + a + " " + b);
   std::printf("%s\n", r.output.c_str());

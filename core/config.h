@@ -85,6 +85,11 @@ struct ModelConfig {
   // checkpoint) before the condition's MLP: 0-1 turn-taking columns beside log-mel bands of
   // std 5-9 (model/condition_encoder.h). false: raw features (the checkpoints trained before it).
   bool audio_norm = false;
+  // Condition on how much the person moves in the clip (model/condition_encoder.h
+  // motion_energy: the upper body's mean frame-to-frame change): what the audio leaves open,
+  // given in training (dropped with train.energy_dropout) and drawn from the training clips'
+  // at generation (infer.energy). false: no such input (the checkpoints trained before it).
+  bool energy_condition = false;
   double dropout = 0.0;  // attention and feed-forward dropout
   int max_frames = 150;  // the longest window (learned positional embedding)
 };
@@ -115,6 +120,9 @@ struct TrainConfig {
   // With model.partner_condition: the partner's place dropped with this probability (the
   // model also learns to move without knowing it: the generator without a director).
   double partner_dropout = 0.2;
+  // With model.energy_condition: the clip's energy dropped with this probability (the model also
+  // moves without being told how much: infer.energy: off).
+  double energy_dropout = 0.2;
   double ema = 0.0;  // EMA decay of the weights; 0 = off (e.g. 0.999)
   // Learning rate: linear warm-up over warmup_steps, then constant or cosine decay to 0.
   int64_t warmup_steps = 0;

@@ -24,6 +24,8 @@ const std::vector<std::pair<std::string, HeadAxisMode>> kHeadAxisNames = {
     {"data", HeadAxisMode::kData}, {"rest", HeadAxisMode::kRest}};
 const std::vector<std::pair<std::string, StillJoints>> kStillJointsNames = {
     {"legs", StillJoints::kLegs}, {"all", StillJoints::kAll}};
+const std::vector<std::pair<std::string, EnergyMode>> kEnergyNames = {
+    {"draw", EnergyMode::kDraw}, {"fixed", EnergyMode::kFixed}, {"off", EnergyMode::kOff}};
 
 template <typename E>
 const char* name_in(const std::vector<std::pair<std::string, E>>& names, E value) {
@@ -79,6 +81,7 @@ void visit(FieldVisitor& v, ModelConfig& c) {
   v.field("output_kernel", c.output_kernel, between(1, 31));
   v.field("partner_condition", c.partner_condition);
   v.field("audio_norm", c.audio_norm);
+  v.field("energy_condition", c.energy_condition);
   v.field("dropout", c.dropout, {0.0, 1.0, false, true});
   v.field("max_frames", c.max_frames, between(1, 100000));
 }
@@ -101,6 +104,7 @@ void visit(FieldVisitor& v, TrainConfig& c) {
   v.field("cond_dropout", c.cond_dropout, between(0, 1));
   v.field("cond_dropout_both", c.cond_dropout_both, between(0, 1));
   v.field("partner_dropout", c.partner_dropout, between(0, 1));
+  v.field("energy_dropout", c.energy_dropout, between(0, 1));
   v.field("ema", c.ema, {0.0, 1.0, false, true});
   v.field("warmup_steps", c.warmup_steps, at_least(0));
   v.field("lr_schedule", c.lr_schedule, {"constant", "cosine"});
@@ -174,6 +178,9 @@ void visit(FieldVisitor& v, InferConfig& c) {
   v.field("theta_deg", place.theta_deg, between(-360, 360));
   v.field("phi_deg", place.phi_deg, between(-360, 360));
   v.field("video", c.video);
+  enum_field(v, "energy", c.energy.mode, kEnergyNames);
+  v.field("energy_quantile", c.energy.quantile, between(0, 1));
+  v.field("energy_hold", c.energy.hold, {0.0, 1.0, false, true});
 }
 
 void visit(FieldVisitor& v, AgentConfig& c) {
@@ -307,5 +314,6 @@ const char* mode_name(GuidanceMode m) { return name_in(kGuidanceNames, m); }
 const char* mode_name(GuidanceCarry m) { return name_in(kCarryNames, m); }
 const char* mode_name(HeadAxisMode m) { return name_in(kHeadAxisNames, m); }
 const char* mode_name(StillJoints m) { return name_in(kStillJointsNames, m); }
+const char* mode_name(EnergyMode m) { return name_in(kEnergyNames, m); }
 
 }  // namespace sa

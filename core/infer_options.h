@@ -19,11 +19,13 @@ enum class GuidanceMode { kProject, kGradient };                 // project|grad
 enum class GuidanceCarry { kAll, kGuided, kOff };                // all|guided|off
 enum class HeadAxisMode { kData, kRest };                        // data|rest
 enum class StillJoints { kLegs, kAll };                          // legs|all
+enum class EnergyMode { kDraw, kFixed, kOff };                   // draw|fixed|off
 const char* mode_name(RootDecode m);
 const char* mode_name(GuidanceMode m);
 const char* mode_name(GuidanceCarry m);
 const char* mode_name(HeadAxisMode m);
 const char* mode_name(StillJoints m);
+const char* mode_name(EnergyMode m);
 
 // The DDIM sampler and its rounds (infer/sampler.h).
 struct DdimOptions {
@@ -123,6 +125,18 @@ struct PlacementOptions {
   double phi_deg = 0.0;    // B's facing relative to facing A
 };
 
+// How much each person moves in a round, for a model trained with model.energy_condition
+// (model/condition_encoder.h motion_energy; ignored by other models): draw (a quantile of the
+// training clips' energies, drawn per person and round), fixed (energy_quantile for every round)
+// or off (not given: the model's own, as trained with train.energy_dropout).
+struct EnergyOptions {
+  EnergyMode mode = EnergyMode::kDraw;  // infer.energy
+  double quantile = 0.5;                // infer.energy_quantile
+  // draw: how much of a person's draw carries into their next round (the correlation of
+  // successive rounds' draws on a normal scale): 0 independent rounds. infer.energy_hold
+  double hold = 0.0;
+};
+
 struct InferConfig {
   std::string checkpoint;  // default: <run.dir>/checkpoints/last.pt
   DdimOptions ddim;
@@ -130,6 +144,7 @@ struct InferConfig {
   RootDecodeOptions root;
   PostprocessOptions post;
   PlacementOptions placement;
+  EnergyOptions energy;
   bool video = true;
 };
 

@@ -73,6 +73,28 @@ nlohmann::json round_record(const RoundGeometry& g, int64_t frames, const RoundD
           {"other_s", timing.other_s}};
 }
 
+// model.energy_condition: each person's motion energy for the round [2] (infer.energy; undefined
+// for off) and what was given, for the round's record.
+at::Tensor round_energy(const ConditionEncoderImpl& c, const EnergyOptions& o, DyadRun& run,
+                        nlohmann::json& record) {
+  record = {{"mode", mode_name(o.mode)}};
+  if (o.mode == EnergyMode::kOff) return {};
+  double q[2], e[2];
+  for (int p = 0; p < 2; ++p) {
+    q[p] = o.quantile;
+    if (o.mode == EnergyMode::kDraw) {
+      const double n = std::normal_distribution<double>()(run.energy_rng);
+      double& g = run.energy_normal[p];
+      g = run.round == 0 ? n : o.hold * g + std::sqrt(1 - o.hold * o.hold) * n;
+      q[p] = 0.5 * std::erfc(-g / std::sqrt(2.0));
+    }
+    e[p] = c.energy_at(q[p]);
+  }
+  record["quantile"] = {q[0], q[1]};
+  record["energy"] = {e[0], e[1]};
+  return torch::tensor({e[0], e[1]}, torch::kFloat32);
+}
+
 // Frame `f` of the conversation in out.motion (frames before out.first_frame are gone).
 int local(const GeneratedDyad& out, int64_t f) {
   if (f < out.first_frame)
@@ -267,6 +289,7 @@ DyadRun DyadGenerator::begin(const SignalSet& given, uint64_t seed,
   run.silence = quietest_frame(audio_a);
   run.guidance.emplace(make_guidance());
   run.gen = at::detail::createCPUGenerator(seed);
+  run.energy_rng.seed(seed ^ 0x656e65726779ull);  // "energy"
   Layout layout{ic.placement.theta_deg, ic.placement.phi_deg, ic.placement.distance};
   if (run.signals.has_layout) layout = run.signals.layout;
   const TopView a{0, 0, 0};
@@ -317,6 +340,9 @@ bool DyadGenerator::run_round(DyadRun& run, const RoundSpan& span, const Feature
   if (g.first_new > 0) in.prefix = known_prefix(g, out);
   if (model_->options().model.partner_condition)
     in.partner = partner_places(g, run.initial, out, run.signals.has_layout);
+  nlohmann::json energy_record;
+  if (model_->condition()->has_energy())
+    in.energy = round_energy(*model_->condition(), ic.energy, run, energy_record);
 
   const bool guided = in.constraints[0].any() || in.constraints[1].any();
   SamplerTiming timing;
@@ -340,6 +366,7 @@ bool DyadGenerator::run_round(DyadRun& run, const RoundSpan& span, const Feature
   out.other_s += timing.other_s;
   out.rounds.push_back(round_record(g, span.keep_until, d, std::move(agent_record), timing));
   out.rounds.back()["postprocess"] = std::move(post);
+  if (!energy_record.is_null()) out.rounds.back()["energy"] = std::move(energy_record);
   ++run.round;
   return guided;
 }

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include <optional>
+#include <random>
 #include <string>
 
 #include "core/config.h"
@@ -59,6 +60,10 @@ struct DyadRun {
   bool keep_raw = false;       // out.raw too (generate: yes; a stream: no)
   int round = 0;
   int ddim_steps = 0;  // the rounds' DDIM steps (0: infer.ddim_steps); a stream's, as it falls back
+  // infer.energy: draw: each person's last draw on a normal scale (infer.energy_hold carries it
+  // on), from its own generator so that the sampling noise stays as without the condition.
+  std::mt19937_64 energy_rng;
+  double energy_normal[2] = {0, 0};
 };
 
 // One round: the window [start, start + K) with its frames before start + first_new known

@@ -19,7 +19,7 @@ namespace {
 
 // The network's inputs for both classifier-free guidance passes: conditional first,
 // unconditional second (both audio streams replaced by the null embedding). The partner's
-// place conditions both passes: CFG mixes the audio only.
+// place and the motion energy condition both passes: CFG mixes the audio only.
 struct CfgInputs {
   CfgInputs(const RoundInput& in, const at::Device& device) : in(in) {
     const int64_t P = in.audio_self.size(0);
@@ -32,21 +32,26 @@ struct CfgInputs {
       partner = in.partner.to(device);
       partner_both = torch::cat({partner, partner});
     }
+    if (in.energy.defined()) {
+      energy = in.energy.to(device);
+      energy_both = torch::cat({energy, energy});
+    }
   }
   // The network's output at x_t, mixed as scale * conditional + (1 - scale) * unconditional.
   at::Tensor operator()(Denoiser& model, const at::Tensor& x, const at::Tensor& tv,
                         double scale) const {
     if (scale == 1.0)  // the conditional pass alone
       return model(x, tv, in.audio_self, in.audio_partner, in.state, at::Tensor(), at::Tensor(),
-                   partner);
+                   partner, energy);
     const int64_t P = x.size(0);
     auto out_both = model(torch::cat({x, x}), torch::cat({tv, tv}), audio_self, audio_partner,
-                          state, drop_mask, drop_mask, partner_both);
+                          state, drop_mask, drop_mask, partner_both, energy_both);
     return scale * out_both.narrow(0, 0, P) + (1 - scale) * out_both.narrow(0, P, P);
   }
 
   const RoundInput& in;
-  at::Tensor drop_mask, audio_self, audio_partner, state, partner, partner_both;
+  at::Tensor drop_mask, audio_self, audio_partner, state, partner, partner_both, energy,
+      energy_both;
 };
 
 // Interaction guidance on the predicted x0 of step i (of `steps`, the first `guided_steps`

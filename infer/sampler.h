@@ -22,6 +22,7 @@ struct RoundInput {
   at::Tensor prefix;  // [P, L, D] normalised known first frames (unclamped), or undefined
   std::vector<RoundConstraints> constraints;  // per person (may be empty)
   at::Tensor partner;  // [P, 3] where each one's partner stands (NaN rows, undefined: unknown)
+  at::Tensor energy;   // [P] how much each one moves (model.energy_condition; undefined: not given)
 };
 
 struct SamplerTiming {

@@ -17,7 +17,8 @@ DenoiserImpl::DenoiserImpl(const DenoiserOptions& o) : o_(o) {
   conv2_ = register_module("cnn2", conv(m.hidden));
   position_ = register_parameter("position", torch::randn({m.max_frames, m.hidden}) * 0.02);
   condition_ = register_module(
-      "condition", ConditionEncoder(o.audio_dim, m.hidden, 3, m.partner_condition, m.audio_norm));
+      "condition", ConditionEncoder(o.audio_dim, m.hidden, 3, m.partner_condition, m.audio_norm,
+                                    m.energy_condition ? o.motion_dim : 0));
   blocks_ = register_module("blocks", torch::nn::ModuleList());
   for (int i = 0; i < m.blocks; ++i)
     blocks_->push_back(AdaLNZeroBlock(AdaLNBlockOptions{m.hidden, m.heads, m.ff_mult, m.dropout}));
@@ -40,8 +41,8 @@ torch::Tensor DenoiserImpl::forward(const torch::Tensor& x_t, const torch::Tenso
                                     const torch::Tensor& audio_self,
                                     const torch::Tensor& audio_partner, const torch::Tensor& state,
                                     const torch::Tensor& drop_self,
-                                    const torch::Tensor& drop_partner,
-                                    const torch::Tensor& partner) {
+                                    const torch::Tensor& drop_partner, const torch::Tensor& partner,
+                                    const torch::Tensor& energy) {
   const int64_t K = x_t.size(1);
   TORCH_CHECK(x_t.dim() == 3 && x_t.size(2) == o_.motion_dim, "Denoiser: x_t must be [B, K, ",
               o_.motion_dim, "], got ", x_t.sizes());
@@ -55,7 +56,7 @@ torch::Tensor DenoiserImpl::forward(const torch::Tensor& x_t, const torch::Tenso
       temporal_windows(torch::gelu(dense(conv1_, temporal_windows(x_t, k))), k)));  // [B, K, H]
   h = h + position_.narrow(0, 0, K).unsqueeze(0);
   auto c = torch::silu(
-      condition_(audio_self, audio_partner, t, state, drop_self, drop_partner, partner));
+      condition_(audio_self, audio_partner, t, state, drop_self, drop_partner, partner, energy));
   for (const auto& block : *blocks_) h = block->as<AdaLNZeroBlock>()->forward(h, c);
   auto mod = dense(final_modulation_, c).chunk(2, -1);
   h = modulate(final_norm_(h), mod[0], mod[1]);

@@ -28,16 +28,21 @@ class DenoiserImpl : public torch::nn::Module {
   explicit DenoiserImpl(const DenoiserOptions& o);
   // x_t: [B, K, D] normalised noisy motion; t: [B] int64; audio_*: [B, K, A]; state: [B, K]
   // int64; drop_*: [B] bool (undefined: keep the audio); partner: [B, 3] the partner's place
-  // (model/condition_encoder.h; NaN rows or undefined: unknown) -> the prediction [B, K, D]
+  // (model/condition_encoder.h; NaN rows or undefined: unknown); energy: [B] the clip's motion
+  // energy (model.energy_condition; NaN or undefined: not given) -> the prediction [B, K, D]
   torch::Tensor forward(const torch::Tensor& x_t, const torch::Tensor& t,
                         const torch::Tensor& audio_self, const torch::Tensor& audio_partner,
                         const torch::Tensor& state, const torch::Tensor& drop_self = {},
-                        const torch::Tensor& drop_partner = {}, const torch::Tensor& partner = {});
+                        const torch::Tensor& drop_partner = {}, const torch::Tensor& partner = {},
+                        const torch::Tensor& energy = {});
   const DenoiserOptions& options() const { return o_; }
   // With model.audio_norm: the audio columns' mean and std [A] (ConditionEncoder).
   void set_audio_normalisation(const torch::Tensor& mean, const torch::Tensor& std) {
     condition_->set_audio_normalisation(mean, std);
   }
+  // With model.energy_condition: the clip energy's definition and distribution (ConditionEncoder).
+  ConditionEncoder& condition() { return condition_; }
+  const ConditionEncoder& condition() const { return condition_; }
 
  private:
   DenoiserOptions o_;

@@ -7,6 +7,7 @@ add_library(sa_train
   lr_schedule.cpp
   normalisation.cpp
   step_draws.cpp
+  clip_energy.cpp
   distributed.cpp
   fused_adamw.cpp
   trainer.cpp

@@ -18,6 +18,8 @@ StepDraws draw_step(uint64_t seed, int64_t global, int64_t K, int64_t D, int T,
     d.drop_self = d.drop_self | together;
     d.drop_partner = d.drop_partner | together;
   }
+  d.drop_energy = rates.energy > 0 ? torch::rand({global}, gen) < rates.energy
+                                   : torch::zeros({global}, torch::kBool);
   return d;
 }
 

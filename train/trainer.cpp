@@ -18,6 +18,7 @@
 #include "data/audio/audio_features.h"
 #include "data/motion/joint_sets.h"
 #include "train/checkpoint.h"
+#include "train/clip_energy.h"
 #include "train/fused_adamw.h"
 #include "train/losses.h"
 #include "train/lr_schedule.h"
@@ -77,10 +78,17 @@ BatchLoss batch_loss(Denoiser& model, const NoiseSchedule& schedule, Prediction 
   at::Tensor place = b.partner;
   if (place.defined() && drop)
     place = torch::where(d.drop_place.view({-1, 1}), torch::full_like(place, NAN), place);
+  // model.energy_condition: the clip's own energy, NaN where dropped.
+  at::Tensor energy;
+  if (model->condition()->has_energy()) {
+    energy = model->condition()->energy_of(x0);
+    if (drop)
+      energy = torch::where(d.drop_energy.to(device), torch::full_like(energy, NAN), energy);
+  }
   auto out = model(x_t, t, b.audio_self.to(device), b.audio_partner.to(device), b.state.to(device),
                    drop ? d.drop_self.to(device) : at::Tensor(),
                    drop ? d.drop_partner.to(device) : at::Tensor(),
-                   place.defined() ? place.to(device) : at::Tensor());
+                   place.defined() ? place.to(device) : at::Tensor(), energy);
   auto target = prediction_target(schedule, prediction, x0, noise, t);
   auto per_sample = (out - target).pow(2).mean({1, 2});  // [B]
   auto w = min_snr_weights(schedule, prediction, t, min_snr_gamma);
@@ -269,10 +277,12 @@ StepLoss train_step(TrainedWeights& w, const Diffusion& diffusion, const ClipDat
   std::vector<int64_t> mine(all.begin() + dist.rank() * B, all.begin() + (dist.rank() + 1) * B);
   StepDraws d =
       draw_step(seed, global, meta.clip_frames, meta.motion_dim, diffusion.schedule.steps(),
-                DropoutRates{tc.cond_dropout, tc.partner_dropout, tc.cond_dropout_both});
+                DropoutRates{tc.cond_dropout, tc.partner_dropout, tc.cond_dropout_both,
+                             w.model->condition()->has_energy() ? tc.energy_dropout : 0.0});
   auto slice = [&](const at::Tensor& x) { return x.narrow(0, dist.rank() * B, B); };
-  StepDraws local{slice(d.t), slice(d.noise), slice(d.drop_self), slice(d.drop_partner),
-                  slice(d.drop_place)};
+  StepDraws local{slice(d.t),          slice(d.noise),
+                  slice(d.drop_self),  slice(d.drop_partner),
+                  slice(d.drop_place), slice(d.drop_energy)};
   torch::manual_seed(seed);  // dropout inside the model
   for (auto& group : w.optimizer.param_groups())
     static_cast<torch::optim::AdamWOptions&>(group.options()).lr(lr);
@@ -398,6 +408,29 @@ void set_audio_norm(TrainedWeights& w, const ClipDataset& data,
   if (w.ema) (*w.ema)->set_audio_normalisation(mean, std);
 }
 
+// model.energy_condition: the channels the clip energy reads and the training clips' energies
+// (at most 4096, evenly spaced), in the model and its EMA.
+void set_energy_condition(TrainedWeights& w, const ClipDataset& data,
+                          const std::vector<int64_t>& train_idx, const Config& cfg) {
+  const at::Tensor weights =
+      energy_channel_weights(store_skeleton(data.meta()), data.std(), cfg.data.mirror_pairs);
+  const size_t stride = std::max<size_t>(1, (train_idx.size() + 4095) / 4096);
+  std::vector<int64_t> idx;
+  for (size_t i = 0; i < train_idx.size(); i += stride) idx.push_back(train_idx[i]);
+  const at::Tensor e = clip_energies(data, idx, weights);
+  for (Denoiser* m : {&w.model, w.ema_or_null()}) {
+    if (!m) continue;
+    (*m)->condition()->set_energy_channels(weights);
+    (*m)->condition()->set_energy_distribution(e);
+  }
+  auto q = torch::quantile(e, torch::tensor({0.1, 0.5, 0.9}, torch::kFloat64).to(e.dtype()));
+  log::info(
+      "motion energy condition (model.energy_condition): {} upper-body channels, {} training "
+      "clips; log energy p10 {:.2f}, p50 {:.2f}, p90 {:.2f}",
+      (weights != 0).sum().item<int64_t>(), idx.size(), q[0].item<double>(), q[1].item<double>(),
+      q[2].item<double>());
+}
+
 // TensorBoard: the log written again, whole, from the lines kept (a resumed run redoes the rest).
 void open_tensorboard(std::optional<tensorboard::EventWriter>& tb, const Config& cfg,
                       const std::string& run_dir, const std::vector<nlohmann::json>& lines) {
@@ -429,6 +462,7 @@ TrainResult train_model(const Config& cfg, const std::string& run_dir, const Tra
   torch::manual_seed(static_cast<uint64_t>(cfg.runtime.seed));  // the initial weights
   TrainedWeights w(DenoiserOptions{meta.motion_dim, meta.audio_dim, cfg.model}, cfg.train, device);
   if (cfg.model.audio_norm) set_audio_norm(w, data, train_idx);
+  if (cfg.model.energy_condition) set_energy_condition(w, data, train_idx, cfg);
   const std::optional<AuxLossContext> aux = aux_context(cfg, data, device);
   const bool amp = mixed_precision(cfg.train, cuda);
   const std::string ckpt_dir = run_dir + "/checkpoints", last = ckpt_dir + "/last.pt";

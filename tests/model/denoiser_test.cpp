@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
+#include <cmath>
 #include <sstream>
 
 #include "model/adaln_block.h"
@@ -18,6 +19,32 @@ ModelConfig tiny() {
   m.heads = 4;
   m.ff_mult = 2;
   return m;
+}
+
+// Zero-initialised layers (the output, every AdaLN modulation, and `also`) made live, so the
+// condition reaches the prediction.
+void make_live(Denoiser& d, const char* also = nullptr) {
+  torch::NoGradGuard g;
+  for (auto& p : d->named_parameters())
+    if (p.key().find("final_out") != std::string::npos ||
+        p.key().find("modulation") != std::string::npos ||
+        (also && p.key().find(also) != std::string::npos))
+      p.value().normal_(0, 0.1);
+}
+
+// `d` (motion 21, audio 10, model `m`) saved and loaded into a fresh module.
+Denoiser saved_and_loaded(Denoiser& d, const ModelConfig& m) {
+  std::stringstream buffer;
+  {
+    torch::serialize::OutputArchive out;
+    d->save(out);
+    out.save_to(buffer);
+  }
+  Denoiser e(DenoiserOptions{21, 10, m});
+  torch::serialize::InputArchive in;
+  in.load_from(buffer);
+  e->load(in);
+  return e;
 }
 
 TEST(AdaLNZero, UntrainedBlockIsTheIdentity) {
@@ -114,15 +141,7 @@ TEST(Denoiser, ThePartnersPlaceConditionsOnlyWhenAsked) {
   torch::manual_seed(1);
   Denoiser d(DenoiserOptions{21, 10, m});
   torch::NoGradGuard g;
-  // Zero-initialised layers (the output, every AdaLN modulation) made live, so the condition
-  // reaches the prediction.
-  auto live = [](Denoiser& m) {
-    for (auto& p : m->named_parameters())
-      if (p.key().find("final_out") != std::string::npos ||
-          p.key().find("modulation") != std::string::npos)
-        p.value().normal_(0, 0.1);
-  };
-  live(d);
+  make_live(d);
   auto x = torch::randn({2, 20, 21});
   auto t = torch::tensor({300, 300}, torch::kLong);
   auto a = torch::randn({1, 20, 10}).repeat({2, 1, 1}),
@@ -149,7 +168,7 @@ TEST(Denoiser, ThePartnersPlaceConditionsOnlyWhenAsked) {
   Denoiser plain(DenoiserOptions{21, 10, tiny()});
   for (auto& p : plain->named_parameters())
     EXPECT_EQ(p.key().find("partner_in"), std::string::npos) << p.key();
-  live(plain);
+  make_live(plain);
   EXPECT_TRUE(
       torch::equal(plain(x, t, a, b, s, at::Tensor(), at::Tensor(), place), plain(x, t, a, b, s)));
 }
@@ -163,10 +182,7 @@ TEST(Denoiser, AudioNormStandardisesEachColumnAndTravelsWithTheWeights) {
   torch::manual_seed(2);
   Denoiser d(DenoiserOptions{21, 10, m});
   torch::NoGradGuard g;
-  for (auto& p : d->named_parameters())
-    if (p.key().find("final_out") != std::string::npos ||
-        p.key().find("modulation") != std::string::npos)
-      p.value().normal_(0, 0.1);
+  make_live(d);
   for (auto& p : d->named_parameters()) EXPECT_EQ(p.key().find("audio_mean"), std::string::npos);
   auto x = torch::randn({2, 20, 21});
   auto t = torch::tensor({300, 700}, torch::kLong);
@@ -184,20 +200,85 @@ TEST(Denoiser, AudioNormStandardisesEachColumnAndTravelsWithTheWeights) {
   EXPECT_TRUE(torch::allclose(d(x, t, shown(a), shown(b), s), identity, 1e-4, 1e-5));
   EXPECT_FALSE(torch::allclose(d(x, t, a, b, s), identity, 1e-3, 1e-3));
   // Saved and loaded with the module.
-  std::stringstream buffer;
-  {
-    torch::serialize::OutputArchive out;
-    d->save(out);
-    out.save_to(buffer);
-  }
-  Denoiser e(DenoiserOptions{21, 10, m});
-  torch::serialize::InputArchive in;
-  in.load_from(buffer);
-  e->load(in);
+  Denoiser e = saved_and_loaded(d, m);
   EXPECT_TRUE(torch::allclose(e(x, t, shown(a), shown(b), s), identity, 1e-4, 1e-5));
   // Without the option there is nothing to set.
   Denoiser plain(DenoiserOptions{21, 10, tiny()});
   EXPECT_THROW(plain->set_audio_normalisation(mean, std), c10::Error);
+}
+
+// A clip's motion energy: the log of the mean absolute frame-to-frame change of the weighted
+// channels; the others do not count.
+TEST(MotionEnergy, IsTheLogOfTheWeightedChannelsMeanChange) {
+  auto motion = torch::zeros({2, 11, 4});
+  auto ramp = torch::arange(11, torch::kFloat32);
+  motion.select(0, 0).select(1, 1).copy_(0.3 * ramp);   // |change| 0.3 every frame
+  motion.select(0, 0).select(1, 2).copy_(-0.1 * ramp);  // 0.1
+  motion.select(0, 0).select(1, 0).copy_(50 * ramp);    // not weighted
+  motion.select(0, 1).select(1, 3).copy_(9 * ramp);     // person 2 moves only there
+  auto w = torch::tensor({0.0f, 1.0f, 1.0f, 0.0f});
+  auto e = motion_energy(motion, w);
+  EXPECT_NEAR(e[0].item<double>(), std::log(0.2 + 1e-4), 1e-5);
+  EXPECT_NEAR(e[1].item<double>(), std::log(1e-4), 1e-4);
+}
+
+// model.energy_condition: the energy reaches the prediction; not given (NaN or no tensor) is the
+// learned null; its channels and the training clips' distribution are buffers that travel with
+// the weights, and energy_at reads the distribution's percentiles.
+TEST(Denoiser, TheMotionEnergyConditionsOnlyWhenAsked) {
+  ModelConfig m = tiny();
+  m.energy_condition = true;
+  torch::manual_seed(3);
+  Denoiser d(DenoiserOptions{21, 10, m});
+  torch::NoGradGuard g;
+  make_live(d, "null_energy");
+  auto& c = *d->condition();
+  ASSERT_TRUE(c.has_energy());
+  // 1001 training energies 0, 0.1, ..., 100: the percentiles are 0, 1, ..., 100.
+  c.set_energy_distribution(torch::linspace(0, 100, 1001));
+  EXPECT_NEAR(c.energy_at(0.0), 0.0, 1e-4);
+  EXPECT_NEAR(c.energy_at(0.25), 25.0, 1e-4);
+  EXPECT_NEAR(c.energy_at(0.505), 50.5, 1e-4);
+  EXPECT_NEAR(c.energy_at(1.0), 100.0, 1e-4);
+  EXPECT_NEAR(c.energy_at(7.0), 100.0, 1e-4);  // clamped
+  auto w = torch::zeros({21});
+  w.narrow(0, 3, 6).fill_(1);
+  c.set_energy_channels(w);
+  EXPECT_THROW(c.set_energy_channels(torch::ones({20})), c10::Error);
+  auto x = torch::randn({1, 20, 21}).repeat({2, 1, 1});
+  auto t = torch::tensor({300, 300}, torch::kLong);
+  auto a = torch::randn({1, 20, 10}).repeat({2, 1, 1}),
+       b = torch::randn({1, 20, 10}).repeat({2, 1, 1});
+  auto s = torch::zeros({2, 20}, torch::kLong);
+  auto energy = torch::tensor({10.0f, 90.0f});
+  const at::Tensor none_t;
+  auto out = d(x, t, a, b, s, none_t, none_t, none_t, energy);
+  EXPECT_GT((out[0] - out[1]).abs().max().item<float>(), 1e-4);  // still vs moving
+  auto none = d(x, t, a, b, s);
+  EXPECT_TRUE(
+      torch::allclose(d(x, t, a, b, s, none_t, none_t, none_t, torch::full({2}, NAN)), none));
+  EXPECT_GT((none[0] - out[0]).abs().max().item<float>(), 1e-4);
+  auto mixed = d(x, t, a, b, s, none_t, none_t, none_t, torch::tensor({10.0f, NAN}));
+  EXPECT_TRUE(torch::allclose(mixed[0], out[0], 1e-5, 1e-6));
+  EXPECT_TRUE(torch::allclose(mixed[1], none[1], 1e-5, 1e-6));
+  // The energy of motion, over the channels set.
+  auto motion = torch::zeros({1, 5, 21});
+  motion.select(2, 4).copy_(torch::arange(5, torch::kFloat32));
+  EXPECT_NEAR(c.energy_of(motion)[0].item<double>(), std::log(1.0 / 6 + 1e-4), 1e-5);
+  // Saved and loaded with the module.
+  Denoiser e = saved_and_loaded(d, m);
+  EXPECT_NEAR(e->condition()->energy_at(0.25), 25.0, 1e-4);
+  EXPECT_TRUE(torch::allclose(e(x, t, a, b, s, none_t, none_t, none_t, energy), out));
+  EXPECT_TRUE(torch::equal(e->condition()->energy_of(motion), c.energy_of(motion)));
+  // Without the option: no parameters for it, the argument ignored, nothing to set.
+  torch::manual_seed(3);
+  Denoiser plain(DenoiserOptions{21, 10, tiny()});
+  for (auto& p : plain->named_parameters())
+    EXPECT_EQ(p.key().find("energy"), std::string::npos) << p.key();
+  EXPECT_FALSE(plain->condition()->has_energy());
+  EXPECT_TRUE(
+      torch::equal(plain(x, t, a, b, s, none_t, none_t, none_t, energy), plain(x, t, a, b, s)));
+  EXPECT_THROW(plain->condition()->energy_at(0.5), c10::Error);
 }
 
 }  // namespace

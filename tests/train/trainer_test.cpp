@@ -34,6 +34,13 @@ TEST(StepDraws, BothStreamsDroppedTogetherAtTheirRate) {
   EXPECT_TRUE(at::equal(plain.noise, both.noise));
   EXPECT_TRUE(at::equal(plain.drop_place, both.drop_place));
   EXPECT_TRUE(at::equal(plain.drop_self & both.drop_self, plain.drop_self));
+  // The motion energy's mask: drawn last, at its rate; none at 0, the rest unchanged.
+  StepDraws energy = draw_step(7, N, 2, 3, 1000, DropoutRates{0.2, 0.2, 0.1, 0.3});
+  EXPECT_NEAR(share(energy.drop_energy), 0.3, 0.003);
+  EXPECT_EQ(share(both.drop_energy), 0.0);
+  EXPECT_TRUE(at::equal(energy.noise, both.noise));
+  EXPECT_TRUE(at::equal(energy.drop_self, both.drop_self));
+  EXPECT_TRUE(at::equal(energy.drop_partner, both.drop_partner));
 }
 
 // A preprocessed fixture store (4 sessions: 32 train clips with mirroring, 8 val, 8 test)

@@ -85,7 +85,12 @@ try {
   if (!(later.rounds > 0)) problems.push('no round event arrived');
   await checkBothDrawn(page, result, problems);
   if (shot) await page.screenshot({path: shot});
+  const before = problems.length;
   for (const p of pages) await p.close();  // pagehide: each page ends its input
+  // The first page closed ends the run, so another page's message in flight then is answered
+  // 409 (audio after the end), which Chromium logs as a console error: expected here alone.
+  const closing = problems.splice(before);
+  problems.push(...closing.filter((m) => !m.includes('status of 409')));
 } catch (e) {
   problems.push(String(e.message || e));
 }

@@ -262,10 +262,13 @@ nlohmann::json stream_signals(const LiveResult& r, const Config& config, const S
   sj["seed"] = q.seed;
   const Eigen::Vector3d axis = generator.head_axis();
   sj["head_axis"] = {axis.x(), axis.y(), axis.z()};
-  // The window filters as generate's; the ground step is offline only (infer.ground).
+  // The window filters as generate's; the foot lock and the ground step are offline only
+  // (infer.foot_lock, infer.ground): the last two.
   sj["postprocess"] = postprocess_steps(generator.infer());
-  sj["postprocess"].back()["on"] = false;
-  sj["postprocess"].back()["live"] = "not applied: offline only";
+  for (size_t k = sj["postprocess"].size() - 2; k < sj["postprocess"].size(); ++k) {
+    sj["postprocess"][k]["on"] = false;
+    sj["postprocess"][k]["live"] = "not applied: offline only";
+  }
   return sj;
 }
 

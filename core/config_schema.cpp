@@ -181,6 +181,10 @@ void visit(FieldVisitor& v, InferConfig& c) {
   enum_field(v, "energy", c.energy.mode, kEnergyNames);
   v.field("energy_quantile", c.energy.quantile, between(0, 1));
   v.field("energy_hold", c.energy.hold, {0.0, 1.0, false, true});
+  v.field("foot_lock", post.foot_lock);
+  v.field("foot_lock_speed", post.foot_lock_speed, positive());
+  v.field("foot_lock_height", post.foot_lock_height, positive());
+  v.field("foot_lock_smooth_s", post.foot_lock_smooth_s, between(0, 10));
 }
 
 void visit(FieldVisitor& v, AgentConfig& c) {

@@ -110,6 +110,13 @@ struct PostprocessOptions {
   // out over ground_ease_s each side. Offline generation (generate, sweeps); not the live stream.
   bool ground = true;
   double ground_ease_s = 0.1;
+  // Planted feet held where they landed (data/motion/foot_lock.h): after generation, before the
+  // ground step, the root shifted on the floor wherever a foot is planted (slower than
+  // foot_lock_speed m/s and within foot_lock_height m of its lowest). Offline generation only.
+  bool foot_lock = false;
+  double foot_lock_speed = 0.2;
+  double foot_lock_height = 0.05;
+  double foot_lock_smooth_s = 0.25;  // the root's shift low-passed (s)
 };
 
 // Where the two people stand and what they do when no director says (generate).

@@ -8,6 +8,7 @@ add_library(sa_motion_io
   motion/bvh_parser.cpp
   motion/bvh_writer.cpp
   motion/ground.cpp
+  motion/foot_lock.cpp
   motion/joint_names.cpp
   motion/head_axis.cpp
   motion/joint_sets.cpp

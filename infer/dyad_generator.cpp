@@ -11,6 +11,7 @@
 #include "core/log.h"
 #include "core/progress.h"
 #include "data/audio/audio_features.h"
+#include "data/motion/foot_lock.h"
 #include "data/motion/ground.h"
 #include "data/motion/head_axis.h"
 #include "data/motion/joint_sets.h"
@@ -393,10 +394,11 @@ GeneratedDyad DyadGenerator::generate(const FeatureMatrix& audio_a, const Featur
   run.out.signals = run.signals;
   const InferConfig& ic = config_.infer;
   run.out.postprocess = postprocess_steps(ic);
+  const JointSets js = joint_sets(skeleton_, config_.data.mirror_pairs);
+  if (ic.post.foot_lock) lock_feet(run.out, {js.foot[0], js.foot[1]});
   nlohmann::json& ground = run.out.postprocess.back();
   if (ic.post.ground) {
     // Feet on the floor (data/motion/ground.h): each person's root lifted where a foot point sinks.
-    const JointSets js = joint_sets(skeleton_, config_.data.mirror_pairs);
     const int ease = static_cast<int>(std::lround(ic.post.ground_ease_s * meta_.store.fps));
     for (int p = 0; p < 2; ++p) {
       Motion& m = run.out.motion[p];
@@ -411,6 +413,26 @@ GeneratedDyad DyadGenerator::generate(const FeatureMatrix& audio_a, const Featur
     }
   }
   return std::move(run.out);
+}
+
+void DyadGenerator::lock_feet(GeneratedDyad& out, const std::vector<int>& feet) const {
+  const PostprocessOptions& post = config_.infer.post;
+  nlohmann::json& step = out.postprocess[out.postprocess.size() - 2];  // before the ground step
+  for (int p = 0; p < 2; ++p) {
+    const FootLockReport r =
+        lock_planted_feet(out.motion[p], feet,
+                          {post.foot_lock_speed, post.foot_lock_height, post.foot_lock_smooth_s});
+    step[p ? "b" : "a"] = {{"frames_planted", r.frames_planted},
+                           {"frames", out.motion[p].frames},
+                           {"max_shift_m", r.max_shift},
+                           {"slide_before_m_s", r.slide_before},
+                           {"slide_after_m_s", r.slide_after}};
+    log::info(
+        "generate: person {}: a foot planted on {} of {} frames, sliding {:.2f} cm/s, now {:.2f}; "
+        "the root shifted by up to {:.1f} cm (infer.foot_lock)",
+        p ? 'b' : 'a', r.frames_planted, out.motion[p].frames, 100 * r.slide_before,
+        100 * r.slide_after, 100 * r.max_shift);
+  }
 }
 
 Guidance DyadGenerator::make_guidance() const {

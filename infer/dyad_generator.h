@@ -131,6 +131,9 @@ class DyadGenerator {
   // [2, 3] (NaN rows: unknown to the model, without a layout).
   at::Tensor partner_places(const RoundGeometry& g, const Placement initial[2],
                             const GeneratedDyad& out, bool has_layout) const;
+  // infer.foot_lock: each person's planted feet held (data/motion/foot_lock.h), reported in
+  // the postprocess step before the ground step.
+  void lock_feet(GeneratedDyad& out, const std::vector<int>& feet) const;
   // Decodes the round's x0 [2, K, D] and appends its new frames (up to `frames` in all) to the
   // world motions `motion`, whose first frame is conversation frame `first_frame`.
   void append_new_frames(const at::Tensor& x0, const RoundGeometry& g, int64_t frames,

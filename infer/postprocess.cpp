@@ -82,6 +82,11 @@ nlohmann::json postprocess_steps(const InferConfig& ic) {
         {"sigma_s", ic.post.still_smooth_s},
         {"speed_deg_s", ic.post.still_speed_deg_s},
         {"joints", mode_name(ic.post.still_joints)}},
+       {{"step", "foot_lock"},
+        {"on", ic.post.foot_lock},
+        {"speed_m_s", ic.post.foot_lock_speed},
+        {"height_m", ic.post.foot_lock_height},
+        {"smooth_s", ic.post.foot_lock_smooth_s}},
        {{"step", "ground"}, {"on", ic.post.ground}, {"ease_s", ic.post.ground_ease_s}}});
 }
 

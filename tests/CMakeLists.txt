@@ -40,6 +40,7 @@ sa_add_test_suite(test_data
   SOURCES data/motion/rotations_test.cpp data/motion/bvh_parser_test.cpp
           data/motion/bvh_writer_test.cpp data/motion/motion_test.cpp data/motion/fk_torch_test.cpp
           data/motion/feature_rig_test.cpp data/motion/ground_test.cpp
+          data/motion/foot_lock_test.cpp
           data/audio/audio_test.cpp data/audio/turn_features_test.cpp
           data/audio/wavlm/wavlm_reference_test.cpp
           data/audio/wavlm/relative_position_bias_test.cpp data/audio/wavlm/wavlm_model_test.cpp

@@ -22,6 +22,7 @@
 #include "data/dataset/manifest.h"
 #include "data/dataset/preprocess.h"
 #include "data/export/gltf_export.h"
+#include "data/motion/features.h"
 #include "data/motion/motion_ops.h"
 #include "infer/dyad_generator.h"
 #include "infer/video.h"
@@ -245,12 +246,15 @@ GenerateRequest session_request(const Config& config, const Manifest& manifest,
   GenerateRequest req{e.people[0].track(), e.people[1].track(), e.transcript};
   Motion first[2];
   int placed = 0;
-  for (int p = 0;
-       p < 2 && (config.infer.placement.data_states || config.infer.placement.data_layout); ++p) {
+  const bool own_energy = config.infer.energy.mode == EnergyMode::kData;
+  for (int p = 0; p < 2 && (config.infer.placement.data_states ||
+                            config.infer.placement.data_layout || own_energy);
+       ++p) {
     if (e.people[p].bvh.empty()) continue;
     PersonMotion person = load_person_motion(config, manifest, e, p, rig);
     if (config.infer.placement.data_states)
       for (MotionState st : person.states) req.states.person[p].push_back(static_cast<int>(st));
+    if (own_energy) req.states.motion[p] = motion_to_features(person.motion);
     if (person.motion.frames == 0) continue;
     first[p] = std::move(person.motion);
     ++placed;

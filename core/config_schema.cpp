@@ -24,8 +24,10 @@ const std::vector<std::pair<std::string, HeadAxisMode>> kHeadAxisNames = {
     {"data", HeadAxisMode::kData}, {"rest", HeadAxisMode::kRest}};
 const std::vector<std::pair<std::string, StillJoints>> kStillJointsNames = {
     {"legs", StillJoints::kLegs}, {"all", StillJoints::kAll}};
-const std::vector<std::pair<std::string, EnergyMode>> kEnergyNames = {
-    {"draw", EnergyMode::kDraw}, {"fixed", EnergyMode::kFixed}, {"off", EnergyMode::kOff}};
+const std::vector<std::pair<std::string, EnergyMode>> kEnergyNames = {{"draw", EnergyMode::kDraw},
+                                                                      {"fixed", EnergyMode::kFixed},
+                                                                      {"off", EnergyMode::kOff},
+                                                                      {"data", EnergyMode::kData}};
 
 template <typename E>
 const char* name_in(const std::vector<std::pair<std::string, E>>& names, E value) {

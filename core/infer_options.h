@@ -19,7 +19,7 @@ enum class GuidanceMode { kProject, kGradient };                 // project|grad
 enum class GuidanceCarry { kAll, kGuided, kOff };                // all|guided|off
 enum class HeadAxisMode { kData, kRest };                        // data|rest
 enum class StillJoints { kLegs, kAll };                          // legs|all
-enum class EnergyMode { kDraw, kFixed, kOff };                   // draw|fixed|off
+enum class EnergyMode { kDraw, kFixed, kOff, kData };            // draw|fixed|off|data
 const char* mode_name(RootDecode m);
 const char* mode_name(GuidanceMode m);
 const char* mode_name(GuidanceCarry m);
@@ -134,8 +134,10 @@ struct PlacementOptions {
 
 // How much each person moves in a round, for a model trained with model.energy_condition
 // (model/condition_encoder.h motion_energy; ignored by other models): draw (a quantile of the
-// training clips' energies, drawn per person and round), fixed (energy_quantile for every round)
-// or off (not given: the model's own, as trained with train.energy_dropout).
+// training clips' energies, drawn per person and round), fixed (energy_quantile for every round),
+// off (not given: the model's own, as trained with train.energy_dropout) or data (generate
+// --split: each person's own energy in the session's motion over the round's window; a figure
+// made so is given the real activity and says so).
 struct EnergyOptions {
   EnergyMode mode = EnergyMode::kDraw;  // infer.energy
   double quantile = 0.5;                // infer.energy_quantile

@@ -74,13 +74,36 @@ nlohmann::json round_record(const RoundGeometry& g, int64_t frames, const RoundD
           {"other_s", timing.other_s}};
 }
 
+// infer.energy: data: the energy of the person's own motion `features` [frames, D] (unnormalised)
+// over the round's window (its frames that the motion has): the mean change of the channels the
+// model reads, whose weights are their std, so that this is the energy the model was trained on.
+double data_energy(const ConditionEncoderImpl& c, const FeatureMatrix& features,
+                   const RoundGeometry& g) {
+  const at::Tensor w = c.energy_channels();
+  if (features.rows() < 2 || features.cols() != w.numel())
+    throw InputError(fmt::format(
+        "infer.energy: data needs each person's own motion ({} channels; generate --split), got "
+        "{} frames of {}",
+        w.numel(), features.rows(), features.cols()));
+  const int64_t first = std::clamp<int64_t>(g.start, 0, features.rows() - 2);
+  const int64_t n = std::min<int64_t>(g.frames, features.rows() - first);
+  at::Tensor x = torch::from_blob(const_cast<float*>(features.row(first).data()),
+                                  {1, n, features.cols()}, torch::kFloat32);
+  return motion_energy(x, (w != 0).to(torch::kFloat32))[0].item<double>();
+}
+
 // model.energy_condition: each person's motion energy for the round [2] (infer.energy; undefined
 // for off) and what was given, for the round's record.
 at::Tensor round_energy(const ConditionEncoderImpl& c, const EnergyOptions& o, DyadRun& run,
-                        nlohmann::json& record) {
+                        const RoundGeometry& g, const StateTracks& tracks, nlohmann::json& record) {
   record = {{"mode", mode_name(o.mode)}};
   if (o.mode == EnergyMode::kOff) return {};
   double q[2], e[2];
+  if (o.mode == EnergyMode::kData) {
+    for (int p = 0; p < 2; ++p) e[p] = data_energy(c, tracks.motion[p], g);
+    record["energy"] = {e[0], e[1]};
+    return torch::tensor({e[0], e[1]}, torch::kFloat32);
+  }
   for (int p = 0; p < 2; ++p) {
     q[p] = o.quantile;
     if (o.mode == EnergyMode::kDraw) {
@@ -343,7 +366,7 @@ bool DyadGenerator::run_round(DyadRun& run, const RoundSpan& span, const Feature
     in.partner = partner_places(g, run.initial, out, run.signals.has_layout);
   nlohmann::json energy_record;
   if (model_->condition()->has_energy())
-    in.energy = round_energy(*model_->condition(), ic.energy, run, energy_record);
+    in.energy = round_energy(*model_->condition(), ic.energy, run, g, tracks, energy_record);
 
   const bool guided = in.constraints[0].any() || in.constraints[1].any();
   SamplerTiming timing;

@@ -47,6 +47,9 @@ struct GeneratedDyad {
 // to its posture or infer.state. A move signal still makes its round walk.
 struct StateTracks {
   std::vector<int> person[2];
+  // Each person's own motion as features [frames, D] at the store's fps (infer.energy: data),
+  // else empty.
+  FeatureMatrix motion[2];
 };
 
 // What a conversation keeps between its rounds (DyadGenerator::begin, run_round).

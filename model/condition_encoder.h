@@ -44,6 +44,8 @@ class ConditionEncoderImpl : public torch::nn::Module {
   bool has_energy() const { return !energy_in_.is_empty(); }
   // [B, K, D] normalised motion -> [B] its energy (motion_energy over the set channels).
   torch::Tensor energy_of(const torch::Tensor& motion) const;
+  // The channel weights set_energy_channels set [D].
+  const torch::Tensor& energy_channels() const { return energy_channels_; }
   // The training clips' energy at quantile q in [0, 1] (linear between percentiles).
   double energy_at(double q) const;
 

@@ -14,10 +14,17 @@ namespace sa {
 
 class ClipDataset;
 
-// [D] weights: on the rotation channels of the upper body's joints (data/motion/joint_sets.h
-// `upper`: spine, neck, head, arms, hands) the channel's std [D] that normalised it, so that
-// the energy is the mean change in radians and the arms' strokes count as they move, not the
-// breathing of a channel whose std is small; 0 elsewhere (the legs, the root's channels).
+// The arms: each hand (data/motion/joint_sets.h) and its parents up to the first joint with
+// other children (the chest): shoulder, upper arm, forearm, hand (and a hand's fingers' parent
+// chain is the hand itself), ascending.
+std::vector<int> arm_joints(const Skeleton& skeleton,
+                            const std::map<std::string, std::string>& mirror_pairs = {});
+
+// [D] weights: on the rotation channels of the arms (arm_joints) the channel's std [D] that
+// normalised it, so that the energy is the arms' mean change in radians: how often and how far
+// the strokes go, not the breathing of a channel whose std is small (the whole upper body's,
+// spine and head included, hardly told a session whose listener mirrors the strokes from one
+// that does not: docs/generation.md "How much a person moves"); 0 elsewhere.
 at::Tensor energy_channel_weights(const Skeleton& skeleton, const at::Tensor& std,
                                   const std::map<std::string, std::string>& mirror_pairs = {});
 

@@ -7,9 +7,11 @@
 #include <cmath>
 #include <filesystem>
 
+#include "core/errors.h"
 #include "data/audio/audio_features.h"
 #include "data/dataset/clip_store.h"
 #include "data/dataset/preprocess.h"
+#include "data/dataset/synthetic.h"
 #include "data/motion/joint_sets.h"
 #include "infer/dyad_generator.h"
 #include "tests/data/dataset/dataset_fixtures.h"
@@ -33,6 +35,30 @@ double normal_value(double q) {
   return 0.5 * (lo + hi);
 }
 
+std::vector<std::string> joint_names(const Skeleton& s, const std::vector<int>& joints) {
+  std::vector<std::string> out;
+  for (int j : joints) out.push_back(s.names[j]);
+  return out;
+}
+
+// The arms the energy reads: each hand and its parents up to the chest.
+TEST(EnergyCondition, ReadsTheArmsFromTheShoulderToTheHand) {
+  const Skeleton s = synthetic_skeleton();
+  EXPECT_EQ(joint_names(s, arm_joints(s)),
+            (std::vector<std::string>{"LeftShoulder", "LeftArm", "LeftForeArm", "LeftHand",
+                                      "RightShoulder", "RightArm", "RightForeArm", "RightHand"}));
+  // A hand with fingers is still read: the fingers are its children, not its parents.
+  Skeleton f = s;
+  const int hand = f.find("LeftHand");
+  for (const char* n : {"LeftThumb", "LeftIndex"}) {
+    f.names.push_back(n);
+    f.parents.push_back(hand);
+    f.offsets.emplace_back(0.05, 0, 0);
+    f.end_sites.emplace_back(std::nullopt);
+  }
+  EXPECT_EQ(joint_names(f, arm_joints(f)), joint_names(s, arm_joints(s)));
+}
+
 TEST(EnergyCondition, TrainingKeepsTheClipsEnergiesAndGenerationDrawsFromThem) {
   at::set_num_threads(1);
   test::TempDir dir;
@@ -51,13 +77,16 @@ TEST(EnergyCondition, TrainingKeepsTheClipsEnergiesAndGenerationDrawsFromThem) {
   Distributed dist;
   train_model(c, c.run.dir, {}, dist);
 
-  // The checkpoint's energies are the training clips' own, read over the upper body's rotations.
+  // The checkpoint's energies are the training clips' own, read over the arms' rotations (the
+  // fixture's arm and hand on each side).
   ClipDataset data(c.data.store, 1000, c.train.normalisation, c.train.std_floor);
   const Skeleton skeleton = store_skeleton(data.meta());
   const at::Tensor w = energy_channel_weights(skeleton, data.std());
-  const JointSets js = joint_sets(skeleton);
-  EXPECT_EQ((w != 0).sum().item<int64_t>(), 3 * static_cast<int64_t>(js.upper.size()));
-  for (int j : js.upper)
+  EXPECT_EQ(joint_names(skeleton, arm_joints(skeleton)),
+            (std::vector<std::string>{"LeftArm", "LeftHand", "RightArm", "RightHand"}));
+  const std::vector<int> arms = arm_joints(skeleton);
+  EXPECT_EQ((w != 0).sum().item<int64_t>(), 3 * static_cast<int64_t>(arms.size()));
+  for (int j : arms)
     for (int k = 0; k < 3; ++k)
       EXPECT_EQ(w[3 * j + k].item<float>(), data.std()[3 * j + k].item<float>());
   EXPECT_EQ(w[0].item<float>(), 0.0f);  // the root's rotation
@@ -123,6 +152,24 @@ TEST(EnergyCondition, TrainingKeepsTheClipsEnergiesAndGenerationDrawsFromThem) {
       gprev = normal_value(expect);
     }
   }
+
+  // data: each person's own motion's energy over the round's window. Person a's first arm
+  // channel turns 0.01 rad a frame, person b stands still.
+  Config own = c;
+  own.infer.energy.mode = EnergyMode::kData;
+  DyadGenerator og = load_generator(c.run.dir + "/checkpoints/last.pt", own);
+  EXPECT_THROW(og.generate(a, b, {}, 3), InputError);  // no motion of theirs to read
+  StateTracks tracks;
+  const int frames = static_cast<int>(a.rows()), D = data.meta().motion_dim;
+  for (int p = 0; p < 2; ++p) tracks.motion[p] = FeatureMatrix::Zero(frames, D);
+  for (int f = 0; f < frames; ++f) tracks.motion[0](f, 3 * arms[0]) = 0.01f * f;
+  GeneratedDyad given = og.generate(a, b, {}, 3, {}, tracks);
+  const double moving = std::log(0.01 / (3.0 * arms.size()) + 1e-4), still = std::log(1e-4);
+  for (const auto& v : energies(given, "energy")) {
+    EXPECT_NEAR(v[0], moving, 1e-4);
+    EXPECT_NEAR(v[1], still, 1e-4);
+  }
+  EXPECT_EQ(given.rounds[0]["energy"]["mode"], "data");
 
   // off: not given, as the model was trained to move without it (train.energy_dropout).
   Config off = c;

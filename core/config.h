@@ -86,7 +86,7 @@ struct ModelConfig {
   // std 5-9 (model/condition_encoder.h). false: raw features (the checkpoints trained before it).
   bool audio_norm = false;
   // Condition on how much the person moves in the clip (model/condition_encoder.h
-  // motion_energy: the upper body's mean frame-to-frame change): what the audio leaves open,
+  // motion_energy: the arms' mean frame-to-frame change): what the audio leaves open,
   // given in training (dropped with train.energy_dropout) and drawn from the training clips'
   // at generation (infer.energy). false: no such input (the checkpoints trained before it).
   bool energy_condition = false;

@@ -36,7 +36,7 @@ class ConditionEncoderImpl : public torch::nn::Module {
   void set_audio_normalisation(const torch::Tensor& mean, const torch::Tensor& std);
 
   // With energy: which motion channels the energy reads and how ([D] weights, 0 not read;
-  // training sets the upper body's rotations, each by its std: radians) and the training clips'
+  // training sets the arms' rotations, each by its std: radians) and the training clips'
   // energies [N], whose mean and std standardise the input and whose 101 percentiles energy_at
   // reads. Both kept in the checkpoint. Throws without energy.
   void set_energy_channels(const torch::Tensor& weights);

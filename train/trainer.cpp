@@ -425,7 +425,7 @@ void set_energy_condition(TrainedWeights& w, const ClipDataset& data,
   }
   auto q = torch::quantile(e, torch::tensor({0.1, 0.5, 0.9}, torch::kFloat64).to(e.dtype()));
   log::info(
-      "motion energy condition (model.energy_condition): {} upper-body channels, {} training "
+      "motion energy condition (model.energy_condition): {} arm channels, {} training "
       "clips; log energy p10 {:.2f}, p50 {:.2f}, p90 {:.2f}",
       (weights != 0).sum().item<int64_t>(), idx.size(), q[0].item<double>(), q[1].item<double>(),
       q[2].item<double>());

@@ -263,11 +263,12 @@ nlohmann::json stream_signals(const LiveResult& r, const Config& config, const S
   const Eigen::Vector3d axis = generator.head_axis();
   sj["head_axis"] = {axis.x(), axis.y(), axis.z()};
   // The window filters as generate's; the foot lock and the ground step are offline only
-  // (infer.foot_lock, infer.ground): the last two.
+  // (infer.foot_lock, infer.ground).
   sj["postprocess"] = postprocess_steps(generator.infer());
-  for (size_t k = sj["postprocess"].size() - 2; k < sj["postprocess"].size(); ++k) {
-    sj["postprocess"][k]["on"] = false;
-    sj["postprocess"][k]["live"] = "not applied: offline only";
+  for (const char* name : kOfflineSteps) {
+    nlohmann::json& step = postprocess_step(sj["postprocess"], name);
+    step["on"] = false;
+    step["live"] = "not applied: offline only";
   }
   return sj;
 }

@@ -419,7 +419,7 @@ GeneratedDyad DyadGenerator::generate(const FeatureMatrix& audio_a, const Featur
   run.out.postprocess = postprocess_steps(ic);
   const JointSets js = joint_sets(skeleton_, config_.data.mirror_pairs);
   if (ic.post.foot_lock) lock_feet(run.out, {js.foot[0], js.foot[1]});
-  nlohmann::json& ground = run.out.postprocess.back();
+  nlohmann::json& ground = postprocess_step(run.out.postprocess, "ground");
   if (ic.post.ground) {
     // Feet on the floor (data/motion/ground.h): each person's root lifted where a foot point sinks.
     const int ease = static_cast<int>(std::lround(ic.post.ground_ease_s * meta_.store.fps));
@@ -440,7 +440,7 @@ GeneratedDyad DyadGenerator::generate(const FeatureMatrix& audio_a, const Featur
 
 void DyadGenerator::lock_feet(GeneratedDyad& out, const std::vector<int>& feet) const {
   const PostprocessOptions& post = config_.infer.post;
-  nlohmann::json& step = out.postprocess[out.postprocess.size() - 2];  // before the ground step
+  nlohmann::json& step = postprocess_step(out.postprocess, "foot_lock");
   for (int p = 0; p < 2; ++p) {
     const FootLockReport r =
         lock_planted_feet(out.motion[p], feet,

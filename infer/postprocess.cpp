@@ -3,6 +3,7 @@
 #include <torch/torch.h>
 
 #include <cmath>
+#include <stdexcept>
 
 #include "core/smoothing.h"
 #include "data/motion/head_axis.h"
@@ -68,6 +69,12 @@ nlohmann::json filter_window(at::Tensor& x0, int64_t known, const PostprocessOpt
                      {"joints", mode_name(post.still_joints)}});
   }
   return steps;
+}
+
+nlohmann::json& postprocess_step(nlohmann::json& steps, const std::string& name) {
+  for (auto& s : steps)
+    if (s.value("step", "") == name) return s;
+  throw std::logic_error("postprocess: no step named " + name);
 }
 
 nlohmann::json postprocess_steps(const InferConfig& ic) {

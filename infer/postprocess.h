@@ -51,9 +51,15 @@ nlohmann::json filter_window(at::Tensor& x0, int64_t known, const PostprocessOpt
                              const FilterColumns& columns);
 
 // Every step of post-processing in order with its parameters, on or off (signals.json's
-// "postprocess"): clamp_x0, root_decode, join, output_smooth, still_smooth, ground (without
-// what it lifted: the generator adds that).
+// "postprocess"): clamp_x0, root_decode, join, output_smooth, still_smooth, foot_lock, ground
+// (without what they did: the generator adds that).
 nlohmann::json postprocess_steps(const InferConfig& config);
+
+// The steps after generation, over the whole conversation (not the live stream's).
+inline const char* const kOfflineSteps[] = {"foot_lock", "ground"};
+
+// The entry of `steps` (postprocess_steps) named `name`; throws std::logic_error without one.
+nlohmann::json& postprocess_step(nlohmann::json& steps, const std::string& name);
 
 // A Gaussian low-pass over frames (sigma in frames; the ends point-reflected, so a straight line
 // stays one and the last frame keeps its value) of the columns `dims` of x0 [P, K, D], written

@@ -237,13 +237,19 @@ std::optional<AuxLossContext> aux_context(const Config& cfg, const ClipDataset& 
   return aux;
 }
 
+// At most `most` of `idx`, evenly spaced (all of them when they are fewer).
+std::vector<int64_t> evenly_spaced(const std::vector<int64_t>& idx, size_t most) {
+  const size_t stride = std::max<size_t>(1, (idx.size() + most - 1) / most);
+  std::vector<int64_t> out;
+  for (size_t i = 0; i < idx.size(); i += stride) out.push_back(idx[i]);
+  return out;
+}
+
 // model.audio_norm: each audio column's mean and std over the train split's clips (their self
 // streams: every person is someone's self), from at most 4096 clips evenly spaced.
 std::pair<at::Tensor, at::Tensor> audio_statistics(const ClipDataset& data,
                                                    const std::vector<int64_t>& train_idx) {
-  const size_t stride = std::max<size_t>(1, (train_idx.size() + 4095) / 4096);
-  std::vector<int64_t> idx;
-  for (size_t i = 0; i < train_idx.size(); i += stride) idx.push_back(train_idx[i]);
+  const std::vector<int64_t> idx = evenly_spaced(train_idx, 4096);
   at::Tensor sum, squares;
   int64_t rows = 0;
   for (size_t i = 0; i < idx.size(); i += 256) {
@@ -414,9 +420,7 @@ void set_energy_condition(TrainedWeights& w, const ClipDataset& data,
                           const std::vector<int64_t>& train_idx, const Config& cfg) {
   const at::Tensor weights =
       energy_channel_weights(store_skeleton(data.meta()), data.std(), cfg.data.mirror_pairs);
-  const size_t stride = std::max<size_t>(1, (train_idx.size() + 4095) / 4096);
-  std::vector<int64_t> idx;
-  for (size_t i = 0; i < train_idx.size(); i += stride) idx.push_back(train_idx[i]);
+  const std::vector<int64_t> idx = evenly_spaced(train_idx, 4096);
   const at::Tensor e = clip_energies(data, idx, weights);
   for (Denoiser* m : {&w.model, w.ema_or_null()}) {
     if (!m) continue;

@@ -35,31 +35,36 @@ double planted_slide(const std::vector<std::vector<Eigen::Vector3d>>& pos,
   return n ? sum / n : 0.0;
 }
 
-}  // namespace
-
-std::vector<std::vector<bool>> planted_feet(const Motion& motion, const std::vector<int>& feet,
-                                            const FootLockOptions& o) {
-  const auto pos = foot_positions(motion, feet);
-  const int F = motion.frames;
-  std::vector<std::vector<bool>> out(feet.size(), std::vector<bool>(F, false));
-  for (size_t i = 0; i < feet.size(); ++i) {
+// [feet][frames] whether each foot of `pos` ([frames][feet], at `fps`) is planted.
+std::vector<std::vector<bool>> planted_at(const std::vector<std::vector<Eigen::Vector3d>>& pos,
+                                          size_t feet, double fps, const FootLockOptions& o) {
+  const int F = static_cast<int>(pos.size());
+  std::vector<std::vector<bool>> out(feet, std::vector<bool>(F, false));
+  for (size_t i = 0; i < feet; ++i) {
     double lowest = 1e300;
     for (int f = 0; f < F; ++f) lowest = std::min(lowest, pos[f][i].y());
     for (int f = 0; f < F; ++f) {
       // The speed over the frames either side (one side at the ends).
       const int a = std::max(0, f - 1), b = std::min(F - 1, f + 1);
       const double speed =
-          b > a ? (floor_of(pos[b][i]) - floor_of(pos[a][i])).norm() * motion.fps / (b - a) : 0.0;
+          b > a ? (floor_of(pos[b][i]) - floor_of(pos[a][i])).norm() * fps / (b - a) : 0.0;
       out[i][f] = speed < o.speed && pos[f][i].y() < lowest + o.height;
     }
   }
   return out;
 }
 
+}  // namespace
+
+std::vector<std::vector<bool>> planted_feet(const Motion& motion, const std::vector<int>& feet,
+                                            const FootLockOptions& o) {
+  return planted_at(foot_positions(motion, feet), feet.size(), motion.fps, o);
+}
+
 FootLockReport lock_planted_feet(Motion& motion, const std::vector<int>& feet,
                                  const FootLockOptions& o) {
   const auto pos = foot_positions(motion, feet);
-  const auto planted = planted_feet(motion, feet, o);
+  const auto planted = planted_at(pos, feet.size(), motion.fps, o);
   FootLockReport r;
   r.slide_before = planted_slide(pos, planted, motion.fps);
   Eigen::Vector2d shift = Eigen::Vector2d::Zero();

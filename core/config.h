@@ -90,6 +90,11 @@ struct ModelConfig {
   // given in training (dropped with train.energy_dropout) and drawn from the training clips'
   // at generation (infer.energy). false: no such input (the checkpoints trained before it).
   bool energy_condition = false;
+  // Self-conditioning (Chen et al. 2022, "Analog Bits"): the network also reads its own estimate
+  // of the clean motion from the sampler's previous step (zeros at the first), beside x_t. In
+  // training a share of the batch (train.self_condition_rate) gets the estimate of a first pass
+  // without gradients. false: x_t alone (the checkpoints trained before it).
+  bool self_condition = false;
   double dropout = 0.0;  // attention and feed-forward dropout
   int max_frames = 150;  // the longest window (learned positional embedding)
 };
@@ -123,6 +128,9 @@ struct TrainConfig {
   // With model.energy_condition: the clip's energy dropped with this probability (the model also
   // moves without being told how much: infer.energy: off).
   double energy_dropout = 0.2;
+  // With model.self_condition: the share of training samples given the network's own estimate
+  // (the rest get zeros, as the sampler's first step does).
+  double self_condition_rate = 0.5;
   double ema = 0.0;  // EMA decay of the weights; 0 = off (e.g. 0.999)
   // Learning rate: linear warm-up over warmup_steps, then constant or cosine decay to 0.
   int64_t warmup_steps = 0;

@@ -6,6 +6,7 @@ add_library(sa_eval
   fgd.cpp
   frechet.cpp
   genea.cpp
+  gesture_peaks.cpp
   interaction.cpp
   metrics.cpp
   metrics_markdown.cpp)

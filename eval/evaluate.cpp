@@ -31,6 +31,7 @@
 #include "eval/fgd.h"
 #include "eval/frechet.h"
 #include "eval/genea.h"
+#include "eval/gesture_peaks.h"
 #include "eval/interaction.h"
 #include "eval/intervals.h"
 #include "eval/metric_names.h"
@@ -292,6 +293,11 @@ nlohmann::json real_row(const Scoring& sc, const std::vector<Session>& sessions,
   if (!unrelated.empty())
     r["interaction_unrelated"] =
         interaction_score(unrelated, ec.bootstrap, static_cast<uint64_t>(ec.seed));
+  GesturePeaks peaks;
+  for (const Session& s : sessions)
+    for (int p = 0; p < 2; ++p)
+      if (s.has[p]) peaks.add(s.motion[p], sc.js);
+  r["gesture_peaks"] = peaks.summary(0);
   r["name"] = "real";
   r["dir"] = sc.config.data.manifest;
   return r;
@@ -359,6 +365,7 @@ nlohmann::json system_row(const Scoring& sc, const std::string& dir, const std::
   ConstraintErrors errors;
   std::vector<Clip> clips;
   std::vector<InteractionClip> interaction;
+  GesturePeaks peaks;
   bool any_pair = false;
   for (const Session& s : sessions) {
     Motion g[2];
@@ -369,6 +376,7 @@ nlohmann::json system_row(const Scoring& sc, const std::string& dir, const std::
                                  first && sub.empty() ? &dir : nullptr);
       if (genea) genea->push_back(genea_sequence(g[p], sc.config.eval.genea_literal));
       g[p] = stored_form(sc, std::move(g[p]));
+      peaks.add(g[p], sc.js);
     }
     const bool pair = s.has[0] && s.has[1];
     const Eigen::Vector3d axis =
@@ -388,6 +396,8 @@ nlohmann::json system_row(const Scoring& sc, const std::string& dir, const std::
   }
   nlohmann::json sj = score(clips, ref, sc.config, sc.skeleton, sc.groups);
   add_breakdown_ratios(sj["kinematics"], real["kinematics"]);
+  sj["gesture_peaks"] = peaks.summary(real["gesture_peaks"]["amplitude_p50"].get<double>());
+  add_peak_ratios(sj["gesture_peaks"], real["gesture_peaks"]);
   sj["interaction"] =
       any_pair ? interaction_score(interaction, ec.bootstrap, static_cast<uint64_t>(ec.seed))
                : interaction_not_applicable();

@@ -55,6 +55,33 @@ std::string group_rows(const nlohmann::json& metrics,
   return md;
 }
 
+// The hands' gesture peaks (eval/gesture_peaks.h): how often a hand rises, how far, how fast.
+std::string peaks_markdown(const nlohmann::json& metrics) {
+  std::string md;
+  for (const auto& s : metrics["systems"]) {
+    if (!s.contains("gesture_peaks")) continue;
+    const auto& g = s["gesture_peaks"];
+    auto cell = [&](const char* k, const char* f) {  // the real row has no ratios
+      const std::string key = std::string(k) + "_ratio_to_real";
+      return g.contains(key) ? with_ratio(g[k], g[key], f) : number_or_dash(g[k], f);
+    };
+    if (md.empty())
+      md = fmt::format(
+          "\nThe hands' gesture peaks: a hand's height over the root, less its 20th "
+          "percentile, where it is the largest within 0.5 s either side and above 2 cm "
+          "(eval/README.md). Full: reaching {:.3f} m, 0.8× the real median; a stroke made "
+          "half-way counts as a peak but not as a full one. × real in brackets.\n\n| system | "
+          "peaks a minute | full a minute | amplitude p25 / p50 / p75 (m) | peak speed p50 "
+          "(m/s) |\n| --- | --- | --- | --- | --- |\n",
+          g["full_threshold"].get<double>());
+    md += fmt::format("| {} | {} | {} | {} / {} / {} | {} |\n", s["name"].get<std::string>(),
+                      cell("per_minute", "{:.1f}"), cell("full_per_minute", "{:.1f}"),
+                      number_or_dash(g["amplitude_p25"], "{:.3f}"), cell("amplitude_p50", "{:.3f}"),
+                      number_or_dash(g["amplitude_p75"], "{:.3f}"), cell("speed_p50", "{:.2f}"));
+  }
+  return md;
+}
+
 // Per test session (the real row's order): each system's speed, acceleration and jerk against
 // that session's real motion, and its jerk per joint group.
 std::string session_markdown(const nlohmann::json& metrics) {
@@ -109,6 +136,7 @@ std::string session_markdown(const nlohmann::json& metrics) {
                       with_ratio(h["speed_p90"], r(h, "speed_p90"), "{:.3f}"),
                       with_ratio(h["speed_p95"], r(h, "speed_p95"), "{:.3f}"));
   }
+  md += peaks_markdown(metrics);
   return md;
 }
 

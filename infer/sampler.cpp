@@ -38,14 +38,16 @@ struct CfgInputs {
     }
   }
   // The network's output at x_t, mixed as scale * conditional + (1 - scale) * unconditional.
-  at::Tensor operator()(Denoiser& model, const at::Tensor& x, const at::Tensor& tv,
-                        double scale) const {
+  // x0_self: the estimate both passes read (model.self_condition; undefined: zeros).
+  at::Tensor operator()(Denoiser& model, const at::Tensor& x, const at::Tensor& tv, double scale,
+                        const at::Tensor& x0_self) const {
     if (scale == 1.0)  // the conditional pass alone
       return model(x, tv, in.audio_self, in.audio_partner, in.state, at::Tensor(), at::Tensor(),
-                   partner, energy);
+                   partner, energy, x0_self);
     const int64_t P = x.size(0);
     auto out_both = model(torch::cat({x, x}), torch::cat({tv, tv}), audio_self, audio_partner,
-                          state, drop_mask, drop_mask, partner_both, energy_both);
+                          state, drop_mask, drop_mask, partner_both, energy_both,
+                          x0_self.defined() ? torch::cat({x0_self, x0_self}) : at::Tensor());
     return scale * out_both.narrow(0, 0, P) + (1 - scale) * out_both.narrow(0, P, P);
   }
 
@@ -118,7 +120,14 @@ at::Tensor sample_round(Denoiser& model, const NoiseSchedule& schedule, Predicti
     auto tv = torch::full({P}, t, torch::kLong).to(device);
     if (L > 0) x.narrow(1, 0, L).copy_(schedule.q_sample(prefix_in, tv, randn({P, L, D})));
     auto net_start = Clock::now();
-    const at::Tensor out = network(model, x, tv, t >= ddim.cfg_min_t ? ddim.cfg_scale : 1.0);
+    // model.self_condition: the network reads the last step's x0 as it went on (guided, with
+    // the known frames), none at the first step; clamped as x0 and the known frames are, so a
+    // head the director turned does not reach it at many stds.
+    at::Tensor x0_self;
+    if (model->self_conditioned() && x0.defined())
+      x0_self = ddim.clamp_x0 > 0 ? x0.clamp(-ddim.clamp_x0, ddim.clamp_x0) : x0;
+    const at::Tensor out =
+        network(model, x, tv, t >= ddim.cfg_min_t ? ddim.cfg_scale : 1.0, x0_self);
     auto net_end = Clock::now();
     Denoised den = from_prediction(schedule, prediction, x, tv, out);
     x0 = den.x0;

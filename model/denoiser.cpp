@@ -13,7 +13,8 @@ DenoiserImpl::DenoiserImpl(const DenoiserOptions& o) : o_(o) {
   TORCH_CHECK(o.motion_dim > 0 && o.audio_dim > 0,
               "Denoiser: motion_dim and audio_dim must be > 0");
   auto conv = [&](int in) { return torch::nn::Linear(in * m.cnn_kernel, m.hidden); };
-  conv1_ = register_module("cnn1", conv(o.motion_dim));
+  // With self-conditioning the front end reads x_t and the estimate side by side.
+  conv1_ = register_module("cnn1", conv(o.motion_dim * (m.self_condition ? 2 : 1)));
   conv2_ = register_module("cnn2", conv(m.hidden));
   position_ = register_parameter("position", torch::randn({m.max_frames, m.hidden}) * 0.02);
   condition_ = register_module(
@@ -42,7 +43,7 @@ torch::Tensor DenoiserImpl::forward(const torch::Tensor& x_t, const torch::Tenso
                                     const torch::Tensor& audio_partner, const torch::Tensor& state,
                                     const torch::Tensor& drop_self,
                                     const torch::Tensor& drop_partner, const torch::Tensor& partner,
-                                    const torch::Tensor& energy) {
+                                    const torch::Tensor& energy, const torch::Tensor& x0_self) {
   const int64_t K = x_t.size(1);
   TORCH_CHECK(x_t.dim() == 3 && x_t.size(2) == o_.motion_dim, "Denoiser: x_t must be [B, K, ",
               o_.motion_dim, "], got ", x_t.sizes());
@@ -51,9 +52,15 @@ torch::Tensor DenoiserImpl::forward(const torch::Tensor& x_t, const torch::Tenso
   TORCH_CHECK(audio_self.size(-1) == o_.audio_dim, "Denoiser: audio must have ", o_.audio_dim,
               " features, got ", audio_self.sizes());
   const int k = o_.model.cnn_kernel;
+  torch::Tensor input = x_t;
+  if (o_.model.self_condition) {
+    TORCH_CHECK(!x0_self.defined() || x0_self.sizes() == x_t.sizes(),
+                "Denoiser: x0_self must be shaped as x_t ", x_t.sizes(), ", got ", x0_self.sizes());
+    input = torch::cat({x_t, x0_self.defined() ? x0_self : torch::zeros_like(x_t)}, -1);
+  }
   auto h = torch::gelu(dense(
       conv2_,
-      temporal_windows(torch::gelu(dense(conv1_, temporal_windows(x_t, k))), k)));  // [B, K, H]
+      temporal_windows(torch::gelu(dense(conv1_, temporal_windows(input, k))), k)));  // [B, K, H]
   h = h + position_.narrow(0, 0, K).unsqueeze(0);
   auto c = torch::silu(
       condition_(audio_self, audio_partner, t, state, drop_self, drop_partner, partner, energy));
@@ -81,7 +88,8 @@ torch::Tensor temporal_windows(const torch::Tensor& x, int kernel, bool replicat
 double denoiser_forward_flops(const DenoiserOptions& o, int64_t batch, int64_t frames) {
   const double H = o.model.hidden, K = frames, k = o.model.cnn_kernel, D = o.motion_dim,
                A = o.audio_dim;
-  double per_frame = D * k * H + H * k * H                         // temporal CNN
+  const double D_in = D * (o.model.self_condition ? 2 : 1);
+  double per_frame = D_in * k * H + H * k * H                      // temporal CNN
                      + 2 * A * H + H * H                           // audio MLP
                      + H * 2 * H + H * o.model.output_kernel * D;  // final modulation, output
   double block = 6 * H * H + 3 * H * H + H * H + 2 * o.model.ff_mult * H * H;  // per frame

@@ -29,12 +29,16 @@ class DenoiserImpl : public torch::nn::Module {
   // x_t: [B, K, D] normalised noisy motion; t: [B] int64; audio_*: [B, K, A]; state: [B, K]
   // int64; drop_*: [B] bool (undefined: keep the audio); partner: [B, 3] the partner's place
   // (model/condition_encoder.h; NaN rows or undefined: unknown); energy: [B] the clip's motion
-  // energy (model.energy_condition; NaN or undefined: not given) -> the prediction [B, K, D]
+  // energy (model.energy_condition; NaN or undefined: not given); x0_self: [B, K, D] the
+  // network's own estimate of the clean motion (model.self_condition; undefined: zeros, as
+  // at the first step) -> the prediction [B, K, D]
   torch::Tensor forward(const torch::Tensor& x_t, const torch::Tensor& t,
                         const torch::Tensor& audio_self, const torch::Tensor& audio_partner,
                         const torch::Tensor& state, const torch::Tensor& drop_self = {},
                         const torch::Tensor& drop_partner = {}, const torch::Tensor& partner = {},
-                        const torch::Tensor& energy = {});
+                        const torch::Tensor& energy = {}, const torch::Tensor& x0_self = {});
+  // Whether forward reads x0_self (model.self_condition).
+  bool self_conditioned() const { return o_.model.self_condition; }
   const DenoiserOptions& options() const { return o_; }
   // With model.audio_norm: the audio columns' mean and std [A] (ConditionEncoder).
   void set_audio_normalisation(const torch::Tensor& mean, const torch::Tensor& std) {

@@ -20,6 +20,8 @@ StepDraws draw_step(uint64_t seed, int64_t global, int64_t K, int64_t D, int T,
   }
   d.drop_energy = rates.energy > 0 ? torch::rand({global}, gen) < rates.energy
                                    : torch::zeros({global}, torch::kBool);
+  d.self_condition = rates.self_condition > 0 ? torch::rand({global}, gen) < rates.self_condition
+                                              : torch::zeros({global}, torch::kBool);
   return d;
 }
 

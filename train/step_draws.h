@@ -13,18 +13,21 @@ struct StepDraws {
   at::Tensor t, noise, drop_self, drop_partner;  // for the whole global batch
   at::Tensor drop_place;                         // the partner's place (model.partner_condition)
   at::Tensor drop_energy;  // the clip's motion energy (model.energy_condition); all false at rate 0
+  // Which samples get the network's own estimate (model.self_condition); all false at rate 0.
+  at::Tensor self_condition;
 };
 
 struct DropoutRates {
-  double stream = 0;  // each audio stream alone (train.cond_dropout)
-  double place = 0;   // the partner's place (train.partner_dropout)
-  double both = 0;    // both streams together besides (train.cond_dropout_both)
-  double energy = 0;  // the clip's motion energy (train.energy_dropout)
+  double stream = 0;          // each audio stream alone (train.cond_dropout)
+  double place = 0;           // the partner's place (train.partner_dropout)
+  double both = 0;            // both streams together besides (train.cond_dropout_both)
+  double energy = 0;          // the clip's motion energy (train.energy_dropout)
+  double self_condition = 0;  // given the network's own estimate (train.self_condition_rate)
 };
 
-// [global] steps in [0, T), [global, K, D] noise, the dropout masks. `both`, then `energy`, are
-// drawn last and only at a rate above 0, so a rate of 0 draws exactly what the draws without
-// them did.
+// [global] steps in [0, T), [global, K, D] noise, the dropout masks. `both`, then `energy`, then
+// `self_condition`, are drawn last and only at a rate above 0, so a rate of 0 draws exactly what
+// the draws without them did.
 StepDraws draw_step(uint64_t seed, int64_t global, int64_t K, int64_t D, int T,
                     const DropoutRates& rates);
 

@@ -85,10 +85,26 @@ BatchLoss batch_loss(Denoiser& model, const NoiseSchedule& schedule, Prediction 
     if (drop)
       energy = torch::where(d.drop_energy.to(device), torch::full_like(energy, NAN), energy);
   }
-  auto out = model(x_t, t, b.audio_self.to(device), b.audio_partner.to(device), b.state.to(device),
-                   drop ? d.drop_self.to(device) : at::Tensor(),
-                   drop ? d.drop_partner.to(device) : at::Tensor(),
-                   place.defined() ? place.to(device) : at::Tensor(), energy);
+  const auto audio_self = b.audio_self.to(device), audio_partner = b.audio_partner.to(device),
+             state = b.state.to(device);
+  const auto drop_self = drop ? d.drop_self.to(device) : at::Tensor(),
+             drop_partner = drop ? d.drop_partner.to(device) : at::Tensor();
+  if (place.defined()) place = place.to(device);
+  // model.self_condition: the samples drawn for it read the network's own estimate from a first
+  // pass without gradients, the others zeros (the sampler's first step). The validation loss
+  // (no dropouts) gives every sample the estimate, as the sampler's later steps do.
+  at::Tensor x0_self;
+  if (model->self_conditioned()) {
+    torch::NoGradGuard no_grad;
+    auto first =
+        model(x_t, t, audio_self, audio_partner, state, drop_self, drop_partner, place, energy);
+    x0_self = from_prediction(schedule, prediction, x_t, t, first).x0;
+    if (drop)
+      x0_self = torch::where(d.self_condition.to(device).view({-1, 1, 1}), x0_self,
+                             torch::zeros_like(x0_self));
+  }
+  auto out = model(x_t, t, audio_self, audio_partner, state, drop_self, drop_partner, place, energy,
+                   x0_self);
   auto target = prediction_target(schedule, prediction, x0, noise, t);
   auto per_sample = (out - target).pow(2).mean({1, 2});  // [B]
   auto w = min_snr_weights(schedule, prediction, t, min_snr_gamma);
@@ -284,11 +300,12 @@ StepLoss train_step(TrainedWeights& w, const Diffusion& diffusion, const ClipDat
   StepDraws d =
       draw_step(seed, global, meta.clip_frames, meta.motion_dim, diffusion.schedule.steps(),
                 DropoutRates{tc.cond_dropout, tc.partner_dropout, tc.cond_dropout_both,
-                             w.model->condition()->has_energy() ? tc.energy_dropout : 0.0});
+                             w.model->condition()->has_energy() ? tc.energy_dropout : 0.0,
+                             w.model->self_conditioned() ? tc.self_condition_rate : 0.0});
   auto slice = [&](const at::Tensor& x) { return x.narrow(0, dist.rank() * B, B); };
-  StepDraws local{slice(d.t),          slice(d.noise),
-                  slice(d.drop_self),  slice(d.drop_partner),
-                  slice(d.drop_place), slice(d.drop_energy)};
+  StepDraws local{
+      slice(d.t),          slice(d.noise),       slice(d.drop_self),     slice(d.drop_partner),
+      slice(d.drop_place), slice(d.drop_energy), slice(d.self_condition)};
   torch::manual_seed(seed);  // dropout inside the model
   for (auto& group : w.optimizer.param_groups())
     static_cast<torch::optim::AdamWOptions&>(group.options()).lr(lr);

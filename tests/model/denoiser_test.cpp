@@ -281,5 +281,48 @@ TEST(Denoiser, TheMotionEnergyConditionsOnlyWhenAsked) {
   EXPECT_THROW(plain->condition()->energy_at(0.5), c10::Error);
 }
 
+// model.self_condition: the front end reads the network's own estimate beside x_t; none given is
+// zeros; the estimate enters only through the front end's extra columns; it saves and loads.
+TEST(Denoiser, SelfConditioningReadsTheEstimateOnlyWhenAsked) {
+  ModelConfig m = tiny();
+  m.self_condition = true;
+  torch::manual_seed(5);
+  Denoiser d(DenoiserOptions{21, 10, m});
+  torch::NoGradGuard g;
+  make_live(d);
+  ASSERT_TRUE(d->self_conditioned());
+  const int64_t k = m.cnn_kernel;
+  at::Tensor w1;
+  for (auto& p : d->named_parameters())
+    if (p.key() == "cnn1.weight") w1 = p.value();
+  ASSERT_TRUE(w1.defined());
+  EXPECT_EQ(w1.size(1), 2 * 21 * k);  // x_t and the estimate, over the kernel's frames
+  auto x = torch::randn({2, 20, 21}), est = torch::randn({2, 20, 21});
+  auto t = torch::tensor({300, 600}, torch::kLong);
+  auto a = torch::randn({2, 20, 10}), b = torch::randn({2, 20, 10});
+  auto s = torch::zeros({2, 20}, torch::kLong);
+  const at::Tensor none_t;
+  auto with = d(x, t, a, b, s, none_t, none_t, none_t, none_t, est), without = d(x, t, a, b, s);
+  EXPECT_GT((with - without).abs().max().item<float>(), 1e-4);
+  EXPECT_TRUE(torch::equal(d(x, t, a, b, s, none_t, none_t, none_t, none_t, torch::zeros_like(x)),
+                           without));
+  EXPECT_THROW(d(x, t, a, b, s, none_t, none_t, none_t, none_t, est.narrow(1, 0, 10)), c10::Error);
+  // Saved and loaded with the module.
+  Denoiser e = saved_and_loaded(d, m);
+  EXPECT_TRUE(torch::equal(e(x, t, a, b, s, none_t, none_t, none_t, none_t, est), with));
+  // The window's columns are (frame, channel), each frame x_t's 21 then the estimate's 21: with
+  // the estimate's columns zeroed the estimate is not read.
+  for (int64_t f = 0; f < k; ++f) w1.narrow(1, f * 42 + 21, 21).zero_();
+  EXPECT_TRUE(torch::allclose(d(x, t, a, b, s, none_t, none_t, none_t, none_t, est),
+                              d(x, t, a, b, s), 1e-6, 1e-7));
+  // Without the option: the front end reads x_t alone, the argument ignored.
+  torch::manual_seed(5);
+  Denoiser plain(DenoiserOptions{21, 10, tiny()});
+  make_live(plain);
+  EXPECT_FALSE(plain->self_conditioned());
+  EXPECT_TRUE(torch::equal(plain(x, t, a, b, s, none_t, none_t, none_t, none_t, est),
+                           plain(x, t, a, b, s)));
+}
+
 }  // namespace
 }  // namespace sa

@@ -41,6 +41,13 @@ TEST(StepDraws, BothStreamsDroppedTogetherAtTheirRate) {
   EXPECT_TRUE(at::equal(energy.noise, both.noise));
   EXPECT_TRUE(at::equal(energy.drop_self, both.drop_self));
   EXPECT_TRUE(at::equal(energy.drop_partner, both.drop_partner));
+  // Self-conditioning's mask: after the energy's, at its rate; none at 0, the rest unchanged.
+  StepDraws self = draw_step(7, N, 2, 3, 1000, DropoutRates{0.2, 0.2, 0.1, 0.3, 0.5});
+  EXPECT_NEAR(share(self.self_condition), 0.5, 0.003);
+  EXPECT_EQ(share(energy.self_condition), 0.0);
+  EXPECT_TRUE(at::equal(self.noise, energy.noise));
+  EXPECT_TRUE(at::equal(self.drop_self, energy.drop_self));
+  EXPECT_TRUE(at::equal(self.drop_energy, energy.drop_energy));
 }
 
 // A preprocessed fixture store (4 sessions: 32 train clips with mirroring, 8 val, 8 test)

@@ -1,0 +1,104 @@
+// model.self_condition end to end: the sampler gives the network its own last estimate at every
+// step but the first, and a self-conditioned model trains, saves and generates.
+#include <gtest/gtest.h>
+#include <torch/torch.h>
+
+#include <cmath>
+
+#include "data/audio/audio_features.h"
+#include "data/dataset/preprocess.h"
+#include "infer/dyad_generator.h"
+#include "infer/sampler.h"
+#include "model/noise_schedule.h"
+#include "model/prediction.h"
+#include "tests/data/dataset/dataset_fixtures.h"
+#include "tests/test_utils.h"
+#include "train/trainer.h"
+
+namespace sa {
+namespace {
+
+// Three deterministic DDIM steps without guidance, written out: step 0 reads no estimate (zeros),
+// steps 1 and 2 the x0 of the step before, clamped as the sampler clamps it.
+TEST(SelfCondition, TheSamplerFeedsTheLastStepsEstimate) {
+  ModelConfig m;
+  m.hidden = 32, m.blocks = 1, m.heads = 4, m.ff_mult = 2;
+  m.self_condition = true;
+  torch::manual_seed(2);
+  Denoiser model(DenoiserOptions{12, 6, m});
+  {
+    torch::NoGradGuard g;
+    for (auto& p : model->named_parameters())
+      if (p.key().find("final_out") != std::string::npos ||
+          p.key().find("modulation") != std::string::npos)
+        p.value().normal_(0, 0.3);
+  }
+  model->eval();
+  const NoiseSchedule schedule{DiffusionConfig{}};
+  DdimOptions ddim;
+  ddim.steps = 3, ddim.cfg_scale = 1.0, ddim.eta = 0, ddim.clamp_x0 = 2.0;
+  RoundInput in;
+  in.audio_self = torch::randn({2, 16, 6});
+  in.audio_partner = torch::randn({2, 16, 6});
+  in.state = torch::zeros({2, 16}, torch::kLong);
+  at::Generator gen = at::detail::createCPUGenerator(9);
+  const at::Tensor sampled = sample_round(model, schedule, Prediction::kX0, nullptr, ddim, in, gen);
+
+  // By hand, from the same first noise, with (fed) and without (unfed) the estimate.
+  auto by_hand = [&](bool fed) {
+    torch::NoGradGuard g;
+    at::Generator hand = at::detail::createCPUGenerator(9);
+    at::Tensor x = torch::randn({2, 16, 12}, hand, torch::kFloat32), x0;
+    const auto ts = ddim_timesteps(schedule.steps(), ddim.steps);
+    for (size_t i = 0; i < ts.size(); ++i) {
+      const int64_t t = ts[i], t_prev = i + 1 < ts.size() ? ts[i + 1] : -1;
+      const auto tv = torch::full({2}, t, torch::kLong);
+      const at::Tensor none;
+      auto out = model(x, tv, in.audio_self, in.audio_partner, in.state, none, none, none, none,
+                       fed ? x0 : none);
+      Denoised den = from_prediction(schedule, Prediction::kX0, x, tv, out);
+      x0 = den.x0.clamp(-ddim.clamp_x0, ddim.clamp_x0);
+      x = schedule.ddim_step(x0, den.eps, t, t_prev, 0.0);
+    }
+    return x0;
+  };
+  EXPECT_TRUE(torch::allclose(sampled, by_hand(true), 1e-5, 1e-6));
+  EXPECT_GT((sampled - by_hand(false)).abs().max().item<float>(), 1e-3);
+}
+
+// A self-conditioned model trains (its validation loss reads the estimate), loads from its
+// checkpoint with the front end's doubled input, and generates finite motion.
+TEST(SelfCondition, ASelfConditionedModelTrainsAndGenerates) {
+  at::set_num_threads(1);
+  test::TempDir dir;
+  Config c;
+  c.data.manifest = test::make_generic_dataset(dir / "data", 3);
+  c.data.store = dir / "store.h5";
+  c.data.val_fraction = 0.34, c.data.test_fraction = 0;
+  c.run.dir = dir / "run";
+  c.model.hidden = 32, c.model.blocks = 1, c.model.heads = 4, c.model.ff_mult = 2;
+  c.model.self_condition = true;
+  c.diffusion.prediction = "x0";
+  c.train.batch_size = 8, c.train.steps = 20, c.train.lr = 5e-4, c.train.val_every = 10;
+  c.infer.ddim.steps = 4;
+  c.infer.placement.state = "walk";
+  preprocess(c);
+  Distributed dist;
+  TrainResult r = train_model(c, c.run.dir, {}, dist);
+  EXPECT_TRUE(std::isfinite(r.val_loss)) << r.val_loss;
+  EXPECT_GT(r.val_loss, 0);
+
+  DyadGenerator g = load_generator(c.run.dir + "/checkpoints/last.pt", c);
+  AudioFeatureOptions o;
+  const std::string data_dir = dir / "data";
+  FeatureMatrix a = audio_features(data_dir + "/s00_a.wav", -1, o),
+                b = audio_features(data_dir + "/s00_b.wav", -1, o);
+  GeneratedDyad out = g.generate(a, b, {}, 3);
+  ASSERT_GT(out.motion[0].frames, 0);
+  for (int p = 0; p < 2; ++p)
+    for (const auto& q : out.motion[p].rotations)
+      ASSERT_TRUE(std::isfinite(q.w()) && std::isfinite(q.x()));
+}
+
+}  // namespace
+}  // namespace sa

@@ -25,6 +25,12 @@ model:
   partner_condition: true    # where the partner stands: heads turn toward them (docs/generation.md)
   audio_norm: true           # each audio column standardised: the 0-1 turn columns beside log-mel
                              # bands of std 5-9 were hardly read (nod recall 0.02 -> 0.67, above)
+  # The network reads its own last estimate beside x_t (train.self_condition_rate 0.5): on the
+  # validation splits of both corpora (s02, s03; seed 0) the quickstart corpus's strokes are
+  # made whole (hands raised fully 8.2 -> 14.5 times a minute, the real 14.0; p90 speed 0.70x ->
+  # 1.11x real) and FGD summed over both corpora and systems 17.9 -> 15.2, at 1.38x the real body
+  # speed where it was 1.00x (docs/generation.md "Strokes made half-way").
+  self_condition: true
 diffusion:
   prediction: x0             # eps at this budget samples noise: 308x real acceleration
 train:

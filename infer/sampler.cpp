@@ -107,7 +107,7 @@ at::Tensor sample_round(Denoiser& model, const NoiseSchedule& schedule, Predicti
   const int guided_steps =
       guidance ? static_cast<int>(guidance->options().tau * ts.size() + 1e-9) : 0;
   const CfgInputs network(in, device);
-  at::Tensor x0, carry;
+  at::Tensor x0, carry, own;
   // What the network sees of the known frames is clamped like x0: dimensions that are (near)
   // constant in the data have a tiny std, and the previous round's deviations there (a head
   // the director turned) reach many stds. The output keeps them as they are, and the join
@@ -120,18 +120,18 @@ at::Tensor sample_round(Denoiser& model, const NoiseSchedule& schedule, Predicti
     auto tv = torch::full({P}, t, torch::kLong).to(device);
     if (L > 0) x.narrow(1, 0, L).copy_(schedule.q_sample(prefix_in, tv, randn({P, L, D})));
     auto net_start = Clock::now();
-    // model.self_condition: the network reads the last step's x0 as it went on (guided, with
-    // the known frames), none at the first step; clamped as x0 and the known frames are, so a
-    // head the director turned does not reach it at many stds.
-    at::Tensor x0_self;
-    if (model->self_conditioned() && x0.defined())
-      x0_self = ddim.clamp_x0 > 0 ? x0.clamp(-ddim.clamp_x0, ddim.clamp_x0) : x0;
-    const at::Tensor out =
-        network(model, x, tv, t >= ddim.cfg_min_t ? ddim.cfg_scale : 1.0, x0_self);
+    // model.self_condition: the network reads its own x0 of the last step (clamped, before the
+    // guidance and the known frames: what training gave it), none at the first step. The edits
+    // reach it through x_t, as without self-conditioning. Fed the edited x0 instead, the
+    // directed FGD on the quickstart corpus's validation split was 6.32 against 5.01, and 3.28
+    // against 2.88 on the pause corpus's (docs/generation.md "Strokes made half-way").
+    const at::Tensor out = network(model, x, tv, t >= ddim.cfg_min_t ? ddim.cfg_scale : 1.0,
+                                   model->self_conditioned() ? own : at::Tensor());
     auto net_end = Clock::now();
     Denoised den = from_prediction(schedule, prediction, x, tv, out);
     x0 = den.x0;
     if (ddim.clamp_x0 > 0) x0 = x0.clamp(-ddim.clamp_x0, ddim.clamp_x0);
+    if (model->self_conditioned()) own = x0.clone();  // the edits below are in place
     if (guidance) x0 = guide(x0, *guidance, in, prediction, i, ts.size(), guided_steps, t, carry);
     if (L > 0) x0.narrow(1, 0, L).copy_(in.prefix);
     // The network's eps is kept: the edited x0 then moves x_{t-1} by sqrt(abar_{t-1}) dx0

@@ -3,6 +3,7 @@
 // conditioned per frame on both speakers' audio, the diffusion step and the motion state (and,
 // with model.partner_condition, where the partner stands), and a zero-initialised output layer
 // predicting eps, x0 or v (diffusion.prediction; per frame, or over model.output_kernel frames).
+// With model.self_condition the CNN also reads the network's own estimate of the clean motion.
 #pragma once
 
 #include <torch/nn/module.h>

@@ -18,8 +18,9 @@
 namespace sa {
 namespace {
 
-// Three deterministic DDIM steps without guidance, written out: step 0 reads no estimate (zeros),
-// steps 1 and 2 the x0 of the step before, clamped as the sampler clamps it.
+// Three deterministic DDIM steps without guidance, with two known frames, written out: step 0
+// reads no estimate (zeros), steps 1 and 2 the network's own x0 of the step before, clamped, not
+// the known frames that replace its first two frames.
 TEST(SelfCondition, TheSamplerFeedsTheLastStepsEstimate) {
   ModelConfig m;
   m.hidden = 32, m.blocks = 1, m.heads = 4, m.ff_mult = 2;
@@ -41,29 +42,40 @@ TEST(SelfCondition, TheSamplerFeedsTheLastStepsEstimate) {
   in.audio_self = torch::randn({2, 16, 6});
   in.audio_partner = torch::randn({2, 16, 6});
   in.state = torch::zeros({2, 16}, torch::kLong);
+  in.prefix = torch::randn({2, 2, 12}) * 3;
   at::Generator gen = at::detail::createCPUGenerator(9);
   const at::Tensor sampled = sample_round(model, schedule, Prediction::kX0, nullptr, ddim, in, gen);
 
   // By hand, from the same first noise, with (fed) and without (unfed) the estimate.
-  auto by_hand = [&](bool fed) {
+  enum Fed { kOwn, kNone, kWithKnown };
+  auto by_hand = [&](Fed fed) {
     torch::NoGradGuard g;
     at::Generator hand = at::detail::createCPUGenerator(9);
-    at::Tensor x = torch::randn({2, 16, 12}, hand, torch::kFloat32), x0;
+    at::Tensor x = torch::randn({2, 16, 12}, hand, torch::kFloat32), x0, own;
     const auto ts = ddim_timesteps(schedule.steps(), ddim.steps);
+    const at::Tensor prefix_in = in.prefix.clamp(-ddim.clamp_x0, ddim.clamp_x0);
     for (size_t i = 0; i < ts.size(); ++i) {
       const int64_t t = ts[i], t_prev = i + 1 < ts.size() ? ts[i + 1] : -1;
       const auto tv = torch::full({2}, t, torch::kLong);
+      x.narrow(1, 0, 2).copy_(
+          schedule.q_sample(prefix_in, tv, torch::randn({2, 2, 12}, hand, torch::kFloat32)));
       const at::Tensor none;
       auto out = model(x, tv, in.audio_self, in.audio_partner, in.state, none, none, none, none,
-                       fed ? x0 : none);
+                       fed == kOwn         ? own
+                       : fed == kWithKnown ? x0
+                                           : none);
       Denoised den = from_prediction(schedule, Prediction::kX0, x, tv, out);
-      x0 = den.x0.clamp(-ddim.clamp_x0, ddim.clamp_x0);
+      own = den.x0.clamp(-ddim.clamp_x0, ddim.clamp_x0);
+      x0 = own.clone();
+      x0.narrow(1, 0, 2).copy_(in.prefix);
       x = schedule.ddim_step(x0, den.eps, t, t_prev, 0.0);
     }
     return x0;
   };
-  EXPECT_TRUE(torch::allclose(sampled, by_hand(true), 1e-5, 1e-6));
-  EXPECT_GT((sampled - by_hand(false)).abs().max().item<float>(), 1e-3);
+  EXPECT_TRUE(torch::allclose(sampled, by_hand(kOwn), 1e-5, 1e-6));
+  EXPECT_TRUE(torch::equal(sampled.narrow(1, 0, 2), in.prefix));
+  EXPECT_GT((sampled - by_hand(kNone)).abs().max().item<float>(), 1e-3);
+  EXPECT_GT((sampled - by_hand(kWithKnown)).abs().max().item<float>(), 1e-4);
 }
 
 // A self-conditioned model trains (its validation loss reads the estimate), loads from its

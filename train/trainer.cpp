@@ -91,17 +91,26 @@ BatchLoss batch_loss(Denoiser& model, const NoiseSchedule& schedule, Prediction 
              drop_partner = drop ? d.drop_partner.to(device) : at::Tensor();
   if (place.defined()) place = place.to(device);
   // model.self_condition: the samples drawn for it read the network's own estimate from a first
-  // pass without gradients, the others zeros (the sampler's first step). The validation loss
-  // (no dropouts) gives every sample the estimate, as the sampler's later steps do.
+  // pass without gradients over those samples alone, the others zeros (the sampler's first
+  // step). The validation loss (no dropouts) gives every sample the estimate, as the sampler's
+  // later steps do.
   at::Tensor x0_self;
   if (model->self_conditioned()) {
     torch::NoGradGuard no_grad;
-    auto first =
-        model(x_t, t, audio_self, audio_partner, state, drop_self, drop_partner, place, energy);
-    x0_self = from_prediction(schedule, prediction, x_t, t, first).x0;
-    if (drop)
-      x0_self = torch::where(d.self_condition.to(device).view({-1, 1, 1}), x0_self,
-                             torch::zeros_like(x0_self));
+    at::Tensor rows;  // undefined: every sample
+    if (drop) rows = d.self_condition.to(device).nonzero().view({-1});
+    auto pick = [&](const at::Tensor& q) {
+      return !rows.defined() || !q.defined() ? q : q.index_select(0, rows);
+    };
+    if (rows.defined() && rows.numel() == 0) {
+      x0_self = torch::zeros_like(x_t);
+    } else {
+      auto xr = pick(x_t), tr = pick(t);
+      auto first = model(xr, tr, pick(audio_self), pick(audio_partner), pick(state),
+                         pick(drop_self), pick(drop_partner), pick(place), pick(energy));
+      auto est = from_prediction(schedule, prediction, xr, tr, first).x0;
+      x0_self = rows.defined() ? torch::zeros_like(x_t).index_copy_(0, rows, est) : est;
+    }
   }
   auto out = model(x_t, t, audio_self, audio_partner, state, drop_self, drop_partner, place, energy,
                    x0_self);

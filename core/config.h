@@ -136,11 +136,14 @@ struct TrainConfig {
   int64_t warmup_steps = 0;
   std::string lr_schedule = "constant";  // constant | cosine
   // Auxiliary losses on the predicted clean motion (train/losses.h), each weighted; 0 = off.
-  double loss_velocity = 0.0;          // frame differences of the normalised features
-  double loss_acceleration = 0.0;      // second frame differences of the normalised features
-  double loss_fk = 0.0;                // joint positions through forward kinematics (metres)
-  double loss_fk_velocity = 0.0;       // joint velocities through forward kinematics (m/s)
-  double loss_fk_acceleration = 0.0;   // joint accelerations through forward kinematics (m/s^2)
+  double loss_velocity = 0.0;         // frame differences of the normalised features
+  double loss_acceleration = 0.0;     // second frame differences of the normalised features
+  double loss_fk = 0.0;               // joint positions through forward kinematics (metres)
+  double loss_fk_velocity = 0.0;      // joint velocities through forward kinematics (m/s)
+  double loss_fk_acceleration = 0.0;  // joint accelerations through forward kinematics (m/s^2)
+  // Both acceleration terms only for the samples drawn at a diffusion step t below this (the
+  // low-noise steps, where the output's frame-to-frame jitter is made); 0: at every step.
+  int64_t loss_acceleration_max_t = 0;
   double loss_foot = 0.0;              // foot velocity where the data's feet are in contact
   double loss_root_consistency = 0.0;  // root position differences = root displacement channel
   // The head's world rotation (its matrix, about rad^2) and its rate of change ((rad/s)^2):

@@ -5,6 +5,17 @@
 #include "data/motion/fk_torch.h"
 
 namespace sa {
+namespace {
+
+// The MSE over every element, or with `counts` [B] (1 or 0 per sample) over the elements of the
+// samples that count (0 when none does).
+at::Tensor samples_mse(const at::Tensor& a_hat, const at::Tensor& a, const at::Tensor& counts) {
+  if (!counts.defined()) return torch::mse_loss(a_hat, a);
+  auto per_sample = (a_hat - a).pow(2).flatten(1).mean(1);  // [B]
+  return (per_sample * counts).sum() / counts.sum().clamp_min(1.0);
+}
+
+}  // namespace
 
 bool any_aux_loss(const TrainConfig& t) {
   return t.loss_velocity > 0 || t.loss_acceleration > 0 || t.loss_fk > 0 ||
@@ -13,7 +24,7 @@ bool any_aux_loss(const TrainConfig& t) {
 }
 
 AuxLosses aux_losses(const at::Tensor& x0_hat, const at::Tensor& x0, const AuxLossContext& ctx,
-                     const TrainConfig& w) {
+                     const TrainConfig& w, const at::Tensor& t) {
   AuxLosses out;
   out.total = torch::zeros({}, x0_hat.options());
   const int64_t J = ctx.skeleton.size(), K = x0_hat.size(1);
@@ -27,10 +38,14 @@ AuxLosses aux_losses(const at::Tensor& x0_hat, const at::Tensor& x0, const AuxLo
     return (q.narrow(1, 1, n - 1) - q.narrow(1, 0, n - 1)) * scale;
   };
   auto diff2 = [&](const at::Tensor& q, double scale = 1.0) { return diff(diff(q), scale); };
+  // loss_acceleration_max_t: the acceleration terms over the low-noise samples alone.
+  at::Tensor low_noise;  // [B] 1 where the sample counts
+  if (w.loss_acceleration_max_t > 0 && t.defined())
+    low_noise = (t.to(x0_hat.device()) < w.loss_acceleration_max_t).to(x0_hat.scalar_type());
   if (w.loss_velocity > 0)
     add("velocity", w.loss_velocity, torch::mse_loss(diff(x0_hat), diff(x0)));
   if (w.loss_acceleration > 0 && K >= 3)
-    add("acceleration", w.loss_acceleration, torch::mse_loss(diff2(x0_hat), diff2(x0)));
+    add("acceleration", w.loss_acceleration, samples_mse(diff2(x0_hat), diff2(x0), low_noise));
   const bool fk_terms = w.loss_fk > 0 || w.loss_fk_velocity > 0 || w.loss_fk_acceleration > 0;
   const bool head = (w.loss_head > 0 || w.loss_head_velocity > 0) && ctx.head >= 0;
   const bool need_metres = fk_terms || head || w.loss_foot > 0 || w.loss_root_consistency > 0;
@@ -67,7 +82,7 @@ AuxLosses aux_losses(const at::Tensor& x0_hat, const at::Tensor& x0, const AuxLo
     if (w.loss_fk_acceleration > 0 && K >= 3) {
       const double fps2 = double(ctx.fps) * ctx.fps;
       add("fk_acceleration", w.loss_fk_acceleration,
-          torch::mse_loss(diff2(p_hat, fps2), diff2(p, fps2)));
+          samples_mse(diff2(p_hat, fps2), diff2(p, fps2), low_noise));
     }
     if (foot) {
       auto idx = torch::tensor({int64_t(ctx.foot[0]), int64_t(ctx.foot[1])}).to(x0.device());

@@ -38,14 +38,18 @@ struct AuxLosses {
 //   loss_fk_velocity      MSE of the joints' velocities (frame differences x fps), (m/s)^2:
 //                         jitter in metres, whatever the normalisation of the channel causing it;
 //   loss_fk_acceleration  MSE of the joints' accelerations (second differences x fps^2), (m/s^2)^2;
+//                         both acceleration terms, with loss_acceleration_max_t > 0 and `t`
+//                         given, over the samples drawn at t < loss_acceleration_max_t alone
+//                         (the mean over their elements; 0 when there are none);
 //   loss_foot             mean squared horizontal foot speed at the data's contact frames, (m/s)^2;
 //   loss_root_consistency MSE between the root position's frame differences and the root
 //                         displacement channel, both predicted, m^2;
 //   loss_head             MSE of the head joint's world rotation matrix, about rad^2 (twice the
 //                         squared angle between the two, for small angles);
 //   loss_head_velocity    MSE of its frame differences x fps, about (rad/s)^2.
+// t: [B] the samples' diffusion steps (undefined: every sample counts for every term).
 AuxLosses aux_losses(const at::Tensor& x0_hat, const at::Tensor& x0, const AuxLossContext& ctx,
-                     const TrainConfig& train);
+                     const TrainConfig& train, const at::Tensor& t = {});
 
 // True when any auxiliary weight is set.
 bool any_aux_loss(const TrainConfig& train);

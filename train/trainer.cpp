@@ -121,7 +121,8 @@ BatchLoss batch_loss(Denoiser& model, const NoiseSchedule& schedule, Prediction 
   r.total = (per_sample * w).mean();
   r.diffusion = per_sample.mean().item<double>();
   if (aux) {
-    AuxLosses a = aux_losses(from_prediction(schedule, prediction, x_t, t, out).x0, x0, *aux, tc);
+    AuxLosses a =
+        aux_losses(from_prediction(schedule, prediction, x_t, t, out).x0, x0, *aux, tc, t);
     r.total = r.total + a.total;
     r.aux = a.values;
   }

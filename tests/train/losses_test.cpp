@@ -98,6 +98,50 @@ TEST(AuxLosses, AccelerationTermsSeeJitterThatVelocityBarelyDoes) {
   }()));
 }
 
+TEST(AuxLosses, AccelerationTermsOnlyAtLowNoiseWhenAsked) {
+  // Two samples, the data twice; sample 0 drawn at t = 10, sample 1 at t = 500. The same
+  // jitter as above on one channel of one sample: 16 e^2 / D over that sample's elements.
+  Fixture fx;
+  const int64_t K = fx.x0.size(1), D = fx.x0.size(2), J = fx.ctx.skeleton.size();
+  const auto x0 = torch::cat({fx.x0, fx.x0});
+  const auto t = torch::tensor({int64_t{10}, int64_t{500}});
+  const double e = 0.01;
+  auto sign = 1 - 2 * (torch::arange(K, torch::kLong) % 2).to(torch::kFloat32);
+  auto jittered = [&](int64_t sample, int64_t channel, double size) {
+    auto q = x0.clone();
+    q.select(0, sample).select(1, channel).add_(sign * size);
+    return q;
+  };
+  TrainConfig w;
+  w.loss_acceleration = w.loss_fk_acceleration = 1;
+  w.loss_acceleration_max_t = 100;
+  // The jitter on the high-noise sample is not counted; on the low-noise one it is, as the
+  // mean over that sample's elements alone.
+  AuxLosses high = aux_losses(jittered(1, 0, e), x0, fx.ctx, w, t);
+  EXPECT_NEAR(high.values.at("acceleration"), 0, 1e-12);
+  AuxLosses low = aux_losses(jittered(0, 0, e), x0, fx.ctx, w, t);
+  EXPECT_NEAR(low.values.at("acceleration"), 16 * e * e / D, 1e-9);
+  // The root's 1-mm bob (3.6 m/s^2 in y, as above) on the low-noise sample: 3.6^2 / 3.
+  EXPECT_NEAR(
+      aux_losses(jittered(0, 3 * J + 1, 0.001), x0, fx.ctx, w, t).values.at("fk_acceleration"),
+      3.6 * 3.6 / 3, 1e-3);
+  EXPECT_NEAR(
+      aux_losses(jittered(1, 3 * J + 1, 0.001), x0, fx.ctx, w, t).values.at("fk_acceleration"), 0,
+      1e-9);
+  // Without the limit, or without t, both samples count: the mean over both halves it.
+  TrainConfig every = w;
+  every.loss_acceleration_max_t = 0;
+  EXPECT_NEAR(aux_losses(jittered(1, 0, e), x0, fx.ctx, every, t).values.at("acceleration"),
+              8 * e * e / D, 1e-9);
+  EXPECT_NEAR(aux_losses(jittered(1, 0, e), x0, fx.ctx, w).values.at("acceleration"), 8 * e * e / D,
+              1e-9);
+  // No sample under the limit: the terms are 0, not NaN.
+  w.loss_acceleration_max_t = 5;
+  AuxLosses none = aux_losses(jittered(0, 0, e), x0, fx.ctx, w, t);
+  EXPECT_EQ(none.values.at("acceleration"), 0);
+  EXPECT_EQ(none.total.item<double>(), 0);
+}
+
 TEST(AuxLosses, FootLossCountsOnlyContactFrames) {
   Fixture fx;
   const int64_t K = fx.x0.size(1), J = fx.ctx.skeleton.size();

@@ -21,7 +21,12 @@ model:
   blocks: 2
   heads: 4
   ff_mult: 2
-  output_kernel: 5           # the output over 5 frames: upper-body jerk 7.0x/9.0x -> 5.3x/6.4x real
+  # The output over 21 frames (0.7 s), each frame's motion from its neighbours' features: on the
+  # validation splits of both corpora (s02, s03; seed 0) the raw output's jerk inside the rounds
+  # 6.27x -> 3.63x and 5.54x -> 2.86x real, FGD summed over both corpora and systems 15.2 -> 9.1
+  # against 5 frames (9: 13.2, 15: 10.8); the pause corpus's generator's hands p90 1.14x -> 0.69x
+  # real (docs/generation.md "The output over 21 frames").
+  output_kernel: 21
   partner_condition: true    # where the partner stands: heads turn toward them (docs/generation.md)
   audio_norm: true           # each audio column standardised: the 0-1 turn columns beside log-mel
                              # bands of std 5-9 were hardly read (nod recall 0.02 -> 0.67, above)

@@ -95,6 +95,12 @@ struct ModelConfig {
   // training a share of the batch (train.self_condition_rate) gets the estimate of a first pass
   // without gradients. false: x_t alone (the checkpoints trained before it).
   bool self_condition = false;
+  // The known frames given clean: a round continues the last one's frames, and the network reads
+  // them as they are (not noised to the step's level, as inpainting by replacement gives them)
+  // with a flag per frame that says which are known. In training a share of the clips
+  // (train.prefix_rate) gets a known prefix of 1 to K - 1 frames. false: the known frames noised
+  // and replaced at each step (the paper's inpainting; the checkpoints trained before it).
+  bool prefix_condition = false;
   double dropout = 0.0;  // attention and feed-forward dropout
   int max_frames = 150;  // the longest window (learned positional embedding)
 };
@@ -131,6 +137,9 @@ struct TrainConfig {
   // With model.self_condition: the share of training samples given the network's own estimate
   // (the rest get zeros, as the sampler's first step does).
   double self_condition_rate = 0.5;
+  // With model.prefix_condition: the share of training clips given a known prefix (its length
+  // drawn uniformly from 1 to K - 1 frames); the rest have none, as a conversation's first round.
+  double prefix_rate = 0.5;
   double ema = 0.0;  // EMA decay of the weights; 0 = off (e.g. 0.999)
   // Learning rate: linear warm-up over warmup_steps, then constant or cosine decay to 0.
   int64_t warmup_steps = 0;

@@ -37,23 +37,29 @@ struct CfgInputs {
       energy_both = torch::cat({energy, energy});
     }
   }
+  // model.prefix_condition: each sample's count of known frames, x_t holding them clean.
+  void set_known(int64_t P, int64_t L, const at::Device& device) {
+    known = torch::full({P}, L, torch::kLong).to(device);
+    known_both = torch::cat({known, known});
+  }
   // The network's output at x_t, mixed as scale * conditional + (1 - scale) * unconditional.
   // x0_self: the estimate both passes read (model.self_condition; undefined: zeros).
   at::Tensor operator()(Denoiser& model, const at::Tensor& x, const at::Tensor& tv, double scale,
                         const at::Tensor& x0_self) const {
     if (scale == 1.0)  // the conditional pass alone
       return model(x, tv, in.audio_self, in.audio_partner, in.state, at::Tensor(), at::Tensor(),
-                   partner, energy, x0_self);
+                   partner, energy, x0_self, known);
     const int64_t P = x.size(0);
-    auto out_both = model(torch::cat({x, x}), torch::cat({tv, tv}), audio_self, audio_partner,
-                          state, drop_mask, drop_mask, partner_both, energy_both,
-                          x0_self.defined() ? torch::cat({x0_self, x0_self}) : at::Tensor());
+    auto out_both =
+        model(torch::cat({x, x}), torch::cat({tv, tv}), audio_self, audio_partner, state, drop_mask,
+              drop_mask, partner_both, energy_both,
+              x0_self.defined() ? torch::cat({x0_self, x0_self}) : at::Tensor(), known_both);
     return scale * out_both.narrow(0, 0, P) + (1 - scale) * out_both.narrow(0, P, P);
   }
 
   const RoundInput& in;
   at::Tensor drop_mask, audio_self, audio_partner, state, partner, partner_both, energy,
-      energy_both;
+      energy_both, known, known_both;
 };
 
 // Interaction guidance on the predicted x0 of step i (of `steps`, the first `guided_steps`
@@ -106,7 +112,11 @@ at::Tensor sample_round(Denoiser& model, const NoiseSchedule& schedule, Predicti
   const auto ts = ddim_timesteps(schedule.steps(), ddim.steps);
   const int guided_steps =
       guidance ? static_cast<int>(guidance->options().tau * ts.size() + 1e-9) : 0;
-  const CfgInputs network(in, device);
+  CfgInputs network(in, device);
+  // model.prefix_condition: the known frames enter x_t clean and flagged; otherwise noised to
+  // each step's level (inpainting by replacement).
+  const bool clean_prefix = L > 0 && model->prefix_conditioned();
+  if (clean_prefix) network.set_known(P, L, device);
   at::Tensor x0, carry, own;
   // What the network sees of the known frames is clamped like x0: dimensions that are (near)
   // constant in the data have a tiny std, and the previous round's deviations there (a head
@@ -118,7 +128,10 @@ at::Tensor sample_round(Denoiser& model, const NoiseSchedule& schedule, Predicti
     auto start = Clock::now();
     const int64_t t = ts[i], t_prev = i + 1 < ts.size() ? ts[i + 1] : -1;
     auto tv = torch::full({P}, t, torch::kLong).to(device);
-    if (L > 0) x.narrow(1, 0, L).copy_(schedule.q_sample(prefix_in, tv, randn({P, L, D})));
+    if (clean_prefix)
+      x.narrow(1, 0, L).copy_(prefix_in);
+    else if (L > 0)
+      x.narrow(1, 0, L).copy_(schedule.q_sample(prefix_in, tv, randn({P, L, D})));
     auto net_start = Clock::now();
     // model.self_condition: the network reads its own x0 of the last step (clamped, before the
     // guidance and the known frames: what training gave it), none at the first step. The edits

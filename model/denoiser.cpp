@@ -13,8 +13,10 @@ DenoiserImpl::DenoiserImpl(const DenoiserOptions& o) : o_(o) {
   TORCH_CHECK(o.motion_dim > 0 && o.audio_dim > 0,
               "Denoiser: motion_dim and audio_dim must be > 0");
   auto conv = [&](int in) { return torch::nn::Linear(in * m.cnn_kernel, m.hidden); };
-  // With self-conditioning the front end reads x_t and the estimate side by side.
-  conv1_ = register_module("cnn1", conv(o.motion_dim * (m.self_condition ? 2 : 1)));
+  // With self-conditioning the front end reads x_t and the estimate side by side; with the
+  // prefix condition, the known frames' flag beside them.
+  conv1_ = register_module(
+      "cnn1", conv(o.motion_dim * (m.self_condition ? 2 : 1) + (m.prefix_condition ? 1 : 0)));
   conv2_ = register_module("cnn2", conv(m.hidden));
   position_ = register_parameter("position", torch::randn({m.max_frames, m.hidden}) * 0.02);
   condition_ = register_module(
@@ -43,7 +45,8 @@ torch::Tensor DenoiserImpl::forward(const torch::Tensor& x_t, const torch::Tenso
                                     const torch::Tensor& audio_partner, const torch::Tensor& state,
                                     const torch::Tensor& drop_self,
                                     const torch::Tensor& drop_partner, const torch::Tensor& partner,
-                                    const torch::Tensor& energy, const torch::Tensor& x0_self) {
+                                    const torch::Tensor& energy, const torch::Tensor& x0_self,
+                                    const torch::Tensor& known) {
   const int64_t K = x_t.size(1);
   TORCH_CHECK(x_t.dim() == 3 && x_t.size(2) == o_.motion_dim, "Denoiser: x_t must be [B, K, ",
               o_.motion_dim, "], got ", x_t.sizes());
@@ -57,6 +60,14 @@ torch::Tensor DenoiserImpl::forward(const torch::Tensor& x_t, const torch::Tenso
     TORCH_CHECK(!x0_self.defined() || x0_self.sizes() == x_t.sizes(),
                 "Denoiser: x0_self must be shaped as x_t ", x_t.sizes(), ", got ", x0_self.sizes());
     input = torch::cat({x_t, x0_self.defined() ? x0_self : torch::zeros_like(x_t)}, -1);
+  }
+  if (o_.model.prefix_condition) {
+    TORCH_CHECK(!known.defined() || known.numel() == x_t.size(0),
+                "Denoiser: known must hold one length per sample, got ", known.sizes());
+    input =
+        torch::cat({input, known.defined() ? known_mask(known, K).to(input.dtype())
+                                           : torch::zeros({x_t.size(0), K, 1}, input.options())},
+                   -1);
   }
   auto h = torch::gelu(dense(
       conv2_,
@@ -85,10 +96,15 @@ torch::Tensor temporal_windows(const torch::Tensor& x, int kernel, bool replicat
       {x.size(0), x.size(1), x.size(2) * kernel});  // [B, K, k * C]
 }
 
+torch::Tensor known_mask(const torch::Tensor& known, int64_t K) {
+  auto frames = torch::arange(K, known.options().dtype(torch::kLong)).view({1, K});
+  return (frames < known.view({-1, 1}).to(torch::kLong)).unsqueeze(-1).to(torch::kFloat32);
+}
+
 double denoiser_forward_flops(const DenoiserOptions& o, int64_t batch, int64_t frames) {
   const double H = o.model.hidden, K = frames, k = o.model.cnn_kernel, D = o.motion_dim,
                A = o.audio_dim;
-  const double D_in = D * (o.model.self_condition ? 2 : 1);
+  const double D_in = D * (o.model.self_condition ? 2 : 1) + (o.model.prefix_condition ? 1 : 0);
   double per_frame = D_in * k * H + H * k * H                      // temporal CNN
                      + 2 * A * H + H * H                           // audio MLP
                      + H * 2 * H + H * o.model.output_kernel * D;  // final modulation, output

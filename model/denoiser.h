@@ -3,7 +3,8 @@
 // conditioned per frame on both speakers' audio, the diffusion step and the motion state (and,
 // with model.partner_condition, where the partner stands), and a zero-initialised output layer
 // predicting eps, x0 or v (diffusion.prediction; per frame, or over model.output_kernel frames).
-// With model.self_condition the CNN also reads the network's own estimate of the clean motion.
+// With model.self_condition the CNN also reads the network's own estimate of the clean motion;
+// with model.prefix_condition, a flag per frame: the frames the caller gave clean.
 #pragma once
 
 #include <torch/nn/module.h>
@@ -32,14 +33,18 @@ class DenoiserImpl : public torch::nn::Module {
   // (model/condition_encoder.h; NaN rows or undefined: unknown); energy: [B] the clip's motion
   // energy (model.energy_condition; NaN or undefined: not given); x0_self: [B, K, D] the
   // network's own estimate of the clean motion (model.self_condition; undefined: zeros, as
-  // at the first step) -> the prediction [B, K, D]
+  // at the first step); known: [B] int64, how many of the window's first frames x_t holds clean
+  // (model.prefix_condition; undefined: none) -> the prediction [B, K, D]
   torch::Tensor forward(const torch::Tensor& x_t, const torch::Tensor& t,
                         const torch::Tensor& audio_self, const torch::Tensor& audio_partner,
                         const torch::Tensor& state, const torch::Tensor& drop_self = {},
                         const torch::Tensor& drop_partner = {}, const torch::Tensor& partner = {},
-                        const torch::Tensor& energy = {}, const torch::Tensor& x0_self = {});
+                        const torch::Tensor& energy = {}, const torch::Tensor& x0_self = {},
+                        const torch::Tensor& known = {});
   // Whether forward reads x0_self (model.self_condition).
   bool self_conditioned() const { return o_.model.self_condition; }
+  // Whether forward reads the known frames clean, flagged by `known` (model.prefix_condition).
+  bool prefix_conditioned() const { return o_.model.prefix_condition; }
   const DenoiserOptions& options() const { return o_; }
   // With model.audio_norm: the audio columns' mean and std [A] (ConditionEncoder).
   void set_audio_normalisation(const torch::Tensor& mean, const torch::Tensor& std) {
@@ -65,6 +70,9 @@ TORCH_MODULE(Denoiser);
 // Linear(C * kernel, out). The same operator as Conv1d, through the BLAS matmul (LibTorch
 // 1.13's CPU conv1d backward returned inf gradients here).
 torch::Tensor temporal_windows(const torch::Tensor& x, int kernel, bool replicate = false);
+
+// [B, K, 1]: 1 at each row's first known[b] frames, 0 after (known: [B] int64).
+torch::Tensor known_mask(const torch::Tensor& known, int64_t K);
 
 // Floating-point operations of one forward pass over a [batch, frames] window (multiply-adds
 // counted as 2; the matmuls only), for throughput reports.

@@ -22,6 +22,12 @@ StepDraws draw_step(uint64_t seed, int64_t global, int64_t K, int64_t D, int T,
                                    : torch::zeros({global}, torch::kBool);
   d.self_condition = rates.self_condition > 0 ? torch::rand({global}, gen) < rates.self_condition
                                               : torch::zeros({global}, torch::kBool);
+  d.known = torch::zeros({global}, torch::kLong);
+  if (rates.prefix > 0 && K > 1) {
+    const at::Tensor given = torch::rand({global}, gen) < rates.prefix;
+    const at::Tensor length = torch::randint(1, K, {global}, gen, torch::kLong);
+    d.known = torch::where(given, length, d.known);
+  }
   return d;
 }
 

@@ -15,6 +15,9 @@ struct StepDraws {
   at::Tensor drop_energy;  // the clip's motion energy (model.energy_condition); all false at rate 0
   // Which samples get the network's own estimate (model.self_condition); all false at rate 0.
   at::Tensor self_condition;
+  // How many of each clip's first frames are given clean (model.prefix_condition): [global]
+  // int64, 0 for the clips without a known prefix; all 0 at rate 0.
+  at::Tensor known;
 };
 
 struct DropoutRates {
@@ -23,11 +26,12 @@ struct DropoutRates {
   double both = 0;            // both streams together besides (train.cond_dropout_both)
   double energy = 0;          // the clip's motion energy (train.energy_dropout)
   double self_condition = 0;  // given the network's own estimate (train.self_condition_rate)
+  double prefix = 0;          // given a known prefix of 1 to K - 1 frames (train.prefix_rate)
 };
 
 // [global] steps in [0, T), [global, K, D] noise, the dropout masks. `both`, then `energy`, then
-// `self_condition`, are drawn last and only at a rate above 0, so a rate of 0 draws exactly what
-// the draws without them did.
+// `self_condition`, then `prefix`, are drawn last and only at a rate above 0, so a rate of 0
+// draws exactly what the draws without them did.
 StepDraws draw_step(uint64_t seed, int64_t global, int64_t K, int64_t D, int T,
                     const DropoutRates& rates);
 

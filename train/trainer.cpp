@@ -75,6 +75,13 @@ BatchLoss batch_loss(Denoiser& model, const NoiseSchedule& schedule, Prediction 
                      double min_snr_gamma, const AuxLossContext* aux, const TrainConfig& tc) {
   auto x0 = b.motion.to(device), noise = d.noise.to(device), t = d.t.to(device);
   auto x_t = schedule.q_sample(x0, t, noise);
+  // model.prefix_condition: the clips drawn for it hold their first frames clean, as a round's
+  // known frames reach the sampler, and the network is told how many.
+  at::Tensor known;
+  if (model->prefix_conditioned() && d.known.defined()) {
+    known = d.known.to(device);
+    x_t = torch::where(known_mask(known, x_t.size(1)) > 0, x0, x_t);
+  }
   at::Tensor place = b.partner;
   if (place.defined() && drop)
     place = torch::where(d.drop_place.view({-1, 1}), torch::full_like(place, NAN), place);
@@ -106,14 +113,15 @@ BatchLoss batch_loss(Denoiser& model, const NoiseSchedule& schedule, Prediction 
       x0_self = torch::zeros_like(x_t);
     } else {
       auto xr = pick(x_t), tr = pick(t);
-      auto first = model(xr, tr, pick(audio_self), pick(audio_partner), pick(state),
-                         pick(drop_self), pick(drop_partner), pick(place), pick(energy));
+      auto first =
+          model(xr, tr, pick(audio_self), pick(audio_partner), pick(state), pick(drop_self),
+                pick(drop_partner), pick(place), pick(energy), at::Tensor(), pick(known));
       auto est = from_prediction(schedule, prediction, xr, tr, first).x0;
       x0_self = rows.defined() ? torch::zeros_like(x_t).index_copy_(0, rows, est) : est;
     }
   }
   auto out = model(x_t, t, audio_self, audio_partner, state, drop_self, drop_partner, place, energy,
-                   x0_self);
+                   x0_self, known);
   auto target = prediction_target(schedule, prediction, x0, noise, t);
   auto per_sample = (out - target).pow(2).mean({1, 2});  // [B]
   auto w = min_snr_weights(schedule, prediction, t, min_snr_gamma);
@@ -311,11 +319,12 @@ StepLoss train_step(TrainedWeights& w, const Diffusion& diffusion, const ClipDat
       draw_step(seed, global, meta.clip_frames, meta.motion_dim, diffusion.schedule.steps(),
                 DropoutRates{tc.cond_dropout, tc.partner_dropout, tc.cond_dropout_both,
                              w.model->condition()->has_energy() ? tc.energy_dropout : 0.0,
-                             w.model->self_conditioned() ? tc.self_condition_rate : 0.0});
+                             w.model->self_conditioned() ? tc.self_condition_rate : 0.0,
+                             w.model->prefix_conditioned() ? tc.prefix_rate : 0.0});
   auto slice = [&](const at::Tensor& x) { return x.narrow(0, dist.rank() * B, B); };
   StepDraws local{
-      slice(d.t),          slice(d.noise),       slice(d.drop_self),     slice(d.drop_partner),
-      slice(d.drop_place), slice(d.drop_energy), slice(d.self_condition)};
+      slice(d.t),          slice(d.noise),       slice(d.drop_self),      slice(d.drop_partner),
+      slice(d.drop_place), slice(d.drop_energy), slice(d.self_condition), slice(d.known)};
   torch::manual_seed(seed);  // dropout inside the model
   for (auto& group : w.optimizer.param_groups())
     static_cast<torch::optim::AdamWOptions&>(group.options()).lr(lr);

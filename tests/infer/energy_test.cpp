@@ -15,6 +15,7 @@
 #include "data/motion/joint_sets.h"
 #include "infer/dyad_generator.h"
 #include "tests/data/dataset/dataset_fixtures.h"
+#include "tests/infer/tiny_training.h"
 #include "tests/test_utils.h"
 #include "train/clip_dataset.h"
 #include "train/clip_energy.h"
@@ -62,17 +63,8 @@ TEST(EnergyCondition, ReadsTheArmsFromTheShoulderToTheHand) {
 TEST(EnergyCondition, TrainingKeepsTheClipsEnergiesAndGenerationDrawsFromThem) {
   at::set_num_threads(1);
   test::TempDir dir;
-  Config c;
-  c.data.manifest = test::make_generic_dataset(dir / "data", 2);
-  c.data.store = dir / "store.h5";
-  c.data.val_fraction = c.data.test_fraction = 0;
-  c.run.dir = dir / "run";
-  c.model.hidden = 32, c.model.blocks = 1, c.model.heads = 4, c.model.ff_mult = 2;
+  Config c = test::tiny_training_config(dir, 2, 0);
   c.model.energy_condition = true;
-  c.diffusion.prediction = "x0";
-  c.train.batch_size = 8, c.train.steps = 20, c.train.lr = 5e-4, c.train.val_every = 0;
-  c.infer.ddim.steps = 4;
-  c.infer.placement.state = "walk";
   preprocess(c);
   Distributed dist;
   train_model(c, c.run.dir, {}, dist);

@@ -3,17 +3,11 @@
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
-#include <cmath>
-
-#include "data/audio/audio_features.h"
-#include "data/dataset/preprocess.h"
-#include "infer/dyad_generator.h"
 #include "infer/sampler.h"
 #include "model/noise_schedule.h"
 #include "model/prediction.h"
-#include "tests/data/dataset/dataset_fixtures.h"
+#include "tests/infer/tiny_training.h"
 #include "tests/test_utils.h"
-#include "train/trainer.h"
 
 namespace sa {
 namespace {
@@ -83,33 +77,10 @@ TEST(SelfCondition, TheSamplerFeedsTheLastStepsEstimate) {
 TEST(SelfCondition, ASelfConditionedModelTrainsAndGenerates) {
   at::set_num_threads(1);
   test::TempDir dir;
-  Config c;
-  c.data.manifest = test::make_generic_dataset(dir / "data", 3);
-  c.data.store = dir / "store.h5";
-  c.data.val_fraction = 0.34, c.data.test_fraction = 0;
-  c.run.dir = dir / "run";
-  c.model.hidden = 32, c.model.blocks = 1, c.model.heads = 4, c.model.ff_mult = 2;
+  Config c = test::tiny_training_config(dir, 3, 0.34);
   c.model.self_condition = true;
-  c.diffusion.prediction = "x0";
-  c.train.batch_size = 8, c.train.steps = 20, c.train.lr = 5e-4, c.train.val_every = 10;
-  c.infer.ddim.steps = 4;
-  c.infer.placement.state = "walk";
-  preprocess(c);
-  Distributed dist;
-  TrainResult r = train_model(c, c.run.dir, {}, dist);
-  EXPECT_TRUE(std::isfinite(r.val_loss)) << r.val_loss;
-  EXPECT_GT(r.val_loss, 0);
-
-  DyadGenerator g = load_generator(c.run.dir + "/checkpoints/last.pt", c);
-  AudioFeatureOptions o;
-  const std::string data_dir = dir / "data";
-  FeatureMatrix a = audio_features(data_dir + "/s00_a.wav", -1, o),
-                b = audio_features(data_dir + "/s00_b.wav", -1, o);
-  GeneratedDyad out = g.generate(a, b, {}, 3);
-  ASSERT_GT(out.motion[0].frames, 0);
-  for (int p = 0; p < 2; ++p)
-    for (const auto& q : out.motion[p].rotations)
-      ASSERT_TRUE(std::isfinite(q.w()) && std::isfinite(q.x()));
+  test::preprocess_and_train(c);
+  test::expect_generates_finite_motion(c, dir);
 }
 
 }  // namespace

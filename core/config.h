@@ -154,6 +154,7 @@ struct TrainConfig {
   // low-noise steps, where the output's frame-to-frame jitter is made); 0: at every step.
   int64_t loss_acceleration_max_t = 0;
   double loss_foot = 0.0;              // foot velocity where the data's feet are in contact
+  double loss_floor = 0.0;             // foot points sunk under the floor (or the data's own)
   double loss_root_consistency = 0.0;  // root position differences = root displacement channel
   // The head's world rotation (its matrix, about rad^2) and its rate of change ((rad/s)^2):
   // a nod moves the head's joints by centimetres, so the position terms hardly see it.

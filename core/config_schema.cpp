@@ -121,6 +121,7 @@ void visit(FieldVisitor& v, TrainConfig& c) {
   v.field("loss_fk_acceleration", c.loss_fk_acceleration, at_least(0));
   v.field("loss_acceleration_max_t", c.loss_acceleration_max_t, at_least(0));
   v.field("loss_foot", c.loss_foot, at_least(0));
+  v.field("loss_floor", c.loss_floor, at_least(0));
   v.field("loss_root_consistency", c.loss_root_consistency, at_least(0));
   v.field("loss_head", c.loss_head, at_least(0));
   v.field("loss_head_velocity", c.loss_head_velocity, at_least(0));

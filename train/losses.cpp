@@ -3,6 +3,7 @@
 #include <torch/torch.h>
 
 #include "data/motion/fk_torch.h"
+#include "data/motion/ground.h"
 
 namespace sa {
 namespace {
@@ -15,12 +16,38 @@ at::Tensor samples_mse(const at::Tensor& a_hat, const at::Tensor& a, const at::T
   return (per_sample * counts).sum() / counts.sum().clamp_min(1.0);
 }
 
+// [B, K, P] the world heights of the foot points: the joints ctx.foot_points, then the End Sites
+// ctx.foot_ends (the joint's position plus its world rotation times the offset).
+at::Tensor foot_point_heights(const FkResult& fk, const AuxLossContext& ctx) {
+  const auto device = fk.positions.device();
+  auto idx = torch::tensor(std::vector<int64_t>(ctx.foot_points.begin(), ctx.foot_points.end()))
+                 .to(device);
+  std::vector<at::Tensor> heights{fk.positions.index_select(2, idx).select(3, 1)};
+  for (const auto& [j, offset] : ctx.foot_ends) {
+    auto o = torch::tensor({offset.x(), offset.y(), offset.z()}, fk.positions.options());
+    auto row = fk.rotations.select(2, j).select(2, 1);  // [B, K, 3]: y of R times the offset
+    heights.push_back((fk.positions.select(2, j).select(2, 1) + (row * o).sum(-1)).unsqueeze(-1));
+  }
+  return torch::cat(heights, -1);
+}
+
 }  // namespace
+
+void set_foot_points(AuxLossContext& ctx, const std::vector<int>& feet) {
+  ctx.foot_points.clear(), ctx.foot_ends.clear();
+  if (feet.empty() || feet[0] < 0) return;
+  ctx.foot_points = foot_point_joints(ctx.skeleton, feet);
+  const Skeleton& s = ctx.skeleton;
+  for (int j : ctx.foot_points)
+    if (j < static_cast<int>(s.end_sites.size()) && s.end_sites[j])
+      ctx.foot_ends.emplace_back(j, *s.end_sites[j]);
+}
 
 bool any_aux_loss(const TrainConfig& t) {
   return t.loss_velocity > 0 || t.loss_acceleration > 0 || t.loss_fk > 0 ||
          t.loss_fk_velocity > 0 || t.loss_fk_acceleration > 0 || t.loss_foot > 0 ||
-         t.loss_root_consistency > 0 || t.loss_head > 0 || t.loss_head_velocity > 0;
+         t.loss_floor > 0 || t.loss_root_consistency > 0 || t.loss_head > 0 ||
+         t.loss_head_velocity > 0;
 }
 
 AuxLosses aux_losses(const at::Tensor& x0_hat, const at::Tensor& x0, const AuxLossContext& ctx,
@@ -48,7 +75,9 @@ AuxLosses aux_losses(const at::Tensor& x0_hat, const at::Tensor& x0, const AuxLo
     add("acceleration", w.loss_acceleration, samples_mse(diff2(x0_hat), diff2(x0), low_noise));
   const bool fk_terms = w.loss_fk > 0 || w.loss_fk_velocity > 0 || w.loss_fk_acceleration > 0;
   const bool head = (w.loss_head > 0 || w.loss_head_velocity > 0) && ctx.head >= 0;
-  const bool need_metres = fk_terms || head || w.loss_foot > 0 || w.loss_root_consistency > 0;
+  const bool floor = w.loss_floor > 0 && !ctx.foot_points.empty();
+  const bool need_metres =
+      fk_terms || head || floor || w.loss_foot > 0 || w.loss_root_consistency > 0;
   if (!need_metres) return out;
   auto mean = ctx.mean.to(x0_hat.device()), std = ctx.std.to(x0_hat.device());
   auto f_hat = x0_hat * std + mean, f = x0 * std + mean;
@@ -58,16 +87,20 @@ AuxLosses aux_losses(const at::Tensor& x0_hat, const at::Tensor& x0, const AuxLo
         torch::mse_loss(diff(pos), disp.narrow(1, 1, K - 1)));
   }
   const bool foot = w.loss_foot > 0 && ctx.foot[0] >= 0;
-  if (fk_terms || foot || head) {
+  if (fk_terms || foot || head || floor) {
     FkResult fk_hat = forward_kinematics(f_hat, ctx.skeleton);
     auto p_hat = fk_hat.positions;  // [B, K, J, 3]
-    at::Tensor p, r;                // the data's joints, computed once for every term below
+    at::Tensor p, r, floor_bound;   // the data's, computed once for every term below
     {
       torch::NoGradGuard g;
       FkResult fk = forward_kinematics(f, ctx.skeleton);
       p = fk.positions;
       if (head) r = fk.rotations.select(2, ctx.head);  // [B, K, 3, 3]
+      if (floor) floor_bound = foot_point_heights(fk, ctx).clamp_max(0.0);
     }
+    if (floor)
+      add("floor", w.loss_floor,
+          torch::relu(floor_bound - foot_point_heights(fk_hat, ctx)).pow(2).mean());
     if (head) {
       auto r_hat = fk_hat.rotations.select(2, ctx.head);
       if (w.loss_head > 0) add("head", w.loss_head, torch::mse_loss(r_hat, r));

@@ -262,9 +262,10 @@ std::optional<AuxLossContext> aux_context(const Config& cfg, const ClipDataset& 
   aux.mean = data.mean().to(device);
   aux.std = data.std().to(device);
   aux.fps = data.meta().fps;
-  if (cfg.train.loss_foot > 0) {
+  if (cfg.train.loss_foot > 0 || cfg.train.loss_floor > 0) {
     JointSets js = joint_sets(aux.skeleton, cfg.data.mirror_pairs);
-    aux.foot[0] = js.foot[0], aux.foot[1] = js.foot[1];
+    if (cfg.train.loss_foot > 0) aux.foot[0] = js.foot[0], aux.foot[1] = js.foot[1];
+    if (cfg.train.loss_floor > 0) set_foot_points(aux, {js.foot[0], js.foot[1]});
   }
   if (cfg.train.loss_head > 0 || cfg.train.loss_head_velocity > 0)
     aux.head = head_joint(aux.skeleton);

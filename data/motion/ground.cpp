@@ -4,21 +4,28 @@
 
 namespace sa {
 
-std::vector<double> lowest_foot_points(const Motion& motion, const std::vector<int>& feet) {
-  const Skeleton& s = motion.skeleton;
+std::vector<int> foot_point_joints(const Skeleton& s, const std::vector<int>& feet) {
   const int J = s.size();
   std::vector<bool> below(J, false);  // a foot or a joint under one (parents come first)
+  std::vector<int> out;
   for (int j = 0; j < J; ++j) {
     const int p = s.parents[j];
     below[j] = std::find(feet.begin(), feet.end(), j) != feet.end() || (p >= 0 && below[p]);
+    if (below[j]) out.push_back(j);
   }
+  return out;
+}
+
+std::vector<double> lowest_foot_points(const Motion& motion, const std::vector<int>& feet) {
+  const Skeleton& s = motion.skeleton;
+  const int J = s.size();
+  const std::vector<int> points = foot_point_joints(s, feet);
   const std::vector<Eigen::Vector3d> pos = world_positions(motion);
   const std::vector<Eigen::Quaterniond> rot = world_rotations(motion);
   std::vector<double> out(motion.frames, 0.0);
   for (int f = 0; f < motion.frames; ++f) {
     double low = 1e300;
-    for (int j = 0; j < J; ++j) {
-      if (!below[j]) continue;
+    for (int j : points) {
       const Eigen::Vector3d& p = pos[size_t(f) * J + j];
       low = std::min(low, p.y());
       if (j < int(s.end_sites.size()) && s.end_sites[j])

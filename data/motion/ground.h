@@ -11,6 +11,10 @@
 
 namespace sa {
 
+// The joints `feet` and every joint below them, ascending (the foot points are these and their
+// End Sites).
+std::vector<int> foot_point_joints(const Skeleton& skeleton, const std::vector<int>& feet);
+
 // Per frame of `motion` (world coordinates), the lowest y of the joints `feet`, the joints below
 // them and their End Sites.
 std::vector<double> lowest_foot_points(const Motion& motion, const std::vector<int>& feet);

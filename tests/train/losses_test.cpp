@@ -5,6 +5,7 @@
 #include <torch/torch.h>
 
 #include "data/motion/features.h"
+#include "data/motion/ground.h"
 #include "data/motion/joint_sets.h"
 #include "data/motion/motion_ops.h"
 #include "tests/data/motion/motion_fixtures.h"
@@ -159,6 +160,80 @@ TEST(AuxLosses, FootLossCountsOnlyContactFrames) {
   AuxLossContext none = fx.ctx;
   none.contact_speed_mps = 0;
   EXPECT_NEAR(aux_losses(slide, still, none, w).values.at("foot"), 0, 1e-10);
+}
+
+// Every foot point's world height per frame [frames][points], through the Motion's own forward
+// kinematics (not the loss's): the joints `points` and then their End Sites.
+std::vector<std::vector<double>> foot_heights(const Motion& m, const std::vector<int>& points) {
+  const int J = m.skeleton.size();
+  const auto pos = world_positions(m);
+  const auto rot = world_rotations(m);
+  std::vector<std::vector<double>> out(m.frames);
+  for (int f = 0; f < m.frames; ++f) {
+    for (int j : points) out[f].push_back(pos[size_t(f) * J + j].y());
+    for (int j : points)
+      if (m.skeleton.end_sites[j])
+        out[f].push_back(
+            (pos[size_t(f) * J + j] + rot[size_t(f) * J + j] * *m.skeleton.end_sites[j]).y());
+  }
+  return out;
+}
+
+// loss_floor: the foot points' squared sinking under the floor (y = 0), or under the data's own
+// point where that is lower, over every point and frame; 0 for the data itself.
+TEST(AuxLosses, FloorLossIsTheFootPointsSinking) {
+  Motion m = test::make_motion("ZXY", 40, 30);
+  scale_motion(m, 0.01);
+  const JointSets js = joint_sets(m.skeleton);
+  const std::vector<int> feet{js.foot[0], js.foot[1]};
+  AuxLossContext ctx;
+  ctx.skeleton = m.skeleton;
+  set_foot_points(ctx, feet);
+  ASSERT_FALSE(ctx.foot_ends.empty());  // the fixture's toes end in End Sites
+  // The data raised or lowered so that its lowest foot point over the clip is at `lowest`.
+  auto placed = [&](double lowest) {
+    Motion p = m;
+    double low = 1e9;
+    for (double y : lowest_foot_points(m, feet)) low = std::min(low, y);
+    for (auto& r : p.root_positions) r.y() += lowest - low;
+    return p;
+  };
+  auto features = [](const Motion& p) {
+    FeatureMatrix f = motion_to_features(p);
+    return torch::from_blob(f.data(), {1, f.rows(), f.cols()}, torch::kFloat32).clone();
+  };
+  auto expected = [&](const Motion& data, double drop) {
+    double sum = 0;
+    int n = 0;
+    for (const auto& frame : foot_heights(data, ctx.foot_points))
+      for (double y : frame) {
+        const double sink = std::max(0.0, std::min(y, 0.0) - (y - drop));
+        sum += sink * sink, ++n;
+      }
+    return sum / n;
+  };
+  const int64_t D = features(m).size(2), J = m.skeleton.size();
+  ctx.mean = torch::zeros({D}), ctx.std = torch::ones({D});
+  TrainConfig w;
+  w.loss_floor = 1;
+  for (double lowest : {0.05, -0.03}) {  // the data above the floor, then its toes under it
+    const Motion data = placed(lowest);
+    const at::Tensor x0 = features(data);
+    EXPECT_NEAR(aux_losses(x0, x0, ctx, w).values.at("floor"), 0, 1e-12);
+    for (double drop : {0.02, 0.1}) {
+      at::Tensor low = x0.clone();
+      low.select(2, 3 * J + 1).sub_(drop);  // the root's height
+      const double want = expected(data, drop);
+      EXPECT_NEAR(aux_losses(low, x0, ctx, w).values.at("floor"), want, 1e-7 + 1e-4 * want)
+          << "lowest " << lowest << " drop " << drop;
+      if (lowest < 0 || drop > 0.05) EXPECT_GT(want, 0);
+    }
+  }
+  // Raised, nothing sinks.
+  const at::Tensor x0 = features(placed(0.0));
+  at::Tensor high = x0.clone();
+  high.select(2, 3 * J + 1).add_(0.05);
+  EXPECT_NEAR(aux_losses(high, x0, ctx, w).values.at("floor"), 0, 1e-12);
 }
 
 TEST(AuxLosses, HeadLossIsTheHeadsRotationError) {

@@ -16,6 +16,29 @@ at::Tensor samples_mse(const at::Tensor& a_hat, const at::Tensor& a, const at::T
   return (per_sample * counts).sum() / counts.sum().clamp_min(1.0);
 }
 
+// loss_foot: the predicted feet's mean squared horizontal speed over the frames where the data's
+// feet (p: [B, K, J, 3] world positions) are in contact.
+at::Tensor contact_foot_speed(const at::Tensor& p_hat, const at::Tensor& p,
+                              const AuxLossContext& ctx) {
+  const int64_t K = p.size(1);
+  auto velocity = [&](const at::Tensor& q) {
+    return (q.narrow(1, 1, K - 1) - q.narrow(1, 0, K - 1)) * ctx.fps;
+  };
+  auto idx = torch::tensor({int64_t(ctx.foot[0]), int64_t(ctx.foot[1])}).to(p.device());
+  at::Tensor contact;
+  {
+    torch::NoGradGuard g;
+    auto feet = p.index_select(2, idx);  // [B, K, 2, 3]
+    auto height = feet.select(3, 1);
+    auto low = std::get<0>(height.min(1, true));
+    auto near = (height - low).narrow(1, 1, K - 1) < ctx.contact_height_m;
+    contact = ((velocity(feet).norm(2, 3) < ctx.contact_speed_mps) & near).to(p.scalar_type());
+  }
+  auto vh = velocity(p_hat.index_select(2, idx));
+  auto horiz = vh.select(3, 0).pow(2) + vh.select(3, 2).pow(2);  // [B, K-1, 2]
+  return (horiz * contact).sum() / contact.sum().clamp_min(1.0);
+}
+
 // [B, K, P] the world heights of the foot points: the joints ctx.foot_points, then the End Sites
 // ctx.foot_ends (the joint's position plus its world rotation times the offset).
 at::Tensor foot_point_heights(const FkResult& fk, const AuxLossContext& ctx) {
@@ -117,21 +140,7 @@ AuxLosses aux_losses(const at::Tensor& x0_hat, const at::Tensor& x0, const AuxLo
       add("fk_acceleration", w.loss_fk_acceleration,
           samples_mse(diff2(p_hat, fps2), diff2(p, fps2), low_noise));
     }
-    if (foot) {
-      auto idx = torch::tensor({int64_t(ctx.foot[0]), int64_t(ctx.foot[1])}).to(x0.device());
-      at::Tensor contact;
-      {
-        torch::NoGradGuard g;
-        auto feet = p.index_select(2, idx);  // [B, K, 2, 3]
-        auto height = feet.select(3, 1);
-        auto low = std::get<0>(height.min(1, true));
-        auto near = (height - low).narrow(1, 1, K - 1) < ctx.contact_height_m;
-        contact = ((velocity(feet).norm(2, 3) < ctx.contact_speed_mps) & near).to(x0.scalar_type());
-      }
-      auto vh = velocity(p_hat.index_select(2, idx));
-      auto horiz = vh.select(3, 0).pow(2) + vh.select(3, 2).pow(2);  // [B, K-1, 2]
-      add("foot", w.loss_foot, (horiz * contact).sum() / contact.sum().clamp_min(1.0));
-    }
+    if (foot) add("foot", w.loss_foot, contact_foot_speed(p_hat, p, ctx));
   }
   return out;
 }

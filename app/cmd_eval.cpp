@@ -50,6 +50,10 @@ int cmd_evaluate(const Words& words) {
                              {"length-unit", true, true,
                               "the BVH length unit: m, cm, mm, inch or auto (default; one for "
                               "all folders or one per --generated, in order)"},
+                             {"pool", false, false,
+                              "folders of one name (runs/seed0/generator, runs/seed1/generator) "
+                              "are samplings of one system: scored together, each also alone "
+                              "(metrics.md \"Samplings\")"},
                              {"genea", false, false,
                               "also GENEA's numerical evaluation in full (average acceleration "
                               "and jerk in cm at 30 fps, histograms; the Hellinger distances are "
@@ -63,7 +67,8 @@ int cmd_evaluate(const Words& words) {
   const std::string out = args.require("out");
   std::vector<std::string> dirs = args.all("generated");
   if (dirs.empty()) throw UsageError("evaluate: give at least one --generated DIR");
-  eval::Report report = eval::evaluate(config, dirs, args.all("length-unit"), args.has("genea"));
+  eval::Report report =
+      eval::evaluate(config, dirs, args.all("length-unit"), args.has("genea"), args.has("pool"));
   eval::write_report(out, report);
   std::fputs(report.markdown.substr(0, report.markdown.find("\nValues")).c_str(), stdout);
   log::info("wrote {}/metrics.json and {}/metrics.md", out, out);

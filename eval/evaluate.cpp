@@ -353,46 +353,78 @@ Motion stored_form(const Scoring& sc, Motion m) {
   return fold_motion(m, sc.rig);
 }
 
-// One generated folder's row: its clips scored against the real ones, the constraint errors
-// against the director's targets (its own, else folder `targets_from`'s), the ratios to real.
-nlohmann::json system_row(const Scoring& sc, const std::string& dir, const std::string& sub,
-                          const std::string& unit, const std::vector<Session>& sessions,
+// One sampling of a system: a folder of generate outputs, the unit its files are read in and
+// the director's targets its constraint errors are scored against (null: none).
+struct Sampling {
+  std::string dir;
+  std::string unit;
+  const std::vector<SessionTargets>* targets = nullptr;
+};
+
+// What one sampling's clips score alone, beside the system's row over every sampling: FGD, the
+// ratios to real, the hands' speed percentiles (metrics.md "Samplings").
+nlohmann::json sampling_summary(const Scoring& sc, const std::vector<Clip>& clips,
+                                const Reference& ref, const nlohmann::json& real) {
+  nlohmann::json one = score(clips, ref, sc.config, sc.skeleton, sc.groups);
+  add_breakdown_ratios(one["kinematics"], real["kinematics"]);
+  nlohmann::json j = {{"clips", clips.size()}, {"fgd", one["fgd"]["value"]}};
+  for (const char* k : {"speed", "accel", "jerk"})
+    j[std::string(k) + "_ratio_to_real"] =
+        real[k]["value"].get<double>() > 0
+            ? nlohmann::json(one[k]["value"].get<double>() / real[k]["value"].get<double>())
+            : nlohmann::json();
+  const nlohmann::json& hands = one["kinematics"]["by_group"]["hands"];
+  for (const char* k : {"speed_p90_ratio_to_real", "speed_p95_ratio_to_real"})
+    j["hands_" + std::string(k)] = hands.contains(k) ? hands[k] : nlohmann::json();
+  return j;
+}
+
+// One system's row: the clips of every sampling (one folder, or several with --pool) scored
+// together against the real ones, the constraint errors against the director's targets (each
+// sampling's own, else folder `targets_from`'s), the ratios to real.
+nlohmann::json system_row(const Scoring& sc, const std::vector<Sampling>& samplings,
+                          const std::string& sub, const std::vector<Session>& sessions,
                           const Reference& ref, const nlohmann::json& real,
-                          const std::vector<SessionTargets>* targets,
                           const std::string& targets_from, Progress& progress,
                           std::vector<GeneaSequence>* genea) {
   const EvalConfig& ec = sc.config.eval;
   ConstraintErrors errors;
   std::vector<Clip> clips;
+  std::vector<size_t> sampling_end;  // where each sampling's clips end in `clips`
   std::vector<InteractionClip> interaction;
   GesturePeaks peaks;
   bool any_pair = false;
-  for (const Session& s : sessions) {
-    Motion g[2];
-    for (int p = 0; p < 2; ++p) {
-      const bool first = &s == &sessions.front() && (p == 0 || !s.has[0]);
-      if (!s.has[p]) continue;
-      g[p] = read_generated_file(sc, generated_bvh(dir, s.id, p, sub), unit,
-                                 first && sub.empty() ? &dir : nullptr);
-      if (genea) genea->push_back(genea_sequence(g[p], sc.config.eval.genea_literal));
-      g[p] = stored_form(sc, std::move(g[p]));
-      peaks.add(g[p], sc.js);
+  for (const Sampling& sampling : samplings) {
+    const std::string& dir = sampling.dir;
+    for (const Session& s : sessions) {
+      Motion g[2];
+      for (int p = 0; p < 2; ++p) {
+        const bool first = &s == &sessions.front() && (p == 0 || !s.has[0]);
+        if (!s.has[p]) continue;
+        g[p] = read_generated_file(sc, generated_bvh(dir, s.id, p, sub), sampling.unit,
+                                   first && sub.empty() ? &dir : nullptr);
+        if (genea) genea->push_back(genea_sequence(g[p], sc.config.eval.genea_literal));
+        g[p] = stored_form(sc, std::move(g[p]));
+        peaks.add(g[p], sc.js);
+      }
+      const bool pair = s.has[0] && s.has[1];
+      const Eigen::Vector3d axis =
+          session_head_axis(sc, dir, s.id, &s == &sessions.front() && sub.empty());
+      if (sampling.targets && pair)
+        add_constraint_errors(errors, g, (*sampling.targets)[&s - sessions.data()], sc.js.head,
+                              sc.forward, axis);
+      auto c = clips_of(s.id, g, s.has, s.onsets, sc.clip);
+      clips.insert(clips.end(), std::make_move_iterator(c.begin()),
+                   std::make_move_iterator(c.end()));
+      if (pair) {
+        auto ic = interaction_clips(interaction_input(s, g[0], g[1]), sc.js, axis, ec.clip_frames);
+        interaction.insert(interaction.end(), ic.begin(), ic.end());
+        any_pair = true;
+      }
+      progress.advance(
+          1, fs::path(dir).filename().string() + (sub.empty() ? " " : " " + sub + " ") + s.id);
     }
-    const bool pair = s.has[0] && s.has[1];
-    const Eigen::Vector3d axis =
-        session_head_axis(sc, dir, s.id, &s == &sessions.front() && sub.empty());
-    if (targets && pair)
-      add_constraint_errors(errors, g, (*targets)[&s - sessions.data()], sc.js.head, sc.forward,
-                            axis);
-    auto c = clips_of(s.id, g, s.has, s.onsets, sc.clip);
-    clips.insert(clips.end(), std::make_move_iterator(c.begin()), std::make_move_iterator(c.end()));
-    if (pair) {
-      auto ic = interaction_clips(interaction_input(s, g[0], g[1]), sc.js, axis, ec.clip_frames);
-      interaction.insert(interaction.end(), ic.begin(), ic.end());
-      any_pair = true;
-    }
-    progress.advance(
-        1, fs::path(dir).filename().string() + (sub.empty() ? " " : " " + sub + " ") + s.id);
+    sampling_end.push_back(clips.size());
   }
   nlohmann::json sj = score(clips, ref, sc.config, sc.skeleton, sc.groups);
   add_breakdown_ratios(sj["kinematics"], real["kinematics"]);
@@ -401,7 +433,7 @@ nlohmann::json system_row(const Scoring& sc, const std::string& dir, const std::
   sj["interaction"] =
       any_pair ? interaction_score(interaction, ec.bootstrap, static_cast<uint64_t>(ec.seed))
                : interaction_not_applicable();
-  if (targets) {
+  if (samplings.front().targets) {
     sj["constraints"] = errors.to_json();
     sj["constraints"]["targets_from"] = targets_from;
   }
@@ -413,12 +445,40 @@ nlohmann::json system_row(const Scoring& sc, const std::string& dir, const std::
                                  ? nlohmann::json(sj[k]["value"].get<double>() / real_value)
                                  : nlohmann::json();
   }
+  const std::string& dir = samplings.front().dir;
   std::string name = fs::path(dir).lexically_normal().filename().string();
   if (name.empty()) name = dir;
   sj["name"] = sub.empty() ? name : name + " " + sub;
   sj["dir"] = dir;
   if (!sub.empty()) sj["output"] = sub;
+  if (samplings.size() > 1) {
+    sj["samplings"] = nlohmann::json::array();
+    for (size_t i = 0; i < samplings.size(); ++i) {
+      const std::vector<Clip> own(clips.begin() + (i ? sampling_end[i - 1] : 0),
+                                  clips.begin() + sampling_end[i]);
+      sj["samplings"].push_back(sampling_summary(sc, own, ref, real));
+      sj["samplings"].back()["dir"] = samplings[i].dir;
+    }
+  }
   return sj;
+}
+
+// The systems among `dirs`, each as its folders' indices: one folder each, or with `pool` the
+// folders of one name (runs/seed0/generator, runs/seed1/generator) as one system's samplings,
+// in the order the names first appear.
+std::vector<std::vector<size_t>> system_folders(const std::vector<std::string>& dirs, bool pool) {
+  std::vector<std::vector<size_t>> systems;
+  std::map<std::string, size_t> by_name;
+  for (size_t d = 0; d < dirs.size(); ++d) {
+    const std::string name = fs::path(dirs[d]).lexically_normal().filename().string();
+    auto [at, added] = by_name.emplace(name, systems.size());
+    if (!pool || added || name.empty()) {
+      systems.push_back({d});
+    } else {
+      systems[at->second].push_back(d);
+    }
+  }
+  return systems;
 }
 
 // Two folders of one name (runs/x/generated, runs/y/generated) get their paths as names, their
@@ -563,7 +623,7 @@ nlohmann::json genea_section(const Scoring& sc, const nlohmann::json& systems,
 }  // namespace
 
 Report evaluate(const Config& config, const std::vector<std::string>& generated_dirs,
-                const std::vector<std::string>& length_units, bool genea) {
+                const std::vector<std::string>& length_units, bool genea, bool pool) {
   check_length_units(generated_dirs, length_units);
   if (config.data.manifest.empty())
     throw ConfigError(config.source_file + ": data.manifest: required for evaluate");
@@ -579,18 +639,22 @@ Report evaluate(const Config& config, const std::vector<std::string>& generated_
   check_generated_files(generated_dirs, entries);
   const std::vector<Session> sessions = load_sessions(sc, manifest, entries);
 
-  // Each folder's own output, then the raw output (generate's raw/: the same sampling without
-  // the output filters) of each folder that has it, as `NAME raw`.
+  // Each system's own output, then the raw output (generate's raw/: the same sampling without
+  // the output filters) of each system whose every folder has it, as `NAME raw`.
+  const std::vector<std::vector<size_t>> systems = system_folders(generated_dirs, pool);
   struct Source {
-    size_t dir;
+    size_t system;
     std::string sub;
   };
   std::vector<Source> sources;
-  for (size_t d = 0; d < generated_dirs.size(); ++d) sources.push_back({d, ""});
-  for (size_t d = 0; d < generated_dirs.size(); ++d)
-    if (has_raw_output(generated_dirs[d], entries)) sources.push_back({d, "raw"});
-  Progress progress("evaluate", static_cast<int64_t>(sessions.size() * (1 + sources.size())),
-                    "sessions");
+  for (size_t i = 0; i < systems.size(); ++i) sources.push_back({i, ""});
+  for (size_t i = 0; i < systems.size(); ++i)
+    if (std::all_of(systems[i].begin(), systems[i].end(),
+                    [&](size_t d) { return has_raw_output(generated_dirs[d], entries); }))
+      sources.push_back({i, "raw"});
+  size_t scored = 0;  // the folders read, raw ones included
+  for (const Source& source : sources) scored += systems[source.system].size();
+  Progress progress("evaluate", static_cast<int64_t>(sessions.size() * (1 + scored)), "sessions");
   std::vector<Clip> real;
   for (const Session& s : sessions) {
     auto c = clips_of(s.id, s.motion, s.has, s.onsets, sc.clip);
@@ -611,12 +675,16 @@ Report evaluate(const Config& config, const std::vector<std::string>& generated_
   std::vector<std::vector<GeneaSequence>> genea_sequences(sources.size() + 1);
   genea_sequences[0] = real_genea_sequences(manifest, entries, config.eval.genea_literal);
   for (size_t i = 0; i < sources.size(); ++i) {
-    const size_t d = sources[i].dir;
-    const int from = targets.own(d) ? static_cast<int>(d) : targets.first;
-    const std::string unit =
-        length_units.empty() ? "auto" : length_units[length_units.size() == 1 ? 0 : d];
-    j["systems"].push_back(system_row(sc, generated_dirs[d], sources[i].sub, unit, sessions, ref, r,
-                                      from >= 0 ? &targets.of[from] : nullptr,
+    std::vector<Sampling> samplings;
+    for (size_t d : systems[sources[i].system]) {
+      const int from = targets.own(d) ? static_cast<int>(d) : targets.first;
+      const std::string unit =
+          length_units.empty() ? "auto" : length_units[length_units.size() == 1 ? 0 : d];
+      samplings.push_back({generated_dirs[d], unit, from >= 0 ? &targets.of[from] : nullptr});
+    }
+    const size_t d0 = systems[sources[i].system].front();
+    const int from = targets.own(d0) ? static_cast<int>(d0) : targets.first;
+    j["systems"].push_back(system_row(sc, samplings, sources[i].sub, sessions, ref, r,
                                       from >= 0 ? generated_dirs[from] : "", progress,
                                       &genea_sequences[i + 1]));
   }

@@ -28,8 +28,11 @@ struct Report {
 // the file and the store otherwise).
 // `genea`: also GENEA's numerical evaluation (eval/genea.h) of the test files and each
 // folder's, as metrics.json's "genea" and a table in metrics.md.
+// `pool`: folders of one name (runs/seed0/generator, runs/seed1/generator) are samplings of one
+// system: one row scores their clips together, and its "samplings" holds what each scores alone.
 Report evaluate(const Config& config, const std::vector<std::string>& generated_dirs,
-                const std::vector<std::string>& length_units = {}, bool genea = false);
+                const std::vector<std::string>& length_units = {}, bool genea = false,
+                bool pool = false);
 
 // Metres per unit of a length unit name (m, cm, mm, inch); InputError for anything else.
 double metres_per_length_unit(const std::string& unit);

@@ -292,6 +292,31 @@ std::string genea_markdown(const nlohmann::json& metrics) {
   return md + "\n";
 }
 
+// Each sampling of the systems scored over several (evaluate --pool) on its own: how far one
+// sampling's figures move from the next.
+std::string samplings_markdown(const nlohmann::json& metrics) {
+  std::string rows;
+  for (const auto& s : metrics["systems"]) {
+    if (!s.contains("samplings")) continue;
+    for (const auto& one : s["samplings"])
+      rows += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
+                          s["name"].get<std::string>(), one["dir"].get<std::string>(),
+                          one["clips"].get<int>(), number_or_dash(one["fgd"], "{:.3f}"),
+                          number_or_dash(one["speed_ratio_to_real"], "{:.2f}"),
+                          number_or_dash(one["accel_ratio_to_real"], "{:.2f}"),
+                          number_or_dash(one["jerk_ratio_to_real"], "{:.2f}"),
+                          number_or_dash(one["hands_speed_p90_ratio_to_real"], "{:.2f}"),
+                          number_or_dash(one["hands_speed_p95_ratio_to_real"], "{:.2f}"));
+  }
+  if (rows.empty()) return "";
+  return "## Samplings\n\nA system given as several folders of one name (`evaluate --pool`) is "
+         "scored over all their clips\ntogether above; here each folder alone, × real where "
+         "marked.\n\n| system | sampling | clips | FGD | speed × real | accel × real | jerk × "
+         "real | hands p90 × real | hands p95 × real |\n| --- | --- | --- | --- | --- | --- | --- "
+         "| --- | --- |\n" +
+         rows + "\n";
+}
+
 }  // namespace
 
 std::string metrics_markdown(const nlohmann::json& metrics) {
@@ -343,6 +368,7 @@ std::string metrics_markdown(const nlohmann::json& metrics) {
       "with each system's ratio to real. Hellinger: GENEA's distance of the joint velocity and "
       "acceleration histograms\nto the real motion's (eval/genea.h; the real row's, its files of "
       "even index against those of odd index).\n\n";
+  md += samplings_markdown(metrics);
   md += breakdown_markdown(metrics);
   md += hellinger_breakdown_markdown(metrics);
   md += interaction_markdown(metrics);

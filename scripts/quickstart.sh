@@ -38,18 +38,29 @@ trap 'kill $server 2>/dev/null || true' EXIT
 for _ in $(seq 50); do [ -s "$OUT/llm_server.port" ] && break; sleep 0.1; done
 "$BIN" sweep --config experiments/paper_table.yaml --fresh
 kill $server 2>/dev/null || true
-step 8 "the generator alone and directed, side by side -> $OUT/eval/metrics.md"
+step 8 "the generator alone and directed, side by side, each sampled 3 times -> $OUT/eval/metrics.md"
+# The test split is reported over three samplings (seeds 0, 1, 2) scored together: one
+# sampling's hands move the 90th percentile of their speed by a third (docs/evaluation.md
+# "Several samplings"). Seed 0 is the paper table's; metrics.md's "Samplings" has each alone.
 mkdir -p "$OUT/test"
 ln -sfn ../paper_table/runs/system=generator__seed=0/generated "$OUT/test/generator"
 ln -sfn ../paper_table/runs/system=director__seed=0/generated "$OUT/test/directed"
-"$BIN" evaluate --config "$CFG" --generated "$OUT/test/generator" --generated "$OUT/test/directed" \
-  --out "$OUT/eval"   # prints the table (metrics.md's first)
+folders=(--generated "$OUT/test/generator" --generated "$OUT/test/directed")
+for seed in 1 2; do
+  "$BIN" generate --config "$CFG" --split test --seed "$seed" --no-agent --set infer.video=false \
+    --out "$OUT/test/seed$seed/generator"
+  "$BIN" generate --config "$CFG" --split test --seed "$seed" --set infer.video=false \
+    --out "$OUT/test/seed$seed/directed"
+  folders+=(--generated "$OUT/test/seed$seed/generator" --generated "$OUT/test/seed$seed/directed")
+done
+"$BIN" evaluate --pool --config "$CFG" "${folders[@]}" --out "$OUT/eval"   # prints the table (metrics.md's first)
 step 9 "a second corpus the director was not written for: listeners nod into pauses -> $OUT/pause_corpus"
 # The same recipe on a corpus whose listeners nod 0.3 s into the speaker's pauses, with no cue
-# words (docs/evaluation.md "A corpus the director was not written for"): its interaction table.
-scripts/pause_corpus.sh --out "$OUT/pause_corpus"
+# words (docs/evaluation.md "A corpus the director was not written for"): its interaction table,
+# over three samplings as above.
+scripts/pause_corpus.sh --out "$OUT/pause_corpus" --samplings 3
 awk '/^## Interaction/ { f = 1; next } /^## / { f = 0 } f && /^\|/' \
-  "$OUT/pause_corpus/test/seed0/eval/metrics.md"
+  "$OUT/pause_corpus/test/eval/metrics.md"
 step 10 "the report"
 "$BIN" report --generated "$OUT/generated" --metrics "$OUT/eval/metrics.json" \
   --curve "$OUT/training_curve.png" --transcript "$OUT/demo/s00_words.json" \

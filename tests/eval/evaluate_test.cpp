@@ -198,6 +198,56 @@ TEST(Evaluate, RanksPerturbedSystemsAndWritesReports) {
     EXPECT_NEAR(raw[1]["fgd"]["value"].get<double>(), 0.0, 1e-6);  // the exact copy
     EXPECT_GT(raw[3]["fgd"]["value"].get<double>(), raw[1]["fgd"]["value"].get<double>() + 1e-3);
     EXPECT_NE(test::read_text(dir / "r4/metrics.md").find("sys0 raw | 4 |"), std::string::npos);
+    // With --pool, folders of one name are samplings of one system: its row is scored over
+    // both folders' clips (a clip mean: the mean of the two folders' own, 4 clips each), and
+    // each folder alone is what evaluate gives it without --pool. A raw row needs every
+    // sampling's raw/ (other/sys0 has none).
+    std::filesystem::create_directories(dir / ("other/sys0/" + sid));
+    for (const char* p : {"a", "b"}) {
+      const std::string f = std::string("/person_") + p + ".bvh";
+      std::filesystem::copy_file(dir / ("noisy/" + sid + f), dir / ("other/sys0/" + sid + f));
+    }
+    r = test::run_shell(test::cli() + " evaluate --config " + cfg + " --generated " +
+                        (dir / "sys0") + " --generated " + (dir / "noisy") + " --out " +
+                        (dir / "alone"));
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    r = test::run_shell(test::cli() + " evaluate --pool --config " + cfg + " --generated " +
+                        (dir / "sys0") + " --generated " + (dir / "other/sys0") + " --out " +
+                        (dir / "pooled"));
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    const auto alone = nlohmann::json::parse(test::read_text(dir / "alone/metrics.json"));
+    const auto pooled = nlohmann::json::parse(test::read_text(dir / "pooled/metrics.json"));
+    ASSERT_EQ(pooled["systems"].size(), 2u);  // real and the pooled sys0, no raw row
+    const auto &both = pooled["systems"][1], &a0 = alone["systems"][1], &a1 = alone["systems"][2];
+    EXPECT_EQ(both["name"], "sys0");
+    EXPECT_EQ(both["clips"], 8);
+    for (const char* m : {"speed", "accel", "jerk", "foot_skate"})
+      EXPECT_NEAR(both[m]["value"].get<double>(),
+                  (a0[m]["value"].get<double>() + a1[m]["value"].get<double>()) / 2, 1e-9)
+          << m;
+    EXPECT_EQ(both["kinematics"]["by_session"][sid]["person_clips"].get<int>(),
+              2 * a0["kinematics"]["by_session"][sid]["person_clips"].get<int>());
+    // The pooled FGD lies between the exact copy's (0) and the noisy folder's.
+    EXPECT_GT(both["fgd"]["value"].get<double>(), 1e-3);
+    EXPECT_LT(both["fgd"]["value"].get<double>(), a1["fgd"]["value"].get<double>());
+    ASSERT_EQ(both["samplings"].size(), 2u);
+    for (int i = 0; i < 2; ++i) {
+      const auto& one = both["samplings"][i];
+      const auto& own = i ? a1 : a0;
+      EXPECT_EQ(one["clips"], 4);
+      EXPECT_NEAR(one["fgd"].get<double>(), own["fgd"]["value"].get<double>(), 1e-9) << i;
+      EXPECT_NEAR(one["jerk_ratio_to_real"].get<double>(),
+                  own["jerk"]["ratio_to_real"].get<double>(), 1e-9)
+          << i;
+      EXPECT_NEAR(one["hands_speed_p90_ratio_to_real"].get<double>(),
+                  own["kinematics"]["by_group"]["hands"]["speed_p90_ratio_to_real"].get<double>(),
+                  1e-9)
+          << i;
+    }
+    const std::string pmd = test::read_text(dir / "pooled/metrics.md");
+    EXPECT_NE(pmd.find("| sys0 | 8 |"), std::string::npos) << pmd;
+    EXPECT_NE(pmd.find("## Samplings"), std::string::npos) << pmd;
+    EXPECT_NE(pmd.find("| sys0 | " + (dir / "other/sys0") + " | 4 | "), std::string::npos) << pmd;
   }
   // GENEA's numerical evaluation (eval/genea.h) beside it: a byte-for-byte copy of the real
   // files, the noisier copies, and motion whose figures are known in closed form.

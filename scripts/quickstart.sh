@@ -40,8 +40,8 @@ for _ in $(seq 50); do [ -s "$OUT/llm_server.port" ] && break; sleep 0.1; done
 kill $server 2>/dev/null || true
 step 8 "the generator alone and directed, side by side, each sampled 3 times -> $OUT/eval/metrics.md"
 # The test split is reported over three samplings (seeds 0, 1, 2) scored together: one
-# sampling's hands move the 90th percentile of their speed by a third (docs/evaluation.md
-# "Several samplings"). Seed 0 is the paper table's; metrics.md's "Samplings" has each alone.
+# sampling moves the hands' 90th-percentile speed by up to a third (docs/evaluation.md "Several
+# samplings"). Seed 0 is the paper table's; metrics.md's "Samplings" has each alone.
 mkdir -p "$OUT/test"
 ln -sfn ../paper_table/runs/system=generator__seed=0/generated "$OUT/test/generator"
 ln -sfn ../paper_table/runs/system=director__seed=0/generated "$OUT/test/directed"

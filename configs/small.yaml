@@ -51,6 +51,13 @@ train:
   loss_fk: 20.0              # joint positions (m^2)
   loss_fk_velocity: 1.0      # joint velocities ((m/s)^2): jerk 3.9x -> 2.5x real
   loss_foot: 5.0             # foot speed at the data's contacts ((m/s)^2)
+  # The foot points' squared sinking under the floor, or under the data's own lowest point (m^2;
+  # train/losses.h). On both corpora's validation splits (s02, s03), two trainings each (seeds 0
+  # and 1), each sampled twice and scored together: FGD summed over both corpora and both systems
+  # 8.19 against 8.30 without it (the two trainings' mean; the training spread alone is 7.7 to
+  # 8.9), the raw frames with a foot point under -0.5 cm 0.0-1.4% against 0.0-11.4%, foot skate
+  # 0.020-0.032 against 0.026-0.035 m/s (docs/generation.md "The network's own feet").
+  loss_floor: 100.0
   loss_root_consistency: 20.0
   normalisation: floor       # vs dim: FGD 7.4 -> 6.6, jerk 3.1x -> 2.8x
   std_floor: 0.1

@@ -142,7 +142,7 @@ TEST(Trainer, LossFallsAndHeldOutErrorBeatsTheUntrainedModel) {
               last, before, after);
 }
 
-// A quickstart run's tb/ (configs/quickstart.yaml: its model, its five auxiliary losses, its
+// A quickstart run's tb/ (configs/quickstart.yaml: its model, its six auxiliary losses, its
 // logging; on the fixture's small corpus, 40 steps) read back by an independent reader
 // (tests/train/read_tensorboard.py): every metrics.jsonl scalar with its step, its value as
 // float32 and its time, nothing else, and the resolved config as text; a resumed run leaves one
@@ -181,8 +181,9 @@ TEST(Trainer, TensorBoardHoldsEveryMetricsScalar) {
       }
     }
     EXPECT_EQ(tb["files"], 1);
-    for (const char* k : {"loss", "loss_diffusion", "loss_velocity", "loss_fk", "loss_fk_velocity",
-                          "loss_foot", "loss_root_consistency", "lr", "samples_per_s", "val_loss"})
+    for (const char* k :
+         {"loss", "loss_diffusion", "loss_velocity", "loss_fk", "loss_fk_velocity", "loss_foot",
+          "loss_floor", "loss_root_consistency", "lr", "samples_per_s", "val_loss"})
       EXPECT_TRUE(want.count(k)) << k;
     EXPECT_EQ(tb["scalars"].size(), want.size());
     for (const auto& [k, rows] : want) EXPECT_EQ(tb["scalars"][k], rows) << k;

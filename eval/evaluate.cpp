@@ -354,12 +354,26 @@ Motion stored_form(const Scoring& sc, Motion m) {
 }
 
 // One sampling of a system: a folder of generate outputs, the unit its files are read in and
-// the director's targets its constraint errors are scored against (null: none).
+// the director's targets its constraint errors are scored against (null: none), from folder
+// `targets_from`.
 struct Sampling {
   std::string dir;
   std::string unit;
   const std::vector<SessionTargets>* targets = nullptr;
+  std::string targets_from;
 };
+
+// Each motion metric's ratio to the real row's, where it has one (null where the real one is 0).
+void add_ratios_to_real(nlohmann::json& sj, const nlohmann::json& real) {
+  for (const MetricName& m : kMotionMetrics) {
+    if (!m.vs_real) continue;
+    const char* k = m.key;
+    const double real_value = real[k]["value"].get<double>();
+    sj[k]["ratio_to_real"] = real_value > 0
+                                 ? nlohmann::json(sj[k]["value"].get<double>() / real_value)
+                                 : nlohmann::json();
+  }
+}
 
 // What one sampling's clips score alone, beside the system's row over every sampling: FGD, the
 // ratios to real, the hands' speed percentiles (metrics.md "Samplings").
@@ -367,12 +381,10 @@ nlohmann::json sampling_summary(const Scoring& sc, const std::vector<Clip>& clip
                                 const Reference& ref, const nlohmann::json& real) {
   nlohmann::json one = score(clips, ref, sc.config, sc.skeleton, sc.groups);
   add_breakdown_ratios(one["kinematics"], real["kinematics"]);
+  add_ratios_to_real(one, real);
   nlohmann::json j = {{"clips", clips.size()}, {"fgd", one["fgd"]["value"]}};
   for (const char* k : {"speed", "accel", "jerk"})
-    j[std::string(k) + "_ratio_to_real"] =
-        real[k]["value"].get<double>() > 0
-            ? nlohmann::json(one[k]["value"].get<double>() / real[k]["value"].get<double>())
-            : nlohmann::json();
+    j[std::string(k) + "_ratio_to_real"] = one[k]["ratio_to_real"];
   const nlohmann::json& hands = one["kinematics"]["by_group"]["hands"];
   for (const char* k : {"speed_p90_ratio_to_real", "speed_p95_ratio_to_real"})
     j["hands_" + std::string(k)] = hands.contains(k) ? hands[k] : nlohmann::json();
@@ -381,11 +393,10 @@ nlohmann::json sampling_summary(const Scoring& sc, const std::vector<Clip>& clip
 
 // One system's row: the clips of every sampling (one folder, or several with --pool) scored
 // together against the real ones, the constraint errors against the director's targets (each
-// sampling's own, else folder `targets_from`'s), the ratios to real.
+// sampling's own, else the first directed folder's), the ratios to real.
 nlohmann::json system_row(const Scoring& sc, const std::vector<Sampling>& samplings,
                           const std::string& sub, const std::vector<Session>& sessions,
-                          const Reference& ref, const nlohmann::json& real,
-                          const std::string& targets_from, Progress& progress,
+                          const Reference& ref, const nlohmann::json& real, Progress& progress,
                           std::vector<GeneaSequence>* genea) {
   const EvalConfig& ec = sc.config.eval;
   ConstraintErrors errors;
@@ -435,16 +446,9 @@ nlohmann::json system_row(const Scoring& sc, const std::vector<Sampling>& sampli
                : interaction_not_applicable();
   if (samplings.front().targets) {
     sj["constraints"] = errors.to_json();
-    sj["constraints"]["targets_from"] = targets_from;
+    sj["constraints"]["targets_from"] = samplings.front().targets_from;
   }
-  for (const MetricName& m : kMotionMetrics) {
-    if (!m.vs_real) continue;
-    const char* k = m.key;
-    const double real_value = real[k]["value"].get<double>();
-    sj[k]["ratio_to_real"] = real_value > 0
-                                 ? nlohmann::json(sj[k]["value"].get<double>() / real_value)
-                                 : nlohmann::json();
-  }
+  add_ratios_to_real(sj, real);
   const std::string& dir = samplings.front().dir;
   std::string name = fs::path(dir).lexically_normal().filename().string();
   if (name.empty()) name = dir;
@@ -680,12 +684,10 @@ Report evaluate(const Config& config, const std::vector<std::string>& generated_
       const int from = targets.own(d) ? static_cast<int>(d) : targets.first;
       const std::string unit =
           length_units.empty() ? "auto" : length_units[length_units.size() == 1 ? 0 : d];
-      samplings.push_back({generated_dirs[d], unit, from >= 0 ? &targets.of[from] : nullptr});
+      samplings.push_back({generated_dirs[d], unit, from >= 0 ? &targets.of[from] : nullptr,
+                           from >= 0 ? generated_dirs[from] : ""});
     }
-    const size_t d0 = systems[sources[i].system].front();
-    const int from = targets.own(d0) ? static_cast<int>(d0) : targets.first;
-    j["systems"].push_back(system_row(sc, samplings, sources[i].sub, sessions, ref, r,
-                                      from >= 0 ? generated_dirs[from] : "", progress,
+    j["systems"].push_back(system_row(sc, samplings, sources[i].sub, sessions, ref, r, progress,
                                       &genea_sequences[i + 1]));
   }
   distinct_names(j["systems"]);

@@ -16,14 +16,18 @@ at::Tensor samples_mse(const at::Tensor& a_hat, const at::Tensor& a, const at::T
   return (per_sample * counts).sum() / counts.sum().clamp_min(1.0);
 }
 
+// Frame differences along time (dim 1), times `scale`.
+at::Tensor time_diff(const at::Tensor& q, double scale = 1.0) {
+  const int64_t n = q.size(1);
+  return (q.narrow(1, 1, n - 1) - q.narrow(1, 0, n - 1)) * scale;
+}
+
 // loss_foot: the predicted feet's mean squared horizontal speed over the frames where the data's
 // feet (p: [B, K, J, 3] world positions) are in contact.
 at::Tensor contact_foot_speed(const at::Tensor& p_hat, const at::Tensor& p,
                               const AuxLossContext& ctx) {
   const int64_t K = p.size(1);
-  auto velocity = [&](const at::Tensor& q) {
-    return (q.narrow(1, 1, K - 1) - q.narrow(1, 0, K - 1)) * ctx.fps;
-  };
+  auto velocity = [&](const at::Tensor& q) { return time_diff(q, ctx.fps); };
   auto idx = torch::tensor({int64_t(ctx.foot[0]), int64_t(ctx.foot[1])}).to(p.device());
   at::Tensor contact;
   {
@@ -83,11 +87,10 @@ AuxLosses aux_losses(const at::Tensor& x0_hat, const at::Tensor& x0, const AuxLo
     out.total = out.total + weight * term;
   };
   // Frame differences along time (dim 1), once or twice, times `scale`.
-  auto diff = [](const at::Tensor& q, double scale = 1.0) {
-    const int64_t n = q.size(1);
-    return (q.narrow(1, 1, n - 1) - q.narrow(1, 0, n - 1)) * scale;
+  auto diff = [](const at::Tensor& q, double scale = 1.0) { return time_diff(q, scale); };
+  auto diff2 = [](const at::Tensor& q, double scale = 1.0) {
+    return time_diff(time_diff(q), scale);
   };
-  auto diff2 = [&](const at::Tensor& q, double scale = 1.0) { return diff(diff(q), scale); };
   // loss_acceleration_max_t: the acceleration terms over the low-noise samples alone.
   at::Tensor low_noise;  // [B] 1 where the sample counts
   if (w.loss_acceleration_max_t > 0 && t.defined())

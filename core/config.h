@@ -101,6 +101,13 @@ struct ModelConfig {
   // (train.prefix_rate) gets a known prefix of 1 to K - 1 frames. false: the known frames noised
   // and replaced at each step (the paper's inpainting; the checkpoints trained before it).
   bool prefix_condition = false;
+  // The partner's motion as the sampler holds it (Denoiser::forward partner_x): beside x_t, the
+  // partner's own noisy motion at the same step, with a flag that says it is given. Both people
+  // of a round are denoised together, so a listener can follow what the speaker's hands do (a
+  // listener who repeats the partner's strokes). In training the partner's clip of the same
+  // frames, noised with its own draw; dropped with train.partner_motion_dropout and where the
+  // clip has no partner. false: each person from the audio alone (the checkpoints before it).
+  bool partner_motion = false;
   double dropout = 0.0;  // attention and feed-forward dropout
   int max_frames = 150;  // the longest window (learned positional embedding)
 };
@@ -140,6 +147,9 @@ struct TrainConfig {
   // With model.prefix_condition: the share of training clips given a known prefix (its length
   // drawn uniformly from 1 to K - 1 frames); the rest have none, as a conversation's first round.
   double prefix_rate = 0.5;
+  // With model.partner_motion: the share of training clips whose partner's motion is not given
+  // (the flag off, zeros), so that the model also generates a person alone.
+  double partner_motion_dropout = 0.1;
   double ema = 0.0;  // EMA decay of the weights; 0 = off (e.g. 0.999)
   // Learning rate: linear warm-up over warmup_steps, then constant or cosine decay to 0.
   int64_t warmup_steps = 0;

@@ -86,6 +86,7 @@ void visit(FieldVisitor& v, ModelConfig& c) {
   v.field("energy_condition", c.energy_condition);
   v.field("self_condition", c.self_condition);
   v.field("prefix_condition", c.prefix_condition);
+  v.field("partner_motion", c.partner_motion);
   v.field("dropout", c.dropout, {0.0, 1.0, false, true});
   v.field("max_frames", c.max_frames, between(1, 100000));
 }
@@ -111,6 +112,7 @@ void visit(FieldVisitor& v, TrainConfig& c) {
   v.field("energy_dropout", c.energy_dropout, between(0, 1));
   v.field("self_condition_rate", c.self_condition_rate, between(0, 1));
   v.field("prefix_rate", c.prefix_rate, between(0, 1));
+  v.field("partner_motion_dropout", c.partner_motion_dropout, between(0, 1));
   v.field("ema", c.ema, {0.0, 1.0, false, true});
   v.field("warmup_steps", c.warmup_steps, at_least(0));
   v.field("lr_schedule", c.lr_schedule, {"constant", "cosine"});

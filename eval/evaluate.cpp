@@ -49,9 +49,10 @@ struct Session {
   std::string id;
   bool has[2] = {};  // which people have motion (Photoreal: the recorded person only)
   Motion motion[2];
-  std::vector<double> onsets[2];      // seconds, each person's own track
-  std::vector<uint8_t> talking[2];    // per frame, from the transcript (else voice activity)
-  std::vector<double> nod_events[2];  // the corpus's (the manifest's `events`), else empty
+  std::vector<double> onsets[2];         // seconds, each person's own track
+  std::vector<uint8_t> talking[2];       // per frame, from the transcript (else voice activity)
+  std::vector<double> nod_events[2];     // the corpus's (the manifest's `events`), else empty
+  std::vector<double> mirror_events[2];  // the same
 };
 
 // The session's speech and corpus events for the interaction metrics (eval/interaction.h).
@@ -65,7 +66,9 @@ void read_speech(Session& s, const SessionEntry& e, double fps) {
   const int frames = std::max(s.motion[0].frames, s.motion[1].frames);
   for (int p = 0; p < 2; ++p) {
     s.talking[p] = talking_frames(words, p, frames, fps, InteractionOptions().speech_gap_s);
-    if (!e.events.empty()) s.nod_events[p] = read_nod_events(e.events, p);
+    if (e.events.empty()) continue;
+    s.nod_events[p] = read_nod_events(e.events, p);
+    s.mirror_events[p] = read_mirror_events(e.events, p);
   }
 }
 
@@ -74,7 +77,10 @@ InteractionInput interaction_input(const Session& s, const Motion& a, const Moti
   InteractionInput in;
   in.id = s.id;
   in.motion[0] = &a, in.motion[1] = &b;
-  for (int p = 0; p < 2; ++p) in.talking[p] = s.talking[p], in.nod_events[p] = s.nod_events[p];
+  for (int p = 0; p < 2; ++p) {
+    in.talking[p] = s.talking[p];
+    in.nod_events[p] = s.nod_events[p], in.mirror_events[p] = s.mirror_events[p];
+  }
   return in;
 }
 
@@ -283,7 +289,7 @@ nlohmann::json real_row(const Scoring& sc, const std::vector<Session>& sessions,
     place_like(b, si.motion[1], sc.forward);
     InteractionInput pair = interaction_input(si, si.motion[0], b);
     pair.talking[1] = sj.talking[1];
-    pair.nod_events[0].clear(), pair.nod_events[1].clear();
+    for (int p = 0; p < 2; ++p) pair.nod_events[p].clear(), pair.mirror_events[p].clear();
     c = interaction_clips(pair, sc.js, sc.head_axis, ec.clip_frames);
     unrelated.insert(unrelated.end(), c.begin(), c.end());
   }

@@ -35,7 +35,44 @@ Eigen::VectorXd upper_body_speed(const std::vector<Eigen::Vector3d>& w, int join
   return x;
 }
 
+// Per frame, the faster hand's speed (m/s) relative to the root.
+std::vector<double> hand_speed(const std::vector<Eigen::Vector3d>& w, int joints, int frames,
+                               const JointSets& js, double fps) {
+  std::vector<double> x(static_cast<size_t>(std::max(0, frames - 1)), 0.0);
+  for (int f = 0; f + 1 < frames; ++f) {
+    for (int j : js.hand) {
+      const Eigen::Vector3d a = joint_at(w, joints, f, j) - joint_at(w, joints, f, js.root);
+      const Eigen::Vector3d b = joint_at(w, joints, f + 1, j) - joint_at(w, joints, f + 1, js.root);
+      x[f] = std::max(x[f], (b - a).norm() * fps);
+    }
+  }
+  return x;
+}
+
 }  // namespace
+
+std::vector<double> detect_strokes(const std::vector<double>& speed, double fps,
+                                   const InteractionOptions& o) {
+  const int n = static_cast<int>(speed.size());
+  const int apart = static_cast<int>(std::lround(o.stroke_apart_s * fps));
+  std::vector<int> peaks;
+  for (int f = 0; f < n; ++f)
+    if (speed[f] >= o.stroke_min_speed_mps && (f == 0 || speed[f] >= speed[f - 1]) &&
+        (f + 1 == n || speed[f] > speed[f + 1]))
+      peaks.push_back(f);
+  // The fastest first; a peak within `apart` frames of a faster one kept is part of its stroke.
+  std::stable_sort(peaks.begin(), peaks.end(), [&](int a, int b) { return speed[a] > speed[b]; });
+  std::vector<int> kept;
+  for (int f : peaks) {
+    bool near = false;
+    for (int k : kept) near = near || std::abs(f - k) <= apart;
+    if (!near) kept.push_back(f);
+  }
+  std::sort(kept.begin(), kept.end());
+  std::vector<double> out;
+  for (int f : kept) out.push_back(f / fps);
+  return out;
+}
 
 double horizontal_angle(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   return std::abs(std::remainder(std::atan2(-a.z(), a.x()) - std::atan2(-b.z(), b.x()), 2 * M_PI));
@@ -148,9 +185,10 @@ double correlation(const Eigen::VectorXd& a, int64_t from_a, const Eigen::Vector
 namespace {
 
 // One person's per-frame curves: the head's horizontal angle to the partner's head and its
-// pitch (degrees), the nods found in the pitch (seconds), the upper body's speed.
+// pitch (degrees), the nods found in the pitch (seconds), the upper body's speed, the strokes
+// found in the hands' speed (seconds).
 struct HeadCurves {
-  std::vector<double> angle, pitch, nods;
+  std::vector<double> angle, pitch, nods, strokes;
   Eigen::VectorXd speed;
 };
 
@@ -177,6 +215,7 @@ void head_curves(const InteractionInput& in, const JointSets& js,
     }
     c.nods = detect_nods(c.pitch, fps, o);
     c.speed = upper_body_speed(pos[p], J[p], frames, js, fps);
+    c.strokes = detect_strokes(hand_speed(pos[p], J[p], frames, js, fps), fps, o);
   }
 }
 
@@ -248,17 +287,19 @@ struct RecallWithChance {
   double recall = NAN, chance = NAN;
 };
 
-RecallWithChance recall_with_chance(const HeadCurves h[2], const std::vector<double> events[2],
-                                    double lo, double hi, const InteractionOptions& o) {
+// `found`: each person's nods or strokes (seconds), an event matched by one within match_s.
+RecallWithChance recall_with_chance(const std::vector<double>* const found[2],
+                                    const std::vector<double> events[2], double lo, double hi,
+                                    double match_s, const InteractionOptions& o) {
   Recall r;
   for (int p = 0; p < 2; ++p) {
-    const Recall q = nod_event_recall(h[p].nods, events[p], lo, hi, o.nod_match_s);
+    const Recall q = nod_event_recall(*found[p], events[p], lo, hi, match_s);
     r.events += q.events, r.matched += q.matched;
   }
   RecallWithChance out;
   if (r.events == 0) return out;
   out.recall = double(r.matched) / r.events;
-  const double margin = 2 * o.nod_match_s, span = hi - lo - 2 * margin;
+  const double margin = 2 * match_s, span = hi - lo - 2 * margin;
   if (span < 0 || o.chance_shifts < 1) return out;
   double sum = 0;
   for (int i = 0; i < o.chance_shifts; ++i) {
@@ -266,7 +307,7 @@ RecallWithChance recall_with_chance(const HeadCurves h[2], const std::vector<dou
         margin + (o.chance_shifts > 1 ? span * i / (o.chance_shifts - 1) : span / 2);
     int matched = 0;
     for (int p = 0; p < 2; ++p)
-      matched += nod_event_recall(h[p].nods, events[p], lo, hi, o.nod_match_s, shift).matched;
+      matched += nod_event_recall(*found[p], events[p], lo, hi, match_s, shift).matched;
     sum += double(matched) / r.events;
   }
   out.chance = sum / o.chance_shifts;
@@ -306,14 +347,15 @@ void score_nods(InteractionClip& c, const HeadCurves h[2], const Talking& talkin
   c.nod_rate = n_nods / 2.0 / (K / fps / 60.0);
   if (n_nods) c.nods_listening = double(while_listening) / n_nods;
   const double lo = s / fps, hi = (s + K) / fps;
-  const RecallWithChance events = recall_with_chance(h, nod_events, lo, hi, o);
+  const std::vector<double>* const nods[2] = {&h[0].nods, &h[1].nods};
+  const RecallWithChance events = recall_with_chance(nods, nod_events, lo, hi, o.nod_match_s, o);
   c.nod_recall = events.recall, c.nod_recall_chance = events.chance;
   // The partner's phrase ends, each as an event a match window after it.
   std::vector<double> after_phrase[2];
   for (int p = 0; p < 2; ++p)
     for (double e : phrase_ends(talking.in.talking[1 - p], fps, o.phrase_min_s))
       after_phrase[p].push_back(e + o.nod_match_s);
-  const RecallWithChance phrases = recall_with_chance(h, after_phrase, lo, hi, o);
+  const RecallWithChance phrases = recall_with_chance(nods, after_phrase, lo, hi, o.nod_match_s, o);
   c.phrase_recall = phrases.recall, c.phrase_recall_chance = phrases.chance;
   score_listening_nods(c, h, talking, s, K, fps, o);
 }
@@ -337,6 +379,10 @@ std::vector<InteractionClip> interaction_clips(const InteractionInput& in, const
     c.id = in.id + ":" + std::to_string(s);
     score_gaze(c, h, talking, s, K, o);
     score_nods(c, h, talking, in.nod_events, s, K, fps, o);
+    const std::vector<double>* const strokes[2] = {&h[0].strokes, &h[1].strokes};
+    const RecallWithChance mirrors =
+        recall_with_chance(strokes, in.mirror_events, s / fps, (s + K) / fps, o.mirror_match_s, o);
+    c.mirror_recall = mirrors.recall, c.mirror_recall_chance = mirrors.chance;
     if (has_lag && lag_fits(h[0].speed, s, lag, K)) {
       c.imitation = correlation(h[0].speed, s, h[1].speed, s + lag, K - 1);
       c.imitation_lag_s = lag / fps;
@@ -388,6 +434,8 @@ nlohmann::json interaction_score(const std::vector<InteractionClip>& clips, int 
   add("phrase_end_recall", &InteractionClip::phrase_recall);
   add("phrase_end_recall_chance", &InteractionClip::phrase_recall_chance);
   add("imitation", &InteractionClip::imitation);
+  add("mirror_recall", &InteractionClip::mirror_recall);
+  add("mirror_recall_chance", &InteractionClip::mirror_recall_chance);
   nlohmann::json lags = nlohmann::json::object();  // each session's
   for (const InteractionClip& c : clips)
     if (!std::isnan(c.imitation_lag_s)) lags[c.id.substr(0, c.id.rfind(':'))] = c.imitation_lag_s;
@@ -395,19 +443,41 @@ nlohmann::json interaction_score(const std::vector<InteractionClip>& clips, int 
   return j;
 }
 
-std::vector<double> read_nod_events(const std::string& path, int person) {
+namespace {
+
+// The (start, end) of `person`'s events of `type` in a corpus events file (an event without an
+// end ends where it starts).
+std::vector<std::pair<double, double>> read_events(const std::string& path, const char* type,
+                                                   int person) {
   std::ifstream in(path);
   if (!in) throw InputError(path + ": cannot open file");
-  std::vector<double> out;
+  std::vector<std::pair<double, double>> out;
   try {
     const nlohmann::json j = nlohmann::json::parse(in);
     const char* who = person ? "b" : "a";
-    for (const auto& e : j.at("events"))
-      if (e.at("type") == "nod" && e.at("person") == who)
-        out.push_back(e.at("start").get<double>());
+    for (const auto& e : j.at("events")) {
+      if (e.at("type") != type || e.at("person") != who) continue;
+      const double start = e.at("start").get<double>();
+      out.emplace_back(start, e.contains("end") ? e.at("end").get<double>() : start);
+    }
   } catch (const nlohmann::json::exception& e) {
     throw InputError(fmt::format("{}: {}", path, e.what()));
   }
+  return out;
+}
+
+}  // namespace
+
+std::vector<double> read_nod_events(const std::string& path, int person) {
+  std::vector<double> out;
+  for (const auto& [start, end] : read_events(path, "nod", person)) out.push_back(start);
+  return out;
+}
+
+std::vector<double> read_mirror_events(const std::string& path, int person) {
+  std::vector<double> out;
+  for (const auto& [start, end] : read_events(path, "mirror", person))
+    out.push_back(0.5 * (start + end));
   return out;
 }
 
@@ -445,12 +515,16 @@ std::string interaction_markdown(const nlohmann::json& metrics) {
       "the partner's phrase ends (0.6 s of talk or more) nodded after within 1.2 s, each with "
       "(in brackets after it) what the same nods moved to other times of the clip match, the "
       "chance a nod rate alone gives; imitation, the two people's upper-body speeds correlated "
-      "at the session's lag of 1-3 s. `real (unrelated pairs)`: each session's A with "
+      "at the session's lag of 1-3 s; mirror recall, the share of the corpus's mirror events "
+      "(a listener repeats the partner's stroke) with a stroke of the hands (a speed peak of "
+      "0.5 m/s or more against the root) within 0.6 s of the event's middle, with its chance "
+      "as the nods'. "
+      "`real (unrelated pairs)`: each session's A with "
       "the next session's B, put where this session's B stood, and their own speech: what the "
       "metrics score without interaction.\n\n| system | gaze at partner ↑ | gaze angle ° | nods / "
       "min | nods / listening min | nods while listening ↑ | nod recall ↑ (chance) | "
-      "phrase-end recall ↑ (chance) | imitation ↑ |\n| --- | --- | --- | --- | --- | --- | --- "
-      "| --- | --- |\n";
+      "phrase-end recall ↑ (chance) | imitation ↑ | mirror recall ↑ (chance) |\n| --- | --- | "
+      "--- | --- | --- | --- | --- | --- | --- | --- |\n";
   auto with_chance = [&](const nlohmann::json& m, const nlohmann::json& chance) {
     std::string c = cell(m, "{:.2f}");
     if (chance.contains("value") && chance["value"].is_number())
@@ -458,14 +532,14 @@ std::string interaction_markdown(const nlohmann::json& metrics) {
     return c;
   };
   auto row = [&](const std::string& name, const nlohmann::json& i) {
-    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", name,
-                      cell(i["gaze_at_partner"], "{:.2f}"), cell(i["gaze_angle_deg"], "{:.1f}"),
-                      cell(i["nod_rate_per_min"], "{:.1f}"),
-                      cell(i["listening_nod_rate_per_min"], "{:.1f}"),
-                      cell(i["nods_while_listening"], "{:.2f}"),
-                      with_chance(i["nod_recall"], i["nod_recall_chance"]),
-                      with_chance(i["phrase_end_recall"], i["phrase_end_recall_chance"]),
-                      cell(i["imitation"], "{:.2f}"));
+    md += fmt::format(
+        "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", name,
+        cell(i["gaze_at_partner"], "{:.2f}"), cell(i["gaze_angle_deg"], "{:.1f}"),
+        cell(i["nod_rate_per_min"], "{:.1f}"), cell(i["listening_nod_rate_per_min"], "{:.1f}"),
+        cell(i["nods_while_listening"], "{:.2f}"),
+        with_chance(i["nod_recall"], i["nod_recall_chance"]),
+        with_chance(i["phrase_end_recall"], i["phrase_end_recall_chance"]),
+        cell(i["imitation"], "{:.2f}"), with_chance(i["mirror_recall"], i["mirror_recall_chance"]));
   };
   bool any = false;
   for (const auto& s : metrics["systems"]) {

@@ -1,7 +1,8 @@
 // Whether two people respond to each other (eval/README.md "Interaction"): gaze at the partner
 // while listening, nods (their rate, whether they come while the partner talks, and whether
-// they fall where the corpus's real listener nodded), and imitation (the lagged correlation of
-// the two people's upper-body motion). Per clip of eval.clip_frames, like the motion metrics,
+// they fall where the corpus's real listener nodded), imitation (the lagged correlation of
+// the two people's upper-body motion), and strokes where the corpus's listener repeated the
+// partner's. Per clip of eval.clip_frames, like the motion metrics,
 // so each gets a value, per-clip values and a 95% interval.
 #pragma once
 
@@ -34,6 +35,10 @@ struct InteractionOptions {
   // clip - 2 nod_match_s], the recall of each averaged (random dips at the nods' own rate).
   int chance_shifts = 8;
   double imitation_min_lag_s = 1, imitation_max_lag_s = 3;
+  // A stroke: a peak of the faster hand's speed relative to the root at stroke_min_speed_mps or
+  // more, with no faster peak within stroke_apart_s. A corpus mirror event (the listener repeats
+  // the partner's stroke) is matched by a stroke within mirror_match_s of its middle.
+  double stroke_min_speed_mps = 0.5, stroke_apart_s = 0.3, mirror_match_s = 0.6;
   double speech_gap_s = 0.3;  // one speaker's words closer than this are one stretch of talk
 };
 
@@ -45,6 +50,7 @@ struct InteractionInput {
   const Motion* motion[2] = {nullptr, nullptr};
   std::vector<uint8_t> talking[2];
   std::vector<double> nod_events[2];
+  std::vector<double> mirror_events[2];  // the middles of the corpus's mirror events (seconds)
 };
 
 // The angle between two directions projected on the floor (radians, in [0, pi]).
@@ -78,6 +84,11 @@ std::vector<uint8_t> talking_frames(const std::vector<TimedSpan>& words, int spe
 std::vector<double> detect_nods(const std::vector<double>& pitch_deg, double fps,
                                 const InteractionOptions& o = {});
 
+// Strokes in a hand-speed curve (m/s, one value per frame): its peaks at stroke_min_speed_mps or
+// more, each without a faster one within stroke_apart_s (seconds).
+std::vector<double> detect_strokes(const std::vector<double>& speed, double fps,
+                                   const InteractionOptions& o = {});
+
 // The Pearson correlation of a[from_a, from_a + n) and b[from_b, from_b + n); 0 when either is
 // constant.
 double correlation(const Eigen::VectorXd& a, int64_t from_a, const Eigen::VectorXd& b,
@@ -98,6 +109,8 @@ struct InteractionClip {
   double phrase_recall_chance = NAN;  // ... by the same nods at shifted times
   double imitation = NAN;             // the upper-body speeds' correlation at the session's lag
   double imitation_lag_s = NAN;       // the session's lag (+: B follows A)
+  double mirror_recall = NAN;  // fraction of the corpus's mirror events the motion strokes at
+  double mirror_recall_chance = NAN;  // ... by the same strokes at shifted times
 };
 
 // The clips of one session. `head_facing` the head's facing in its own frame (the body's rest
@@ -119,6 +132,8 @@ nlohmann::json interaction_not_applicable();
 // The starts of `person`'s (0 a, 1 b) nod events in a corpus events file
 // (data/dataset/synthetic.h); InputError naming the file for bad content.
 std::vector<double> read_nod_events(const std::string& path, int person);
+// The middles of `person`'s mirror events (InteractionInput::mirror_events), the same way.
+std::vector<double> read_mirror_events(const std::string& path, int person);
 
 // Moves `m` rigidly (a turn about the vertical and a shift on the floor) so that its first
 // frame's root stands where `ref`'s does, facing the same way.

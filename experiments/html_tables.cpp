@@ -78,7 +78,9 @@ std::string interaction_table_html(const nlohmann::json& m) {
                         {"nod_recall_chance", "{:.2f}"},
                         {"phrase_end_recall", "{:.2f}"},
                         {"phrase_end_recall_chance", "{:.2f}"},
-                        {"imitation", "{:.2f}"}})
+                        {"imitation", "{:.2f}"},
+                        {"mirror_recall", "{:.2f}"},
+                        {"mirror_recall_chance", "{:.2f}"}})
       h += "<td>" + cell(i.value(k, nlohmann::json()), f) + "</td>";
     h += "</tr>";
   };
@@ -92,7 +94,7 @@ std::string interaction_table_html(const nlohmann::json& m) {
   return "<h3>Interaction</h3><table><tr><th>system</th><th>gaze at partner ↑</th><th>gaze "
          "angle °</th><th>nods / min</th><th>nods / listening min</th><th>nods while listening "
          "↑</th><th>nod recall ↑</th><th>by chance</th><th>phrase-end recall ↑</th><th>by "
-         "chance</th><th>imitation ↑</th></tr>" +
+         "chance</th><th>imitation ↑</th><th>mirror recall ↑</th><th>by chance</th></tr>" +
          h +
          "</table><p class=note>On listening frames (the partner talks, the person does not): "
          "the share whose head faces within 20° of the partner's head, and the mean angle. Nods: "

@@ -134,7 +134,9 @@ const MetricInfo kInteraction[] = {{"gaze_at_partner", "gaze at partner ↑"},
                                    {"nod_recall_chance", "nod recall by chance"},
                                    {"phrase_end_recall", "phrase-end recall ↑"},
                                    {"phrase_end_recall_chance", "phrase-end recall by chance"},
-                                   {"imitation", "imitation ↑"}};
+                                   {"imitation", "imitation ↑"},
+                                   {"mirror_recall", "mirror recall ↑"},
+                                   {"mirror_recall_chance", "mirror recall by chance"}};
 
 // The paper's comparison (its main table and the τ ablation): the motion metrics, the
 // interaction metrics and the director's constraint errors per run, under the real motion's

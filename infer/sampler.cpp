@@ -19,7 +19,8 @@ namespace {
 
 // The network's inputs for both classifier-free guidance passes: conditional first,
 // unconditional second (both audio streams replaced by the null embedding). The partner's
-// place and the motion energy condition both passes: CFG mixes the audio only.
+// place, the motion energy and the partner's motion condition both passes: CFG mixes the audio
+// only.
 struct CfgInputs {
   CfgInputs(const RoundInput& in, const at::Device& device) : in(in) {
     const int64_t P = in.audio_self.size(0);
@@ -36,6 +37,20 @@ struct CfgInputs {
       energy = in.energy.to(device);
       energy_both = torch::cat({energy, energy});
     }
+    if (in.partner_rows.defined()) {
+      partner_rows = in.partner_rows.to(torch::kLong);
+    } else if (P == 2) {
+      partner_rows = torch::tensor({1, 0}, torch::kLong);
+    } else {
+      partner_rows = torch::full({P}, -1, torch::kLong);
+    }
+    partner_rows = partner_rows.to(device);
+  }
+  // model.partner_motion: each row's partner's x_t, NaN rows where it has none.
+  at::Tensor partner_motion(Denoiser& model, const at::Tensor& x) const {
+    if (!model->partner_motion_conditioned()) return {};
+    const at::Tensor rows = partner_rows.clamp_min(0), none = (partner_rows < 0).view({-1, 1, 1});
+    return torch::where(none, torch::full_like(x, NAN), x.index_select(0, rows));
   }
   // model.prefix_condition: each sample's count of known frames, x_t holding them clean.
   void set_known(int64_t P, int64_t L, const at::Device& device) {
@@ -46,20 +61,20 @@ struct CfgInputs {
   // x0_self: the estimate both passes read (model.self_condition; undefined: zeros).
   at::Tensor operator()(Denoiser& model, const at::Tensor& x, const at::Tensor& tv, double scale,
                         const at::Tensor& x0_self) const {
+    const at::Tensor partner_x = partner_motion(model, x);
     if (scale == 1.0)  // the conditional pass alone
       return model(x, tv, in.audio_self, in.audio_partner, in.state, at::Tensor(), at::Tensor(),
-                   partner, energy, x0_self, known);
+                   partner, energy, x0_self, known, partner_x);
     const int64_t P = x.size(0);
-    auto out_both =
-        model(torch::cat({x, x}), torch::cat({tv, tv}), audio_self, audio_partner, state, drop_mask,
-              drop_mask, partner_both, energy_both,
-              x0_self.defined() ? torch::cat({x0_self, x0_self}) : at::Tensor(), known_both);
+    auto both = [](const at::Tensor& v) { return v.defined() ? torch::cat({v, v}) : v; };
+    auto out_both = model(both(x), both(tv), audio_self, audio_partner, state, drop_mask, drop_mask,
+                          partner_both, energy_both, both(x0_self), known_both, both(partner_x));
     return scale * out_both.narrow(0, 0, P) + (1 - scale) * out_both.narrow(0, P, P);
   }
 
   const RoundInput& in;
   at::Tensor drop_mask, audio_self, audio_partner, state, partner, partner_both, energy,
-      energy_both, known, known_both;
+      energy_both, known, known_both, partner_rows;
 };
 
 // Interaction guidance on the predicted x0 of step i (of `steps`, the first `guided_steps`

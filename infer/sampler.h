@@ -23,6 +23,10 @@ struct RoundInput {
   std::vector<RoundConstraints> constraints;  // per person (may be empty)
   at::Tensor partner;  // [P, 3] where each one's partner stands (NaN rows, undefined: unknown)
   at::Tensor energy;   // [P] how much each one moves (model.energy_condition; undefined: not given)
+  // model.partner_motion: [P] int64, the row of each one's partner, whose x_t the network reads
+  // beside its own at every step (-1: none). Undefined: two rows are each other's partners,
+  // other counts have none.
+  at::Tensor partner_rows;
 };
 
 struct SamplerTiming {

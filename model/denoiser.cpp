@@ -14,9 +14,9 @@ DenoiserImpl::DenoiserImpl(const DenoiserOptions& o) : o_(o) {
               "Denoiser: motion_dim and audio_dim must be > 0");
   auto conv = [&](int in) { return torch::nn::Linear(in * m.cnn_kernel, m.hidden); };
   // With self-conditioning the front end reads x_t and the estimate side by side; with the
-  // prefix condition, the known frames' flag beside them.
-  conv1_ = register_module(
-      "cnn1", conv(o.motion_dim * (m.self_condition ? 2 : 1) + (m.prefix_condition ? 1 : 0)));
+  // prefix condition, the known frames' flag beside them; with the partner's motion, that and
+  // its flag.
+  conv1_ = register_module("cnn1", conv(front_end_channels(o)));
   conv2_ = register_module("cnn2", conv(m.hidden));
   position_ = register_parameter("position", torch::randn({m.max_frames, m.hidden}) * 0.02);
   condition_ = register_module(
@@ -46,7 +46,7 @@ torch::Tensor DenoiserImpl::forward(const torch::Tensor& x_t, const torch::Tenso
                                     const torch::Tensor& drop_self,
                                     const torch::Tensor& drop_partner, const torch::Tensor& partner,
                                     const torch::Tensor& energy, const torch::Tensor& x0_self,
-                                    const torch::Tensor& known) {
+                                    const torch::Tensor& known, const torch::Tensor& partner_x) {
   const int64_t K = x_t.size(1);
   TORCH_CHECK(x_t.dim() == 3 && x_t.size(2) == o_.motion_dim, "Denoiser: x_t must be [B, K, ",
               o_.motion_dim, "], got ", x_t.sizes());
@@ -68,6 +68,21 @@ torch::Tensor DenoiserImpl::forward(const torch::Tensor& x_t, const torch::Tenso
         torch::cat({input, known.defined() ? known_mask(known, K).to(input.dtype())
                                            : torch::zeros({x_t.size(0), K, 1}, input.options())},
                    -1);
+  }
+  if (o_.model.partner_motion) {
+    TORCH_CHECK(!partner_x.defined() || partner_x.sizes() == x_t.sizes(),
+                "Denoiser: partner_x must be shaped as x_t ", x_t.sizes(), ", got ",
+                partner_x.sizes());
+    // Not given: zeros and the flag off. A NaN row (a batch's person without a partner) is not
+    // given either.
+    at::Tensor given = torch::zeros({x_t.size(0), 1, 1}, input.options()), motion;
+    if (partner_x.defined()) {
+      given = torch::isfinite(partner_x).all(2, true).all(1, true).to(input.dtype());
+      motion = torch::nan_to_num(partner_x, 0.0, 0.0, 0.0) * given;
+    } else {
+      motion = torch::zeros_like(x_t);
+    }
+    input = torch::cat({input, motion, given.expand({-1, K, 1})}, -1);
   }
   auto h = torch::gelu(dense(
       conv2_,
@@ -101,10 +116,16 @@ torch::Tensor known_mask(const torch::Tensor& known, int64_t K) {
   return (frames < known.view({-1, 1}).to(torch::kLong)).unsqueeze(-1).to(torch::kFloat32);
 }
 
+int front_end_channels(const DenoiserOptions& o) {
+  const ModelConfig& m = o.model;
+  return o.motion_dim * (m.self_condition ? 2 : 1) + (m.prefix_condition ? 1 : 0) +
+         (m.partner_motion ? o.motion_dim + 1 : 0);
+}
+
 double denoiser_forward_flops(const DenoiserOptions& o, int64_t batch, int64_t frames) {
   const double H = o.model.hidden, K = frames, k = o.model.cnn_kernel, D = o.motion_dim,
                A = o.audio_dim;
-  const double D_in = D * (o.model.self_condition ? 2 : 1) + (o.model.prefix_condition ? 1 : 0);
+  const double D_in = front_end_channels(o);
   double per_frame = D_in * k * H + H * k * H                      // temporal CNN
                      + 2 * A * H + H * H                           // audio MLP
                      + H * 2 * H + H * o.model.output_kernel * D;  // final modulation, output

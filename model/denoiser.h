@@ -4,7 +4,8 @@
 // with model.partner_condition, where the partner stands), and a zero-initialised output layer
 // predicting eps, x0 or v (diffusion.prediction; per frame, or over model.output_kernel frames).
 // With model.self_condition the CNN also reads the network's own estimate of the clean motion;
-// with model.prefix_condition, a flag per frame: the frames the caller gave clean.
+// with model.prefix_condition, a flag per frame: the frames the caller gave clean; with
+// model.partner_motion, the partner's noisy motion at the same step and a flag that it is given.
 #pragma once
 
 #include <torch/nn/module.h>
@@ -34,17 +35,21 @@ class DenoiserImpl : public torch::nn::Module {
   // energy (model.energy_condition; NaN or undefined: not given); x0_self: [B, K, D] the
   // network's own estimate of the clean motion (model.self_condition; undefined: zeros, as
   // at the first step); known: [B] int64, how many of the window's first frames x_t holds clean
-  // (model.prefix_condition; undefined: none) -> the prediction [B, K, D]
+  // (model.prefix_condition; undefined: none); partner_x: [B, K, D] the partner's x_t at the same
+  // step (model.partner_motion; undefined or a row with a NaN: not given) -> the prediction
+  // [B, K, D]
   torch::Tensor forward(const torch::Tensor& x_t, const torch::Tensor& t,
                         const torch::Tensor& audio_self, const torch::Tensor& audio_partner,
                         const torch::Tensor& state, const torch::Tensor& drop_self = {},
                         const torch::Tensor& drop_partner = {}, const torch::Tensor& partner = {},
                         const torch::Tensor& energy = {}, const torch::Tensor& x0_self = {},
-                        const torch::Tensor& known = {});
+                        const torch::Tensor& known = {}, const torch::Tensor& partner_x = {});
   // Whether forward reads x0_self (model.self_condition).
   bool self_conditioned() const { return o_.model.self_condition; }
   // Whether forward reads the known frames clean, flagged by `known` (model.prefix_condition).
   bool prefix_conditioned() const { return o_.model.prefix_condition; }
+  // Whether forward reads the partner's noisy motion (model.partner_motion).
+  bool partner_motion_conditioned() const { return o_.model.partner_motion; }
   const DenoiserOptions& options() const { return o_; }
   // With model.audio_norm: the audio columns' mean and std [A] (ConditionEncoder).
   void set_audio_normalisation(const torch::Tensor& mean, const torch::Tensor& std) {
@@ -73,6 +78,10 @@ torch::Tensor temporal_windows(const torch::Tensor& x, int kernel, bool replicat
 
 // [B, K, 1]: 1 at each row's first known[b] frames, 0 after (known: [B] int64).
 torch::Tensor known_mask(const torch::Tensor& known, int64_t K);
+
+// The front end's input channels per frame: x_t and what model.self_condition,
+// prefix_condition and partner_motion add beside it.
+int front_end_channels(const DenoiserOptions& o);
 
 // Floating-point operations of one forward pass over a [batch, frames] window (multiply-adds
 // counted as 2; the matmuls only), for throughput reports.

@@ -85,7 +85,7 @@ set_tests_properties(fixture.generation_model PROPERTIES
   ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE")
 sa_add_test_suite(test_infer
   SOURCES infer/generation_test.cpp infer/guidance_test.cpp infer/energy_test.cpp
-          infer/self_condition_test.cpp infer/prefix_condition_test.cpp
+          infer/self_condition_test.cpp infer/prefix_condition_test.cpp infer/partner_motion_test.cpp
           infer/root_decode_test.cpp infer/projection_test.cpp infer/round_constraints_test.cpp infer/sampler_test.cpp
   LIBS sa_train sa_infer PkgConfig::HTTPLIB
   PROPERTIES FIXTURES_REQUIRED generation_model)

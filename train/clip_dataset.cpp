@@ -14,7 +14,8 @@ struct ClipDataset::Impl {
   explicit Impl(const std::string& path) : store(path) {}
   ClipStore store;
   std::vector<uint8_t> states;
-  std::vector<float> partner;  // [N, 3] partner_position_features, NaN: no partner
+  std::vector<float> partner;         // [N, 3] partner_position_features, NaN: no partner
+  std::vector<int64_t> partner_clip;  // [N] ClipStore::partner_clips
   at::Tensor mean, std;
   at::Tensor motion, audio_self, audio_partner;  // [N, K, *] when cached
   bool cached = false;
@@ -32,6 +33,7 @@ ClipDataset::ClipDataset(const std::string& store, int cache_mb, const std::stri
   Impl& s = *impl_;
   const StoreMeta& m = s.store.meta();
   s.states = s.store.states();
+  s.partner_clip = s.store.partner_clips();
   const std::vector<float> xz = s.store.partner_xz();
   for (size_t i = 0; i + 1 < xz.size(); i += 2) {
     if (std::isnan(xz[i]) || std::isnan(xz[i + 1])) {
@@ -76,11 +78,23 @@ std::vector<int64_t> ClipDataset::indices(const std::string& split) const {
   return out;
 }
 
-TrainBatch ClipDataset::batch(const std::vector<int64_t>& idx) const {
+TrainBatch ClipDataset::batch(const std::vector<int64_t>& idx, bool partner_motion) const {
   const Impl& s = *impl_;
   const StoreMeta& m = s.store.meta();
   const int64_t K = m.clip_frames;
   TrainBatch b;
+  if (partner_motion) {
+    // The partner's clips, each clip itself where it has none (then zeroed and flagged).
+    std::vector<int64_t> other;
+    std::vector<uint8_t> has;
+    for (int64_t i : idx) {
+      const int64_t j = s.partner_clip[static_cast<size_t>(i)];
+      other.push_back(j >= 0 ? j : i);
+      has.push_back(j >= 0);
+    }
+    b.has_partner_motion = torch::tensor(has).to(torch::kBool);
+    b.partner_motion = batch(other).motion * b.has_partner_motion.view({-1, 1, 1});
+  }
   auto index = torch::tensor(idx, torch::kLong);
   if (s.cached) {
     b.motion = s.motion.index_select(0, index);

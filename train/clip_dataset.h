@@ -21,6 +21,9 @@ struct TrainBatch {
   at::Tensor state;          // [B, K] int64
   at::Tensor
       partner;  // [B, 3] where the partner stands (model/condition_encoder.h), NaN rows: unknown
+  // The partner's clip of the same frames (ClipStore::partner_clips), normalised: [B, K, D],
+  // zeros where has_partner_motion [B] is false (no partner clip).
+  at::Tensor partner_motion, has_partner_motion;
 };
 
 class ClipDataset {
@@ -36,8 +39,8 @@ class ClipDataset {
   int64_t size() const;
   // The clip indices of a split ("train", "val", "test").
   std::vector<int64_t> indices(const std::string& split) const;
-  // The clips `idx` as a batch.
-  TrainBatch batch(const std::vector<int64_t>& idx) const;
+  // The clips `idx` as a batch; with partner_motion, each one's partner's motion besides.
+  TrainBatch batch(const std::vector<int64_t>& idx, bool partner_motion = false) const;
   const at::Tensor& mean() const;  // [D]
   const at::Tensor& std() const;   // [D]
 

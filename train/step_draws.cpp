@@ -28,6 +28,10 @@ StepDraws draw_step(uint64_t seed, int64_t global, int64_t K, int64_t D, int T,
     const at::Tensor length = torch::randint(1, K, {global}, gen, torch::kLong);
     d.known = torch::where(given, length, d.known);
   }
+  if (rates.partner_motion) {
+    d.partner_noise = torch::randn({global, K, D}, gen, torch::kFloat32);
+    d.drop_partner_motion = torch::rand({global}, gen) < rates.partner_motion_drop;
+  }
   return d;
 }
 

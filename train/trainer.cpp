@@ -92,6 +92,18 @@ BatchLoss batch_loss(Denoiser& model, const NoiseSchedule& schedule, Prediction 
     if (drop)
       energy = torch::where(d.drop_energy.to(device), torch::full_like(energy, NAN), energy);
   }
+  // model.partner_motion: the partner's clip noised to the same step with its own draw (its
+  // known frames clean too), NaN rows where it has none or it is dropped.
+  at::Tensor partner_x;
+  if (model->partner_motion_conditioned() && b.partner_motion.defined()) {
+    const auto pm = b.partner_motion.to(device);
+    partner_x = schedule.q_sample(pm, t, d.partner_noise.to(device));
+    if (known.defined())
+      partner_x = torch::where(known_mask(known, x_t.size(1)) > 0, pm, partner_x);
+    at::Tensor given = b.has_partner_motion.to(device);
+    if (drop) given = given & ~d.drop_partner_motion.to(device);
+    partner_x = torch::where(given.view({-1, 1, 1}), partner_x, torch::full_like(partner_x, NAN));
+  }
   const auto audio_self = b.audio_self.to(device), audio_partner = b.audio_partner.to(device),
              state = b.state.to(device);
   const auto drop_self = drop ? d.drop_self.to(device) : at::Tensor(),
@@ -113,15 +125,15 @@ BatchLoss batch_loss(Denoiser& model, const NoiseSchedule& schedule, Prediction 
       x0_self = torch::zeros_like(x_t);
     } else {
       auto xr = pick(x_t), tr = pick(t);
-      auto first =
-          model(xr, tr, pick(audio_self), pick(audio_partner), pick(state), pick(drop_self),
-                pick(drop_partner), pick(place), pick(energy), at::Tensor(), pick(known));
+      auto first = model(xr, tr, pick(audio_self), pick(audio_partner), pick(state),
+                         pick(drop_self), pick(drop_partner), pick(place), pick(energy),
+                         at::Tensor(), pick(known), pick(partner_x));
       auto est = from_prediction(schedule, prediction, xr, tr, first).x0;
       x0_self = rows.defined() ? torch::zeros_like(x_t).index_copy_(0, rows, est) : est;
     }
   }
   auto out = model(x_t, t, audio_self, audio_partner, state, drop_self, drop_partner, place, energy,
-                   x0_self, known);
+                   x0_self, known, partner_x);
   auto target = prediction_target(schedule, prediction, x0, noise, t);
   auto per_sample = (out - target).pow(2).mean({1, 2});  // [B]
   auto w = min_snr_weights(schedule, prediction, t, min_snr_gamma);
@@ -182,10 +194,12 @@ double denoising_loss(Denoiser& model, const NoiseSchedule& schedule, Prediction
     std::vector<int64_t> idx;
     for (int i = 0; i < batch_size; ++i)
       idx.push_back(indices[(static_cast<size_t>(b) * batch_size + i) % indices.size()]);
+    DropoutRates rates;
+    rates.partner_motion = model->partner_motion_conditioned();
     StepDraws d = draw_step(step_seed(seed, 1'000'000'000 + b), batch_size, m.clip_frames,
-                            m.motion_dim, schedule.steps(), DropoutRates{});
-    total += batch_loss(model, schedule, prediction, data.batch(idx), d, device, false, 0, nullptr,
-                        TrainConfig{})
+                            m.motion_dim, schedule.steps(), rates);
+    total += batch_loss(model, schedule, prediction, data.batch(idx, rates.partner_motion), d,
+                        device, false, 0, nullptr, TrainConfig{})
                  .diffusion;
     ++count;
     if (static_cast<size_t>((b + 1) * batch_size) >= indices.size()) break;
@@ -321,17 +335,23 @@ StepLoss train_step(TrainedWeights& w, const Diffusion& diffusion, const ClipDat
                 DropoutRates{tc.cond_dropout, tc.partner_dropout, tc.cond_dropout_both,
                              w.model->condition()->has_energy() ? tc.energy_dropout : 0.0,
                              w.model->self_conditioned() ? tc.self_condition_rate : 0.0,
-                             w.model->prefix_conditioned() ? tc.prefix_rate : 0.0});
+                             w.model->prefix_conditioned() ? tc.prefix_rate : 0.0,
+                             w.model->partner_motion_conditioned(), tc.partner_motion_dropout});
   auto slice = [&](const at::Tensor& x) { return x.narrow(0, dist.rank() * B, B); };
   StepDraws local{
       slice(d.t),          slice(d.noise),       slice(d.drop_self),      slice(d.drop_partner),
       slice(d.drop_place), slice(d.drop_energy), slice(d.self_condition), slice(d.known)};
+  if (d.partner_noise.defined()) {
+    local.partner_noise = slice(d.partner_noise);
+    local.drop_partner_motion = slice(d.drop_partner_motion);
+  }
   torch::manual_seed(seed);  // dropout inside the model
   for (auto& group : w.optimizer.param_groups())
     static_cast<torch::optim::AdamWOptions&>(group.options()).lr(lr);
   if (amp) at::autocast::set_enabled(true);
-  StepLoss r{0, batch_loss(w.model, diffusion.schedule, diffusion.prediction, data.batch(mine),
-                           local, device, true, tc.min_snr_gamma, aux, tc)};
+  StepLoss r{0, batch_loss(w.model, diffusion.schedule, diffusion.prediction,
+                           data.batch(mine, w.model->partner_motion_conditioned()), local, device,
+                           true, tc.min_snr_gamma, aux, tc)};
   double value = r.parts.total.item<double>();
   if (amp) {
     at::autocast::set_enabled(false);

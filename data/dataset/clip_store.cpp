@@ -4,9 +4,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <set>
+#include <tuple>
 
 #include "core/errors.h"
 #include "data/dataset/hdf5_file.h"
@@ -356,6 +358,32 @@ std::vector<float> ClipStore::partner_xz() const {
     impl_->file.fail(fmt::format("partner_xz holds {} values, but the store holds {} clips",
                                  v.size(), impl_->count));
   return v;
+}
+
+std::vector<int64_t> ClipStore::partner_clips() const {
+  const std::vector<int32_t> person = impl_->file.read_ints("person"),
+                             start = impl_->file.read_ints("start_frame");
+  const std::vector<uint8_t> mirrored = impl_->file.read_bytes("mirrored");
+  const size_t N = static_cast<size_t>(impl_->count);
+  if (person.size() != N || start.size() != N || mirrored.size() != N)
+    impl_->file.fail(
+        fmt::format("person, start_frame and mirrored hold {}, {} and {} values, but "
+                    "the store holds {} clips",
+                    person.size(), start.size(), mirrored.size(), N));
+  // The clips of one session, frames and mirroring, in their order.
+  std::map<std::tuple<std::string, int32_t, uint8_t>, std::vector<int64_t>> same_frames;
+  for (size_t i = 0; i < N; ++i)
+    same_frames[{impl_->sessions[i], start[i], mirrored[i]}].push_back(static_cast<int64_t>(i));
+  std::vector<int64_t> out(N, -1);
+  for (const auto& [key, clips] : same_frames) {
+    for (int64_t i : clips) {
+      int64_t other = -1, others = 0;
+      for (int64_t j : clips)
+        if (person[j] != person[i]) other = j, ++others;
+      if (others == 1) out[i] = other;
+    }
+  }
+  return out;
 }
 
 std::vector<const SessionEntry*> split_sessions(const Manifest& manifest, const ClipStore& store,

@@ -100,6 +100,9 @@ class ClipStore {
   std::vector<uint8_t> states() const;
   // [N, 2] (ClipBatch::partner_xz); NaN throughout for a store written before it existed.
   std::vector<float> partner_xz() const;
+  // [N]: each clip's partner clip, the other person's clip of the same session, frames and
+  // mirroring; -1 where there is none (a person recorded alone, or more than one other).
+  std::vector<int64_t> partner_clips() const;
 
  private:
   struct Impl;

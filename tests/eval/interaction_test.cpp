@@ -67,6 +67,23 @@ TEST(Interaction, NodRecallAndItsChanceByShiftedNods) {
   EXPECT_EQ(nod_event_recall(nods, {12.0}, 0, 10, 0.6).events, 0);
 }
 
+TEST(Interaction, StrokesAreTheHandsPeaksWithoutAFasterOneNear) {
+  // 10 fps (0.3 s: 3 frames). A peak at frame 3; peaks at 10 and 12, 2 frames apart: the faster
+  // (12) alone; peaks at 18 and 22, 4 apart, the speed above the threshold between them: both;
+  // 0.49 m/s under the threshold; a peak on the last frame.
+  std::vector<double> v(30, 0.1);
+  v[2] = 0.6, v[3] = 1.2, v[4] = 0.7;
+  v[10] = 0.9, v[11] = 0.6, v[12] = 1.5, v[13] = 0.5;
+  v[18] = 1.0, v[19] = 0.8, v[20] = 0.7, v[21] = 0.8, v[22] = 1.1;
+  v[25] = 0.49;
+  v[28] = 0.6, v[29] = 0.9;
+  const std::vector<double> strokes = detect_strokes(v, 10);
+  const std::vector<double> want = {0.3, 1.2, 1.8, 2.2, 2.9};
+  ASSERT_EQ(strokes.size(), want.size());
+  for (size_t i = 0; i < want.size(); ++i) EXPECT_NEAR(strokes[i], want[i], 1e-12) << i;
+  EXPECT_TRUE(detect_strokes(std::vector<double>(10, 0.3), 10).empty());
+}
+
 TEST(Interaction, PhraseEndsAreTheEndsOfLongEnoughTalk) {
   std::vector<uint8_t> talking(90, 0);
   for (int f = 10; f < 40; ++f) talking[f] = 1;  // 1 s of talk ending at 40 / 30 s
@@ -119,7 +136,9 @@ InteractionInput input(const Corpus& c, size_t s, const Motion& a, const Motion&
   in.motion[0] = &a, in.motion[1] = &b;
   for (int p = 0; p < 2; ++p) {
     in.talking[p] = talking_frames(c.words[s], p, a.frames, a.fps, 0.3);
-    if (events) in.nod_events[p] = read_nod_events(c.manifest.sessions[s].events, p);
+    if (!events) continue;
+    in.nod_events[p] = read_nod_events(c.manifest.sessions[s].events, p);
+    in.mirror_events[p] = read_mirror_events(c.manifest.sessions[s].events, p);
   }
   return in;
 }
@@ -175,6 +194,28 @@ TEST(Interaction, TheCorpusListenersAreFoundAndUnrelatedPairsAreNot) {
       interaction_clips(input(c, 1, c.motion[1][0], c.motion[1][1], true), js, forward, 150);
   EXPECT_NEAR(std::abs(mean_of(mirrored, &InteractionClip::imitation_lag_s)), lag, 0.15);
   EXPECT_GT(mean_of(mirrored, &InteractionClip::imitation), 0.3);
+  // Every mirror event of the corpus is a stroke of the listener's hands; the same strokes moved
+  // round the clip find fewer; a session that does not mirror has no mirror events.
+  int mirrors = 0;
+  for (const auto& e : c.events[1]["events"]) mirrors += e["type"] == "mirror";
+  ASSERT_GT(mirrors, 0);
+  EXPECT_EQ(read_mirror_events(c.manifest.sessions[1].events, 0).size() +
+                read_mirror_events(c.manifest.sessions[1].events, 1).size(),
+            static_cast<size_t>(mirrors));
+  EXPECT_NEAR(mean_of(mirrored, &InteractionClip::mirror_recall), 1.0, 1e-9);
+  EXPECT_LT(mean_of(mirrored, &InteractionClip::mirror_recall_chance), 0.9);
+  ASSERT_FALSE(c.events[2]["mirroring"].get<bool>());
+  EXPECT_TRUE(std::isnan(mean_of(own, &InteractionClip::mirror_recall)));
+  // Both people held in their first pose: the events are there, no stroke meets them.
+  auto held = [](Motion m) {
+    for (int f = 0; f < m.frames; ++f)
+      for (int j = 0; j < m.joints(); ++j) m.rot(f, j) = m.rot(0, j);
+    for (auto& r : m.root_positions) r = m.root_positions[0];
+    return m;
+  };
+  const Motion still_a = held(c.motion[1][0]), still_b = held(c.motion[1][1]);
+  const auto frozen = interaction_clips(input(c, 1, still_a, still_b, true), js, forward, 150);
+  EXPECT_NEAR(mean_of(frozen, &InteractionClip::mirror_recall), 0.0, 1e-9);
   // The scores: values with intervals that hold them.
   const nlohmann::json j = interaction_score(own, 200, 1);
   for (const char* k : {"gaze_at_partner", "nod_rate_per_min", "nod_recall", "imitation"}) {

@@ -95,7 +95,8 @@ TEST(Sweep, ResumesAfterAKillAndReproducesItsReport) {
       "nod_recall,nod_recall_lo,nod_recall_hi,nod_recall_chance,nod_recall_chance_lo,"
       "nod_recall_chance_hi,phrase_end_recall,phrase_end_recall_lo,phrase_end_recall_hi,"
       "phrase_end_recall_chance,phrase_end_recall_chance_lo,phrase_end_recall_chance_hi,"
-      "imitation,imitation_lo,imitation_hi");
+      "imitation,imitation_lo,imitation_hi,mirror_recall,mirror_recall_lo,mirror_recall_hi,"
+      "mirror_recall_chance,mirror_recall_chance_lo,mirror_recall_chance_hi");
   EXPECT_NE(csv.find("\ninfer.tau=0.8__seed=0,0.8,0,"), std::string::npos) << csv;
   std::string md = test::read_text(dir / "sweep/report.md");
   EXPECT_NE(md.find("| infer.tau = 0.5 |"), std::string::npos) << md;

@@ -15,19 +15,9 @@ namespace sa {
 namespace {
 
 ModelConfig prefix_model() {
-  ModelConfig m;
-  m.hidden = 32, m.blocks = 1, m.heads = 4, m.ff_mult = 2;
+  ModelConfig m = test::tiny_model_config();
   m.prefix_condition = true;
   return m;
-}
-
-// Zero-initialised layers made live, so the input reaches the prediction.
-void make_live(Denoiser& d) {
-  torch::NoGradGuard g;
-  for (auto& p : d->named_parameters())
-    if (p.key().find("final_out") != std::string::npos ||
-        p.key().find("modulation") != std::string::npos)
-      p.value().normal_(0, 0.3);
 }
 
 TEST(PrefixCondition, KnownMaskFlagsEachRowsFirstFrames) {
@@ -42,18 +32,14 @@ TEST(PrefixCondition, KnownMaskFlagsEachRowsFirstFrames) {
 TEST(PrefixCondition, TheDenoiserReadsTheFlagOnlyWhenAsked) {
   torch::manual_seed(3);
   Denoiser d(DenoiserOptions{12, 6, prefix_model()});
-  make_live(d);
+  test::make_live(d);
   torch::NoGradGuard g;
   ASSERT_TRUE(d->prefix_conditioned());
-  for (auto& p : d->named_parameters())
-    if (p.key() == "cnn1.weight")
-      EXPECT_EQ(p.value().size(1), (12 + 1) * prefix_model().cnn_kernel);
-  auto x = torch::randn({2, 16, 12}), a = torch::randn({2, 16, 6}), b = torch::randn({2, 16, 6});
-  auto t = torch::tensor({100, 700}, torch::kLong);
-  auto s = torch::zeros({2, 16}, torch::kLong);
+  EXPECT_EQ(test::front_end_columns(d), (12 + 1) * prefix_model().cnn_kernel);
+  const test::TinyWindow w;
   const at::Tensor none;
   auto call = [&](Denoiser& m, const at::Tensor& known) {
-    return m(x, t, a, b, s, none, none, none, none, none, known);
+    return m(w.x, w.t, w.a, w.b, w.s, none, none, none, none, none, known);
   };
   const at::Tensor known = torch::tensor({5, 9}, torch::kLong);
   EXPECT_TRUE(torch::equal(call(d, none), call(d, torch::zeros({2}, torch::kLong))));
@@ -62,7 +48,7 @@ TEST(PrefixCondition, TheDenoiserReadsTheFlagOnlyWhenAsked) {
   ModelConfig plain_config = prefix_model();
   plain_config.prefix_condition = false;
   Denoiser plain(DenoiserOptions{12, 6, plain_config});
-  make_live(plain);
+  test::make_live(plain);
   EXPECT_FALSE(plain->prefix_conditioned());
   EXPECT_TRUE(torch::equal(call(plain, known), call(plain, none)));
 }
@@ -94,15 +80,12 @@ TEST(PrefixCondition, TrainingDrawsAKnownPrefixAtItsRate) {
 TEST(PrefixCondition, TheSamplerGivesTheKnownFramesClean) {
   torch::manual_seed(4);
   Denoiser model(DenoiserOptions{12, 6, prefix_model()});
-  make_live(model);
+  test::make_live(model);
   model->eval();
   const NoiseSchedule schedule{DiffusionConfig{}};
   DdimOptions ddim;
   ddim.steps = 3, ddim.cfg_scale = 1.5, ddim.eta = 0, ddim.clamp_x0 = 2.0;
-  RoundInput in;
-  in.audio_self = torch::randn({2, 16, 6});
-  in.audio_partner = torch::randn({2, 16, 6});
-  in.state = torch::zeros({2, 16}, torch::kLong);
+  RoundInput in = test::tiny_round_input(16);
   in.prefix = torch::randn({2, 3, 12}) * 3;
   at::Generator gen = at::detail::createCPUGenerator(9);
   const at::Tensor sampled = sample_round(model, schedule, Prediction::kX0, nullptr, ddim, in, gen);

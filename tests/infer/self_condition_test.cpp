@@ -16,26 +16,16 @@ namespace {
 // reads no estimate (zeros), steps 1 and 2 the network's own x0 of the step before, clamped, not
 // the known frames that replace its first two frames.
 TEST(SelfCondition, TheSamplerFeedsTheLastStepsEstimate) {
-  ModelConfig m;
-  m.hidden = 32, m.blocks = 1, m.heads = 4, m.ff_mult = 2;
+  ModelConfig m = test::tiny_model_config();
   m.self_condition = true;
   torch::manual_seed(2);
   Denoiser model(DenoiserOptions{12, 6, m});
-  {
-    torch::NoGradGuard g;
-    for (auto& p : model->named_parameters())
-      if (p.key().find("final_out") != std::string::npos ||
-          p.key().find("modulation") != std::string::npos)
-        p.value().normal_(0, 0.3);
-  }
+  test::make_live(model);
   model->eval();
   const NoiseSchedule schedule{DiffusionConfig{}};
   DdimOptions ddim;
   ddim.steps = 3, ddim.cfg_scale = 1.0, ddim.eta = 0, ddim.clamp_x0 = 2.0;
-  RoundInput in;
-  in.audio_self = torch::randn({2, 16, 6});
-  in.audio_partner = torch::randn({2, 16, 6});
-  in.state = torch::zeros({2, 16}, torch::kLong);
+  RoundInput in = test::tiny_round_input(16);
   in.prefix = torch::randn({2, 2, 12}) * 3;
   at::Generator gen = at::detail::createCPUGenerator(9);
   const at::Tensor sampled = sample_round(model, schedule, Prediction::kX0, nullptr, ddim, in, gen);

@@ -11,6 +11,7 @@
 #include "data/audio/audio_features.h"
 #include "data/dataset/preprocess.h"
 #include "infer/dyad_generator.h"
+#include "infer/sampler.h"
 #include "tests/data/dataset/dataset_fixtures.h"
 #include "tests/test_utils.h"
 #include "train/trainer.h"
@@ -57,6 +58,48 @@ inline void expect_generates_finite_motion(const Config& c, const TempDir& dir) 
   for (int p = 0; p < 2; ++p)
     for (const auto& q : out.motion[p].rotations)
       ASSERT_TRUE(std::isfinite(q.w()) && std::isfinite(q.x()));
+}
+
+// The 32-wide one-block model the option tests build by hand (no training), its options set by
+// the caller.
+inline ModelConfig tiny_model_config() {
+  ModelConfig m;
+  m.hidden = 32, m.blocks = 1, m.heads = 4, m.ff_mult = 2;
+  return m;
+}
+
+// Zero-initialised layers made live, so that every input reaches the prediction.
+inline void make_live(Denoiser& d) {
+  torch::NoGradGuard g;
+  for (auto& p : d->named_parameters())
+    if (p.key().find("final_out") != std::string::npos ||
+        p.key().find("modulation") != std::string::npos)
+      p.value().normal_(0, 0.3);
+}
+
+// One window of a 12-channel motion and 6 audio columns for two people of 16 frames, at steps 100
+// and 700, drawn from the global generator.
+struct TinyWindow {
+  at::Tensor x = torch::randn({2, 16, 12}), a = torch::randn({2, 16, 6}),
+             b = torch::randn({2, 16, 6});
+  at::Tensor t = torch::tensor({100, 700}, torch::kLong), s = torch::zeros({2, 16}, torch::kLong);
+};
+
+// The columns of the front end's first layer (cnn_kernel frames of its input channels).
+inline int64_t front_end_columns(Denoiser& d) {
+  for (auto& p : d->named_parameters())
+    if (p.key() == "cnn1.weight") return p.value().size(1);
+  return -1;
+}
+
+// A round's audio and states for two people of `frames` frames and 6 audio columns, drawn from
+// the global generator.
+inline RoundInput tiny_round_input(int64_t frames) {
+  RoundInput in;
+  in.audio_self = torch::randn({2, frames, 6});
+  in.audio_partner = torch::randn({2, frames, 6});
+  in.state = torch::zeros({2, frames}, torch::kLong);
+  return in;
 }
 
 }  // namespace sa::test

@@ -3,6 +3,7 @@ add_library(sa_experiments
   html_report.cpp
   html_tables.cpp
   report.cpp
+  run_summary.cpp
   runs_report.cpp
   sweep.cpp
   live_page.cpp

@@ -262,13 +262,25 @@ std::string csv_row(const Sweep& s, const SweepRun& r, const nlohmann::json& don
   return csv + "\n";
 }
 
-// One run's row of report.md's first table.
-std::string markdown_row(const Sweep& s, size_t i, const nlohmann::json& done) {
+// "axis = value, ..." of a run.
+std::string axes_label(const SweepRun& r) {
   std::string label;
-  for (const auto& [k, v] : s.runs[i].axis_values)
-    label += (label.empty() ? "" : ", ") + k + " = " + v;
-  if (s.runs.size() > 1 && s.runs[i].seed != s.runs[0].seed)
-    label += fmt::format(" (seed {})", s.runs[i].seed);
+  for (const auto& [k, v] : r.axis_values) label += (label.empty() ? "" : ", ") + k + " = " + v;
+  return label;
+}
+
+// The header of report.md's tables of runs: the motion metrics (and the judge's).
+std::string metrics_header(bool judge) {
+  std::string md = "| system |";
+  for (const auto& m : kMetrics) md += fmt::format(" {} |", m.title);
+  if (judge) md += " layout plausibility | behaviour appropriateness |";
+  md += "\n|---|";
+  for (size_t k = 0; k < kMetricCount + (judge ? 2 : 0); ++k) md += "---|";
+  return md + "\n";
+}
+
+// One row of those tables: a run's, or a variant's over its seeds (done: its done.json).
+std::string metrics_row(const std::string& label, const nlohmann::json& done, bool judge) {
   std::string md = "| " + label + " |";
   if (done.is_null()) return md + " not finished |\n";
   for (const auto& m : kMetrics) {
@@ -283,12 +295,40 @@ std::string markdown_row(const Sweep& s, size_t i, const nlohmann::json& done) {
             eval::metric_number(mm["ci95"][1].get<double>()) + "]";
     md += ratio(mm) + " |";
   }
-  if (s.judge) {
+  if (judge) {
     const auto& j = done.value("judge", nlohmann::json::object());
     md += " " + num(j.value("layout_plausibility", nlohmann::json())) + " | " +
           num(j.value("behaviour_appropriateness", nlohmann::json())) + " |";
   }
   return md + "\n";
+}
+
+// One run's row of report.md's first table.
+std::string markdown_row(const Sweep& s, size_t i, const nlohmann::json& done) {
+  std::string label = axes_label(s.runs[i]);
+  if (s.runs.size() > 1 && s.runs[i].seed != s.runs[0].seed)
+    label += fmt::format(" (seed {})", s.runs[i].seed);
+  return metrics_row(label, done, s.judge);
+}
+
+// The variants sampled at more than one seed, each over all its samplings (<out>/pooled/); empty
+// when there are none.
+std::string pooled_section(const Sweep& s) {
+  std::string rows;
+  for (const auto& [id, runs] : seed_variants(s)) {
+    if (runs.size() < 2) continue;
+    std::string seeds;
+    for (const SweepRun* r : runs) seeds += (seeds.empty() ? "" : ", ") + std::to_string(r->seed);
+    const std::string label = axes_label(*runs[0]), f = s.out + "/pooled/" + id + "/done.json";
+    rows += metrics_row(
+        (label.empty() ? "all" : label) + " (seeds " + seeds + ")",
+        fs::is_regular_file(f) ? nlohmann::json::parse(read_file(f)) : nlohmann::json(), false);
+  }
+  if (rows.empty()) return rows;
+  return "\n## Over the seeds\n\nEach variant's samplings at its seeds scored together "
+         "(`evaluate --pool`: all their clips, one interval); `pooled/<variant>/eval/metrics.md` "
+         "has each sampling alone (\"Samplings\") and every table.\n\n" +
+         metrics_header(false) + rows;
 }
 
 std::string provenance_table(const Sweep& s, const std::vector<nlohmann::json>& done) {
@@ -321,19 +361,15 @@ void write_reports(const Sweep& s) {
   write_file_atomic(s.out + "/report.csv", csv);
   std::string md = fmt::format("# Sweep `{}`\n\nBase config `{}`", s.name, s.config);
   for (const auto& o : s.set) md += fmt::format(", `{}`", o);
-  md += fmt::format(
-      ". {} run(s). Means with bootstrap 95% intervals over the test clips.\n\n| system |",
-      s.runs.size());
-  for (const auto& m : kMetrics) md += fmt::format(" {} |", m.title);
-  if (s.judge) md += " layout plausibility | behaviour appropriateness |";
-  md += "\n|---|";
-  for (size_t k = 0; k < kMetricCount + (s.judge ? 2 : 0); ++k) md += "---|";
-  md += "\n";
+  md += fmt::format(". {} run(s). Means with bootstrap 95% intervals over the test clips.\n\n",
+                    s.runs.size()) +
+        metrics_header(s.judge);
   nlohmann::json prov = nlohmann::json::object();
   for (size_t i = 0; i < s.runs.size(); ++i) {
     md += markdown_row(s, i, done[i]);
     if (!done[i].is_null()) prov[s.runs[i].id] = done[i]["provenance"];
   }
+  md += pooled_section(s);
   const nlohmann::json table = paper_table(s, done);
   md +=
       "\n## The paper's comparison\n\nMotion (FGD, BeatAlign, FDD, DMSS, Div_k; acceleration and "

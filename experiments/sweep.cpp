@@ -16,8 +16,8 @@
 #include "core/runtime.h"
 #include "data/dataset/clip_store.h"
 #include "data/dataset/manifest.h"
-#include "eval/metric_names.h"
 #include "experiments/report.h"
+#include "experiments/run_summary.h"
 #include "scene/conversation.h"
 
 namespace sa::exp {
@@ -122,29 +122,6 @@ std::string run_checkpoint(const Sweep& s, const SweepRun& r, const std::string&
   return last;
 }
 
-// A system's row of metrics.json as done.json keeps it: value, interval, ratio to real.
-nlohmann::json summary_metrics(const nlohmann::json& sys) {
-  nlohmann::json m = nlohmann::json::object();
-  for (const eval::MetricName& name : eval::kMotionMetrics) {
-    const char* k = name.key;
-    m[k] = {{"value", sys[k]["value"]}, {"ci95", sys[k]["ci95"]}};
-    if (sys[k].contains("not_applicable")) m[k]["not_applicable"] = sys[k]["not_applicable"];
-    if (sys[k].contains("ratio_to_real")) m[k]["ratio_to_real"] = sys[k]["ratio_to_real"];
-    if (sys[k].contains("split_half")) m[k]["split_half"] = sys[k]["split_half"];
-  }
-  return m;
-}
-
-// The interaction metrics without their per-clip values.
-nlohmann::json summary_interaction(const nlohmann::json& in) {
-  nlohmann::json out = nlohmann::json::object();
-  if (!in.is_object()) return out;
-  for (const auto& [k, v] : in.items())
-    if (v.is_object() && v.contains("value"))
-      out[k] = {{"value", v["value"]}, {"ci95", v["ci95"]}, {"clips", v["clips"]}};
-  return out;
-}
-
 // The director's LLM use over a run's generated sessions (their signals.json "agent" records).
 struct LlmUsage {
   std::string backend;
@@ -164,41 +141,6 @@ LlmUsage llm_usage(const std::string& generated, const std::vector<TestSession>&
           u.failures += x.value("failures", 0);
   }
   return u;
-}
-
-// done.json's figures from the run's metrics.json: the system's and the real rows' summaries.
-nlohmann::json run_summary(const SweepRun& r, const nlohmann::json& metrics) {
-  nlohmann::json done = {{"id", r.id}, {"seed", r.seed}};
-  nlohmann::json axes = nlohmann::json::object();
-  for (const auto& [k, v] : r.axis_values) axes[k] = v;
-  done["axes"] = axes;
-  const auto& sys = metrics["systems"][1];
-  done["metrics"] = summary_metrics(sys);
-  done["clips"] = sys["clips"];
-  done["interaction"] = summary_interaction(sys.value("interaction", nlohmann::json()));
-  if (sys.contains("constraints")) done["constraints"] = sys["constraints"];
-  if (sys.contains("kinematics") && sys["kinematics"].contains("by_session_jerk_ratio_max"))
-    done["jerk_ratio_worst_session"] = sys["kinematics"]["by_session_jerk_ratio_max"];
-  // The real motion's rows, the same in every run: the report's reference lines.
-  const auto& real = metrics["systems"][0];
-  done["real"] = {{"metrics", summary_metrics(real)},
-                  {"interaction", summary_interaction(real.value("interaction", nlohmann::json()))},
-                  {"interaction_unrelated",
-                   summary_interaction(real.value("interaction_unrelated", nlohmann::json()))}};
-  return done;
-}
-
-// The judge's mean scores over a run's directions (judge.json).
-nlohmann::json judge_summary(const nlohmann::json& jj) {
-  double layout = 0, behaviour = 0;
-  int nl = 0, nb = 0;
-  for (const auto& d : jj["directions"]) {
-    if (d["layout"].is_number()) layout += d["layout"].get<double>(), ++nl;
-    for (const auto& b : d["behaviour"]) behaviour += b.get<double>(), ++nb;
-  }
-  return {{"layout_plausibility", nl ? nlohmann::json(layout / nl) : nlohmann::json()},
-          {"behaviour_appropriateness", nb ? nlohmann::json(behaviour / nb) : nlohmann::json()},
-          {"judge_backend", jj["backend"]}};
 }
 
 // One run: (train when its model differs), generate every test session, evaluate, judge;
@@ -275,6 +217,49 @@ bool execute_run(const Sweep& s, const SweepRun& r, const std::vector<TestSessio
   return true;
 }
 
+// A variant sampled at more than one seed, once more with all its samplings scored together
+// (`evaluate --pool`: the runs' folders share the name `generated`) into
+// <out>/pooled/<variant>/: eval/ and done.json (the runs' summary, with their seeds). Redone when
+// a run finished after it; skipped while a seed has not finished.
+void pool_seeds(const Sweep& s, const std::string& exe) {
+  for (const auto& [id, runs] : seed_variants(s)) {
+    if (runs.size() < 2) continue;
+    const std::string dir = s.out + "/pooled/" + id, done_file = dir + "/done.json";
+    bool all = true, fresh = fs::is_regular_file(done_file);
+    for (const SweepRun* r : runs) {
+      const std::string f = s.out + "/runs/" + r->id + "/done.json";
+      all = all && fs::is_regular_file(f);
+      fresh = fresh && all && fs::last_write_time(f) <= fs::last_write_time(done_file);
+    }
+    if (!all) {
+      log::warn("sweep {}: {} is not pooled over its seeds: a seed has not finished", s.name, id);
+      continue;
+    }
+    if (fresh) continue;
+    fs::create_directories(dir);
+    std::vector<std::string> ev = {exe, "evaluate", "--pool"};
+    for (const auto& a : config_args(s, *runs[0])) ev.push_back(a);
+    nlohmann::json seeds = nlohmann::json::array();
+    for (const SweepRun* r : runs) {
+      ev.insert(ev.end(), {"--generated", s.out + "/runs/" + r->id + "/generated"});
+      seeds.push_back(r->seed);
+    }
+    ev.insert(ev.end(), {"--out", dir + "/eval"});
+    if (int rc = run_child(ev, dir + "/log.txt")) {
+      log::warn("sweep {}: pooling {} failed in evaluate (exit {}); see {}/log.txt", s.name, id, rc,
+                dir);
+      continue;
+    }
+    nlohmann::json done =
+        run_summary(*runs[0], nlohmann::json::parse(read_file(dir + "/eval/metrics.json")));
+    done["id"] = id;
+    done.erase("seed");
+    done["seeds"] = seeds;
+    write_file_atomic(done_file, done.dump(1) + "\n");
+    log::info("sweep {}: {} pooled over {} seeds", s.name, id, runs.size());
+  }
+}
+
 void write_slurm(const Sweep& s, const std::string& exe) {
   std::string ids;
   for (const SweepRun& r : s.runs) ids += " '" + r.id + "'";
@@ -292,6 +277,23 @@ void write_slurm(const Sweep& s, const std::string& exe) {
 }
 
 }  // namespace
+
+std::string variant_id(const SweepRun& r) {
+  const std::string tail = fmt::format("seed={}", r.seed);
+  std::string id = r.id.substr(0, r.id.size() - std::min(r.id.size(), tail.size()));
+  while (id.size() >= 2 && id.compare(id.size() - 2, 2, "__") == 0) id.resize(id.size() - 2);
+  return id.empty() ? "all" : id;
+}
+
+std::vector<std::pair<std::string, std::vector<const SweepRun*>>> seed_variants(const Sweep& s) {
+  std::vector<std::pair<std::string, std::vector<const SweepRun*>>> out;
+  for (const SweepRun& r : s.runs) {
+    const std::string id = variant_id(r);
+    if (out.empty() || out.back().first != id) out.push_back({id, {}});
+    out.back().second.push_back(&r);
+  }
+  return out;
+}
 
 Sweep read_sweep(const std::string& path) {
   YAML::Node root;
@@ -382,7 +384,9 @@ int run_sweep(const Sweep& s, const SweepOptions& options) {
     write_slurm(s, exe);
     return 0;
   }
-  if (options.fresh && fs::exists(s.out + "/runs")) fs::remove_all(s.out + "/runs");
+  if (options.fresh)
+    for (const char* d : {"/runs", "/pooled"})
+      if (fs::exists(s.out + d)) fs::remove_all(s.out + d);
   int failed = 0;
   if (!options.report_only) {
     Config base = load_config(s.config, s.set);
@@ -402,6 +406,7 @@ int run_sweep(const Sweep& s, const SweepOptions& options) {
     }
     if (!options.only.empty()) return failed;
   }
+  pool_seeds(s, exe);
   write_reports(s);
   return failed;
 }

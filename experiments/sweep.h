@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace sa::exp {
@@ -29,6 +30,12 @@ struct Sweep {
   std::vector<std::string> judge_set;
 };
 
+// A run's variant: its id without the seed ("all" for a sweep without axes).
+std::string variant_id(const SweepRun& r);
+
+// The runs of each variant (the same axis values, one run a seed), in the sweep's order.
+std::vector<std::pair<std::string, std::vector<const SweepRun*>>> seed_variants(const Sweep& s);
+
 // Reads a sweep file; throws InputError / ConfigError naming the file and the key.
 Sweep read_sweep(const std::string& path);
 
@@ -40,8 +47,8 @@ struct SweepOptions {
   std::string executable;    // the socialagent binary (default: this process)
 };
 
-// Runs (or schedules) the sweep and writes report.md, report.csv, plots/ and provenance.json
-// into sweep.out; returns the number of runs that failed.
+// Runs (or schedules) the sweep, pools each variant's seeds (<out>/pooled/) and writes report.md,
+// report.csv, plots/ and provenance.json into sweep.out; returns the number of runs that failed.
 int run_sweep(const Sweep& sweep, const SweepOptions& options);
 
 }  // namespace sa::exp

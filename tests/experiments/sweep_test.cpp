@@ -132,6 +132,45 @@ TEST(Sweep, ResumesAfterAKillAndReproducesItsReport) {
   EXPECT_EQ(checkpoint_of("diffusion.prediction=x0__infer.ddim_steps=6__seed=0"), x0);
   EXPECT_EQ(checkpoint_of("diffusion.prediction=eps__infer.ddim_steps=4__seed=0"),
             c.run.dir + "/checkpoints/last.pt");
+  // Two seeds a variant: each variant's samplings pooled (evaluate --pool), each sampling there
+  // scored as its run was alone, the clips theirs together; a sweep of one seed has no pooled
+  // table.
+  EXPECT_EQ(md.find("## Over the seeds"), std::string::npos) << md;
+  test::write_text(dir / "seeds.yaml",
+                   "sweep:\n  name: seeds\n  config: base.yaml\n  out: " + (dir / "seeds") +
+                       "\n  set: [infer.video=false, agent.enabled=false]\n  seeds: [0, 1]\n"
+                       "  axes:\n    - key: infer.ddim_steps\n      values: [4, 6]\n");
+  r = test::run_shell(test::cli() + " sweep --config " + (dir / "seeds.yaml"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const char* steps : {"4", "6"}) {
+    const std::string variant = std::string("infer.ddim_steps=") + steps;
+    const auto pooled = nlohmann::json::parse(
+        test::read_text(dir / ("seeds/pooled/" + variant + "/eval/metrics.json")))["systems"][1];
+    const auto done =
+        nlohmann::json::parse(test::read_text(dir / ("seeds/pooled/" + variant + "/done.json")));
+    EXPECT_EQ(done["seeds"], nlohmann::json({0, 1}));
+    ASSERT_EQ(pooled["samplings"].size(), 2u) << variant;
+    int clips = 0;
+    for (int seed : {0, 1}) {
+      const auto run = nlohmann::json::parse(test::read_text(
+          dir / ("seeds/runs/" + variant + "__seed=" + std::to_string(seed) + "/done.json")));
+      clips += run["clips"].get<int>();
+      EXPECT_NEAR(pooled["samplings"][seed]["fgd"].get<double>(),
+                  run["metrics"]["fgd"]["value"].get<double>(), 1e-9)
+          << variant << " seed " << seed;
+    }
+    EXPECT_EQ(pooled["clips"].get<int>(), clips) << variant;
+    EXPECT_EQ(done["clips"].get<int>(), clips) << variant;
+    EXPECT_EQ(done["metrics"]["fgd"]["value"], pooled["fgd"]["value"]) << variant;
+  }
+  const std::string seeds_md = test::read_text(dir / "seeds/report.md");
+  EXPECT_NE(seeds_md.find("## Over the seeds"), std::string::npos) << seeds_md;
+  EXPECT_NE(seeds_md.find("| infer.ddim_steps = 6 (seeds 0, 1) |"), std::string::npos) << seeds_md;
+  // The report rebuilt: the pooled evaluations are not redone.
+  const auto pooled_time = fs::last_write_time(dir / "seeds/pooled/infer.ddim_steps=4/done.json");
+  r = test::run_shell(test::cli() + " sweep --report --config " + (dir / "seeds.yaml"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(fs::last_write_time(dir / "seeds/pooled/infer.ddim_steps=4/done.json"), pooled_time);
   // The paper's table: the generator alone and the director through the OpenAI-compatible
   // path, its replies scripted by the project's server on 127.0.0.1. Each row is what
   // `generate --split test` and `evaluate` give for the same settings, to the last digit.

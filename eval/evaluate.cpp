@@ -435,6 +435,12 @@ nlohmann::json system_row(const Scoring& sc, const std::vector<Sampling>& sampli
                    std::make_move_iterator(c.end()));
       if (pair) {
         auto ic = interaction_clips(interaction_input(s, g[0], g[1]), sc.js, axis, ec.clip_frames);
+        // Pooled, each sampling's clips name it ("s06@1:0"): a session's imitation lag is
+        // each sampling's own.
+        if (samplings.size() > 1)
+          for (InteractionClip& c : ic)
+            c.id = fmt::format("{}@{}{}", s.id, &sampling - samplings.data(),
+                               c.id.substr(s.id.size()));
         interaction.insert(interaction.end(), ic.begin(), ic.end());
         any_pair = true;
       }

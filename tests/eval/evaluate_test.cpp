@@ -244,6 +244,14 @@ TEST(Evaluate, RanksPerturbedSystemsAndWritesReports) {
                   1e-9)
           << i;
     }
+    // Each sampling's imitation lag of the session, under its own name.
+    const auto& lags = both["interaction"]["imitation_lag_s"];
+    for (int i = 0; i < 2; ++i) {
+      const auto& own = (i ? a1 : a0)["interaction"]["imitation_lag_s"];
+      ASSERT_TRUE(own.contains(sid)) << own.dump();
+      EXPECT_EQ(lags[sid + "@" + std::to_string(i)], own[sid]) << lags.dump();
+    }
+    EXPECT_FALSE(lags.contains(sid)) << lags.dump();
     const std::string pmd = test::read_text(dir / "pooled/metrics.md");
     EXPECT_NE(pmd.find("| sys0 | 8 |"), std::string::npos) << pmd;
     EXPECT_NE(pmd.find("## Samplings"), std::string::npos) << pmd;

@@ -153,6 +153,8 @@ TEST(Preprocess, PhotorealTreeToStoreThroughTheCli) {
   EXPECT_TRUE(std::filesystem::exists(dir / "run/config.yaml"));
   ClipStore store(dir / "p.h5");
   EXPECT_EQ(store.size(), 3 * 2 * 4);  // one person with motion, mirrored
+  // One person recorded a session: no clip has a partner's clip (model.partner_motion).
+  for (int64_t j : store.partner_clips()) EXPECT_EQ(j, -1);
   // The partner audio is channel 1 (400 Hz), not the person's own channel 0 (250 Hz).
   auto self = store.read_rows("audio_self", 0, 1), partner = store.read_rows("audio_partner", 0, 1);
   double diff = 0;

@@ -434,13 +434,10 @@ nlohmann::json system_row(const Scoring& sc, const std::vector<Sampling>& sampli
       clips.insert(clips.end(), std::make_move_iterator(c.begin()),
                    std::make_move_iterator(c.end()));
       if (pair) {
-        auto ic = interaction_clips(interaction_input(s, g[0], g[1]), sc.js, axis, ec.clip_frames);
-        // Pooled, each sampling's clips name it ("s06@1:0"): a session's imitation lag is
-        // each sampling's own.
-        if (samplings.size() > 1)
-          for (InteractionClip& c : ic)
-            c.id = fmt::format("{}@{}{}", s.id, &sampling - samplings.data(),
-                               c.id.substr(s.id.size()));
+        InteractionInput in = interaction_input(s, g[0], g[1]);
+        // Pooled, each sampling's session is named apart ("s06@1"): its imitation lag is its own.
+        if (samplings.size() > 1) in.id += fmt::format("@{}", &sampling - samplings.data());
+        auto ic = interaction_clips(in, sc.js, axis, ec.clip_frames);
         interaction.insert(interaction.end(), ic.begin(), ic.end());
         any_pair = true;
       }

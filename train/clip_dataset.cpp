@@ -25,6 +25,13 @@ struct ClipDataset::Impl {
     auto v = store.read_rows(name, i, 1);
     return torch::from_blob(v.data(), {K, width}, torch::kFloat32).clone();
   }
+  // The clips' normalised motion [B, K, D].
+  at::Tensor motion_of(const std::vector<int64_t>& idx) const {
+    if (cached) return motion.index_select(0, torch::tensor(idx, torch::kLong));
+    std::vector<at::Tensor> mo;
+    for (int64_t i : idx) mo.push_back((rows("motion", i, store.meta().motion_dim) - mean) / std);
+    return torch::stack(mo);
+  }
 };
 
 ClipDataset::ClipDataset(const std::string& store, int cache_mb, const std::string& normalisation,
@@ -93,21 +100,19 @@ TrainBatch ClipDataset::batch(const std::vector<int64_t>& idx, bool partner_moti
       has.push_back(j >= 0);
     }
     b.has_partner_motion = torch::tensor(has).to(torch::kBool);
-    b.partner_motion = batch(other).motion * b.has_partner_motion.view({-1, 1, 1});
+    b.partner_motion = s.motion_of(other) * b.has_partner_motion.view({-1, 1, 1});
   }
-  auto index = torch::tensor(idx, torch::kLong);
+  b.motion = s.motion_of(idx);
   if (s.cached) {
-    b.motion = s.motion.index_select(0, index);
+    auto index = torch::tensor(idx, torch::kLong);
     b.audio_self = s.audio_self.index_select(0, index);
     b.audio_partner = s.audio_partner.index_select(0, index);
   } else {
-    std::vector<at::Tensor> mo, as, ap;
+    std::vector<at::Tensor> as, ap;
     for (int64_t i : idx) {
-      mo.push_back((s.rows("motion", i, m.motion_dim) - s.mean) / s.std);
       as.push_back(s.rows("audio_self", i, m.audio_dim));
       ap.push_back(s.rows("audio_partner", i, m.audio_dim));
     }
-    b.motion = torch::stack(mo);
     b.audio_self = torch::stack(as);
     b.audio_partner = torch::stack(ap);
   }

@@ -120,7 +120,12 @@ int dataset_synthetic(const Words& words) {
              {"nod-seconds", true, false, "a nod's length (default 1)"},
              {"gaze-latency-s", true, false,
               "the listener turns to the speaker this long after a line starts (default 0.3)"},
-             {"gaze-jitter-s", true, false, "... plus up to this much, uniform (default 0.4)"}},
+             {"gaze-jitter-s", true, false, "... plus up to this much, uniform (default 0.4)"},
+             {"mirror-sessions", true, false,
+              "whose listeners repeat the speaker's strokes: some (half, unmarked; default), all "
+              "or none"},
+             {"mirror-lag-s", true, false,
+              "the repeat's lag in every session (default 0: one a session, drawn from 1-3 s)"}},
             {}, "dataset synthetic");
   if (args.print_help(
           "Writes a synthetic two-person corpus (procedural motion, espeak-ng speech).\n"))
@@ -156,6 +161,14 @@ int dataset_synthetic(const Words& words) {
   o.nod_seconds = number("nod-seconds", o.nod_seconds, 0.2);
   o.gaze_latency_s = number("gaze-latency-s", o.gaze_latency_s, 0);
   o.gaze_jitter_s = number("gaze-jitter-s", o.gaze_jitter_s, 0);
+  if (args.has("mirror-sessions")) {
+    o.mirror_sessions = args.get("mirror-sessions");
+    if (o.mirror_sessions != "some" && o.mirror_sessions != "all" && o.mirror_sessions != "none")
+      throw UsageError(
+          fmt::format("dataset synthetic: --mirror-sessions: expected some, all or none, got '{}'",
+                      o.mirror_sessions));
+  }
+  o.mirror_lag_s = number("mirror-lag-s", o.mirror_lag_s, 0);
   std::string manifest = write_synthetic_corpus(args.require("out"), o);
   log::info("wrote {}: {} sessions of {:.0f} s", manifest, o.sessions, o.seconds);
   return 0;

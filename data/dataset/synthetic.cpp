@@ -226,7 +226,9 @@ nlohmann::json session_record(const Layout& layout, const SyntheticOptions& o,
             {"nod_hz", o.nod_hz},
             {"nod_seconds", o.nod_seconds},
             {"gaze_latency_s", o.gaze_latency_s},
-            {"gaze_jitter_s", o.gaze_jitter_s}}},
+            {"gaze_jitter_s", o.gaze_jitter_s},
+            {"mirror_sessions", o.mirror_sessions},
+            {"mirror_lag_s", o.mirror_lag_s}}},
           {"people", people},
           {"events", std::move(events)}};
 }
@@ -277,7 +279,10 @@ nlohmann::json plan_session(int session, const std::vector<TimedWord>& words,
       events.add("turn", l.speaker, l.start, l.start + 1.2)["yaw_deg"] = yaw;
     }
   }
-  if (layout.mirroring) plan_mirrors(words, seconds, 1.0 + 2.0 * u(rng), plan, events);
+  if (layout.mirroring) {
+    const double drawn = 1.0 + 2.0 * u(rng);  // drawn either way: the other draws stay the same
+    plan_mirrors(words, seconds, o.mirror_lag_s > 0 ? o.mirror_lag_s : drawn, plan, events);
+  }
   const bool sit = session % 4 == 3, pace = session % 4 == 1;
   for (int p = 0; p < 2; ++p) {
     plan[p].nod_deg = o.nod_deg, plan[p].nod_hz = o.nod_hz, plan[p].nod_seconds = o.nod_seconds;
@@ -440,7 +445,8 @@ std::string write_synthetic_corpus(const std::string& dir, const SyntheticOption
     const auto& script = scripts()[si % scripts().size()];
     SpokenSession sp = speak_session(script, voices, o, rng);
     const std::vector<TimedWord>& words = sp.words;
-    const Layout layout = layout_of(si, o.distance);
+    Layout layout = layout_of(si, o.distance);
+    if (o.mirror_sessions != "some") layout.mirroring = o.mirror_sessions == "all";
     PersonPlan plan[2];
     nlohmann::json events = plan_session(si, words, sp.lines, sp.phrases, layout, o, rng, plan);
     const std::string id = fmt::format("s{:02}", si);

@@ -49,6 +49,12 @@ struct SyntheticOptions {
   double nod_seconds = 1.0;      // its length
   double gaze_latency_s = 0.3;   // the listener turns to the speaker this long after a line
   double gaze_jitter_s = 0.4;    // starts, plus up to this much (uniform)
+  // Which sessions' listeners repeat the speaker's strokes: some (six of every twelve, nothing
+  // in the input marks which), all or none; and the lag (0: one a session, drawn from 1-3 s).
+  // A corpus where every listener mirrors at one lag asks whether a model learns a lagged
+  // repeat at all, apart from which sessions have it (docs/generation.md).
+  std::string mirror_sessions = "some";
+  double mirror_lag_s = 0;
 };
 
 // The built-in skeleton (metres, faces +Z, left is +X, arms down at rest).

@@ -6,6 +6,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include <string>
+#include <utility>
+#include <vector>
+
 #include "core/config.h"
 #include "data/audio/audio_io.h"
 #include "data/dataset/clip_store.h"
@@ -117,6 +121,62 @@ TEST(SyntheticCorpus, PreprocessesAndTrainsLikeAnyDataset) {
   TrainResult first = train_model(c, c.run.dir + "_probe", {}, dist);
   EXPECT_EQ(first.steps, 60);
   EXPECT_LT(first.final_loss, 0.8);  // from ~1 (unit-variance noise) at step 0
+}
+
+// --mirror-sessions and --mirror-lag-s: which listeners repeat the speaker's strokes and how
+// late. Every other draw stays as it was: the words and the gaze events are the default's.
+TEST(SyntheticCorpus, MirroringSessionsAndLagAreChosen) {
+  test::TempDir dir;
+  auto corpus = [&](const std::string& name, const std::string& sessions, double lag) {
+    SyntheticOptions o;
+    o.sessions = 3;
+    o.seconds = 20;
+    o.seed = 5;
+    o.mirror_sessions = sessions;
+    o.mirror_lag_s = lag;
+    const Manifest m = read_manifest(write_synthetic_corpus(dir / name, o));
+    std::vector<nlohmann::json> events;
+    for (const auto& s : m.sessions)
+      events.push_back(nlohmann::json::parse(test::read_text(s.events)));
+    return std::make_pair(m, events);
+  };
+  auto of_type = [](const nlohmann::json& session, const std::string& type) {
+    std::vector<nlohmann::json> out;
+    for (const auto& e : session["events"])
+      if (e["type"] == type) out.push_back(e);
+    return out;
+  };
+  auto mirrors = [&](const nlohmann::json& session) { return of_type(session, "mirror"); };
+  const auto [dm, some] = corpus("some", "some", 0);
+  const auto [am, all] = corpus("all", "all", 1.5);
+  const auto [nm, none] = corpus("none", "none", 0);
+  // The default: s01 mirrors at a lag of 1-3 s, s00 and s02 do not.
+  EXPECT_FALSE(some[0]["mirroring"].get<bool>());
+  ASSERT_TRUE(some[1]["mirroring"].get<bool>());
+  EXPECT_FALSE(some[2]["mirroring"].get<bool>());
+  ASSERT_FALSE(mirrors(some[1]).empty());
+  const double drawn = mirrors(some[1])[0]["lag_s"].get<double>();
+  EXPECT_GE(drawn, 1.0);
+  EXPECT_LE(drawn, 3.0);
+  EXPECT_TRUE(mirrors(some[0]).empty());
+  for (size_t s = 0; s < 3; ++s) {
+    // all: every session mirrors, every repeat 1.5 s after its stroke.
+    EXPECT_TRUE(all[s]["mirroring"].get<bool>()) << s;
+    EXPECT_EQ(all[s]["listener"]["mirror_sessions"], "all");
+    ASSERT_FALSE(mirrors(all[s]).empty()) << s;
+    for (const auto& e : mirrors(all[s])) {
+      EXPECT_NEAR(e["lag_s"].get<double>(), 1.5, 1e-12);
+      EXPECT_NEAR(e["start"].get<double>() - e["of"].get<double>(), 1.5, 1e-9);
+    }
+    // none: no session mirrors.
+    EXPECT_FALSE(none[s]["mirroring"].get<bool>()) << s;
+    EXPECT_TRUE(mirrors(none[s]).empty()) << s;
+    // The speech and the gaze are the default corpus's.
+    EXPECT_EQ(test::read_text(am.sessions[s].transcript),
+              test::read_text(dm.sessions[s].transcript));
+    EXPECT_EQ(of_type(all[s], "gaze"), of_type(some[s], "gaze")) << s;
+    EXPECT_EQ(of_type(none[s], "nod"), of_type(some[s], "nod")) << s;
+  }
 }
 
 }  // namespace

@@ -150,6 +150,11 @@ struct TrainConfig {
   // With model.partner_motion: the share of training clips whose partner's motion is not given
   // (the flag off, zeros), so that the model also generates a person alone.
   double partner_motion_dropout = 0.1;
+  // The share of training samples whose diffusion step is drawn from [0, low_t_max) instead of
+  // [0, T): more of the training at the low noise where the sampler's last steps make the output
+  // (the network's estimate of frames it is nearly given). 0 = every step uniform.
+  double low_t_share = 0.0;
+  int low_t_max = 100;
   double ema = 0.0;  // EMA decay of the weights; 0 = off (e.g. 0.999)
   // Learning rate: linear warm-up over warmup_steps, then constant or cosine decay to 0.
   int64_t warmup_steps = 0;

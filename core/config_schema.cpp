@@ -113,6 +113,8 @@ void visit(FieldVisitor& v, TrainConfig& c) {
   v.field("self_condition_rate", c.self_condition_rate, between(0, 1));
   v.field("prefix_rate", c.prefix_rate, between(0, 1));
   v.field("partner_motion_dropout", c.partner_motion_dropout, between(0, 1));
+  v.field("low_t_share", c.low_t_share, between(0, 1));
+  v.field("low_t_max", c.low_t_max, between(1, 100000));
   v.field("ema", c.ema, {0.0, 1.0, false, true});
   v.field("warmup_steps", c.warmup_steps, at_least(0));
   v.field("lr_schedule", c.lr_schedule, {"constant", "cosine"});
@@ -156,6 +158,8 @@ void visit(FieldVisitor& v, InferConfig& c) {
   v.field("cfg_scale", d.cfg_scale, between(0, 100));
   v.field("cfg_min_t", d.cfg_min_t, at_least(0));
   v.field("hop", d.hop, between(1, 100000));
+  v.field("seam_frames", d.seam_frames, between(0, 100000));
+  v.field("seam_min_t", d.seam_min_t, at_least(0));
   v.field("join_frames", post.join_frames, between(0, 100000));
   v.field("tau", g.tau, between(0, 1));
   enum_field(v, "guidance", g.mode, kGuidanceNames);

@@ -38,6 +38,12 @@ struct DdimOptions {
   // guidance in a limited interval (Kynkaenniemi et al. 2024); 0 = every step (the paper).
   int cfg_min_t = 0;
   int hop = 75;  // frames a round advances (2.5 s at 30 fps)
+  // At the steps t >= seam_min_t, the new frames' x0 is shifted by the known frames' last frame
+  // less the network's estimate of it, the shift faded out over seam_frames new frames (a raised
+  // cosine): x_t then continues the known frames at the seam, and the steps below it are the
+  // network's own. 0 frames = off. infer.seam_frames, infer.seam_min_t
+  int seam_frames = 0;
+  int seam_min_t = 0;
 };
 
 // The interaction guidance (infer/guidance.h, infer/projection.h, infer/round_constraints.h).

@@ -80,6 +80,10 @@ nlohmann::json& postprocess_step(nlohmann::json& steps, const std::string& name)
 nlohmann::json postprocess_steps(const InferConfig& ic) {
   return nlohmann::json::array(
       {{{"step", "clamp_x0"}, {"value", ic.ddim.clamp_x0}, {"where", "sampler"}},
+       {{"step", "seam"},
+        {"frames", ic.ddim.seam_frames},
+        {"min_t", ic.ddim.seam_min_t},
+        {"where", "sampler"}},
        {{"step", "root_decode"}, {"mode", mode_name(ic.root.mode)}, {"blend", ic.root.blend}},
        {{"step", "join"}, {"frames", ic.post.join_frames}},
        {{"step", "output_smooth"},

@@ -3,6 +3,7 @@
 #include <torch/torch.h>
 
 #include <chrono>
+#include <cmath>
 
 namespace sa {
 
@@ -111,6 +112,15 @@ at::Tensor guide(at::Tensor x0, const Guidance& guidance, const RoundInput& in,
 
 }  // namespace
 
+void continue_seam(at::Tensor& x0, const at::Tensor& prefix, int64_t frames) {
+  const int64_t L = prefix.size(1), K = x0.size(1), n = std::min<int64_t>(frames, K - L);
+  if (L == 0 || n <= 0) return;
+  const auto residual = prefix.narrow(1, L - 1, 1) - x0.narrow(1, L - 1, 1);  // [P, 1, D]
+  const auto j = torch::arange(n, x0.options());
+  const auto w = (0.5 * (1 + torch::cos(M_PI * j / n))).view({1, n, 1});
+  x0.narrow(1, L, n).add_(residual * w);
+}
+
 at::Tensor sample_round(Denoiser& model, const NoiseSchedule& schedule, Prediction prediction,
                         const Guidance* guidance, const DdimOptions& ddim, const RoundInput& in,
                         at::Generator& gen, SamplerTiming* timing) {
@@ -159,8 +169,10 @@ at::Tensor sample_round(Denoiser& model, const NoiseSchedule& schedule, Predicti
     Denoised den = from_prediction(schedule, prediction, x, tv, out);
     x0 = den.x0;
     if (ddim.clamp_x0 > 0) x0 = x0.clamp(-ddim.clamp_x0, ddim.clamp_x0);
+    const bool seam = L > 0 && ddim.seam_frames > 0 && t >= ddim.seam_min_t;
     if (model->self_conditioned()) own = x0.clone();  // the edits below are in place
     if (guidance) x0 = guide(x0, *guidance, in, prediction, i, ts.size(), guided_steps, t, carry);
+    if (seam) continue_seam(x0, in.prefix, ddim.seam_frames);
     if (L > 0) x0.narrow(1, 0, L).copy_(in.prefix);
     // The network's eps is kept: the edited x0 then moves x_{t-1} by sqrt(abar_{t-1}) dx0
     // (recomputing eps from the edited x0 would cancel most of the edit at high noise).

@@ -37,6 +37,11 @@ struct SamplerTiming {
 // The DDIM timesteps from T-1 down: steps values spaced T/steps apart.
 std::vector<int64_t> ddim_timesteps(int T, int steps);
 
+// infer.seam_frames: x0's new frames (those after prefix [P, L, D]) shifted by the prefix's last
+// frame less x0's estimate of it, the shift faded out over `frames` new frames by a raised
+// cosine. x0 [P, K, D], in place; the known frames themselves are the caller's.
+void continue_seam(at::Tensor& x0, const at::Tensor& prefix, int64_t frames);
+
 // x0 [P, K, D] normalised. `prediction`: what the model predicts (model/prediction.h); the
 // conditional and unconditional outputs are mixed in that space (all three are affine in the
 // output at a given x_t, so the mix is the same in every space). `guidance` may be null (no

@@ -32,6 +32,11 @@ StepDraws draw_step(uint64_t seed, int64_t global, int64_t K, int64_t D, int T,
     d.partner_noise = torch::randn({global, K, D}, gen, torch::kFloat32);
     d.drop_partner_motion = torch::rand({global}, gen) < rates.partner_motion_drop;
   }
+  if (rates.low_t_share > 0) {
+    const at::Tensor low = torch::rand({global}, gen) < rates.low_t_share;
+    const int64_t hi = std::min<int64_t>(rates.low_t_max, T);
+    d.t = torch::where(low, torch::randint(hi, {global}, gen, torch::kLong), d.t);
+  }
   return d;
 }
 

@@ -32,12 +32,14 @@ struct DropoutRates {
   double prefix = 0;               // given a known prefix of 1 to K - 1 frames (train.prefix_rate)
   bool partner_motion = false;     // the partner's noisy motion (model.partner_motion)
   double partner_motion_drop = 0;  // not given (train.partner_motion_dropout)
+  double low_t_share = 0;          // the step drawn from [0, low_t_max) (train.low_t_share)
+  int low_t_max = 100;             // train.low_t_max
 };
 
 // [global] steps in [0, T), [global, K, D] noise, the dropout masks. `both`, then `energy`, then
-// `self_condition`, then `prefix`, then the partner's motion, are drawn last and only at a rate
-// above 0 (the partner's: when asked for), so a rate of 0 draws exactly what the draws without
-// them did.
+// `self_condition`, then `prefix`, then the partner's motion, then the low steps, are drawn last
+// and only at a rate above 0 (the partner's: when asked for), so a rate of 0 draws exactly what
+// the draws without them did.
 StepDraws draw_step(uint64_t seed, int64_t global, int64_t K, int64_t D, int T,
                     const DropoutRates& rates);
 

@@ -336,7 +336,8 @@ StepLoss train_step(TrainedWeights& w, const Diffusion& diffusion, const ClipDat
                              w.model->condition()->has_energy() ? tc.energy_dropout : 0.0,
                              w.model->self_conditioned() ? tc.self_condition_rate : 0.0,
                              w.model->prefix_conditioned() ? tc.prefix_rate : 0.0,
-                             w.model->partner_motion_conditioned(), tc.partner_motion_dropout});
+                             w.model->partner_motion_conditioned(), tc.partner_motion_dropout,
+                             tc.low_t_share, tc.low_t_max});
   auto slice = [&](const at::Tensor& x) { return x.narrow(0, dist.rank() * B, B); };
   StepDraws local{
       slice(d.t),          slice(d.noise),       slice(d.drop_self),      slice(d.drop_partner),

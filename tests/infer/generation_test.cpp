@@ -251,13 +251,16 @@ TEST_F(Generation, RawOutputIsTheNetworksFramesBeforeTheFilters) {
   const auto& steps = smoothed.postprocess;
   std::vector<std::string> names;
   for (const auto& s : steps) names.push_back(s["step"]);
-  EXPECT_EQ(names, (std::vector<std::string>{"clamp_x0", "root_decode", "join", "output_smooth",
-                                             "still_smooth", "foot_lock", "ground"}));
-  EXPECT_EQ(steps[3]["sigma_s"], 0.1);
-  EXPECT_FALSE(steps[5]["on"].get<bool>());  // infer.foot_lock: off by default
-  EXPECT_FALSE(steps[5].contains("a"));
-  EXPECT_TRUE(steps[6]["on"].get<bool>());
-  EXPECT_TRUE(steps[6].contains("a"));
+  EXPECT_EQ(names,
+            (std::vector<std::string>{"clamp_x0", "seam", "root_decode", "join", "output_smooth",
+                                      "still_smooth", "foot_lock", "ground"}));
+  EXPECT_EQ(steps[1]["frames"], 0);  // infer.seam_frames: off by default
+  EXPECT_EQ(steps[1]["where"], "sampler");
+  EXPECT_EQ(steps[4]["sigma_s"], 0.1);
+  EXPECT_FALSE(steps[6]["on"].get<bool>());  // infer.foot_lock: off by default
+  EXPECT_FALSE(steps[6].contains("a"));
+  EXPECT_TRUE(steps[7]["on"].get<bool>());
+  EXPECT_TRUE(steps[7].contains("a"));
   // infer.output_smooth_head false: the low-pass leaves the head and the neck as sampled (their
   // nods), the rest of the upper body low-passed as before.
   const GeneratedDyad nods = generate(0, 0.1, false, false);

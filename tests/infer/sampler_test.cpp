@@ -1,5 +1,6 @@
 // The output filters on hand-made windows (infer/postprocess.h): the join of rounds continuous
 // in position, velocity and acceleration; the output low-pass; the low-pass of still joints.
+#include "infer/sampler.h"
 #include "infer/postprocess.h"
 
 #include <gtest/gtest.h>
@@ -28,6 +29,40 @@ TEST(Sampler, JoinIsContinuousInPositionVelocityAndAcceleration) {
   EXPECT_LT(std::abs(v(L + 1) - v(L)), 0.03);
   EXPECT_TRUE(torch::allclose(x0.slice(1, L + n), original.slice(1, L + n)));
   EXPECT_TRUE(torch::equal(x0.slice(1, 0, L), original.slice(1, 0, L)));
+}
+
+// infer.seam_frames: the network's estimate of the last known frame is 1.5 where the known frame
+// is 2; the new frames are raised by that 0.5 at the seam, by half of it half-way and not at all
+// from the n-th on (a raised cosine), each sample and column by its own residual; the known
+// frames are the caller's and left as they are.
+TEST(Sampler, SeamContinuedOverItsFrames) {
+  const int K = 30, L = 10, n = 8;
+  auto x0 = torch::zeros({2, K, 2});
+  auto prefix = torch::zeros({2, L, 2});
+  prefix[0][L - 1][0] = 2.0;
+  x0[0][L - 1][0] = 1.5;
+  prefix[1][L - 1][1] = -1.0;  // the second sample's second column: residual -1
+  for (int k = L; k < K; ++k) x0[0][k][0] = 1.5 + 0.1 * (k - L);
+  auto before = x0.clone();
+  continue_seam(x0, prefix, n);
+  auto shift = [&](int p, int k, int c) { return (x0 - before)[p][k][c].item<double>(); };
+  EXPECT_NEAR(shift(0, L, 0), 0.5, 1e-6);
+  EXPECT_NEAR(shift(0, L + n / 2, 0), 0.25, 1e-6);
+  EXPECT_NEAR(shift(0, L + n - 1, 0), 0.5 * 0.5 * (1 + std::cos(M_PI * (n - 1) / n)), 1e-6);
+  EXPECT_EQ(shift(0, L + n, 0), 0.0);
+  EXPECT_NEAR(shift(1, L, 1), -1.0, 1e-6);
+  EXPECT_EQ(shift(1, L, 0), 0.0);
+  EXPECT_EQ(shift(0, L, 1), 0.0);
+  // The first new frame now continues the known frame, at the new frames' own velocity.
+  EXPECT_NEAR(x0[0][L][0].item<double>(), 2.0, 1e-6);
+  EXPECT_TRUE(torch::equal(x0.slice(1, 0, L), before.slice(1, 0, L)));
+  // More frames than the window holds: faded over what there is; none known: unchanged.
+  auto wide = before.clone();
+  continue_seam(wide, prefix, 1000);
+  EXPECT_NEAR((wide - before)[0][L][0].item<double>(), 0.5, 1e-6);
+  auto none = before.clone();
+  continue_seam(none, torch::zeros({2, 0, 2}), n);
+  EXPECT_TRUE(torch::equal(none, before));
 }
 
 // The output low-pass: frame-to-frame jitter on a ramp is removed, the ramp itself kept to its

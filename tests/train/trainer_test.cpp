@@ -50,6 +50,28 @@ TEST(StepDraws, BothStreamsDroppedTogetherAtTheirRate) {
   EXPECT_TRUE(at::equal(self.drop_energy, energy.drop_energy));
 }
 
+// train.low_t_share: that share of the steps drawn from [0, low_t_max), the rest as before (the
+// same draw where not replaced); at 0 every draw is the uniform one's.
+TEST(StepDraws, LowStepsDrawnAtTheirShare) {
+  const int64_t N = 200000;
+  DropoutRates rates{0.2, 0.2, 0.1};
+  StepDraws plain = draw_step(7, N, 2, 3, 1000, rates);
+  rates.low_t_share = 0.25;
+  rates.low_t_max = 100;
+  StepDraws low = draw_step(7, N, 2, 3, 1000, rates);
+  auto share = [&](const at::Tensor& m) { return m.to(at::kDouble).mean().item<double>(); };
+  // Uniform over [0, 1000) gives t < 100 a tenth of the time; a quarter drawn there besides.
+  EXPECT_NEAR(share(plain.t < 100), 0.1, 0.003);
+  EXPECT_NEAR(share(low.t < 100), 0.25 + 0.75 * 0.1, 0.004);
+  EXPECT_EQ(low.t.max().item<int64_t>(), 999);
+  EXPECT_GE(low.t.min().item<int64_t>(), 0);
+  const at::Tensor changed = low.t != plain.t;
+  EXPECT_TRUE(at::all(low.t.masked_select(changed) < 100).item<bool>());
+  EXPECT_NEAR(share(changed), 0.25 * 0.999, 0.004);  // equal to the uniform draw 1 in 1000
+  EXPECT_TRUE(at::equal(plain.noise, low.noise));
+  EXPECT_TRUE(at::equal(plain.drop_self, low.drop_self));
+}
+
 // A preprocessed fixture store (4 sessions: 32 train clips with mirroring, 8 val, 8 test)
 // and a small-model config writing into `dir`/run.
 Config fixture_config(const test::TempDir& dir) {

@@ -108,6 +108,11 @@ struct ModelConfig {
   // frames, noised with its own draw; dropped with train.partner_motion_dropout and where the
   // clip has no partner. false: each person from the audio alone (the checkpoints before it).
   bool partner_motion = false;
+  // A learned skip from x_t to the output: each output channel adds x_t's times a gain that the
+  // condition (the diffusion step among it) sets, zero-initialised. At low noise the network can
+  // then return what it is given, where its path through the front end and the blocks does not
+  // (docs/generation.md "The seams"). false: the checkpoints trained before it.
+  bool x_skip = false;
   double dropout = 0.0;  // attention and feed-forward dropout
   int max_frames = 150;  // the longest window (learned positional embedding)
 };

@@ -87,6 +87,7 @@ void visit(FieldVisitor& v, ModelConfig& c) {
   v.field("self_condition", c.self_condition);
   v.field("prefix_condition", c.prefix_condition);
   v.field("partner_motion", c.partner_motion);
+  v.field("x_skip", c.x_skip);
   v.field("dropout", c.dropout, {0.0, 1.0, false, true});
   v.field("max_frames", c.max_frames, between(1, 100000));
 }

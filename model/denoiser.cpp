@@ -33,8 +33,10 @@ DenoiserImpl::DenoiserImpl(const DenoiserOptions& o) : o_(o) {
       register_module("final_modulation", torch::nn::Linear(m.hidden, 2 * m.hidden));
   final_out_ =
       register_module("final_out", torch::nn::Linear(m.hidden * m.output_kernel, o.motion_dim));
+  if (m.x_skip) x_skip_ = register_module("x_skip", torch::nn::Linear(m.hidden, o.motion_dim));
   torch::NoGradGuard no_grad;
-  for (auto* l : {&final_modulation_, &final_out_}) {
+  for (auto* l : {&final_modulation_, &final_out_, &x_skip_}) {
+    if (!*l) continue;
     (*l)->weight.zero_();
     (*l)->bias.zero_();
   }
@@ -96,7 +98,9 @@ torch::Tensor DenoiserImpl::forward(const torch::Tensor& x_t, const torch::Tenso
   // The output layer's windows repeat the edge frames: zeros there would pull the window's last
   // frames (the newest of a round) toward the layer's bias, a jerk at every round's end.
   if (o_.model.output_kernel > 1) h = temporal_windows(h, o_.model.output_kernel, true);
-  return dense(final_out_, h);
+  auto out = dense(final_out_, h);
+  if (x_skip_) out = out + dense(x_skip_, c) * x_t;
+  return out;
 }
 
 torch::Tensor temporal_windows(const torch::Tensor& x, int kernel, bool replicate) {
@@ -126,9 +130,10 @@ double denoiser_forward_flops(const DenoiserOptions& o, int64_t batch, int64_t f
   const double H = o.model.hidden, K = frames, k = o.model.cnn_kernel, D = o.motion_dim,
                A = o.audio_dim;
   const double D_in = front_end_channels(o);
-  double per_frame = D_in * k * H + H * k * H                      // temporal CNN
-                     + 2 * A * H + H * H                           // audio MLP
-                     + H * 2 * H + H * o.model.output_kernel * D;  // final modulation, output
+  double per_frame = D_in * k * H + H * k * H                     // temporal CNN
+                     + 2 * A * H + H * H                          // audio MLP
+                     + H * 2 * H + H * o.model.output_kernel * D  // final modulation, output
+                     + (o.model.x_skip ? H * D : 0.0);            // the skip's gain
   double block = 6 * H * H + 3 * H * H + H * H + 2 * o.model.ff_mult * H * H;  // per frame
   double attention = 2 * K * H;  // QK^T and AV, per frame
   return 2.0 * batch * K * (per_frame + o.model.blocks * (block + attention));

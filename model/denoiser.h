@@ -6,6 +6,7 @@
 // With model.self_condition the CNN also reads the network's own estimate of the clean motion;
 // with model.prefix_condition, a flag per frame: the frames the caller gave clean; with
 // model.partner_motion, the partner's noisy motion at the same step and a flag that it is given.
+// With model.x_skip the output adds x_t times a per-channel gain set by the condition.
 #pragma once
 
 #include <torch/nn/module.h>
@@ -67,6 +68,7 @@ class DenoiserImpl : public torch::nn::Module {
   torch::nn::ModuleList blocks_{nullptr};
   torch::nn::LayerNorm final_norm_{nullptr};
   torch::nn::Linear final_modulation_{nullptr}, final_out_{nullptr};
+  torch::nn::Linear x_skip_{nullptr};  // model.x_skip: the gain on x_t per output channel
 };
 TORCH_MODULE(Denoiser);
 

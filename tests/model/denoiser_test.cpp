@@ -324,5 +324,42 @@ TEST(Denoiser, SelfConditioningReadsTheEstimateOnlyWhenAsked) {
                            plain(x, t, a, b, s)));
 }
 
+// model.x_skip: zero-initialised, the model predicts what the model without it does; with the
+// skip's gain set to 1 (bias 1, weights 0) and the output layer at zero, the output is x_t itself;
+// the gain travels with the weights, and without the key there is no such layer.
+TEST(Denoiser, TheSkipAddsXtTimesItsGain) {
+  ModelConfig m = tiny();
+  m.x_skip = true;
+  torch::manual_seed(3);
+  Denoiser d(DenoiserOptions{21, 10, m});
+  torch::manual_seed(3);
+  Denoiser plain(DenoiserOptions{21, 10, tiny()});
+  torch::NoGradGuard g;
+  torch::manual_seed(4);  // the skip's own initial draw is zeroed: the same live weights
+  make_live(d);
+  torch::manual_seed(4);
+  make_live(plain);
+  auto x = torch::randn({2, 20, 21});
+  auto t = torch::tensor({0, 900}, torch::kLong);
+  auto a = torch::randn({2, 20, 10}), b = torch::randn({2, 20, 10});
+  auto s = torch::zeros({2, 20}, torch::kLong);
+  EXPECT_TRUE(torch::allclose(d(x, t, a, b, s), plain(x, t, a, b, s), 1e-6, 1e-7));
+  at::Tensor skip_w, skip_b;
+  for (auto& p : d->named_parameters()) {
+    if (p.key() == "x_skip.weight") skip_w = p.value();
+    if (p.key() == "x_skip.bias") skip_b = p.value();
+    if (p.key().find("final_out") != std::string::npos) p.value().zero_();
+  }
+  ASSERT_TRUE(skip_w.defined() && skip_b.defined());
+  EXPECT_EQ(skip_w.sizes(), (at::IntArrayRef{21, 32}));
+  skip_b.fill_(1.0);
+  EXPECT_TRUE(torch::allclose(d(x, t, a, b, s), x, 1e-6, 1e-7));
+  skip_b.fill_(0.5);
+  EXPECT_TRUE(torch::allclose(d(x, t, a, b, s), 0.5 * x, 1e-6, 1e-7));
+  Denoiser e = saved_and_loaded(d, m);
+  EXPECT_TRUE(torch::equal(e(x, t, a, b, s), d(x, t, a, b, s)));
+  for (auto& p : plain->named_parameters()) EXPECT_EQ(p.key().find("x_skip"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace sa

@@ -1,5 +1,6 @@
 // The output filters on hand-made windows (infer/postprocess.h): the join of rounds continuous
-// in position, velocity and acceleration; the output low-pass; the low-pass of still joints.
+// in position, velocity and acceleration; the output low-pass; the low-pass of still joints. And
+// the sampler's seam edit (infer/sampler.h, infer.seam_frames).
 #include "infer/sampler.h"
 #include "infer/postprocess.h"
 

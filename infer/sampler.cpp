@@ -169,10 +169,10 @@ at::Tensor sample_round(Denoiser& model, const NoiseSchedule& schedule, Predicti
     Denoised den = from_prediction(schedule, prediction, x, tv, out);
     x0 = den.x0;
     if (ddim.clamp_x0 > 0) x0 = x0.clamp(-ddim.clamp_x0, ddim.clamp_x0);
-    const bool seam = L > 0 && ddim.seam_frames > 0 && t >= ddim.seam_min_t;
     if (model->self_conditioned()) own = x0.clone();  // the edits below are in place
     if (guidance) x0 = guide(x0, *guidance, in, prediction, i, ts.size(), guided_steps, t, carry);
-    if (seam) continue_seam(x0, in.prefix, ddim.seam_frames);
+    if (L > 0 && ddim.seam_frames > 0 && t >= ddim.seam_min_t)
+      continue_seam(x0, in.prefix, ddim.seam_frames);
     if (L > 0) x0.narrow(1, 0, L).copy_(in.prefix);
     // The network's eps is kept: the edited x0 then moves x_{t-1} by sqrt(abar_{t-1}) dx0
     // (recomputing eps from the edited x0 would cancel most of the edit at high noise).

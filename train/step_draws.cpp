@@ -2,6 +2,8 @@
 
 #include <torch/torch.h>
 
+#include <algorithm>
+
 namespace sa {
 
 StepDraws draw_step(uint64_t seed, int64_t global, int64_t K, int64_t D, int T,
